@@ -1,0 +1,102 @@
+//! JSON: the natural serde form with a version field. Unknown fields are errors with the
+//! path to the field.
+
+use crate::error::{CoreError, Origin, line_col};
+use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId, NodeKind};
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+/// Version of the tree JSON format.
+pub const TREE_VERSION: u32 = 1;
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TreeJson {
+    version: u32,
+    root: NodeJson,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NodeJson {
+    id: u32,
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    locked: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    name: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    control: Option<Control>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    decorator: Option<Decorator>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    leaf: Option<Leaf>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    children: Vec<NodeJson>,
+}
+
+fn to_json(n: &Node) -> NodeJson {
+    let (control, decorator, leaf) = match n.kind() {
+        NodeKind::Control(c) => (Some(*c), None, None),
+        NodeKind::Decorator(d) => (None, Some(*d), None),
+        NodeKind::Leaf(l) => (None, None, Some(l.clone())),
+    };
+    NodeJson {
+        id: n.id().0,
+        locked: n.is_locked(),
+        name: n.name().map(str::to_string),
+        control,
+        decorator,
+        leaf,
+        children: n.children().iter().map(to_json).collect(),
+    }
+}
+
+fn from_json(j: NodeJson, path: &str) -> Result<Node, CoreError> {
+    let kind = match (j.control, j.decorator, j.leaf) {
+        (Some(c), None, None) => NodeKind::Control(c),
+        (None, Some(d), None) => NodeKind::Decorator(d),
+        (None, None, Some(l)) => NodeKind::Leaf(l),
+        _ => {
+            return Err(CoreError::Invalid {
+                path: path.to_string(),
+                message: format!("node {} needs exactly one of \"control\", \"decorator\", \"leaf\"", j.id),
+            });
+        }
+    };
+    let children = j
+        .children
+        .into_iter()
+        .enumerate()
+        .map(|(i, c)| from_json(c, &format!("{path}.children[{i}]")))
+        .collect::<Result<_, _>>()?;
+    Ok(Node { id: NodeId(j.id), kind, locked: j.locked, name: j.name, children })
+}
+
+/// The tree as pretty JSON.
+pub fn to_string(tree: &BehaviorTree) -> String {
+    let j = TreeJson { version: TREE_VERSION, root: to_json(tree.root()) };
+    serde_json::to_string_pretty(&j).unwrap_or_default() + "\n"
+}
+
+/// Reads a tree from JSON (structure checked; validate against a library separately).
+pub fn from_str(text: &str, origin: &Origin) -> Result<BehaviorTree, CoreError> {
+    let j: TreeJson = from_str_at(text, origin)?;
+    if j.version != TREE_VERSION {
+        return Err(CoreError::Parse {
+            origin: origin.clone(),
+            message: format!("tree version {} is not supported (expected {TREE_VERSION})", j.version),
+        });
+    }
+    BehaviorTree::with_ids(from_json(j.root, "root")?)
+}
+
+/// Deserialises any configuration type, reporting line, column and the path to the bad field.
+pub fn from_str_at<T: DeserializeOwned>(text: &str, origin: &Origin) -> Result<T, CoreError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        let (line, column) = if inner.line() == 0 { line_col(text, text.len()) } else { (inner.line(), inner.column()) };
+        CoreError::Syntax { origin: origin.clone(), line, column, message: format!("at {path}: {inner}") }
+    })
+}

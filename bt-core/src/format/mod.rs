@@ -1,0 +1,77 @@
+//! Interchange formats (INTEROP.md): JSON, BehaviorTree.CPP v4 XML, the study's string form,
+//! and Graphviz DOT / SVG pictures. Every export is deterministic.
+
+pub mod dot;
+pub mod json;
+pub mod string;
+pub mod svg;
+pub mod xml;
+
+use crate::error::{CoreError, Origin};
+use crate::library::NodeLibrary;
+use crate::tree::BehaviorTree;
+
+/// A tree format, chosen by file extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// `.json`: the serde form (keeps ids, locks and names).
+    Json,
+    /// `.xml`: BehaviorTree.CPP v4.
+    Xml,
+    /// `.bt`: the study's string form.
+    StringForm,
+    /// `.dot`: Graphviz (export only).
+    Dot,
+    /// `.svg`: standalone picture (export only).
+    Svg,
+}
+
+impl Format {
+    /// The format for a path's extension.
+    pub fn from_path(path: &std::path::Path) -> Result<Self, CoreError> {
+        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        Ok(match ext.to_ascii_lowercase().as_str() {
+            "json" => Format::Json,
+            "xml" => Format::Xml,
+            "bt" => Format::StringForm,
+            "dot" => Format::Dot,
+            "svg" => Format::Svg,
+            _ => {
+                return Err(CoreError::Parse {
+                    origin: Origin::File(path.display().to_string()),
+                    message: format!("unknown extension {ext:?}: use .json, .xml, .bt, .dot or .svg"),
+                });
+            }
+        })
+    }
+
+    /// Whether trees can be read from this format.
+    pub fn can_import(self) -> bool {
+        matches!(self, Format::Json | Format::Xml | Format::StringForm)
+    }
+}
+
+/// Writes `tree` in `format`.
+pub fn export(tree: &BehaviorTree, library: &NodeLibrary, format: Format) -> String {
+    match format {
+        Format::Json => json::to_string(tree),
+        Format::Xml => xml::to_string(tree, library, &xml::XmlOptions::default()),
+        Format::StringForm => string::to_string(tree, library),
+        Format::Dot => dot::to_string(tree, library, None),
+        Format::Svg => svg::to_string(tree, library, None),
+    }
+}
+
+/// Reads a tree in `format` and validates it against `library`.
+pub fn import(text: &str, library: &NodeLibrary, format: Format, origin: &Origin) -> Result<BehaviorTree, CoreError> {
+    let tree = match format {
+        Format::Json => json::from_str(text, origin)?,
+        Format::Xml => xml::from_str(text, library, origin)?.tree,
+        Format::StringForm => string::from_str(text, library, origin)?,
+        Format::Dot | Format::Svg => {
+            return Err(CoreError::Parse { origin: origin.clone(), message: "pictures cannot be imported".into() });
+        }
+    };
+    crate::validate::validate(&tree, library)?;
+    Ok(tree)
+}

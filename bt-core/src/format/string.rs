@@ -1,0 +1,329 @@
+//! The study's string form: a pre-order token list.
+//!
+//! `s(` Sequence, `f(` Fallback (memoryless), `sm(` / `fm(` with memory, `p(` Parallel,
+//! `)` closes the last open control node; leaves are their library templates ending in `?`
+//! (conditions) or `!` (actions), object names in double quotes, `~` negating a condition.
+//! Our extensions, for nodes the study did not have: `ss(` (BT.CPP `SequenceWithMemory`),
+//! `p:S:F(` for a Parallel with thresholds other than (-1, 1), and the decorators
+//! `inverter(`, `force_success(`, `force_failure(`, `repeat:N(`, `retry:N(`, `timeout:N(`.
+//! `~cond?` is an Inverter over a condition. Ids, locks and names are not kept.
+
+use crate::error::{CoreError, Origin, line_col};
+use crate::library::template::{Piece, pieces, render};
+use crate::library::{LeafKind, NodeLibrary, ParamType};
+use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeKind};
+use crate::value::ParamValue;
+use std::collections::BTreeMap;
+
+/// The opening token of a control node.
+pub fn control_token(c: &Control) -> String {
+    match c {
+        Control::Sequence => "s(".into(),
+        Control::Fallback => "f(".into(),
+        Control::SequenceWithMemory => "sm(".into(),
+        Control::FallbackWithMemory => "fm(".into(),
+        Control::SequenceStar => "ss(".into(),
+        Control::Parallel { success_threshold: -1, failure_threshold: 1 } => "p(".into(),
+        Control::Parallel { success_threshold, failure_threshold } => format!("p:{success_threshold}:{failure_threshold}("),
+    }
+}
+
+/// The opening token of a decorator.
+pub fn decorator_token(d: &Decorator) -> String {
+    match d {
+        Decorator::Inverter => "inverter(".into(),
+        Decorator::ForceSuccess => "force_success(".into(),
+        Decorator::ForceFailure => "force_failure(".into(),
+        Decorator::Repeat { cycles } => format!("repeat:{cycles}("),
+        Decorator::RetryUntilSuccessful { attempts } => format!("retry:{attempts}("),
+        Decorator::Timeout { ticks } => format!("timeout:{ticks}("),
+    }
+}
+
+fn parse_opener(word: &str) -> Option<NodeKind> {
+    let body = word.strip_suffix('(')?;
+    let (head, args) = match body.split_once(':') {
+        Some((h, a)) => (h, Some(a)),
+        None => (body, None),
+    };
+    let int = |s: &str| s.parse::<i32>().ok();
+    Some(match (head, args) {
+        ("s", None) => NodeKind::Control(Control::Sequence),
+        ("f", None) => NodeKind::Control(Control::Fallback),
+        ("sm", None) => NodeKind::Control(Control::SequenceWithMemory),
+        ("fm", None) => NodeKind::Control(Control::FallbackWithMemory),
+        ("ss", None) => NodeKind::Control(Control::SequenceStar),
+        ("p", None) => NodeKind::Control(Control::Parallel { success_threshold: -1, failure_threshold: 1 }),
+        ("p", Some(a)) => {
+            let (s, f) = a.split_once(':')?;
+            NodeKind::Control(Control::Parallel { success_threshold: int(s)?, failure_threshold: int(f)? })
+        }
+        ("inverter", None) => NodeKind::Decorator(Decorator::Inverter),
+        ("force_success", None) => NodeKind::Decorator(Decorator::ForceSuccess),
+        ("force_failure", None) => NodeKind::Decorator(Decorator::ForceFailure),
+        ("repeat", Some(n)) => NodeKind::Decorator(Decorator::Repeat { cycles: int(n)? }),
+        ("retry", Some(n)) => NodeKind::Decorator(Decorator::RetryUntilSuccessful { attempts: int(n)? }),
+        ("timeout", Some(n)) => NodeKind::Decorator(Decorator::Timeout { ticks: n.parse().ok()? }),
+        _ => return None,
+    })
+}
+
+/// The text of one leaf, e.g. `grasp "red cube"!`.
+pub fn leaf_to_string(leaf: &Leaf, library: &NodeLibrary) -> String {
+    let quoted: BTreeMap<String, ParamValue> = leaf
+        .params
+        .iter()
+        .map(|(k, v)| {
+            let v = match v {
+                ParamValue::Object(s) => ParamValue::Object(escape(s)),
+                ParamValue::Text(s) => ParamValue::Text(escape(s)),
+                other => other.clone(),
+            };
+            (k.clone(), v)
+        })
+        .collect();
+    let body = match library.get(&leaf.behavior) {
+        Some(b) => render(&b.template, &quoted),
+        None => leaf.behavior.clone(),
+    };
+    format!("{body}{}", if leaf.kind == LeafKind::Condition { '?' } else { '!' })
+}
+
+fn escape(s: &str) -> String {
+    s.replace('\\', "\\\\").replace('"', "\\\"")
+}
+
+/// The tree in the string form (the canonical key for caches and comparisons).
+pub fn to_string(tree: &BehaviorTree, library: &NodeLibrary) -> String {
+    let mut out = String::new();
+    write_node(tree.root(), library, &mut out);
+    out.trim_end().to_string()
+}
+
+fn write_node(n: &Node, library: &NodeLibrary, out: &mut String) {
+    match n.kind() {
+        NodeKind::Leaf(l) => out.push_str(&leaf_to_string(l, library)),
+        NodeKind::Decorator(Decorator::Inverter)
+            if n.children().len() == 1 && n.children()[0].as_leaf().is_some_and(|l| l.kind == LeafKind::Condition) =>
+        {
+            out.push('~');
+            write_node(&n.children()[0], library, out);
+        }
+        NodeKind::Control(_) | NodeKind::Decorator(_) => {
+            out.push_str(&match n.kind() {
+                NodeKind::Control(c) => control_token(c),
+                NodeKind::Decorator(d) => decorator_token(d),
+                NodeKind::Leaf(_) => String::new(),
+            });
+            for c in n.children() {
+                out.push(' ');
+                write_node(c, library, out);
+            }
+            out.push_str(" )");
+        }
+    }
+    out.push(' ');
+    // Keep exactly one space between tokens.
+    while out.ends_with("  ") {
+        out.pop();
+    }
+}
+
+struct Parser<'a> {
+    text: &'a str,
+    pos: usize,
+    library: &'a NodeLibrary,
+    origin: &'a Origin,
+}
+
+impl<'a> Parser<'a> {
+    fn err(&self, at: usize, message: String) -> CoreError {
+        let (line, column) = line_col(self.text, at);
+        CoreError::Syntax { origin: self.origin.clone(), line, column, message }
+    }
+
+    fn skip_ws(&mut self) {
+        let rest = &self.text[self.pos..];
+        self.pos += rest.len() - rest.trim_start().len();
+    }
+
+    fn node(&mut self, depth: usize) -> Result<Node, CoreError> {
+        if depth > 200 {
+            return Err(self.err(self.pos, "nesting deeper than 200 levels".into()));
+        }
+        self.skip_ws();
+        let start = self.pos;
+        let rest = &self.text[start..];
+        if rest.is_empty() {
+            return Err(self.err(start, "expected a node, found the end of the text".into()));
+        }
+        if rest.starts_with(')') {
+            return Err(self.err(start, "unexpected ')'".into()));
+        }
+        let word = rest.split(char::is_whitespace).next().unwrap_or("");
+        if word.ends_with('(') && !word.starts_with('"') {
+            let kind = parse_opener(word).ok_or_else(|| self.err(start, format!("unknown node {word:?}")))?;
+            self.pos += word.len();
+            let mut children = Vec::new();
+            loop {
+                self.skip_ws();
+                if self.text[self.pos..].starts_with(')') {
+                    self.pos += 1;
+                    break;
+                }
+                if self.pos >= self.text.len() {
+                    return Err(self.err(start, format!("{word:?} is never closed with ')'")));
+                }
+                children.push(self.node(depth + 1)?);
+            }
+            let node = Node { id: crate::tree::NodeId(0), kind, locked: false, name: None, children };
+            return Ok(node);
+        }
+        self.leaf(start)
+    }
+
+    fn leaf(&mut self, start: usize) -> Result<Node, CoreError> {
+        let rest = &self.text[start..];
+        let (negated, body_start) = if rest.starts_with('~') { (true, start + 1) } else { (false, start) };
+        let mut in_quotes = false;
+        let mut escaped = false;
+        let mut end = None;
+        for (i, ch) in self.text[body_start..].char_indices() {
+            match ch {
+                _ if escaped => escaped = false,
+                '\\' if in_quotes => escaped = true,
+                '"' => in_quotes = !in_quotes,
+                '?' | '!' if !in_quotes => {
+                    end = Some((body_start + i, ch));
+                    break;
+                }
+                _ => {}
+            }
+        }
+        let (end, mark) = end.ok_or_else(|| self.err(start, format!("leaf {:?} does not end with '?' or '!'", clip(rest))))?;
+        let body = &self.text[body_start..end];
+        let kind = if mark == '?' { LeafKind::Condition } else { LeafKind::Action };
+        let leaf = match_leaf(body, kind, self.library).ok_or_else(|| {
+            let what = if kind == LeafKind::Condition { "condition" } else { "action" };
+            self.err(start, format!("no {what} of the node library matches {:?}", clip(&self.text[start..=end])))
+        })?;
+        self.pos = end + 1;
+        if negated {
+            if kind != LeafKind::Condition {
+                return Err(self.err(start, "'~' negates conditions only".into()));
+            }
+            return Ok(Node::decorator(Decorator::Inverter, Node::leaf(leaf)));
+        }
+        Ok(Node::leaf(leaf))
+    }
+}
+
+fn clip(s: &str) -> String {
+    s.chars().take(60).collect()
+}
+
+/// Matches leaf text (without `?`/`!`) against the library's templates of `kind`.
+pub fn match_leaf(body: &str, kind: LeafKind, library: &NodeLibrary) -> Option<Leaf> {
+    library.behaviors.iter().filter(|b| b.kind == kind).find_map(|b| {
+        let mut cursor = body;
+        let mut params = BTreeMap::new();
+        for piece in pieces(&b.template).ok()? {
+            match piece {
+                Piece::Text(t) => {
+                    for word in t.split_whitespace() {
+                        cursor = cursor.trim_start().strip_prefix(word)?;
+                    }
+                }
+                Piece::Param(name) => {
+                    let spec = b.param(name)?;
+                    let (v, rest) = parse_value(cursor.trim_start(), &spec.ty)?;
+                    params.insert(name.to_string(), v);
+                    cursor = rest;
+                }
+            }
+        }
+        cursor.trim().is_empty().then(|| Leaf { behavior: b.name.clone(), kind, params })
+    })
+}
+
+fn parse_quoted(s: &str) -> Option<(String, &str)> {
+    let mut chars = s.strip_prefix('"')?.char_indices();
+    let mut out = String::new();
+    while let Some((i, ch)) = chars.next() {
+        match ch {
+            '\\' => out.push(chars.next()?.1),
+            '"' => return Some((out, &s[i + 2..])),
+            c => out.push(c),
+        }
+    }
+    None
+}
+
+fn parse_number(s: &str) -> Option<(f64, &str)> {
+    let end = s.find(|c: char| !(c.is_ascii_digit() || "+-.eE".contains(c))).unwrap_or(s.len());
+    let x: f64 = s[..end].parse().ok()?;
+    Some((x, &s[end..]))
+}
+
+fn parse_tuple<const N: usize>(s: &str) -> Option<([f64; N], &str)> {
+    let mut rest = s.strip_prefix('(')?;
+    let mut out = [0.0; N];
+    for (i, slot) in out.iter_mut().enumerate() {
+        let (x, r) = parse_number(rest.trim_start())?;
+        *slot = x;
+        rest = r.trim_start();
+        rest = if i + 1 < N { rest.strip_prefix(',')? } else { rest.strip_prefix(')')? };
+    }
+    Some((out, rest))
+}
+
+fn parse_value<'s>(s: &'s str, ty: &ParamType) -> Option<(ParamValue, &'s str)> {
+    Some(match ty {
+        ParamType::Object { .. } => {
+            let (v, r) = parse_quoted(s)?;
+            (ParamValue::Object(v), r)
+        }
+        ParamType::Text { .. } => {
+            let (v, r) = parse_quoted(s)?;
+            (ParamValue::Text(v), r)
+        }
+        ParamType::Vec3 { .. } => {
+            let (v, r) = parse_tuple::<3>(s)?;
+            (ParamValue::Vec3(v), r)
+        }
+        ParamType::Vec2 { .. } => {
+            let (v, r) = parse_tuple::<2>(s)?;
+            (ParamValue::Vec2(v), r)
+        }
+        ParamType::Angle { .. } => {
+            let (v, r) = parse_number(s)?;
+            (ParamValue::Angle(v), r)
+        }
+        ParamType::Float { .. } => {
+            let (v, r) = parse_number(s)?;
+            (ParamValue::Float(v), r)
+        }
+        ParamType::Int { .. } => {
+            let end = s.find(|c: char| !(c.is_ascii_digit() || c == '-' || c == '+')).unwrap_or(s.len());
+            (ParamValue::Int(s[..end].parse().ok()?), &s[end..])
+        }
+        ParamType::Bool { .. } => {
+            if let Some(r) = s.strip_prefix("true") {
+                (ParamValue::Bool(true), r)
+            } else {
+                (ParamValue::Bool(false), s.strip_prefix("false")?)
+            }
+        }
+    })
+}
+
+/// Reads a tree in the string form; ids are assigned in pre-order.
+pub fn from_str(text: &str, library: &NodeLibrary, origin: &Origin) -> Result<BehaviorTree, CoreError> {
+    let mut p = Parser { text, pos: 0, library, origin };
+    let root = p.node(0)?;
+    p.skip_ws();
+    if p.pos < text.len() {
+        return Err(p.err(p.pos, format!("unexpected text after the root node: {:?}", clip(&text[p.pos..]))));
+    }
+    BehaviorTree::new(root).map_err(|e| CoreError::Parse { origin: origin.clone(), message: e.to_string() })
+}

@@ -1,0 +1,397 @@
+//! The node library: which behaviours exist, their parameters, string templates, pre- and
+//! postconditions and costs. It is data: it loads from JSON or TOML and builds in code.
+
+pub(crate) mod template;
+
+pub use template::{Arg, ConditionTemplate};
+
+use crate::error::{CoreError, Origin};
+use crate::value::ParamValue;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The format version written into and expected from library files.
+pub const LIBRARY_VERSION: u32 = 1;
+
+/// Whether a leaf checks or acts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LeafKind {
+    /// Returns Success or Failure within the tick; written with a trailing `?`.
+    Condition,
+    /// May return Running over several ticks; written with a trailing `!`.
+    Action,
+}
+
+/// Which objects of a scene an object parameter accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObjectDomain {
+    /// Any object of the scene.
+    Any,
+    /// Objects that can be grasped and moved.
+    Movable,
+    /// Objects that can contain others (bowl, bins, goal area).
+    Container,
+}
+
+/// The type of a parameter, with its domain for editors, GP and BO.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ParamType {
+    /// An object name from a domain.
+    Object {
+        /// The accepted objects.
+        domain: ObjectDomain,
+    },
+    /// A 3-D offset.
+    Vec3 {
+        /// Per-axis lower bounds.
+        lower: [f64; 3],
+        /// Per-axis upper bounds.
+        upper: [f64; 3],
+        /// Grid the values snap to (0 = continuous).
+        step: f64,
+        /// Standard deviation of a mutation step.
+        sigma: f64,
+        /// The default value.
+        default: [f64; 3],
+    },
+    /// A 2-D offset.
+    Vec2 {
+        /// Per-axis lower bounds.
+        lower: [f64; 2],
+        /// Per-axis upper bounds.
+        upper: [f64; 2],
+        /// Grid the values snap to (0 = continuous).
+        step: f64,
+        /// Standard deviation of a mutation step.
+        sigma: f64,
+        /// The default value.
+        default: [f64; 2],
+    },
+    /// An angle in radians.
+    Angle {
+        /// Lower bound.
+        lower: f64,
+        /// Upper bound.
+        upper: f64,
+        /// Grid the values snap to (0 = continuous).
+        step: f64,
+        /// Standard deviation of a mutation step.
+        sigma: f64,
+        /// The default value.
+        default: f64,
+    },
+    /// A plain number.
+    Float {
+        /// Lower bound.
+        lower: f64,
+        /// Upper bound.
+        upper: f64,
+        /// Grid the values snap to (0 = continuous).
+        step: f64,
+        /// Standard deviation of a mutation step.
+        sigma: f64,
+        /// The default value.
+        default: f64,
+    },
+    /// An integer.
+    Int {
+        /// Lower bound.
+        lower: i64,
+        /// Upper bound.
+        upper: i64,
+        /// The default value.
+        default: i64,
+    },
+    /// A flag.
+    Bool {
+        /// The default value.
+        default: bool,
+    },
+    /// Free text.
+    Text {
+        /// The default value.
+        default: String,
+    },
+}
+
+impl ParamType {
+    /// Short name used in messages and XML port types.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ParamType::Object { .. } => "object",
+            ParamType::Vec3 { .. } => "vec3",
+            ParamType::Vec2 { .. } => "vec2",
+            ParamType::Angle { .. } => "angle",
+            ParamType::Float { .. } => "float",
+            ParamType::Int { .. } => "int",
+            ParamType::Bool { .. } => "bool",
+            ParamType::Text { .. } => "text",
+        }
+    }
+
+    /// Numeric bounds per component, `None` for non-numeric types.
+    pub fn bounds(&self) -> Option<(Vec<f64>, Vec<f64>)> {
+        match self {
+            ParamType::Vec3 { lower, upper, .. } => Some((lower.to_vec(), upper.to_vec())),
+            ParamType::Vec2 { lower, upper, .. } => Some((lower.to_vec(), upper.to_vec())),
+            ParamType::Angle { lower, upper, .. } | ParamType::Float { lower, upper, .. } => {
+                Some((vec![*lower], vec![*upper]))
+            }
+            ParamType::Int { lower, upper, .. } => Some((vec![*lower as f64], vec![*upper as f64])),
+            _ => None,
+        }
+    }
+
+    /// The default value (`None` for objects, which have none).
+    pub fn default_value(&self) -> Option<ParamValue> {
+        Some(match self {
+            ParamType::Object { .. } => return None,
+            ParamType::Vec3 { default, .. } => ParamValue::Vec3(*default),
+            ParamType::Vec2 { default, .. } => ParamValue::Vec2(*default),
+            ParamType::Angle { default, .. } => ParamValue::Angle(*default),
+            ParamType::Float { default, .. } => ParamValue::Float(*default),
+            ParamType::Int { default, .. } => ParamValue::Int(*default),
+            ParamType::Bool { default } => ParamValue::Bool(*default),
+            ParamType::Text { default } => ParamValue::Text(default.clone()),
+        })
+    }
+
+    /// Whether `value` has this type (bounds are not checked here).
+    pub fn accepts(&self, value: &ParamValue) -> bool {
+        matches!(
+            (self, value),
+            (ParamType::Object { .. }, ParamValue::Object(_))
+                | (ParamType::Vec3 { .. }, ParamValue::Vec3(_))
+                | (ParamType::Vec2 { .. }, ParamValue::Vec2(_))
+                | (ParamType::Angle { .. }, ParamValue::Angle(_))
+                | (ParamType::Float { .. }, ParamValue::Float(_))
+                | (ParamType::Int { .. }, ParamValue::Int(_))
+                | (ParamType::Bool { .. }, ParamValue::Bool(_))
+                | (ParamType::Text { .. }, ParamValue::Text(_))
+        )
+    }
+}
+
+/// One parameter of a behaviour.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParamSpec {
+    /// Parameter (and XML port) name, e.g. `target_object`.
+    pub name: String,
+    /// What it means, with units; shown by editors and in the XML node model.
+    #[serde(default)]
+    pub description: String,
+    /// Type and domain.
+    #[serde(rename = "type")]
+    pub ty: ParamType,
+}
+
+/// One behaviour of the library: a condition or an action.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Behavior {
+    /// Name as used in the string form and in trees, e.g. `at pos`.
+    pub name: String,
+    /// Model ID for BehaviorTree.CPP XML, e.g. `AtPos`.
+    pub model_id: String,
+    /// Condition or action.
+    pub kind: LeafKind,
+    /// What it does, for editors and prompts.
+    #[serde(default)]
+    pub description: String,
+    /// Parameters, in the order the string form and XML write them.
+    #[serde(default)]
+    pub params: Vec<ParamSpec>,
+    /// String form without the trailing `?`/`!`; `{name}` stands for a parameter value.
+    pub template: String,
+    /// Conditions that must hold before an action can run (for the planner).
+    #[serde(default)]
+    pub preconditions: Vec<ConditionTemplate>,
+    /// Conditions an action makes true; an action succeeds at once when they all hold.
+    #[serde(default)]
+    pub postconditions: Vec<ConditionTemplate>,
+    /// Planning cost; the planner picks the cheapest achieving action.
+    #[serde(default = "default_cost")]
+    pub cost: f64,
+}
+
+fn default_cost() -> f64 {
+    1.0
+}
+
+impl Behavior {
+    /// The parameter called `name`.
+    pub fn param(&self, name: &str) -> Option<&ParamSpec> {
+        self.params.iter().find(|p| p.name == name)
+    }
+}
+
+/// A set of behaviours, in library order (ties between equally cheap actions keep the first).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NodeLibrary {
+    /// File format version; must be [`LIBRARY_VERSION`].
+    pub version: u32,
+    /// The behaviours.
+    pub behaviors: Vec<Behavior>,
+}
+
+/// The study's library (TASKS.md), shipped as data.
+pub const STUDY_LIBRARY_JSON: &str = include_str!("study.json");
+
+impl NodeLibrary {
+    /// Builds a library in code and checks it.
+    pub fn new(behaviors: Vec<Behavior>) -> Result<Self, CoreError> {
+        let lib = NodeLibrary { version: LIBRARY_VERSION, behaviors };
+        lib.check(&Origin::Code)?;
+        Ok(lib)
+    }
+
+    /// The study's node library (TASKS.md): five conditions and five actions.
+    pub fn study() -> Self {
+        // The shipped file is checked by a unit test, so this cannot fail at run time.
+        match Self::from_json_str(STUDY_LIBRARY_JSON) {
+            Ok(lib) => lib,
+            Err(_) => NodeLibrary { version: LIBRARY_VERSION, behaviors: Vec::new() },
+        }
+    }
+
+    /// Loads a library from JSON text.
+    pub fn from_json_str(text: &str) -> Result<Self, CoreError> {
+        let origin = Origin::Text("library JSON".into());
+        let lib: NodeLibrary = crate::format::json::from_str_at(text, &origin)?;
+        lib.check(&origin)?;
+        Ok(lib)
+    }
+
+    /// Loads a library from TOML text.
+    pub fn from_toml_str(text: &str) -> Result<Self, CoreError> {
+        let origin = Origin::Text("library TOML".into());
+        let lib: NodeLibrary = toml::from_str(text)
+            .map_err(|e| CoreError::Parse { origin: origin.clone(), message: e.to_string() })?;
+        lib.check(&origin)?;
+        Ok(lib)
+    }
+
+    /// Loads a library from a `.json` or `.toml` file.
+    pub fn from_path(path: &std::path::Path) -> Result<Self, CoreError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CoreError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let res = if path.extension().is_some_and(|e| e == "toml") {
+            Self::from_toml_str(&text)
+        } else {
+            Self::from_json_str(&text)
+        };
+        res.map_err(|e| e.in_file(path))
+    }
+
+    /// The library as pretty JSON (deterministic).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The behaviour called `name`.
+    pub fn get(&self, name: &str) -> Option<&Behavior> {
+        self.behaviors.iter().find(|b| b.name == name)
+    }
+
+    /// The behaviour with XML model ID `model_id`.
+    pub fn by_model_id(&self, model_id: &str) -> Option<&Behavior> {
+        self.behaviors.iter().find(|b| b.model_id == model_id)
+    }
+
+    /// The actions whose postconditions include a condition of behaviour `condition`, cheapest
+    /// first (stable: ties keep library order).
+    pub fn achievers(&self, condition: &str) -> Vec<&Behavior> {
+        let mut v: Vec<&Behavior> = self
+            .behaviors
+            .iter()
+            .filter(|b| b.kind == LeafKind::Action)
+            .filter(|b| b.postconditions.iter().any(|t| t.behavior == condition && !t.negated))
+            .collect();
+        v.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+        v
+    }
+
+    /// Checks names, model IDs, templates and condition templates for consistency.
+    pub fn check(&self, origin: &Origin) -> Result<(), CoreError> {
+        let bad = |what: String| CoreError::Library { origin: origin.clone(), message: what };
+        if self.version != LIBRARY_VERSION {
+            return Err(bad(format!("version {} is not supported (expected {LIBRARY_VERSION})", self.version)));
+        }
+        let mut names = BTreeMap::new();
+        let mut ids = BTreeMap::new();
+        for b in &self.behaviors {
+            if b.name.trim().is_empty() || b.name.contains(['"', '?', '!', '(', ')', '~']) {
+                return Err(bad(format!("behaviour name {:?} is empty or contains one of \" ? ! ( ) ~", b.name)));
+            }
+            if names.insert(b.name.as_str(), ()).is_some() {
+                return Err(bad(format!("behaviour {:?} is defined twice", b.name)));
+            }
+            if !crate::format::xml::is_valid_xml_name(&b.model_id) {
+                return Err(bad(format!("model ID {:?} of {:?} breaks BT.CPP's name rules", b.model_id, b.name)));
+            }
+            if ids.insert(b.model_id.as_str(), ()).is_some() {
+                return Err(bad(format!("model ID {:?} is used twice", b.model_id)));
+            }
+            if !b.cost.is_finite() || b.cost < 0.0 {
+                return Err(bad(format!("cost {} of {:?} is not a finite non-negative number", b.cost, b.name)));
+            }
+            let mut pnames = BTreeMap::new();
+            for p in &b.params {
+                if !crate::format::xml::is_valid_xml_name(&p.name) || p.name.starts_with('_') || p.name == "name" {
+                    return Err(bad(format!("parameter name {:?} of {:?} is not a valid port name", p.name, b.name)));
+                }
+                if pnames.insert(p.name.as_str(), ()).is_some() {
+                    return Err(bad(format!("parameter {:?} of {:?} is defined twice", p.name, b.name)));
+                }
+                check_param_type(&p.ty).map_err(|m| bad(format!("parameter {:?} of {:?}: {m}", p.name, b.name)))?;
+                if !b.template.contains(&format!("{{{}}}", p.name)) {
+                    return Err(bad(format!("template {:?} of {:?} does not mention {{{}}}", b.template, b.name, p.name)));
+                }
+            }
+            template::check_template(&b.template, b).map_err(bad)?;
+            for t in b.preconditions.iter().chain(&b.postconditions) {
+                t.check(b, self).map_err(bad)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+fn check_param_type(ty: &ParamType) -> Result<(), String> {
+    let (lower, upper) = match ty.bounds() {
+        Some(b) => b,
+        None => return Ok(()),
+    };
+    let extra: Vec<f64> = match ty {
+        ParamType::Vec3 { step, sigma, default, .. } => [*step, *sigma].into_iter().chain(default.iter().copied()).collect(),
+        ParamType::Vec2 { step, sigma, default, .. } => [*step, *sigma].into_iter().chain(default.iter().copied()).collect(),
+        ParamType::Angle { step, sigma, default, .. } | ParamType::Float { step, sigma, default, .. } => {
+            vec![*step, *sigma, *default]
+        }
+        _ => Vec::new(),
+    };
+    for x in lower.iter().chain(&upper).chain(&extra) {
+        if !x.is_finite() {
+            return Err(format!("{x} is not a finite number"));
+        }
+    }
+    for (l, u) in lower.iter().zip(&upper) {
+        if l > u {
+            return Err(format!("lower bound {l} is above upper bound {u}"));
+        }
+    }
+    if let Some(default) = ty.default_value() {
+        let nums = default.numbers();
+        for ((x, l), u) in nums.iter().zip(&lower).zip(&upper) {
+            if x < l || x > u {
+                return Err(format!("default {x} lies outside [{l}, {u}]"));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,75 @@
+//! What a simulator observes each tick: the vocabulary the score is defined over (SCORE.md).
+
+use crate::status::Status;
+use serde::{Deserialize, Serialize};
+
+/// One object's state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ObjectState {
+    /// Object name as used in leaves.
+    pub name: String,
+    /// Centre position, metres (x, y, z), world frame.
+    pub position: [f64; 3],
+    /// Yaw, radians.
+    pub yaw: f64,
+}
+
+/// The robot and the objects after a tick.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct WorldState {
+    /// Base pose (x, y, yaw).
+    pub base: [f64; 3],
+    /// Every object of the scene, in scene order.
+    pub objects: Vec<ObjectState>,
+    /// The object in the gripper.
+    pub held: Option<String>,
+}
+
+impl WorldState {
+    /// The state of object `name`.
+    pub fn object(&self, name: &str) -> Option<&ObjectState> {
+        self.objects.iter().find(|o| o.name == name)
+    }
+}
+
+/// How an episode ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EpisodeEnd {
+    /// The root succeeded on two ticks in a row.
+    Success,
+    /// The root failed.
+    Failure,
+    /// The tick limit was reached.
+    Timeout,
+}
+
+/// Everything a [`crate::Scorer`] sees of one tick.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observation<'a> {
+    /// Tick number from 1.
+    pub tick: u64,
+    /// The task's tick limit.
+    pub tick_limit: u64,
+    /// The root's status this tick.
+    pub root: Status,
+    /// Number of nodes of the tree.
+    pub size: usize,
+    /// Depth of the tree.
+    pub depth: usize,
+    /// Actions that failed this tick.
+    pub failed_actions: usize,
+    /// Pre-order index of the action running this tick.
+    pub running_action: Option<usize>,
+    /// Pre-order index of the action that ran before it (the previous one different from
+    /// `running_action` that returned Running).
+    pub previous_action: Option<usize>,
+    /// TCP travel this tick in the base frame, metres.
+    pub tcp_travel: f64,
+    /// Base travel this tick, metres.
+    pub base_travel: f64,
+    /// The world after the tick.
+    pub world: &'a WorldState,
+    /// Set on the last tick of the episode.
+    pub end: Option<EpisodeEnd>,
+}

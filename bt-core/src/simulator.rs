@@ -1,0 +1,115 @@
+//! The `Simulator` trait: runs a tree in a world, as whole episodes or tick by tick.
+
+use crate::error::CoreError;
+use crate::observation::{EpisodeEnd, Observation};
+use crate::score::{Score, Scorer};
+use crate::status::Status;
+use crate::tick::TickReport;
+use crate::tree::BehaviorTree;
+
+/// A step-by-step run of one tree, for editors that show a running tree.
+pub trait SimSession {
+    /// Back to the start of the episode.
+    fn reset(&mut self);
+    /// Runs one tick (a no-op once the episode has ended).
+    fn tick(&mut self) -> Result<(), CoreError>;
+    /// What the last tick did to the world, for the scorer.
+    fn observation(&self) -> Observation<'_>;
+    /// Every node's status in the last tick.
+    fn report(&self) -> &TickReport;
+    /// How the episode ended, once it has.
+    fn end(&self) -> Option<EpisodeEnd>;
+}
+
+/// Runs trees in a world and reports what happened.
+///
+/// Implementors provide [`Simulator::session`]; episodes and parallel batches come with it.
+/// A batch gives the same results, in the same order, for any number of threads.
+pub trait Simulator: Sync {
+    /// The step-by-step session type.
+    type Session: SimSession;
+
+    /// A session for `tree`, at the start of the episode.
+    fn session(&self, tree: &BehaviorTree) -> Result<Self::Session, CoreError>;
+
+    /// Runs one whole episode, streaming every tick's observation into `scorer`.
+    fn episode(&self, tree: &BehaviorTree, scorer: &mut dyn Scorer) -> Result<Score, CoreError> {
+        let mut session = self.session(tree)?;
+        while session.end().is_none() {
+            session.tick()?;
+            scorer.observe(&session.observation());
+        }
+        Ok(scorer.finish())
+    }
+
+    /// Runs one episode per tree on `threads` threads (at least 1), each with a fresh scorer.
+    fn run_batch<S, F>(&self, trees: &[BehaviorTree], make_scorer: F, threads: usize) -> Vec<Result<Score, CoreError>>
+    where
+        S: Scorer,
+        F: Fn() -> S + Sync,
+    {
+        let threads = threads.clamp(1, trees.len().max(1));
+        if threads == 1 {
+            return trees.iter().map(|t| self.episode(t, &mut make_scorer())).collect();
+        }
+        let mut results: Vec<Option<Result<Score, CoreError>>> = (0..trees.len()).map(|_| None).collect();
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..threads)
+                .map(|k| {
+                    let make = &make_scorer;
+                    scope.spawn(move || {
+                        (k..trees.len()).step_by(threads).map(|i| (i, self.episode(&trees[i], &mut make()))).collect::<Vec<_>>()
+                    })
+                })
+                .collect();
+            for h in handles {
+                match h.join() {
+                    Ok(done) => done.into_iter().for_each(|(i, r)| results[i] = Some(r)),
+                    Err(_) => {} // a panicking episode leaves its slots empty; reported below
+                }
+            }
+        });
+        results
+            .into_iter()
+            .enumerate()
+            .map(|(i, r)| {
+                r.unwrap_or_else(|| {
+                    Err(CoreError::Leaf {
+                        node: format!("tree {i} of the batch"),
+                        behavior: String::new(),
+                        message: "the episode panicked".into(),
+                    })
+                })
+            })
+            .collect()
+    }
+}
+
+/// The study's end rules: the root fails once, succeeds on two ticks in a row, or the tick
+/// limit is reached.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EndRule {
+    limit: u64,
+    successes: u32,
+}
+
+impl EndRule {
+    /// Rules for a task with `limit` ticks.
+    pub fn new(limit: u64) -> Self {
+        EndRule { limit, successes: 0 }
+    }
+
+    /// Feeds the root status of tick `tick` (from 1); returns the end if this tick ends it.
+    pub fn update(&mut self, tick: u64, root: Status) -> Option<EpisodeEnd> {
+        self.successes = if root == Status::Success { self.successes + 1 } else { 0 };
+        if root == Status::Failure {
+            Some(EpisodeEnd::Failure)
+        } else if self.successes >= 2 {
+            Some(EpisodeEnd::Success)
+        } else if tick >= self.limit {
+            Some(EpisodeEnd::Timeout)
+        } else {
+            None
+        }
+    }
+}

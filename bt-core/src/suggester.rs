@@ -1,0 +1,287 @@
+//! The `Suggester` trait and the one driver loop that runs any suggester under a budget.
+
+use crate::error::CoreError;
+use crate::score::Score;
+use crate::tree::BehaviorTree;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// A tree with its score.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    /// The tree.
+    pub tree: BehaviorTree,
+    /// Its score.
+    pub score: Score,
+}
+
+/// What one step did.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct StepReport {
+    /// Episodes simulated in this step (cache hits excluded).
+    pub evaluations: u64,
+    /// The method's own figures (best, mean, diversity, ...), by name.
+    pub metrics: BTreeMap<String, f64>,
+    /// Set when the method has nothing more to try.
+    pub finished: bool,
+}
+
+/// Anything that proposes better trees from a seed: planner, resolver loop, GP, BO, or a
+/// researcher's new method.
+///
+/// ```
+/// use bt_core::prelude::*;
+/// /// Proposes the seed once and stops.
+/// #[derive(Default)]
+/// struct Echo { best: Option<Candidate> }
+/// impl Suggester for Echo {
+///     fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError> {
+///         self.best = Some(Candidate { tree: seed.clone(), score: Score::default() });
+///         Ok(())
+///     }
+///     fn step(&mut self) -> Result<StepReport, CoreError> {
+///         Ok(StepReport { finished: true, ..StepReport::default() })
+///     }
+///     fn best(&self) -> Option<&Candidate> { self.best.as_ref() }
+/// }
+/// let seed = BehaviorTree::new(Node::sequence(vec![Node::leaf(Leaf::action("idle", []))]))?;
+/// let run = Driver::new(Budget::default().iterations(10)).run(&mut Echo::default(), &seed)?;
+/// assert_eq!(run.reason, StopReason::Finished);
+/// # Ok::<(), CoreError>(())
+/// ```
+pub trait Suggester {
+    /// Starts (or restarts) from `seed`.
+    fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError>;
+    /// One step of the method (a generation, an evaluation, a plan).
+    fn step(&mut self) -> Result<StepReport, CoreError>;
+    /// The best tree so far.
+    fn best(&self) -> Option<&Candidate>;
+}
+
+impl<S: Suggester + ?Sized> Suggester for Box<S> {
+    fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError> {
+        (**self).init(seed)
+    }
+    fn step(&mut self) -> Result<StepReport, CoreError> {
+        (**self).step()
+    }
+    fn best(&self) -> Option<&Candidate> {
+        (**self).best()
+    }
+}
+
+/// Limits of a run; unset limits do not apply. Build with the setters.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Budget {
+    /// Maximum steps.
+    pub iterations: Option<u64>,
+    /// Maximum evaluations (episodes).
+    pub evaluations: Option<u64>,
+    /// Maximum wall time.
+    pub wall_time: Option<Duration>,
+    /// Stop as soon as the best score reaches this.
+    pub target_score: Option<f64>,
+}
+
+impl Budget {
+    /// At most `n` steps.
+    pub fn iterations(mut self, n: u64) -> Self {
+        self.iterations = Some(n);
+        self
+    }
+    /// At most `n` evaluations.
+    pub fn evaluations(mut self, n: u64) -> Self {
+        self.evaluations = Some(n);
+        self
+    }
+    /// At most this much wall time (results then depend on machine speed).
+    pub fn wall_time(mut self, d: Duration) -> Self {
+        self.wall_time = Some(d);
+        self
+    }
+    /// Stop when the best score is at least `s`.
+    pub fn target_score(mut self, s: f64) -> Self {
+        self.target_score = Some(s);
+        self
+    }
+}
+
+/// Why a run stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum StopReason {
+    /// The step budget ran out.
+    Iterations,
+    /// The evaluation budget ran out.
+    Evaluations,
+    /// The wall-time budget ran out.
+    WallTime,
+    /// The target score was reached.
+    TargetReached,
+    /// Cancelled through the [`CancelToken`].
+    Cancelled,
+    /// The method said it has nothing more to try.
+    Finished,
+}
+
+/// Cancels a running driver from another thread.
+#[derive(Debug, Clone, Default)]
+pub struct CancelToken(Arc<AtomicBool>);
+
+impl CancelToken {
+    /// A fresh token.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Asks the run to stop after the current step.
+    pub fn cancel(&self) {
+        self.0.store(true, Ordering::SeqCst);
+    }
+    /// Whether cancellation was asked for.
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(Ordering::SeqCst)
+    }
+}
+
+/// What observers are told.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum DriverEvent<'a> {
+    /// A step finished.
+    Step {
+        /// Steps so far.
+        iteration: u64,
+        /// Evaluations so far.
+        evaluations: u64,
+        /// The step's report.
+        report: &'a StepReport,
+        /// Best score so far.
+        best: Option<f64>,
+    },
+    /// The best tree improved.
+    Improved {
+        /// Steps so far.
+        iteration: u64,
+        /// The new best.
+        candidate: &'a Candidate,
+    },
+    /// The run stopped.
+    Finished {
+        /// Why.
+        reason: StopReason,
+    },
+}
+
+/// Receives driver events; algorithms report, observers decide what to show.
+pub trait Observer {
+    /// One event.
+    fn observe(&mut self, event: &DriverEvent<'_>);
+}
+
+impl Observer for () {
+    fn observe(&mut self, _: &DriverEvent<'_>) {}
+}
+
+impl<F: FnMut(&DriverEvent<'_>)> Observer for F {
+    fn observe(&mut self, event: &DriverEvent<'_>) {
+        self(event)
+    }
+}
+
+/// The result of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    /// The best tree found.
+    pub best: Option<Candidate>,
+    /// Why it stopped.
+    pub reason: StopReason,
+    /// Steps run.
+    pub iterations: u64,
+    /// Evaluations used.
+    pub evaluations: u64,
+    /// Wall time used.
+    pub elapsed: Duration,
+}
+
+/// The one loop that runs any suggester: step, observe, check the budget, stop.
+pub struct Driver<'o> {
+    budget: Budget,
+    cancel: CancelToken,
+    observers: Vec<&'o mut dyn Observer>,
+}
+
+impl<'o> Driver<'o> {
+    /// A driver with a budget.
+    pub fn new(budget: Budget) -> Self {
+        Driver { budget, cancel: CancelToken::new(), observers: Vec::new() }
+    }
+
+    /// Uses `token` for cancellation.
+    pub fn with_cancel(mut self, token: CancelToken) -> Self {
+        self.cancel = token;
+        self
+    }
+
+    /// Adds an observer.
+    pub fn observe(mut self, observer: &'o mut dyn Observer) -> Self {
+        self.observers.push(observer);
+        self
+    }
+
+    fn emit(&mut self, e: &DriverEvent<'_>) {
+        for o in &mut self.observers {
+            o.observe(e);
+        }
+    }
+
+    /// Initialises `suggester` with `seed` and steps it until the budget, the target, the
+    /// method or the cancel token stops it.
+    pub fn run<S: Suggester + ?Sized>(&mut self, suggester: &mut S, seed: &BehaviorTree) -> Result<RunSummary, CoreError> {
+        let start = Instant::now();
+        suggester.init(seed)?;
+        let (mut iteration, mut evaluations) = (0u64, 0u64);
+        let mut best_value = suggester.best().map(|c| c.score.value);
+        let reason = loop {
+            if let Some(r) = self.check(iteration, evaluations, best_value, start) {
+                break r;
+            }
+            let report = suggester.step()?;
+            iteration += 1;
+            evaluations += report.evaluations;
+            let best = suggester.best();
+            let value = best.map(|c| c.score.value);
+            if let (Some(c), Some(v)) = (best, value) {
+                if best_value.is_none_or(|b| v > b) {
+                    let c = c.clone();
+                    self.emit(&DriverEvent::Improved { iteration, candidate: &c });
+                }
+            }
+            best_value = value.or(best_value);
+            self.emit(&DriverEvent::Step { iteration, evaluations, report: &report, best: best_value });
+            if report.finished {
+                break StopReason::Finished;
+            }
+        };
+        self.emit(&DriverEvent::Finished { reason });
+        Ok(RunSummary { best: suggester.best().cloned(), reason, iterations: iteration, evaluations, elapsed: start.elapsed() })
+    }
+
+    fn check(&self, iteration: u64, evaluations: u64, best: Option<f64>, start: Instant) -> Option<StopReason> {
+        let b = &self.budget;
+        if self.cancel.is_cancelled() {
+            Some(StopReason::Cancelled)
+        } else if b.target_score.zip(best).is_some_and(|(t, v)| v >= t) {
+            Some(StopReason::TargetReached)
+        } else if b.iterations.is_some_and(|n| iteration >= n) {
+            Some(StopReason::Iterations)
+        } else if b.evaluations.is_some_and(|n| evaluations >= n) {
+            Some(StopReason::Evaluations)
+        } else if b.wall_time.is_some_and(|d| start.elapsed() >= d) {
+            Some(StopReason::WallTime)
+        } else {
+            None
+        }
+    }
+}

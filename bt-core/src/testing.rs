@@ -1,0 +1,339 @@
+//! Test doubles for the shared traits (feature `testing`): a world whose leaves follow a
+//! script, a simulator over it, a fixed scorer, a recording observer, and random trees.
+
+use crate::error::CoreError;
+use crate::library::{LeafKind, NodeLibrary, ParamType};
+use crate::observation::{EpisodeEnd, Observation, WorldState};
+use crate::score::{Score, Scorer};
+use crate::simulator::{EndRule, SimSession, Simulator};
+use crate::status::Status;
+use crate::suggester::{DriverEvent, Observer, StopReason};
+use crate::tick::{Executor, TickReport};
+use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId};
+use crate::value::ParamValue;
+use crate::world::{ActionOutcome, World, WorldError};
+use rand::{Rng, RngExt};
+use std::collections::BTreeMap;
+
+/// What a scripted world saw.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum LeafCall {
+    /// A condition (or postcondition) was checked.
+    Check(NodeId),
+    /// An action was started.
+    Start(NodeId),
+    /// A running action was continued.
+    Resume(NodeId),
+    /// A running action was halted.
+    Halt(NodeId),
+}
+
+/// A world whose leaves return scripted results: each call of a leaf takes the next entry
+/// of its script, and the last entry repeats. Unscripted leaves succeed. Postcondition
+/// checks (an action's id with a condition leaf) answer `false` unless set with
+/// [`ScriptedWorld::postcondition`].
+#[derive(Debug, Clone, Default)]
+pub struct ScriptedWorld {
+    scripts: BTreeMap<NodeId, (Vec<Status>, usize)>,
+    post: BTreeMap<NodeId, bool>,
+    /// Every call, in order.
+    pub calls: Vec<LeafCall>,
+}
+
+impl ScriptedWorld {
+    /// An empty script.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Sets the script of leaf `id`, builder style.
+    pub fn script(mut self, id: NodeId, results: &[Status]) -> Self {
+        self.scripts.insert(id, (results.to_vec(), 0));
+        self
+    }
+
+    /// Makes the postconditions of action `id` hold (or not), builder style.
+    pub fn postcondition(mut self, id: NodeId, holds: bool) -> Self {
+        self.post.insert(id, holds);
+        self
+    }
+
+    fn next(&mut self, id: NodeId) -> Status {
+        match self.scripts.get_mut(&id) {
+            Some((s, i)) if !s.is_empty() => {
+                let r = s[(*i).min(s.len() - 1)];
+                *i += 1;
+                r
+            }
+            _ => Status::Success,
+        }
+    }
+}
+
+fn outcome(s: Status) -> ActionOutcome {
+    match s {
+        Status::Success => ActionOutcome::Success,
+        Status::Running => ActionOutcome::Running,
+        Status::Failure => ActionOutcome::Failure("scripted failure".into()),
+    }
+}
+
+impl World for ScriptedWorld {
+    fn check(&mut self, node: NodeId, condition: &Leaf) -> Result<bool, WorldError> {
+        let _ = condition;
+        if let Some(h) = self.post.get(&node) {
+            return Ok(*h);
+        }
+        self.calls.push(LeafCall::Check(node));
+        match self.next(node) {
+            Status::Running => Err(WorldError { message: format!("condition {node} was scripted to return Running") }),
+            s => Ok(s == Status::Success),
+        }
+    }
+    fn start(&mut self, node: NodeId, _: &Leaf) -> Result<ActionOutcome, WorldError> {
+        self.calls.push(LeafCall::Start(node));
+        Ok(outcome(self.next(node)))
+    }
+    fn resume(&mut self, node: NodeId, _: &Leaf) -> Result<ActionOutcome, WorldError> {
+        self.calls.push(LeafCall::Resume(node));
+        Ok(outcome(self.next(node)))
+    }
+    fn halt(&mut self, node: NodeId, _: &Leaf) {
+        self.calls.push(LeafCall::Halt(node));
+    }
+}
+
+/// A simulator over [`ScriptedWorld`]s: every episode starts from the same script.
+#[derive(Debug, Clone)]
+pub struct ScriptedSimulator {
+    /// The node library trees are checked against.
+    pub library: NodeLibrary,
+    /// The script every episode starts from.
+    pub world: ScriptedWorld,
+    /// Tick limit of an episode.
+    pub tick_limit: u64,
+}
+
+/// A session of [`ScriptedSimulator`].
+#[derive(Debug, Clone)]
+pub struct ScriptedSession {
+    start: ScriptedWorld,
+    world: ScriptedWorld,
+    exec: Executor,
+    fresh: Executor,
+    rule: EndRule,
+    limit: u64,
+    end: Option<EpisodeEnd>,
+    size: usize,
+    depth: usize,
+    state: WorldState,
+}
+
+impl Simulator for ScriptedSimulator {
+    type Session = ScriptedSession;
+    fn session(&self, tree: &BehaviorTree) -> Result<ScriptedSession, CoreError> {
+        let exec = Executor::new(tree, &self.library)?;
+        Ok(ScriptedSession {
+            start: self.world.clone(),
+            world: self.world.clone(),
+            fresh: exec.clone(),
+            exec,
+            rule: EndRule::new(self.tick_limit),
+            limit: self.tick_limit,
+            end: None,
+            size: tree.size(),
+            depth: tree.depth(),
+            state: WorldState::default(),
+        })
+    }
+}
+
+impl SimSession for ScriptedSession {
+    fn reset(&mut self) {
+        self.world = self.start.clone();
+        self.exec = self.fresh.clone();
+        self.rule = EndRule::new(self.limit);
+        self.end = None;
+    }
+    fn tick(&mut self) -> Result<(), CoreError> {
+        if self.end.is_some() {
+            return Ok(());
+        }
+        let r = self.exec.tick(&mut self.world)?;
+        let root = r.root.unwrap_or(Status::Failure);
+        self.end = self.rule.update(r.tick, root);
+        Ok(())
+    }
+    fn observation(&self) -> Observation<'_> {
+        let r = self.exec.report();
+        Observation {
+            tick: r.tick,
+            tick_limit: self.limit,
+            root: r.root.unwrap_or(Status::Failure),
+            size: self.size,
+            depth: self.depth,
+            failed_actions: r.failures.len(),
+            running_action: r.running_action,
+            previous_action: None,
+            tcp_travel: 0.0,
+            base_travel: 0.0,
+            world: &self.state,
+            end: self.end,
+        }
+    }
+    fn report(&self) -> &TickReport {
+        self.exec.report()
+    }
+    fn end(&self) -> Option<EpisodeEnd> {
+        self.end
+    }
+}
+
+/// A scorer that gives every episode the same value and counts what it saw.
+#[derive(Debug, Clone, Default)]
+pub struct FixedScorer {
+    /// The value every episode gets.
+    pub value: f64,
+    ticks: u64,
+    end: Option<EpisodeEnd>,
+}
+
+impl FixedScorer {
+    /// A scorer that always returns `value`.
+    pub fn new(value: f64) -> Self {
+        FixedScorer { value, ..Self::default() }
+    }
+}
+
+impl Scorer for FixedScorer {
+    fn observe(&mut self, obs: &Observation<'_>) {
+        self.ticks = obs.tick;
+        self.end = obs.end;
+    }
+    fn finish(&mut self) -> Score {
+        let s = Score { value: self.value, ticks: self.ticks, end: self.end, ..Score::default() };
+        self.ticks = 0;
+        self.end = None;
+        s
+    }
+}
+
+/// A driver event, owned.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Recorded {
+    /// A step: iteration, evaluations so far, best score.
+    Step(u64, u64, Option<f64>),
+    /// An improvement: iteration and new best score.
+    Improved(u64, f64),
+    /// The end of the run.
+    Finished(StopReason),
+}
+
+/// An observer that records every event.
+#[derive(Debug, Clone, Default)]
+pub struct RecordingObserver {
+    /// The events, in order.
+    pub events: Vec<Recorded>,
+}
+
+impl Observer for RecordingObserver {
+    fn observe(&mut self, e: &DriverEvent<'_>) {
+        self.events.push(match e {
+            DriverEvent::Step { iteration, evaluations, best, .. } => Recorded::Step(*iteration, *evaluations, *best),
+            DriverEvent::Improved { iteration, candidate } => Recorded::Improved(*iteration, candidate.score.value),
+            DriverEvent::Finished { reason } => Recorded::Finished(*reason),
+        });
+    }
+}
+
+fn random_value(rng: &mut impl Rng, ty: &ParamType, objects: &[&str]) -> ParamValue {
+    let pick = |rng: &mut dyn rand::Rng, lo: f64, hi: f64, step: f64| {
+        let x: f64 = lo + (hi - lo) * rng.random::<f64>();
+        if step > 0.0 { ((x / step).round() * step).clamp(lo, hi) } else { x }
+    };
+    match ty {
+        ParamType::Object { .. } => ParamValue::Object(objects[rng.random_range(0..objects.len())].to_string()),
+        ParamType::Vec3 { lower, upper, step, .. } => {
+            ParamValue::Vec3([0, 1, 2].map(|i| pick(rng, lower[i], upper[i], *step)))
+        }
+        ParamType::Vec2 { lower, upper, step, .. } => ParamValue::Vec2([0, 1].map(|i| pick(rng, lower[i], upper[i], *step))),
+        ParamType::Angle { lower, upper, step, .. } => ParamValue::Angle(pick(rng, *lower, *upper, *step)),
+        ParamType::Float { lower, upper, step, .. } => ParamValue::Float(pick(rng, *lower, *upper, *step)),
+        ParamType::Int { lower, upper, .. } => ParamValue::Int(rng.random_range(*lower..=*upper)),
+        ParamType::Bool { .. } => ParamValue::Bool(rng.random()),
+        ParamType::Text { .. } => ParamValue::Text(objects[rng.random_range(0..objects.len())].to_string()),
+    }
+}
+
+/// A random leaf of `library` with valid parameters (distinct objects from `objects`, which
+/// needs at least as many names as a behaviour has object parameters).
+pub fn random_leaf(rng: &mut impl Rng, library: &NodeLibrary, objects: &[&str]) -> Leaf {
+    let b = &library.behaviors[rng.random_range(0..library.behaviors.len())];
+    let mut params = BTreeMap::new();
+    let mut used: Vec<String> = Vec::new();
+    for p in &b.params {
+        let mut v = random_value(rng, &p.ty, objects);
+        if let ParamValue::Object(_) = v {
+            let free: Vec<&str> = objects.iter().copied().filter(|o| !used.iter().any(|u| u == o)).collect();
+            let name = free[rng.random_range(0..free.len())].to_string();
+            used.push(name.clone());
+            v = ParamValue::Object(name);
+        }
+        params.insert(p.name.clone(), v);
+    }
+    Leaf { behavior: b.name.clone(), kind: b.kind, params }
+}
+
+/// A random valid tree of about `size` nodes using every control node and decorator kind.
+pub fn random_tree(rng: &mut impl Rng, library: &NodeLibrary, objects: &[&str], size: usize) -> BehaviorTree {
+    fn node(rng: &mut dyn rand::Rng, lib: &NodeLibrary, objects: &[&str], budget: usize, depth: usize) -> Node {
+        let mut r = rand::rngs::SmallRng::seed_from_u64(rng.next_u64());
+        if budget <= 1 || depth > 5 || r.random_bool(0.3) {
+            return Node::leaf(random_leaf(&mut r, lib, objects));
+        }
+        if r.random_bool(0.2) {
+            let d = match r.random_range(0..6) {
+                0 => Decorator::Inverter,
+                1 => Decorator::ForceSuccess,
+                2 => Decorator::ForceFailure,
+                3 => Decorator::Repeat { cycles: r.random_range(1..4) },
+                4 => Decorator::RetryUntilSuccessful { attempts: r.random_range(1..4) },
+                _ => Decorator::Timeout { ticks: r.random_range(1..6) },
+            };
+            return Node::decorator(d, node(&mut r, lib, objects, budget - 1, depth + 1));
+        }
+        let n = r.random_range(1..=budget.clamp(1, 4));
+        let children: Vec<Node> = (0..n).map(|_| node(&mut r, lib, objects, (budget - 1) / n, depth + 1)).collect();
+        let c = match r.random_range(0..6) {
+            0 => Control::Sequence,
+            1 => Control::Fallback,
+            2 => Control::SequenceWithMemory,
+            3 => Control::FallbackWithMemory,
+            4 => Control::SequenceStar,
+            _ => {
+                let k = children.len() as i32;
+                Control::Parallel { success_threshold: r.random_range(1..=k), failure_threshold: r.random_range(1..=k) }
+            }
+        };
+        Node::control(c, children)
+    }
+    use rand::SeedableRng;
+    let root = node(rng, library, objects, size.max(1), 0);
+    let root = match root.kind() {
+        crate::tree::NodeKind::Leaf(_) => Node::sequence(vec![root]),
+        _ => root,
+    };
+    // Always valid by construction; fall back to a one-leaf tree rather than panic.
+    BehaviorTree::new(root).unwrap_or_else(|_| {
+        let leaf = Leaf { behavior: library.behaviors[0].name.clone(), kind: LeafKind::Condition, params: BTreeMap::new() };
+        BehaviorTree::new(Node::sequence(vec![Node::leaf(leaf)])).unwrap_or_else(|_| unreachable_tree())
+    })
+}
+
+fn unreachable_tree() -> BehaviorTree {
+    // Safe: a control node with one leaf is always structurally valid.
+    match BehaviorTree::new(Node::sequence(vec![Node::leaf(Leaf::action("idle", []))])) {
+        Ok(t) => t,
+        Err(_) => unreachable!("a sequence over one leaf is valid"),
+    }
+}

@@ -1,0 +1,200 @@
+//! Editing operations for editors and GP. Each is checked: on error the tree is unchanged.
+//! Locked nodes cannot be removed, replaced, moved or re-parameterised until unlocked.
+
+use super::{BehaviorTree, Node, NodeId, NodeKind};
+use crate::error::CoreError;
+use crate::library::NodeLibrary;
+use crate::value::ParamValue;
+
+impl BehaviorTree {
+    /// The node with id `id`.
+    pub fn find(&self, id: NodeId) -> Option<&Node> {
+        self.path_of(id).and_then(|p| node_at(&self.root, &p))
+    }
+
+    /// Child indices from the root to node `id`.
+    pub fn path_of(&self, id: NodeId) -> Option<Vec<usize>> {
+        fn search(n: &Node, id: NodeId, path: &mut Vec<usize>) -> bool {
+            if n.id == id {
+                return true;
+            }
+            for (i, c) in n.children.iter().enumerate() {
+                path.push(i);
+                if search(c, id, path) {
+                    return true;
+                }
+                path.pop();
+            }
+            false
+        }
+        let mut path = Vec::new();
+        search(&self.root, id, &mut path).then_some(path)
+    }
+
+    /// The parent of node `id` and its index there.
+    pub fn parent_of(&self, id: NodeId) -> Option<(NodeId, usize)> {
+        let mut path = self.path_of(id)?;
+        let index = path.pop()?;
+        Some((node_at(&self.root, &path)?.id, index))
+    }
+
+    /// Inserts `subtree` (given fresh ids) as child `index` of `parent`; returns its root id.
+    pub fn insert(&mut self, parent: NodeId, index: usize, subtree: Node) -> Result<NodeId, CoreError> {
+        self.edit(|t| {
+            let mut subtree = subtree;
+            t.assign_fresh_ids(&mut subtree);
+            let new_id = subtree.id;
+            let p = t.node_mut(parent)?;
+            if matches!(p.kind, NodeKind::Leaf(_)) {
+                return Err(CoreError::Edit(format!("node {parent} is a leaf and cannot have children")));
+            }
+            if index > p.children.len() {
+                return Err(CoreError::Edit(format!(
+                    "index {index} is past the {} children of node {parent}",
+                    p.children.len()
+                )));
+            }
+            p.children.insert(index, subtree);
+            Ok(new_id)
+        })
+    }
+
+    /// Removes node `id` and its subtree; returns it. The root cannot be removed.
+    pub fn remove(&mut self, id: NodeId) -> Result<Node, CoreError> {
+        self.edit(|t| {
+            t.refuse_locked(id)?;
+            let (parent, index) =
+                t.parent_of(id).ok_or_else(|| CoreError::Edit(format!("node {id} is the root or does not exist")))?;
+            Ok(t.node_mut(parent)?.children.remove(index))
+        })
+    }
+
+    /// Replaces node `id` (and its subtree) by `subtree`, given fresh ids; returns the old one.
+    pub fn replace(&mut self, id: NodeId, subtree: Node) -> Result<Node, CoreError> {
+        self.edit(|t| {
+            t.refuse_locked(id)?;
+            let mut subtree = subtree;
+            t.assign_fresh_ids(&mut subtree);
+            let slot = t.node_mut(id)?;
+            Ok(std::mem::replace(slot, subtree))
+        })
+    }
+
+    /// Moves node `id` to be child `index` of `new_parent` (index counted after removal).
+    pub fn move_subtree(&mut self, id: NodeId, new_parent: NodeId, index: usize) -> Result<(), CoreError> {
+        self.edit(|t| {
+            if t.find(id).is_some_and(|n| n.preorder().iter().any(|d| d.id == new_parent)) {
+                return Err(CoreError::Edit(format!("node {new_parent} lies inside node {id}, which cannot move into itself")));
+            }
+            t.refuse_locked(id)?;
+            let (parent, at) =
+                t.parent_of(id).ok_or_else(|| CoreError::Edit(format!("node {id} is the root or does not exist")))?;
+            let node = t.node_mut(parent)?.children.remove(at);
+            let p = t.node_mut(new_parent)?;
+            if matches!(p.kind, NodeKind::Leaf(_)) || index > p.children.len() {
+                return Err(CoreError::Edit(format!("cannot insert at index {index} of node {new_parent}")));
+            }
+            p.children.insert(index, node);
+            Ok(())
+        })
+    }
+
+    /// Swaps children `i` and `j` of `parent`.
+    pub fn swap_children(&mut self, parent: NodeId, i: usize, j: usize) -> Result<(), CoreError> {
+        self.edit(|t| {
+            let p = t.node_mut(parent)?;
+            let n = p.children.len();
+            if i >= n || j >= n {
+                return Err(CoreError::Edit(format!("cannot swap children {i} and {j} of node {parent}: it has {n}")));
+            }
+            if p.children[i].subtree_locked() || p.children[j].subtree_locked() {
+                return Err(CoreError::Edit(format!("children {i} and {j} of node {parent} hold a locked node")));
+            }
+            p.children.swap(i, j);
+            Ok(())
+        })
+    }
+
+    /// Sets parameter `name` of leaf `id`, checked against the library (type, bounds, finite).
+    pub fn set_param(&mut self, library: &NodeLibrary, id: NodeId, name: &str, value: ParamValue) -> Result<(), CoreError> {
+        self.edit(|t| {
+            t.refuse_locked(id)?;
+            match &mut t.node_mut(id)?.kind {
+                NodeKind::Leaf(leaf) => {
+                    let b = library
+                        .get(&leaf.behavior)
+                        .ok_or_else(|| CoreError::Edit(format!("behaviour {:?} is not in the library", leaf.behavior)))?;
+                    if b.param(name).is_none() {
+                        return Err(CoreError::Edit(format!("{:?} has no parameter {name:?}", leaf.behavior)));
+                    }
+                    leaf.params.insert(name.to_string(), value);
+                }
+                _ => return Err(CoreError::Edit(format!("node {id} is not a leaf"))),
+            }
+            crate::validate::validate(t, library).map_err(|e| CoreError::Edit(e.to_string()))
+        })
+    }
+
+    /// Locks or unlocks node `id` (always allowed).
+    pub fn set_locked(&mut self, id: NodeId, locked: bool) -> Result<(), CoreError> {
+        self.node_mut(id)?.locked = locked;
+        Ok(())
+    }
+
+    /// Sets or clears the display name of node `id`.
+    pub fn set_name(&mut self, id: NodeId, name: Option<&str>) -> Result<(), CoreError> {
+        self.node_mut(id)?.name = name.map(str::to_string);
+        Ok(())
+    }
+
+    /// Ids of the locked nodes in pre-order.
+    pub fn locked_nodes(&self) -> Vec<NodeId> {
+        self.root.preorder().into_iter().filter(|n| n.locked).map(|n| n.id).collect()
+    }
+
+    /// Runs `f` on a copy and keeps the result only if `f` succeeds and the structure stays valid.
+    fn edit<R>(&mut self, f: impl FnOnce(&mut BehaviorTree) -> Result<R, CoreError>) -> Result<R, CoreError> {
+        let mut copy = self.clone();
+        let r = f(&mut copy)?;
+        crate::validate::check_structure(&copy.root).map_err(|e| CoreError::Edit(e.to_string()))?;
+        *self = copy;
+        Ok(r)
+    }
+
+    fn node_mut(&mut self, id: NodeId) -> Result<&mut Node, CoreError> {
+        let path = self.path_of(id).ok_or_else(|| CoreError::Edit(format!("no node {id} in the tree")))?;
+        let mut n = &mut self.root;
+        for i in path {
+            n = &mut n.children[i];
+        }
+        Ok(n)
+    }
+
+    fn refuse_locked(&self, id: NodeId) -> Result<(), CoreError> {
+        match self.find(id) {
+            None => Err(CoreError::Edit(format!("no node {id} in the tree"))),
+            Some(n) if n.subtree_locked() => Err(CoreError::Edit(format!("node {id} is or holds a locked node"))),
+            Some(_) => Ok(()),
+        }
+    }
+
+    fn assign_fresh_ids(&mut self, subtree: &mut Node) {
+        let mut next = self.next_id;
+        super::renumber(subtree, &mut next);
+        self.next_id = next;
+    }
+}
+
+impl Node {
+    fn subtree_locked(&self) -> bool {
+        self.locked || self.children.iter().any(Node::subtree_locked)
+    }
+}
+
+pub(crate) fn node_at<'a>(root: &'a Node, path: &[usize]) -> Option<&'a Node> {
+    let mut n = root;
+    for &i in path {
+        n = n.children.get(i)?;
+    }
+    Some(n)
+}

@@ -1,0 +1,318 @@
+//! The tree model: nodes with stable ids, control nodes, decorators and leaves.
+
+mod edit;
+mod view;
+
+pub use view::{NodeInfo, NodeKindRef, Tree};
+
+use crate::library::LeafKind;
+use crate::value::ParamValue;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// A node's id: stable across edits, unique within its tree.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct NodeId(pub u32);
+
+impl fmt::Display for NodeId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "#{}", self.0)
+    }
+}
+
+/// Control nodes. The first two are the study's memoryless (reactive) nodes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Control {
+    /// Memoryless sequence: every tick restarts at child 0 (BT.CPP `ReactiveSequence`, `s(`).
+    Sequence,
+    /// Memoryless fallback (BT.CPP `ReactiveFallback`, `f(`).
+    Fallback,
+    /// Resumes at the running child; restarts after a failure (BT.CPP `Sequence`, `sm(`).
+    SequenceWithMemory,
+    /// Resumes at the running child; restarts after a success (BT.CPP `Fallback`, `fm(`).
+    FallbackWithMemory,
+    /// Keeps its place even after a failure (BT.CPP `SequenceWithMemory`, once called
+    /// `SequenceStar`; `ss(`).
+    SequenceStar,
+    /// Ticks all children; succeeds when `success_threshold` succeeded and fails when
+    /// `failure_threshold` failed or success became impossible. Negative thresholds count
+    /// from the number of children (-1 = all), as in BT.CPP `Parallel` (`p(`).
+    Parallel {
+        /// Successes needed (default -1 = all children).
+        success_threshold: i32,
+        /// Failures that fail the node (default 1).
+        failure_threshold: i32,
+    },
+}
+
+/// Decorators: exactly one child.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Decorator {
+    /// Swaps Success and Failure.
+    Inverter,
+    /// Completed becomes Success.
+    ForceSuccess,
+    /// Completed becomes Failure.
+    ForceFailure,
+    /// Repeats a succeeding child `cycles` times (-1 = forever); a failure ends it.
+    Repeat {
+        /// Number of successful runs needed.
+        cycles: i32,
+    },
+    /// Retries a failing child up to `attempts` times (-1 = forever).
+    RetryUntilSuccessful {
+        /// Number of attempts.
+        attempts: i32,
+    },
+    /// Fails (halting the child) when the child is still running after `ticks` ticks.
+    Timeout {
+        /// Ticks the child may run; exported to BT.CPP as `msec = 200 x ticks` (one tick is
+        /// 0.2 s in the study's world).
+        ticks: u32,
+    },
+}
+
+/// A leaf: a condition or action of a behaviour of the node library, with its parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Leaf {
+    /// The behaviour's name in the node library, e.g. `grasp`.
+    pub behavior: String,
+    /// Condition or action (must agree with the library).
+    pub kind: LeafKind,
+    /// Parameter values by name.
+    #[serde(default)]
+    pub params: BTreeMap<String, ParamValue>,
+}
+
+impl Leaf {
+    /// A condition leaf.
+    pub fn condition(behavior: &str, params: impl IntoIterator<Item = (&'static str, ParamValue)>) -> Self {
+        Leaf::new(behavior, LeafKind::Condition, params)
+    }
+
+    /// An action leaf.
+    pub fn action(behavior: &str, params: impl IntoIterator<Item = (&'static str, ParamValue)>) -> Self {
+        Leaf::new(behavior, LeafKind::Action, params)
+    }
+
+    fn new(behavior: &str, kind: LeafKind, params: impl IntoIterator<Item = (&'static str, ParamValue)>) -> Self {
+        Leaf {
+            behavior: behavior.to_string(),
+            kind,
+            params: params.into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+        }
+    }
+
+    /// The object parameter `name`, if set.
+    pub fn object(&self, name: &str) -> Option<&str> {
+        self.params.get(name).and_then(ParamValue::as_object)
+    }
+}
+
+/// What a node is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum NodeKind {
+    /// A control node.
+    Control(Control),
+    /// A decorator.
+    Decorator(Decorator),
+    /// A condition or action.
+    Leaf(Leaf),
+}
+
+/// One node with its subtree.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Node {
+    pub(crate) id: NodeId,
+    pub(crate) kind: NodeKind,
+    pub(crate) locked: bool,
+    pub(crate) name: Option<String>,
+    pub(crate) children: Vec<Node>,
+}
+
+impl Node {
+    /// A control node with children (ids are assigned when it joins a tree).
+    pub fn control(control: Control, children: Vec<Node>) -> Self {
+        Node { id: NodeId(0), kind: NodeKind::Control(control), locked: false, name: None, children }
+    }
+
+    /// A memoryless sequence.
+    pub fn sequence(children: Vec<Node>) -> Self {
+        Node::control(Control::Sequence, children)
+    }
+
+    /// A memoryless fallback.
+    pub fn fallback(children: Vec<Node>) -> Self {
+        Node::control(Control::Fallback, children)
+    }
+
+    /// A decorator over one child.
+    pub fn decorator(decorator: Decorator, child: Node) -> Self {
+        Node { id: NodeId(0), kind: NodeKind::Decorator(decorator), locked: false, name: None, children: vec![child] }
+    }
+
+    /// A leaf.
+    pub fn leaf(leaf: Leaf) -> Self {
+        Node { id: NodeId(0), kind: NodeKind::Leaf(leaf), locked: false, name: None, children: Vec::new() }
+    }
+
+    /// Marks the node locked (the assistant must keep it), builder style.
+    pub fn locked(mut self) -> Self {
+        self.locked = true;
+        self
+    }
+
+    /// Gives the node a display name (BT.CPP's `name` attribute), builder style.
+    pub fn named(mut self, name: &str) -> Self {
+        self.name = Some(name.to_string());
+        self
+    }
+
+    /// The node's id.
+    pub fn id(&self) -> NodeId {
+        self.id
+    }
+
+    /// What the node is.
+    pub fn kind(&self) -> &NodeKind {
+        &self.kind
+    }
+
+    /// Whether the assistant must keep this node.
+    pub fn is_locked(&self) -> bool {
+        self.locked
+    }
+
+    /// The display name, if any.
+    pub fn name(&self) -> Option<&str> {
+        self.name.as_deref()
+    }
+
+    /// The children, left to right.
+    pub fn children(&self) -> &[Node] {
+        &self.children
+    }
+
+    /// The leaf, if this is one.
+    pub fn as_leaf(&self) -> Option<&Leaf> {
+        match &self.kind {
+            NodeKind::Leaf(l) => Some(l),
+            _ => None,
+        }
+    }
+
+    /// Number of nodes in this subtree.
+    pub fn size(&self) -> usize {
+        1 + self.children.iter().map(Node::size).sum::<usize>()
+    }
+
+    /// Nesting of non-leaf nodes (a control node over leaves has depth 1; a leaf 0).
+    pub fn depth(&self) -> usize {
+        match self.kind {
+            NodeKind::Leaf(_) => 0,
+            _ => 1 + self.children.iter().map(Node::depth).max().unwrap_or(0),
+        }
+    }
+
+    /// Pre-order walk of this subtree.
+    pub fn preorder(&self) -> Vec<&Node> {
+        let mut out = Vec::with_capacity(self.size());
+        fn walk<'a>(n: &'a Node, out: &mut Vec<&'a Node>) {
+            out.push(n);
+            for c in &n.children {
+                walk(c, out);
+            }
+        }
+        walk(self, &mut out);
+        out
+    }
+
+    /// Label used in messages and pictures: the control or decorator name or the behaviour.
+    pub fn label(&self) -> String {
+        match &self.kind {
+            NodeKind::Control(c) => crate::format::string::control_token(c).trim_end_matches('(').to_string(),
+            NodeKind::Decorator(d) => crate::format::string::decorator_token(d).trim_end_matches('(').to_string(),
+            NodeKind::Leaf(l) => l.behavior.clone(),
+        }
+    }
+
+    /// Whether the two subtrees are the same ignoring ids.
+    pub fn same_structure(&self, other: &Node) -> bool {
+        self.kind == other.kind
+            && self.locked == other.locked
+            && self.name == other.name
+            && self.children.len() == other.children.len()
+            && self.children.iter().zip(&other.children).all(|(a, b)| a.same_structure(b))
+    }
+}
+
+/// An owned behaviour tree: a root and the id counter that keeps ids unique across edits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BehaviorTree {
+    root: Node,
+    next_id: u32,
+}
+
+impl BehaviorTree {
+    /// A tree from a root; ids are assigned in pre-order from 0. Structure is checked
+    /// (controls have children, decorators one, leaves none).
+    pub fn new(mut root: Node) -> Result<Self, crate::CoreError> {
+        let mut next = 0;
+        renumber(&mut root, &mut next);
+        let tree = BehaviorTree { root, next_id: next };
+        crate::validate::check_structure(&tree.root)?;
+        Ok(tree)
+    }
+
+    /// A tree keeping the ids it has (e.g. loaded from JSON); they must be unique.
+    pub(crate) fn with_ids(root: Node) -> Result<Self, crate::CoreError> {
+        let mut seen = std::collections::BTreeSet::new();
+        for n in root.preorder() {
+            if !seen.insert(n.id) {
+                return Err(crate::CoreError::Invalid {
+                    path: n.id.to_string(),
+                    message: format!("node id {} is used twice", n.id.0),
+                });
+            }
+        }
+        let next_id = seen.last().map_or(0, |i| i.0.saturating_add(1));
+        crate::validate::check_structure(&root)?;
+        Ok(BehaviorTree { root, next_id })
+    }
+
+    /// The root node.
+    pub fn root(&self) -> &Node {
+        &self.root
+    }
+
+    /// Number of nodes.
+    pub fn size(&self) -> usize {
+        self.root.size()
+    }
+
+    /// Depth (see [`Node::depth`]).
+    pub fn depth(&self) -> usize {
+        self.root.depth()
+    }
+
+    /// The same tree with ids renumbered in pre-order (what the string and XML forms keep).
+    pub fn renumbered(&self) -> Self {
+        let mut root = self.root.clone();
+        let mut next = 0;
+        renumber(&mut root, &mut next);
+        BehaviorTree { root, next_id: next }
+    }
+}
+
+pub(crate) fn renumber(node: &mut Node, next: &mut u32) {
+    node.id = NodeId(*next);
+    *next += 1;
+    for c in &mut node.children {
+        renumber(c, next);
+    }
+}
