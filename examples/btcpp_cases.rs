@@ -1,1 +1,112 @@
-fn main() {}
+//! Writes tick-semantics cases for the check against BehaviorTree.CPP itself
+//! (`.ci/btcpp_compare.py`): random trees with scripted leaves, as XML, with our per-tick
+//! root status and leaf calls.
+//!
+//! `cargo run --example btcpp_cases -- OUT.json [--trees N] [--seed S]`
+
+use anyhow::Context;
+use bt_core::format::xml::{XmlOptions, to_string as to_xml};
+use bt_core::prelude::*;
+use bt_core::testing::{LeafCall, ScriptedWorld, random_tree};
+use rand::{RngExt, SeedableRng};
+use serde_json::json;
+
+const TICKS: usize = 8;
+
+/// Two parameterless behaviours: a condition `C` and an action `A`.
+fn scripted_library() -> anyhow::Result<NodeLibrary> {
+    let leaf = |name: &str, id: &str, kind| Behavior {
+        name: name.into(),
+        model_id: id.into(),
+        kind,
+        description: String::new(),
+        params: vec![],
+        template: name.into(),
+        preconditions: vec![],
+        postconditions: vec![],
+        cost: 1.0,
+    };
+    Ok(NodeLibrary::new(vec![leaf("cond", "C", LeafKind::Condition), leaf("act", "A", LeafKind::Action)])?)
+}
+
+fn has_timeout(n: &Node) -> bool {
+    matches!(n.kind(), NodeKind::Decorator(Decorator::Timeout { .. })) || n.children().iter().any(has_timeout)
+}
+
+fn run() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let out = args.first().context("usage: btcpp_cases OUT.json [--trees N] [--seed S]")?;
+    let flag = |name: &str, default: u64| -> anyhow::Result<u64> {
+        match args.iter().position(|a| a == name) {
+            Some(i) => Ok(args.get(i + 1).context("missing value")?.parse()?),
+            None => Ok(default),
+        }
+    };
+    let (count, seed) = (flag("--trees", 60)?, flag("--seed", 7)?);
+    let library = scripted_library()?;
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(seed);
+    let mut cases = Vec::new();
+    while cases.len() < count as usize {
+        let size = rng.random_range(3..14);
+        let tree = random_tree(&mut rng, &library, &["x"], size);
+        // BT.CPP's Timeout runs on wall-clock time; ours counts ticks. Not comparable.
+        if has_timeout(tree.root()) {
+            continue;
+        }
+        let mut tree = tree;
+        let mut scripts = serde_json::Map::new();
+        let mut world = ScriptedWorld::new();
+        for n in tree.clone().root().preorder() {
+            if let Some(leaf) = n.as_leaf() {
+                let name = format!("L{}", n.id().0);
+                tree.set_name(n.id(), Some(&name))?;
+                let choices: &[Status] = if leaf.kind == LeafKind::Condition {
+                    &[Status::Success, Status::Failure]
+                } else {
+                    &[Status::Success, Status::Failure, Status::Running, Status::Running]
+                };
+                let script: Vec<Status> = (0..12).map(|_| choices[rng.random_range(0..choices.len())]).collect();
+                scripts.insert(name, json!(script.iter().map(|s| s.as_btcpp()).collect::<Vec<_>>()));
+                world = world.script(n.id(), &script);
+            }
+        }
+        let mut exec = Executor::new(&tree, &library)?;
+        let mut ticks = Vec::new();
+        for _ in 0..TICKS {
+            let before = world.calls.len();
+            let root = exec.tick(&mut world)?.root.map(Status::as_btcpp);
+            let calls: Vec<String> = world.calls[before..]
+                .iter()
+                .map(|c| match c {
+                    LeafCall::Check(id) => format!("check L{}", id.0),
+                    LeafCall::Start(id) => format!("start L{}", id.0),
+                    LeafCall::Resume(id) => format!("resume L{}", id.0),
+                    LeafCall::Halt(id) => format!("halt L{}", id.0),
+                })
+                .collect();
+            ticks.push(json!({ "root": root, "calls": calls }));
+        }
+        let opts = XmlOptions { ports: false, ..XmlOptions::default() };
+        cases.push(json!({
+            "string_form": export(&tree, &library, Format::StringForm),
+            "xml": to_xml(&tree, &library, &opts),
+            "scripts": scripts,
+            "ticks": ticks,
+        }));
+    }
+    // Trees of the study's library, with ports and node model, to check BT.CPP parses them.
+    let study = NodeLibrary::study();
+    let objects = ["red cube", "blue cube", "bowl"];
+    let model_files: Vec<String> =
+        (0..20).map(|_| export(&random_tree(&mut rng, &study, &objects, 10), &study, Format::Xml)).collect();
+    let doc = json!({ "cases": cases, "study_xml": model_files });
+    std::fs::write(out, serde_json::to_string_pretty(&doc)?)?;
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("btcpp_cases: {e:#}");
+        std::process::exit(1);
+    }
+}

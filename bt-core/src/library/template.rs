@@ -121,9 +121,8 @@ pub(crate) fn check_template(template: &str, b: &Behavior) -> Result<(), String>
     if template.contains(['?', '!', '~', '"', '(', ')']) {
         return Err(format!("template {template:?} of {:?} may not contain ? ! ~ \" ( )", b.name));
     }
-    match ps.first() {
-        Some(Piece::Text(t)) if !t.trim().is_empty() => {}
-        _ => return Err(format!("template {template:?} of {:?} must start with a word", b.name)),
+    if !ps.iter().any(|p| matches!(p, Piece::Text(t) if !t.trim().is_empty())) {
+        return Err(format!("template {template:?} of {:?} needs at least one word", b.name));
     }
     for p in &ps {
         if let Piece::Param(name) = p {
