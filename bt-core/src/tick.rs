@@ -156,10 +156,13 @@ impl Executor {
         r.failures.clear();
         r.running_action = None;
         loop {
-            self.wake_up = false;
             let s = self.tick_node(0, world)?;
             self.report.root = Some(s);
-            if s != Status::Running || !self.wake_up {
+            // Like BT.CPP's wake-up signal, the flag survives a tick whose root completed and
+            // is consumed by the next Running root (measured with behaviortreepy).
+            if s == Status::Running && self.wake_up {
+                self.wake_up = false;
+            } else {
                 if s.is_completed() {
                     // BT.CPP resets the root's own status after it completes.
                     self.state[0] = None;
@@ -277,9 +280,17 @@ impl Executor {
         let mut idx = self.counter[i].max(0) as usize;
         while idx < n {
             let c = self.nodes[i].children[idx];
+            let prev = self.state[c];
             match self.tick_node(c, w)? {
                 Status::Running => {
                     self.counter[i] = idx as i64;
+                    return Ok(Status::Running);
+                }
+                Status::Success if keep_on_failure && prev.is_none() && idx + 1 < n => {
+                    // BT.CPP's SequenceWithMemory yields after a child that completed in one
+                    // tick and asks to be woken up at once (measured with behaviortreepy).
+                    self.counter[i] = idx as i64 + 1;
+                    self.wake_up = true;
                     return Ok(Status::Running);
                 }
                 Status::Failure => {
