@@ -36,6 +36,7 @@ pub enum LeafCall {
 pub struct ScriptedWorld {
     scripts: BTreeMap<NodeId, (Vec<Status>, usize)>,
     post: BTreeMap<NodeId, bool>,
+    actions: std::collections::BTreeSet<NodeId>,
     /// Every call, in order.
     pub calls: Vec<LeafCall>,
 }
@@ -44,6 +45,19 @@ impl ScriptedWorld {
     /// An empty script.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// An empty script that knows which leaves of `tree` are actions, so that checks with an
+    /// action's id are answered as postconditions (default: not holding).
+    pub fn for_tree(tree: &BehaviorTree) -> Self {
+        let actions = tree
+            .root()
+            .preorder()
+            .into_iter()
+            .filter(|n| n.as_leaf().is_some_and(|l| l.kind == LeafKind::Action))
+            .map(|n| n.id())
+            .collect();
+        ScriptedWorld { actions, ..Self::default() }
     }
 
     /// Sets the script of leaf `id`, builder style.
@@ -83,6 +97,9 @@ impl World for ScriptedWorld {
         let _ = condition;
         if let Some(h) = self.post.get(&node) {
             return Ok(*h);
+        }
+        if self.actions.contains(&node) {
+            return Ok(false);
         }
         self.calls.push(LeafCall::Check(node));
         match self.next(node) {
