@@ -266,7 +266,7 @@ impl Observer for RecordingObserver {
 fn random_value(rng: &mut impl Rng, ty: &ParamType, objects: &[&str]) -> ParamValue {
     let pick = |rng: &mut dyn rand::Rng, lo: f64, hi: f64, step: f64| {
         let x: f64 = lo + (hi - lo) * rng.random::<f64>();
-        if step > 0.0 { ((x / step).round() * step).clamp(lo, hi) } else { x }
+        ParamType::snap(x, lo, hi, step)
     };
     match ty {
         ParamType::Object { .. } => ParamValue::Object(objects[rng.random_range(0..objects.len())].to_string()),
@@ -337,7 +337,7 @@ pub fn random_tree(rng: &mut impl Rng, library: &NodeLibrary, objects: &[&str], 
     use rand::SeedableRng;
     let root = node(rng, library, objects, size.max(1), 0);
     let root = match root.kind() {
-        crate::tree::NodeKind::Leaf(_) => Node::sequence(vec![root]),
+        crate::tree::NodeKind::Leaf(_) | crate::tree::NodeKind::Decorator(_) => Node::sequence(vec![root]),
         _ => root,
     };
     // Always valid by construction; fall back to a one-leaf tree rather than panic.

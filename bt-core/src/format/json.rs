@@ -97,6 +97,9 @@ pub fn from_str_at<T: DeserializeOwned>(text: &str, origin: &Origin) -> Result<T
         let path = e.path().to_string();
         let inner = e.into_inner();
         let (line, column) = if inner.line() == 0 { line_col(text, text.len()) } else { (inner.line(), inner.column()) };
-        CoreError::Syntax { origin: origin.clone(), line, column, message: format!("at {path}: {inner}") }
+        // serde_json appends its own "at line L column C"; the position is in the fields.
+        let text = inner.to_string();
+        let message = text.split(" at line ").next().unwrap_or(&text).to_string();
+        CoreError::Syntax { origin: origin.clone(), line, column, message: format!("at {path}: {message}") }
     })
 }

@@ -159,6 +159,14 @@ impl ParamType {
         })
     }
 
+    /// Snaps a number to the grid `lower + k * step` (no grid when `step` is 0) and clamps it
+    /// to `[lower, upper]`; the result is rounded to 9 decimals so that grid values print
+    /// cleanly (0.7, not 0.7000000000000001).
+    pub fn snap(x: f64, lower: f64, upper: f64, step: f64) -> f64 {
+        let on_grid = if step > 0.0 { lower + ((x - lower) / step).round() * step } else { x };
+        ((on_grid.clamp(lower, upper)) * 1e9).round() / 1e9
+    }
+
     /// Whether `value` has this type (bounds are not checked here).
     pub fn accepts(&self, value: &ParamValue) -> bool {
         matches!(
