@@ -95,38 +95,30 @@ fn escape(s: &str) -> String {
 
 /// The tree in the string form (the canonical key for caches and comparisons).
 pub fn to_string(tree: &BehaviorTree, library: &NodeLibrary) -> String {
-    let mut out = String::new();
-    write_node(tree.root(), library, &mut out);
-    out.trim_end().to_string()
+    let mut tokens = Vec::new();
+    write_node(tree.root(), library, &mut tokens);
+    tokens.join(" ")
 }
 
-fn write_node(n: &Node, library: &NodeLibrary, out: &mut String) {
-    match n.kind() {
-        NodeKind::Leaf(l) => out.push_str(&leaf_to_string(l, library)),
+fn write_node(n: &Node, library: &NodeLibrary, out: &mut Vec<String>) {
+    let opener = match n.kind() {
+        NodeKind::Leaf(l) => return out.push(leaf_to_string(l, library)),
         NodeKind::Decorator(Decorator::Inverter)
             if n.children().len() == 1 && n.children()[0].as_leaf().is_some_and(|l| l.kind == LeafKind::Condition) =>
         {
-            out.push('~');
-            write_node(&n.children()[0], library, out);
-        }
-        NodeKind::Control(_) | NodeKind::Decorator(_) => {
-            out.push_str(&match n.kind() {
-                NodeKind::Control(c) => control_token(c),
-                NodeKind::Decorator(d) => decorator_token(d),
-                NodeKind::Leaf(_) => String::new(),
-            });
-            for c in n.children() {
-                out.push(' ');
-                write_node(c, library, out);
+            if let Some(l) = n.children()[0].as_leaf() {
+                out.push(format!("~{}", leaf_to_string(l, library)));
             }
-            out.push_str(" )");
+            return;
         }
+        NodeKind::Control(c) => control_token(c),
+        NodeKind::Decorator(d) => decorator_token(d),
+    };
+    out.push(opener);
+    for c in n.children() {
+        write_node(c, library, out);
     }
-    out.push(' ');
-    // Keep exactly one space between tokens.
-    while out.ends_with("  ") {
-        out.pop();
-    }
+    out.push(")".into());
 }
 
 struct Parser<'a> {
