@@ -4,6 +4,12 @@
 //!
 //! `cargo run --example btcpp_cases -- OUT.json [--trees N] [--seed S]`
 
+#![allow(
+    clippy::print_stdout,
+    clippy::print_stderr,
+    reason = "a command-line example reports on the terminal"
+)]
+
 use anyhow::Context;
 use bt_core::format::xml::{XmlOptions, to_string as to_xml};
 use bt_core::prelude::*;
@@ -26,16 +32,22 @@ fn scripted_library() -> anyhow::Result<NodeLibrary> {
         postconditions: vec![],
         cost: 1.0,
     };
-    Ok(NodeLibrary::new(vec![leaf("cond", "C", LeafKind::Condition), leaf("act", "A", LeafKind::Action)])?)
+    Ok(NodeLibrary::new(vec![
+        leaf("cond", "C", LeafKind::Condition),
+        leaf("act", "A", LeafKind::Action),
+    ])?)
 }
 
 fn has_timeout(n: &Node) -> bool {
-    matches!(n.kind(), NodeKind::Decorator(Decorator::Timeout { .. })) || n.children().iter().any(has_timeout)
+    matches!(n.kind(), NodeKind::Decorator(Decorator::Timeout { .. }))
+        || n.children().iter().any(has_timeout)
 }
 
 fn run() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let out = args.first().context("usage: btcpp_cases OUT.json [--trees N] [--seed S]")?;
+    let out = args
+        .first()
+        .context("usage: btcpp_cases OUT.json [--trees N] [--seed S]")?;
     let flag = |name: &str, default: u64| -> anyhow::Result<u64> {
         match args.iter().position(|a| a == name) {
             Some(i) => Ok(args.get(i + 1).context("missing value")?.parse()?),
@@ -63,10 +75,20 @@ fn run() -> anyhow::Result<()> {
                 let choices: &[Status] = if leaf.kind == LeafKind::Condition {
                     &[Status::Success, Status::Failure]
                 } else {
-                    &[Status::Success, Status::Failure, Status::Running, Status::Running]
+                    &[
+                        Status::Success,
+                        Status::Failure,
+                        Status::Running,
+                        Status::Running,
+                    ]
                 };
-                let script: Vec<Status> = (0..12).map(|_| choices[rng.random_range(0..choices.len())]).collect();
-                scripts.insert(name, json!(script.iter().map(|s| s.as_btcpp()).collect::<Vec<_>>()));
+                let script: Vec<Status> = (0..12)
+                    .map(|_| choices[rng.random_range(0..choices.len())])
+                    .collect();
+                scripts.insert(
+                    name,
+                    json!(script.iter().map(|s| s.as_btcpp()).collect::<Vec<_>>()),
+                );
                 world = world.script(n.id(), &script);
             }
         }
@@ -86,7 +108,10 @@ fn run() -> anyhow::Result<()> {
                 .collect();
             ticks.push(json!({ "root": root, "calls": calls }));
         }
-        let opts = XmlOptions { ports: false, ..XmlOptions::default() };
+        let opts = XmlOptions {
+            ports: false,
+            ..XmlOptions::default()
+        };
         cases.push(json!({
             "string_form": export(&tree, &library, Format::StringForm),
             "xml": to_xml(&tree, &library, &opts),
@@ -97,8 +122,15 @@ fn run() -> anyhow::Result<()> {
     // Trees of the study's library, with ports and node model, to check BT.CPP parses them.
     let study = NodeLibrary::study();
     let objects = ["red cube", "blue cube", "bowl"];
-    let model_files: Vec<String> =
-        (0..20).map(|_| export(&random_tree(&mut rng, &study, &objects, 10), &study, Format::Xml)).collect();
+    let model_files: Vec<String> = (0..20)
+        .map(|_| {
+            export(
+                &random_tree(&mut rng, &study, &objects, 10),
+                &study,
+                Format::Xml,
+            )
+        })
+        .collect();
     let doc = json!({ "cases": cases, "study_xml": model_files });
     std::fs::write(out, serde_json::to_string_pretty(&doc)?)?;
     Ok(())

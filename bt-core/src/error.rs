@@ -102,12 +102,29 @@ impl CoreError {
     pub fn in_file(self, path: &std::path::Path) -> Self {
         let file = Origin::File(path.display().to_string());
         match self {
-            CoreError::Syntax { line, column, message, .. } => CoreError::Syntax { origin: file, line, column, message },
-            CoreError::Parse { message, .. } => CoreError::Parse { origin: file, message },
-            CoreError::Library { message, .. } => CoreError::Library { origin: file, message },
-            CoreError::Invalid { path: p, message } => {
-                CoreError::Invalid { path: format!("{p} in {}", path.display()), message }
-            }
+            CoreError::Syntax {
+                line,
+                column,
+                message,
+                ..
+            } => CoreError::Syntax {
+                origin: file,
+                line,
+                column,
+                message,
+            },
+            CoreError::Parse { message, .. } => CoreError::Parse {
+                origin: file,
+                message,
+            },
+            CoreError::Library { message, .. } => CoreError::Library {
+                origin: file,
+                message,
+            },
+            CoreError::Invalid { path: p, message } => CoreError::Invalid {
+                path: format!("{p} in {}", path.display()),
+                message,
+            },
             other => other,
         }
     }

@@ -79,15 +79,29 @@ impl Grammar {
         let mut out = Vec::new();
         let root = tree.root();
         if on(Rule::ControlRoot) && !matches!(root.kind(), NodeKind::Control(_)) {
-            out.push(Violation { rule: Rule::ControlRoot, path: path_label(&[], root) });
+            out.push(Violation {
+                rule: Rule::ControlRoot,
+                path: path_label(&[], root),
+            });
         }
         let mut path = Vec::new();
         self.walk(root, None, &mut path, &mut out);
-        if on(Rule::HasAction) && !root.preorder().iter().any(|n| n.as_leaf().is_some_and(|l| l.kind == LeafKind::Action)) {
-            out.push(Violation { rule: Rule::HasAction, path: path_label(&[], root) });
+        if on(Rule::HasAction)
+            && !root
+                .preorder()
+                .iter()
+                .any(|n| n.as_leaf().is_some_and(|l| l.kind == LeafKind::Action))
+        {
+            out.push(Violation {
+                rule: Rule::HasAction,
+                path: path_label(&[], root),
+            });
         }
         if on(Rule::LockedKept) && !locks_kept(tree, seed) {
-            out.push(Violation { rule: Rule::LockedKept, path: path_label(&[], root) });
+            out.push(Violation {
+                rule: Rule::LockedKept,
+                path: path_label(&[], root),
+            });
         }
         out
     }
@@ -97,22 +111,40 @@ impl Grammar {
         self.violations(tree, seed).is_empty()
     }
 
-    fn walk(&self, n: &Node, parent: Option<Control>, path: &mut Vec<usize>, out: &mut Vec<Violation>) {
+    fn walk(
+        &self,
+        n: &Node,
+        parent: Option<Control>,
+        path: &mut Vec<usize>,
+        out: &mut Vec<Violation>,
+    ) {
         let on = |r: Rule| self.rules.contains(&r);
-        let mut push = |rule, path: &[usize], node: &Node| out.push(Violation { rule, path: path_label(path, node) });
+        let mut push = |rule, path: &[usize], node: &Node| {
+            out.push(Violation {
+                rule,
+                path: path_label(path, node),
+            })
+        };
         match n.kind() {
             NodeKind::Control(c) => {
                 if on(Rule::NoEmptyControl) && n.children().is_empty() {
                     push(Rule::NoEmptyControl, path, n);
                 }
-                if on(Rule::NoSameControlNesting) && parent == Some(*c) && matches!(c, Control::Sequence | Control::Fallback) {
+                if on(Rule::NoSameControlNesting)
+                    && parent == Some(*c)
+                    && matches!(c, Control::Sequence | Control::Fallback)
+                {
                     push(Rule::NoSameControlNesting, path, n);
                 }
             }
             NodeKind::Leaf(l) => {
                 if on(Rule::DistinctObjects) {
                     let objs: Vec<&str> = l.params.values().filter_map(|v| v.as_object()).collect();
-                    if objs.iter().enumerate().any(|(i, a)| objs[i + 1..].contains(a)) {
+                    if objs
+                        .iter()
+                        .enumerate()
+                        .any(|(i, a)| objs[i + 1..].contains(a))
+                    {
                         push(Rule::DistinctObjects, path, n);
                     }
                 }
@@ -128,7 +160,10 @@ impl Grammar {
                 } else if on(Rule::NoSameBehaviourNeighbours) && la.behavior == lb.behavior {
                     push(Rule::NoSameBehaviourNeighbours, &at, b);
                 }
-                if on(Rule::ConditionsFirst) && la.kind == LeafKind::Action && lb.kind == LeafKind::Condition {
+                if on(Rule::ConditionsFirst)
+                    && la.kind == LeafKind::Action
+                    && lb.kind == LeafKind::Condition
+                {
                     push(Rule::ConditionsFirst, &at, b);
                 }
             }
@@ -148,7 +183,10 @@ impl Grammar {
 fn locked_spots(tree: &BehaviorTree) -> Vec<LockedSpot> {
     fn walk(n: &Node, depth: usize, out: &mut Vec<LockedSpot>) {
         if n.is_locked() {
-            out.push(LockedSpot { depth, node: n.clone() });
+            out.push(LockedSpot {
+                depth,
+                node: n.clone(),
+            });
         }
         for c in n.children() {
             walk(c, depth + 1, out);
@@ -165,5 +203,7 @@ pub fn locks_kept(tree: &BehaviorTree, seed: &BehaviorTree) -> bool {
     let wanted = locked_spots(seed);
     let have = locked_spots(tree);
     let mut it = have.iter();
-    wanted.iter().all(|w| it.any(|h| h.depth == w.depth && h.node.kind() == w.node.kind()))
+    wanted
+        .iter()
+        .all(|w| it.any(|h| h.depth == w.depth && h.node.kind() == w.node.kind()))
 }

@@ -25,18 +25,25 @@ pub use library::NodeLibrary;
 pub mod prelude {
     pub use crate::error::{CoreError, Origin};
     pub use crate::format::{Format, export, import};
-    pub use crate::goals::{GoalTranslator, PlanFailure, Proposal, Rejected, Resolver, SceneInfo, SceneObject};
+    pub use crate::goals::{
+        GoalTranslator, PlanFailure, Proposal, Rejected, Resolver, SceneInfo, SceneObject,
+    };
     pub use crate::grammar::{Grammar, Rule, Violation};
-    pub use crate::library::{Behavior, ConditionTemplate, LeafKind, NodeLibrary, ObjectDomain, ParamSpec, ParamType};
+    pub use crate::library::{
+        Behavior, ConditionTemplate, LeafKind, NodeLibrary, ObjectDomain, ParamSpec, ParamType,
+    };
     pub use crate::observation::{EpisodeEnd, ObjectState, Observation, WorldState};
     pub use crate::score::{GoalStatus, Score, Scorer};
     pub use crate::simulator::{EndRule, SimSession, Simulator};
     pub use crate::status::Status;
     pub use crate::suggester::{
-        Budget, CancelToken, Candidate, Driver, DriverEvent, Observer, RunSummary, StepReport, StopReason, Suggester,
+        Budget, CancelToken, Candidate, Driver, DriverEvent, Observer, RunSummary, StepReport,
+        StopReason, Suggester,
     };
     pub use crate::tick::{Executor, TickReport};
-    pub use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId, NodeInfo, NodeKind, NodeKindRef, Tree};
+    pub use crate::tree::{
+        BehaviorTree, Control, Decorator, Leaf, Node, NodeId, NodeInfo, NodeKind, NodeKindRef, Tree,
+    };
     pub use crate::value::ParamValue;
     pub use crate::world::{ActionOutcome, World, WorldError};
 }

@@ -44,7 +44,7 @@ pub enum EpisodeEnd {
     Timeout,
 }
 
-/// Everything a [`crate::Scorer`] sees of one tick.
+/// Everything a [`crate::score::Scorer`] sees of one tick.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Observation<'a> {
     /// Tick number from 1.

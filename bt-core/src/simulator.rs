@@ -43,29 +43,41 @@ pub trait Simulator: Sync {
     }
 
     /// Runs one episode per tree on `threads` threads (at least 1), each with a fresh scorer.
-    fn run_batch<S, F>(&self, trees: &[BehaviorTree], make_scorer: F, threads: usize) -> Vec<Result<Score, CoreError>>
+    fn run_batch<S, F>(
+        &self,
+        trees: &[BehaviorTree],
+        make_scorer: F,
+        threads: usize,
+    ) -> Vec<Result<Score, CoreError>>
     where
         S: Scorer,
         F: Fn() -> S + Sync,
     {
         let threads = threads.clamp(1, trees.len().max(1));
         if threads == 1 {
-            return trees.iter().map(|t| self.episode(t, &mut make_scorer())).collect();
+            return trees
+                .iter()
+                .map(|t| self.episode(t, &mut make_scorer()))
+                .collect();
         }
-        let mut results: Vec<Option<Result<Score, CoreError>>> = (0..trees.len()).map(|_| None).collect();
+        let mut results: Vec<Option<Result<Score, CoreError>>> =
+            (0..trees.len()).map(|_| None).collect();
         std::thread::scope(|scope| {
             let handles: Vec<_> = (0..threads)
                 .map(|k| {
                     let make = &make_scorer;
                     scope.spawn(move || {
-                        (k..trees.len()).step_by(threads).map(|i| (i, self.episode(&trees[i], &mut make()))).collect::<Vec<_>>()
+                        (k..trees.len())
+                            .step_by(threads)
+                            .map(|i| (i, self.episode(&trees[i], &mut make())))
+                            .collect::<Vec<_>>()
                     })
                 })
                 .collect();
             for h in handles {
-                match h.join() {
-                    Ok(done) => done.into_iter().for_each(|(i, r)| results[i] = Some(r)),
-                    Err(_) => {} // a panicking episode leaves its slots empty; reported below
+                // A panicking episode leaves its slots empty; reported below.
+                if let Ok(done) = h.join() {
+                    done.into_iter().for_each(|(i, r)| results[i] = Some(r));
                 }
             }
         });
@@ -96,12 +108,19 @@ pub struct EndRule {
 impl EndRule {
     /// Rules for a task with `limit` ticks.
     pub fn new(limit: u64) -> Self {
-        EndRule { limit, successes: 0 }
+        EndRule {
+            limit,
+            successes: 0,
+        }
     }
 
     /// Feeds the root status of tick `tick` (from 1); returns the end if this tick ends it.
     pub fn update(&mut self, tick: u64, root: Status) -> Option<EpisodeEnd> {
-        self.successes = if root == Status::Success { self.successes + 1 } else { 0 };
+        self.successes = if root == Status::Success {
+            self.successes + 1
+        } else {
+            0
+        };
         if root == Status::Failure {
             Some(EpisodeEnd::Failure)
         } else if self.successes >= 2 {

@@ -215,7 +215,11 @@ pub struct Driver<'o> {
 impl<'o> Driver<'o> {
     /// A driver with a budget.
     pub fn new(budget: Budget) -> Self {
-        Driver { budget, cancel: CancelToken::new(), observers: Vec::new() }
+        Driver {
+            budget,
+            cancel: CancelToken::new(),
+            observers: Vec::new(),
+        }
     }
 
     /// Uses `token` for cancellation.
@@ -238,7 +242,11 @@ impl<'o> Driver<'o> {
 
     /// Initialises `suggester` with `seed` and steps it until the budget, the target, the
     /// method or the cancel token stops it.
-    pub fn run<S: Suggester + ?Sized>(&mut self, suggester: &mut S, seed: &BehaviorTree) -> Result<RunSummary, CoreError> {
+    pub fn run<S: Suggester + ?Sized>(
+        &mut self,
+        suggester: &mut S,
+        seed: &BehaviorTree,
+    ) -> Result<RunSummary, CoreError> {
         let start = Instant::now();
         suggester.init(seed)?;
         let (mut iteration, mut evaluations) = (0u64, 0u64);
@@ -252,23 +260,43 @@ impl<'o> Driver<'o> {
             evaluations += report.evaluations;
             let best = suggester.best();
             let value = best.map(|c| c.score.value);
-            if let (Some(c), Some(v)) = (best, value) {
-                if best_value.is_none_or(|b| v > b) {
-                    let c = c.clone();
-                    self.emit(&DriverEvent::Improved { iteration, candidate: &c });
-                }
+            if let (Some(c), Some(v)) = (best, value)
+                && best_value.is_none_or(|b| v > b)
+            {
+                let c = c.clone();
+                self.emit(&DriverEvent::Improved {
+                    iteration,
+                    candidate: &c,
+                });
             }
             best_value = value.or(best_value);
-            self.emit(&DriverEvent::Step { iteration, evaluations, report: &report, best: best_value });
+            self.emit(&DriverEvent::Step {
+                iteration,
+                evaluations,
+                report: &report,
+                best: best_value,
+            });
             if report.finished {
                 break StopReason::Finished;
             }
         };
         self.emit(&DriverEvent::Finished { reason });
-        Ok(RunSummary { best: suggester.best().cloned(), reason, iterations: iteration, evaluations, elapsed: start.elapsed() })
+        Ok(RunSummary {
+            best: suggester.best().cloned(),
+            reason,
+            iterations: iteration,
+            evaluations,
+            elapsed: start.elapsed(),
+        })
     }
 
-    fn check(&self, iteration: u64, evaluations: u64, best: Option<f64>, start: Instant) -> Option<StopReason> {
+    fn check(
+        &self,
+        iteration: u64,
+        evaluations: u64,
+        best: Option<f64>,
+        start: Instant,
+    ) -> Option<StopReason> {
         let b = &self.budget;
         if self.cancel.is_cancelled() {
             Some(StopReason::Cancelled)

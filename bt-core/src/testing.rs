@@ -57,7 +57,10 @@ impl ScriptedWorld {
             .filter(|n| n.as_leaf().is_some_and(|l| l.kind == LeafKind::Action))
             .map(|n| n.id())
             .collect();
-        ScriptedWorld { actions, ..Self::default() }
+        ScriptedWorld {
+            actions,
+            ..Self::default()
+        }
     }
 
     /// Sets the script of leaf `id`, builder style.
@@ -103,7 +106,9 @@ impl World for ScriptedWorld {
         }
         self.calls.push(LeafCall::Check(node));
         match self.next(node) {
-            Status::Running => Err(WorldError { message: format!("condition {node} was scripted to return Running") }),
+            Status::Running => Err(WorldError {
+                message: format!("condition {node} was scripted to return Running"),
+            }),
             s => Ok(s == Status::Success),
         }
     }
@@ -218,7 +223,10 @@ pub struct FixedScorer {
 impl FixedScorer {
     /// A scorer that always returns `value`.
     pub fn new(value: f64) -> Self {
-        FixedScorer { value, ..Self::default() }
+        FixedScorer {
+            value,
+            ..Self::default()
+        }
     }
 }
 
@@ -228,7 +236,12 @@ impl Scorer for FixedScorer {
         self.end = obs.end;
     }
     fn finish(&mut self) -> Score {
-        let s = Score { value: self.value, ticks: self.ticks, end: self.end, ..Score::default() };
+        let s = Score {
+            value: self.value,
+            ticks: self.ticks,
+            end: self.end,
+            ..Score::default()
+        };
         self.ticks = 0;
         self.end = None;
         s
@@ -256,8 +269,16 @@ pub struct RecordingObserver {
 impl Observer for RecordingObserver {
     fn observe(&mut self, e: &DriverEvent<'_>) {
         self.events.push(match e {
-            DriverEvent::Step { iteration, evaluations, best, .. } => Recorded::Step(*iteration, *evaluations, *best),
-            DriverEvent::Improved { iteration, candidate } => Recorded::Improved(*iteration, candidate.score.value),
+            DriverEvent::Step {
+                iteration,
+                evaluations,
+                best,
+                ..
+            } => Recorded::Step(*iteration, *evaluations, *best),
+            DriverEvent::Improved {
+                iteration,
+                candidate,
+            } => Recorded::Improved(*iteration, candidate.score.value),
             DriverEvent::Finished { reason } => Recorded::Finished(*reason),
         });
     }
@@ -269,16 +290,26 @@ fn random_value(rng: &mut impl Rng, ty: &ParamType, objects: &[&str]) -> ParamVa
         ParamType::snap(x, lo, hi, step)
     };
     match ty {
-        ParamType::Object { .. } => ParamValue::Object(objects[rng.random_range(0..objects.len())].to_string()),
-        ParamType::Vec3 { lower, upper, step, .. } => {
-            ParamValue::Vec3([0, 1, 2].map(|i| pick(rng, lower[i], upper[i], *step)))
+        ParamType::Object { .. } => {
+            ParamValue::Object(objects[rng.random_range(0..objects.len())].to_string())
         }
-        ParamType::Vec2 { lower, upper, step, .. } => ParamValue::Vec2([0, 1].map(|i| pick(rng, lower[i], upper[i], *step))),
-        ParamType::Angle { lower, upper, step, .. } => ParamValue::Angle(pick(rng, *lower, *upper, *step)),
-        ParamType::Float { lower, upper, step, .. } => ParamValue::Float(pick(rng, *lower, *upper, *step)),
+        ParamType::Vec3 {
+            lower, upper, step, ..
+        } => ParamValue::Vec3([0, 1, 2].map(|i| pick(rng, lower[i], upper[i], *step))),
+        ParamType::Vec2 {
+            lower, upper, step, ..
+        } => ParamValue::Vec2([0, 1].map(|i| pick(rng, lower[i], upper[i], *step))),
+        ParamType::Angle {
+            lower, upper, step, ..
+        } => ParamValue::Angle(pick(rng, *lower, *upper, *step)),
+        ParamType::Float {
+            lower, upper, step, ..
+        } => ParamValue::Float(pick(rng, *lower, *upper, *step)),
         ParamType::Int { lower, upper, .. } => ParamValue::Int(rng.random_range(*lower..=*upper)),
         ParamType::Bool { .. } => ParamValue::Bool(rng.random()),
-        ParamType::Text { .. } => ParamValue::Text(objects[rng.random_range(0..objects.len())].to_string()),
+        ParamType::Text { .. } => {
+            ParamValue::Text(objects[rng.random_range(0..objects.len())].to_string())
+        }
     }
 }
 
@@ -291,19 +322,38 @@ pub fn random_leaf(rng: &mut impl Rng, library: &NodeLibrary, objects: &[&str]) 
     for p in &b.params {
         let mut v = random_value(rng, &p.ty, objects);
         if let ParamValue::Object(_) = v {
-            let free: Vec<&str> = objects.iter().copied().filter(|o| !used.iter().any(|u| u == o)).collect();
+            let free: Vec<&str> = objects
+                .iter()
+                .copied()
+                .filter(|o| !used.iter().any(|u| u == o))
+                .collect();
             let name = free[rng.random_range(0..free.len())].to_string();
             used.push(name.clone());
             v = ParamValue::Object(name);
         }
         params.insert(p.name.clone(), v);
     }
-    Leaf { behavior: b.name.clone(), kind: b.kind, params }
+    Leaf {
+        behavior: b.name.clone(),
+        kind: b.kind,
+        params,
+    }
 }
 
 /// A random valid tree of about `size` nodes using every control node and decorator kind.
-pub fn random_tree(rng: &mut impl Rng, library: &NodeLibrary, objects: &[&str], size: usize) -> BehaviorTree {
-    fn node(rng: &mut dyn rand::Rng, lib: &NodeLibrary, objects: &[&str], budget: usize, depth: usize) -> Node {
+pub fn random_tree(
+    rng: &mut impl Rng,
+    library: &NodeLibrary,
+    objects: &[&str],
+    size: usize,
+) -> BehaviorTree {
+    fn node(
+        rng: &mut dyn rand::Rng,
+        lib: &NodeLibrary,
+        objects: &[&str],
+        budget: usize,
+        depth: usize,
+    ) -> Node {
         let mut r = rand::rngs::SmallRng::seed_from_u64(rng.next_u64());
         if budget <= 1 || depth > 5 || r.random_bool(0.3) {
             return Node::leaf(random_leaf(&mut r, lib, objects));
@@ -313,14 +363,22 @@ pub fn random_tree(rng: &mut impl Rng, library: &NodeLibrary, objects: &[&str], 
                 0 => Decorator::Inverter,
                 1 => Decorator::ForceSuccess,
                 2 => Decorator::ForceFailure,
-                3 => Decorator::Repeat { cycles: r.random_range(1..4) },
-                4 => Decorator::RetryUntilSuccessful { attempts: r.random_range(1..4) },
-                _ => Decorator::Timeout { ticks: r.random_range(1..6) },
+                3 => Decorator::Repeat {
+                    cycles: r.random_range(1..4),
+                },
+                4 => Decorator::RetryUntilSuccessful {
+                    attempts: r.random_range(1..4),
+                },
+                _ => Decorator::Timeout {
+                    ticks: r.random_range(1..6),
+                },
             };
             return Node::decorator(d, node(&mut r, lib, objects, budget - 1, depth + 1));
         }
         let n = r.random_range(1..=budget.clamp(1, 4));
-        let children: Vec<Node> = (0..n).map(|_| node(&mut r, lib, objects, (budget - 1) / n, depth + 1)).collect();
+        let children: Vec<Node> = (0..n)
+            .map(|_| node(&mut r, lib, objects, (budget - 1) / n, depth + 1))
+            .collect();
         let c = match r.random_range(0..6) {
             0 => Control::Sequence,
             1 => Control::Fallback,
@@ -329,7 +387,10 @@ pub fn random_tree(rng: &mut impl Rng, library: &NodeLibrary, objects: &[&str], 
             4 => Control::SequenceStar,
             _ => {
                 let k = children.len() as i32;
-                Control::Parallel { success_threshold: r.random_range(1..=k), failure_threshold: r.random_range(1..=k) }
+                Control::Parallel {
+                    success_threshold: r.random_range(1..=k),
+                    failure_threshold: r.random_range(1..=k),
+                }
             }
         };
         Node::control(c, children)
@@ -337,13 +398,20 @@ pub fn random_tree(rng: &mut impl Rng, library: &NodeLibrary, objects: &[&str], 
     use rand::SeedableRng;
     let root = node(rng, library, objects, size.max(1), 0);
     let root = match root.kind() {
-        crate::tree::NodeKind::Leaf(_) | crate::tree::NodeKind::Decorator(_) => Node::sequence(vec![root]),
+        crate::tree::NodeKind::Leaf(_) | crate::tree::NodeKind::Decorator(_) => {
+            Node::sequence(vec![root])
+        }
         _ => root,
     };
     // Always valid by construction; fall back to a one-leaf tree rather than panic.
     BehaviorTree::new(root).unwrap_or_else(|_| {
-        let leaf = Leaf { behavior: library.behaviors[0].name.clone(), kind: LeafKind::Condition, params: BTreeMap::new() };
-        BehaviorTree::new(Node::sequence(vec![Node::leaf(leaf)])).unwrap_or_else(|_| unreachable_tree())
+        let leaf = Leaf {
+            behavior: library.behaviors[0].name.clone(),
+            kind: LeafKind::Condition,
+            params: BTreeMap::new(),
+        };
+        BehaviorTree::new(Node::sequence(vec![Node::leaf(leaf)]))
+            .unwrap_or_else(|_| unreachable_tree())
     })
 }
 

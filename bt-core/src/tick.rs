@@ -86,32 +86,48 @@ impl Executor {
                 let (kind, leaf, post) = match n.kind() {
                     NodeKind::Control(c) => (Kind::Control(*c), None, Vec::new()),
                     NodeKind::Decorator(d) => (Kind::Decorator(*d), None, Vec::new()),
-                    NodeKind::Leaf(l) if l.kind == LeafKind::Condition => (Kind::Condition, Some(l.clone()), Vec::new()),
+                    NodeKind::Leaf(l) if l.kind == LeafKind::Condition => {
+                        (Kind::Condition, Some(l.clone()), Vec::new())
+                    }
                     NodeKind::Leaf(l) => {
                         let post = library
                             .get(&l.behavior)
                             .map(|b| {
                                 b.postconditions
                                     .iter()
-                                    .filter_map(|t| t.instantiate(&l.params).map(|c| (c, t.negated)))
+                                    .filter_map(|t| {
+                                        t.instantiate(&l.params).map(|c| (c, t.negated))
+                                    })
                                     .collect()
                             })
                             .unwrap_or_default();
                         (Kind::Action, Some(l.clone()), post)
                     }
                 };
-                Flat { id: n.id(), kind, leaf, children, post }
+                Flat {
+                    id: n.id(),
+                    kind,
+                    leaf,
+                    children,
+                    post,
+                }
             })
             .collect();
         let n = nodes.len();
-        let completed = nodes.iter().map(|f| vec![false; f.children.len()]).collect();
+        let completed = nodes
+            .iter()
+            .map(|f| vec![false; f.children.len()])
+            .collect();
         Ok(Executor {
             nodes,
             state: vec![None; n],
             counter: vec![0; n],
             completed,
             wake_up: false,
-            report: TickReport { statuses: vec![None; n], ..TickReport::default() },
+            report: TickReport {
+                statuses: vec![None; n],
+                ..TickReport::default()
+            },
         })
     }
 
@@ -187,9 +203,10 @@ impl Executor {
                 Control::SequenceWithMemory => self.sequence_memory(i, w, false)?,
                 Control::SequenceStar => self.sequence_memory(i, w, true)?,
                 Control::FallbackWithMemory => self.fallback_memory(i, w)?,
-                Control::Parallel { success_threshold, failure_threshold } => {
-                    self.parallel(i, w, success_threshold, failure_threshold)?
-                }
+                Control::Parallel {
+                    success_threshold,
+                    failure_threshold,
+                } => self.parallel(i, w, success_threshold, failure_threshold)?,
             },
             Kind::Decorator(d) => self.decorator(i, w, d)?,
             Kind::Condition => {
@@ -232,7 +249,11 @@ impl Executor {
                 return Ok(Status::Success);
             }
         }
-        let out = if prev == Some(Status::Running) { w.resume(f.id, leaf) } else { w.start(f.id, leaf) };
+        let out = if prev == Some(Status::Running) {
+            w.resume(f.id, leaf)
+        } else {
+            w.start(f.id, leaf)
+        };
         let out = out.map_err(|e| leaf_error(f.id, leaf, e))?;
         Ok(match out {
             ActionOutcome::Running => {
@@ -241,13 +262,22 @@ impl Executor {
             }
             ActionOutcome::Success => Status::Success,
             ActionOutcome::Failure(message) => {
-                self.report.failures.push(ActionFailure { index: i, id: f.id, message });
+                self.report.failures.push(ActionFailure {
+                    index: i,
+                    id: f.id,
+                    message,
+                });
                 Status::Failure
             }
         })
     }
 
-    fn reactive(&mut self, i: usize, w: &mut dyn World, sequence: bool) -> Result<Status, CoreError> {
+    fn reactive(
+        &mut self,
+        i: usize,
+        w: &mut dyn World,
+        sequence: bool,
+    ) -> Result<Status, CoreError> {
         let n = self.nodes[i].children.len();
         for k in 0..n {
             let c = self.nodes[i].children[k];
@@ -272,10 +302,19 @@ impl Executor {
             }
         }
         self.reset_children(i, w);
-        Ok(if sequence { Status::Success } else { Status::Failure })
+        Ok(if sequence {
+            Status::Success
+        } else {
+            Status::Failure
+        })
     }
 
-    fn sequence_memory(&mut self, i: usize, w: &mut dyn World, keep_on_failure: bool) -> Result<Status, CoreError> {
+    fn sequence_memory(
+        &mut self,
+        i: usize,
+        w: &mut dyn World,
+        keep_on_failure: bool,
+    ) -> Result<Status, CoreError> {
         let n = self.nodes[i].children.len();
         let mut idx = self.counter[i].max(0) as usize;
         while idx < n {
@@ -336,9 +375,21 @@ impl Executor {
         Ok(Status::Failure)
     }
 
-    fn parallel(&mut self, i: usize, w: &mut dyn World, st: i32, ft: i32) -> Result<Status, CoreError> {
+    fn parallel(
+        &mut self,
+        i: usize,
+        w: &mut dyn World,
+        st: i32,
+        ft: i32,
+    ) -> Result<Status, CoreError> {
         let n = self.nodes[i].children.len();
-        let threshold = |t: i32| if t < 0 { (n as i64 + t as i64 + 1).max(0) as usize } else { t as usize };
+        let threshold = |t: i32| {
+            if t < 0 {
+                (n as i64 + t as i64 + 1).max(0) as usize
+            } else {
+                t as usize
+            }
+        };
         let (need_success, need_failure) = (threshold(st), threshold(ft));
         for k in 0..n {
             if !self.completed[i][k] {
@@ -348,7 +399,11 @@ impl Executor {
                     s => {
                         self.completed[i][k] = true;
                         // Successes and failures are kept in `counter` as success + n * failure.
-                        self.counter[i] += if s == Status::Success { 1 } else { n as i64 + 1 };
+                        self.counter[i] += if s == Status::Success {
+                            1
+                        } else {
+                            n as i64 + 1
+                        };
                     }
                 }
             }
@@ -380,7 +435,12 @@ impl Executor {
         self.counter[i] = 0;
     }
 
-    fn decorator(&mut self, i: usize, w: &mut dyn World, d: Decorator) -> Result<Status, CoreError> {
+    fn decorator(
+        &mut self,
+        i: usize,
+        w: &mut dyn World,
+        d: Decorator,
+    ) -> Result<Status, CoreError> {
         let c = self.nodes[i].children[0];
         match d {
             Decorator::Inverter => {
@@ -398,12 +458,18 @@ impl Executor {
                 let s = self.tick_node(c, w)?;
                 if s.is_completed() {
                     self.reset_child(c, w);
-                    return Ok(if d == Decorator::ForceSuccess { Status::Success } else { Status::Failure });
+                    return Ok(if d == Decorator::ForceSuccess {
+                        Status::Success
+                    } else {
+                        Status::Failure
+                    });
                 }
                 Ok(s)
             }
             Decorator::Repeat { cycles } => self.repeat(i, c, w, cycles, Status::Success),
-            Decorator::RetryUntilSuccessful { attempts } => self.repeat(i, c, w, attempts, Status::Failure),
+            Decorator::RetryUntilSuccessful { attempts } => {
+                self.repeat(i, c, w, attempts, Status::Failure)
+            }
             Decorator::Timeout { ticks } => {
                 if self.state[i] != Some(Status::Running) {
                     self.counter[i] = 0;
@@ -425,7 +491,14 @@ impl Executor {
     }
 
     /// Repeat (`again` = Success) and RetryUntilSuccessful (`again` = Failure).
-    fn repeat(&mut self, i: usize, c: usize, w: &mut dyn World, limit: i32, again: Status) -> Result<Status, CoreError> {
+    fn repeat(
+        &mut self,
+        i: usize,
+        c: usize,
+        w: &mut dyn World,
+        limit: i32,
+        again: Status,
+    ) -> Result<Status, CoreError> {
         let more = |count: i64| limit == -1 || count < limit as i64;
         let mut count = self.counter[i];
         while more(count) {
@@ -449,7 +522,11 @@ impl Executor {
             }
         }
         self.counter[i] = 0;
-        Ok(if again == Status::Success { Status::Success } else { Status::Failure })
+        Ok(if again == Status::Success {
+            Status::Success
+        } else {
+            Status::Failure
+        })
     }
 
     /// BT.CPP `haltChild`/`resetChild`: halt if running, then back to IDLE.
@@ -498,9 +575,16 @@ impl Executor {
 }
 
 fn internal(i: usize) -> CoreError {
-    CoreError::Invalid { path: format!("pre-order index {i}"), message: "leaf without behaviour".into() }
+    CoreError::Invalid {
+        path: format!("pre-order index {i}"),
+        message: "leaf without behaviour".into(),
+    }
 }
 
 fn leaf_error(id: NodeId, leaf: &Leaf, e: crate::world::WorldError) -> CoreError {
-    CoreError::Leaf { node: id.to_string(), behavior: leaf.behavior.clone(), message: e.message }
+    CoreError::Leaf {
+        node: id.to_string(),
+        behavior: leaf.behavior.clone(),
+        message: e.message,
+    }
 }

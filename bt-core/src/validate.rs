@@ -10,20 +10,29 @@ use crate::value::ParamValue;
 /// e.g. `/0/2 (grasp)`; the root is `/`.
 pub fn path_label(path: &[usize], node: &Node) -> String {
     let p: String = path.iter().map(|i| format!("/{i}")).collect();
-    format!("{} ({})", if p.is_empty() { "/".to_string() } else { p }, node.label())
+    format!(
+        "{} ({})",
+        if p.is_empty() { "/".to_string() } else { p },
+        node.label()
+    )
 }
 
 /// Checks the shape rules that hold for every tree, with or without a library: control
 /// nodes have children, decorators exactly one, leaves none, thresholds and counts in range.
 pub fn check_structure(root: &Node) -> Result<(), CoreError> {
     let mut errors = Vec::new();
-    walk(root, &mut Vec::new(), &mut |path, n| structure_errors(path, n, &mut errors));
+    walk(root, &mut Vec::new(), &mut |path, n| {
+        structure_errors(path, n, &mut errors)
+    });
     errors.into_iter().next().map_or(Ok(()), Err)
 }
 
 /// Checks `tree` against `library`; the first problem found in pre-order.
 pub fn validate(tree: &BehaviorTree, library: &NodeLibrary) -> Result<(), CoreError> {
-    validate_all(tree, library).into_iter().next().map_or(Ok(()), Err)
+    validate_all(tree, library)
+        .into_iter()
+        .next()
+        .map_or(Ok(()), Err)
 }
 
 /// Every problem of `tree` against `library`, in pre-order.
@@ -48,7 +57,10 @@ fn walk(n: &Node, path: &mut Vec<usize>, f: &mut dyn FnMut(&[usize], &Node)) {
 }
 
 fn invalid(path: &[usize], n: &Node, message: String) -> CoreError {
-    CoreError::Invalid { path: path_label(path, n), message }
+    CoreError::Invalid {
+        path: path_label(path, n),
+        message,
+    }
 }
 
 fn structure_errors(path: &[usize], n: &Node, out: &mut Vec<CoreError>) {
@@ -58,26 +70,50 @@ fn structure_errors(path: &[usize], n: &Node, out: &mut Vec<CoreError>) {
             if count == 0 {
                 out.push(invalid(path, n, "control node has no children".into()));
             }
-            if let Control::Parallel { success_threshold, failure_threshold } = c {
-                for (what, t) in [("success_threshold", success_threshold), ("failure_threshold", failure_threshold)] {
-                    let needed = if *t < 0 { count as i64 + *t as i64 + 1 } else { *t as i64 };
+            if let Control::Parallel {
+                success_threshold,
+                failure_threshold,
+            } = c
+            {
+                for (what, t) in [
+                    ("success_threshold", success_threshold),
+                    ("failure_threshold", failure_threshold),
+                ] {
+                    let needed = if *t < 0 {
+                        count as i64 + *t as i64 + 1
+                    } else {
+                        *t as i64
+                    };
                     if *t == 0 || needed < 1 || needed > count as i64 {
-                        out.push(invalid(path, n, format!("{what} {t} does not fit {count} children")));
+                        out.push(invalid(
+                            path,
+                            n,
+                            format!("{what} {t} does not fit {count} children"),
+                        ));
                     }
                 }
             }
         }
         NodeKind::Decorator(d) => {
             if count != 1 {
-                out.push(invalid(path, n, format!("decorator has {count} children, needs exactly 1")));
+                out.push(invalid(
+                    path,
+                    n,
+                    format!("decorator has {count} children, needs exactly 1"),
+                ));
             }
             let bad = match d {
-                Decorator::Repeat { cycles: x } | Decorator::RetryUntilSuccessful { attempts: x } => *x == 0 || *x < -1,
+                Decorator::Repeat { cycles: x }
+                | Decorator::RetryUntilSuccessful { attempts: x } => *x == 0 || *x < -1,
                 Decorator::Timeout { ticks } => *ticks == 0,
                 _ => false,
             };
             if bad {
-                out.push(invalid(path, n, format!("{d:?}: the count must be at least 1 (or -1 for forever)")));
+                out.push(invalid(
+                    path,
+                    n,
+                    format!("{d:?}: the count must be at least 1 (or -1 for forever)"),
+                ));
             }
         }
         NodeKind::Leaf(_) => {
@@ -91,39 +127,81 @@ fn structure_errors(path: &[usize], n: &Node, out: &mut Vec<CoreError>) {
 fn leaf_errors(path: &[usize], n: &Node, library: &NodeLibrary, out: &mut Vec<CoreError>) {
     let Some(leaf) = n.as_leaf() else { return };
     let Some(b) = library.get(&leaf.behavior) else {
-        out.push(invalid(path, n, format!("unknown behaviour {:?}", leaf.behavior)));
+        out.push(invalid(
+            path,
+            n,
+            format!("unknown behaviour {:?}", leaf.behavior),
+        ));
         return;
     };
     if b.kind != leaf.kind {
-        out.push(invalid(path, n, format!("{:?} is a {:?} in the library, not a {:?}", b.name, b.kind, leaf.kind)));
+        out.push(invalid(
+            path,
+            n,
+            format!(
+                "{:?} is a {:?} in the library, not a {:?}",
+                b.name, b.kind, leaf.kind
+            ),
+        ));
     }
     for spec in &b.params {
         let Some(v) = leaf.params.get(&spec.name) else {
-            out.push(invalid(path, n, format!("parameter {:?} is missing", spec.name)));
+            out.push(invalid(
+                path,
+                n,
+                format!("parameter {:?} is missing", spec.name),
+            ));
             continue;
         };
         if !spec.ty.accepts(v) {
-            out.push(invalid(path, n, format!("parameter {:?} = {v} should be a {}", spec.name, spec.ty.name())));
+            out.push(invalid(
+                path,
+                n,
+                format!(
+                    "parameter {:?} = {v} should be a {}",
+                    spec.name,
+                    spec.ty.name()
+                ),
+            ));
             continue;
         }
         if let Some(m) = value_problem(&spec.ty, v) {
-            out.push(invalid(path, n, format!("parameter {:?} = {v}: {m}", spec.name)));
+            out.push(invalid(
+                path,
+                n,
+                format!("parameter {:?} = {v}: {m}", spec.name),
+            ));
         }
     }
     for name in leaf.params.keys() {
         if b.param(name).is_none() {
-            out.push(invalid(path, n, format!("{:?} has no parameter {name:?}", b.name)));
+            out.push(invalid(
+                path,
+                n,
+                format!("{:?} has no parameter {name:?}", b.name),
+            ));
         }
     }
-    let objects: Vec<(&String, &str)> =
-        leaf.params.iter().filter_map(|(k, v)| v.as_object().map(|o| (k, o))).collect();
+    let objects: Vec<(&String, &str)> = leaf
+        .params
+        .iter()
+        .filter_map(|(k, v)| v.as_object().map(|o| (k, o)))
+        .collect();
     for (i, (ka, a)) in objects.iter().enumerate() {
         if a.trim().is_empty() {
-            out.push(invalid(path, n, format!("parameter {ka:?} names no object")));
+            out.push(invalid(
+                path,
+                n,
+                format!("parameter {ka:?} names no object"),
+            ));
         }
         for (kb, bb) in &objects[i + 1..] {
             if a == bb {
-                out.push(invalid(path, n, format!("{ka} and {kb} are both {a:?}; they must differ")));
+                out.push(invalid(
+                    path,
+                    n,
+                    format!("{ka} and {kb} are both {a:?}; they must differ"),
+                ));
             }
         }
     }

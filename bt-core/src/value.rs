@@ -55,7 +55,11 @@ pub fn fmt_number(x: f64) -> String {
         return "0.0".to_string();
     }
     let s = format!("{x}");
-    if s.contains(['.', 'e', 'E', 'i', 'N']) { s } else { format!("{s}.0") }
+    if s.contains(['.', 'e', 'E', 'i', 'N']) {
+        s
+    } else {
+        format!("{s}.0")
+    }
 }
 
 impl fmt::Display for ParamValue {
@@ -63,7 +67,13 @@ impl fmt::Display for ParamValue {
         match self {
             ParamValue::Object(s) | ParamValue::Text(s) => write!(f, "\"{s}\""),
             ParamValue::Vec3([x, y, z]) => {
-                write!(f, "({}, {}, {})", fmt_number(*x), fmt_number(*y), fmt_number(*z))
+                write!(
+                    f,
+                    "({}, {}, {})",
+                    fmt_number(*x),
+                    fmt_number(*y),
+                    fmt_number(*z)
+                )
             }
             ParamValue::Vec2([x, y]) => write!(f, "({}, {})", fmt_number(*x), fmt_number(*y)),
             ParamValue::Angle(x) | ParamValue::Float(x) => f.write_str(&fmt_number(*x)),

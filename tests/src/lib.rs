@@ -1,1 +1,2 @@
-//! Shared helpers of the integration tests in `tests/tests/`.
+#![doc = include_str!("../../README.md")]
+//! (The workspace README above is compiled and run as this crate's doc test.)

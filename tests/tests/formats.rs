@@ -1,13 +1,20 @@
 //! Interchange formats: round trips over random trees, deterministic output, files as
 //! BT.CPP and Groot2 save them, and errors with line and column for malformed input.
 
+#![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
+
 use bt_core::format::xml;
 use bt_core::prelude::*;
 use bt_core::testing::random_tree;
 use proptest::prelude::*;
 use rand::SeedableRng;
 
-const OBJECTS: &[&str] = &["red cube", "yellow cube", "bowl", "a \"quoted\" <odd> & name"];
+const OBJECTS: &[&str] = &[
+    "red cube",
+    "yellow cube",
+    "bowl",
+    "a \"quoted\" <odd> & name",
+];
 
 fn tree_from_seed(seed: u64, size: usize) -> BehaviorTree {
     let mut rng = rand::rngs::SmallRng::seed_from_u64(seed);
@@ -82,9 +89,17 @@ mod fuzz {
 fn check_error(format: Format, text: &str, line: usize, column: usize, needle: &str) {
     let lib = NodeLibrary::study();
     match import(text, &lib, format, &Origin::Text("input".into())) {
-        Err(CoreError::Syntax { line: l, column: c, message, .. }) => {
+        Err(CoreError::Syntax {
+            line: l,
+            column: c,
+            message,
+            ..
+        }) => {
             assert_eq!((l, c), (line, column), "position of {message:?}");
-            assert!(message.contains(needle), "{message:?} should mention {needle:?}");
+            assert!(
+                message.contains(needle),
+                "{message:?} should mention {needle:?}"
+            );
         }
         other => panic!("expected a syntax error for {text:?}, got {other:?}"),
     }
@@ -94,11 +109,29 @@ fn check_error(format: Format, text: &str, line: usize, column: usize, needle: &
 fn malformed_input_names_line_and_column() {
     use Format::*;
     check_error(StringForm, "s( grasp \"red cube\"! ", 1, 1, "never closed");
-    check_error(StringForm, "s(\n  fly \"red cube\"!\n)", 2, 3, "no action of the node library matches");
+    check_error(
+        StringForm,
+        "s(\n  fly \"red cube\"!\n)",
+        2,
+        3,
+        "no action of the node library matches",
+    );
     check_error(StringForm, "q( idle! )", 1, 1, "unknown node \"q(\"");
     check_error(StringForm, "s( idle! ) idle!", 1, 12, "after the root");
-    check_error(StringForm, "s( grasp \"red cube\" )", 1, 4, "does not end with");
-    check_error(Xml, "<root BTCPP_format=\"4\">\n<BehaviorTree ID=\"t\">\n<Fly/>\n</BehaviorTree></root>", 3, 1, "unknown node <Fly>");
+    check_error(
+        StringForm,
+        "s( grasp \"red cube\" )",
+        1,
+        4,
+        "does not end with",
+    );
+    check_error(
+        Xml,
+        "<root BTCPP_format=\"4\">\n<BehaviorTree ID=\"t\">\n<Fly/>\n</BehaviorTree></root>",
+        3,
+        1,
+        "unknown node <Fly>",
+    );
     check_error(
         Xml,
         "<root BTCPP_format=\"4\"><BehaviorTree ID=\"t\">\n  <Grasp target_object=\"a\" speed=\"3\"/></BehaviorTree></root>",
@@ -106,7 +139,13 @@ fn malformed_input_names_line_and_column() {
         3,
         "unknown attribute speed",
     );
-    check_error(Xml, "<root><BehaviorTree ID=\"t\"><Idle/></BehaviorTree>", 1, 1, "<root> is never closed");
+    check_error(
+        Xml,
+        "<root><BehaviorTree ID=\"t\"><Idle/></BehaviorTree>",
+        1,
+        1,
+        "<root> is never closed",
+    );
     check_error(
         Xml,
         "<root><BehaviorTree ID=\"t\">\n<Place target_object=\"a\" relative_object=\"b\" offset=\"0;x;0\" angle=\"0\"/></BehaviorTree></root>",
@@ -114,24 +153,57 @@ fn malformed_input_names_line_and_column() {
         1,
         "\"x\" is not a number",
     );
-    check_error(Xml, "<root BTCPP_format=\"3\"/>", 1, 1, "BTCPP_format=\"3\"");
-    check_error(Json, "{\"version\": 1, \"root\": {\"id\": 0, \"colour\": 3}}", 1, 41, "at root");
-    check_error(Json, "{\"version\": 1, \"root\": {\"id\": 0, \"control\": \"sequence\", \"children\": [{\"id\": 1, \"leaf\": {\"behavior\": \"idle\", \"kind\": \"action\", \"extra\": 1}}]}}", 1, 133, "root.children[0].leaf");
+    check_error(
+        Xml,
+        "<root BTCPP_format=\"3\"/>",
+        1,
+        1,
+        "BTCPP_format=\"3\"",
+    );
+    check_error(
+        Json,
+        "{\"version\": 1, \"root\": {\"id\": 0, \"colour\": 3}}",
+        1,
+        41,
+        "at root",
+    );
+    check_error(
+        Json,
+        "{\"version\": 1, \"root\": {\"id\": 0, \"control\": \"sequence\", \"children\": [{\"id\": 1, \"leaf\": {\"behavior\": \"idle\", \"kind\": \"action\", \"extra\": 1}}]}}",
+        1,
+        133,
+        "root.children[0].leaf",
+    );
 }
 
 #[test]
 fn invalid_trees_are_refused_with_node_path_and_value() {
     let lib = NodeLibrary::study();
     let cases = [
-        (r#"s( place "red cube" at "yellow cube" (0.0, 0.0, 0.5) 0.0! )"#, "/0 (place)", "0.5 lies outside [0, 0.1]"),
-        (r#"s( grasp "red cube"! s( "red cube" at pos "red cube" (0.0, 0.0, 0.0) 0.0? ) )"#, "/1/0 (at pos)", "must differ"),
-        (r#"s( move to "bowl" (2.0, 0.0) 0.0! )"#, "/0 (move to)", "2 lies outside [-1, 1]"),
+        (
+            r#"s( place "red cube" at "yellow cube" (0.0, 0.0, 0.5) 0.0! )"#,
+            "/0 (place)",
+            "0.5 lies outside [0, 0.1]",
+        ),
+        (
+            r#"s( grasp "red cube"! s( "red cube" at pos "red cube" (0.0, 0.0, 0.0) 0.0? ) )"#,
+            "/1/0 (at pos)",
+            "must differ",
+        ),
+        (
+            r#"s( move to "bowl" (2.0, 0.0) 0.0! )"#,
+            "/0 (move to)",
+            "2 lies outside [-1, 1]",
+        ),
     ];
     for (text, path, needle) in cases {
         match import(text, &lib, Format::StringForm, &Origin::Code) {
             Err(CoreError::Invalid { path: p, message }) => {
                 assert_eq!(p, path, "{text}");
-                assert!(message.contains(needle), "{message:?} should contain {needle:?}");
+                assert!(
+                    message.contains(needle),
+                    "{message:?} should contain {needle:?}"
+                );
             }
             other => panic!("{text}: expected a validation error, got {other:?}"),
         }
@@ -149,24 +221,45 @@ fn invalid_trees_are_refused_with_node_path_and_value() {
     let tree = BehaviorTree::new(Node::sequence(vec![Node::leaf(nan)])).expect("structure is fine");
     let errors = bt_core::validate::validate_all(&tree, &lib);
     let text: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
-    assert!(text.iter().any(|t| t.contains("NaN is not a finite number")), "{text:?}");
-    assert!(text.iter().any(|t| t.contains("inf is not a finite number")), "{text:?}");
+    assert!(
+        text.iter()
+            .any(|t| t.contains("NaN is not a finite number")),
+        "{text:?}"
+    );
+    assert!(
+        text.iter()
+            .any(|t| t.contains("inf is not a finite number")),
+        "{text:?}"
+    );
     // Unknown behaviour, wrong type, decorator and control arity.
     let unknown = Leaf::action("fly", []);
     let wrong = Leaf::action("grasp", [("target_object", ParamValue::Angle(1.0))]);
-    let tree = BehaviorTree::new(Node::sequence(vec![Node::leaf(unknown), Node::leaf(wrong)])).expect("structure");
-    let text: Vec<String> = bt_core::validate::validate_all(&tree, &lib).iter().map(|e| e.to_string()).collect();
+    let tree = BehaviorTree::new(Node::sequence(vec![Node::leaf(unknown), Node::leaf(wrong)]))
+        .expect("structure");
+    let text: Vec<String> = bt_core::validate::validate_all(&tree, &lib)
+        .iter()
+        .map(|e| e.to_string())
+        .collect();
     assert_eq!(
         text,
-        ["node /0 (fly): unknown behaviour \"fly\"", "node /1 (grasp): parameter \"target_object\" = 1.0 should be a object"]
+        [
+            "node /0 (fly): unknown behaviour \"fly\"",
+            "node /1 (grasp): parameter \"target_object\" = 1.0 should be a object"
+        ]
     );
     let empty = BehaviorTree::new(Node::sequence(vec![]));
-    assert_eq!(empty.map_err(|e| e.to_string()), Err("node / (s): control node has no children".to_string()));
+    assert_eq!(
+        empty.map_err(|e| e.to_string()),
+        Err("node / (s): control node has no children".to_string())
+    );
     let mut two = Node::decorator(Decorator::Inverter, Node::leaf(Leaf::action("idle", [])));
     two = Node::sequence(vec![two]);
     let mut tree = BehaviorTree::new(two).expect("valid");
     let err = tree.insert(NodeId(1), 1, Node::leaf(Leaf::action("idle", [])));
-    assert!(err.is_err_and(|e| e.to_string().contains("decorator has 2 children, needs exactly 1")));
+    assert!(err.is_err_and(|e| {
+        e.to_string()
+            .contains("decorator has 2 children, needs exactly 1")
+    }));
 }
 
 #[test]
@@ -193,19 +286,30 @@ fn groot2_files_import_to_the_same_tree() {
   </BehaviorTree>
   <TreeNodesModel><Action ID="Grasp"><input_port name="target_object" type="std::string">the object</input_port></Action></TreeNodesModel>
 </root>"#;
-    let imported = xml::from_str(groot, &lib, &Origin::Text("groot".into())).expect("Groot2 file loads");
+    let imported =
+        xml::from_str(groot, &lib, &Origin::Text("groot".into())).expect("Groot2 file loads");
     assert_eq!(strip_names(&imported.tree), tree);
     assert!(imported.warnings.is_empty());
     // Reserved attributes are reported, never silently dropped.
     let scripted = groot.replace("name=\"Grasp\"", "name=\"Grasp\" _skipIf=\"done\"");
     let imported = xml::from_str(&scripted, &lib, &Origin::Code).expect("loads");
     assert_eq!(imported.warnings.len(), 1);
-    assert!(imported.warnings[0].contains("_skipIf=\"done\""), "{:?}", imported.warnings);
+    assert!(
+        imported.warnings[0].contains("_skipIf=\"done\""),
+        "{:?}",
+        imported.warnings
+    );
 }
 
 fn strip_names(t: &BehaviorTree) -> BehaviorTree {
     let mut t = t.clone();
-    for id in t.root().preorder().iter().map(|n| n.id()).collect::<Vec<_>>() {
+    for id in t
+        .root()
+        .preorder()
+        .iter()
+        .map(|n| n.id())
+        .collect::<Vec<_>>()
+    {
         t.set_name(id, None).expect("node exists");
     }
     t
@@ -218,7 +322,13 @@ fn pictures_are_deterministic_and_escape_names() {
     for format in [Format::Dot, Format::Svg] {
         assert_eq!(export(&tree, &lib, format), export(&tree, &lib, format));
     }
-    let odd = import(r#"s( grasp "a \"quoted\" <odd> & name"! )"#, &lib, Format::StringForm, &Origin::Code).expect("parses");
+    let odd = import(
+        r#"s( grasp "a \"quoted\" <odd> & name"! )"#,
+        &lib,
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .expect("parses");
     let svg = export(&odd, &lib, Format::Svg);
     assert!(svg.contains("&lt;odd&gt; &amp; name"), "{svg}");
     assert!(!svg.contains("<odd>"));
@@ -226,5 +336,8 @@ fn pictures_are_deterministic_and_escape_names() {
     let svg = bt_core::format::svg::to_string(&odd, &lib, Some(&statuses));
     assert!(svg.contains("stroke=\"#e0b000\"") && svg.contains("stroke=\"#d02c2c\""));
     let dot = bt_core::format::dot::to_string(&odd, &lib, Some(&statuses));
-    assert!(dot.contains(r#"label="grasp \"a \\\"quoted\\\" <odd> & name\"!""#), "{dot}");
+    assert!(
+        dot.contains(r#"label="grasp \"a \\\"quoted\\\" <odd> & name\"!""#),
+        "{dot}"
+    );
 }

@@ -1,13 +1,23 @@
 //! Tree model, edits, locks, the GP grammar, the driver loop, batch simulation and
 //! auto-traits.
 
+#![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
+
 use bt_core::grammar::{Grammar, Rule};
 use bt_core::prelude::*;
-use bt_core::testing::{FixedScorer, Recorded, RecordingObserver, ScriptedSimulator, ScriptedWorld, random_tree};
+use bt_core::testing::{
+    FixedScorer, Recorded, RecordingObserver, ScriptedSimulator, ScriptedWorld, random_tree,
+};
 use rand::SeedableRng;
 
 fn parse(text: &str) -> BehaviorTree {
-    import(text, &NodeLibrary::study(), Format::StringForm, &Origin::Code).expect("test tree parses")
+    import(
+        text,
+        &NodeLibrary::study(),
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .expect("test tree parses")
 }
 
 const PLAN: &str = r#"s( f( "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? s( grasp "red cube"! move to "yellow cube" (-0.4, 0.0) 0.0! place "red cube" at "yellow cube" (0.0, 0.0, 0.06) 0.0! ) ) )"#;
@@ -19,7 +29,9 @@ fn edits_keep_ids_and_refuse_bad_changes() {
     let ids: Vec<u32> = t.root().preorder().iter().map(|n| n.id().0).collect();
     assert_eq!(ids, [0, 1, 2, 3, 4, 5, 6]);
     // Insert: fresh id 7, the others keep theirs.
-    let idle = t.insert(NodeId(3), 0, Node::leaf(Leaf::action("idle", []))).expect("insert");
+    let idle = t
+        .insert(NodeId(3), 0, Node::leaf(Leaf::action("idle", [])))
+        .expect("insert");
     assert_eq!(idle, NodeId(7));
     assert_eq!(t.path_of(NodeId(4)), Some(vec![0, 1, 1]));
     // Swap, move, remove.
@@ -33,21 +45,33 @@ fn edits_keep_ids_and_refuse_bad_changes() {
     let bad = t.set_param(&lib, NodeId(5), "offset", ParamValue::Vec2([5.0, 0.0]));
     assert!(bad.is_err_and(|e| e.to_string().contains("5 lies outside [-1, 1]")));
     assert_eq!(t, before);
-    t.set_param(&lib, NodeId(5), "offset", ParamValue::Vec2([-0.5, 0.1])).expect("in range");
+    t.set_param(&lib, NodeId(5), "offset", ParamValue::Vec2([-0.5, 0.1]))
+        .expect("in range");
     // Structural errors.
     let cases: Vec<(Result<(), CoreError>, &str)> = vec![
         (t.remove(NodeId(0)).map(|_| ()), "root"),
-        (t.insert(NodeId(2), 0, Node::leaf(Leaf::action("idle", []))).map(|_| ()), "leaf"),
+        (
+            t.insert(NodeId(2), 0, Node::leaf(Leaf::action("idle", [])))
+                .map(|_| ()),
+            "leaf",
+        ),
         (t.move_subtree(NodeId(1), NodeId(3), 0), "inside"),
         (t.swap_children(NodeId(3), 0, 9), "has 3"),
         (t.remove(NodeId(99)).map(|_| ()), "#99"),
     ];
     for (r, needle) in cases {
-        assert!(r.as_ref().is_err_and(|e| e.to_string().contains(needle)), "{r:?} should mention {needle}");
+        assert!(
+            r.as_ref().is_err_and(|e| e.to_string().contains(needle)),
+            "{r:?} should mention {needle}"
+        );
     }
     // Removing the only child of a control node would leave it empty.
     let mut single = parse(r#"s( s( idle! ) grasp "bowl"! )"#);
-    assert!(single.remove(NodeId(2)).is_err_and(|e| e.to_string().contains("no children")));
+    assert!(
+        single
+            .remove(NodeId(2))
+            .is_err_and(|e| e.to_string().contains("no children"))
+    );
 }
 
 #[test]
@@ -57,8 +81,19 @@ fn locked_nodes_are_protected() {
     t.set_locked(NodeId(4), true).expect("lock");
     assert_eq!(t.locked_nodes(), vec![NodeId(4)]);
     assert!(t.remove(NodeId(4)).is_err());
-    assert!(t.remove(NodeId(3)).is_err(), "a subtree holding a locked node cannot go");
-    assert!(t.set_param(&lib, NodeId(4), "target_object", ParamValue::Object("bowl".into())).is_err());
+    assert!(
+        t.remove(NodeId(3)).is_err(),
+        "a subtree holding a locked node cannot go"
+    );
+    assert!(
+        t.set_param(
+            &lib,
+            NodeId(4),
+            "target_object",
+            ParamValue::Object("bowl".into())
+        )
+        .is_err()
+    );
     assert!(t.swap_children(NodeId(3), 0, 1).is_err());
     t.set_locked(NodeId(4), false).expect("unlock");
     assert!(t.remove(NodeId(4)).is_ok());
@@ -67,7 +102,11 @@ fn locked_nodes_are_protected() {
 #[track_caller]
 fn check_rules(text: &str, expected: &[Rule]) {
     let t = parse(text);
-    let got: Vec<Rule> = Grammar::default().violations(&t, &t).into_iter().map(|v| v.rule).collect();
+    let got: Vec<Rule> = Grammar::default()
+        .violations(&t, &t)
+        .into_iter()
+        .map(|v| v.rule)
+        .collect();
     assert_eq!(got, expected, "{text}");
 }
 
@@ -75,8 +114,14 @@ fn check_rules(text: &str, expected: &[Rule]) {
 fn study_grammar() {
     use Rule::*;
     check_rules(PLAN, &[]);
-    check_rules(r#"s( grasp "red cube"! grasp "red cube"! )"#, &[NoIdenticalNeighbours]);
-    check_rules(r#"s( grasp "red cube"! grasp "bowl"! )"#, &[NoSameBehaviourNeighbours]);
+    check_rules(
+        r#"s( grasp "red cube"! grasp "red cube"! )"#,
+        &[NoIdenticalNeighbours],
+    );
+    check_rules(
+        r#"s( grasp "red cube"! grasp "bowl"! )"#,
+        &[NoSameBehaviourNeighbours],
+    );
     check_rules(r#"s( idle! grasped "red cube"? )"#, &[ConditionsFirst]);
     check_rules(r#"s( s( idle! ) )"#, &[NoSameControlNesting]);
     check_rules(r#"f( f( idle! ) )"#, &[NoSameControlNesting]);
@@ -94,7 +139,13 @@ fn study_grammar() {
     swapped.swap_children(NodeId(3), 0, 2).expect("swap");
     swapped.set_locked(NodeId(4), true).expect("lock");
     swapped.set_locked(NodeId(6), true).expect("lock");
-    assert_eq!(g.violations(&swapped, &seed).iter().map(|v| v.rule).collect::<Vec<_>>(), [LockedKept]);
+    assert_eq!(
+        g.violations(&swapped, &seed)
+            .iter()
+            .map(|v| v.rule)
+            .collect::<Vec<_>>(),
+        [LockedKept]
+    );
 }
 
 /// A suggester that replays a list of scores, one per step, each costing 32 evaluations.
@@ -117,9 +168,19 @@ impl Suggester for Replay {
         self.at += 1;
         if self.best.as_ref().is_none_or(|b| v > b.score.value) {
             let tree = self.seed.clone().expect("initialised");
-            self.best = Some(Candidate { tree, score: Score { value: v, ..Score::default() } });
+            self.best = Some(Candidate {
+                tree,
+                score: Score {
+                    value: v,
+                    ..Score::default()
+                },
+            });
         }
-        Ok(StepReport { evaluations: 32, finished: self.at >= self.scores.len(), ..StepReport::default() })
+        Ok(StepReport {
+            evaluations: 32,
+            finished: self.at >= self.scores.len(),
+            ..StepReport::default()
+        })
     }
     fn best(&self) -> Option<&Candidate> {
         self.best.as_ref()
@@ -129,61 +190,125 @@ impl Suggester for Replay {
 #[test]
 fn driver_stops_for_each_reason() {
     let seed = parse(PLAN);
-    let replay = || Replay { scores: vec![-50.0, -40.0, -40.0, -10.0, -5.0], at: 0, best: None, seed: None };
+    let replay = || Replay {
+        scores: vec![-50.0, -40.0, -40.0, -10.0, -5.0],
+        at: 0,
+        best: None,
+        seed: None,
+    };
     let cases = [
         (Budget::default(), StopReason::Finished, 5),
         (Budget::default().iterations(2), StopReason::Iterations, 2),
-        (Budget::default().evaluations(64), StopReason::Evaluations, 2),
-        (Budget::default().target_score(-10.0), StopReason::TargetReached, 4),
+        (
+            Budget::default().evaluations(64),
+            StopReason::Evaluations,
+            2,
+        ),
+        (
+            Budget::default().target_score(-10.0),
+            StopReason::TargetReached,
+            4,
+        ),
     ];
     for (budget, reason, iterations) in cases {
         let run = Driver::new(budget).run(&mut replay(), &seed).expect("runs");
-        assert_eq!((run.reason, run.iterations), (reason, iterations), "{budget:?}");
+        assert_eq!(
+            (run.reason, run.iterations),
+            (reason, iterations),
+            "{budget:?}"
+        );
         assert_eq!(run.evaluations, 32 * iterations);
     }
     let token = CancelToken::new();
     token.cancel();
-    let run = Driver::new(Budget::default()).with_cancel(token).run(&mut replay(), &seed).expect("runs");
+    let run = Driver::new(Budget::default())
+        .with_cancel(token)
+        .run(&mut replay(), &seed)
+        .expect("runs");
     assert_eq!((run.reason, run.iterations), (StopReason::Cancelled, 0));
     // Observers see every step and every improvement.
     let mut rec = RecordingObserver::default();
-    Driver::new(Budget::default()).observe(&mut rec).run(&mut replay(), &seed).expect("runs");
-    let improved: Vec<f64> =
-        rec.events.iter().filter_map(|e| if let Recorded::Improved(_, v) = e { Some(*v) } else { None }).collect();
+    Driver::new(Budget::default())
+        .observe(&mut rec)
+        .run(&mut replay(), &seed)
+        .expect("runs");
+    let improved: Vec<f64> = rec
+        .events
+        .iter()
+        .filter_map(|e| {
+            if let Recorded::Improved(_, v) = e {
+                Some(*v)
+            } else {
+                None
+            }
+        })
+        .collect();
     assert_eq!(improved, [-50.0, -40.0, -10.0, -5.0]);
-    assert_eq!(rec.events.last(), Some(&Recorded::Finished(StopReason::Finished)));
+    assert_eq!(
+        rec.events.last(),
+        Some(&Recorded::Finished(StopReason::Finished))
+    );
 }
 
 #[test]
 fn batches_are_identical_on_any_thread_count() {
     let lib = NodeLibrary::study();
     let mut rng = rand::rngs::SmallRng::seed_from_u64(11);
-    let trees: Vec<BehaviorTree> = (0..40).map(|_| random_tree(&mut rng, &lib, &["red cube", "bowl"], 12)).collect();
+    let trees: Vec<BehaviorTree> = (0..40)
+        .map(|_| random_tree(&mut rng, &lib, &["red cube", "bowl"], 12))
+        .collect();
     let mut world = ScriptedWorld::new();
-    for (i, s) in [Status::Running, Status::Failure, Status::Success].iter().cycle().take(30).enumerate() {
+    for (i, s) in [Status::Running, Status::Failure, Status::Success]
+        .iter()
+        .cycle()
+        .take(30)
+        .enumerate()
+    {
         world = world.script(NodeId(i as u32), &[Status::Running, *s]);
     }
-    let sim = ScriptedSimulator { library: lib, world, tick_limit: 20 };
+    let sim = ScriptedSimulator {
+        library: lib,
+        world,
+        tick_limit: 20,
+    };
     let one = sim.run_batch(&trees, || FixedScorer::new(-1.0), 1);
     let two = sim.run_batch(&trees, || FixedScorer::new(-1.0), 2);
     let four = sim.run_batch(&trees, || FixedScorer::new(-1.0), 4);
     assert_eq!(one, two);
     assert_eq!(one, four);
-    let ends: Vec<Option<EpisodeEnd>> = one.iter().map(|r| r.as_ref().ok().and_then(|s| s.end)).collect();
-    assert!(ends.contains(&Some(EpisodeEnd::Failure)) && ends.contains(&Some(EpisodeEnd::Success)), "{ends:?}");
+    let ends: Vec<Option<EpisodeEnd>> = one
+        .iter()
+        .map(|r| r.as_ref().ok().and_then(|s| s.end))
+        .collect();
+    assert!(
+        ends.contains(&Some(EpisodeEnd::Failure)) && ends.contains(&Some(EpisodeEnd::Success)),
+        "{ends:?}"
+    );
 }
 
 #[test]
 fn episode_end_rules() {
     let mut rule = EndRule::new(5);
-    let trace: Vec<Option<EpisodeEnd>> =
-        [Status::Running, Status::Success, Status::Running, Status::Success, Status::Success].iter().enumerate().map(|(i, s)| rule.update(i as u64 + 1, *s)).collect();
+    let trace: Vec<Option<EpisodeEnd>> = [
+        Status::Running,
+        Status::Success,
+        Status::Running,
+        Status::Success,
+        Status::Success,
+    ]
+    .iter()
+    .enumerate()
+    .map(|(i, s)| rule.update(i as u64 + 1, *s))
+    .collect();
     assert_eq!(trace, [None, None, None, None, Some(EpisodeEnd::Success)]);
     let mut rule = EndRule::new(3);
     assert_eq!(rule.update(1, Status::Running), None);
     assert_eq!(rule.update(2, Status::Running), None);
     assert_eq!(rule.update(3, Status::Running), Some(EpisodeEnd::Timeout));
-    assert_eq!(EndRule::new(9).update(1, Status::Failure), Some(EpisodeEnd::Failure));
+    assert_eq!(
+        EndRule::new(9).update(1, Status::Failure),
+        Some(EpisodeEnd::Failure)
+    );
 }
 
 #[test]
@@ -205,8 +330,16 @@ fn the_tree_trait_reads_any_model() {
     let t = parse(PLAN);
     assert_eq!((Tree::size(&t), t.tree_depth()), (7, 3));
     let boxed: Box<BehaviorTree> = Box::new(t.clone());
-    assert_eq!(boxed.string_form(&NodeLibrary::study()).expect("string form"), PLAN);
-    assert_eq!((&t).preorder().len(), 7);
+    assert_eq!(
+        boxed
+            .string_form(&NodeLibrary::study())
+            .expect("string form"),
+        PLAN
+    );
+    fn count<T: Tree>(t: T) -> usize {
+        t.preorder().len()
+    }
+    assert_eq!(count(&t), 7);
 }
 
 #[test]
@@ -226,15 +359,30 @@ params = [ { name = "times", type = { type = "int", lower = 1, upper = 5, defaul
     let lib = NodeLibrary::from_toml_str(toml).expect("TOML loads");
     assert_eq!(lib.get("beep").map(|b| b.params.len()), Some(1));
     let bad = [
-        (toml.replace("lower = 1", "lower = 9"), "lower bound 9 is above upper bound 5"),
+        (
+            toml.replace("lower = 1", "lower = 9"),
+            "lower bound 9 is above upper bound 5",
+        ),
         (toml.replace("Beep", "Be ep"), "breaks BT.CPP's name rules"),
-        (toml.replace("{times}", "{count}"), "does not mention {times}"),
-        (toml.replace("version = 1", "version = 2"), "version 2 is not supported"),
+        (
+            toml.replace("{times}", "{count}"),
+            "does not mention {times}",
+        ),
+        (
+            toml.replace("version = 1", "version = 2"),
+            "version 2 is not supported",
+        ),
     ];
     for (text, needle) in bad {
         let e = NodeLibrary::from_toml_str(&text).expect_err("must be refused");
-        assert!(e.to_string().contains(needle), "{e} should contain {needle}");
+        assert!(
+            e.to_string().contains(needle),
+            "{e} should contain {needle}"
+        );
     }
     let unknown_field = json.replacen("\"cost\"", "\"price\"", 1);
-    assert!(NodeLibrary::from_json_str(&unknown_field).is_err_and(|e| e.to_string().contains("unknown field `price`")));
+    assert!(
+        NodeLibrary::from_json_str(&unknown_field)
+            .is_err_and(|e| e.to_string().contains("unknown field `price`"))
+    );
 }

@@ -5,6 +5,8 @@
 //! N = pre-order index). Every expectation was cross-checked against BehaviorTree.CPP with
 //! `.ci/btcpp_compare.py`.
 
+#![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
+
 use bt_core::prelude::*;
 use bt_core::testing::{LeafCall, ScriptedWorld};
 
@@ -20,7 +22,11 @@ fn library() -> NodeLibrary {
         postconditions: vec![],
         cost: 1.0,
     };
-    NodeLibrary::new(vec![b("c", "C", LeafKind::Condition), b("a", "A", LeafKind::Action)]).expect("valid library")
+    NodeLibrary::new(vec![
+        b("c", "C", LeafKind::Condition),
+        b("a", "A", LeafKind::Action),
+    ])
+    .expect("valid library")
 }
 
 fn status(ch: char) -> Status {
@@ -37,7 +43,8 @@ fn status(ch: char) -> Status {
 #[track_caller]
 fn check(tree: &str, scripts: &[(u32, &str)], expected: &[&str]) {
     let lib = library();
-    let t = import(tree, &lib, Format::StringForm, &Origin::Text("case".into())).expect("case parses");
+    let t =
+        import(tree, &lib, Format::StringForm, &Origin::Text("case".into())).expect("case parses");
     let mut world = ScriptedWorld::new();
     for (id, s) in scripts {
         world = world.script(NodeId(*id), &s.chars().map(status).collect::<Vec<_>>());
@@ -46,7 +53,11 @@ fn check(tree: &str, scripts: &[(u32, &str)], expected: &[&str]) {
     let mut got = Vec::new();
     for _ in expected {
         let before = world.calls.len();
-        let root = exec.tick(&mut world).expect("tick").root.expect("root ticked");
+        let root = exec
+            .tick(&mut world)
+            .expect("tick")
+            .root
+            .expect("root ticked");
         let calls: Vec<String> = world.calls[before..]
             .iter()
             .map(|c| match c {
@@ -61,7 +72,11 @@ fn check(tree: &str, scripts: &[(u32, &str)], expected: &[&str]) {
             Status::Failure => "F",
             Status::Running => "R",
         };
-        got.push(format!("{root}: {}", calls.join(" ")).trim_end().to_string());
+        got.push(
+            format!("{root}: {}", calls.join(" "))
+                .trim_end()
+                .to_string(),
+        );
     }
     assert_eq!(got, expected, "tree {tree}");
 }
@@ -69,9 +84,17 @@ fn check(tree: &str, scripts: &[(u32, &str)], expected: &[&str]) {
 #[test]
 fn reactive_sequence() {
     // Restart at child 0 every tick.
-    check("s( c? a! )", &[(1, "S"), (2, "RRS")], &["R: c1 s2", "R: c1 r2", "S: c1 r2"]);
+    check(
+        "s( c? a! )",
+        &[(1, "S"), (2, "RRS")],
+        &["R: c1 s2", "R: c1 r2", "S: c1 r2"],
+    );
     // A condition that turns false halts the running action.
-    check("s( c? a! )", &[(1, "SF"), (2, "R")], &["R: c1 s2", "F: c1 h2"]);
+    check(
+        "s( c? a! )",
+        &[(1, "SF"), (2, "R")],
+        &["R: c1 s2", "F: c1 h2"],
+    );
     // All children succeed in one tick.
     check("s( c? c? a! )", &[], &["S: c1 c2 s3", "S: c1 c2 s3"]);
     // A failing first child stops the sequence.
@@ -79,60 +102,120 @@ fn reactive_sequence() {
     // A failing action fails the sequence and is started afresh next tick.
     check("s( a! )", &[(1, "RFR")], &["R: s1", "F: r1", "R: s1"]);
     // A later child running halts an earlier running child (pre-emption within the sequence).
-    check("s( f( c? a! ) a! )", &[(2, "F"), (3, "RSR"), (4, "R")], &["R: c2 s3", "R: c2 r3 s4", "R: c2 s3 h4"]);
+    check(
+        "s( f( c? a! ) a! )",
+        &[(2, "F"), (3, "RSR"), (4, "R")],
+        &["R: c2 s3", "R: c2 r3 s4", "R: c2 s3 h4"],
+    );
 }
 
 #[test]
 fn reactive_fallback() {
-    check("f( c? a! )", &[(1, "F"), (2, "RS")], &["R: c1 s2", "S: c1 r2", "S: c1 s2"]);
+    check(
+        "f( c? a! )",
+        &[(1, "F"), (2, "RS")],
+        &["R: c1 s2", "S: c1 r2", "S: c1 s2"],
+    );
     // The condition becomes true: the running action is pre-empted and halted.
-    check("f( c? a! )", &[(1, "FS"), (2, "R")], &["R: c1 s2", "S: c1 h2"]);
+    check(
+        "f( c? a! )",
+        &[(1, "FS"), (2, "R")],
+        &["R: c1 s2", "S: c1 h2"],
+    );
     check("f( c? c? )", &[(1, "F"), (2, "F")], &["F: c1 c2"]);
     check("f( c? a! )", &[(1, "S")], &["S: c1", "S: c1"]);
     // The action fails: the fallback fails.
     check("f( c? a! )", &[(1, "F"), (2, "F")], &["F: c1 s2"]);
     // The study's pattern: goal condition, else the subtree that achieves it.
-    check("f( c? s( c? a! ) )", &[(1, "FFS"), (3, "S"), (4, "R")], &["R: c1 c3 s4", "R: c1 c3 r4", "S: c1 h4"]);
+    check(
+        "f( c? s( c? a! ) )",
+        &[(1, "FFS"), (3, "S"), (4, "R")],
+        &["R: c1 c3 s4", "R: c1 c3 r4", "S: c1 h4"],
+    );
 }
 
 #[test]
 fn sequence_with_memory_resumes() {
     // BT.CPP `Sequence`: does not re-check earlier children while one runs.
-    check("sm( c? a! )", &[(2, "RRSR")], &["R: c1 s2", "R: r2", "S: r2", "R: c1 s2"]);
+    check(
+        "sm( c? a! )",
+        &[(2, "RRSR")],
+        &["R: c1 s2", "R: r2", "S: r2", "R: c1 s2"],
+    );
     // After a failure it restarts from child 0.
-    check("sm( c? a! a! )", &[(2, "S"), (3, "RFR")], &["R: c1 s2 s3", "F: r3", "R: c1 s2 s3"]);
+    check(
+        "sm( c? a! a! )",
+        &[(2, "S"), (3, "RFR")],
+        &["R: c1 s2 s3", "F: r3", "R: c1 s2 s3"],
+    );
     // Halting resets it: after an outer reactive sequence halts it, it starts at child 0.
-    check("s( c? sm( c? a! ) )", &[(1, "SFS"), (4, "R")], &["R: c1 c3 s4", "F: c1 h4", "R: c1 c3 s4"]);
+    check(
+        "s( c? sm( c? a! ) )",
+        &[(1, "SFS"), (4, "R")],
+        &["R: c1 c3 s4", "F: c1 h4", "R: c1 c3 s4"],
+    );
 }
 
 #[test]
 fn sequence_star_keeps_place_after_failure() {
     // BT.CPP `SequenceWithMemory`: a failed child is retried next tick, earlier ones are not.
-    check("ss( c? c? )", &[(1, "S"), (2, "FS")], &["F: c1 c2", "S: c2", "S: c1 c2"]);
+    check(
+        "ss( c? c? )",
+        &[(1, "S"), (2, "FS")],
+        &["F: c1 c2", "S: c2", "S: c1 c2"],
+    );
     // It yields after a child that completed within the tick (BT.CPP wakes it up at once).
     check("ss( c? a! )", &[(2, "R")], &["R: c1 s2", "R: r2"]);
     // Halted, it keeps its place too.
-    check("s( c? ss( a! a! ) )", &[(1, "SSFS"), (3, "S"), (4, "R")], &["R: c1 s3 c1 s4", "F: c1 h4", "R: c1 s4", "R: c1 r4"]);
+    check(
+        "s( c? ss( a! a! ) )",
+        &[(1, "SSFS"), (3, "S"), (4, "R")],
+        &["R: c1 s3 c1 s4", "F: c1 h4", "R: c1 s4", "R: c1 r4"],
+    );
 }
 
 #[test]
 fn fallback_with_memory() {
-    check("fm( c? a! )", &[(1, "FS"), (2, "RS")], &["R: c1 s2", "S: r2", "S: c1"]);
-    check("fm( c? c? )", &[(1, "F"), (2, "F")], &["F: c1 c2", "F: c1 c2"]);
+    check(
+        "fm( c? a! )",
+        &[(1, "FS"), (2, "RS")],
+        &["R: c1 s2", "S: r2", "S: c1"],
+    );
+    check(
+        "fm( c? c? )",
+        &[(1, "F"), (2, "F")],
+        &["F: c1 c2", "F: c1 c2"],
+    );
     check("fm( a! c? )", &[(1, "F"), (2, "S")], &["S: s1 c2"]);
 }
 
 #[test]
 fn parallel_thresholds() {
     // Default (all must succeed, one failure fails).
-    check("p( a! a! )", &[(1, "RS"), (2, "RRS")], &["R: s1 s2", "R: r1 r2", "S: r2"]);
+    check(
+        "p( a! a! )",
+        &[(1, "RS"), (2, "RRS")],
+        &["R: s1 s2", "R: r1 r2", "S: r2"],
+    );
     check("p( a! a! )", &[(1, "R"), (2, "F")], &["F: s1 s2 h1"]);
     // One success is enough: the other child is halted.
-    check("p:1:2( a! a! )", &[(1, "RS"), (2, "R")], &["R: s1 s2", "S: r1 h2"]);
+    check(
+        "p:1:2( a! a! )",
+        &[(1, "RS"), (2, "R")],
+        &["R: s1 s2", "S: r1 h2"],
+    );
     // Two failures needed to fail.
-    check("p:2:2( a! a! a! )", &[(1, "F"), (2, "R"), (3, "F")], &["F: s1 s2 s3 h2"]);
+    check(
+        "p:2:2( a! a! a! )",
+        &[(1, "F"), (2, "R"), (3, "F")],
+        &["F: s1 s2 s3 h2"],
+    );
     // Success impossible: fails before the failure threshold.
-    check("p:2:3( a! a! a! )", &[(1, "F"), (2, "R"), (3, "F")], &["F: s1 s2 s3 h2"]);
+    check(
+        "p:2:3( a! a! a! )",
+        &[(1, "F"), (2, "R"), (3, "F")],
+        &["F: s1 s2 s3 h2"],
+    );
     // Completed children are not ticked again.
     check("p( c? a! )", &[(2, "RRS")], &["R: c1 s2", "R: r2", "S: r2"]);
 }
@@ -147,44 +230,87 @@ fn decorators() {
     // Repeat: one cycle per wake-up, all within one tick for instant children.
     check("repeat:3( c? )", &[], &["S: c1 c1 c1"]);
     check("repeat:3( c? )", &[(1, "SF")], &["F: c1 c1"]);
-    check("repeat:2( a! )", &[(1, "RSRS")], &["R: s1", "R: r1 s1", "S: r1"]);
+    check(
+        "repeat:2( a! )",
+        &[(1, "RSRS")],
+        &["R: s1", "R: r1 s1", "S: r1"],
+    );
     // Retry: up to N attempts.
     check("retry:3( c? )", &[(1, "FFS")], &["S: c1 c1 c1"]);
     check("retry:2( c? )", &[(1, "F")], &["F: c1 c1"]);
-    check("retry:2( a! )", &[(1, "RFRS")], &["R: s1", "R: r1 s1", "S: r1"]);
+    check(
+        "retry:2( a! )",
+        &[(1, "RFRS")],
+        &["R: s1", "R: r1 s1", "S: r1"],
+    );
     // Timeout counts ticks: a child still running after 2 ticks is halted and fails.
-    check("timeout:2( a! )", &[(1, "R")], &["R: s1", "R: r1", "F: h1", "R: s1"]);
+    check(
+        "timeout:2( a! )",
+        &[(1, "R")],
+        &["R: s1", "R: r1", "F: h1", "R: s1"],
+    );
     check("timeout:3( a! )", &[(1, "RS")], &["R: s1", "S: r1"]);
 }
 
 #[test]
 fn halting_inside_decorators_and_nesting() {
     // A pre-empted decorator halts its running child.
-    check("f( c? repeat:5( a! ) )", &[(1, "FS"), (3, "R")], &["R: c1 s3", "S: c1 h3"]);
-    check("f( c? timeout:9( a! ) )", &[(1, "FS"), (3, "R")], &["R: c1 s3", "S: c1 h3"]);
+    check(
+        "f( c? repeat:5( a! ) )",
+        &[(1, "FS"), (3, "R")],
+        &["R: c1 s3", "S: c1 h3"],
+    );
+    check(
+        "f( c? timeout:9( a! ) )",
+        &[(1, "FS"), (3, "R")],
+        &["R: c1 s3", "S: c1 h3"],
+    );
     // A running parallel inside a reactive sequence is halted as a whole.
-    check("s( c? p( a! a! ) )", &[(1, "SF"), (3, "R"), (4, "R")], &["R: c1 s3 s4", "F: c1 h3 h4"]);
+    check(
+        "s( c? p( a! a! ) )",
+        &[(1, "SF"), (3, "R"), (4, "R")],
+        &["R: c1 s3 s4", "F: c1 h3 h4"],
+    );
 }
 
 /// An action whose postcondition already holds succeeds without being started.
 #[test]
 fn actions_check_their_postcondition_first() {
     let lib = NodeLibrary::study();
-    let tree = import(r#"s( grasp "red cube"! )"#, &lib, Format::StringForm, &Origin::Code).expect("parses");
+    let tree = import(
+        r#"s( grasp "red cube"! )"#,
+        &lib,
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .expect("parses");
     let mut world = ScriptedWorld::for_tree(&tree).postcondition(NodeId(1), true);
     let mut exec = Executor::new(&tree, &lib).expect("compiles");
-    assert_eq!(exec.tick(&mut world).expect("tick").root, Some(Status::Success));
-    assert!(world.calls.is_empty(), "grasp must not start: {:?}", world.calls);
+    assert_eq!(
+        exec.tick(&mut world).expect("tick").root,
+        Some(Status::Success)
+    );
+    assert!(
+        world.calls.is_empty(),
+        "grasp must not start: {:?}",
+        world.calls
+    );
 
     // Running, then the postcondition comes to hold: success, and the action is halted.
     let mut world = ScriptedWorld::for_tree(&tree).script(NodeId(1), &[Status::Running]);
     let mut exec = Executor::new(&tree, &lib).expect("compiles");
-    assert_eq!(exec.tick(&mut world).expect("tick").root, Some(Status::Running));
+    assert_eq!(
+        exec.tick(&mut world).expect("tick").root,
+        Some(Status::Running)
+    );
     let mut world = world.postcondition(NodeId(1), true);
     let report = exec.tick(&mut world).expect("tick");
     assert_eq!(report.root, Some(Status::Success));
     assert_eq!(report.halted, vec![1]);
-    assert_eq!(world.calls, vec![LeafCall::Start(NodeId(1)), LeafCall::Halt(NodeId(1))]);
+    assert_eq!(
+        world.calls,
+        vec![LeafCall::Start(NodeId(1)), LeafCall::Halt(NodeId(1))]
+    );
 }
 
 /// Every node's status of this tick is readable; nodes not ticked are `None`.
@@ -192,9 +318,19 @@ fn actions_check_their_postcondition_first() {
 fn statuses_of_the_tick() {
     let lib = library();
     let t = import("f( c? a! c? )", &lib, Format::StringForm, &Origin::Code).expect("parses");
-    let mut world = ScriptedWorld::new().script(NodeId(1), &[Status::Failure]).script(NodeId(2), &[Status::Running]);
+    let mut world = ScriptedWorld::new()
+        .script(NodeId(1), &[Status::Failure])
+        .script(NodeId(2), &[Status::Running]);
     let mut exec = Executor::new(&t, &lib).expect("compiles");
     let r = exec.tick(&mut world).expect("tick");
-    assert_eq!(r.statuses, vec![Some(Status::Running), Some(Status::Failure), Some(Status::Running), None]);
+    assert_eq!(
+        r.statuses,
+        vec![
+            Some(Status::Running),
+            Some(Status::Failure),
+            Some(Status::Running),
+            None
+        ]
+    );
     assert_eq!(r.running_action, Some(2));
 }

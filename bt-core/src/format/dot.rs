@@ -14,7 +14,10 @@ pub fn symbol(kind: &NodeKind) -> String {
             Control::SequenceWithMemory => "->*".into(),
             Control::FallbackWithMemory => "?*".into(),
             Control::SequenceStar => "->**".into(),
-            Control::Parallel { success_threshold, failure_threshold } => format!("=> {success_threshold}/{failure_threshold}"),
+            Control::Parallel {
+                success_threshold,
+                failure_threshold,
+            } => format!("=> {success_threshold}/{failure_threshold}"),
         },
         NodeKind::Decorator(d) => match d {
             Decorator::Inverter => "not".into(),
@@ -57,12 +60,19 @@ pub fn label(n: &Node, library: &NodeLibrary) -> String {
 }
 
 fn dot_escape(s: &str) -> String {
-    s.replace('\\', "\\\\").replace('"', "\\\"").replace('\n', "\\n")
+    s.replace('\\', "\\\\")
+        .replace('"', "\\\"")
+        .replace('\n', "\\n")
 }
 
 /// The tree as DOT; `statuses` (pre-order) colours the borders.
-pub fn to_string(tree: &BehaviorTree, library: &NodeLibrary, statuses: Option<&[Option<Status>]>) -> String {
-    let mut out = String::from("digraph behavior_tree {\n  node [fontname=\"Helvetica\", style=filled];\n");
+pub fn to_string(
+    tree: &BehaviorTree,
+    library: &NodeLibrary,
+    statuses: Option<&[Option<Status>]>,
+) -> String {
+    let mut out =
+        String::from("digraph behavior_tree {\n  node [fontname=\"Helvetica\", style=filled];\n");
     for (i, n) in tree.root().preorder().into_iter().enumerate() {
         let shape = match n.kind() {
             NodeKind::Leaf(l) if l.kind == LeafKind::Condition => "ellipse",

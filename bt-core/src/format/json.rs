@@ -59,7 +59,10 @@ fn from_json(j: NodeJson, path: &str) -> Result<Node, CoreError> {
         _ => {
             return Err(CoreError::Invalid {
                 path: path.to_string(),
-                message: format!("node {} needs exactly one of \"control\", \"decorator\", \"leaf\"", j.id),
+                message: format!(
+                    "node {} needs exactly one of \"control\", \"decorator\", \"leaf\"",
+                    j.id
+                ),
             });
         }
     };
@@ -69,12 +72,21 @@ fn from_json(j: NodeJson, path: &str) -> Result<Node, CoreError> {
         .enumerate()
         .map(|(i, c)| from_json(c, &format!("{path}.children[{i}]")))
         .collect::<Result<_, _>>()?;
-    Ok(Node { id: NodeId(j.id), kind, locked: j.locked, name: j.name, children })
+    Ok(Node {
+        id: NodeId(j.id),
+        kind,
+        locked: j.locked,
+        name: j.name,
+        children,
+    })
 }
 
 /// The tree as pretty JSON.
 pub fn to_string(tree: &BehaviorTree) -> String {
-    let j = TreeJson { version: TREE_VERSION, root: to_json(tree.root()) };
+    let j = TreeJson {
+        version: TREE_VERSION,
+        root: to_json(tree.root()),
+    };
     serde_json::to_string_pretty(&j).unwrap_or_default() + "\n"
 }
 
@@ -84,7 +96,10 @@ pub fn from_str(text: &str, origin: &Origin) -> Result<BehaviorTree, CoreError> 
     if j.version != TREE_VERSION {
         return Err(CoreError::Parse {
             origin: origin.clone(),
-            message: format!("tree version {} is not supported (expected {TREE_VERSION})", j.version),
+            message: format!(
+                "tree version {} is not supported (expected {TREE_VERSION})",
+                j.version
+            ),
         });
     }
     BehaviorTree::with_ids(from_json(j.root, "root")?)
@@ -96,10 +111,19 @@ pub fn from_str_at<T: DeserializeOwned>(text: &str, origin: &Origin) -> Result<T
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
-        let (line, column) = if inner.line() == 0 { line_col(text, text.len()) } else { (inner.line(), inner.column()) };
+        let (line, column) = if inner.line() == 0 {
+            line_col(text, text.len())
+        } else {
+            (inner.line(), inner.column())
+        };
         // serde_json appends its own "at line L column C"; the position is in the fields.
         let text = inner.to_string();
         let message = text.split(" at line ").next().unwrap_or(&text).to_string();
-        CoreError::Syntax { origin: origin.clone(), line, column, message: format!("at {path}: {message}") }
+        CoreError::Syntax {
+            origin: origin.clone(),
+            line,
+            column,
+            message: format!("at {path}: {message}"),
+        }
     })
 }

@@ -39,7 +39,9 @@ impl Format {
             _ => {
                 return Err(CoreError::Parse {
                     origin: Origin::File(path.display().to_string()),
-                    message: format!("unknown extension {ext:?}: use .json, .xml, .bt, .dot or .svg"),
+                    message: format!(
+                        "unknown extension {ext:?}: use .json, .xml, .bt, .dot or .svg"
+                    ),
                 });
             }
         })
@@ -63,13 +65,21 @@ pub fn export(tree: &BehaviorTree, library: &NodeLibrary, format: Format) -> Str
 }
 
 /// Reads a tree in `format` and validates it against `library`.
-pub fn import(text: &str, library: &NodeLibrary, format: Format, origin: &Origin) -> Result<BehaviorTree, CoreError> {
+pub fn import(
+    text: &str,
+    library: &NodeLibrary,
+    format: Format,
+    origin: &Origin,
+) -> Result<BehaviorTree, CoreError> {
     let tree = match format {
         Format::Json => json::from_str(text, origin)?,
         Format::Xml => xml::from_str(text, library, origin)?.tree,
         Format::StringForm => string::from_str(text, library, origin)?,
         Format::Dot | Format::Svg => {
-            return Err(CoreError::Parse { origin: origin.clone(), message: "pictures cannot be imported".into() });
+            return Err(CoreError::Parse {
+                origin: origin.clone(),
+                message: "pictures cannot be imported".into(),
+            });
         }
     };
     crate::validate::validate(&tree, library)?;

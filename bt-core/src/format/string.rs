@@ -23,8 +23,14 @@ pub fn control_token(c: &Control) -> String {
         Control::SequenceWithMemory => "sm(".into(),
         Control::FallbackWithMemory => "fm(".into(),
         Control::SequenceStar => "ss(".into(),
-        Control::Parallel { success_threshold: -1, failure_threshold: 1 } => "p(".into(),
-        Control::Parallel { success_threshold, failure_threshold } => format!("p:{success_threshold}:{failure_threshold}("),
+        Control::Parallel {
+            success_threshold: -1,
+            failure_threshold: 1,
+        } => "p(".into(),
+        Control::Parallel {
+            success_threshold,
+            failure_threshold,
+        } => format!("p:{success_threshold}:{failure_threshold}("),
     }
 }
 
@@ -53,17 +59,27 @@ fn parse_opener(word: &str) -> Option<NodeKind> {
         ("sm", None) => NodeKind::Control(Control::SequenceWithMemory),
         ("fm", None) => NodeKind::Control(Control::FallbackWithMemory),
         ("ss", None) => NodeKind::Control(Control::SequenceStar),
-        ("p", None) => NodeKind::Control(Control::Parallel { success_threshold: -1, failure_threshold: 1 }),
+        ("p", None) => NodeKind::Control(Control::Parallel {
+            success_threshold: -1,
+            failure_threshold: 1,
+        }),
         ("p", Some(a)) => {
             let (s, f) = a.split_once(':')?;
-            NodeKind::Control(Control::Parallel { success_threshold: int(s)?, failure_threshold: int(f)? })
+            NodeKind::Control(Control::Parallel {
+                success_threshold: int(s)?,
+                failure_threshold: int(f)?,
+            })
         }
         ("inverter", None) => NodeKind::Decorator(Decorator::Inverter),
         ("force_success", None) => NodeKind::Decorator(Decorator::ForceSuccess),
         ("force_failure", None) => NodeKind::Decorator(Decorator::ForceFailure),
         ("repeat", Some(n)) => NodeKind::Decorator(Decorator::Repeat { cycles: int(n)? }),
-        ("retry", Some(n)) => NodeKind::Decorator(Decorator::RetryUntilSuccessful { attempts: int(n)? }),
-        ("timeout", Some(n)) => NodeKind::Decorator(Decorator::Timeout { ticks: n.parse().ok()? }),
+        ("retry", Some(n)) => {
+            NodeKind::Decorator(Decorator::RetryUntilSuccessful { attempts: int(n)? })
+        }
+        ("timeout", Some(n)) => NodeKind::Decorator(Decorator::Timeout {
+            ticks: n.parse().ok()?,
+        }),
         _ => return None,
     })
 }
@@ -86,7 +102,14 @@ pub fn leaf_to_string(leaf: &Leaf, library: &NodeLibrary) -> String {
         Some(b) => render(&b.template, &quoted),
         None => leaf.behavior.clone(),
     };
-    format!("{body}{}", if leaf.kind == LeafKind::Condition { '?' } else { '!' })
+    format!(
+        "{body}{}",
+        if leaf.kind == LeafKind::Condition {
+            '?'
+        } else {
+            '!'
+        }
+    )
 }
 
 fn escape(s: &str) -> String {
@@ -104,7 +127,10 @@ fn write_node(n: &Node, library: &NodeLibrary, out: &mut Vec<String>) {
     let opener = match n.kind() {
         NodeKind::Leaf(l) => return out.push(leaf_to_string(l, library)),
         NodeKind::Decorator(Decorator::Inverter)
-            if n.children().len() == 1 && n.children()[0].as_leaf().is_some_and(|l| l.kind == LeafKind::Condition) =>
+            if n.children().len() == 1
+                && n.children()[0]
+                    .as_leaf()
+                    .is_some_and(|l| l.kind == LeafKind::Condition) =>
         {
             if let Some(l) = n.children()[0].as_leaf() {
                 out.push(format!("~{}", leaf_to_string(l, library)));
@@ -131,7 +157,12 @@ struct Parser<'a> {
 impl<'a> Parser<'a> {
     fn err(&self, at: usize, message: String) -> CoreError {
         let (line, column) = line_col(self.text, at);
-        CoreError::Syntax { origin: self.origin.clone(), line, column, message }
+        CoreError::Syntax {
+            origin: self.origin.clone(),
+            line,
+            column,
+            message,
+        }
     }
 
     fn skip_ws(&mut self) {
@@ -154,7 +185,8 @@ impl<'a> Parser<'a> {
         }
         let word = rest.split(char::is_whitespace).next().unwrap_or("");
         if word.ends_with('(') && !word.starts_with('"') {
-            let kind = parse_opener(word).ok_or_else(|| self.err(start, format!("unknown node {word:?}")))?;
+            let kind = parse_opener(word)
+                .ok_or_else(|| self.err(start, format!("unknown node {word:?}")))?;
             self.pos += word.len();
             let mut children = Vec::new();
             loop {
@@ -168,7 +200,13 @@ impl<'a> Parser<'a> {
                 }
                 children.push(self.node(depth + 1)?);
             }
-            let node = Node { id: crate::tree::NodeId(0), kind, locked: false, name: None, children };
+            let node = Node {
+                id: crate::tree::NodeId(0),
+                kind,
+                locked: false,
+                name: None,
+                children,
+            };
             return Ok(node);
         }
         self.leaf(start)
@@ -176,7 +214,11 @@ impl<'a> Parser<'a> {
 
     fn leaf(&mut self, start: usize) -> Result<Node, CoreError> {
         let rest = &self.text[start..];
-        let (negated, body_start) = if rest.starts_with('~') { (true, start + 1) } else { (false, start) };
+        let (negated, body_start) = if rest.starts_with('~') {
+            (true, start + 1)
+        } else {
+            (false, start)
+        };
         let mut in_quotes = false;
         let mut escaped = false;
         let mut end = None;
@@ -192,12 +234,31 @@ impl<'a> Parser<'a> {
                 _ => {}
             }
         }
-        let (end, mark) = end.ok_or_else(|| self.err(start, format!("leaf {:?} does not end with '?' or '!'", clip(rest))))?;
+        let (end, mark) = end.ok_or_else(|| {
+            self.err(
+                start,
+                format!("leaf {:?} does not end with '?' or '!'", clip(rest)),
+            )
+        })?;
         let body = &self.text[body_start..end];
-        let kind = if mark == '?' { LeafKind::Condition } else { LeafKind::Action };
+        let kind = if mark == '?' {
+            LeafKind::Condition
+        } else {
+            LeafKind::Action
+        };
         let leaf = match_leaf(body, kind, self.library).ok_or_else(|| {
-            let what = if kind == LeafKind::Condition { "condition" } else { "action" };
-            self.err(start, format!("no {what} of the node library matches {:?}", clip(&self.text[start..=end])))
+            let what = if kind == LeafKind::Condition {
+                "condition"
+            } else {
+                "action"
+            };
+            self.err(
+                start,
+                format!(
+                    "no {what} of the node library matches {:?}",
+                    clip(&self.text[start..=end])
+                ),
+            )
         })?;
         self.pos = end + 1;
         if negated {
@@ -216,26 +277,34 @@ fn clip(s: &str) -> String {
 
 /// Matches leaf text (without `?`/`!`) against the library's templates of `kind`.
 pub fn match_leaf(body: &str, kind: LeafKind, library: &NodeLibrary) -> Option<Leaf> {
-    library.behaviors.iter().filter(|b| b.kind == kind).find_map(|b| {
-        let mut cursor = body;
-        let mut params = BTreeMap::new();
-        for piece in pieces(&b.template).ok()? {
-            match piece {
-                Piece::Text(t) => {
-                    for word in t.split_whitespace() {
-                        cursor = cursor.trim_start().strip_prefix(word)?;
+    library
+        .behaviors
+        .iter()
+        .filter(|b| b.kind == kind)
+        .find_map(|b| {
+            let mut cursor = body;
+            let mut params = BTreeMap::new();
+            for piece in pieces(&b.template).ok()? {
+                match piece {
+                    Piece::Text(t) => {
+                        for word in t.split_whitespace() {
+                            cursor = cursor.trim_start().strip_prefix(word)?;
+                        }
+                    }
+                    Piece::Param(name) => {
+                        let spec = b.param(name)?;
+                        let (v, rest) = parse_value(cursor.trim_start(), &spec.ty)?;
+                        params.insert(name.to_string(), v);
+                        cursor = rest;
                     }
                 }
-                Piece::Param(name) => {
-                    let spec = b.param(name)?;
-                    let (v, rest) = parse_value(cursor.trim_start(), &spec.ty)?;
-                    params.insert(name.to_string(), v);
-                    cursor = rest;
-                }
             }
-        }
-        cursor.trim().is_empty().then(|| Leaf { behavior: b.name.clone(), kind, params })
-    })
+            cursor.trim().is_empty().then(|| Leaf {
+                behavior: b.name.clone(),
+                kind,
+                params,
+            })
+        })
 }
 
 fn parse_quoted(s: &str) -> Option<(String, &str)> {
@@ -252,7 +321,9 @@ fn parse_quoted(s: &str) -> Option<(String, &str)> {
 }
 
 fn parse_number(s: &str) -> Option<(f64, &str)> {
-    let end = s.find(|c: char| !(c.is_ascii_digit() || "+-.eE".contains(c))).unwrap_or(s.len());
+    let end = s
+        .find(|c: char| !(c.is_ascii_digit() || "+-.eE".contains(c)))
+        .unwrap_or(s.len());
     let x: f64 = s[..end].parse().ok()?;
     Some((x, &s[end..]))
 }
@@ -264,7 +335,11 @@ fn parse_tuple<const N: usize>(s: &str) -> Option<([f64; N], &str)> {
         let (x, r) = parse_number(rest.trim_start())?;
         *slot = x;
         rest = r.trim_start();
-        rest = if i + 1 < N { rest.strip_prefix(',')? } else { rest.strip_prefix(')')? };
+        rest = if i + 1 < N {
+            rest.strip_prefix(',')?
+        } else {
+            rest.strip_prefix(')')?
+        };
     }
     Some((out, rest))
 }
@@ -296,7 +371,9 @@ fn parse_value<'s>(s: &'s str, ty: &ParamType) -> Option<(ParamValue, &'s str)> 
             (ParamValue::Float(v), r)
         }
         ParamType::Int { .. } => {
-            let end = s.find(|c: char| !(c.is_ascii_digit() || c == '-' || c == '+')).unwrap_or(s.len());
+            let end = s
+                .find(|c: char| !(c.is_ascii_digit() || c == '-' || c == '+'))
+                .unwrap_or(s.len());
             (ParamValue::Int(s[..end].parse().ok()?), &s[end..])
         }
         ParamType::Bool { .. } => {
@@ -310,12 +387,30 @@ fn parse_value<'s>(s: &'s str, ty: &ParamType) -> Option<(ParamValue, &'s str)> 
 }
 
 /// Reads a tree in the string form; ids are assigned in pre-order.
-pub fn from_str(text: &str, library: &NodeLibrary, origin: &Origin) -> Result<BehaviorTree, CoreError> {
-    let mut p = Parser { text, pos: 0, library, origin };
+pub fn from_str(
+    text: &str,
+    library: &NodeLibrary,
+    origin: &Origin,
+) -> Result<BehaviorTree, CoreError> {
+    let mut p = Parser {
+        text,
+        pos: 0,
+        library,
+        origin,
+    };
     let root = p.node(0)?;
     p.skip_ws();
     if p.pos < text.len() {
-        return Err(p.err(p.pos, format!("unexpected text after the root node: {:?}", clip(&text[p.pos..]))));
+        return Err(p.err(
+            p.pos,
+            format!(
+                "unexpected text after the root node: {:?}",
+                clip(&text[p.pos..])
+            ),
+        ));
     }
-    BehaviorTree::new(root).map_err(|e| CoreError::Parse { origin: origin.clone(), message: e.to_string() })
+    BehaviorTree::new(root).map_err(|e| CoreError::Parse {
+        origin: origin.clone(),
+        message: e.to_string(),
+    })
 }

@@ -14,7 +14,10 @@ const GAP_Y: f64 = 60.0;
 
 /// Escapes text for XML content and attributes.
 pub fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 struct Placed {
@@ -25,13 +28,26 @@ struct Placed {
     index: usize,
 }
 
-fn layout(n: &Node, lib: &NodeLibrary, depth: usize, x0: f64, index: &mut usize, out: &mut Vec<Placed>) -> (f64, usize) {
+fn layout(
+    n: &Node,
+    lib: &NodeLibrary,
+    depth: usize,
+    x0: f64,
+    index: &mut usize,
+    out: &mut Vec<Placed>,
+) -> (f64, usize) {
     let me = *index;
     *index += 1;
     let text = label(n, lib);
     let w = text.chars().count() as f64 * CHAR_W + 20.0;
     let slot = out.len();
-    out.push(Placed { x: 0.0, y: depth as f64 * GAP_Y + 10.0, w, label: text, index: me });
+    out.push(Placed {
+        x: 0.0,
+        y: depth as f64 * GAP_Y + 10.0,
+        w,
+        label: text,
+        index: me,
+    });
     let mut x = x0;
     let mut centres = Vec::new();
     for c in n.children() {
@@ -40,7 +56,11 @@ fn layout(n: &Node, lib: &NodeLibrary, depth: usize, x0: f64, index: &mut usize,
         centres.push(out[child_slot].x);
         x += width + GAP_X;
     }
-    let children_width = if n.children().is_empty() { 0.0 } else { x - x0 - GAP_X };
+    let children_width = if n.children().is_empty() {
+        0.0
+    } else {
+        x - x0 - GAP_X
+    };
     let width = children_width.max(w);
     let centre = match (centres.first(), centres.last()) {
         (Some(a), Some(b)) => (a + b) / 2.0,
@@ -51,11 +71,21 @@ fn layout(n: &Node, lib: &NodeLibrary, depth: usize, x0: f64, index: &mut usize,
 }
 
 /// The tree as a standalone SVG document; `statuses` (pre-order) colours the borders.
-pub fn to_string(tree: &BehaviorTree, library: &NodeLibrary, statuses: Option<&[Option<Status>]>) -> String {
+pub fn to_string(
+    tree: &BehaviorTree,
+    library: &NodeLibrary,
+    statuses: Option<&[Option<Status>]>,
+) -> String {
     let mut placed = Vec::new();
     let (width, _) = layout(tree.root(), library, 0, 10.0, &mut 0, &mut placed);
     let nodes = tree.root().preorder();
-    let height = nodes.iter().zip(&placed).map(|(_, p)| p.y).fold(0.0, f64::max) + BOX_H + 20.0;
+    let height = nodes
+        .iter()
+        .zip(&placed)
+        .map(|(_, p)| p.y)
+        .fold(0.0, f64::max)
+        + BOX_H
+        + 20.0;
     let mut out = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0}\" height=\"{height:.0}\" viewBox=\"0 0 {:.0} {height:.0}\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"12\">\n",
         width + 20.0,
@@ -79,7 +109,9 @@ pub fn to_string(tree: &BehaviorTree, library: &NodeLibrary, statuses: Option<&[
     }
     edges(tree.root(), &mut 0, &placed, &mut out);
     for (n, p) in nodes.iter().zip(&placed) {
-        let border = statuses.map_or("#555555", |s| status_colour(s.get(p.index).copied().flatten()));
+        let border = statuses.map_or("#555555", |s| {
+            status_colour(s.get(p.index).copied().flatten())
+        });
         let fill = fill_colour(n.kind());
         let (x, y, w) = (p.x - p.w / 2.0, p.y, p.w);
         let shape = match n.kind() {
@@ -90,11 +122,19 @@ pub fn to_string(tree: &BehaviorTree, library: &NodeLibrary, statuses: Option<&[
                 w / 2.0,
                 BOX_H / 2.0
             ),
-            NodeKind::Leaf(_) => format!("<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{BOX_H}\" rx=\"3\""),
-            NodeKind::Control(_) => format!("<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{BOX_H}\""),
-            NodeKind::Decorator(_) => format!("<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{BOX_H}\" rx=\"12\""),
+            NodeKind::Leaf(_) => format!(
+                "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{BOX_H}\" rx=\"3\""
+            ),
+            NodeKind::Control(_) => {
+                format!("<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{BOX_H}\"")
+            }
+            NodeKind::Decorator(_) => format!(
+                "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{BOX_H}\" rx=\"12\""
+            ),
         };
-        out.push_str(&format!("  {shape} fill=\"{fill}\" stroke=\"{border}\" stroke-width=\"2\"/>\n"));
+        out.push_str(&format!(
+            "  {shape} fill=\"{fill}\" stroke=\"{border}\" stroke-width=\"2\"/>\n"
+        ));
         out.push_str(&format!(
             "  <text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>\n",
             p.x,

@@ -163,7 +163,11 @@ impl ParamType {
     /// to `[lower, upper]`; the result is rounded to 9 decimals so that grid values print
     /// cleanly (0.7, not 0.7000000000000001).
     pub fn snap(x: f64, lower: f64, upper: f64, step: f64) -> f64 {
-        let on_grid = if step > 0.0 { lower + ((x - lower) / step).round() * step } else { x };
+        let on_grid = if step > 0.0 {
+            lower + ((x - lower) / step).round() * step
+        } else {
+            x
+        };
         ((on_grid.clamp(lower, upper)) * 1e9).round() / 1e9
     }
 
@@ -253,7 +257,10 @@ pub const STUDY_LIBRARY_JSON: &str = include_str!("study.json");
 impl NodeLibrary {
     /// Builds a library in code and checks it.
     pub fn new(behaviors: Vec<Behavior>) -> Result<Self, CoreError> {
-        let lib = NodeLibrary { version: LIBRARY_VERSION, behaviors };
+        let lib = NodeLibrary {
+            version: LIBRARY_VERSION,
+            behaviors,
+        };
         lib.check(&Origin::Code)?;
         Ok(lib)
     }
@@ -263,7 +270,10 @@ impl NodeLibrary {
         // The shipped file is checked by a unit test, so this cannot fail at run time.
         match Self::from_json_str(STUDY_LIBRARY_JSON) {
             Ok(lib) => lib,
-            Err(_) => NodeLibrary { version: LIBRARY_VERSION, behaviors: Vec::new() },
+            Err(_) => NodeLibrary {
+                version: LIBRARY_VERSION,
+                behaviors: Vec::new(),
+            },
         }
     }
 
@@ -278,16 +288,20 @@ impl NodeLibrary {
     /// Loads a library from TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self, CoreError> {
         let origin = Origin::Text("library TOML".into());
-        let lib: NodeLibrary = toml::from_str(text)
-            .map_err(|e| CoreError::Parse { origin: origin.clone(), message: e.to_string() })?;
+        let lib: NodeLibrary = toml::from_str(text).map_err(|e| CoreError::Parse {
+            origin: origin.clone(),
+            message: e.to_string(),
+        })?;
         lib.check(&origin)?;
         Ok(lib)
     }
 
     /// Loads a library from a `.json` or `.toml` file.
     pub fn from_path(path: &std::path::Path) -> Result<Self, CoreError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| CoreError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| CoreError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
         let res = if path.extension().is_some_and(|e| e == "toml") {
             Self::from_toml_str(&text)
         } else {
@@ -318,7 +332,11 @@ impl NodeLibrary {
             .behaviors
             .iter()
             .filter(|b| b.kind == LeafKind::Action)
-            .filter(|b| b.postconditions.iter().any(|t| t.behavior == condition && !t.negated))
+            .filter(|b| {
+                b.postconditions
+                    .iter()
+                    .any(|t| t.behavior == condition && !t.negated)
+            })
             .collect();
         v.sort_by(|a, b| a.cost.total_cmp(&b.cost));
         v
@@ -326,39 +344,67 @@ impl NodeLibrary {
 
     /// Checks names, model IDs, templates and condition templates for consistency.
     pub fn check(&self, origin: &Origin) -> Result<(), CoreError> {
-        let bad = |what: String| CoreError::Library { origin: origin.clone(), message: what };
+        let bad = |what: String| CoreError::Library {
+            origin: origin.clone(),
+            message: what,
+        };
         if self.version != LIBRARY_VERSION {
-            return Err(bad(format!("version {} is not supported (expected {LIBRARY_VERSION})", self.version)));
+            return Err(bad(format!(
+                "version {} is not supported (expected {LIBRARY_VERSION})",
+                self.version
+            )));
         }
         let mut names = BTreeMap::new();
         let mut ids = BTreeMap::new();
         for b in &self.behaviors {
             if b.name.trim().is_empty() || b.name.contains(['"', '?', '!', '(', ')', '~']) {
-                return Err(bad(format!("behaviour name {:?} is empty or contains one of \" ? ! ( ) ~", b.name)));
+                return Err(bad(format!(
+                    "behaviour name {:?} is empty or contains one of \" ? ! ( ) ~",
+                    b.name
+                )));
             }
             if names.insert(b.name.as_str(), ()).is_some() {
                 return Err(bad(format!("behaviour {:?} is defined twice", b.name)));
             }
             if !crate::format::xml::is_valid_xml_name(&b.model_id) {
-                return Err(bad(format!("model ID {:?} of {:?} breaks BT.CPP's name rules", b.model_id, b.name)));
+                return Err(bad(format!(
+                    "model ID {:?} of {:?} breaks BT.CPP's name rules",
+                    b.model_id, b.name
+                )));
             }
             if ids.insert(b.model_id.as_str(), ()).is_some() {
                 return Err(bad(format!("model ID {:?} is used twice", b.model_id)));
             }
             if !b.cost.is_finite() || b.cost < 0.0 {
-                return Err(bad(format!("cost {} of {:?} is not a finite non-negative number", b.cost, b.name)));
+                return Err(bad(format!(
+                    "cost {} of {:?} is not a finite non-negative number",
+                    b.cost, b.name
+                )));
             }
             let mut pnames = BTreeMap::new();
             for p in &b.params {
-                if !crate::format::xml::is_valid_xml_name(&p.name) || p.name.starts_with('_') || p.name == "name" {
-                    return Err(bad(format!("parameter name {:?} of {:?} is not a valid port name", p.name, b.name)));
+                if !crate::format::xml::is_valid_xml_name(&p.name)
+                    || p.name.starts_with('_')
+                    || p.name == "name"
+                {
+                    return Err(bad(format!(
+                        "parameter name {:?} of {:?} is not a valid port name",
+                        p.name, b.name
+                    )));
                 }
                 if pnames.insert(p.name.as_str(), ()).is_some() {
-                    return Err(bad(format!("parameter {:?} of {:?} is defined twice", p.name, b.name)));
+                    return Err(bad(format!(
+                        "parameter {:?} of {:?} is defined twice",
+                        p.name, b.name
+                    )));
                 }
-                check_param_type(&p.ty).map_err(|m| bad(format!("parameter {:?} of {:?}: {m}", p.name, b.name)))?;
+                check_param_type(&p.ty)
+                    .map_err(|m| bad(format!("parameter {:?} of {:?}: {m}", p.name, b.name)))?;
                 if !b.template.contains(&format!("{{{}}}", p.name)) {
-                    return Err(bad(format!("template {:?} of {:?} does not mention {{{}}}", b.template, b.name, p.name)));
+                    return Err(bad(format!(
+                        "template {:?} of {:?} does not mention {{{}}}",
+                        b.template, b.name, p.name
+                    )));
                 }
             }
             template::check_template(&b.template, b).map_err(bad)?;
@@ -376,9 +422,36 @@ fn check_param_type(ty: &ParamType) -> Result<(), String> {
         None => return Ok(()),
     };
     let extra: Vec<f64> = match ty {
-        ParamType::Vec3 { step, sigma, default, .. } => [*step, *sigma].into_iter().chain(default.iter().copied()).collect(),
-        ParamType::Vec2 { step, sigma, default, .. } => [*step, *sigma].into_iter().chain(default.iter().copied()).collect(),
-        ParamType::Angle { step, sigma, default, .. } | ParamType::Float { step, sigma, default, .. } => {
+        ParamType::Vec3 {
+            step,
+            sigma,
+            default,
+            ..
+        } => [*step, *sigma]
+            .into_iter()
+            .chain(default.iter().copied())
+            .collect(),
+        ParamType::Vec2 {
+            step,
+            sigma,
+            default,
+            ..
+        } => [*step, *sigma]
+            .into_iter()
+            .chain(default.iter().copied())
+            .collect(),
+        ParamType::Angle {
+            step,
+            sigma,
+            default,
+            ..
+        }
+        | ParamType::Float {
+            step,
+            sigma,
+            default,
+            ..
+        } => {
             vec![*step, *sigma, *default]
         }
         _ => Vec::new(),

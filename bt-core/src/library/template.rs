@@ -38,7 +38,10 @@ impl ConditionTemplate {
         ConditionTemplate {
             behavior: behavior.to_string(),
             negated: false,
-            args: params.iter().map(|p| (p.to_string(), Arg::Param(p.to_string()))).collect(),
+            args: params
+                .iter()
+                .map(|p| (p.to_string(), Arg::Param(p.to_string())))
+                .collect(),
         }
     }
 
@@ -52,26 +55,49 @@ impl ConditionTemplate {
             };
             params.insert(name.clone(), v);
         }
-        Some(Leaf { behavior: self.behavior.clone(), kind: LeafKind::Condition, params })
+        Some(Leaf {
+            behavior: self.behavior.clone(),
+            kind: LeafKind::Condition,
+            params,
+        })
     }
 
     pub(crate) fn check(&self, owner: &Behavior, lib: &NodeLibrary) -> Result<(), String> {
         let at = format!("condition template {:?} of {:?}", self.behavior, owner.name);
-        let cond = lib.get(&self.behavior).ok_or_else(|| format!("{at}: no such behaviour"))?;
+        let cond = lib
+            .get(&self.behavior)
+            .ok_or_else(|| format!("{at}: no such behaviour"))?;
         if cond.kind != LeafKind::Condition {
-            return Err(format!("{at}: {:?} is an action, not a condition", cond.name));
+            return Err(format!(
+                "{at}: {:?} is an action, not a condition",
+                cond.name
+            ));
         }
         for p in &cond.params {
-            let arg = self.args.get(&p.name).ok_or_else(|| format!("{at}: argument {:?} is missing", p.name))?;
+            let arg = self
+                .args
+                .get(&p.name)
+                .ok_or_else(|| format!("{at}: argument {:?} is missing", p.name))?;
             match arg {
                 Arg::Param(src) => {
-                    let s = owner.param(src).ok_or_else(|| format!("{at}: {:?} has no parameter {src:?}", owner.name))?;
+                    let s = owner.param(src).ok_or_else(|| {
+                        format!("{at}: {:?} has no parameter {src:?}", owner.name)
+                    })?;
                     if s.ty.name() != p.ty.name() {
-                        return Err(format!("{at}: {src:?} is a {} but {:?} wants a {}", s.ty.name(), p.name, p.ty.name()));
+                        return Err(format!(
+                            "{at}: {src:?} is a {} but {:?} wants a {}",
+                            s.ty.name(),
+                            p.name,
+                            p.ty.name()
+                        ));
                     }
                 }
                 Arg::Value(v) if !p.ty.accepts(v) => {
-                    return Err(format!("{at}: value {v} does not fit {:?} ({})", p.name, p.ty.name()));
+                    return Err(format!(
+                        "{at}: value {v} does not fit {:?} ({})",
+                        p.name,
+                        p.ty.name()
+                    ));
                 }
                 Arg::Value(_) => {}
             }
@@ -99,7 +125,9 @@ pub(crate) fn pieces(template: &str) -> Result<Vec<Piece<'_>>, String> {
     while !rest.is_empty() {
         match rest.find('{') {
             Some(0) => {
-                let end = rest.find('}').ok_or_else(|| format!("template {template:?} has an unclosed '{{'"))?;
+                let end = rest
+                    .find('}')
+                    .ok_or_else(|| format!("template {template:?} has an unclosed '{{'"))?;
                 out.push(Piece::Param(&rest[1..end]));
                 rest = &rest[end + 1..];
             }
@@ -119,16 +147,28 @@ pub(crate) fn pieces(template: &str) -> Result<Vec<Piece<'_>>, String> {
 pub(crate) fn check_template(template: &str, b: &Behavior) -> Result<(), String> {
     let ps = pieces(template)?;
     if template.contains(['?', '!', '~', '"', '(', ')']) {
-        return Err(format!("template {template:?} of {:?} may not contain ? ! ~ \" ( )", b.name));
+        return Err(format!(
+            "template {template:?} of {:?} may not contain ? ! ~ \" ( )",
+            b.name
+        ));
     }
-    if !ps.iter().any(|p| matches!(p, Piece::Text(t) if !t.trim().is_empty())) {
-        return Err(format!("template {template:?} of {:?} needs at least one word", b.name));
+    if !ps
+        .iter()
+        .any(|p| matches!(p, Piece::Text(t) if !t.trim().is_empty()))
+    {
+        return Err(format!(
+            "template {template:?} of {:?} needs at least one word",
+            b.name
+        ));
     }
     for p in &ps {
-        if let Piece::Param(name) = p {
-            if b.param(name).is_none() {
-                return Err(format!("template {template:?} of {:?} names unknown parameter {{{name}}}", b.name));
-            }
+        if let Piece::Param(name) = p
+            && b.param(name).is_none()
+        {
+            return Err(format!(
+                "template {template:?} of {:?} names unknown parameter {{{name}}}",
+                b.name
+            ));
         }
     }
     Ok(())

@@ -39,14 +39,21 @@ impl BehaviorTree {
     }
 
     /// Inserts `subtree` (given fresh ids) as child `index` of `parent`; returns its root id.
-    pub fn insert(&mut self, parent: NodeId, index: usize, subtree: Node) -> Result<NodeId, CoreError> {
+    pub fn insert(
+        &mut self,
+        parent: NodeId,
+        index: usize,
+        subtree: Node,
+    ) -> Result<NodeId, CoreError> {
         self.edit(|t| {
             let mut subtree = subtree;
             t.assign_fresh_ids(&mut subtree);
             let new_id = subtree.id;
             let p = t.node_mut(parent)?;
             if matches!(p.kind, NodeKind::Leaf(_)) {
-                return Err(CoreError::Edit(format!("node {parent} is a leaf and cannot have children")));
+                return Err(CoreError::Edit(format!(
+                    "node {parent} is a leaf and cannot have children"
+                )));
             }
             if index > p.children.len() {
                 return Err(CoreError::Edit(format!(
@@ -63,8 +70,9 @@ impl BehaviorTree {
     pub fn remove(&mut self, id: NodeId) -> Result<Node, CoreError> {
         self.edit(|t| {
             t.refuse_locked(id)?;
-            let (parent, index) =
-                t.parent_of(id).ok_or_else(|| CoreError::Edit(format!("node {id} is the root or does not exist")))?;
+            let (parent, index) = t.parent_of(id).ok_or_else(|| {
+                CoreError::Edit(format!("node {id} is the root or does not exist"))
+            })?;
             Ok(t.node_mut(parent)?.children.remove(index))
         })
     }
@@ -81,18 +89,30 @@ impl BehaviorTree {
     }
 
     /// Moves node `id` to be child `index` of `new_parent` (index counted after removal).
-    pub fn move_subtree(&mut self, id: NodeId, new_parent: NodeId, index: usize) -> Result<(), CoreError> {
+    pub fn move_subtree(
+        &mut self,
+        id: NodeId,
+        new_parent: NodeId,
+        index: usize,
+    ) -> Result<(), CoreError> {
         self.edit(|t| {
-            if t.find(id).is_some_and(|n| n.preorder().iter().any(|d| d.id == new_parent)) {
-                return Err(CoreError::Edit(format!("node {new_parent} lies inside node {id}, which cannot move into itself")));
+            if t.find(id)
+                .is_some_and(|n| n.preorder().iter().any(|d| d.id == new_parent))
+            {
+                return Err(CoreError::Edit(format!(
+                    "node {new_parent} lies inside node {id}, which cannot move into itself"
+                )));
             }
             t.refuse_locked(id)?;
-            let (parent, at) =
-                t.parent_of(id).ok_or_else(|| CoreError::Edit(format!("node {id} is the root or does not exist")))?;
+            let (parent, at) = t.parent_of(id).ok_or_else(|| {
+                CoreError::Edit(format!("node {id} is the root or does not exist"))
+            })?;
             let node = t.node_mut(parent)?.children.remove(at);
             let p = t.node_mut(new_parent)?;
             if matches!(p.kind, NodeKind::Leaf(_)) || index > p.children.len() {
-                return Err(CoreError::Edit(format!("cannot insert at index {index} of node {new_parent}")));
+                return Err(CoreError::Edit(format!(
+                    "cannot insert at index {index} of node {new_parent}"
+                )));
             }
             p.children.insert(index, node);
             Ok(())
@@ -105,10 +125,14 @@ impl BehaviorTree {
             let p = t.node_mut(parent)?;
             let n = p.children.len();
             if i >= n || j >= n {
-                return Err(CoreError::Edit(format!("cannot swap children {i} and {j} of node {parent}: it has {n}")));
+                return Err(CoreError::Edit(format!(
+                    "cannot swap children {i} and {j} of node {parent}: it has {n}"
+                )));
             }
             if p.children[i].subtree_locked() || p.children[j].subtree_locked() {
-                return Err(CoreError::Edit(format!("children {i} and {j} of node {parent} hold a locked node")));
+                return Err(CoreError::Edit(format!(
+                    "children {i} and {j} of node {parent} hold a locked node"
+                )));
             }
             p.children.swap(i, j);
             Ok(())
@@ -116,16 +140,28 @@ impl BehaviorTree {
     }
 
     /// Sets parameter `name` of leaf `id`, checked against the library (type, bounds, finite).
-    pub fn set_param(&mut self, library: &NodeLibrary, id: NodeId, name: &str, value: ParamValue) -> Result<(), CoreError> {
+    pub fn set_param(
+        &mut self,
+        library: &NodeLibrary,
+        id: NodeId,
+        name: &str,
+        value: ParamValue,
+    ) -> Result<(), CoreError> {
         self.edit(|t| {
             t.refuse_locked(id)?;
             match &mut t.node_mut(id)?.kind {
                 NodeKind::Leaf(leaf) => {
-                    let b = library
-                        .get(&leaf.behavior)
-                        .ok_or_else(|| CoreError::Edit(format!("behaviour {:?} is not in the library", leaf.behavior)))?;
+                    let b = library.get(&leaf.behavior).ok_or_else(|| {
+                        CoreError::Edit(format!(
+                            "behaviour {:?} is not in the library",
+                            leaf.behavior
+                        ))
+                    })?;
                     if b.param(name).is_none() {
-                        return Err(CoreError::Edit(format!("{:?} has no parameter {name:?}", leaf.behavior)));
+                        return Err(CoreError::Edit(format!(
+                            "{:?} has no parameter {name:?}",
+                            leaf.behavior
+                        )));
                     }
                     leaf.params.insert(name.to_string(), value);
                 }
@@ -149,11 +185,19 @@ impl BehaviorTree {
 
     /// Ids of the locked nodes in pre-order.
     pub fn locked_nodes(&self) -> Vec<NodeId> {
-        self.root.preorder().into_iter().filter(|n| n.locked).map(|n| n.id).collect()
+        self.root
+            .preorder()
+            .into_iter()
+            .filter(|n| n.locked)
+            .map(|n| n.id)
+            .collect()
     }
 
     /// Runs `f` on a copy and keeps the result only if `f` succeeds and the structure stays valid.
-    fn edit<R>(&mut self, f: impl FnOnce(&mut BehaviorTree) -> Result<R, CoreError>) -> Result<R, CoreError> {
+    fn edit<R>(
+        &mut self,
+        f: impl FnOnce(&mut BehaviorTree) -> Result<R, CoreError>,
+    ) -> Result<R, CoreError> {
         let mut copy = self.clone();
         let r = f(&mut copy)?;
         crate::validate::check_structure(&copy.root).map_err(|e| CoreError::Edit(e.to_string()))?;
@@ -162,7 +206,9 @@ impl BehaviorTree {
     }
 
     fn node_mut(&mut self, id: NodeId) -> Result<&mut Node, CoreError> {
-        let path = self.path_of(id).ok_or_else(|| CoreError::Edit(format!("no node {id} in the tree")))?;
+        let path = self
+            .path_of(id)
+            .ok_or_else(|| CoreError::Edit(format!("no node {id} in the tree")))?;
         let mut n = &mut self.root;
         for i in path {
             n = &mut n.children[i];
@@ -173,7 +219,9 @@ impl BehaviorTree {
     fn refuse_locked(&self, id: NodeId) -> Result<(), CoreError> {
         match self.find(id) {
             None => Err(CoreError::Edit(format!("no node {id} in the tree"))),
-            Some(n) if n.subtree_locked() => Err(CoreError::Edit(format!("node {id} is or holds a locked node"))),
+            Some(n) if n.subtree_locked() => Err(CoreError::Edit(format!(
+                "node {id} is or holds a locked node"
+            ))),
             Some(_) => Ok(()),
         }
     }

@@ -91,20 +91,33 @@ pub struct Leaf {
 
 impl Leaf {
     /// A condition leaf.
-    pub fn condition(behavior: &str, params: impl IntoIterator<Item = (&'static str, ParamValue)>) -> Self {
+    pub fn condition(
+        behavior: &str,
+        params: impl IntoIterator<Item = (&'static str, ParamValue)>,
+    ) -> Self {
         Leaf::new(behavior, LeafKind::Condition, params)
     }
 
     /// An action leaf.
-    pub fn action(behavior: &str, params: impl IntoIterator<Item = (&'static str, ParamValue)>) -> Self {
+    pub fn action(
+        behavior: &str,
+        params: impl IntoIterator<Item = (&'static str, ParamValue)>,
+    ) -> Self {
         Leaf::new(behavior, LeafKind::Action, params)
     }
 
-    fn new(behavior: &str, kind: LeafKind, params: impl IntoIterator<Item = (&'static str, ParamValue)>) -> Self {
+    fn new(
+        behavior: &str,
+        kind: LeafKind,
+        params: impl IntoIterator<Item = (&'static str, ParamValue)>,
+    ) -> Self {
         Leaf {
             behavior: behavior.to_string(),
             kind,
-            params: params.into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+            params: params
+                .into_iter()
+                .map(|(k, v)| (k.to_string(), v))
+                .collect(),
         }
     }
 
@@ -138,7 +151,13 @@ pub struct Node {
 impl Node {
     /// A control node with children (ids are assigned when it joins a tree).
     pub fn control(control: Control, children: Vec<Node>) -> Self {
-        Node { id: NodeId(0), kind: NodeKind::Control(control), locked: false, name: None, children }
+        Node {
+            id: NodeId(0),
+            kind: NodeKind::Control(control),
+            locked: false,
+            name: None,
+            children,
+        }
     }
 
     /// A memoryless sequence.
@@ -153,12 +172,24 @@ impl Node {
 
     /// A decorator over one child.
     pub fn decorator(decorator: Decorator, child: Node) -> Self {
-        Node { id: NodeId(0), kind: NodeKind::Decorator(decorator), locked: false, name: None, children: vec![child] }
+        Node {
+            id: NodeId(0),
+            kind: NodeKind::Decorator(decorator),
+            locked: false,
+            name: None,
+            children: vec![child],
+        }
     }
 
     /// A leaf.
     pub fn leaf(leaf: Leaf) -> Self {
-        Node { id: NodeId(0), kind: NodeKind::Leaf(leaf), locked: false, name: None, children: Vec::new() }
+        Node {
+            id: NodeId(0),
+            kind: NodeKind::Leaf(leaf),
+            locked: false,
+            name: None,
+            children: Vec::new(),
+        }
     }
 
     /// Marks the node locked (the assistant must keep it), builder style.
@@ -235,8 +266,12 @@ impl Node {
     /// Label used in messages and pictures: the control or decorator name or the behaviour.
     pub fn label(&self) -> String {
         match &self.kind {
-            NodeKind::Control(c) => crate::format::string::control_token(c).trim_end_matches('(').to_string(),
-            NodeKind::Decorator(d) => crate::format::string::decorator_token(d).trim_end_matches('(').to_string(),
+            NodeKind::Control(c) => crate::format::string::control_token(c)
+                .trim_end_matches('(')
+                .to_string(),
+            NodeKind::Decorator(d) => crate::format::string::decorator_token(d)
+                .trim_end_matches('(')
+                .to_string(),
             NodeKind::Leaf(l) => l.behavior.clone(),
         }
     }
@@ -247,7 +282,11 @@ impl Node {
             && self.locked == other.locked
             && self.name == other.name
             && self.children.len() == other.children.len()
-            && self.children.iter().zip(&other.children).all(|(a, b)| a.same_structure(b))
+            && self
+                .children
+                .iter()
+                .zip(&other.children)
+                .all(|(a, b)| a.same_structure(b))
     }
 }
 
@@ -264,7 +303,10 @@ impl BehaviorTree {
     pub fn new(mut root: Node) -> Result<Self, crate::CoreError> {
         let mut next = 0;
         renumber(&mut root, &mut next);
-        let tree = BehaviorTree { root, next_id: next };
+        let tree = BehaviorTree {
+            root,
+            next_id: next,
+        };
         crate::validate::check_structure(&tree.root)?;
         Ok(tree)
     }
@@ -305,7 +347,10 @@ impl BehaviorTree {
         let mut root = self.root.clone();
         let mut next = 0;
         renumber(&mut root, &mut next);
-        BehaviorTree { root, next_id: next }
+        BehaviorTree {
+            root,
+            next_id: next,
+        }
     }
 }
 

@@ -79,7 +79,14 @@ pub trait Tree {
         fn d<'a, T: Tree + ?Sized>(t: &'a T, n: T::Handle<'a>) -> usize {
             match t.info(n).kind {
                 NodeKindRef::Leaf(_) => 0,
-                _ => 1 + t.children(n).into_iter().map(|c| d(t, c)).max().unwrap_or(0),
+                _ => {
+                    1 + t
+                        .children(n)
+                        .into_iter()
+                        .map(|c| d(t, c))
+                        .max()
+                        .unwrap_or(0)
+                }
             }
         }
         d(self, self.root())
@@ -108,14 +115,23 @@ pub trait Tree {
                 NodeKindRef::Leaf(l) => NodeKind::Leaf(l.clone()),
             };
             let children = t.children(n).into_iter().map(|c| build(t, c)).collect();
-            Node { id: info.id, kind, locked: info.locked, name: None, children }
+            Node {
+                id: info.id,
+                kind,
+                locked: info.locked,
+                name: None,
+                children,
+            }
         }
         BehaviorTree::with_ids(build(self, self.root()))
     }
 
     /// The study's string form (see [`crate::format::string`]).
     fn string_form(&self, library: &crate::NodeLibrary) -> Result<String, crate::CoreError> {
-        Ok(crate::format::string::to_string(&self.to_behavior_tree()?, library))
+        Ok(crate::format::string::to_string(
+            &self.to_behavior_tree()?,
+            library,
+        ))
     }
 }
 
@@ -136,7 +152,11 @@ impl Tree for BehaviorTree {
             NodeKind::Decorator(d) => NodeKindRef::Decorator(*d),
             NodeKind::Leaf(l) => NodeKindRef::Leaf(l),
         };
-        NodeInfo { id: node.id, kind, locked: node.locked }
+        NodeInfo {
+            id: node.id,
+            kind,
+            locked: node.locked,
+        }
     }
 
     fn size(&self) -> usize {
