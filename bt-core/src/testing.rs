@@ -29,7 +29,9 @@ pub enum LeafCall {
 }
 
 /// A world whose leaves return scripted results: each call of a leaf takes the next entry
-/// of its script, and the last entry repeats. Unscripted leaves succeed. Postcondition
+/// of its script, and the last entry repeats. A leaf is called once per tick, except when a
+/// wake-up re-ticks the tree within one tick (`Repeat`, `RetryUntilSuccessful`,
+/// `SequenceStar`); counting calls keeps the script exact in that case too. Unscripted leaves succeed. Postcondition
 /// checks (an action's id with a condition leaf) answer `false` unless set with
 /// [`ScriptedWorld::postcondition`].
 #[derive(Debug, Clone, Default)]

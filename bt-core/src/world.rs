@@ -29,18 +29,27 @@ pub struct WorldError {
 ///
 /// ```
 /// use bt_core::prelude::*;
-/// /// A counter robot: `count` actions run for three ticks, `done?` is true afterwards.
+/// /// A robot whose every action takes three ticks and whose conditions never hold.
 /// #[derive(Default)]
-/// struct Counter { ticks: u32 }
-/// impl World for Counter {
-///     fn check(&mut self, _: NodeId, _: &Leaf) -> Result<bool, WorldError> { Ok(self.ticks >= 3) }
-///     fn start(&mut self, _: NodeId, _: &Leaf) -> Result<ActionOutcome, WorldError> {
+/// struct Slow { ticks: u32 }
+/// impl World for Slow {
+///     fn check(&mut self, _: NodeId, _: &Leaf) -> Result<bool, WorldError> { Ok(false) }
+///     fn start(&mut self, id: NodeId, a: &Leaf) -> Result<ActionOutcome, WorldError> {
+///         self.ticks = 0;
+///         self.resume(id, a)
+///     }
+///     fn resume(&mut self, _: NodeId, _: &Leaf) -> Result<ActionOutcome, WorldError> {
 ///         self.ticks += 1;
-///         Ok(if self.ticks >= 3 { ActionOutcome::Success } else { ActionOutcome::Running })
+///         Ok(if self.ticks == 3 { ActionOutcome::Success } else { ActionOutcome::Running })
 ///     }
 /// }
-/// # let lib = NodeLibrary::new(vec![]).unwrap();
-/// # let _ = lib;
+/// let lib = NodeLibrary::study();
+/// let tree = import(r#"s( grasp "bowl"! )"#, &lib, Format::StringForm, &Origin::Code)?;
+/// let mut exec = Executor::new(&tree, &lib)?;
+/// let mut robot = Slow::default();
+/// let roots: Vec<_> = (0..3).map(|_| exec.tick(&mut robot).map(|r| r.root)).collect::<Result<_, _>>()?;
+/// assert_eq!(roots, [Some(Status::Running), Some(Status::Running), Some(Status::Success)]);
+/// # Ok::<(), CoreError>(())
 /// ```
 pub trait World {
     /// Evaluates a condition leaf (a tree node, or an action's postcondition, which gets the
