@@ -13,30 +13,11 @@
 use anyhow::Context;
 use bt_core::format::xml::{XmlOptions, to_string as to_xml};
 use bt_core::prelude::*;
-use bt_core::testing::{LeafCall, ScriptedWorld, random_tree};
+use bt_core::testing::{LeafCall, ScriptedWorld, random_tree, scripted_library};
 use rand::{RngExt, SeedableRng};
 use serde_json::json;
 
 const TICKS: usize = 8;
-
-/// Two parameterless behaviours: a condition `C` and an action `A`.
-fn scripted_library() -> anyhow::Result<NodeLibrary> {
-    let leaf = |name: &str, id: &str, kind| Behavior {
-        name: name.into(),
-        model_id: id.into(),
-        kind,
-        description: String::new(),
-        params: vec![],
-        template: name.into(),
-        preconditions: vec![],
-        postconditions: vec![],
-        cost: 1.0,
-    };
-    Ok(NodeLibrary::new(vec![
-        leaf("cond", "C", LeafKind::Condition),
-        leaf("act", "A", LeafKind::Action),
-    ])?)
-}
 
 fn has_timeout(n: &Node) -> bool {
     matches!(n.kind(), NodeKind::Decorator(Decorator::Timeout { .. }))
@@ -55,7 +36,7 @@ fn run() -> anyhow::Result<()> {
         }
     };
     let (count, seed) = (flag("--trees", 60)?, flag("--seed", 7)?);
-    let library = scripted_library()?;
+    let library = scripted_library();
     let mut rng = rand::rngs::SmallRng::seed_from_u64(seed);
     let mut cases = Vec::new();
     while cases.len() < count as usize {

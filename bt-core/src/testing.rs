@@ -15,6 +15,29 @@ use crate::world::{ActionOutcome, World, WorldError};
 use rand::{Rng, RngExt};
 use std::collections::BTreeMap;
 
+/// Two parameterless behaviours for scripted tests: the condition `c` (model ID `C`) and
+/// the action `a` (model ID `A`), neither with pre- or postconditions.
+pub fn scripted_library() -> NodeLibrary {
+    let b = |name: &str, id: &str, kind| crate::library::Behavior {
+        name: name.into(),
+        model_id: id.into(),
+        kind,
+        description: String::new(),
+        params: vec![],
+        template: name.into(),
+        preconditions: vec![],
+        postconditions: vec![],
+        cost: 1.0,
+    };
+    NodeLibrary {
+        version: crate::library::LIBRARY_VERSION,
+        behaviors: vec![
+            b("c", "C", LeafKind::Condition),
+            b("a", "A", LeafKind::Action),
+        ],
+    }
+}
+
 /// What a scripted world saw.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum LeafCall {

@@ -11,22 +11,7 @@ use bt_core::prelude::*;
 use bt_core::testing::{LeafCall, ScriptedWorld};
 
 fn library() -> NodeLibrary {
-    let b = |name: &str, id: &str, kind| Behavior {
-        name: name.into(),
-        model_id: id.into(),
-        kind,
-        description: String::new(),
-        params: vec![],
-        template: name.into(),
-        preconditions: vec![],
-        postconditions: vec![],
-        cost: 1.0,
-    };
-    NodeLibrary::new(vec![
-        b("c", "C", LeafKind::Condition),
-        b("a", "A", LeafKind::Action),
-    ])
-    .expect("valid library")
+    bt_core::testing::scripted_library()
 }
 
 fn status(ch: char) -> Status {
