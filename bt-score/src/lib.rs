@@ -1,7 +1,44 @@
-//! # bt-score (skeleton)
+//! # bt-score
 //!
-//! The study's score: per-tick terms, extrapolation to 200 ticks, true and net score, breakdowns and normalisation.
+//! The BETR-GUI study's score (SCORE.md), term for term: per-tick tree, world and goal
+//! terms streamed from a simulator's observations, the extrapolation to 200 ticks, the score
+//! against the user's goals, the true score against the task's ground truth, the net score
+//! without length and depth, a breakdown by term, and the study's normalisation.
 //!
-//! **Nothing in this crate works yet.** It exists so the workspace has its final shape; the
-//! work is tracked in issue #3 and the design in `shared/design/SCORE.md`. It exports no items on
-//! purpose, so nobody can mistake it for a working implementation.
+//! - [`goal`]: goals and the geometry that decides whether they hold.
+//! - [`weights`]: every weight, with the study's defaults.
+//! - [`scorer`]: [`StudyScorer`], a [`bt_core::score::Scorer`].
+//! - [`normalise`]: `100 x (true - worst) / (best - worst)`.
+//!
+//! It depends on nothing but bt-core: it reads observations, not physics types.
+//!
+//! ```
+//! use bt_core::prelude::*;
+//! use bt_score::{Goal, StudyScorer, Tolerances, Weights};
+//!
+//! let goal = Goal::RobotNear { target: "bowl".into() };
+//! let mut scorer = StudyScorer::new(vec![goal.clone()], vec![goal], Weights::default(), Tolerances::default());
+//! let world = WorldState {
+//!     base: [0.0, 0.0, 0.0],
+//!     objects: vec![ObjectState { name: "bowl".into(), position: [4.0, 0.0, 0.0], yaw: 0.0 }],
+//!     held: None,
+//! };
+//! // A two-node tree that fails on its first tick.
+//! let obs = Observation { tick: 1, tick_limit: 100, root: Status::Failure, size: 2, depth: 1,
+//!     failed_actions: 0, running_action: None, previous_action: None, tcp_travel: 0.0,
+//!     base_travel: 0.0, world: &world, end: Some(EpisodeEnd::Failure) };
+//! scorer.observe(&obs);
+//! let s = scorer.finish_report();
+//! // (-20 - 0.2 - 0.01 - 25 x sqrt(4)) x 200
+//! assert!((s.true_score - (-20.21 - 50.0) * 200.0).abs() < 1e-9);
+//! ```
+
+pub mod goal;
+pub mod normalise;
+pub mod scorer;
+pub mod weights;
+
+pub use goal::{Footprint, Goal, Tolerances, yaw_error};
+pub use normalise::{Normaliser, study_best};
+pub use scorer::{StudyScore, StudyScorer, TERMS};
+pub use weights::Weights;

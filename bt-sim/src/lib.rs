@@ -1,7 +1,38 @@
-//! # bt-sim (skeleton)
+//! # bt-sim
 //!
-//! The simulated world: rapier3d scenes, the robot and its skills, the kinematic planning world, episodes, batch evaluation and scene pictures.
+//! The world every figure of betr is measured on (TASKS.md): the four study tasks in
+//! rigid-body physics (rapier3d, parry3d), the robot and its skills, the kinematic planning
+//! world, episodes with the study's end rules, batch evaluation and scene pictures.
 //!
-//! **Nothing in this crate works yet.** It exists so the workspace has its final shape; the
-//! work is tracked in issue #3 and the design in `shared/design/TASKS.md`. It exports no items on
-//! purpose, so nobody can mistake it for a working implementation.
+//! - [`scene`]: scenes as data (JSON or TOML); the four tasks ship as files.
+//! - [`worlds`]: [`PhysicsWorld`] and [`PlanningWorld`], both [`bt_core::world::World`]s.
+//! - [`episode`]: [`TaskSimulator`], a [`bt_core::simulator::Simulator`], and [`Episode`].
+//! - [`picture`]: top-down SVG of a moment, and key-frame strips.
+//! - [`skills::messages`]: the failure messages, worded as in the study.
+//!
+//! ```
+//! use bt_core::prelude::*;
+//! use bt_sim::TaskSimulator;
+//!
+//! let sim = TaskSimulator::load("cubes_and_bowl")?;
+//! let tree = import(r#"s( grasped "red cube"? )"#, sim.library(), Format::StringForm, &Origin::Code)?;
+//! let mut scorer = sim.scorer(None);
+//! let score = sim.episode(&tree, &mut scorer)?;
+//! assert_eq!(score.end, Some(EpisodeEnd::Failure));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod episode;
+pub mod error;
+pub mod physics;
+pub mod picture;
+pub mod resolve;
+pub mod scene;
+pub mod skills;
+pub mod state;
+pub mod worlds;
+
+pub use episode::{Episode, TaskSimulator};
+pub use error::SimError;
+pub use scene::{ObjectSpec, RobotParams, Scene, Shape};
+pub use worlds::{PhysicsWorld, PlanningWorld};

@@ -1,0 +1,314 @@
+//! Goals the score is measured against, and the geometry that decides whether they hold.
+
+use bt_core::observation::WorldState;
+use serde::{Deserialize, Serialize};
+
+/// A container's footprint, around its position (the centre of its base).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Footprint {
+    /// A rectangle with half widths in x and y, up to `height` above the base.
+    Rect {
+        /// Half widths (x, y), metres.
+        half: [f64; 2],
+        /// Height of the walls, metres.
+        height: f64,
+    },
+    /// A disc of `radius`, up to `height` above the base.
+    Round {
+        /// Radius, metres.
+        radius: f64,
+        /// Height of the walls, metres.
+        height: f64,
+    },
+    /// A flat area: anything above its rectangle is in it, at any height.
+    Area {
+        /// Half widths (x, y), metres.
+        half: [f64; 2],
+    },
+}
+
+impl Footprint {
+    /// Whether point `p` is inside a container whose base centre is `c`.
+    pub fn contains(&self, c: [f64; 3], p: [f64; 3]) -> bool {
+        let (dx, dy, dz) = (p[0] - c[0], p[1] - c[1], p[2] - c[2]);
+        match *self {
+            Footprint::Rect { half, height } => {
+                dx.abs() <= half[0] && dy.abs() <= half[1] && (0.0..=height).contains(&dz)
+            }
+            Footprint::Round { radius, height } => {
+                dx.hypot(dy) <= radius && (0.0..=height).contains(&dz)
+            }
+            Footprint::Area { half } => dx.abs() <= half[0] && dy.abs() <= half[1] && dz >= -0.05,
+        }
+    }
+}
+
+/// One goal condition, with what is needed to measure it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Goal {
+    /// `target` at `relative` + `offset` with `yaw`.
+    AtPos {
+        /// Moved object.
+        target: String,
+        /// Reference object.
+        relative: String,
+        /// Offset from the reference's centre, metres.
+        offset: [f64; 3],
+        /// Yaw, radians.
+        yaw: f64,
+    },
+    /// `target` inside `container`.
+    In {
+        /// Moved object.
+        target: String,
+        /// The container.
+        container: String,
+        /// Its footprint.
+        footprint: Footprint,
+    },
+    /// The base at `target` + `offset` with `yaw`.
+    RobotAt {
+        /// Reference object.
+        target: String,
+        /// Planar offset, metres.
+        offset: [f64; 2],
+        /// Base yaw, radians.
+        yaw: f64,
+    },
+    /// The base near `target`.
+    RobotNear {
+        /// Reference object.
+        target: String,
+    },
+    /// `target` is (or, negated, is not) in the gripper.
+    Grasped {
+        /// The object.
+        target: String,
+        /// True for "not grasped".
+        negated: bool,
+    },
+}
+
+/// Tolerances of conditions and of the score (TASKS.md, SCORE.md).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Tolerances {
+    /// `at pos`: position, metres (0.02).
+    pub pos: f64,
+    /// `at pos`: yaw, radians (0.2).
+    pub angle: f64,
+    /// `robot at`: position, metres (0.1).
+    pub robot_pos: f64,
+    /// `robot at` as a condition: yaw, radians (0.1; the score uses 0.2).
+    pub robot_angle: f64,
+    /// `robot near`: planar distance, metres (0.9).
+    pub near: f64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Tolerances {
+            pos: 0.02,
+            angle: 0.2,
+            robot_pos: 0.1,
+            robot_angle: 0.1,
+            near: 0.9,
+        }
+    }
+}
+
+/// Circular difference of two angles, in [0, pi].
+pub fn yaw_error(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(std::f64::consts::TAU);
+    d.min(std::f64::consts::TAU - d)
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+fn pose(w: &WorldState, name: &str) -> Option<([f64; 3], f64)> {
+    w.object(name).map(|o| (o.position, o.yaw))
+}
+
+impl Goal {
+    /// The objects the goal names.
+    pub fn objects(&self) -> Vec<&str> {
+        match self {
+            Goal::AtPos {
+                target, relative, ..
+            } => vec![target, relative],
+            Goal::In {
+                target, container, ..
+            } => vec![target, container],
+            Goal::RobotAt { target, .. }
+            | Goal::RobotNear { target }
+            | Goal::Grasped { target, .. } => vec![target],
+        }
+    }
+
+    /// Whether the goal holds in `w` (the condition's semantics, TASKS.md). Unknown objects
+    /// never hold.
+    pub fn holds(&self, w: &WorldState, tol: &Tolerances) -> bool {
+        let held = |n: &str| w.held.as_deref() == Some(n);
+        match self {
+            Goal::AtPos {
+                target,
+                relative,
+                offset,
+                yaw,
+            } => {
+                let (Some((pa, ya)), Some((pb, _))) = (pose(w, target), pose(w, relative)) else {
+                    return false;
+                };
+                let goal = [pb[0] + offset[0], pb[1] + offset[1], pb[2] + offset[2]];
+                dist(pa, goal) <= tol.pos && yaw_error(ya, *yaw) <= tol.angle && !held(target)
+            }
+            Goal::In {
+                target,
+                container,
+                footprint,
+            } => {
+                let (Some((pa, _)), Some((pc, _))) = (pose(w, target), pose(w, container)) else {
+                    return false;
+                };
+                footprint.contains(pc, pa) && !held(target)
+            }
+            Goal::RobotAt {
+                target,
+                offset,
+                yaw,
+            } => {
+                let Some((px, _)) = pose(w, target) else {
+                    return false;
+                };
+                let d = (w.base[0] - px[0] - offset[0]).hypot(w.base[1] - px[1] - offset[1]);
+                d <= tol.robot_pos && yaw_error(w.base[2], *yaw) <= tol.robot_angle
+            }
+            Goal::RobotNear { target } => {
+                let Some((px, _)) = pose(w, target) else {
+                    return false;
+                };
+                held(target) || (w.base[0] - px[0]).hypot(w.base[1] - px[1]) <= tol.near
+            }
+            Goal::Grasped { target, negated } => held(target) != *negated,
+        }
+    }
+
+    /// This tick's goal term (SCORE.md): zero or negative.
+    pub fn penalty(&self, w: &WorldState, tol: &Tolerances, weights: &crate::Weights) -> f64 {
+        let held = |n: &str| w.held.as_deref() == Some(n);
+        match self {
+            Goal::AtPos {
+                target,
+                relative,
+                offset,
+                yaw,
+            } => {
+                let (Some((pa, ya)), Some((pb, _))) = (pose(w, target), pose(w, relative)) else {
+                    return 0.0;
+                };
+                let d = dist(
+                    pa,
+                    [pb[0] + offset[0], pb[1] + offset[1], pb[2] + offset[2]],
+                );
+                let e = yaw_error(ya, *yaw);
+                let mut p = 0.0;
+                if d > tol.pos {
+                    p += weights.position * d.sqrt();
+                }
+                if e > tol.angle {
+                    p += weights.angle * e;
+                }
+                p
+            }
+            Goal::In {
+                target,
+                container,
+                footprint,
+            } => {
+                let (Some((pa, _)), Some((pc, _))) = (pose(w, target), pose(w, container)) else {
+                    return 0.0;
+                };
+                if footprint.contains(pc, pa) && !held(target) {
+                    return 0.0;
+                }
+                let d = dist(pa, pc);
+                if d > 0.02 {
+                    weights.position * d.cbrt()
+                } else {
+                    0.0
+                }
+            }
+            Goal::RobotAt {
+                target,
+                offset,
+                yaw,
+            } => {
+                let Some((px, _)) = pose(w, target) else {
+                    return 0.0;
+                };
+                let d = (w.base[0] - px[0] - offset[0]).hypot(w.base[1] - px[1] - offset[1]);
+                let e = yaw_error(w.base[2], *yaw);
+                let mut p = 0.0;
+                if d > tol.robot_pos {
+                    p += weights.position * d.sqrt();
+                }
+                // SCORE.md: the score measures the base yaw with 0.2 rad, the condition with 0.1.
+                if e > 0.2 {
+                    p += weights.angle * e;
+                }
+                p
+            }
+            Goal::RobotNear { target } => {
+                let Some((px, _)) = pose(w, target) else {
+                    return 0.0;
+                };
+                let d = (w.base[0] - px[0]).hypot(w.base[1] - px[1]);
+                if d > tol.near && !held(target) {
+                    weights.position * d.sqrt()
+                } else {
+                    0.0
+                }
+            }
+            Goal::Grasped { target, negated } => {
+                if held(target) != *negated {
+                    0.0
+                } else {
+                    -1.0
+                }
+            }
+        }
+    }
+
+    /// The goal in words, for reports.
+    pub fn describe(&self) -> String {
+        match self {
+            Goal::AtPos {
+                target,
+                relative,
+                offset,
+                yaw,
+            } => {
+                format!(
+                    "{target:?} at pos {relative:?} ({}, {}, {}) {yaw}",
+                    offset[0], offset[1], offset[2]
+                )
+            }
+            Goal::In {
+                target, container, ..
+            } => format!("{target:?} in {container:?}"),
+            Goal::RobotAt {
+                target,
+                offset,
+                yaw,
+            } => format!("robot at {target:?} ({}, {}) {yaw}", offset[0], offset[1]),
+            Goal::RobotNear { target } => format!("robot near {target:?}"),
+            Goal::Grasped { target, negated } => {
+                format!("{}grasped {target:?}", if *negated { "~" } else { "" })
+            }
+        }
+    }
+}

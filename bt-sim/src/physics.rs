@@ -1,0 +1,213 @@
+//! The rigid-body world (rapier3d): floor, static obstacles and containers as fixed
+//! colliders, movable objects as dynamic bodies. Physics is stepped only while some body is
+//! awake; a held object is kinematic and follows the TCP.
+
+use crate::scene::{ObjectSpec, Scene, Shape};
+use crate::state::SimState;
+use rapier3d::prelude::*;
+use std::f32::consts::FRAC_PI_2;
+
+/// Friction of every collider (our choice: enough for stacks to stay put).
+const FRICTION: f32 = 0.8;
+/// Density of movable objects, kg/m^3 (our choice).
+const DENSITY: f32 = 500.0;
+/// Wall thickness of bowls and bins, metres.
+const WALL: f64 = 0.01;
+/// Segments of a bowl's wall.
+const BOWL_SEGMENTS: usize = 16;
+
+/// The physics half of the simulated world (rapier's world is not `Clone`: episodes
+/// rebuild it from the scene, which takes microseconds).
+pub struct Physics {
+    world: PhysicsWorld,
+    bodies: Vec<Option<RigidBodyHandle>>,
+    substeps: u32,
+    time_until_sleep: f32,
+    /// Physics steps run so far (for benchmarks and tests).
+    pub steps: u64,
+}
+
+impl std::fmt::Debug for Physics {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Physics")
+            .field("steps", &self.steps)
+            .finish()
+    }
+}
+
+fn vec3(p: [f64; 3]) -> Vector {
+    Vector::new(p[0] as f32, p[1] as f32, p[2] as f32)
+}
+
+fn upright_cylinder(half_height: f64, radius: f64) -> ColliderBuilder {
+    ColliderBuilder::cylinder(half_height as f32, radius as f32)
+        .rotation(Vector::new(FRAC_PI_2, 0.0, 0.0))
+}
+
+/// Colliders of one object, in the body's frame.
+fn colliders(o: &ObjectSpec) -> Vec<ColliderBuilder> {
+    let h = o.shape.half_extents();
+    match o.shape {
+        Shape::Box { .. } => vec![ColliderBuilder::cuboid(
+            h[0] as f32,
+            h[1] as f32,
+            h[2] as f32,
+        )],
+        Shape::Cylinder { .. } | Shape::Disc { .. } => vec![upright_cylinder(h[2], h[0])],
+        Shape::Sphere { .. } => vec![ColliderBuilder::ball(h[0] as f32)],
+        Shape::Capsule { .. } => vec![ColliderBuilder::capsule_x(
+            (h[0] - h[1]) as f32,
+            h[1] as f32,
+        )],
+        Shape::OpenCylinder { diameter, height } => {
+            let r = diameter / 2.0;
+            let mut v =
+                vec![upright_cylinder(WALL / 2.0, r).translation(vec3([0.0, 0.0, WALL / 2.0]))];
+            let seg = std::f64::consts::TAU * r / BOWL_SEGMENTS as f64;
+            for k in 0..BOWL_SEGMENTS {
+                let a = k as f64 * std::f64::consts::TAU / BOWL_SEGMENTS as f64;
+                let c = ColliderBuilder::cuboid(
+                    (WALL / 2.0) as f32,
+                    (seg / 2.0 + 0.002) as f32,
+                    (height / 2.0) as f32,
+                )
+                .translation(vec3([
+                    (r - WALL / 2.0) * a.cos(),
+                    (r - WALL / 2.0) * a.sin(),
+                    height / 2.0,
+                ]))
+                .rotation(Vector::new(0.0, 0.0, a as f32));
+                v.push(c);
+            }
+            v
+        }
+        Shape::OpenBox { size, height } => {
+            let (hx, hy) = (size[0] / 2.0, size[1] / 2.0);
+            let wall = |x: f64, y: f64, ex: f64, ey: f64| {
+                ColliderBuilder::cuboid(ex as f32, ey as f32, (height / 2.0) as f32)
+                    .translation(vec3([x, y, height / 2.0]))
+            };
+            vec![
+                ColliderBuilder::cuboid(hx as f32, hy as f32, (WALL / 2.0) as f32)
+                    .translation(vec3([0.0, 0.0, WALL / 2.0])),
+                wall(hx - WALL / 2.0, 0.0, WALL / 2.0, hy),
+                wall(-hx + WALL / 2.0, 0.0, WALL / 2.0, hy),
+                wall(0.0, hy - WALL / 2.0, hx, WALL / 2.0),
+                wall(0.0, -hy + WALL / 2.0, hx, WALL / 2.0),
+            ]
+        }
+        Shape::Area { .. } => vec![],
+    }
+}
+
+impl Physics {
+    /// Builds the world of `scene`; movable objects start asleep at their rest poses.
+    pub fn new(scene: &Scene) -> Self {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -9.81);
+        world.integration_parameters.dt =
+            (scene.timing.tick / scene.timing.substeps.max(1) as f64) as f32;
+        let floor = world.bodies.insert(RigidBodyBuilder::fixed());
+        world.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(50.0, 50.0, 0.05)
+                .translation(Vector::new(0.0, 0.0, -0.05))
+                .friction(FRICTION),
+            floor,
+            &mut world.bodies,
+        );
+        let time_until_sleep = scene.timing.time_until_sleep as f32;
+        let mut bodies = Vec::with_capacity(scene.objects.len());
+        for o in &scene.objects {
+            let builder = if o.movable {
+                RigidBodyBuilder::dynamic().sleeping(true).can_sleep(true)
+            } else {
+                RigidBodyBuilder::fixed()
+            };
+            let handle =
+                world
+                    .bodies
+                    .insert(builder.translation(vec3(o.position)).rotation(Vector::new(
+                        0.0,
+                        0.0,
+                        o.yaw as f32,
+                    )));
+            if let Some(b) = world.bodies.get_mut(handle) {
+                b.activation_mut().time_until_sleep = time_until_sleep;
+            }
+            for c in colliders(o) {
+                world.colliders.insert_with_parent(
+                    c.friction(FRICTION).restitution(0.0).density(DENSITY),
+                    handle,
+                    &mut world.bodies,
+                );
+            }
+            bodies.push(o.movable.then_some(handle));
+        }
+        Physics {
+            world,
+            bodies,
+            substeps: scene.timing.substeps.max(1),
+            time_until_sleep,
+            steps: 0,
+        }
+    }
+
+    /// Applies this tick's grasps and releases, steps physics if anything is awake, and
+    /// reads the new poses into `state`.
+    pub fn sync(&mut self, state: &mut SimState) {
+        for (i, handle) in self.bodies.iter().enumerate() {
+            let Some(h) = *handle else { continue };
+            let Some(body) = self.world.bodies.get_mut(h) else {
+                continue;
+            };
+            let o = &state.world.objects[i];
+            let pose = Pose::new(vec3(o.position), Vector::new(0.0, 0.0, o.yaw as f32));
+            if state.held == Some(i) {
+                if body.body_type() != RigidBodyType::KinematicPositionBased {
+                    body.set_body_type(RigidBodyType::KinematicPositionBased, true);
+                }
+                body.set_position(pose, false);
+            } else if state.released.contains(&i) {
+                body.set_body_type(RigidBodyType::Dynamic, true);
+                body.set_position(pose, true);
+                body.set_linvel(Vector::ZERO, true);
+                body.set_angvel(Vector::ZERO, true);
+                body.activation_mut().time_until_sleep = self.time_until_sleep;
+                body.wake_up(true);
+            }
+        }
+        state.released.clear();
+        if !self.awake(state) {
+            return;
+        }
+        for _ in 0..self.substeps {
+            self.world.step();
+            self.steps += 1;
+        }
+        for (i, handle) in self.bodies.iter().enumerate() {
+            let Some(h) = *handle else { continue };
+            if state.held == Some(i) {
+                continue;
+            }
+            if let Some(body) = self.world.bodies.get(h) {
+                let t = body.translation();
+                let [x, y, z, w] = body.rotation().to_array();
+                let yaw = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
+                let o = &mut state.world.objects[i];
+                o.position = [t.x as f64, t.y as f64, t.z as f64];
+                o.yaw = yaw as f64;
+            }
+        }
+    }
+
+    /// Whether a free (not held) movable body is awake. The held object alone does not
+    /// make physics step: it follows the TCP kinematically and does not push others while
+    /// nothing else moves (our simplification; the study's gripper had no friction model).
+    pub fn awake(&self, state: &SimState) -> bool {
+        self.bodies.iter().enumerate().any(|(i, h)| {
+            state.held != Some(i)
+                && h.and_then(|h| self.world.bodies.get(h))
+                    .is_some_and(|b| !b.is_sleeping())
+        })
+    }
+}

@@ -1,0 +1,494 @@
+//! Scenes as data: objects with shapes and poses, the robot, the tick limit, the
+//! ground-truth goals and the score settings. The four study tasks ship as files.
+
+use crate::error::SimError;
+use bt_score::{Footprint, Tolerances, Weights};
+use serde::{Deserialize, Serialize};
+
+/// Version of the scene file format.
+pub const SCENE_VERSION: u32 = 1;
+
+/// The shape of an object. Open containers and areas are placed by the centre of their
+/// base; every other shape by its centre.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Shape {
+    /// A box with edge lengths (x, y, z) in the object's frame.
+    Box {
+        /// Edge lengths, metres.
+        size: [f64; 3],
+    },
+    /// An upright cylinder.
+    Cylinder {
+        /// Diameter, metres.
+        diameter: f64,
+        /// Height, metres.
+        height: f64,
+    },
+    /// A sphere.
+    Sphere {
+        /// Diameter, metres.
+        diameter: f64,
+    },
+    /// A capsule lying along the object's x axis.
+    Capsule {
+        /// Overall length, metres.
+        length: f64,
+        /// Diameter, metres.
+        diameter: f64,
+    },
+    /// A flat disc.
+    Disc {
+        /// Diameter, metres.
+        diameter: f64,
+        /// Thickness, metres.
+        thickness: f64,
+    },
+    /// An open cylinder (a bowl): a floor and a wall.
+    OpenCylinder {
+        /// Outer diameter, metres.
+        diameter: f64,
+        /// Wall height, metres.
+        height: f64,
+    },
+    /// An open box (a bin): a floor and four walls.
+    OpenBox {
+        /// Outer size (x, y), metres.
+        size: [f64; 2],
+        /// Wall height, metres.
+        height: f64,
+    },
+    /// A flat area marked on the floor (no collider).
+    Area {
+        /// Size (x, y), metres.
+        size: [f64; 2],
+    },
+}
+
+impl Shape {
+    /// Half extents of the axis-aligned box around the shape, in its own frame.
+    pub fn half_extents(&self) -> [f64; 3] {
+        match *self {
+            Shape::Box { size } => [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0],
+            Shape::Cylinder { diameter, height } => [diameter / 2.0, diameter / 2.0, height / 2.0],
+            Shape::Sphere { diameter } => [diameter / 2.0; 3],
+            Shape::Capsule { length, diameter } => [length / 2.0, diameter / 2.0, diameter / 2.0],
+            Shape::Disc {
+                diameter,
+                thickness,
+            } => [diameter / 2.0, diameter / 2.0, thickness / 2.0],
+            Shape::OpenCylinder { diameter, height } => {
+                [diameter / 2.0, diameter / 2.0, height / 2.0]
+            }
+            Shape::OpenBox { size, height } => [size[0] / 2.0, size[1] / 2.0, height / 2.0],
+            Shape::Area { size } => [size[0] / 2.0, size[1] / 2.0, 0.0],
+        }
+    }
+
+    /// Whether the position names the base (open containers, areas) rather than the centre.
+    pub fn placed_by_base(&self) -> bool {
+        matches!(
+            self,
+            Shape::OpenCylinder { .. } | Shape::OpenBox { .. } | Shape::Area { .. }
+        )
+    }
+
+    /// Every size must be a positive finite number.
+    fn sizes(&self) -> Vec<f64> {
+        match *self {
+            Shape::Box { size } => size.to_vec(),
+            Shape::Cylinder { diameter, height } | Shape::OpenCylinder { diameter, height } => {
+                vec![diameter, height]
+            }
+            Shape::Sphere { diameter } => vec![diameter],
+            Shape::Capsule { length, diameter } => vec![length, diameter],
+            Shape::Disc {
+                diameter,
+                thickness,
+            } => vec![diameter, thickness],
+            Shape::OpenBox { size, height } => vec![size[0], size[1], height],
+            Shape::Area { size } => size.to_vec(),
+        }
+    }
+}
+
+/// One object of a scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSpec {
+    /// Name used in leaves, e.g. `red cube`.
+    pub name: String,
+    /// Shape and size.
+    pub shape: Shape,
+    /// Position (centre, or base centre for open containers and areas), metres.
+    pub position: [f64; 3],
+    /// Yaw, radians.
+    #[serde(default)]
+    pub yaw: f64,
+    /// Can be grasped and moved (a dynamic body).
+    #[serde(default)]
+    pub movable: bool,
+    /// Objects can be put in it.
+    #[serde(default)]
+    pub container: bool,
+    /// The base cannot drive through it.
+    #[serde(default)]
+    pub obstacle: bool,
+    /// Colour for pictures (any SVG colour).
+    #[serde(default = "default_colour")]
+    pub colour: String,
+}
+
+fn default_colour() -> String {
+    "#999999".into()
+}
+
+impl ObjectSpec {
+    /// The footprint used by `in` conditions, if this is a container.
+    pub fn footprint(&self) -> Option<Footprint> {
+        if !self.container {
+            return None;
+        }
+        let h = self.shape.half_extents();
+        Some(match self.shape {
+            Shape::OpenCylinder { diameter, height } | Shape::Cylinder { diameter, height } => {
+                Footprint::Round {
+                    radius: diameter / 2.0,
+                    height,
+                }
+            }
+            Shape::Area { .. } => Footprint::Area { half: [h[0], h[1]] },
+            _ => Footprint::Rect {
+                half: [h[0], h[1]],
+                height: 2.0 * h[2],
+            },
+        })
+    }
+
+    /// Height of the object's lowest point above its position (negative: below the centre).
+    pub fn bottom_offset(&self) -> f64 {
+        if self.shape.placed_by_base() {
+            0.0
+        } else {
+            -self.shape.half_extents()[2]
+        }
+    }
+
+    /// Height of the object's top above its position.
+    pub fn top_offset(&self) -> f64 {
+        let h = self.shape.half_extents()[2];
+        if self.shape.placed_by_base() {
+            2.0 * h
+        } else {
+            h
+        }
+    }
+}
+
+/// The robot: footprint, speeds, reach and skill budgets (TASKS.md).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RobotParams {
+    /// Base footprint (x, y, z), metres.
+    pub footprint: [f64; 3],
+    /// Base speed, m/s.
+    pub base_speed: f64,
+    /// Base turn rate, rad/s.
+    pub turn_speed: f64,
+    /// TCP speed, m/s.
+    pub tcp_speed: f64,
+    /// Arm reach from the shoulder, metres.
+    pub reach: f64,
+    /// Minimum horizontal distance from the shoulder, metres.
+    pub min_reach: f64,
+    /// Shoulder height above the floor, metres.
+    pub shoulder_height: f64,
+    /// Tucked TCP position in the base frame, metres.
+    pub tuck: [f64; 3],
+    /// Approach height above grasp and release points, metres.
+    pub approach_height: f64,
+    /// Gap between a released object and its goal pose, metres.
+    pub release_gap: f64,
+    /// Tick budgets of grasp, place, place in and move to.
+    pub budgets: Budgets,
+}
+
+/// Tick budgets of the actions.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Budgets {
+    /// grasp! (20).
+    pub grasp: u32,
+    /// place! (20).
+    pub place: u32,
+    /// place in! (20).
+    pub place_in: u32,
+    /// move to! (30).
+    pub move_to: u32,
+}
+
+impl Default for Budgets {
+    fn default() -> Self {
+        Budgets {
+            grasp: 20,
+            place: 20,
+            place_in: 20,
+            move_to: 30,
+        }
+    }
+}
+
+impl Default for RobotParams {
+    fn default() -> Self {
+        RobotParams {
+            footprint: [0.6, 0.5, 0.3],
+            base_speed: 1.0,
+            turn_speed: 3.0,
+            tcp_speed: 0.6,
+            reach: 0.95,
+            min_reach: 0.15,
+            shoulder_height: 0.35,
+            tuck: [0.5, 0.0, 0.3],
+            approach_height: 0.15,
+            release_gap: 0.01,
+            budgets: Budgets::default(),
+        }
+    }
+}
+
+/// Time and physics stepping.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Timing {
+    /// Seconds per tick (0.2).
+    pub tick: f64,
+    /// Physics steps per tick (10, i.e. 50 Hz).
+    pub substeps: u32,
+    /// Seconds a body must rest before it sleeps and physics stops stepping (0.4).
+    pub time_until_sleep: f64,
+}
+
+impl Default for Timing {
+    fn default() -> Self {
+        Timing {
+            tick: 0.2,
+            substeps: 10,
+            time_until_sleep: 0.4,
+        }
+    }
+}
+
+/// Score settings of a task.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ScoreSettings {
+    /// Weights (SCORE.md defaults).
+    pub weights: Weights,
+    /// Tolerances the score measures goals with.
+    pub tolerances: Tolerances,
+}
+
+/// A scene: the world a task runs in.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// File format version.
+    pub version: u32,
+    /// Task name.
+    pub name: String,
+    /// The task in plain words (for goal translators).
+    #[serde(default)]
+    pub description: String,
+    /// In which frame a person's relative words are meant.
+    #[serde(default)]
+    pub relative_words: String,
+    /// Goal as a person would type it.
+    #[serde(default)]
+    pub goal_text: String,
+    /// Tick limit of an episode.
+    pub tick_limit: u64,
+    /// Base start pose (x, y, yaw).
+    pub base_start: [f64; 3],
+    /// The robot.
+    #[serde(default)]
+    pub robot: RobotParams,
+    /// Time and physics stepping.
+    #[serde(default)]
+    pub timing: Timing,
+    /// Condition tolerances (TASKS.md leaf table).
+    #[serde(default)]
+    pub conditions: Tolerances,
+    /// Score settings.
+    #[serde(default)]
+    pub score: ScoreSettings,
+    /// The objects.
+    pub objects: Vec<ObjectSpec>,
+    /// Ground-truth goals, in the study's string form, in no required order.
+    pub goals: Vec<String>,
+}
+
+const TASKS: [(&str, &str); 4] = [
+    ("demo", include_str!("../tasks/demo.json")),
+    (
+        "cubes_and_bowl",
+        include_str!("../tasks/cubes_and_bowl.json"),
+    ),
+    ("tableware", include_str!("../tasks/tableware.json")),
+    ("trashpicking", include_str!("../tasks/trashpicking.json")),
+];
+
+/// Names of the shipped tasks.
+pub fn task_names() -> Vec<&'static str> {
+    TASKS.iter().map(|(n, _)| *n).collect()
+}
+
+impl Scene {
+    /// A shipped task by name.
+    pub fn task(name: &str) -> Result<Scene, SimError> {
+        let (_, text) = TASKS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| SimError::UnknownTask(name.into()))?;
+        Scene::from_json_str(text, &format!("task {name}"))
+    }
+
+    /// A task by name, or a scene file (`.json` or `.toml`).
+    pub fn load(name_or_path: &str) -> Result<Scene, SimError> {
+        if TASKS.iter().any(|(n, _)| *n == name_or_path) {
+            return Scene::task(name_or_path);
+        }
+        let text = std::fs::read_to_string(name_or_path).map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound => SimError::UnknownTask(name_or_path.into()),
+            _ => SimError::Load {
+                origin: name_or_path.into(),
+                message: e.to_string(),
+            },
+        })?;
+        if name_or_path.ends_with(".toml") {
+            let scene: Scene = toml::from_str(&text).map_err(|e| SimError::Load {
+                origin: name_or_path.into(),
+                message: e.to_string(),
+            })?;
+            scene.check()?;
+            Ok(scene)
+        } else {
+            Scene::from_json_str(&text, name_or_path)
+        }
+    }
+
+    /// Parses and checks a scene from JSON.
+    pub fn from_json_str(text: &str, origin: &str) -> Result<Scene, SimError> {
+        let scene: Scene =
+            bt_core::format::json::from_str_at(text, &bt_core::Origin::Text(origin.into()))?;
+        scene.check()?;
+        Ok(scene)
+    }
+
+    /// The scene as pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The object called `name`.
+    pub fn object(&self, name: &str) -> Option<&ObjectSpec> {
+        self.objects.iter().find(|o| o.name == name)
+    }
+
+    fn bad(&self, message: String) -> SimError {
+        SimError::Scene {
+            scene: self.name.clone(),
+            message,
+        }
+    }
+
+    /// Checks sizes, names, numbers, overlaps at start and the goals.
+    pub fn check(&self) -> Result<(), SimError> {
+        if self.version != SCENE_VERSION {
+            return Err(self.bad(format!(
+                "version {} is not supported (expected {SCENE_VERSION})",
+                self.version
+            )));
+        }
+        if self.tick_limit == 0 {
+            return Err(self.bad("tick_limit must be at least 1".into()));
+        }
+        let finite = |what: &str, xs: &[f64]| -> Result<(), SimError> {
+            match xs.iter().find(|x| !x.is_finite()) {
+                Some(x) => Err(self.bad(format!("{what}: {x} is not a finite number"))),
+                None => Ok(()),
+            }
+        };
+        finite("base_start", &self.base_start)?;
+        for (i, o) in self.objects.iter().enumerate() {
+            if o.name.trim().is_empty() || o.name.contains('"') {
+                return Err(self.bad(format!("object {i} has an empty name or one with a '\"'")));
+            }
+            if self.objects[..i].iter().any(|p| p.name == o.name) {
+                return Err(self.bad(format!("object {:?} is defined twice", o.name)));
+            }
+            finite(&format!("object {:?} position", o.name), &o.position)?;
+            finite(&format!("object {:?} yaw", o.name), &[o.yaw])?;
+            if let Some(s) = o
+                .shape
+                .sizes()
+                .into_iter()
+                .find(|s| !s.is_finite() || *s <= 0.0)
+            {
+                return Err(self.bad(format!(
+                    "object {:?} has size {s}; sizes must be positive",
+                    o.name
+                )));
+            }
+            if o.container
+                && !matches!(
+                    o.shape,
+                    Shape::OpenCylinder { .. } | Shape::OpenBox { .. } | Shape::Area { .. }
+                )
+            {
+                return Err(self.bad(format!(
+                    "object {:?} is marked container but its shape cannot hold anything",
+                    o.name
+                )));
+            }
+            if o.movable && (o.container || o.obstacle || o.shape.placed_by_base()) {
+                return Err(self.bad(format!(
+                    "object {:?} cannot be movable and a container, obstacle or area",
+                    o.name
+                )));
+            }
+        }
+        // Movable objects may not start inside one another (resting contact is fine).
+        let movable: Vec<&ObjectSpec> = self.objects.iter().filter(|o| o.movable).collect();
+        for (i, a) in movable.iter().enumerate() {
+            for b in &movable[i + 1..] {
+                if boxes_overlap(a, b, 0.002) {
+                    return Err(self.bad(format!(
+                        "objects {:?} and {:?} overlap at the start",
+                        a.name, b.name
+                    )));
+                }
+            }
+        }
+        let lib = bt_core::NodeLibrary::study();
+        for g in &self.goals {
+            let tree = bt_core::format::import(
+                g,
+                &lib,
+                bt_core::format::Format::StringForm,
+                &bt_core::Origin::Text(format!("goal of {}", self.name)),
+            )?;
+            for n in tree.root().preorder() {
+                if let Some(leaf) = n.as_leaf() {
+                    crate::resolve::check_leaf(self, n.id(), leaf)?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether the axis-aligned boxes around two objects overlap by more than `slack`.
+fn boxes_overlap(a: &ObjectSpec, b: &ObjectSpec, slack: f64) -> bool {
+    let (ha, hb) = (a.shape.half_extents(), b.shape.half_extents());
+    (0..3).all(|k| (a.position[k] - b.position[k]).abs() < ha[k] + hb[k] - slack)
+}

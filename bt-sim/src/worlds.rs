@@ -1,0 +1,155 @@
+//! The two leaf-execution worlds: the physics world (skills take ticks, objects fall) and
+//! the kinematic planning world (skills complete at once when feasible).
+
+use crate::physics::Physics;
+use crate::resolve::goal_of;
+use crate::scene::Scene;
+use crate::skills::{Progress, Skill};
+use crate::state::{Geometry, SimState};
+use bt_core::prelude::*;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+fn check(scene: &Scene, state: &SimState, id: NodeId, leaf: &Leaf) -> Result<bool, WorldError> {
+    let goal = goal_of(scene, leaf, false).ok_or_else(|| WorldError {
+        message: format!(
+            "node {id}: {:?} is not a condition of this world",
+            leaf.behavior
+        ),
+    })?;
+    if let Some(missing) = goal
+        .objects()
+        .into_iter()
+        .find(|o| state.index(o).is_none())
+    {
+        return Err(WorldError {
+            message: format!(
+                "node {id}: {missing:?} is not an object of scene {:?}",
+                scene.name
+            ),
+        });
+    }
+    Ok(goal.holds(&state.world, &scene.conditions))
+}
+
+fn outcome(p: Progress) -> ActionOutcome {
+    match p {
+        Progress::Running => ActionOutcome::Running,
+        Progress::Done => ActionOutcome::Success,
+        Progress::Failed(m) => ActionOutcome::Failure(m),
+    }
+}
+
+/// The simulated world in rigid-body physics.
+#[derive(Debug)]
+pub struct PhysicsWorld {
+    pub(crate) scene: Arc<Scene>,
+    pub(crate) geometry: Arc<Geometry>,
+    /// Robot and objects.
+    pub state: SimState,
+    pub(crate) physics: Physics,
+    running: BTreeMap<NodeId, Skill>,
+}
+
+impl PhysicsWorld {
+    /// The start of `scene`.
+    pub fn new(scene: Arc<Scene>) -> Self {
+        let geometry = Arc::new(Geometry::new(&scene));
+        Self::with_geometry(scene, geometry)
+    }
+
+    pub(crate) fn with_geometry(scene: Arc<Scene>, geometry: Arc<Geometry>) -> Self {
+        PhysicsWorld {
+            state: SimState::new(&scene),
+            physics: Physics::new(&scene),
+            geometry,
+            scene,
+            running: BTreeMap::new(),
+        }
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Ends a tick: applies grasps and releases to physics, steps it while needed, and
+    /// returns this tick's (TCP travel, base travel), resetting them.
+    pub fn end_tick(&mut self) -> (f64, f64) {
+        self.physics.sync(&mut self.state);
+        let travel = (self.state.tcp_travel, self.state.base_travel);
+        self.state.tcp_travel = 0.0;
+        self.state.base_travel = 0.0;
+        travel
+    }
+
+    /// Physics steps run so far.
+    pub fn physics_steps(&self) -> u64 {
+        self.physics.steps
+    }
+}
+
+impl World for PhysicsWorld {
+    fn check(&mut self, id: NodeId, condition: &Leaf) -> Result<bool, WorldError> {
+        check(&self.scene, &self.state, id, condition)
+    }
+
+    fn start(&mut self, id: NodeId, action: &Leaf) -> Result<ActionOutcome, WorldError> {
+        match Skill::plan(action, &self.state, &self.geometry) {
+            Ok(skill) => {
+                self.running.insert(id, skill);
+                self.resume(id, action)
+            }
+            Err(message) => Ok(ActionOutcome::Failure(message)),
+        }
+    }
+
+    fn resume(&mut self, id: NodeId, action: &Leaf) -> Result<ActionOutcome, WorldError> {
+        let Some(skill) = self.running.get_mut(&id) else {
+            return self.start(id, action);
+        };
+        let p = skill.tick(&mut self.state, &self.geometry, self.scene.timing.tick);
+        if p != Progress::Running {
+            self.running.remove(&id);
+        }
+        Ok(outcome(p))
+    }
+
+    fn halt(&mut self, id: NodeId, _: &Leaf) {
+        self.running.remove(&id);
+    }
+}
+
+/// The kinematic planning world: skills complete at once when feasible and fail with the
+/// same messages as in physics otherwise (reach, blocked object, held object, base path).
+#[derive(Debug, Clone)]
+pub struct PlanningWorld {
+    scene: Arc<Scene>,
+    geometry: Arc<Geometry>,
+    /// Robot and objects.
+    pub state: SimState,
+}
+
+impl PlanningWorld {
+    /// The start of `scene`.
+    pub fn new(scene: Arc<Scene>) -> Self {
+        PlanningWorld {
+            state: SimState::new(&scene),
+            geometry: Arc::new(Geometry::new(&scene)),
+            scene,
+        }
+    }
+}
+
+impl World for PlanningWorld {
+    fn check(&mut self, id: NodeId, condition: &Leaf) -> Result<bool, WorldError> {
+        check(&self.scene, &self.state, id, condition)
+    }
+
+    fn start(&mut self, _: NodeId, action: &Leaf) -> Result<ActionOutcome, WorldError> {
+        Ok(match Skill::plan(action, &self.state, &self.geometry) {
+            Ok(mut skill) => outcome(skill.complete(&mut self.state, &self.geometry)),
+            Err(message) => ActionOutcome::Failure(message),
+        })
+    }
+}

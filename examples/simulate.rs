@@ -1,0 +1,156 @@
+//! Runs one episode of a tree in a task's physics world and reports the study's scores.
+//!
+//! `cargo run --release --example simulate -- --task NAME|SCENE_FILE --tree FILE [--json]
+//! [--svg OUT.svg] [--trace]`
+
+#![allow(
+    clippy::print_stdout,
+    clippy::print_stderr,
+    reason = "a command-line example reports on the terminal"
+)]
+
+use anyhow::{Context, bail};
+use bt_core::prelude::*;
+use bt_examples::read_tree;
+use bt_sim::TaskSimulator;
+use bt_sim::picture::strip_svg;
+use serde_json::json;
+use std::path::PathBuf;
+
+struct Args {
+    task: String,
+    tree: PathBuf,
+    json: bool,
+    svg: Option<PathBuf>,
+    trace: bool,
+}
+
+fn args() -> anyhow::Result<Args> {
+    let mut it = std::env::args().skip(1);
+    let (mut task, mut tree, mut json, mut svg, mut trace) = (None, None, false, None, false);
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--task" => task = Some(it.next().context("--task needs a name or file")?),
+            "--tree" => tree = Some(PathBuf::from(it.next().context("--tree needs a file")?)),
+            "--json" => json = true,
+            "--svg" => svg = Some(PathBuf::from(it.next().context("--svg needs a file")?)),
+            "--trace" => trace = true,
+            other => bail!(
+                "unknown argument {other:?}; usage: simulate --task NAME|FILE --tree FILE [--json] [--svg OUT] [--trace]"
+            ),
+        }
+    }
+    Ok(Args {
+        task: task.context("--task is required")?,
+        tree: tree.context("--tree is required")?,
+        json,
+        svg,
+        trace,
+    })
+}
+
+fn run() -> anyhow::Result<()> {
+    let a = args()?;
+    let sim = TaskSimulator::load(&a.task)?;
+    let tree = read_tree(&a.tree, sim.library())?;
+    let mut scorer = sim.scorer(None);
+    let mut session = sim.session(&tree)?;
+    let mut frames = vec![("start".to_string(), session.world().state.clone())];
+    let mut last_held = None;
+    while session.end().is_none() {
+        session.tick()?;
+        scorer.observe(&session.observation());
+        let state = &session.world().state;
+        if a.trace {
+            let r = session.report();
+            let running = r.running_action.and_then(|i| {
+                tree.root()
+                    .preorder()
+                    .get(i)
+                    .and_then(|n| n.as_leaf())
+                    .map(|l| l.behavior.clone())
+            });
+            let failures: Vec<&str> = r.failures.iter().map(|f| f.message.as_str()).collect();
+            let b = state.world.base;
+            eprintln!(
+                "tick {:3} root {:7} running {:10} base ({:5.2}, {:5.2}, {:5.2}) held {:12} {}",
+                r.tick,
+                r.root.map_or("-".into(), |s| s.to_string()),
+                running.unwrap_or_default(),
+                b[0],
+                b[1],
+                b[2],
+                state.world.held.clone().unwrap_or_default(),
+                failures.join("; ")
+            );
+        }
+        // Key frames: every grasp and release, and the end.
+        if state.world.held != last_held {
+            last_held = state.world.held.clone();
+            frames.push((format!("tick {}", session.ticks()), state.clone()));
+        }
+    }
+    frames.push((
+        format!("end, tick {}", session.ticks()),
+        session.world().state.clone(),
+    ));
+    let report = scorer.finish_report();
+    let normalised = sim
+        .normaliser()
+        .and_then(|n| n.normalise(report.true_score));
+    let reached = report.true_goals.iter().filter(|g| g.holds).count();
+    if let Some(path) = &a.svg {
+        std::fs::write(path, strip_svg(sim.scene(), &frames, &sim.true_goals()))?;
+    }
+    if a.json {
+        let out = json!({
+            "task": sim.scene().name,
+            "score": report.score,
+            "true_score": report.true_score,
+            "net_score": report.net_score,
+            "normalised": normalised,
+            "success": report.success(),
+            "goals_reached": reached,
+            "goals": report.true_goals.len(),
+            "ticks": report.ticks,
+            "end": report.end,
+            "size": tree.size(),
+            "depth": tree.depth(),
+            "breakdown": report.breakdown,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!(
+            "task {}: {} ticks, ended by {:?}",
+            sim.scene().name,
+            report.ticks,
+            report.end
+        );
+        println!(
+            "score {:.2}   true score {:.2}   net score {:.2}",
+            report.score, report.true_score, report.net_score
+        );
+        match normalised {
+            Some(n) => println!(
+                "normalised {n:.1} (0 = a two-node tree failing at once here, 100 = the study's best)"
+            ),
+            None => println!("normalised: no study figure for this task"),
+        }
+        println!("goals reached {reached} of {}:", report.true_goals.len());
+        for g in &report.true_goals {
+            println!("  [{}] {}", if g.holds { "x" } else { " " }, g.goal);
+        }
+        println!("breakdown:");
+        for (k, v) in &report.breakdown {
+            println!("  {k:15} {v:10.2}");
+        }
+    }
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("simulate: {e:#}");
+        std::process::exit(1);
+    }
+}
