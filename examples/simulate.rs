@@ -94,6 +94,7 @@ fn run() -> anyhow::Result<()> {
         format!("end, tick {}", session.ticks()),
         session.world().state.clone(),
     ));
+    let physics_steps = session.world().physics_steps();
     let report = scorer.finish_report();
     let normalised = sim
         .normaliser()
@@ -117,6 +118,7 @@ fn run() -> anyhow::Result<()> {
             "size": tree.size(),
             "depth": tree.depth(),
             "breakdown": report.breakdown,
+            "physics_steps": physics_steps,
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {

@@ -120,6 +120,16 @@ impl Episode {
     pub fn ticks(&self) -> u64 {
         self.exec.report().tick
     }
+
+    /// A top-down picture of this moment, with the task's goals as outlines.
+    pub fn picture(&self, label: &str) -> String {
+        crate::picture::scene_svg(
+            &self.scene,
+            &self.world.state,
+            &true_goals(&self.scene),
+            label,
+        )
+    }
 }
 
 impl Simulator for TaskSimulator {
@@ -143,6 +153,38 @@ impl Simulator for TaskSimulator {
             running: None,
             previous: None,
         })
+    }
+
+    /// Episodes of many trees on a rayon pool of `threads` threads; the results are in
+    /// input order and bit-identical to a sequential run (each episode owns its world).
+    fn run_batch<S, F>(
+        &self,
+        trees: &[BehaviorTree],
+        make_scorer: F,
+        threads: usize,
+    ) -> Vec<Result<Score, CoreError>>
+    where
+        S: Scorer,
+        F: Fn() -> S + Sync,
+    {
+        use rayon::prelude::*;
+        let run = || {
+            trees
+                .par_iter()
+                .map(|t| self.episode(t, &mut make_scorer()))
+                .collect()
+        };
+        match rayon::ThreadPoolBuilder::new()
+            .num_threads(threads.max(1))
+            .build()
+        {
+            Ok(pool) => pool.install(run),
+            // No threads to be had: run here, one after another.
+            Err(_) => trees
+                .iter()
+                .map(|t| self.episode(t, &mut make_scorer()))
+                .collect(),
+        }
     }
 }
 

@@ -13,6 +13,13 @@ const FRICTION: f32 = 0.8;
 const DENSITY: f32 = 500.0;
 /// Wall thickness of bowls and bins, metres.
 const WALL: f64 = 0.01;
+/// A body that moves less than this over a tick (metres) counts as still...
+const CALM_MOVE: f64 = 0.002;
+/// ... when it also turns less than this (1 - |q1.q2|; 5e-3 is about 11 degrees). Measured:
+/// a knife resting across the plate's rim rocks by 2 to 7 degrees per tick in rapier for
+/// the rest of the episode (solver jitter of a 1 cm box on a cylinder edge), which kept
+/// tableware stepping 440 of 700 possible steps; a toppling object turns far faster.
+const CALM_TURN: f64 = 5e-3;
 /// Segments of a bowl's wall.
 const BOWL_SEGMENTS: usize = 16;
 
@@ -23,6 +30,10 @@ pub struct Physics {
     bodies: Vec<Option<RigidBodyHandle>>,
     substeps: u32,
     time_until_sleep: f32,
+    /// Per body: consecutive ticks it ended nearly still.
+    calm: Vec<u8>,
+    /// Per body: its rotation (x, y, z, w) at the end of the last stepped tick.
+    last: Vec<[f32; 4]>,
     /// Physics steps run so far (for benchmarks and tests).
     pub steps: u64,
 }
@@ -143,11 +154,22 @@ impl Physics {
             }
             bodies.push(o.movable.then_some(handle));
         }
+        let calm = vec![0; bodies.len()];
+        let last = scene
+            .objects
+            .iter()
+            .map(|o| {
+                let (s, c) = ((o.yaw / 2.0).sin() as f32, (o.yaw / 2.0).cos() as f32);
+                [0.0, 0.0, s, c]
+            })
+            .collect();
         Physics {
             world,
             bodies,
             substeps: scene.timing.substeps.max(1),
             time_until_sleep,
+            calm,
+            last,
             steps: 0,
         }
     }
@@ -174,6 +196,9 @@ impl Physics {
                 body.set_angvel(Vector::ZERO, true);
                 body.activation_mut().time_until_sleep = self.time_until_sleep;
                 body.wake_up(true);
+                self.calm[i] = 0;
+                let (sin, cos) = ((o.yaw / 2.0).sin() as f32, (o.yaw / 2.0).cos() as f32);
+                self.last[i] = [0.0, 0.0, sin, cos];
             }
         }
         state.released.clear();
@@ -194,7 +219,24 @@ impl Physics {
                 let [x, y, z, w] = body.rotation().to_array();
                 let yaw = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
                 let o = &mut state.world.objects[i];
-                o.position = [t.x as f64, t.y as f64, t.z as f64];
+                let new = [t.x as f64, t.y as f64, t.z as f64];
+                // A body that moved less than CALM_MOVE and turned less than CALM_TURN over
+                // two ticks in a row no longer keeps physics stepping. Rapier's own rule waits
+                // for stillness measured per step, and a fork resting across the plate's rim
+                // jitters above its thresholds for the rest of the episode. (Putting single
+                // bodies to sleep instead breaks rapier's islands: a cube then fell through
+                // the sleeping cube below it.)
+                let moved = crate::state::dist(o.position, new);
+                let q = self.last[i];
+                let turned = f64::from(1.0 - (w * q[3] + x * q[0] + y * q[1] + z * q[2]).abs());
+                self.last[i] = [x, y, z, w];
+                let still = moved < CALM_MOVE && turned < CALM_TURN;
+                self.calm[i] = if still {
+                    self.calm[i].saturating_add(1)
+                } else {
+                    0
+                };
+                o.position = new;
                 o.yaw = yaw as f64;
             }
         }
@@ -206,6 +248,7 @@ impl Physics {
     pub fn awake(&self, state: &SimState) -> bool {
         self.bodies.iter().enumerate().any(|(i, h)| {
             state.held != Some(i)
+                && self.calm[i] < 2
                 && h.and_then(|h| self.world.bodies.get(h))
                     .is_some_and(|b| !b.is_sleeping())
         })

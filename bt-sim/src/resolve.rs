@@ -117,15 +117,15 @@ pub fn goal_of(scene: &Scene, leaf: &Leaf, negated: bool) -> Option<Goal> {
 
 /// The goals of a tree of conditions (a goal Sequence, or one condition), in order.
 pub fn goals_of_tree(scene: &Scene, tree: &BehaviorTree) -> Vec<Goal> {
-    let mut out = Vec::new();
-    for n in tree.root().preorder() {
-        if let Some(leaf) = n.as_leaf().filter(|l| l.kind == LeafKind::Condition) {
-            if let Some(g) = goal_of(scene, leaf, false) {
-                out.push(g);
-            }
-        }
-    }
-    out
+    let conditions = tree
+        .root()
+        .preorder()
+        .into_iter()
+        .filter_map(|n| n.as_leaf())
+        .filter(|l| l.kind == LeafKind::Condition);
+    conditions
+        .filter_map(|leaf| goal_of(scene, leaf, false))
+        .collect()
 }
 
 /// The task's ground-truth goals as score goals.

@@ -186,8 +186,8 @@ impl Skill {
                     let step = d.min(reach_left);
                     if d > 0.0 {
                         let f = step / d;
-                        for k in 0..3 {
-                            state.tcp[k] += (target[k] - state.tcp[k]) * f;
+                        for (t, goal) in state.tcp.iter_mut().zip(target) {
+                            *t += (goal - *t) * f;
                         }
                         state.tcp_travel += step;
                         moved = true;

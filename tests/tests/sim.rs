@@ -13,12 +13,21 @@ use std::sync::Arc;
 const TASKS: [&str; 4] = ["demo", "cubes_and_bowl", "tableware", "trashpicking"];
 
 fn solution(task: &str) -> String {
-    let path = format!("{}/../bt-sim/tasks/solutions/{task}.bt", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/../bt-sim/tasks/solutions/{task}.bt",
+        env!("CARGO_MANIFEST_DIR")
+    );
     std::fs::read_to_string(path).unwrap()
 }
 
 fn tree(sim: &TaskSimulator, text: &str) -> BehaviorTree {
-    import(text, sim.library(), Format::StringForm, &Origin::Text("test tree".into())).unwrap()
+    import(
+        text,
+        sim.library(),
+        Format::StringForm,
+        &Origin::Text("test tree".into()),
+    )
+    .unwrap()
 }
 
 fn run(sim: &TaskSimulator, text: &str) -> StudyScore {
@@ -36,8 +45,17 @@ fn reference_solutions_reach_every_goal_in_physics() {
         assert!(r.success(), "{task}: {:?}", r.true_goals);
         assert_eq!(r.end, Some(EpisodeEnd::Success), "{task}");
         // The JSON copy is the same tree.
-        let path = format!("{}/../bt-sim/tasks/solutions/{task}.json", env!("CARGO_MANIFEST_DIR"));
-        let json = import(&std::fs::read_to_string(path).unwrap(), sim.library(), Format::Json, &Origin::Code).unwrap();
+        let path = format!(
+            "{}/../bt-sim/tasks/solutions/{task}.json",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let json = import(
+            &std::fs::read_to_string(path).unwrap(),
+            sim.library(),
+            Format::Json,
+            &Origin::Code,
+        )
+        .unwrap();
         assert_eq!(json, tree(&sim, &solution(task)), "{task}");
     }
 }
@@ -48,15 +66,34 @@ fn reference_solutions_reach_every_goal_in_physics() {
 /// and 1.5 % for tableware, whose Unity start poses differ from TASKS.md's (ours: -33279.83).
 #[test]
 fn two_node_failing_tree_matches_the_study() {
-    for (task, study, tolerance) in [("cubes_and_bowl", -21933.0, 0.01), ("tableware", -33789.0, 0.02), ("trashpicking", -24978.0, 0.01)] {
+    for (task, study, tolerance) in [
+        ("cubes_and_bowl", -21933.0, 0.01),
+        ("tableware", -33789.0, 0.02),
+        ("trashpicking", -24978.0, 0.01),
+    ] {
         let sim = TaskSimulator::load(task).unwrap();
         let worst = sim.worst_score().unwrap();
         let relative = (worst - study).abs() / study.abs();
-        assert!(relative < tolerance, "{task}: ours {worst:.2}, study {study}, off by {:.2} %", 100.0 * relative);
+        assert!(
+            relative < tolerance,
+            "{task}: ours {worst:.2}, study {study}, off by {:.2} %",
+            100.0 * relative
+        );
         // And it is exactly the formula.
-        let r = run(&sim, r#"s( grasped "knife"? )"#.replace("knife", &sim.scene().objects.iter().find(|o| o.movable).unwrap().name).as_str());
+        let r = run(
+            &sim,
+            r#"s( grasped "knife"? )"#
+                .replace(
+                    "knife",
+                    &sim.scene().objects.iter().find(|o| o.movable).unwrap().name,
+                )
+                .as_str(),
+        );
         let goals = r.breakdown["true_goals"] / 200.0;
-        assert!((r.true_score - (-20.0 - 0.2 - 0.01 + goals) * 200.0).abs() < 1e-6, "{task}");
+        assert!(
+            (r.true_score - (-20.0 - 0.2 - 0.01 + goals) * 200.0).abs() < 1e-6,
+            "{task}"
+        );
         assert_eq!(sim.normaliser().unwrap().normalise(worst), Some(0.0));
     }
 }
@@ -84,24 +121,42 @@ fn score_checks_of_score_md() {
     let mut fewer = reference.clone();
     fewer.remove(subtasks[2]).unwrap();
     let fewer = score(&fewer);
-    assert!(fewer.true_score < all.true_score, "fewer {} vs all {}", fewer.true_score, all.true_score);
+    assert!(
+        fewer.true_score < all.true_score,
+        "fewer {} vs all {}",
+        fewer.true_score,
+        all.true_score
+    );
     // A tree that solves the task and then fails scores better than one that idles.
     let mut then_fail = reference.clone();
-    let can = Leaf::condition("grasped", [("target_object", ParamValue::Object("can".into()))]);
+    let can = Leaf::condition(
+        "grasped",
+        [("target_object", ParamValue::Object("can".into()))],
+    );
     then_fail.insert(root, 3, Node::leaf(can)).unwrap();
     let then_fail = score(&then_fail);
     assert_eq!(then_fail.end, Some(EpisodeEnd::Failure));
     let idle = run(&sim, "s( idle! )");
     assert_eq!(idle.end, Some(EpisodeEnd::Timeout));
     assert!(idle.breakdown["timeout"] < 0.0);
-    assert!(then_fail.true_score > idle.true_score, "{} vs {}", then_fail.true_score, idle.true_score);
+    assert!(
+        then_fail.true_score > idle.true_score,
+        "{} vs {}",
+        then_fail.true_score,
+        idle.true_score
+    );
 
     // A shorter base path scores better: the same subtask from a closer approach offset.
     let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
     let near = r#"s( f( "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? s( f( grasped "red cube"? grasp "red cube"! ) f( robot near "yellow cube"? move to "yellow cube" (-0.5, 0.0) 0.0! ) place "red cube" at "yellow cube" (0.0, 0.0, 0.06) 0.0! ) ) )"#;
     let far = near.replace("(-0.5, 0.0) 0.0!", "(-0.5, 0.9) 0.0!");
     let (a, b) = (run(&sim, near), run(&sim, &far));
-    assert!(a.breakdown["energy"] > b.breakdown["energy"], "{} vs {}", a.breakdown["energy"], b.breakdown["energy"]);
+    assert!(
+        a.breakdown["energy"] > b.breakdown["energy"],
+        "{} vs {}",
+        a.breakdown["energy"],
+        b.breakdown["energy"]
+    );
     assert!(a.true_score > b.true_score);
 }
 
@@ -115,16 +170,39 @@ fn check_message(task: &str, text: &str, message: &str) {
         session.tick().unwrap();
         seen.extend(session.report().failures.iter().map(|f| f.message.clone()));
     }
-    assert!(seen.iter().any(|m| m == message), "{text}: expected {message:?}, saw {seen:?}");
+    assert!(
+        seen.iter().any(|m| m == message),
+        "{text}: expected {message:?}, saw {seen:?}"
+    );
 }
 
 #[test]
 fn failure_messages_are_the_studys() {
-    check_message("cubes_and_bowl", r#"s( grasp "red cube"! grasp "yellow cube"! )"#, messages::ALREADY_GRASPED);
-    check_message("cubes_and_bowl", r#"s( move to "blue cube" (-0.5, 0.0) 0.0! grasp "blue cube"! )"#, &messages::blocked_on_top("green cube"));
-    check_message("cubes_and_bowl", r#"s( grasp "yellow cube"! )"#, messages::OUT_OF_REACH);
-    check_message("cubes_and_bowl", r#"s( place "red cube" in "bowl"! )"#, messages::NOT_GRASPED);
-    check_message("tableware", r#"s( move to "plate" (0.0, 0.0) -1.57! )"#, &messages::base_blocked("table"));
+    check_message(
+        "cubes_and_bowl",
+        r#"s( grasp "red cube"! grasp "yellow cube"! )"#,
+        messages::ALREADY_GRASPED,
+    );
+    check_message(
+        "cubes_and_bowl",
+        r#"s( move to "blue cube" (-0.5, 0.0) 0.0! grasp "blue cube"! )"#,
+        &messages::blocked_on_top("green cube"),
+    );
+    check_message(
+        "cubes_and_bowl",
+        r#"s( grasp "yellow cube"! )"#,
+        messages::OUT_OF_REACH,
+    );
+    check_message(
+        "cubes_and_bowl",
+        r#"s( place "red cube" in "bowl"! )"#,
+        messages::NOT_GRASPED,
+    );
+    check_message(
+        "tableware",
+        r#"s( move to "plate" (0.0, 0.0) -1.57! )"#,
+        &messages::base_blocked("table"),
+    );
 }
 
 #[test]
@@ -137,7 +215,13 @@ fn a_slow_robot_runs_out_of_time() {
     let mut seen = Vec::new();
     while session.end().is_none() {
         session.tick().unwrap();
-        seen.extend(session.report().failures.iter().map(|f| (session.ticks(), f.message.clone())));
+        seen.extend(
+            session
+                .report()
+                .failures
+                .iter()
+                .map(|f| (session.ticks(), f.message.clone())),
+        );
     }
     assert_eq!(seen, [(31, messages::TIMEOUT.to_string())]);
 }
@@ -153,18 +237,45 @@ fn the_planning_world_completes_at_once_and_fails_alike() {
         let r = exec.tick(&mut world).unwrap().clone();
         (r, world)
     };
-    let (r, _) = plan(r#"s( move to "green cube" (-0.5, 0.0) 0.0! grasp "green cube"! place "green cube" in "bowl"! )"#);
-    assert_eq!(r.failures[0].message, messages::OUT_OF_REACH, "the bowl is 0.94 m away");
-    let (r, world) = plan(r#"s( move to "green cube" (-0.5, 0.0) 0.0! grasp "green cube"! move to "bowl" (-0.5, 0.0) 0.0! place "green cube" in "bowl"! )"#);
+    let (r, _) = plan(
+        r#"s( move to "green cube" (-0.5, 0.0) 0.0! grasp "green cube"! place "green cube" in "bowl"! )"#,
+    );
+    assert_eq!(
+        r.failures[0].message,
+        messages::OUT_OF_REACH,
+        "the bowl is 0.94 m away"
+    );
+    let (r, world) = plan(
+        r#"s( move to "green cube" (-0.5, 0.0) 0.0! grasp "green cube"! move to "bowl" (-0.5, 0.0) 0.0! place "green cube" in "bowl"! )"#,
+    );
     assert_eq!(r.root, Some(Status::Success), "{:?}", r.failures);
     let green = world.state.world.object("green cube").unwrap().position;
-    assert!((green[0] - 2.0).abs() < 1e-9 && (green[1] + 0.3).abs() < 1e-9, "{green:?}");
+    assert!(
+        (green[0] - 2.0).abs() < 1e-9 && (green[1] + 0.3).abs() < 1e-9,
+        "{green:?}"
+    );
     let (r, _) = plan(r#"s( move to "blue cube" (-0.5, 0.0) 0.0! grasp "blue cube"! )"#);
-    assert_eq!(r.failures.iter().map(|f| f.message.as_str()).collect::<Vec<_>>(), ["Object is blocked by green cube on top"]);
+    assert_eq!(
+        r.failures
+            .iter()
+            .map(|f| f.message.as_str())
+            .collect::<Vec<_>>(),
+        ["Object is blocked by green cube on top"]
+    );
     let tableware = Arc::new(Scene::task("tableware").unwrap());
-    let t = import(r#"s( move to "plate" (0.0, 0.4) -1.57! )"#, &lib, Format::StringForm, &Origin::Code).unwrap();
+    let t = import(
+        r#"s( move to "plate" (0.0, 0.4) -1.57! )"#,
+        &lib,
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap();
     let mut world = PlanningWorld::new(tableware);
-    let r = Executor::new(&t, &lib).unwrap().tick(&mut world).unwrap().clone();
+    let r = Executor::new(&t, &lib)
+        .unwrap()
+        .tick(&mut world)
+        .unwrap()
+        .clone();
     assert_eq!(r.failures[0].message, "Base blocked by table");
 }
 
@@ -178,10 +289,23 @@ fn physics_settles_dropped_objects() {
     for _ in 0..60 {
         session.tick().unwrap();
     }
-    let red = session.world().state.world.object("red cube").unwrap().position;
-    assert!((red[0] - 2.0).abs() < 0.01 && red[1].abs() < 0.01 && (red[2] - 0.09).abs() < 0.005, "{red:?}");
+    let red = session
+        .world()
+        .state
+        .world
+        .object("red cube")
+        .unwrap()
+        .position;
+    assert!(
+        (red[0] - 2.0).abs() < 0.01 && red[1].abs() < 0.01 && (red[2] - 0.09).abs() < 0.005,
+        "{red:?}"
+    );
     // Physics stepped only while something moved.
-    assert!(session.world().physics_steps() < 60 * 10 / 2, "{} steps", session.world().physics_steps());
+    assert!(
+        session.world().physics_steps() < 60 * 10 / 2,
+        "{} steps",
+        session.world().physics_steps()
+    );
 }
 
 #[test]
@@ -194,31 +318,75 @@ fn bad_scenes_are_refused_with_the_reason() {
         s.to_json()
     };
     let cases = [
-        (edit(&|s| s.goals[0] = s.goals[0].replace("red cube", "pink cube")), "\"pink cube\" is not an object"),
-        (edit(&|s| s.objects[4].shape = bt_sim::Shape::OpenCylinder { diameter: -0.2, height: 0.1 }), "size -0.2"),
-        (edit(&|s| s.objects[3].position[2] = 0.05), "overlap at the start"),
-        (edit(&|s| s.goals[2] = r#""green cube" in "red cube"?"#.into()), "is not Container"),
-        (edit(&|s| s.objects[0].container = true), "cannot hold anything"),
-        (edit(&|s| s.objects[1].name = "red cube".into()), "defined twice"),
-        (good.replacen("\"tick_limit\"", "\"tick_limits\"", 1), "unknown field"),
+        (
+            edit(&|s| s.goals[0] = s.goals[0].replace("red cube", "pink cube")),
+            "\"pink cube\" is not an object",
+        ),
+        (
+            edit(&|s| {
+                s.objects[4].shape = bt_sim::Shape::OpenCylinder {
+                    diameter: -0.2,
+                    height: 0.1,
+                }
+            }),
+            "size -0.2",
+        ),
+        (
+            edit(&|s| s.objects[3].position[2] = 0.05),
+            "overlap at the start",
+        ),
+        (
+            edit(&|s| s.goals[2] = r#""green cube" in "red cube"?"#.into()),
+            "is not Container",
+        ),
+        (
+            edit(&|s| s.objects[0].container = true),
+            "cannot hold anything",
+        ),
+        (
+            edit(&|s| s.objects[1].name = "red cube".into()),
+            "defined twice",
+        ),
+        (
+            good.replacen("\"tick_limit\"", "\"tick_limits\"", 1),
+            "unknown field",
+        ),
     ];
     for (text, needle) in cases {
         let e = Scene::from_json_str(&text, "test").unwrap_err().to_string();
         assert!(e.contains(needle), "{e} should mention {needle}");
     }
     assert!(Scene::load("no_such_task").is_err_and(|e| e.to_string().contains("unknown task")));
-    assert_eq!(Scene::from_json_str(&good, "round trip").unwrap(), Scene::task("cubes_and_bowl").unwrap());
+    // Scenes load from TOML as well.
+    let dir = std::env::temp_dir().join(format!("betr-scene-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("cubes.toml");
+    std::fs::write(&path, toml::to_string(&base).unwrap()).unwrap();
+    assert_eq!(Scene::load(path.to_str().unwrap()).unwrap(), base);
+    assert_eq!(
+        Scene::from_json_str(&good, "round trip").unwrap(),
+        Scene::task("cubes_and_bowl").unwrap()
+    );
 }
 
 #[test]
 fn episodes_are_deterministic_on_any_thread_count() {
     let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
-    let mut trees: Vec<BehaviorTree> = (0..6).map(|_| tree(&sim, &solution("cubes_and_bowl"))).collect();
-    trees.push(tree(&sim, r#"s( grasp "red cube"! move to "bowl" (-0.5, 0.0) 0.0! place "red cube" in "bowl"! )"#));
+    let mut trees: Vec<BehaviorTree> = (0..6)
+        .map(|_| tree(&sim, &solution("cubes_and_bowl")))
+        .collect();
+    trees.push(tree(
+        &sim,
+        r#"s( grasp "red cube"! move to "bowl" (-0.5, 0.0) 0.0! place "red cube" in "bowl"! )"#,
+    ));
     let one = sim.run_batch(&trees, || sim.scorer(None), 1);
     let two = sim.run_batch(&trees, || sim.scorer(None), 2);
     assert_eq!(one, two);
-    let bits = |r: &Result<Score, CoreError>| r.as_ref().map(|s| s.metrics["true_score"].to_bits()).unwrap();
+    let bits = |r: &Result<Score, CoreError>| {
+        r.as_ref()
+            .map(|s| s.metrics["true_score"].to_bits())
+            .unwrap()
+    };
     assert_eq!(bits(&one[0]), bits(&one[5]));
 }
 
@@ -227,8 +395,17 @@ fn scene_pictures_show_the_moment() {
     let sim = TaskSimulator::load("tableware").unwrap();
     let t = tree(&sim, &solution("tableware"));
     let session = sim.session(&t).unwrap();
-    let svg = scene_svg(sim.scene(), &session.world().state, &sim.true_goals(), "start & <goals>");
+    let svg = scene_svg(
+        sim.scene(),
+        &session.world().state,
+        &sim.true_goals(),
+        "start & <goals>",
+    );
     assert!(svg.starts_with("<svg") && svg.contains("start &amp; &lt;goals&gt;"));
-    assert_eq!(svg.matches("stroke-dasharray=\"4 3\"").count(), 3, "three goal outlines");
+    assert_eq!(
+        svg.matches("stroke-dasharray=\"4 3\"").count(),
+        3,
+        "three goal outlines"
+    );
     assert!(svg.contains(">plate</text>") && svg.contains(">chair</text>"));
 }
