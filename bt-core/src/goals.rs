@@ -2,7 +2,7 @@
 //! bt-planner and bt-assistant.
 
 use crate::error::CoreError;
-use crate::tree::Leaf;
+use crate::tree::{Leaf, Node};
 use serde::{Deserialize, Serialize};
 
 /// One object of a scene as a language model or parser needs to know it.
@@ -14,6 +14,9 @@ pub struct SceneObject {
     pub movable: bool,
     /// Whether it can contain objects.
     pub container: bool,
+    /// Where it is at the start (centre; base centre for containers), metres.
+    #[serde(default)]
+    pub position: [f64; 3],
 }
 
 /// What translators and resolvers know of a scene.
@@ -23,6 +26,15 @@ pub struct SceneInfo {
     pub objects: Vec<SceneObject>,
     /// The task's description in plain words.
     pub description: String,
+    /// In which frame a person's relative words (left, behind...) are meant, in words.
+    #[serde(default)]
+    pub relative_words: String,
+    /// The direction, in the world frame (x, y), of a person's "right".
+    #[serde(default)]
+    pub right: [f64; 2],
+    /// The direction, in the world frame (x, y), of a person's "in front of".
+    #[serde(default)]
+    pub front: [f64; 2],
 }
 
 /// A line of an answer that did not become a condition, with the reason.
@@ -35,10 +47,11 @@ pub struct Rejected {
 }
 
 /// Conditions proposed by a translator or resolver, with what was refused.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Proposal {
-    /// Conditions, in the order they should hold.
-    pub conditions: Vec<Leaf>,
+    /// Conditions, in the order they should hold: condition leaves, or an Inverter over one
+    /// for a negated condition (`~grasped "x"?`).
+    pub conditions: Vec<Node>,
     /// Lines that were not understood.
     pub rejected: Vec<Rejected>,
     /// The method's reasoning, if it gave any.
@@ -60,6 +73,9 @@ pub struct PlanFailure {
     pub message: String,
     /// The object in the gripper, if any.
     pub held: Option<String>,
+    /// The goal conditions the plan is for, in the string form.
+    #[serde(default)]
+    pub goals: Vec<String>,
 }
 
 /// Proposes conditions missing before a failing action.

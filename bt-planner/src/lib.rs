@@ -1,7 +1,25 @@
-//! # bt-planner (skeleton)
+//! # bt-planner
 //!
-//! The back-chaining planner and the plan-resolve loop.
+//! The back-chaining planner of ALGORITHMS.md over any node library with pre- and
+//! postconditions, with real conflict handling, and the plan-resolve loop.
 //!
-//! **Nothing in this crate works yet.** It exists so the workspace has its final shape; the
-//! work is tracked in issue #4 and the design in `shared/design/ALGORITHMS.md`. It exports no items on
-//! purpose, so nobody can mistake it for a working implementation.
+//! - [`planner`]: [`Planner`]: tick in a planning world, expand failing conditions into
+//!   Fallback(condition, Sequence(preconditions, action)), collapse, remove redundant
+//!   conditions.
+//! - [`conflicts`]: move a goal subtree in front of a goal it would undo.
+//! - [`resolve_loop`]: [`plan_and_resolve`] with any [`bt_core::goals::Resolver`].
+//! - [`suggester`]: [`PlanSuggester`], the planner as a [`bt_core::suggester::Suggester`].
+//! - [`params`]: [`PlannerParams`], checked once.
+
+pub mod conflicts;
+pub mod error;
+pub mod params;
+pub mod planner;
+pub mod resolve_loop;
+pub mod suggester;
+
+pub use error::PlanError;
+pub use params::{CheckedParams, PlannerParams};
+pub use planner::{FailedAction, Plan, Planner, achiever, expansion, remove_redundant};
+pub use resolve_loop::{Resolved, Round, plan_and_resolve};
+pub use suggester::PlanSuggester;

@@ -26,6 +26,7 @@ pub mod episode;
 pub mod error;
 pub mod physics;
 pub mod picture;
+pub mod planning;
 pub mod resolve;
 pub mod scene;
 pub mod skills;

@@ -2,7 +2,7 @@
 //! feasibility checks, shared by the physics world and the planning world.
 
 use crate::resolve::params;
-use crate::state::{Geometry, SimState, dist, to_base, to_world};
+use crate::state::{Geometry, SimState, dist, to_base};
 use bt_core::tree::Leaf;
 use bt_score::yaw_error;
 
@@ -36,8 +36,8 @@ enum Phase {
     Close(usize),
     /// Open: release the held object at (position, yaw).
     Open([f64; 3], f64),
-    /// Drive the base to (x, y, yaw).
-    Drive([f64; 3]),
+    /// Drive the base to (x, y, yaw), toward object `usize`.
+    Drive([f64; 3], usize),
 }
 
 /// A running skill.
@@ -139,7 +139,7 @@ impl Skill {
                 let xp = state.pos(x);
                 vec![
                     Phase::Tuck,
-                    Phase::Drive([xp[0] + p.offset2[0], xp[1] + p.offset2[1], p.angle]),
+                    Phase::Drive([xp[0] + p.offset2[0], xp[1] + p.offset2[1], p.angle], x),
                 ]
             }
             other => return Err(format!("no skill for {other:?}")),
@@ -219,7 +219,7 @@ impl Skill {
                     self.at += 1;
                     break;
                 }
-                Phase::Drive(target) => {
+                Phase::Drive(target, _) => {
                     let base = state.world.base;
                     let (dx, dy) = (target[0] - base[0], target[1] - base[1]);
                     let d = dx.hypot(dy);
@@ -301,27 +301,50 @@ impl Skill {
                         o.yaw = yaw;
                     }
                 }
-                Phase::Drive(target) => {
-                    let base = state.world.base;
-                    let d = (target[0] - base[0]).hypot(target[1] - base[1]);
-                    let steps = (d / 0.05).ceil().max(1.0) as usize;
-                    for k in 1..=steps {
-                        let f = k as f64 / steps as f64;
-                        let p = [
-                            base[0] + (target[0] - base[0]) * f,
-                            base[1] + (target[1] - base[1]) * f,
-                            if k == steps { target[2] } else { base[2] },
-                        ];
-                        if let Some(name) = g.base_collision(p) {
-                            return Progress::Failed(messages::base_blocked(name));
+                Phase::Drive(target, x) => {
+                    // The same path and end pose as in physics: steps of one tick, ending as
+                    // soon as `robot near X` (move to's postcondition) holds at a tick start.
+                    let (dt, near) = (g.tick, g.near);
+                    let goal = state.pos(x);
+                    for _ in 0..10_000 {
+                        let base = state.world.base;
+                        if (base[0] - goal[0]).hypot(base[1] - goal[1]) <= near {
+                            break;
                         }
+                        let (dx, dy) = (target[0] - base[0], target[1] - base[1]);
+                        let d = dx.hypot(dy);
+                        let turn_err = yaw_error(base[2], target[2]);
+                        if d <= 1e-9 && turn_err <= 1e-9 {
+                            break;
+                        }
+                        let step = d.min(g.robot.base_speed * dt);
+                        let turn = turn_err.min(g.robot.turn_speed * dt);
+                        let ccw = (target[2] - base[2]).rem_euclid(std::f64::consts::TAU)
+                            < std::f64::consts::PI;
+                        let mut next = [base[0], base[1], base[2] + if ccw { turn } else { -turn }];
+                        if d > 0.0 {
+                            next[0] += dx / d * step;
+                            next[1] += dy / d * step;
+                        }
+                        // Collisions along the way, every 5 cm.
+                        let sub = (step / 0.05).ceil().max(1.0) as usize;
+                        for k in 1..=sub {
+                            let f = k as f64 / sub as f64;
+                            let p = [
+                                base[0] + (next[0] - base[0]) * f,
+                                base[1] + (next[1] - base[1]) * f,
+                                next[2],
+                            ];
+                            if let Some(name) = g.base_collision(p) {
+                                return Progress::Failed(messages::base_blocked(name));
+                            }
+                        }
+                        state.world.base = next;
                     }
-                    state.world.base = target;
                     state.carry();
                 }
             }
         }
-        let _ = to_world;
         Progress::Done
     }
 }

@@ -49,6 +49,10 @@ pub(crate) struct Geometry {
     pub robot: RobotParams,
     pub obstacles: Vec<Obstacle>,
     pub base_box: Cuboid,
+    /// `robot near` distance, metres.
+    pub near: f64,
+    /// Seconds per tick.
+    pub tick: f64,
 }
 
 fn v(x: f64, y: f64, z: f64) -> Vector {
@@ -84,6 +88,8 @@ impl Geometry {
             robot: scene.robot.clone(),
             obstacles,
             base_box: Cuboid::new(v(f[0] / 2.0, f[1] / 2.0, f[2] / 2.0)),
+            near: scene.conditions.near,
+            tick: scene.timing.tick,
         }
     }
 

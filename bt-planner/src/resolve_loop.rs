@@ -1,0 +1,174 @@
+//! The plan-resolve loop: plan; when an action fails in the planning world, ask a resolver
+//! for the missing preconditions, insert them before the failing action, plan again; at
+//! most `rounds` rounds, or until the resolver adds nothing new.
+
+use crate::error::PlanError;
+use crate::planner::{Plan, Planner};
+use bt_core::format::string::leaf_to_string;
+use bt_core::grammar::locks_kept;
+use bt_core::prelude::*;
+
+/// One round of resolution, for users who want to see why the tree looks as it does.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Round {
+    /// 1-based round number.
+    pub round: usize,
+    /// The failing action (string form).
+    pub action: String,
+    /// Its failure message.
+    pub message: String,
+    /// Conditions inserted before it (string form).
+    pub inserted: Vec<String>,
+    /// Lines of the resolver's answer that were refused, with reasons.
+    pub rejected: Vec<Rejected>,
+}
+
+/// The outcome of planning with resolution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Resolved {
+    /// The final tree (the seed when locked nodes could not be kept).
+    pub tree: BehaviorTree,
+    /// The last plan.
+    pub plan: Plan,
+    /// Every resolution round.
+    pub rounds: Vec<Round>,
+    /// Why the seed was returned unchanged, if it was.
+    pub kept_seed: Option<String>,
+}
+
+/// Plans `seed`, resolving failed actions with `resolver` (none: plain planning).
+/// `held` reads the held object from a world after a tick; `goals` are the goal conditions
+/// in the string form, passed on to the resolver.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "each argument is one independent role"
+)]
+pub fn plan_and_resolve<W: World>(
+    planner: &Planner<'_>,
+    seed: &BehaviorTree,
+    make_world: &mut dyn FnMut() -> W,
+    held: &dyn Fn(&W) -> Option<String>,
+    mut resolver: Option<&mut dyn Resolver>,
+    scene: &SceneInfo,
+    goals: &[String],
+) -> Result<Resolved, PlanError> {
+    let library = planner.library();
+    let mut rounds = Vec::new();
+    let mut plan = planner.plan(seed, make_world)?;
+    for round in 1..=planner.params().rounds {
+        let (Some(failure), Some(resolver)) = (plan.failure.clone(), resolver.as_deref_mut())
+        else {
+            break;
+        };
+        if plan.status == Some(Status::Success) {
+            break;
+        }
+        // Replay the tree once to see what the robot holds when the action fails.
+        let mut world = make_world();
+        Executor::new(&plan.tree, library)?.tick(&mut world)?;
+        let question = PlanFailure {
+            action: failure.action.clone(),
+            message: failure.message.clone(),
+            held: held(&world),
+            goals: goals.to_vec(),
+        };
+        let proposal = resolver
+            .resolve(&question, scene)
+            .map_err(|e| PlanError::Resolver {
+                round,
+                message: e.to_string(),
+            })?;
+        let (tree, inserted) =
+            insert_before(&plan.tree, failure.id, &proposal.conditions, library)?;
+        rounds.push(Round {
+            round,
+            action: leaf_to_string(&failure.action, library),
+            message: failure.message,
+            inserted: inserted.clone(),
+            rejected: proposal.rejected,
+        });
+        if inserted.is_empty() {
+            break; // nothing new: more rounds would ask the same question
+        }
+        plan = planner.plan(&tree, make_world)?;
+    }
+    if !locks_kept(&plan.tree, seed) {
+        let reason = "the plan could not keep every locked node in order at its depth".to_string();
+        return Ok(Resolved {
+            tree: seed.clone(),
+            plan,
+            rounds,
+            kept_seed: Some(reason),
+        });
+    }
+    Ok(Resolved {
+        tree: plan.tree.clone(),
+        plan,
+        rounds,
+        kept_seed: None,
+    })
+}
+
+fn condition_text(node: &Node, library: &NodeLibrary) -> Option<String> {
+    match node.kind() {
+        NodeKind::Leaf(l) if l.kind == LeafKind::Condition => Some(leaf_to_string(l, library)),
+        NodeKind::Decorator(Decorator::Inverter) => node
+            .children()
+            .first()
+            .and_then(Node::as_leaf)
+            .map(|l| format!("~{}", leaf_to_string(l, library))),
+        _ => None,
+    }
+}
+
+/// Inserts the new `conditions` (leaves or negated leaves) before action `id`, skipping any
+/// its Sequence already has; returns the tree and what was inserted.
+fn insert_before(
+    tree: &BehaviorTree,
+    id: NodeId,
+    conditions: &[Node],
+    library: &NodeLibrary,
+) -> Result<(BehaviorTree, Vec<String>), PlanError> {
+    let mut t = tree.clone();
+    let Some((parent, index)) = t.parent_of(id) else {
+        return Ok((t, Vec::new()));
+    };
+    let parent_is_sequence = t
+        .find(parent)
+        .is_some_and(|p| matches!(p.kind(), NodeKind::Control(Control::Sequence)));
+    let present: Vec<String> = if parent_is_sequence {
+        t.find(parent)
+            .map(|p| {
+                p.children()
+                    .iter()
+                    .filter_map(|c| condition_text(c, library))
+                    .collect()
+            })
+            .unwrap_or_default()
+    } else {
+        Vec::new()
+    };
+    let new: Vec<(&Node, String)> = conditions
+        .iter()
+        .filter_map(|c| condition_text(c, library).map(|s| (c, s)))
+        .filter(|(_, s)| !present.contains(s))
+        .collect();
+    if new.is_empty() {
+        return Ok((t, Vec::new()));
+    }
+    let inserted: Vec<String> = new.iter().map(|(_, s)| s.clone()).collect();
+    if parent_is_sequence {
+        for (k, (node, _)) in new.iter().enumerate() {
+            t.insert(parent, index + k, (*node).clone())?;
+        }
+    } else {
+        let action = t
+            .find(id)
+            .cloned()
+            .ok_or_else(|| CoreError::Edit(format!("no node {id}")))?;
+        let mut children: Vec<Node> = new.iter().map(|(n, _)| (*n).clone()).collect();
+        children.push(action);
+        t.replace(id, Node::sequence(children))?;
+    }
+    Ok((t, inserted))
+}
