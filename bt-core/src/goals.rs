@@ -17,6 +17,9 @@ pub struct SceneObject {
     /// Where it is at the start (centre; base centre for containers), metres.
     #[serde(default)]
     pub position: [f64; 3],
+    /// Half extents of its bounding box, metres.
+    #[serde(default)]
+    pub half_extents: [f64; 3],
 }
 
 /// What translators and resolvers know of a scene.

@@ -1,7 +1,44 @@
-//! # bt-llm (skeleton)
+//! # bt-llm
 //!
-//! Language-model client, prompts, answer parsing, goal translator and resolver (LLM and offline).
+//! Language models for betr: a [`LanguageModel`] interface with an OpenAI-compatible HTTP
+//! client, a recorder and a replayer; prompts for goal translation and resolution; a
+//! tolerant answer parser; and offline implementations of both roles, the defaults when no
+//! model is configured.
 //!
-//! **Nothing in this crate works yet.** It exists so the workspace has its final shape; the
-//! work is tracked in issue #4 and the design in `shared/design/ALGORITHMS.md`. It exports no items on
-//! purpose, so nobody can mistake it for a working implementation.
+//! - [`model`]: messages, requests, replies, the trait.
+//! - [`openai`]: [`OpenAiClient`], configured in code or from `BETR_LLM_BASE_URL`,
+//!   `BETR_LLM_MODEL` and `OPENAI_API_KEY`; retries on 429 and 5xx with backoff.
+//! - [`record`]: [`Recorder`] and [`Replayer`] (JSON lines files).
+//! - [`prompts`], [`parse`]: what is asked and how answers are read.
+//! - [`roles`]: [`LlmGoalTranslator`], [`LlmResolver`].
+//! - [`offline`]: [`OfflineGoalParser`], [`OfflineResolver`].
+//!
+//! ```
+//! use bt_core::goals::{GoalTranslator, SceneInfo, SceneObject};
+//! use bt_llm::OfflineGoalParser;
+//!
+//! let obj = |name: &str, movable, container| SceneObject {
+//!     name: name.into(), movable, container, position: [0.0; 3], half_extents: [0.03; 3] };
+//! let scene = SceneInfo { objects: vec![obj("green cube", true, false), obj("bowl", false, true)],
+//!     right: [0.0, 1.0], front: [1.0, 0.0], ..SceneInfo::default() };
+//! let p = OfflineGoalParser.translate("put the green cube in the bowl", &scene)?;
+//! assert_eq!(p.conditions.len(), 1);
+//! assert!(p.rejected.is_empty());
+//! # Ok::<(), bt_core::CoreError>(())
+//! ```
+
+pub mod error;
+pub mod model;
+pub mod offline;
+pub mod openai;
+pub mod parse;
+pub mod prompts;
+pub mod record;
+pub mod roles;
+
+pub use error::LlmError;
+pub use model::{ChatReply, ChatRequest, LanguageModel, Message, Role, Usage};
+pub use offline::{OfflineGoalParser, OfflineResolver};
+pub use openai::{OpenAiClient, OpenAiConfig};
+pub use record::{Exchange, Recorder, Replayer};
+pub use roles::{LlmGoalTranslator, LlmResolver};

@@ -18,6 +18,7 @@ pub fn scene_info(scene: &Scene) -> SceneInfo {
                 movable: o.movable,
                 container: o.container,
                 position: o.position,
+                half_extents: o.shape.half_extents(),
             })
             .collect(),
         description: scene.description.clone(),
