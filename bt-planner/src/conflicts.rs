@@ -20,89 +20,93 @@ fn holds<W: World>(library: &NodeLibrary, world: &mut W, goal: &Leaf) -> Result<
     Ok(Executor::new(&t, library)?.tick(world)?.root == Some(Status::Success))
 }
 
-/// The first (earlier, later) pair of top-level subtrees where running the later one undoes
-/// the earlier one's goal, in one shared planning world.
-fn first_conflict<W: World>(
-    root: &Node,
-    library: &NodeLibrary,
-    make_world: &mut dyn FnMut() -> W,
-) -> Result<Option<(usize, usize)>, PlanError> {
-    let mut world = make_world();
-    let kids = root.children();
-    for (k, sub) in kids.iter().enumerate() {
-        let t = BehaviorTree::new(sub.clone())?;
-        let status = Executor::new(&t, library)?.tick(&mut world)?.root;
-        if status == Some(Status::Failure) && k > 0 {
-            // It fails after the earlier goals (grasping while holding, say) but may work
-            // before them: let it bubble one place forward.
-            let alone = Executor::new(&t, library)?.tick(&mut make_world())?.root;
-            if alone == Some(Status::Success) {
-                return Ok(Some((k - 1, k)));
-            }
-        }
-        for (j, earlier) in kids[..k].iter().enumerate() {
-            if let Some(goal) = goal_of(earlier) {
-                if !holds(library, &mut world, goal)? {
-                    return Ok(Some((j, k)));
-                }
-            }
-        }
-    }
-    Ok(None)
-}
-
-/// How many top-level goals hold after running the subtrees in order in one world.
+/// How many top-level goals hold after running the subtrees in `order` one after another
+/// in one planning world.
 fn goals_reached<W: World>(
-    root: &Node,
+    kids: &[Node],
+    order: &[usize],
     library: &NodeLibrary,
     make_world: &mut dyn FnMut() -> W,
 ) -> Result<usize, PlanError> {
     let mut world = make_world();
-    for sub in root.children() {
-        let t = BehaviorTree::new(sub.clone())?;
+    for &k in order {
+        let t = BehaviorTree::new(kids[k].clone())?;
         Executor::new(&t, library)?.tick(&mut world)?;
     }
     let mut n = 0;
-    for sub in root.children() {
-        if let Some(goal) = goal_of(sub) {
+    for &k in order {
+        if let Some(goal) = goal_of(&kids[k]) {
             n += usize::from(holds(library, &mut world, goal)?);
         }
     }
     Ok(n)
 }
 
-/// Moves conflicting goal subtrees of a Sequence root in front of the goals they undo, when
-/// that makes more goals hold at the end; locked subtrees never move.
-pub fn reorder<W: World>(
+/// The next permutation in lexicographic order, or `false` after the last.
+fn next_permutation(p: &mut [usize]) -> bool {
+    let Some(i) = (1..p.len()).rev().find(|&i| p[i - 1] < p[i]) else {
+        return false;
+    };
+    let j = (i..p.len()).rev().find(|&j| p[j] > p[i - 1]).unwrap_or(i);
+    p.swap(i - 1, j);
+    p[i..].reverse();
+    true
+}
+
+/// Up to this many goal subtrees, every order is tried and planned (5! = 120 plans).
+pub(crate) const MAX_EXHAUSTIVE: usize = 5;
+
+/// The orders of `n` goal subtrees worth trying, the given order first; an order may not
+/// move a locked subtree.
+pub(crate) fn orders(kids: &[Node]) -> Vec<Vec<usize>> {
+    let n = kids.len();
+    let mut order: Vec<usize> = (0..n).collect();
+    if !(2..=MAX_EXHAUSTIVE).contains(&n) {
+        return vec![order];
+    }
+    let mut out = vec![order.clone()];
+    while next_permutation(&mut order) {
+        if !order
+            .iter()
+            .enumerate()
+            .any(|(pos, &k)| kids[k].is_locked() && pos != k)
+        {
+            out.push(order.clone());
+        }
+    }
+    out
+}
+
+/// The tree with the root's children in `order`, and the goals that moved.
+pub(crate) fn permuted(
+    tree: &BehaviorTree,
+    order: &[usize],
+    library: &NodeLibrary,
+) -> Result<(BehaviorTree, Vec<String>), PlanError> {
+    let mut t = tree.clone();
+    let kids = t.root().children().to_vec();
+    let root = t.root().id();
+    let mut moved = Vec::new();
+    for (pos, &k) in order.iter().enumerate() {
+        t.move_subtree(kids[k].id(), root, pos)?;
+        if k != pos {
+            moved.push(
+                goal_of(&kids[k])
+                    .map(|g| bt_core::format::string::leaf_to_string(g, library))
+                    .unwrap_or_default(),
+            );
+        }
+    }
+    Ok((t, moved))
+}
+
+/// How many of the root's goal subtrees hold after running them in order.
+pub(crate) fn reached<W: World>(
     tree: &BehaviorTree,
     library: &NodeLibrary,
     make_world: &mut dyn FnMut() -> W,
-    moved: &mut Vec<String>,
-) -> Result<BehaviorTree, PlanError> {
-    let mut t = tree.clone();
-    if !matches!(t.root().kind(), NodeKind::Control(Control::Sequence)) {
-        return Ok(t);
-    }
-    let n = t.root().children().len();
-    for _ in 0..n * n {
-        let Some((j, k)) = first_conflict(t.root(), library, make_world)? else {
-            break;
-        };
-        let root = t.root().id();
-        let id = t.root().children()[k].id();
-        let label = goal_of(&t.root().children()[k])
-            .map(|g| bt_core::format::string::leaf_to_string(g, library));
-        let mut candidate = t.clone();
-        if candidate.move_subtree(id, root, j).is_err() {
-            break; // a locked subtree: keep the user's order
-        }
-        if goals_reached(candidate.root(), library, make_world)?
-            <= goals_reached(t.root(), library, make_world)?
-        {
-            break; // moving it does not help: not a conflict this rule can fix
-        }
-        t = candidate;
-        moved.push(label.unwrap_or_default());
-    }
-    Ok(t)
+) -> Result<usize, PlanError> {
+    let kids = tree.root().children();
+    let order: Vec<usize> = (0..kids.len()).collect();
+    goals_reached(kids, &order, library, make_world)
 }

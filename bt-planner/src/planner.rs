@@ -147,21 +147,60 @@ impl<'a> Planner<'a> {
         make_world: &mut dyn FnMut() -> W,
     ) -> Result<Plan, PlanError> {
         let mut plan = self.expand(seed, make_world, 0)?;
-        if self.params.resolve_conflicts {
-            for _ in 0..seed.root().children().len().max(1) {
-                let mut moved = Vec::new();
-                let tree =
-                    crate::conflicts::reorder(&plan.tree, self.library, make_world, &mut moved)?;
-                if moved.is_empty() {
-                    break;
+        if !self.params.resolve_conflicts || plan.status == Some(Status::Success) {
+            return Ok(plan);
+        }
+        // A goal Sequence that fails: expand every goal on its own first (the tick stops at the
+        // first failing goal, so later ones were never reached), then look for an order in
+        // which more goals hold.
+        let mut tree = plan.tree.clone();
+        if matches!(tree.root().kind(), NodeKind::Control(Control::Sequence)) {
+            for child in tree.root().children().to_vec() {
+                if child.is_locked() {
+                    continue;
                 }
-                let mut next = self.expand(&tree, make_world, plan.iterations)?;
-                next.expanded = [std::mem::take(&mut plan.expanded), next.expanded].concat();
-                next.reordered = [std::mem::take(&mut plan.reordered), moved].concat();
-                plan = next;
+                let alone = self.expand(&BehaviorTree::new(child.clone())?, make_world, 0)?;
+                plan.expanded.extend(alone.expanded);
+                tree.replace(child.id(), alone.tree.root().clone())?;
             }
         }
-        Ok(plan)
+        // Every order of the goals (up to five), each planned; the first that reaches the
+        // most goals wins, so the user's order stays when nothing is better.
+        let (mut best, mut best_reached) = (
+            None,
+            crate::conflicts::reached(&plan.tree, self.library, make_world)?,
+        );
+        if matches!(tree.root().kind(), NodeKind::Control(Control::Sequence)) {
+            let n = tree.root().children().len();
+            for order in crate::conflicts::orders(tree.root().children())
+                .into_iter()
+                .skip(1)
+            {
+                let (candidate, moved) = crate::conflicts::permuted(&tree, &order, self.library)?;
+                let mut next = self.expand(&candidate, make_world, 0)?;
+                let reached = crate::conflicts::reached(&next.tree, self.library, make_world)?;
+                if reached > best_reached
+                    || (reached == best_reached
+                        && next.status == Some(Status::Success)
+                        && best.is_none())
+                {
+                    next.reordered = moved;
+                    best_reached = reached;
+                    let done = next.status == Some(Status::Success) && reached == n;
+                    best = Some(next);
+                    if done {
+                        break;
+                    }
+                }
+            }
+        }
+        Ok(match best {
+            Some(mut next) => {
+                next.expanded = [std::mem::take(&mut plan.expanded), next.expanded].concat();
+                next
+            }
+            None => plan,
+        })
     }
 
     /// The tick-and-expand loop, counting iterations from `used`.

@@ -1,0 +1,166 @@
+//! Goals from text, a back-chaining plan, and resolution of failed plans.
+//!
+//! `cargo run --release --example plan -- --task NAME [--goals "TEXT" | --goals-file FILE]
+//! [--resolver offline|llm] [--json]`
+//!
+//! With `--resolver llm` the language model comes from `BETR_LLM_BASE_URL`, `BETR_LLM_MODEL`
+//! and `OPENAI_API_KEY`; `BETR_LLM_RECORD=FILE` records its exchanges, `BETR_LLM_REPLAY=FILE`
+//! answers from a recording instead.
+
+#![allow(
+    clippy::print_stdout,
+    clippy::print_stderr,
+    reason = "a command-line example reports on the terminal"
+)]
+
+use anyhow::{Context, bail};
+use bt_core::goals::{GoalTranslator, Resolver};
+use bt_core::prelude::*;
+use bt_llm::{
+    LanguageModel, LlmResolver, OfflineGoalParser, OfflineResolver, OpenAiClient, OpenAiConfig,
+    Recorder, Replayer,
+};
+use bt_planner::{Planner, PlannerParams, plan_and_resolve};
+use bt_sim::planning::{planned_defaults, scene_info};
+use bt_sim::{PlanningWorld, TaskSimulator};
+use serde_json::json;
+use std::sync::Arc;
+
+fn language_model() -> anyhow::Result<Box<dyn LanguageModel>> {
+    if let Ok(path) = std::env::var("BETR_LLM_REPLAY") {
+        return Ok(Box::new(Replayer::from_path(std::path::Path::new(&path))?));
+    }
+    let config = OpenAiConfig::from_env().context(
+        "--resolver llm needs BETR_LLM_BASE_URL and BETR_LLM_MODEL (or BETR_LLM_REPLAY)",
+    )?;
+    let client = OpenAiClient::new(config)?;
+    Ok(match std::env::var("BETR_LLM_RECORD") {
+        Ok(path) => Box::new(Recorder::new(client, std::path::Path::new(&path))),
+        Err(_) => Box::new(client),
+    })
+}
+
+fn run() -> anyhow::Result<()> {
+    let mut args = std::env::args().skip(1);
+    let (mut task, mut goals, mut resolver, mut as_json) =
+        (None, None, "offline".to_string(), false);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--task" => task = Some(args.next().context("--task needs a name")?),
+            "--goals" => goals = Some(args.next().context("--goals needs text")?),
+            "--goals-file" => {
+                goals = Some(std::fs::read_to_string(
+                    args.next().context("--goals-file needs a file")?,
+                )?)
+            }
+            "--resolver" => resolver = args.next().context("--resolver needs offline or llm")?,
+            "--json" => as_json = true,
+            other => bail!("unknown argument {other:?}"),
+        }
+    }
+    let sim = TaskSimulator::load(&task.context("--task is required")?)?;
+    let scene = Arc::new(sim.scene().clone());
+    let info = scene_info(&scene);
+    let library = NodeLibrary::study();
+    // 1. Goals: the text (or the task's own sentence) through the offline parser.
+    let text = goals.unwrap_or_else(|| scene.goal_text.clone());
+    let proposal = OfflineGoalParser.translate(&text, &info)?;
+    for r in &proposal.rejected {
+        eprintln!("could not parse {:?}: {}", r.line, r.reason);
+    }
+    anyhow::ensure!(
+        !proposal.conditions.is_empty(),
+        "no goal conditions in {text:?}"
+    );
+    let seed = BehaviorTree::new(Node::sequence(proposal.conditions.clone()))?;
+    let goal_texts: Vec<String> = seed
+        .root()
+        .children()
+        .iter()
+        .map(|c| {
+            export(
+                &BehaviorTree::new(c.clone()).unwrap_or_else(|_| seed.clone()),
+                &library,
+                Format::StringForm,
+            )
+        })
+        .collect();
+    // 2. Plan, resolving failed actions.
+    let defaults = planned_defaults(&scene);
+    let planner = Planner::new(&library, PlannerParams::default().check()?, &defaults);
+    let mut offline = OfflineResolver;
+    let mut llm;
+    let resolver: &mut dyn Resolver = match resolver.as_str() {
+        "offline" => &mut offline,
+        "llm" => {
+            llm = LlmResolver::new(language_model()?, library.clone());
+            &mut llm
+        }
+        other => bail!("--resolver must be offline or llm, not {other:?}"),
+    };
+    let held = |w: &PlanningWorld| w.state.world.held.clone();
+    let resolved = plan_and_resolve(
+        &planner,
+        &seed,
+        &mut || PlanningWorld::new(scene.clone()),
+        &held,
+        Some(resolver),
+        &info,
+        &goal_texts,
+    )?;
+    // 3. Simulate the planned tree in physics.
+    let mut scorer = sim.scorer(Some(&seed));
+    sim.episode(&resolved.tree, &mut scorer)?;
+    let report = scorer.last_report().context("no score")?.clone();
+    let normalised = sim
+        .normaliser()
+        .and_then(|n| n.normalise(report.true_score));
+    let tree_text = export(&resolved.tree, &library, Format::StringForm);
+    let reached = report.true_goals.iter().filter(|g| g.holds).count();
+    if as_json {
+        let rounds: Vec<_> = resolved
+            .rounds
+            .iter()
+            .map(|r| json!({"round": r.round, "action": r.action, "message": r.message, "inserted": r.inserted, "rejected": r.rejected.iter().map(|x| json!({"line": x.line, "reason": x.reason})).collect::<Vec<_>>()}))
+            .collect();
+        let out = json!({
+            "task": scene.name, "goals": goal_texts, "rounds": rounds, "tree": tree_text,
+            "planned": resolved.plan.status == Some(Status::Success), "reordered": resolved.plan.reordered,
+            "true_score": report.true_score, "normalised": normalised, "goals_reached": reached,
+            "success": report.success(), "kept_seed": resolved.kept_seed,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!("goals:");
+        for g in &goal_texts {
+            println!("  {g}");
+        }
+        for r in &resolved.rounds {
+            println!(
+                "round {}: {} failed ({}); inserted {:?}",
+                r.round, r.action, r.message, r.inserted
+            );
+        }
+        for m in &resolved.plan.reordered {
+            println!("moved in front of the goal it would undo: {m}");
+        }
+        println!(
+            "planned tree ({} nodes):\n  {tree_text}",
+            resolved.tree.size()
+        );
+        println!(
+            "in physics: true score {:.2}, normalised {}, goals reached {reached} of {}",
+            report.true_score,
+            normalised.map_or("-".into(), |n| format!("{n:.1}")),
+            report.true_goals.len()
+        );
+    }
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("plan: {e:#}");
+        std::process::exit(1);
+    }
+}
