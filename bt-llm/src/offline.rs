@@ -7,6 +7,15 @@ use bt_core::goals::{
 use bt_core::prelude::*;
 use std::f64::consts::PI;
 
+/// Half a turn as the study's goals and the angle parameter's bounds write it.
+#[expect(
+    clippy::approx_constant,
+    reason = "the study's tasks and the library's bounds use 3.14, not pi"
+)]
+pub const HALF_TURN: f64 = 3.14;
+/// A quarter turn, likewise.
+pub const QUARTER_TURN: f64 = 1.57;
+
 /// Default distance of "left of", "behind"... when the words give none (ALGORITHMS.md).
 pub const DEFAULT_DISTANCE: f64 = 0.2;
 
@@ -48,7 +57,7 @@ fn aliases(scene: &SceneInfo) -> Vec<(String, usize)> {
         }
     }
     // Longest first, so "green cube" wins over "green".
-    out.sort_by(|a, b| b.0.len().cmp(&a.0.len()));
+    out.sort_by_key(|a| std::cmp::Reverse(a.0.len()));
     out
 }
 
@@ -102,23 +111,20 @@ fn rotation(clause: &str) -> Option<f64> {
         || clause.contains("upside down")
         || clause.contains("the other way")
     {
-        return Some(3.14);
+        return Some(HALF_TURN);
     }
     if clause.contains("quarter turn") || clause.contains("quarter of a turn") {
-        return Some(1.57);
+        return Some(QUARTER_TURN);
     }
     for unit in [" degrees", " degree", "°"] {
-        if let Some(k) = clause.find(unit) {
-            if let Some(d) = number_before(clause, k) {
-                return Some(round3(d * PI / 180.0 * 100.0).round() / 100.0);
-            }
+        if let Some(d) = clause.find(unit).and_then(|k| number_before(clause, k)) {
+            // Rounded to 2 decimals, like the study's 1.57 and 3.14.
+            return Some((d * PI / 180.0 * 100.0).round() / 100.0);
         }
     }
     for unit in [" radians", " radian", " rad"] {
-        if let Some(k) = clause.find(unit) {
-            if let Some(r) = number_before(clause, k) {
-                return Some(r);
-            }
+        if let Some(r) = clause.find(unit).and_then(|k| number_before(clause, k)) {
+            return Some(r);
         }
     }
     None
@@ -134,10 +140,11 @@ fn distance(clause: &str) -> Option<f64> {
         (" metres", 1.0),
         (" meters", 1.0),
     ] {
-        if let Some(k) = format!("{clause} ").find(unit) {
-            if let Some(d) = number_before(clause, k) {
-                return Some(d * scale);
-            }
+        if let Some(d) = format!("{clause} ")
+            .find(unit)
+            .and_then(|k| number_before(clause, k))
+        {
+            return Some(d * scale);
         }
     }
     None
@@ -278,12 +285,12 @@ impl GoalTranslator for OfflineGoalParser {
                         };
                         let start = p.conditions.len().saturating_sub(n);
                         for c in &mut p.conditions[start..] {
-                            if let NodeKind::Leaf(l) = c.kind() {
-                                if l.behavior == "at pos" {
-                                    let mut l = l.clone();
-                                    l.params.insert("angle".into(), ParamValue::Angle(yaw));
-                                    *c = Node::leaf(l);
-                                }
+                            if let NodeKind::Leaf(l) = c.kind()
+                                && l.behavior == "at pos"
+                            {
+                                let mut l = l.clone();
+                                l.params.insert("angle".into(), ParamValue::Angle(yaw));
+                                *c = Node::leaf(l);
                             }
                         }
                     } else {

@@ -27,6 +27,7 @@ pub mod error;
 pub mod physics;
 pub mod picture;
 pub mod planning;
+pub mod preview;
 pub mod resolve;
 pub mod scene;
 pub mod skills;

@@ -28,6 +28,12 @@ pub fn scene_info(scene: &Scene) -> SceneInfo {
     }
 }
 
+#[expect(
+    clippy::approx_constant,
+    reason = "the angle parameter's bound is 3.14, not pi"
+)]
+const HALF_TURN: f64 = 3.14;
+
 fn round2(x: f64) -> f64 {
     (x * 100.0).round() / 100.0
 }
@@ -51,7 +57,8 @@ pub fn approach(scene: &Scene, target: &str) -> Option<([f64; 2], f64)> {
     };
     let pose = |r: f64, a: f64| {
         let off = [round2(r * a.cos()), round2(r * a.sin())];
-        let yaw = round2((-off[1]).atan2(-off[0]).clamp(-3.14, 3.14));
+        // Within the angle parameter's bounds, [-3.14, 3.14].
+        let yaw = round2((-off[1]).atan2(-off[0])).clamp(-HALF_TURN, HALF_TURN);
         (off, yaw)
     };
     for ring in 0..12 {
