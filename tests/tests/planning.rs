@@ -257,3 +257,31 @@ fn locked_nodes_survive_or_the_seed_comes_back() {
             .is_err_and(|e| e.to_string().contains("iterations = 0"))
     );
 }
+
+#[test]
+fn the_planner_is_a_suggester() {
+    use bt_core::suggester::{Budget, Driver, StopReason};
+    let scene = Arc::new(Scene::task("trashpicking").unwrap());
+    let sim = TaskSimulator::new((*scene).clone());
+    let lib = NodeLibrary::study();
+    let params = PlannerParams::default().check().unwrap();
+    let s2 = scene.clone();
+    let mut suggester = bt_planner::PlanSuggester::new(
+        lib.clone(),
+        params,
+        Box::new(planned_defaults(&scene)),
+        move || PlanningWorld::new(s2.clone()),
+        |t: &BehaviorTree| sim.episode(t, &mut sim.scorer(None)),
+    );
+    let seed = goal_tree(&lib, &[r#""can" in "yellow bin"?"#]);
+    let run = Driver::new(Budget::default().iterations(5))
+        .run(&mut suggester, &seed)
+        .unwrap();
+    assert_eq!(
+        (run.reason, run.iterations, run.evaluations),
+        (StopReason::Finished, 1, 1)
+    );
+    let best = run.best.unwrap();
+    assert!(best.tree.size() > seed.size());
+    assert_eq!(best.score.metrics["true_goals_reached"], 1.0);
+}
