@@ -1,7 +1,19 @@
-//! # bt-bo (skeleton)
+#![doc = include_str!("../README.md")]
 //!
-//! Bayesian optimisation of tree parameters (friedrich, argmin).
+//! ## Modules
 //!
-//! **Nothing in this crate works yet.** It exists so the workspace has its final shape; the
-//! work is tracked in issue #5 and the design in `shared/design/ALGORITHMS.md`. It exports no items on
-//! purpose, so nobody can mistake it for a working implementation.
+//! - [`Bo`]: a [`bt_core::suggester::Suggester`], one step = one evaluation;
+//!   [`Bo::random_search`] is the baseline on the same variables.
+//! - [`variables`]: which numbers are optimised, and how trees encode to points.
+//! - [`surrogate`]: the model and the acquisition.
+
+pub mod algorithm;
+pub mod error;
+pub mod params;
+pub mod surrogate;
+pub mod variables;
+
+pub use algorithm::{Bo, params};
+pub use error::BoError;
+pub use params::{BoParams, CheckedBoParams};
+pub use variables::{Variable, decode, encode, goal_conditions, structure_key};

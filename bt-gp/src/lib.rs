@@ -1,7 +1,18 @@
-//! # bt-gp (skeleton)
+#![doc = include_str!("../README.md")]
 //!
-//! Genetic programming over behaviour trees with the study's settings.
+//! ## Modules
 //!
-//! **Nothing in this crate works yet.** It exists so the workspace has its final shape; the
-//! work is tracked in issue #5 and the design in `shared/design/ALGORITHMS.md`. It exports no items on
-//! purpose, so nobody can mistake it for a working implementation.
+//! - [`Gp`]: the run, a [`bt_core::suggester::Suggester`] (one step = one generation).
+//! - [`GpParams`]: `Gp::params()...check()?`, the study's values as defaults.
+//! - [`genome`]: the token-list encoding; [`operators`]: mutations and crossover.
+
+pub mod algorithm;
+pub mod error;
+pub mod genome;
+pub mod operators;
+pub mod params;
+
+pub use algorithm::{Gp, Member, PlannedSubtree, leaves_for};
+pub use error::GpError;
+pub use genome::{Genome, Token};
+pub use params::{CheckedGpParams, GpParams};

@@ -1,0 +1,40 @@
+//! The BO step (surrogate fit plus EI maximisation) at 50, 100 and 200 samples in 10
+//! dimensions, on a fixed random data set.
+//!
+//! `cargo bench -p bt-bo --bench step`
+
+use bt_bo::surrogate::{Surrogate, maximise_ei};
+use criterion::{Criterion, criterion_group, criterion_main};
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+fn step(c: &mut Criterion) {
+    let d = 10;
+    for n in [50, 100, 200] {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(n as u64);
+        let xs: Vec<Vec<f64>> = (0..n)
+            .map(|_| (0..d).map(|_| rng.random::<f64>()).collect())
+            .collect();
+        let ys: Vec<f64> = xs
+            .iter()
+            .map(|x| -x.iter().map(|v| (v - 0.3).powi(2)).sum::<f64>() * 1000.0)
+            .collect();
+        c.bench_function(&format!("bo/step_{n}_samples_10d_refit"), |b| {
+            b.iter(|| {
+                let s = Surrogate::fit(&xs, &ys, 1e-4, 60, None);
+                maximise_ei(&s, d, 1e-4, 100, 5, 40, &mut rng)
+            })
+        });
+        // The steps between refits (4 of 5 by default) reuse the last hyperparameters.
+        let hyper = Surrogate::fit(&xs, &ys, 1e-4, 60, None).hyper();
+        c.bench_function(&format!("bo/step_{n}_samples_10d_reuse"), |b| {
+            b.iter(|| {
+                let s = Surrogate::fit(&xs, &ys, 1e-4, 60, Some(hyper));
+                maximise_ei(&s, d, 1e-4, 100, 5, 40, &mut rng)
+            })
+        });
+    }
+}
+
+criterion_group! { name = benches; config = Criterion::default().sample_size(10); targets = step }
+criterion_main!(benches);

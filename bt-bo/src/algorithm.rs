@@ -1,0 +1,238 @@
+//! The BO run (ALGORITHMS.md, "Bayesian optimisation"): the current values first, then
+//! max(5, d) random points, then the point of highest expected improvement, one evaluation
+//! per step. A new seed with the same structure continues the run; a new structure restarts.
+
+use crate::params::{BoParams, CheckedBoParams};
+use crate::surrogate::{Surrogate, maximise_ei};
+use crate::variables::{Variable, decode, encode, structure_key, variables};
+use bt_core::prelude::*;
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use std::collections::{BTreeMap, VecDeque};
+use std::time::Instant;
+
+/// How the next point is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Strategy {
+    Bayesian,
+    Random,
+}
+
+/// Bayesian optimisation of a fixed-structure tree's continuous parameters.
+pub struct Bo<'s, S: Simulator, F> {
+    params: CheckedBoParams,
+    library: NodeLibrary,
+    sim: &'s S,
+    make_scorer: F,
+    strategy: Strategy,
+    rng: Xoshiro256PlusPlus,
+    seed: Option<BehaviorTree>,
+    structure: String,
+    vars: Vec<Variable>,
+    xs: Vec<Vec<f64>>,
+    ys: Vec<f64>,
+    queue: VecDeque<Vec<f64>>,
+    cache: BTreeMap<String, Score>,
+    best: Option<Candidate>,
+    /// Last fitted hyperparameters and the sample count they were fitted at.
+    hyper: Option<(crate::surrogate::Hyper, usize)>,
+}
+
+impl<S: Simulator, F> std::fmt::Debug for Bo<'_, S, F> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Bo")
+            .field("variables", &self.vars.len())
+            .field("samples", &self.ys.len())
+            .finish()
+    }
+}
+
+/// The study's BO settings, to adjust and `check()`.
+pub fn params() -> BoParams {
+    BoParams::default()
+}
+
+impl<'s, S, F, Sc> Bo<'s, S, F>
+where
+    S: Simulator,
+    F: Fn() -> Sc,
+    Sc: Scorer,
+{
+    /// BO with `params` over trees of `library`, evaluated by `sim`.
+    pub fn new(params: CheckedBoParams, library: NodeLibrary, sim: &'s S, make_scorer: F) -> Self {
+        Self::with_strategy(params, library, sim, make_scorer, Strategy::Bayesian)
+    }
+
+    /// Random search on the same variables: the baseline BO is measured against.
+    pub fn random_search(
+        params: CheckedBoParams,
+        library: NodeLibrary,
+        sim: &'s S,
+        make_scorer: F,
+    ) -> Self {
+        Self::with_strategy(params, library, sim, make_scorer, Strategy::Random)
+    }
+
+    fn with_strategy(
+        params: CheckedBoParams,
+        library: NodeLibrary,
+        sim: &'s S,
+        make_scorer: F,
+        strategy: Strategy,
+    ) -> Self {
+        let rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
+        Bo {
+            params,
+            library,
+            sim,
+            make_scorer,
+            strategy,
+            rng,
+            seed: None,
+            structure: String::new(),
+            vars: Vec::new(),
+            xs: Vec::new(),
+            ys: Vec::new(),
+            queue: VecDeque::new(),
+            cache: BTreeMap::new(),
+            best: None,
+            hyper: None,
+        }
+    }
+
+    /// The variables being optimised.
+    pub fn variables(&self) -> &[Variable] {
+        &self.vars
+    }
+
+    /// Samples so far: points in [0, 1]^d and their scores.
+    pub fn samples(&self) -> (&[Vec<f64>], &[f64]) {
+        (&self.xs, &self.ys)
+    }
+
+    fn random_point(&mut self) -> Vec<f64> {
+        (0..self.vars.len())
+            .map(|_| self.rng.random::<f64>())
+            .collect()
+    }
+}
+
+impl<S, F, Sc> Suggester for Bo<'_, S, F>
+where
+    S: Simulator,
+    F: Fn() -> Sc,
+    Sc: Scorer,
+{
+    fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError> {
+        bt_core::validate::validate(seed, &self.library)?;
+        let structure = structure_key(seed, &self.library);
+        let vars = variables(seed, &self.library);
+        if structure == self.structure && !self.ys.is_empty() {
+            // Same structure, new values: continue with them next.
+            self.queue.push_front(encode(seed, &vars));
+        } else {
+            self.structure = structure;
+            self.rng = Xoshiro256PlusPlus::seed_from_u64(self.params.seed);
+            self.vars = vars;
+            self.xs.clear();
+            self.ys.clear();
+            self.queue.clear();
+            self.best = None;
+            self.hyper = None;
+            self.queue.push_back(encode(seed, &self.vars));
+            let initial = self.params.min_initial.max(self.vars.len());
+            for _ in 0..initial {
+                let p = self.random_point();
+                self.queue.push_back(p);
+            }
+        }
+        self.seed = Some(seed.clone());
+        Ok(())
+    }
+
+    fn step(&mut self) -> Result<StepReport, CoreError> {
+        let seed = self
+            .seed
+            .clone()
+            .ok_or_else(|| CoreError::Edit("BO not initialised".into()))?;
+        if self.vars.is_empty() && !self.ys.is_empty() {
+            return Ok(StepReport {
+                finished: true,
+                ..StepReport::default()
+            });
+        }
+        let mut report = StepReport::default();
+        let start = Instant::now();
+        let x = match self.queue.pop_front() {
+            Some(x) => x,
+            None if self.strategy == Strategy::Random || self.xs.len() < 2 => self.random_point(),
+            None => {
+                let n = self.ys.len();
+                let reuse = self
+                    .hyper
+                    .filter(|(_, at)| n < at + self.params.refit_every)
+                    .map(|(h, _)| h);
+                let s = Surrogate::fit(
+                    &self.xs,
+                    &self.ys,
+                    self.params.noise,
+                    self.params.fit_iterations,
+                    reuse,
+                );
+                if reuse.is_none() {
+                    self.hyper = Some((s.hyper(), n));
+                }
+                let fit = start.elapsed().as_secs_f64() * 1000.0;
+                let (x, ei) = maximise_ei(
+                    &s,
+                    self.vars.len(),
+                    self.params.xi,
+                    self.params.random_candidates,
+                    self.params.local_starts,
+                    self.params.local_iterations,
+                    &mut self.rng,
+                );
+                report.metrics.insert("fit_ms".into(), fit);
+                report.metrics.insert("ei".into(), ei);
+                x
+            }
+        };
+        report
+            .metrics
+            .insert("choose_ms".into(), start.elapsed().as_secs_f64() * 1000.0);
+        let tree = decode(&seed, &self.vars, &x, self.params.decimals, &self.library);
+        let key = export(&tree, &self.library, Format::StringForm);
+        let score = match self.cache.get(&key) {
+            Some(s) => s.clone(),
+            None => {
+                let s = self.sim.episode(&tree, &mut (self.make_scorer)())?;
+                report.evaluations = 1;
+                self.cache.insert(key, s.clone());
+                s
+            }
+        };
+        // The sample is the rounded point that was simulated.
+        self.xs.push(encode(&tree, &self.vars));
+        self.ys.push(score.value);
+        if self
+            .best
+            .as_ref()
+            .is_none_or(|b| score.value > b.score.value)
+        {
+            self.best = Some(Candidate { tree, score });
+        }
+        report.metrics.insert(
+            "best".into(),
+            self.best.as_ref().map_or(f64::NAN, |b| b.score.value),
+        );
+        report
+            .metrics
+            .insert("samples".into(), self.ys.len() as f64);
+        report.finished = self.vars.is_empty();
+        Ok(report)
+    }
+
+    fn best(&self) -> Option<&Candidate> {
+        self.best.as_ref()
+    }
+}

@@ -1,0 +1,50 @@
+//! One GP generation of 32 on cubes_and_bowl's reference solution, on 2 threads.
+//!
+//! `cargo bench -p bt-gp --bench generation`
+
+#![allow(clippy::unwrap_used, reason = "benchmarks abort on setup errors")]
+
+use bt_core::prelude::*;
+use bt_gp::{Gp, leaves_for};
+use bt_sim::TaskSimulator;
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn generation(c: &mut Criterion) {
+    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    let path = format!(
+        "{}/../bt-sim/tasks/solutions/cubes_and_bowl.bt",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let seed = import(
+        &std::fs::read_to_string(path).unwrap(),
+        sim.library(),
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap();
+    let lib = NodeLibrary::study();
+    c.bench_function("gp/generation_32_cubes_and_bowl_2threads", |b| {
+        b.iter_batched(
+            || {
+                // A fresh run after its first generation, so each measured step is one
+                // generation of 32 new children (the fitness cache starts empty for them).
+                let params = Gp::params().seed(1).threads(2).check().unwrap();
+                let mut gp = Gp::new(
+                    params,
+                    lib.clone(),
+                    &sim,
+                    || sim.scorer(None),
+                    leaves_for(&lib, &seed),
+                );
+                gp.init(&seed).unwrap();
+                gp.step().unwrap();
+                gp
+            },
+            |mut gp| gp.step().unwrap(),
+            criterion::BatchSize::LargeInput,
+        )
+    });
+}
+
+criterion_group! { name = benches; config = Criterion::default().sample_size(20); targets = generation }
+criterion_main!(benches);

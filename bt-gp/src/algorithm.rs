@@ -1,0 +1,508 @@
+//! The GP run: population, rank selection, elites, insert-crossover, chained mutations, a
+//! fitness cache keyed by the canonical string form, one parallel batch per generation.
+
+use crate::error::GpError;
+use crate::operators;
+use crate::params::{CheckedGpParams, GpParams};
+use bt_core::grammar::Grammar;
+use bt_core::prelude::*;
+use rand::{Rng, RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// One member of the population.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Member {
+    /// The tree.
+    pub tree: BehaviorTree,
+    /// Its canonical string form (the cache key).
+    pub key: String,
+    /// Its score.
+    pub score: Score,
+}
+
+/// Planned subtrees for added leaves: a condition with the action achieving it, an action
+/// with its preconditions (the assistant passes the planner's expansion).
+pub type PlannedSubtree = Box<dyn Fn(&Leaf) -> Option<Node> + Send + Sync>;
+
+/// Genetic programming over behaviour trees, evaluated through any [`Simulator`] and
+/// [`Scorer`]. One [`Suggester::step`] is one generation (the first evaluates the seed
+/// population).
+pub struct Gp<'s, S: Simulator, F> {
+    params: CheckedGpParams,
+    library: NodeLibrary,
+    grammar: Grammar,
+    sim: &'s S,
+    make_scorer: F,
+    leaves: Vec<Leaf>,
+    planned: Option<PlannedSubtree>,
+    rng: Xoshiro256PlusPlus,
+    seed: Option<BehaviorTree>,
+    seed_key: String,
+    population: Vec<Member>,
+    cache: BTreeMap<String, Score>,
+    generation: u64,
+    best: Option<Candidate>,
+}
+
+impl<S: Simulator, F> std::fmt::Debug for Gp<'_, S, F> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Gp")
+            .field("generation", &self.generation)
+            .field("population", &self.population.len())
+            .finish()
+    }
+}
+
+impl Gp<'static, NoSimulator, ()> {
+    /// The study's settings, to adjust and `check()`.
+    pub fn params() -> GpParams {
+        GpParams::default()
+    }
+}
+
+/// A placeholder type for `Gp::params()`.
+#[derive(Debug)]
+pub enum NoSimulator {}
+
+impl SimSession for NoSimulator {
+    fn reset(&mut self) {}
+    fn tick(&mut self) -> Result<(), CoreError> {
+        Ok(())
+    }
+    fn observation(&self) -> Observation<'_> {
+        match *self {}
+    }
+    fn report(&self) -> &TickReport {
+        match *self {}
+    }
+    fn end(&self) -> Option<EpisodeEnd> {
+        None
+    }
+}
+
+impl Simulator for NoSimulator {
+    type Session = NoSimulator;
+    fn session(&self, _: &BehaviorTree) -> Result<NoSimulator, CoreError> {
+        Err(CoreError::Edit("no simulator".into()))
+    }
+}
+
+impl<'s, S, F, Sc> Gp<'s, S, F>
+where
+    S: Simulator,
+    F: Fn() -> Sc + Sync,
+    Sc: Scorer,
+{
+    /// A run with `params`, trees of `library`, evaluated by `sim` with scorers from
+    /// `make_scorer`. `leaves` are the leaves "add a node" may add (e.g. every behaviour over
+    /// the seed's objects).
+    pub fn new(
+        params: CheckedGpParams,
+        library: NodeLibrary,
+        sim: &'s S,
+        make_scorer: F,
+        leaves: Vec<Leaf>,
+    ) -> Self {
+        let rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
+        Gp {
+            params,
+            library,
+            grammar: Grammar::default(),
+            sim,
+            make_scorer,
+            leaves,
+            planned: None,
+            rng,
+            seed: None,
+            seed_key: String::new(),
+            population: Vec::new(),
+            cache: BTreeMap::new(),
+            generation: 0,
+            best: None,
+        }
+    }
+
+    /// Lets added leaves bring their planned subtree.
+    pub fn with_planned_subtrees(mut self, planned: PlannedSubtree) -> Self {
+        self.planned = Some(planned);
+        self
+    }
+
+    /// The population, best first.
+    pub fn population(&self) -> &[Member] {
+        &self.population
+    }
+
+    fn key(&self, t: &BehaviorTree) -> String {
+        export(t, &self.library, Format::StringForm)
+    }
+
+    fn valid(&self, t: &BehaviorTree, seed: &BehaviorTree) -> bool {
+        t.size() >= self.params.min_size
+            && self.grammar.is_valid(t, seed)
+            && bt_core::validate::validate(t, &self.library).is_ok()
+    }
+
+    /// One mutated child: 1 to `max_chain` chained mutations.
+    fn mutant(&mut self, parent: &BehaviorTree) -> Option<BehaviorTree> {
+        let p = &self.params;
+        let chain = self.rng.random_range(1..=p.max_chain);
+        let weights = if p.fixed_structure {
+            [0.0, 0.0, 1.0, 0.0, 0.0]
+        } else {
+            [p.p_delete, p.p_add, p.p_param, p.p_swap, p.p_kind]
+        };
+        let total: f64 = weights.iter().sum();
+        let mut t = parent.clone();
+        for _ in 0..chain {
+            let mut r = self.rng.random::<f64>() * total;
+            let op = weights.iter().position(|w| {
+                r -= w;
+                r < 0.0
+            });
+            let rng = &mut self.rng;
+            let next = match op.unwrap_or(2) {
+                0 => operators::delete(&t, rng),
+                1 => operators::add(
+                    &t,
+                    rng,
+                    self.params.p_add_leaf,
+                    &self.leaves,
+                    self.planned
+                        .as_deref()
+                        .map(|f| f as &dyn Fn(&Leaf) -> Option<Node>),
+                ),
+                2 => operators::mutate_param(&t, rng, &self.library),
+                3 => operators::swap(&t, rng),
+                _ => operators::change_kind(&t, rng),
+            };
+            t = next?;
+        }
+        Some(t)
+    }
+
+    /// Draws until a child is valid and new (at most `max_tries` times).
+    fn child(
+        &mut self,
+        make: &mut dyn FnMut(&mut Self) -> Option<BehaviorTree>,
+        taken: &BTreeSet<String>,
+    ) -> Option<BehaviorTree> {
+        let seed = self.seed.clone()?;
+        for _ in 0..self.params.max_tries {
+            if let Some(t) = make(self) {
+                let key = self.key(&t);
+                if self.valid(&t, &seed) && !taken.contains(&key) {
+                    return Some(t);
+                }
+            }
+        }
+        None
+    }
+
+    /// Rank selection: index `i` of a best-first list of `n` is drawn with weight `n - i`.
+    fn rank_pick(rng: &mut impl Rng, n: usize) -> usize {
+        let total = n * (n + 1) / 2;
+        let mut r = rng.random_range(0..total.max(1));
+        for i in 0..n {
+            let w = n - i;
+            if r < w {
+                return i;
+            }
+            r -= w;
+        }
+        0
+    }
+
+    /// Scores trees, simulating only those not in the cache, as one parallel batch.
+    fn evaluate(&mut self, trees: Vec<BehaviorTree>) -> Result<(Vec<Member>, u64, u64), CoreError> {
+        let keys: Vec<String> = trees.iter().map(|t| self.key(t)).collect();
+        let mut todo: Vec<usize> = Vec::new();
+        let mut seen = BTreeSet::new();
+        for (i, k) in keys.iter().enumerate() {
+            if !self.cache.contains_key(k) && seen.insert(k.clone()) {
+                todo.push(i);
+            }
+        }
+        let batch: Vec<BehaviorTree> = todo.iter().map(|&i| trees[i].clone()).collect();
+        let results = self
+            .sim
+            .run_batch(&batch, &self.make_scorer, self.params.threads);
+        for (&i, r) in todo.iter().zip(results) {
+            let score = r.unwrap_or_else(|e| {
+                // A tree the world cannot run (an unknown object, say) is the worst possible.
+                let mut s = Score {
+                    value: f64::NEG_INFINITY,
+                    ..Score::default()
+                };
+                s.metrics.insert("error".into(), 1.0);
+                let _ = e;
+                s
+            });
+            self.cache.insert(keys[i].clone(), score);
+        }
+        let evaluations = todo.len() as u64;
+        let hits = trees.len() as u64 - evaluations;
+        let members = trees
+            .into_iter()
+            .zip(keys)
+            .map(|(tree, key)| {
+                let score = self.cache.get(&key).cloned().unwrap_or_default();
+                Member { tree, key, score }
+            })
+            .collect();
+        Ok((members, evaluations, hits))
+    }
+
+    fn sort(members: &mut [Member]) {
+        members.sort_by(|a, b| {
+            b.score
+                .value
+                .total_cmp(&a.score.value)
+                .then_with(|| a.key.cmp(&b.key))
+        });
+    }
+
+    fn first_generation(&mut self) -> Result<(u64, u64), CoreError> {
+        let seed = self
+            .seed
+            .clone()
+            .ok_or_else(|| CoreError::Edit("GP not initialised".into()))?;
+        let mut trees = vec![seed.clone()];
+        let mut taken: BTreeSet<String> = [self.seed_key.clone()].into();
+        while trees.len() < self.params.population {
+            let parent = seed.clone();
+            match self.child(&mut |gp| gp.mutant(&parent), &taken) {
+                Some(t) => {
+                    taken.insert(self.key(&t));
+                    trees.push(t);
+                }
+                None => break,
+            }
+        }
+        let (mut members, evals, hits) = self.evaluate(trees)?;
+        Self::sort(&mut members);
+        self.population = members;
+        Ok((evals, hits))
+    }
+
+    fn next_generation(&mut self) -> Result<(u64, u64), CoreError> {
+        // Parents: rank selection over the population, the planned seed counted as best.
+        let mut ranked = self.population.clone();
+        if let Some(pos) = ranked.iter().position(|m| m.key == self.seed_key) {
+            let seed = ranked.remove(pos);
+            ranked.insert(0, seed);
+        }
+        let n = ranked.len();
+        let mut taken: BTreeSet<String> = self.population.iter().map(|m| m.key.clone()).collect();
+        let mut children = Vec::new();
+        for _ in 0..self.params.crossover_children / 2 {
+            let a = ranked[Self::rank_pick(&mut self.rng, n)].tree.clone();
+            let b = ranked[Self::rank_pick(&mut self.rng, n)].tree.clone();
+            if self.params.fixed_structure {
+                break;
+            }
+            for (x, y) in [(&a, &b), (&b, &a)] {
+                let (x, y) = (x.clone(), y.clone());
+                if let Some(t) = self.child(
+                    &mut |gp| operators::insert_crossover(&x, &y, &mut gp.rng),
+                    &taken,
+                ) {
+                    taken.insert(self.key(&t));
+                    children.push(t);
+                }
+            }
+        }
+        for _ in 0..self.params.mutation_parents {
+            let parent = ranked[Self::rank_pick(&mut self.rng, n)].tree.clone();
+            for _ in 0..self.params.children_per_parent {
+                if let Some(t) = self.child(&mut |gp| gp.mutant(&parent), &taken) {
+                    taken.insert(self.key(&t));
+                    children.push(t);
+                }
+            }
+        }
+        let (children, evals, hits) = self.evaluate(children)?;
+        // Survivors: the best `elites` of everyone; the rest by rank selection among the
+        // children and the old population's best `elites`.
+        let e = self.params.elites;
+        let mut everyone: Vec<Member> = self
+            .population
+            .iter()
+            .cloned()
+            .chain(children.iter().cloned())
+            .collect();
+        Self::sort(&mut everyone);
+        let mut next: Vec<Member> = everyone.iter().take(e).cloned().collect();
+        let chosen: BTreeSet<String> = next.iter().map(|m| m.key.clone()).collect();
+        let mut pool: Vec<Member> = self
+            .population
+            .iter()
+            .take(e)
+            .cloned()
+            .chain(children)
+            .filter(|m| !chosen.contains(&m.key))
+            .collect();
+        Self::sort(&mut pool);
+        while next.len() < self.params.population && !pool.is_empty() {
+            let i = Self::rank_pick(&mut self.rng, pool.len());
+            next.push(pool.remove(i));
+        }
+        // The planned tree always stays.
+        let kept = next.iter().any(|m| m.key == self.seed_key);
+        if let Some(seed) = self
+            .population
+            .iter()
+            .find(|m| m.key == self.seed_key)
+            .filter(|_| !kept)
+            .cloned()
+        {
+            next.pop();
+            next.push(seed);
+        }
+        Self::sort(&mut next);
+        self.population = next;
+        Ok((evals, hits))
+    }
+}
+
+impl<S, F, Sc> Suggester for Gp<'_, S, F>
+where
+    S: Simulator,
+    F: Fn() -> Sc + Sync,
+    Sc: Scorer,
+{
+    fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError> {
+        if !self.grammar.is_valid(seed, seed) {
+            let v = self.grammar.violations(seed, seed);
+            return Err(CoreError::Edit(
+                GpError::Seed(format!("breaks the grammar: {v:?}")).to_string(),
+            ));
+        }
+        bt_core::validate::validate(seed, &self.library)?;
+        self.rng = Xoshiro256PlusPlus::seed_from_u64(self.params.seed);
+        self.seed_key = self.key(seed);
+        self.seed = Some(seed.clone());
+        self.population.clear();
+        self.generation = 0;
+        self.best = None;
+        Ok(())
+    }
+
+    fn step(&mut self) -> Result<StepReport, CoreError> {
+        let (evaluations, hits) = if self.generation == 0 {
+            self.first_generation()?
+        } else {
+            self.next_generation()?
+        };
+        self.generation += 1;
+        let values: Vec<f64> = self
+            .population
+            .iter()
+            .map(|m| m.score.value)
+            .filter(|v| v.is_finite())
+            .collect();
+        let mean = if values.is_empty() {
+            f64::NAN
+        } else {
+            values.iter().sum::<f64>() / values.len() as f64
+        };
+        let unique: BTreeSet<&str> = self.population.iter().map(|m| m.key.as_str()).collect();
+        if let Some(top) = self.population.first()
+            && self
+                .best
+                .as_ref()
+                .is_none_or(|b| top.score.value > b.score.value)
+        {
+            self.best = Some(Candidate {
+                tree: top.tree.clone(),
+                score: top.score.clone(),
+            });
+        }
+        let mut report = StepReport {
+            evaluations,
+            ..StepReport::default()
+        };
+        let m = &mut report.metrics;
+        m.insert("generation".into(), self.generation as f64);
+        m.insert(
+            "best".into(),
+            self.best.as_ref().map_or(f64::NAN, |b| b.score.value),
+        );
+        m.insert("mean".into(), mean);
+        m.insert(
+            "diversity".into(),
+            unique.len() as f64 / self.population.len().max(1) as f64,
+        );
+        m.insert("cache_hits".into(), hits as f64);
+        m.insert("evaluations".into(), evaluations as f64);
+        m.insert("population".into(), self.population.len() as f64);
+        Ok(report)
+    }
+
+    fn best(&self) -> Option<&Candidate> {
+        self.best.as_ref()
+    }
+}
+
+/// Every behaviour of `library` over the objects of `seed`, with default numbers: the
+/// leaves "add a node" draws from.
+pub fn leaves_for(library: &NodeLibrary, seed: &BehaviorTree) -> Vec<Leaf> {
+    let mut objects: Vec<String> = Vec::new();
+    for n in seed.root().preorder() {
+        if let Some(l) = n.as_leaf() {
+            for v in l.params.values() {
+                if let Some(o) = v.as_object()
+                    && !objects.iter().any(|x| x == o)
+                {
+                    objects.push(o.to_string());
+                }
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for b in &library.behaviors {
+        let object_params: Vec<&str> = b
+            .params
+            .iter()
+            .filter(|p| matches!(p.ty, bt_core::library::ParamType::Object { .. }))
+            .map(|p| p.name.as_str())
+            .collect();
+        let combos: Vec<Vec<&String>> = match object_params.len() {
+            0 => vec![vec![]],
+            1 => objects.iter().map(|o| vec![o]).collect(),
+            _ => objects
+                .iter()
+                .flat_map(|a| {
+                    objects
+                        .iter()
+                        .filter(move |b| *b != a)
+                        .map(move |b| vec![a, b])
+                })
+                .collect(),
+        };
+        for combo in combos {
+            let mut params = BTreeMap::new();
+            let mut k = 0;
+            for p in &b.params {
+                let v = match &p.ty {
+                    bt_core::library::ParamType::Object { .. } => {
+                        k += 1;
+                        ParamValue::Object(combo[k - 1].clone())
+                    }
+                    ty => match ty.default_value() {
+                        Some(v) => v,
+                        None => continue,
+                    },
+                };
+                params.insert(p.name.clone(), v);
+            }
+            out.push(Leaf {
+                behavior: b.name.clone(),
+                kind: b.kind,
+                params,
+            });
+        }
+    }
+    out
+}

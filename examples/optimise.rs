@@ -1,0 +1,239 @@
+//! GP, fixed-structure GP, BO or random search under an evaluation budget, printing the
+//! curve of the best normalised true score against evaluations.
+//!
+//! `cargo run --release --example optimise -- --task NAME [--method gp|gp-fixed|bo|random]
+//! [--start planned|perturbed] [--evaluations N] [--seed S] [--json]`
+//!
+//! `planned`: the task's goal sentence, parsed and planned. `perturbed`: the task's reference
+//! solution with every continuous parameter moved by one Gaussian step of its sigma
+//! (generator seeded with 1000 + S), to measure how much of the lost score a method recovers.
+
+#![allow(
+    clippy::print_stdout,
+    clippy::print_stderr,
+    reason = "a command-line example reports on the terminal"
+)]
+
+use anyhow::{Context, bail};
+use bt_core::goals::GoalTranslator;
+use bt_core::prelude::*;
+use bt_gp::{Gp, leaves_for};
+use bt_llm::OfflineGoalParser;
+use bt_planner::{Planner, PlannerParams, expansion};
+use bt_sim::planning::{planned_defaults, scene_info};
+use bt_sim::{PlanningWorld, TaskSimulator};
+use rand::SeedableRng;
+use serde_json::json;
+use std::sync::Arc;
+
+/// Every continuous parameter of every non-goal leaf moved by one Gaussian step.
+fn perturb(tree: &BehaviorTree, library: &NodeLibrary, seed: u64) -> BehaviorTree {
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+    let goals = bt_bo::goal_conditions(tree);
+    let mut t = tree.clone();
+    for n in tree.root().preorder() {
+        let Some(leaf) = n.as_leaf() else { continue };
+        if goals.contains(&n.id()) {
+            continue;
+        }
+        let Some(b) = library.get(&leaf.behavior) else {
+            continue;
+        };
+        for p in &b.params {
+            if let Some(new) = leaf
+                .params
+                .get(&p.name)
+                .and_then(|v| bt_gp::operators::mutate_value(&mut rng, &p.ty, v))
+            {
+                let _ = t.set_param(library, n.id(), &p.name, new);
+            }
+        }
+    }
+    t
+}
+
+fn run() -> anyhow::Result<()> {
+    let mut args = std::env::args().skip(1);
+    let (mut task, mut method, mut start_from, mut budget, mut seed, mut as_json) = (
+        None,
+        "gp".to_string(),
+        "planned".to_string(),
+        2000u64,
+        0u64,
+        false,
+    );
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--task" => task = Some(args.next().context("--task needs a name")?),
+            "--method" => {
+                method = args
+                    .next()
+                    .context("--method needs gp, gp-fixed, bo or random")?
+            }
+            "--start" => start_from = args.next().context("--start needs planned or perturbed")?,
+            "--evaluations" => {
+                budget = args
+                    .next()
+                    .context("--evaluations needs a number")?
+                    .parse()?
+            }
+            "--seed" => seed = args.next().context("--seed needs a number")?.parse()?,
+            "--json" => as_json = true,
+            other => bail!("unknown argument {other:?}"),
+        }
+    }
+    let sim = TaskSimulator::load(&task.context("--task is required")?)?;
+    let scene = Arc::new(sim.scene().clone());
+    let library = NodeLibrary::study();
+    let goals = OfflineGoalParser.translate(&scene.goal_text, &scene_info(&scene))?;
+    let goal_tree = BehaviorTree::new(Node::sequence(goals.conditions))?;
+    let defaults = planned_defaults(&scene);
+    let (start, reference) = match start_from.as_str() {
+        "planned" => {
+            let planner = Planner::new(&library, PlannerParams::default().check()?, &defaults);
+            (
+                planner
+                    .plan(&goal_tree, &mut || PlanningWorld::new(scene.clone()))?
+                    .tree,
+                None,
+            )
+        }
+        "perturbed" => {
+            let path = format!(
+                "{}/../bt-sim/tasks/solutions/{}.bt",
+                env!("CARGO_MANIFEST_DIR"),
+                scene.name
+            );
+            let reference = import(
+                &std::fs::read_to_string(&path)?,
+                &library,
+                Format::StringForm,
+                &Origin::File(path),
+            )?;
+            (perturb(&reference, &library, 1000 + seed), Some(reference))
+        }
+        other => bail!("--start must be planned or perturbed, not {other:?}"),
+    };
+    let normaliser = sim.normaliser();
+    let norm = |s: &Score| {
+        s.metrics
+            .get("true_score")
+            .and_then(|t| normaliser.and_then(|n| n.normalise(*t)))
+    };
+    let score_of = |t: &BehaviorTree| sim.episode(t, &mut sim.scorer(Some(&goal_tree)));
+    let start_score = score_of(&start)?;
+    let reference_score = reference.as_ref().map(score_of).transpose()?;
+    let make_scorer = || sim.scorer(Some(&goal_tree));
+    let mut suggester: Box<dyn Suggester + '_> = match method.as_str() {
+        "gp" | "gp-fixed" => {
+            let params = Gp::params()
+                .seed(seed)
+                .fixed_structure(method == "gp-fixed")
+                .check()?;
+            let lib2 = library.clone();
+            let defaults2 = planned_defaults(&scene);
+            Box::new(
+                Gp::new(
+                    params,
+                    library.clone(),
+                    &sim,
+                    make_scorer,
+                    leaves_for(&library, &start),
+                )
+                .with_planned_subtrees(Box::new(move |leaf: &Leaf| {
+                    expansion(&lib2, leaf, &defaults2)
+                })),
+            )
+        }
+        "bo" => Box::new(bt_bo::Bo::new(
+            bt_bo::params().seed(seed).check()?,
+            library.clone(),
+            &sim,
+            make_scorer,
+        )),
+        "random" => Box::new(bt_bo::Bo::random_search(
+            bt_bo::params().seed(seed).check()?,
+            library.clone(),
+            &sim,
+            make_scorer,
+        )),
+        other => bail!("--method must be gp, gp-fixed, bo or random, not {other:?}"),
+    };
+    // The curve: after every step, the best so far.
+    let mut curve: Vec<(u64, f64, Option<f64>)> = Vec::new();
+    let mut best_now: Option<(f64, Option<f64>)> = None;
+    let clock = std::time::Instant::now();
+    let run = {
+        let mut observer = |e: &DriverEvent<'_>| match e {
+            DriverEvent::Improved { candidate, .. } => {
+                best_now = Some((candidate.score.value, norm(&candidate.score)))
+            }
+            DriverEvent::Step { evaluations, .. } => {
+                if let Some((s, n)) = best_now
+                    && curve.last().is_none_or(|c| c.1 != s)
+                {
+                    curve.push((*evaluations, s, n));
+                }
+            }
+            _ => {}
+        };
+        Driver::new(Budget::default().evaluations(budget))
+            .observe(&mut observer)
+            .run(&mut *suggester, &start)?
+    };
+    let best = run.best.context("no tree")?;
+    let recovered = reference_score
+        .as_ref()
+        .map(|r| (best.score.value - start_score.value) / (r.value - start_score.value));
+    if as_json {
+        let out = json!({
+            "task": scene.name, "method": method, "start": start_from, "seed": seed,
+            "evaluations": run.evaluations, "seconds": clock.elapsed().as_secs_f64(),
+            "start_score": start_score.value, "start_normalised": norm(&start_score),
+            "reference_score": reference_score.as_ref().map(|r| r.value),
+            "best_score": best.score.value, "best_normalised": norm(&best.score), "recovered": recovered,
+            "size": best.tree.size(),
+            "curve": curve.iter().map(|(e, s, n)| json!({"evaluations": e, "score": s, "normalised": n})).collect::<Vec<_>>(),
+            "tree": export(&best.tree, &library, Format::StringForm),
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!(
+            "{} {method} from {start_from}, seed {seed}: {} evaluations in {:.1} s",
+            scene.name,
+            run.evaluations,
+            clock.elapsed().as_secs_f64()
+        );
+        println!(
+            "  start: score {:.2}, normalised {}",
+            start_score.value,
+            norm(&start_score).map_or("-".into(), |n| format!("{n:.1}"))
+        );
+        for (e, s, n) in &curve {
+            println!(
+                "  {e:6} evaluations: best score {s:10.2}, normalised {}",
+                n.map_or("-".into(), |n| format!("{n:.1}"))
+            );
+        }
+        if let (Some(r), Some(f)) = (&reference_score, recovered) {
+            println!(
+                "  reference score {:.2}; recovered {:.0} % of the lost score",
+                r.value,
+                100.0 * f
+            );
+        }
+        println!(
+            "best tree ({} nodes): {}",
+            best.tree.size(),
+            export(&best.tree, &library, Format::StringForm)
+        );
+    }
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("optimise: {e:#}");
+        std::process::exit(1);
+    }
+}

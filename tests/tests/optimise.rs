@@ -1,0 +1,211 @@
+//! GP and BO: determinism across runs and thread counts, parameter checks, the genome,
+//! locked nodes, and that both improve a seed.
+
+#![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
+
+use bt_core::prelude::*;
+use bt_gp::{Genome, Gp, leaves_for};
+use bt_sim::TaskSimulator;
+
+fn reference(sim: &TaskSimulator, task: &str) -> BehaviorTree {
+    let path = format!(
+        "{}/../bt-sim/tasks/solutions/{task}.bt",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    import(
+        &std::fs::read_to_string(path).unwrap(),
+        sim.library(),
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap()
+}
+
+fn gp_run(
+    sim: &TaskSimulator,
+    seed: &BehaviorTree,
+    gp_seed: u64,
+    threads: usize,
+    generations: u64,
+) -> (Candidate, Vec<String>) {
+    let lib = NodeLibrary::study();
+    let params = Gp::params()
+        .seed(gp_seed)
+        .threads(threads)
+        .population(12)
+        .mutation_parents(5)
+        .check()
+        .unwrap();
+    let mut gp = Gp::new(
+        params,
+        lib.clone(),
+        sim,
+        || sim.scorer(None),
+        leaves_for(&lib, seed),
+    );
+    let run = Driver::new(Budget::default().iterations(generations))
+        .run(&mut gp, seed)
+        .unwrap();
+    let keys = gp.population().iter().map(|m| m.key.clone()).collect();
+    (run.best.unwrap(), keys)
+}
+
+#[test]
+fn gp_is_deterministic_on_any_thread_count_and_improves_the_seed() {
+    let sim = TaskSimulator::load("trashpicking").unwrap();
+    let seed = reference(&sim, "trashpicking");
+    let (a, pa) = gp_run(&sim, &seed, 7, 1, 4);
+    let (b, pb) = gp_run(&sim, &seed, 7, 2, 4);
+    assert_eq!(pa, pb, "same population on 1 and 2 threads");
+    assert_eq!(a.score.value.to_bits(), b.score.value.to_bits());
+    let seed_score = sim.episode(&seed, &mut sim.scorer(None)).unwrap().value;
+    assert!(
+        a.score.value >= seed_score,
+        "the planned seed is kept, so the best never gets worse"
+    );
+    let (c, _) = gp_run(&sim, &seed, 8, 2, 4);
+    assert!(
+        pa != gp_run(&sim, &seed, 8, 2, 4).1 || c.score.value != a.score.value,
+        "another seed, another run"
+    );
+}
+
+#[test]
+fn gp_children_keep_locked_nodes_and_the_grammar() {
+    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    let mut seed = reference(&sim, "cubes_and_bowl");
+    // Lock the second subtask's goal and its place action.
+    let goal = seed.root().children()[1].children()[0].id();
+    let place = seed.root().children()[1].children()[1]
+        .children()
+        .last()
+        .unwrap()
+        .id();
+    seed.set_locked(goal, true).unwrap();
+    seed.set_locked(place, true).unwrap();
+    let lib = NodeLibrary::study();
+    let params = Gp::params()
+        .population(16)
+        .mutation_parents(6)
+        .check()
+        .unwrap();
+    let mut gp = Gp::new(
+        params,
+        lib.clone(),
+        &sim,
+        || sim.scorer(None),
+        leaves_for(&lib, &seed),
+    );
+    Driver::new(Budget::default().iterations(3))
+        .run(&mut gp, &seed)
+        .unwrap();
+    let grammar = bt_core::grammar::Grammar::default();
+    for m in gp.population() {
+        assert!(
+            grammar.is_valid(&m.tree, &seed),
+            "{}: {:?}",
+            m.key,
+            grammar.violations(&m.tree, &seed)
+        );
+        assert!(m.tree.size() >= 5);
+    }
+    // Fixed structure: only the numbers change.
+    let params = Gp::params()
+        .population(8)
+        .mutation_parents(4)
+        .fixed_structure(true)
+        .check()
+        .unwrap();
+    let mut gp = Gp::new(
+        params,
+        lib.clone(),
+        &sim,
+        || sim.scorer(None),
+        leaves_for(&lib, &seed),
+    );
+    Driver::new(Budget::default().iterations(2))
+        .run(&mut gp, &seed)
+        .unwrap();
+    let shape = bt_bo::structure_key(&seed, &lib);
+    assert!(
+        gp.population()
+            .iter()
+            .all(|m| bt_bo::structure_key(&m.tree, &lib) == shape)
+    );
+}
+
+#[test]
+fn bad_parameters_are_refused_with_the_value() {
+    let cases: [(Result<bt_gp::CheckedGpParams, bt_gp::GpError>, &str); 5] = [
+        (Gp::params().p_swap(1.5).check(), "p_swap = 1.5"),
+        (Gp::params().p_add(f64::NAN).check(), "p_add = NaN"),
+        (Gp::params().population(0).check(), "population = 0"),
+        (Gp::params().elites(40).check(), "elites = 40"),
+        (
+            Gp::params().crossover_children(3).check(),
+            "crossover_children = 3",
+        ),
+    ];
+    for (r, needle) in cases {
+        assert!(
+            r.as_ref().is_err_and(|e| e.to_string().contains(needle)),
+            "{r:?} should mention {needle}"
+        );
+    }
+    assert!(
+        bt_bo::params()
+            .xi(f64::NAN)
+            .check()
+            .is_err_and(|e| e.to_string().contains("xi = NaN"))
+    );
+    assert!(
+        bt_bo::params()
+            .noise(0.0)
+            .check()
+            .is_err_and(|e| e.to_string().contains("noise = 0"))
+    );
+    assert!(bt_bo::params().random_candidates(0).check().is_err());
+}
+
+#[test]
+fn the_genome_round_trips_and_counts_like_the_study() {
+    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    let t = reference(&sim, "cubes_and_bowl");
+    let g = Genome::from_tree(&t);
+    assert_eq!(g.size(), t.size());
+    assert_eq!(g.depth(), t.depth());
+    assert_eq!(g.to_tree().unwrap(), t.renumbered());
+    assert!(Genome(vec![bt_gp::Token::Up]).to_tree().is_err());
+}
+
+#[test]
+fn bo_repairs_a_perturbed_parameter_deterministically() {
+    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    let lib = NodeLibrary::study();
+    // One subtask, its place offset pushed off the yellow cube.
+    let good = r#"s( f( "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? s( f( grasped "red cube"? grasp "red cube"! ) f( robot near "yellow cube"? move to "yellow cube" (-0.5, 0.0) 0.0! ) place "red cube" at "yellow cube" (0.0, 0.0, 0.06) 0.0! ) ) )"#;
+    let bad = good.replace(
+        "move to \"yellow cube\" (-0.5, 0.0) 0.0!",
+        "move to \"yellow cube\" (-0.9, 0.9) 3.0!",
+    );
+    let seed = import(&bad, &lib, Format::StringForm, &Origin::Code).unwrap();
+    let run = |s: u64| {
+        let mut bo = bt_bo::Bo::new(
+            bt_bo::params().seed(s).check().unwrap(),
+            lib.clone(),
+            &sim,
+            || sim.scorer(None),
+        );
+        let r = Driver::new(Budget::default().evaluations(25))
+            .run(&mut bo, &seed)
+            .unwrap();
+        (r.best.unwrap().score.value, bo.variables().len())
+    };
+    let (a, d) = run(3);
+    // The move's offset (x, y) and angle, the place's offset (x, y, z) and angle; the goal
+    // condition is not a variable.
+    assert_eq!(d, 7);
+    assert_eq!(a.to_bits(), run(3).0.to_bits(), "same seed, same result");
+    let start = sim.episode(&seed, &mut sim.scorer(None)).unwrap().value;
+    assert!(a > start, "BO improves the perturbed tree: {start} -> {a}");
+}
