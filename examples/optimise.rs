@@ -1,7 +1,7 @@
 //! GP, fixed-structure GP, BO or random search under an evaluation budget, printing the
 //! curve of the best normalised true score against evaluations.
 //!
-//! `cargo run --release --example optimise -- --task NAME [--method gp|gp-fixed|bo|random]
+//! `cargo run --release --example optimise -- --task NAME [--method gp|gp-fixed|bo|bo-uniform|random]
 //! [--start planned|perturbed] [--evaluations N] [--seed S] [--json]`
 //!
 //! `planned`: the task's goal sentence, parsed and planned. `perturbed`: the task's reference
@@ -68,7 +68,7 @@ fn run() -> anyhow::Result<()> {
             "--method" => {
                 method = args
                     .next()
-                    .context("--method needs gp, gp-fixed, bo or random")?
+                    .context("--method needs gp, gp-fixed, bo, bo-uniform or random")?
             }
             "--start" => start_from = args.next().context("--start needs planned or perturbed")?,
             "--evaluations" => {

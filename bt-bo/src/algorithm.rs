@@ -3,7 +3,7 @@
 //! per step. A new seed with the same structure continues the run; a new structure restarts.
 
 use crate::params::{BoParams, CheckedBoParams};
-use crate::surrogate::{Surrogate, maximise_ei};
+use crate::surrogate::{Surrogate, maximise_ei_near};
 use crate::variables::{Variable, decode, encode, structure_key, variables};
 use bt_core::prelude::*;
 use rand::{RngExt, SeedableRng};
@@ -183,13 +183,22 @@ where
                     self.hyper = Some((s.hyper(), n));
                 }
                 let fit = start.elapsed().as_secs_f64() * 1000.0;
-                let (x, ei) = maximise_ei(
+                let incumbent = self
+                    .ys
+                    .iter()
+                    .enumerate()
+                    .max_by(|a, b| a.1.total_cmp(b.1))
+                    .map(|(i, _)| self.xs[i].clone());
+                let (x, ei) = maximise_ei_near(
                     &s,
                     self.vars.len(),
                     self.params.xi,
                     self.params.random_candidates,
                     self.params.local_starts,
                     self.params.local_iterations,
+                    incumbent
+                        .as_deref()
+                        .filter(|_| self.params.local_candidates),
                     &mut self.rng,
                 );
                 report.metrics.insert("fit_ms".into(), fit);

@@ -14,6 +14,7 @@ pub struct BoParams {
     pub(crate) noise: f64,
     pub(crate) fit_iterations: usize,
     pub(crate) refit_every: usize,
+    pub(crate) local_candidates: bool,
     pub(crate) seed: u64,
 }
 
@@ -29,6 +30,7 @@ impl Default for BoParams {
             noise: 1e-4,
             fit_iterations: 60,
             refit_every: 5,
+            local_candidates: false,
             seed: 0,
         }
     }
@@ -81,6 +83,13 @@ impl BoParams {
     /// step (about 100 ms at 200 samples in 10-D against about 10 ms without it).
     pub fn refit_every(mut self, v: usize) -> Self {
         self.refit_every = v;
+        self
+    }
+    /// Draw half of the random EI candidates around the best sample so far (false, the
+    /// study's all-uniform draw; measured no better on the perturbed reference solutions,
+    /// see bt-bo/README.md).
+    pub fn local_candidates(mut self, v: bool) -> Self {
+        self.local_candidates = v;
         self
     }
     /// Seed of the run's generator (0).

@@ -110,6 +110,12 @@ impl Surrogate {
     }
 }
 
+fn normal(rng: &mut impl Rng) -> f64 {
+    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
 struct NegEi<'a> {
     s: &'a Surrogate,
     xi: f64,
@@ -136,9 +142,34 @@ pub fn maximise_ei(
     iterations: u64,
     rng: &mut impl Rng,
 ) -> (Vec<f64>, f64) {
+    maximise_ei_near(s, d, xi, candidates, starts, iterations, None, rng)
+}
+
+/// As [`maximise_ei`], with half of the random points drawn around `incumbent` (a Gaussian
+/// of standard deviation 0.1 in the unit cube) when one is given.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the acquisition's settings, each independent"
+)]
+pub fn maximise_ei_near(
+    s: &Surrogate,
+    d: usize,
+    xi: f64,
+    candidates: usize,
+    starts: usize,
+    iterations: u64,
+    incumbent: Option<&[f64]>,
+    rng: &mut impl Rng,
+) -> (Vec<f64>, f64) {
     let mut points: Vec<(f64, Vec<f64>)> = (0..candidates)
-        .map(|_| {
-            let x: Vec<f64> = (0..d).map(|_| rng.random::<f64>()).collect();
+        .map(|k| {
+            let x: Vec<f64> = match incumbent {
+                Some(best) if k % 2 == 1 => best
+                    .iter()
+                    .map(|b| (b + 0.1 * normal(rng)).clamp(0.0, 1.0))
+                    .collect(),
+                _ => (0..d).map(|_| rng.random::<f64>()).collect(),
+            };
             (s.expected_improvement(&x, xi), x)
         })
         .collect();
