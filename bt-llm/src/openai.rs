@@ -154,49 +154,26 @@ impl OpenAiClient {
         for (k, v) in &self.config.headers {
             req = req.header(k, v);
         }
-        let mut resp = match req.send_json(&body) {
-            Ok(r) => r,
-            Err(ureq::Error::Timeout(_)) => {
-                return Err((
-                    LlmError::Timeout {
-                        url,
-                        seconds: self.config.timeout.as_secs_f64(),
-                    },
-                    false,
-                ));
-            }
-            Err(e) => {
-                return Err((
-                    LlmError::Transport {
-                        url,
-                        message: e.to_string(),
-                    },
-                    false,
-                ));
-            }
+        // A transport failure (no retry): a timeout, or anything else ureq reports.
+        let transport = |e: ureq::Error| match e {
+            ureq::Error::Timeout(_) => (
+                LlmError::Timeout {
+                    url: url.clone(),
+                    seconds: self.config.timeout.as_secs_f64(),
+                },
+                false,
+            ),
+            e => (
+                LlmError::Transport {
+                    url: url.clone(),
+                    message: e.to_string(),
+                },
+                false,
+            ),
         };
+        let mut resp = req.send_json(&body).map_err(transport)?;
         let status = resp.status().as_u16();
-        let text = match resp.body_mut().read_to_string() {
-            Ok(t) => t,
-            Err(ureq::Error::Timeout(_)) => {
-                return Err((
-                    LlmError::Timeout {
-                        url,
-                        seconds: self.config.timeout.as_secs_f64(),
-                    },
-                    false,
-                ));
-            }
-            Err(e) => {
-                return Err((
-                    LlmError::Transport {
-                        url,
-                        message: e.to_string(),
-                    },
-                    false,
-                ));
-            }
-        };
+        let text = resp.body_mut().read_to_string().map_err(transport)?;
         if status != 200 {
             let detail = match status {
                 401 | 403 => "unauthorized: check OPENAI_API_KEY".to_string(),

@@ -125,6 +125,15 @@ pub fn yaw_error(a: f64, b: f64) -> f64 {
     d.min(std::f64::consts::TAU - d)
 }
 
+/// What `Goal::measure` finds.
+enum Measure {
+    Pose { d: f64, yaw: f64, held: bool },
+    Inside { inside: bool, d: f64 },
+    Base { d: f64, yaw: f64 },
+    Near { d: f64, held: bool },
+    Grasp { ok: bool },
+}
+
 fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
@@ -149,132 +158,97 @@ impl Goal {
         }
     }
 
-    /// Whether the goal holds in `w` (the condition's semantics, TASKS.md). Unknown objects
-    /// never hold.
-    pub fn holds(&self, w: &WorldState, tol: &Tolerances) -> bool {
+    /// Distances and errors of the goal in `w`, measured once for both `holds` and `penalty`;
+    /// `None` when an object it names is missing.
+    fn measure(&self, w: &WorldState) -> Option<Measure> {
         let held = |n: &str| w.held.as_deref() == Some(n);
-        match self {
+        Some(match self {
             Goal::AtPos {
                 target,
                 relative,
                 offset,
                 yaw,
             } => {
-                let (Some((pa, ya)), Some((pb, _))) = (pose(w, target), pose(w, relative)) else {
-                    return false;
-                };
-                let goal = [pb[0] + offset[0], pb[1] + offset[1], pb[2] + offset[2]];
-                dist(pa, goal) <= tol.pos && yaw_error(ya, *yaw) <= tol.angle && !held(target)
+                let ((pa, ya), (pb, _)) = (pose(w, target)?, pose(w, relative)?);
+                let d = dist(
+                    pa,
+                    [pb[0] + offset[0], pb[1] + offset[1], pb[2] + offset[2]],
+                );
+                Measure::Pose {
+                    d,
+                    yaw: yaw_error(ya, *yaw),
+                    held: held(target),
+                }
             }
             Goal::In {
                 target,
                 container,
                 footprint,
             } => {
-                let (Some((pa, _)), Some((pc, _))) = (pose(w, target), pose(w, container)) else {
-                    return false;
-                };
-                footprint.contains(pc, pa) && !held(target)
+                let ((pa, _), (pc, _)) = (pose(w, target)?, pose(w, container)?);
+                Measure::Inside {
+                    inside: footprint.contains(pc, pa) && !held(target),
+                    d: dist(pa, pc),
+                }
             }
             Goal::RobotAt {
                 target,
                 offset,
                 yaw,
             } => {
-                let Some((px, _)) = pose(w, target) else {
-                    return false;
-                };
+                let (px, _) = pose(w, target)?;
                 let d = (w.base[0] - px[0] - offset[0]).hypot(w.base[1] - px[1] - offset[1]);
-                d <= tol.robot_pos && yaw_error(w.base[2], *yaw) <= tol.robot_angle
+                Measure::Base {
+                    d,
+                    yaw: yaw_error(w.base[2], *yaw),
+                }
             }
             Goal::RobotNear { target } => {
-                let Some((px, _)) = pose(w, target) else {
-                    return false;
-                };
-                held(target) || (w.base[0] - px[0]).hypot(w.base[1] - px[1]) <= tol.near
+                let (px, _) = pose(w, target)?;
+                Measure::Near {
+                    d: (w.base[0] - px[0]).hypot(w.base[1] - px[1]),
+                    held: held(target),
+                }
             }
-            Goal::Grasped { target, negated } => held(target) != *negated,
+            Goal::Grasped { target, negated } => Measure::Grasp {
+                ok: held(target) != *negated,
+            },
+        })
+    }
+
+    /// Whether the goal holds in `w` (the condition's semantics, TASKS.md). Unknown objects
+    /// never hold.
+    pub fn holds(&self, w: &WorldState, tol: &Tolerances) -> bool {
+        match self.measure(w) {
+            None => false,
+            Some(Measure::Pose { d, yaw, held }) => d <= tol.pos && yaw <= tol.angle && !held,
+            Some(Measure::Inside { inside, .. }) => inside,
+            Some(Measure::Base { d, yaw }) => d <= tol.robot_pos && yaw <= tol.robot_angle,
+            Some(Measure::Near { d, held }) => held || d <= tol.near,
+            Some(Measure::Grasp { ok }) => ok,
         }
     }
 
     /// This tick's goal term (SCORE.md): zero or negative.
     pub fn penalty(&self, w: &WorldState, tol: &Tolerances, weights: &crate::Weights) -> f64 {
-        let held = |n: &str| w.held.as_deref() == Some(n);
-        match self {
-            Goal::AtPos {
-                target,
-                relative,
-                offset,
-                yaw,
-            } => {
-                let (Some((pa, ya)), Some((pb, _))) = (pose(w, target), pose(w, relative)) else {
-                    return 0.0;
-                };
-                let d = dist(
-                    pa,
-                    [pb[0] + offset[0], pb[1] + offset[1], pb[2] + offset[2]],
-                );
-                let e = yaw_error(ya, *yaw);
-                let mut p = 0.0;
-                if d > tol.pos {
-                    p += weights.position * d.sqrt();
-                }
-                if e > tol.angle {
-                    p += weights.angle * e;
-                }
-                p
+        let over = |x: f64, limit: f64, term: f64| if x > limit { term } else { 0.0 };
+        match self.measure(w) {
+            None => 0.0,
+            Some(Measure::Pose { d, yaw, .. }) => {
+                over(d, tol.pos, weights.position * d.sqrt())
+                    + over(yaw, tol.angle, weights.angle * yaw)
             }
-            Goal::In {
-                target,
-                container,
-                footprint,
-            } => {
-                let (Some((pa, _)), Some((pc, _))) = (pose(w, target), pose(w, container)) else {
-                    return 0.0;
-                };
-                if footprint.contains(pc, pa) && !held(target) {
-                    return 0.0;
-                }
-                let d = dist(pa, pc);
-                if d > 0.02 {
-                    weights.position * d.cbrt()
-                } else {
-                    0.0
-                }
+            Some(Measure::Inside { inside: true, .. }) => 0.0,
+            Some(Measure::Inside { d, .. }) => over(d, 0.02, weights.position * d.cbrt()),
+            // SCORE.md: the score measures the base yaw with 0.2 rad, the condition with 0.1.
+            Some(Measure::Base { d, yaw }) => {
+                over(d, tol.robot_pos, weights.position * d.sqrt())
+                    + over(yaw, 0.2, weights.angle * yaw)
             }
-            Goal::RobotAt {
-                target,
-                offset,
-                yaw,
-            } => {
-                let Some((px, _)) = pose(w, target) else {
-                    return 0.0;
-                };
-                let d = (w.base[0] - px[0] - offset[0]).hypot(w.base[1] - px[1] - offset[1]);
-                let e = yaw_error(w.base[2], *yaw);
-                let mut p = 0.0;
-                if d > tol.robot_pos {
-                    p += weights.position * d.sqrt();
-                }
-                // SCORE.md: the score measures the base yaw with 0.2 rad, the condition with 0.1.
-                if e > 0.2 {
-                    p += weights.angle * e;
-                }
-                p
-            }
-            Goal::RobotNear { target } => {
-                let Some((px, _)) = pose(w, target) else {
-                    return 0.0;
-                };
-                let d = (w.base[0] - px[0]).hypot(w.base[1] - px[1]);
-                if d > tol.near && !held(target) {
-                    weights.position * d.sqrt()
-                } else {
-                    0.0
-                }
-            }
-            Goal::Grasped { target, negated } => {
-                if held(target) != *negated {
+            Some(Measure::Near { held: true, .. }) => 0.0,
+            Some(Measure::Near { d, .. }) => over(d, tol.near, weights.position * d.sqrt()),
+            Some(Measure::Grasp { ok }) => {
+                if ok {
                     0.0
                 } else {
                     -1.0
