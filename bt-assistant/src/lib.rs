@@ -1,7 +1,18 @@
-//! # bt-assistant (skeleton)
+//! # bt-assistant
 //!
-//! Composes the methods: sessions, variants, background optimisation and events.
+//! An assistant session an editor can embed (ALGORITHMS.md, "Flow"): goals as text
+//! (translated offline, or by a language model) or as a tree; the planner expands them; GP
+//! (structure changes allowed) or BO (parameters only) optimise on a background thread;
+//! progress arrives as [`Event`]s; the caller can send a new seed with locked nodes, switch
+//! structure changes, cancel, or run a tree on demand at any moment. Every call and event is
+//! kept in a session log (JSON lines with timestamps).
 //!
-//! **Nothing in this crate works yet.** It exists so the workspace has its final shape; the
-//! work is tracked in issue #6 and the design in `shared/design/ALGORITHMS.md`. It exports no items on
-//! purpose, so nobody can mistake it for a working implementation.
+//! **Status: partial (issue #6).** Sessions, variants, events, cancellation, new seeds and
+//! the log work and are tested; the methods are not yet behind cargo features, and the
+//! `experiment`, `custom_robot` and `groot` examples are still to come.
+
+pub mod session;
+pub mod variant;
+
+pub use session::{Event, Session, Settings};
+pub use variant::Variant;

@@ -1,0 +1,214 @@
+//! The main job: the assistant solving a task from a goal as a person would type it.
+//!
+//! `cargo run --release --example solve -- [--task NAME] [--goals "TEXT"] [--variant V]
+//! [--seconds S] [--evaluations N] [--seed S] [--out DIR] [--json]`
+//!
+//! Defaults: cubes_and_bowl, the task's own goal sentence (translated offline), FULL, 60 s.
+
+#![allow(
+    clippy::print_stdout,
+    clippy::print_stderr,
+    reason = "a command-line example reports on the terminal"
+)]
+
+use anyhow::{Context, bail};
+use bt_assistant::{Event, Session, Settings, Variant};
+use bt_core::prelude::*;
+use bt_sim::picture::scene_svg;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+struct Args {
+    task: String,
+    goals: Option<String>,
+    settings: Settings,
+    out: Option<PathBuf>,
+    json: bool,
+}
+
+fn args() -> anyhow::Result<Args> {
+    let mut a = Args {
+        task: "cubes_and_bowl".into(),
+        goals: None,
+        settings: Settings {
+            seconds: Some(60.0),
+            ..Settings::default()
+        },
+        out: None,
+        json: false,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(x) = it.next() {
+        let mut value = || it.next().with_context(|| format!("{x} needs a value"));
+        match x.as_str() {
+            "--task" => a.task = value()?,
+            "--goals" => a.goals = Some(value()?),
+            "--variant" => {
+                a.settings.variant = value()?.parse::<Variant>().map_err(anyhow::Error::msg)?
+            }
+            "--seconds" => a.settings.seconds = Some(value()?.parse()?),
+            "--evaluations" => a.settings.evaluations = Some(value()?.parse()?),
+            "--seed" => a.settings.seed = value()?.parse()?,
+            "--out" => a.out = Some(PathBuf::from(value()?)),
+            "--json" => a.json = true,
+            other => bail!("unknown argument {other:?}"),
+        }
+    }
+    if a.settings.evaluations.is_some() && !std::env::args().any(|x| x == "--seconds") {
+        a.settings.seconds = None; // an evaluation budget alone is deterministic
+    }
+    Ok(a)
+}
+
+fn run() -> anyhow::Result<()> {
+    let a = args()?;
+    let session = Session::start(&a.task, a.settings.clone())?;
+    let scene = session.simulator().scene().clone();
+    let library = NodeLibrary::study();
+    let text = a.goals.clone().unwrap_or_else(|| scene.goal_text.clone());
+    // 1. Goals: text for the variants that translate, the task's conditions otherwise.
+    if a.settings.variant == Variant::NoLlm {
+        let goals = scene
+            .goals
+            .iter()
+            .map(|g| {
+                import(g, &library, Format::StringForm, &Origin::Code).map(|t| t.root().clone())
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        session.set_goals(&BehaviorTree::new(Node::sequence(goals))?);
+    } else {
+        session.set_goals_text(&text);
+    }
+    // 2. Progress until the session reports the end.
+    let bar = if a.json {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new_spinner()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {elapsed} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+    );
+    let start = Instant::now();
+    let (mut best, mut evaluations, mut goals) = (None, 0u64, Vec::new());
+    loop {
+        let Some(event) = session.next_event(Duration::from_millis(100)) else {
+            bar.tick();
+            if start.elapsed() > Duration::from_secs(3600) {
+                bail!("no progress for an hour");
+            }
+            continue;
+        };
+        match event {
+            Event::GoalsTranslated { goals: g, rejected } => {
+                for r in rejected {
+                    bar.println(format!("could not parse {:?}: {}", r.line, r.reason));
+                }
+                goals = g;
+            }
+            Event::Planned { rounds, .. } => {
+                for (action, message, inserted) in rounds {
+                    bar.println(format!(
+                        "resolved {action} ({message}): inserted {inserted:?}"
+                    ));
+                }
+            }
+            Event::Improved {
+                tree,
+                score,
+                true_score,
+                normalised,
+                size,
+                success,
+                evaluations: e,
+            } => {
+                evaluations = e;
+                bar.set_message(format!(
+                    "best score {score:.1}, normalised {}, {size} nodes, {} evaluations",
+                    normalised.map_or("-".into(), |n| format!("{n:.1}")),
+                    e
+                ));
+                best = Some((tree, score, true_score, normalised, success));
+            }
+            Event::Error { method, message } => bar.println(format!("{method}: {message}")),
+            Event::Finished { evaluations: e, .. } => {
+                evaluations = evaluations.max(e);
+                break;
+            }
+        }
+    }
+    bar.finish_and_clear();
+    let (tree, score, true_score, normalised, success) =
+        best.context("the assistant found no tree")?;
+    let report = session.simulate(&tree)?;
+    let reached = report.true_goals.iter().filter(|g| g.holds).count();
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir)?;
+        for (name, format) in [
+            ("tree.xml", Format::Xml),
+            ("tree.json", Format::Json),
+            ("tree.svg", Format::Svg),
+            ("tree.bt", Format::StringForm),
+        ] {
+            std::fs::write(dir.join(name), export(&tree, &library, format))?;
+        }
+        let mut episode = session.simulator().session(&tree)?;
+        while episode.end().is_none() {
+            episode.tick()?;
+        }
+        let goals_now = session.simulator().true_goals();
+        std::fs::write(
+            dir.join("scene_end.svg"),
+            scene_svg(
+                &scene,
+                &episode.world().state,
+                &goals_now,
+                "end of the episode",
+            ),
+        )?;
+        std::fs::write(dir.join("session.jsonl"), session.log_jsonl())?;
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    if a.json {
+        let out = json!({
+            "task": scene.name, "variant": a.settings.variant.to_string(), "seed": a.settings.seed,
+            "goals": goals, "score": score, "true_score": true_score, "normalised": normalised,
+            "success": success, "goals_reached": reached, "size": tree.size(), "evaluations": evaluations,
+            "seconds": seconds, "tree": export(&tree, &library, Format::StringForm),
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!(
+            "{} ({}), {evaluations} evaluations in {seconds:.1} s",
+            scene.name, a.settings.variant
+        );
+        println!("goals: {}", goals.join(" "));
+        println!(
+            "best tree ({} nodes):\n  {}",
+            tree.size(),
+            export(&tree, &library, Format::StringForm)
+        );
+        println!(
+            "score {score:.2}, true score {true_score:.2}, normalised {}, goals reached {reached} of {}",
+            normalised.map_or("-".into(), |n| format!("{n:.1}")),
+            report.true_goals.len()
+        );
+        if let Some(dir) = &a.out {
+            println!(
+                "wrote tree.xml, tree.json, tree.svg, tree.bt, scene_end.svg and session.jsonl to {}",
+                dir.display()
+            );
+        }
+    }
+    session.close();
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("solve: {e:#}");
+        std::process::exit(1);
+    }
+}
