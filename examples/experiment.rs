@@ -5,7 +5,11 @@
 //! `cargo run --release --example experiment -- [--tasks a,b] [--variants FULL,NO_GP,...]
 //! [--seeds N] [--seconds S | --evaluations N] [--out DIR]`
 
-#![allow(clippy::print_stdout, clippy::print_stderr, reason = "a command-line example reports on the terminal")]
+#![allow(
+    clippy::print_stdout,
+    clippy::print_stderr,
+    reason = "a command-line example reports on the terminal"
+)]
 
 use anyhow::{Context, bail};
 use bt_assistant::{Event, Session, Settings, Variant};
@@ -27,13 +31,21 @@ struct Run {
 }
 
 fn one(task: &str, variant: Variant, seed: u64, budget: &Settings) -> anyhow::Result<Run> {
-    let settings = Settings { variant, seed, ..budget.clone() };
+    let settings = Settings {
+        variant,
+        seed,
+        ..budget.clone()
+    };
     let session = Session::start(task, settings)?;
     let scene = session.simulator().scene().clone();
     let lib = NodeLibrary::study();
     // NO_HUMAN: the goals fixed from the task's sentence; NO_LLM gets them as conditions.
     if variant == Variant::NoLlm {
-        let goals = scene.goals.iter().map(|g| import(g, &lib, Format::StringForm, &Origin::Code).map(|t| t.root().clone())).collect::<Result<Vec<_>, _>>()?;
+        let goals = scene
+            .goals
+            .iter()
+            .map(|g| import(g, &lib, Format::StringForm, &Origin::Code).map(|t| t.root().clone()))
+            .collect::<Result<Vec<_>, _>>()?;
         session.set_goals(&BehaviorTree::new(Node::sequence(goals))?);
     } else {
         session.set_goals_text(&scene.goal_text);
@@ -42,7 +54,14 @@ fn one(task: &str, variant: Variant, seed: u64, budget: &Settings) -> anyhow::Re
     let (mut best, mut evaluations) = (None, 0);
     loop {
         match session.next_event(Duration::from_millis(200)) {
-            Some(Event::Improved { normalised, true_score, success, size, evaluations: e, .. }) => {
+            Some(Event::Improved {
+                normalised,
+                true_score,
+                success,
+                size,
+                evaluations: e,
+                ..
+            }) => {
                 evaluations = e;
                 best = Some((normalised.unwrap_or(f64::NAN), true_score, success, size));
             }
@@ -50,44 +69,98 @@ fn one(task: &str, variant: Variant, seed: u64, budget: &Settings) -> anyhow::Re
                 evaluations = evaluations.max(e);
                 break;
             }
-            Some(Event::Error { method, message }) => eprintln!("{task} {variant} {seed}: {method}: {message}"),
+            Some(Event::Error { method, message }) => {
+                eprintln!("{task} {variant} {seed}: {method}: {message}")
+            }
             Some(_) => {}
-            None if start.elapsed() > Duration::from_secs(7200) => bail!("{task} {variant} {seed}: no end"),
+            None if start.elapsed() > Duration::from_secs(7200) => {
+                bail!("{task} {variant} {seed}: no end")
+            }
             None => {}
         }
     }
     session.close();
     let (normalised, true_score, success, size) = best.context("no tree")?;
-    Ok(Run { task: task.into(), variant, seed, normalised, true_score, success, size, evaluations, seconds: start.elapsed().as_secs_f64() })
+    Ok(Run {
+        task: task.into(),
+        variant,
+        seed,
+        normalised,
+        true_score,
+        success,
+        size,
+        evaluations,
+        seconds: start.elapsed().as_secs_f64(),
+    })
 }
 
 fn run() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
-    let mut tasks = vec!["cubes_and_bowl".to_string(), "tableware".into(), "trashpicking".into()];
+    let mut tasks = vec![
+        "cubes_and_bowl".to_string(),
+        "tableware".into(),
+        "trashpicking".into(),
+    ];
     let mut variants = Variant::ALL.to_vec();
     let (mut seeds, mut out) = (5u64, PathBuf::from("experiment"));
-    let mut budget = Settings { seconds: Some(60.0), ..Settings::default() };
+    let mut budget = Settings {
+        seconds: Some(60.0),
+        ..Settings::default()
+    };
     while let Some(a) = args.next() {
         let mut value = || args.next().with_context(|| format!("{a} needs a value"));
         match a.as_str() {
             "--tasks" => tasks = value()?.split(',').map(str::to_string).collect(),
-            "--variants" => variants = value()?.split(',').map(|v| v.parse::<Variant>().map_err(anyhow::Error::msg)).collect::<Result<_, _>>()?,
+            "--variants" => {
+                variants = value()?
+                    .split(',')
+                    .map(|v| v.parse::<Variant>().map_err(anyhow::Error::msg))
+                    .collect::<Result<_, _>>()?
+            }
             "--seeds" => seeds = value()?.parse()?,
-            "--seconds" => budget = Settings { seconds: Some(value()?.parse()?), evaluations: None, ..budget },
-            "--evaluations" => budget = Settings { evaluations: Some(value()?.parse()?), seconds: None, ..budget },
+            "--seconds" => {
+                budget = Settings {
+                    seconds: Some(value()?.parse()?),
+                    evaluations: None,
+                    ..budget
+                }
+            }
+            "--evaluations" => {
+                budget = Settings {
+                    evaluations: Some(value()?.parse()?),
+                    seconds: None,
+                    ..budget
+                }
+            }
             "--out" => out = PathBuf::from(value()?),
             other => bail!("unknown argument {other:?}"),
         }
     }
     std::fs::create_dir_all(&out)?;
     let mut runs = Vec::new();
-    let mut csv = String::from("task,variant,seed,normalised,true_score,success,size,evaluations,seconds\n");
+    let mut csv =
+        String::from("task,variant,seed,normalised,true_score,success,size,evaluations,seconds\n");
     for task in &tasks {
         for &variant in &variants {
             for seed in 0..seeds {
                 let r = one(task, variant, seed, &budget)?;
-                eprintln!("{task} {variant} seed {seed}: normalised {:.1} ({} evaluations, {:.1} s)", r.normalised, r.evaluations, r.seconds);
-                let _ = writeln!(csv, "{},{},{},{:.3},{:.3},{},{},{},{:.2}", r.task, r.variant, r.seed, r.normalised, r.true_score, r.success, r.size, r.evaluations, r.seconds);
+                eprintln!(
+                    "{task} {variant} seed {seed}: normalised {:.1} ({} evaluations, {:.1} s)",
+                    r.normalised, r.evaluations, r.seconds
+                );
+                let _ = writeln!(
+                    csv,
+                    "{},{},{},{:.3},{:.3},{},{},{},{:.2}",
+                    r.task,
+                    r.variant,
+                    r.seed,
+                    r.normalised,
+                    r.true_score,
+                    r.success,
+                    r.size,
+                    r.evaluations,
+                    r.seconds
+                );
                 std::fs::write(out.join("runs.csv"), &csv)?;
                 runs.push(r);
             }
@@ -98,7 +171,10 @@ fn run() -> anyhow::Result<()> {
         (_, Some(n)) => format!("{n} evaluations"),
         _ => "no budget".into(),
     };
-    let mut md = format!("Normalised true score, mean (sd) over {seeds} seeds, {budget_text} per run, `{}`\n\n| variant |", std::env::args().collect::<Vec<_>>().join(" "));
+    let mut md = format!(
+        "Normalised true score, mean (sd) over {seeds} seeds, {budget_text} per run, `{}`\n\n| variant |",
+        std::env::args().collect::<Vec<_>>().join(" ")
+    );
     for t in &tasks {
         let _ = write!(md, " {t} |");
     }
@@ -108,10 +184,15 @@ fn run() -> anyhow::Result<()> {
     for &v in &variants {
         let _ = write!(md, "| {v} |");
         for t in &tasks {
-            let xs: Vec<f64> = runs.iter().filter(|r| &r.task == t && r.variant == v).map(|r| r.normalised).collect();
+            let xs: Vec<f64> = runs
+                .iter()
+                .filter(|r| &r.task == t && r.variant == v)
+                .map(|r| r.normalised)
+                .collect();
             let n = xs.len().max(1) as f64;
             let mean = xs.iter().sum::<f64>() / n;
-            let sd = (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
+            let sd =
+                (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
             let _ = write!(md, " {mean:.1} ({sd:.1}) |");
         }
         md.push('\n');
