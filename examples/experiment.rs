@@ -38,15 +38,9 @@ fn one(task: &str, variant: Variant, seed: u64, budget: &Settings) -> anyhow::Re
     };
     let session = Session::start(task, settings)?;
     let scene = session.simulator().scene().clone();
-    let lib = NodeLibrary::study();
     // NO_HUMAN: the goals fixed from the task's sentence; NO_LLM gets them as conditions.
     if variant == Variant::NoLlm {
-        let goals = scene
-            .goals
-            .iter()
-            .map(|g| import(g, &lib, Format::StringForm, &Origin::Code).map(|t| t.root().clone()))
-            .collect::<Result<Vec<_>, _>>()?;
-        session.set_goals(&BehaviorTree::new(Node::sequence(goals))?);
+        session.set_goals(&scene.goal_tree()?);
     } else {
         session.set_goals_text(&scene.goal_text);
     }

@@ -70,14 +70,7 @@ fn run() -> anyhow::Result<()> {
     let text = a.goals.clone().unwrap_or_else(|| scene.goal_text.clone());
     // 1. Goals: text for the variants that translate, the task's conditions otherwise.
     if a.settings.variant == Variant::NoLlm {
-        let goals = scene
-            .goals
-            .iter()
-            .map(|g| {
-                import(g, &library, Format::StringForm, &Origin::Code).map(|t| t.root().clone())
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        session.set_goals(&BehaviorTree::new(Node::sequence(goals))?);
+        session.set_goals(&scene.goal_tree()?);
     } else {
         session.set_goals_text(&text);
     }

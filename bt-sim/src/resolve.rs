@@ -130,13 +130,7 @@ pub fn goals_of_tree(scene: &Scene, tree: &BehaviorTree) -> Vec<Goal> {
 
 /// The task's ground-truth goals as score goals.
 pub fn true_goals(scene: &Scene) -> Vec<Goal> {
-    let lib = NodeLibrary::study();
-    scene
-        .goals
-        .iter()
-        .filter_map(|g| import(g, &lib, Format::StringForm, &Origin::Code).ok())
-        .flat_map(|t| goals_of_tree(scene, &t))
-        .collect()
+    scene.goal_tree().map(|t| goals_of_tree(scene, &t)).unwrap_or_default()
 }
 
 /// Numbers of a leaf, for skills.

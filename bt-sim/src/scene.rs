@@ -406,6 +406,20 @@ impl Scene {
         serde_json::to_string_pretty(self).unwrap_or_default()
     }
 
+    /// The ground-truth goals as a goal Sequence, in the file's order.
+    pub fn goal_tree(&self) -> Result<bt_core::tree::BehaviorTree, SimError> {
+        let lib = bt_core::NodeLibrary::study();
+        let goals = self
+            .goals
+            .iter()
+            .map(|g| {
+                let origin = bt_core::Origin::Text(format!("goal of {}", self.name));
+                bt_core::format::import(g, &lib, bt_core::format::Format::StringForm, &origin).map(|t| t.root().clone())
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(bt_core::tree::BehaviorTree::new(bt_core::tree::Node::sequence(goals))?)
+    }
+
     /// The object called `name`.
     pub fn object(&self, name: &str) -> Option<&ObjectSpec> {
         self.objects.iter().find(|o| o.name == name)
