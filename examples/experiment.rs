@@ -13,7 +13,6 @@
 
 use anyhow::{Context, bail};
 use bt_assistant::{Event, Session, Settings, Variant};
-use bt_core::prelude::*;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -38,8 +37,9 @@ fn one(task: &str, variant: Variant, seed: u64, budget: &Settings) -> anyhow::Re
     };
     let session = Session::start(task, settings)?;
     let scene = session.simulator().scene().clone();
-    // NO_HUMAN: the goals fixed from the task's sentence; NO_LLM gets them as conditions.
-    if variant == Variant::NoLlm {
+    // NO_HUMAN: the goals fixed from the task's sentence; NO_LLM and MANUAL_ONLY get them as
+    // conditions.
+    if !variant.translates() {
         session.set_goals(&scene.goal_tree()?);
     } else {
         session.set_goals_text(&scene.goal_text);

@@ -69,7 +69,7 @@ fn run() -> anyhow::Result<()> {
     let library = NodeLibrary::study();
     let text = a.goals.clone().unwrap_or_else(|| scene.goal_text.clone());
     // 1. Goals: text for the variants that translate, the task's conditions otherwise.
-    if a.settings.variant == Variant::NoLlm {
+    if !a.settings.variant.translates() {
         session.set_goals(&scene.goal_tree()?);
     } else {
         session.set_goals_text(&text);

@@ -1,7 +1,6 @@
 //! The GP run: population, rank selection, elites, insert-crossover, chained mutations, a
 //! fitness cache keyed by the canonical string form, one parallel batch per generation.
 
-use crate::error::GpError;
 use crate::operators;
 use crate::params::{CheckedGpParams, GpParams};
 use bt_core::grammar::Grammar;
@@ -373,12 +372,8 @@ where
     Sc: Scorer,
 {
     fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError> {
-        if !self.grammar.is_valid(seed, seed) {
-            let v = self.grammar.violations(seed, seed);
-            return Err(CoreError::Edit(
-                GpError::Seed(format!("breaks the grammar: {v:?}")).to_string(),
-            ));
-        }
+        // The seed itself need not follow the grammar (a bare goal Sequence has no action,
+        // NO_PLANNER starts there); every child must.
         bt_core::validate::validate(seed, &self.library)?;
         self.rng = Xoshiro256PlusPlus::seed_from_u64(self.params.seed);
         self.seed_key = self.key(seed);

@@ -130,7 +130,10 @@ pub fn goals_of_tree(scene: &Scene, tree: &BehaviorTree) -> Vec<Goal> {
 
 /// The task's ground-truth goals as score goals.
 pub fn true_goals(scene: &Scene) -> Vec<Goal> {
-    scene.goal_tree().map(|t| goals_of_tree(scene, &t)).unwrap_or_default()
+    scene
+        .goal_tree()
+        .map(|t| goals_of_tree(scene, &t))
+        .unwrap_or_default()
 }
 
 /// Numbers of a leaf, for skills.

@@ -414,10 +414,13 @@ impl Scene {
             .iter()
             .map(|g| {
                 let origin = bt_core::Origin::Text(format!("goal of {}", self.name));
-                bt_core::format::import(g, &lib, bt_core::format::Format::StringForm, &origin).map(|t| t.root().clone())
+                bt_core::format::import(g, &lib, bt_core::format::Format::StringForm, &origin)
+                    .map(|t| t.root().clone())
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(bt_core::tree::BehaviorTree::new(bt_core::tree::Node::sequence(goals))?)
+        Ok(bt_core::tree::BehaviorTree::new(
+            bt_core::tree::Node::sequence(goals),
+        )?)
     }
 
     /// The object called `name`.
