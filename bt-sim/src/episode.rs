@@ -16,6 +16,8 @@ pub struct TaskSimulator {
     scene: Arc<Scene>,
     library: NodeLibrary,
     geometry: Arc<Geometry>,
+    /// The ground truth, parsed once: every episode's scorer needs it.
+    truth: Arc<Vec<Goal>>,
 }
 
 impl TaskSimulator {
@@ -24,6 +26,7 @@ impl TaskSimulator {
         let scene = Arc::new(scene);
         TaskSimulator {
             geometry: Arc::new(Geometry::new(&scene)),
+            truth: Arc::new(true_goals(&scene)),
             scene,
             library: NodeLibrary::study(),
         }
@@ -46,7 +49,7 @@ impl TaskSimulator {
 
     /// The task's ground-truth goals as score goals.
     pub fn true_goals(&self) -> Vec<Goal> {
-        true_goals(&self.scene)
+        self.truth.to_vec()
     }
 
     /// A scorer whose user goals are `goals` (a tree of conditions); `None` scores against
@@ -85,7 +88,7 @@ impl TaskSimulator {
         bt_core::validate::validate(tree, &self.library)?;
         for n in tree.root().preorder() {
             if let Some(leaf) = n.as_leaf() {
-                check_leaf(&self.scene, n.id(), leaf)?;
+                check_leaf(&self.scene, &self.library, n.id(), leaf)?;
             }
         }
         Ok(())

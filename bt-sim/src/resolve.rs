@@ -14,10 +14,14 @@ fn leaf_error(id: NodeId, leaf: &Leaf, message: String) -> SimError {
     }
 }
 
-/// Checks every object parameter of `leaf` against `scene` and the study library's domains.
-pub fn check_leaf(scene: &Scene, id: NodeId, leaf: &Leaf) -> Result<(), SimError> {
-    let lib = NodeLibrary::study();
-    let Some(b) = lib.get(&leaf.behavior) else {
+/// Checks every object parameter of `leaf` against `scene` and `library`'s domains.
+pub fn check_leaf(
+    scene: &Scene,
+    library: &NodeLibrary,
+    id: NodeId,
+    leaf: &Leaf,
+) -> Result<(), SimError> {
+    let Some(b) = library.get(&leaf.behavior) else {
         return Err(leaf_error(
             id,
             leaf,

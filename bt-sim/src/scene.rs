@@ -513,7 +513,7 @@ impl Scene {
             )?;
             for n in tree.root().preorder() {
                 if let Some(leaf) = n.as_leaf() {
-                    crate::resolve::check_leaf(self, n.id(), leaf)?;
+                    crate::resolve::check_leaf(self, &lib, n.id(), leaf)?;
                 }
             }
         }
