@@ -8,8 +8,9 @@
 //! kept in a session log (JSON lines with timestamps).
 //!
 //! **Status: partial (issue #6).** Sessions, variants, events, cancellation, new seeds and
-//! the log work and are tested; the methods are not yet behind cargo features, and the
-//! `experiment`, `custom_robot` and `groot` examples are still to come.
+//! the log work and are tested, and drive the `solve`, `experiment` and `groot` examples;
+//! the methods are not yet behind cargo features, sessions translate goals and resolve
+//! plans offline only, and the `custom_robot` example is still to come.
 
 pub mod session;
 pub mod variant;
