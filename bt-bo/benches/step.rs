@@ -22,7 +22,7 @@ fn step(c: &mut Criterion) {
         c.bench_function(&format!("bo/step_{n}_samples_10d_refit"), |b| {
             b.iter(|| {
                 let s = Surrogate::fit(&xs, &ys, 1e-4, 60, None);
-                maximise_ei(&s, d, 1e-4, 100, 5, 40, &mut rng)
+                maximise_ei(&s, d, 1e-4, 100, 5, 40, None, &mut rng)
             })
         });
         // The steps between refits (4 of 5 by default) reuse the last hyperparameters.
@@ -30,7 +30,7 @@ fn step(c: &mut Criterion) {
         c.bench_function(&format!("bo/step_{n}_samples_10d_reuse"), |b| {
             b.iter(|| {
                 let s = Surrogate::fit(&xs, &ys, 1e-4, 60, Some(hyper));
-                maximise_ei(&s, d, 1e-4, 100, 5, 40, &mut rng)
+                maximise_ei(&s, d, 1e-4, 100, 5, 40, None, &mut rng)
             })
         });
     }

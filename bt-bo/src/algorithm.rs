@@ -3,7 +3,7 @@
 //! per step. A new seed with the same structure continues the run; a new structure restarts.
 
 use crate::params::{BoParams, CheckedBoParams};
-use crate::surrogate::{Surrogate, maximise_ei_near};
+use crate::surrogate::{Surrogate, maximise_ei};
 use crate::variables::{Variable, decode, encode, structure_key, variables};
 use bt_core::prelude::*;
 use rand::{RngExt, SeedableRng};
@@ -189,7 +189,7 @@ where
                     .enumerate()
                     .max_by(|a, b| a.1.total_cmp(b.1))
                     .map(|(i, _)| self.xs[i].clone());
-                let (x, ei) = maximise_ei_near(
+                let (x, ei) = maximise_ei(
                     &s,
                     self.vars.len(),
                     self.params.xi,

@@ -132,26 +132,14 @@ impl CostFunction for NegEi<'_> {
 }
 
 /// The point of [0, 1]^d with the highest EI found by `candidates` random points and
-/// Nelder-Mead from the best `starts` of them; returns the point and its EI.
-pub fn maximise_ei(
-    s: &Surrogate,
-    d: usize,
-    xi: f64,
-    candidates: usize,
-    starts: usize,
-    iterations: u64,
-    rng: &mut impl Rng,
-) -> (Vec<f64>, f64) {
-    maximise_ei_near(s, d, xi, candidates, starts, iterations, None, rng)
-}
-
-/// As [`maximise_ei`], with half of the random points drawn around `incumbent` (a Gaussian
-/// of standard deviation 0.1 in the unit cube) when one is given.
+/// Nelder-Mead from the best `starts` of them; returns the point and its EI. With
+/// `incumbent`, half of the random points are drawn around it (a Gaussian of standard
+/// deviation 0.1 in the unit cube).
 #[allow(
     clippy::too_many_arguments,
     reason = "the acquisition's settings, each independent"
 )]
-pub fn maximise_ei_near(
+pub fn maximise_ei(
     s: &Surrogate,
     d: usize,
     xi: f64,

@@ -86,6 +86,11 @@ impl TaskSimulator {
     /// Checks `tree` against the library and this scene's objects.
     pub fn check_tree(&self, tree: &BehaviorTree) -> Result<(), SimError> {
         bt_core::validate::validate(tree, &self.library)?;
+        self.check_objects(tree)
+    }
+
+    /// Checks the objects `tree`'s leaves name against this scene.
+    fn check_objects(&self, tree: &BehaviorTree) -> Result<(), SimError> {
         for n in tree.root().preorder() {
             if let Some(leaf) = n.as_leaf() {
                 check_leaf(&self.scene, &self.library, n.id(), leaf)?;
@@ -139,8 +144,9 @@ impl Simulator for TaskSimulator {
     type Session = Episode;
 
     fn session(&self, tree: &BehaviorTree) -> Result<Episode, CoreError> {
-        self.check_tree(tree)?;
+        // Executor::new validates against the library; only the objects are left to check.
         let exec = Executor::new(tree, &self.library)?;
+        self.check_objects(tree)?;
         Ok(Episode {
             scene: self.scene.clone(),
             geometry: self.geometry.clone(),
