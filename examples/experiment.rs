@@ -36,7 +36,7 @@ fn one(task: &str, variant: Variant, seed: u64, budget: &Settings) -> anyhow::Re
         ..budget.clone()
     };
     let session = Session::start(task, settings)?;
-    let scene = session.simulator().scene().clone();
+    let scene = session.domain().task_simulator().scene().clone();
     // NO_HUMAN: the goals fixed from the task's sentence; NO_LLM and MANUAL_ONLY get them as
     // conditions.
     if !variant.translates() {

@@ -39,7 +39,7 @@ fn run() -> anyhow::Result<()> {
             ..Settings::default()
         },
     )?;
-    session.set_goals_text(&session.simulator().scene().goal_text.clone());
+    session.set_goals_text(&session.domain().task_simulator().scene().goal_text.clone());
     while !matches!(
         session.next_event(Duration::from_secs(600)),
         Some(Event::Finished { .. }) | None

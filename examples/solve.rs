@@ -65,7 +65,7 @@ fn args() -> anyhow::Result<Args> {
 fn run() -> anyhow::Result<()> {
     let a = args()?;
     let session = Session::start(&a.task, a.settings.clone())?;
-    let scene = session.simulator().scene().clone();
+    let scene = session.domain().task_simulator().scene().clone();
     let library = NodeLibrary::study();
     let text = a.goals.clone().unwrap_or_else(|| scene.goal_text.clone());
     // 1. Goals: text for the variants that translate, the task's conditions otherwise.
@@ -95,7 +95,9 @@ fn run() -> anyhow::Result<()> {
             continue;
         };
         match event {
-            Event::GoalsTranslated { goals: g, rejected } => {
+            Event::GoalsTranslated {
+                goals: g, rejected, ..
+            } => {
                 for r in rejected {
                     bar.println(format!("could not parse {:?}: {}", r.line, r.reason));
                 }
@@ -136,7 +138,12 @@ fn run() -> anyhow::Result<()> {
     let (tree, score, true_score, normalised, success) =
         best.context("the assistant found no tree")?;
     let report = session.simulate(&tree)?;
-    let reached = report.true_goals.iter().filter(|g| g.holds).count();
+    let truth: Vec<_> = report
+        .goals
+        .iter()
+        .filter(|g| g.goal.starts_with("true: "))
+        .collect();
+    let reached = truth.iter().filter(|g| g.holds).count();
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir)?;
         for (name, format) in [
@@ -147,11 +154,11 @@ fn run() -> anyhow::Result<()> {
         ] {
             std::fs::write(dir.join(name), export(&tree, &library, format))?;
         }
-        let mut episode = session.simulator().session(&tree)?;
+        let mut episode = session.domain().task_simulator().session(&tree)?;
         while episode.end().is_none() {
             episode.tick()?;
         }
-        let goals_now = session.simulator().true_goals();
+        let goals_now = session.domain().task_simulator().true_goals();
         std::fs::write(
             dir.join("scene_end.svg"),
             scene_svg(
@@ -186,7 +193,7 @@ fn run() -> anyhow::Result<()> {
         println!(
             "score {score:.2}, true score {true_score:.2}, normalised {}, goals reached {reached} of {}",
             normalised.map_or("-".into(), |n| format!("{n:.1}")),
-            report.true_goals.len()
+            truth.len()
         );
         if let Some(dir) = &a.out {
             println!(

@@ -1,19 +1,60 @@
 //! # bt-assistant
 //!
 //! An assistant session an editor can embed (ALGORITHMS.md, "Flow"): goals as text
-//! (translated offline, or by a language model) or as a tree; the planner expands them; GP
+//! (translated by a language model or offline) or as a tree; the planner expands them; GP
 //! (structure changes allowed) or BO (parameters only) optimise on a background thread;
 //! progress arrives as [`Event`]s; the caller can send a new seed with locked nodes, switch
 //! structure changes, cancel, or run a tree on demand at any moment. Every call and event is
 //! kept in a session log (JSON lines with timestamps).
 //!
-//! **Status: partial (issue #6).** Sessions, variants, events, cancellation, new seeds and
-//! the log work and are tested, and drive the `solve`, `experiment` and `groot` examples;
-//! the methods are not yet behind cargo features, sessions translate goals and resolve
-//! plans offline only, and the `custom_robot` example is still to come.
+//! A session works on any [`Domain`]: a robot's node library, a [`Simulator`](bt_core::prelude::Simulator),
+//! a [`Scorer`](bt_core::prelude::Scorer) and a planning world. [`StudyTask`] is the study's
+//! four tasks in bt-sim's physics world.
+//!
+//! Each method is a cargo feature (all on by default), so an integrator can leave out what
+//! they do not use:
+//!
+//! | feature | brings | without it |
+//! |---|---|---|
+//! | `study-tasks` | [`StudyTask`] (bt-sim, bt-score, rapier3d) | bring your own [`Domain`] |
+//! | `planner` | back-chaining and the resolver loop (bt-planner) | goals are the seed |
+//! | `llm` | LLM roles over any `LanguageModel` + the offline parser and resolver (bt-llm) | goals as conditions only |
+//! | `http` | the OpenAI-compatible client, from the environment | no network code |
+//! | `gp` | structure and parameter search (bt-gp) | BO only |
+//! | `bo` | parameter search (bt-bo, friedrich, argmin) | GP only |
+//!
+//! ```
+//! use bt_assistant::{Event, Session, Settings};
+//! use std::time::Duration;
+//!
+//! let settings = Settings { evaluations: Some(32), ..Settings::default() };
+//! let session = Session::start("demo", settings)?;
+//! session.set_goals_text("put the red ball in the goal area");
+//! let mut success = false;
+//! while let Some(e) = session.next_event(Duration::from_secs(30)) {
+//!     match e {
+//!         Event::Improved { success: s, .. } => success = s,
+//!         Event::Finished { .. } => break,
+//!         _ => {}
+//!     }
+//! }
+//! assert!(success);
+//! session.close();
+//! # Ok::<(), bt_core::CoreError>(())
+//! ```
 
+pub mod domain;
+mod events;
+mod methods;
 pub mod session;
+#[cfg(feature = "study-tasks")]
+pub mod study_task;
 pub mod variant;
+mod worker;
 
-pub use session::{Event, Session, Settings};
+pub use domain::{Domain, reaches_goals, true_score};
+pub use events::Event;
+pub use session::{Session, SessionBuilder, Settings};
+#[cfg(feature = "study-tasks")]
+pub use study_task::StudyTask;
 pub use variant::Variant;

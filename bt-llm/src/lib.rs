@@ -7,7 +7,8 @@
 //!
 //! - [`model`]: messages, requests, replies, the trait.
 //! - [`openai`]: [`OpenAiClient`], configured in code or from `BETR_LLM_BASE_URL`,
-//!   `BETR_LLM_MODEL` and `OPENAI_API_KEY`; retries on 429 and 5xx with backoff.
+//!   `BETR_LLM_MODEL` and `OPENAI_API_KEY`; retries on 429 and 5xx with backoff (feature
+//!   `http`, on by default).
 //! - [`record`]: [`Recorder`] and [`Replayer`] (JSON lines files).
 //! - [`prompts`], [`parse`]: what is asked and how answers are read.
 //! - [`roles`]: [`LlmGoalTranslator`], [`LlmResolver`].
@@ -30,6 +31,7 @@
 pub mod error;
 pub mod model;
 pub mod offline;
+#[cfg(feature = "http")]
 pub mod openai;
 pub mod parse;
 pub mod prompts;
@@ -39,6 +41,7 @@ pub mod roles;
 pub use error::LlmError;
 pub use model::{ChatReply, ChatRequest, LanguageModel, Message, Role, Usage};
 pub use offline::{OfflineGoalParser, OfflineResolver};
+#[cfg(feature = "http")]
 pub use openai::{OpenAiClient, OpenAiConfig};
 pub use record::{Exchange, Recorder, Replayer};
 pub use roles::{LlmGoalTranslator, LlmResolver};

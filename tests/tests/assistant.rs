@@ -3,9 +3,11 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use bt_assistant::{Event, Session, Settings, Variant};
+use bt_assistant::{Event, Settings, StudyTask, Variant};
 use bt_core::prelude::*;
 use std::time::Duration;
+
+type Session = bt_assistant::Session<StudyTask>;
 
 fn wait_for<F: Fn(&Event) -> bool>(s: &Session, what: &str, f: F) -> Vec<Event> {
     let mut seen = Vec::new();
@@ -34,7 +36,7 @@ fn an_editor_session() {
         matches!(e, Event::Finished { .. })
     });
     assert!(
-        matches!(&events[0], Event::GoalsTranslated { goals, rejected } if goals.len() == 3 && rejected.is_empty()),
+        matches!(&events[0], Event::GoalsTranslated { goals, rejected, translator } if goals.len() == 3 && rejected.is_empty() && translator == "offline"),
         "{:?}",
         events[0]
     );
@@ -91,7 +93,7 @@ fn an_editor_session() {
     s.allow_structure_changes(false);
     s.cancel();
     let report = s.simulate(&s.best().unwrap()).unwrap();
-    assert!(report.success());
+    assert!(bt_assistant::reaches_goals(&report));
     let log = s.log_jsonl();
     for needle in [
         "\"goals_text\"",

@@ -1,0 +1,75 @@
+//! What a session needs to know about a robot and its world: the seam where an integrator
+//! plugs in their own robot (see the `custom_robot` example).
+
+use bt_core::goals::SceneInfo;
+use bt_core::prelude::*;
+
+/// A robot, its behaviours and its simulated world, as the assistant sees them.
+///
+/// The session evaluates trees through [`Domain::simulator`] and [`Domain::scorer`], plans in
+/// [`Domain::planning_world`] (feature `planner`), and translates goals and resolves failed
+/// plans against [`Domain::scene`]. Only the simulator and the scorer are needed for GP and
+/// BO; the others have defaults (no resolver hints, no scene for translators, no
+/// parameter defaults, no normalisation).
+pub trait Domain: Send + Sync + 'static {
+    /// Runs trees.
+    type Simulator: Simulator + Send + Sync + 'static;
+    /// Scores episodes.
+    type Scorer: Scorer + Send + 'static;
+    /// The world the planner ticks trees in (often a fast kinematic copy of the simulator).
+    type PlanningWorld: World;
+
+    /// A name for logs and events.
+    fn name(&self) -> &str;
+    /// The behaviours (with pre- and postconditions for the planner).
+    fn library(&self) -> &NodeLibrary;
+    /// The simulator.
+    fn simulator(&self) -> &Self::Simulator;
+    /// A scorer against the user's goals (`None`: the domain's own goals).
+    fn scorer(&self, goals: Option<&BehaviorTree>) -> Self::Scorer;
+    /// A planning world at the start of the episode (the planner ticks many of them).
+    fn planning_world(&self) -> Self::PlanningWorld;
+    /// The object in the gripper of a planning world, told to the resolver.
+    fn held(&self, world: &Self::PlanningWorld) -> Option<String> {
+        let _ = world;
+        None
+    }
+    /// The objects and words goal translators and resolvers see.
+    fn scene(&self) -> SceneInfo {
+        SceneInfo::default()
+    }
+    /// Fills in the parameters of an action the planner adds (e.g. a collision-free offset).
+    fn planned_defaults(&self, action: &mut Leaf) {
+        let _ = action;
+    }
+    /// The normalised score (the study's 0-100 scale) of a true score, where one exists.
+    fn normalise(&self, true_score: f64) -> Option<f64> {
+        let _ = true_score;
+        None
+    }
+}
+
+/// The true score of a [`Score`]: its `true_score` metric, else its value.
+pub fn true_score(score: &Score) -> f64 {
+    score
+        .metrics
+        .get("true_score")
+        .copied()
+        .unwrap_or(score.value)
+}
+
+/// Whether a score reaches every ground-truth goal: those named `true: ...` when the scorer
+/// reports them, else every goal it reports.
+pub fn reaches_goals(score: &Score) -> bool {
+    let truth: Vec<_> = score
+        .goals
+        .iter()
+        .filter(|g| g.goal.starts_with("true: "))
+        .collect();
+    let goals: Vec<_> = if truth.is_empty() {
+        score.goals.iter().collect()
+    } else {
+        truth
+    };
+    !goals.is_empty() && goals.iter().all(|g| g.holds)
+}

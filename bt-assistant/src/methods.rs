@@ -1,0 +1,104 @@
+//! Goal translators and resolvers tried in order: a language model first, the offline
+//! parser after it, so a model that is down or answers garbage costs an error event, not
+//! the session.
+
+use bt_core::goals::{GoalTranslator, Proposal, Resolver, SceneInfo};
+#[cfg(feature = "planner")]
+use bt_core::prelude::CoreError;
+
+/// A named goal translator.
+pub(crate) type NamedTranslator = (String, Box<dyn GoalTranslator + Send>);
+/// A named resolver.
+pub(crate) type NamedResolver = (String, Box<dyn Resolver + Send>);
+
+/// Why a method failed: (method, message).
+pub(crate) type Failure = (String, String);
+
+/// Tries each translator in turn; returns the first proposal with conditions (and the
+/// translator's name) and the failures before it.
+pub(crate) fn translate_first(
+    translators: &mut [NamedTranslator],
+    text: &str,
+    scene: &SceneInfo,
+) -> (Option<(String, Proposal)>, Vec<Failure>) {
+    let mut failures = Vec::new();
+    for (name, t) in translators.iter_mut() {
+        match t.translate(text, scene) {
+            Ok(p) if !p.conditions.is_empty() => return (Some((name.clone(), p)), failures),
+            Ok(p) => failures.push((
+                name.clone(),
+                format!(
+                    "no goal condition in the answer to {text:?} ({} line(s) rejected{})",
+                    p.rejected.len(),
+                    p.rejected
+                        .first()
+                        .map(|r| format!(", first {:?}: {}", r.line, r.reason))
+                        .unwrap_or_default()
+                ),
+            )),
+            Err(e) => failures.push((name.clone(), e.to_string())),
+        }
+    }
+    (None, failures)
+}
+
+/// A [`Resolver`] over several, tried in order; remembers why the earlier ones failed.
+#[cfg(feature = "planner")]
+pub(crate) struct ResolverChain<'a> {
+    pub(crate) resolvers: &'a mut [NamedResolver],
+    pub(crate) failures: Vec<Failure>,
+}
+
+#[cfg(feature = "planner")]
+impl Resolver for ResolverChain<'_> {
+    fn resolve(
+        &mut self,
+        failure: &bt_core::goals::PlanFailure,
+        scene: &SceneInfo,
+    ) -> Result<Proposal, CoreError> {
+        let mut last = None;
+        for (name, r) in self.resolvers.iter_mut() {
+            match r.resolve(failure, scene) {
+                Ok(p) if !p.conditions.is_empty() => return Ok(p),
+                Ok(p) => {
+                    self.failures.push((
+                        name.clone(),
+                        format!(
+                            "no condition proposed for {} ({})",
+                            failure.action.behavior, failure.message
+                        ),
+                    ));
+                    last = Some(Ok(p));
+                }
+                Err(e) => {
+                    self.failures.push((name.clone(), e.to_string()));
+                    last = Some(Err(e));
+                }
+            }
+        }
+        last.unwrap_or_else(|| {
+            Ok(Proposal {
+                conditions: Vec::new(),
+                rejected: Vec::new(),
+                reasoning: "no resolver".into(),
+            })
+        })
+    }
+}
+
+/// A language model shared by the translator and the resolver of one session.
+#[cfg(feature = "llm")]
+pub(crate) struct SharedModel<M>(pub(crate) std::sync::Arc<std::sync::Mutex<M>>);
+
+#[cfg(feature = "llm")]
+impl<M: bt_llm::LanguageModel> bt_llm::LanguageModel for SharedModel<M> {
+    fn complete(
+        &mut self,
+        request: &bt_llm::ChatRequest,
+    ) -> Result<bt_llm::ChatReply, bt_llm::LlmError> {
+        let mut m = self.0.lock().map_err(|_| {
+            bt_llm::LlmError::Config("the language model panicked in an earlier call".into())
+        })?;
+        m.complete(request)
+    }
+}

@@ -1,0 +1,92 @@
+//! The study's tasks as a [`Domain`]: bt-sim's physics world and bt-score's scorer
+//! (feature `study-tasks`).
+
+use crate::domain::Domain;
+use bt_core::goals::SceneInfo;
+use bt_core::prelude::*;
+use bt_score::{Normaliser, StudyScorer};
+use bt_sim::planning::{planned_defaults, scene_info};
+use bt_sim::{PlanningWorld, Scene, TaskSimulator};
+use std::sync::Arc;
+
+/// One of the study's tasks (or any scene file bt-sim reads).
+pub struct StudyTask {
+    scene: Arc<Scene>,
+    sim: TaskSimulator,
+    info: SceneInfo,
+    defaults: Box<dyn Fn(&mut Leaf) + Send + Sync>,
+    normaliser: Option<Normaliser>,
+}
+
+impl std::fmt::Debug for StudyTask {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StudyTask")
+            .field("task", &self.scene.name)
+            .finish()
+    }
+}
+
+impl StudyTask {
+    /// A shipped task by name, or a scene file (JSON or TOML).
+    pub fn load(name_or_path: &str) -> Result<Self, CoreError> {
+        Ok(Self::new(
+            Scene::load(name_or_path).map_err(CoreError::from)?,
+        ))
+    }
+
+    /// The task of `scene`.
+    pub fn new(scene: Scene) -> Self {
+        let sim = TaskSimulator::new(scene.clone());
+        StudyTask {
+            info: scene_info(&scene),
+            defaults: Box::new(planned_defaults(&scene)),
+            normaliser: sim.normaliser(),
+            scene: Arc::new(scene),
+            sim,
+        }
+    }
+
+    /// The scene.
+    pub fn scene_data(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The physics simulator (for pictures and step-by-step runs).
+    pub fn task_simulator(&self) -> &TaskSimulator {
+        &self.sim
+    }
+}
+
+impl Domain for StudyTask {
+    type Simulator = TaskSimulator;
+    type Scorer = StudyScorer;
+    type PlanningWorld = PlanningWorld;
+
+    fn name(&self) -> &str {
+        &self.scene.name
+    }
+    fn library(&self) -> &NodeLibrary {
+        self.sim.library()
+    }
+    fn simulator(&self) -> &TaskSimulator {
+        &self.sim
+    }
+    fn scorer(&self, goals: Option<&BehaviorTree>) -> StudyScorer {
+        self.sim.scorer(goals)
+    }
+    fn planning_world(&self) -> PlanningWorld {
+        PlanningWorld::new(self.scene.clone())
+    }
+    fn held(&self, world: &PlanningWorld) -> Option<String> {
+        world.state.world.held.clone()
+    }
+    fn scene(&self) -> SceneInfo {
+        self.info.clone()
+    }
+    fn planned_defaults(&self, action: &mut Leaf) {
+        (self.defaults)(action)
+    }
+    fn normalise(&self, true_score: f64) -> Option<f64> {
+        self.normaliser.and_then(|n| n.normalise(true_score))
+    }
+}
