@@ -27,7 +27,10 @@ pub trait Domain: Send + Sync + 'static {
     fn simulator(&self) -> &Self::Simulator;
     /// A scorer against the user's goals (`None`: the domain's own goals).
     fn scorer(&self, goals: Option<&BehaviorTree>) -> Self::Scorer;
-    /// A planning world at the start of the episode (the planner ticks many of them).
+    /// A planning world at the start of the episode. The planner ticks each candidate tree
+    /// once in a fresh one, so its actions must finish within the tick they start in (a
+    /// kinematic copy of the simulator: feasible skills succeed at once, others fail with
+    /// the simulator's messages).
     fn planning_world(&self) -> Self::PlanningWorld;
     /// The object in the gripper of a planning world, told to the resolver.
     fn held(&self, world: &Self::PlanningWorld) -> Option<String> {

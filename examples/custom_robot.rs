@@ -1,0 +1,80 @@
+//! Plugging in one's own robot: the delivery cart of `bt_examples::delivery` (its library,
+//! world, simulator, scorer and `Domain` are in examples/src/delivery.rs) handed to an
+//! assistant session, which plans from the goals and optimises with GP, then BO.
+//!
+//! ```text
+//! cargo run --release --example custom_robot -- [--evaluations N] [--seed S]
+//! ```
+
+use anyhow::{Context, bail};
+use bt_assistant::{Event, Session, Settings};
+use bt_core::prelude::*;
+use bt_examples::delivery::{Delivery, Rail};
+use std::time::Duration;
+
+#[allow(clippy::print_stdout, reason = "an example prints its results")]
+fn main() -> anyhow::Result<()> {
+    let mut settings = Settings {
+        evaluations: Some(600),
+        ..Settings::default()
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let mut value = || args.next().with_context(|| format!("{a} needs a value"));
+        match a.as_str() {
+            "--evaluations" => settings.evaluations = Some(value()?.parse()?),
+            "--seed" => settings.seed = value()?.parse()?,
+            other => bail!("unknown argument {other:?}: use --evaluations N or --seed S"),
+        }
+    }
+    let domain = Delivery::new(Rail::default())?;
+    let goals = domain.goal_tree()?;
+    let library = bt_assistant::Domain::library(&domain).clone();
+    let session = Session::with_domain(domain, settings)?;
+    let text = |t: &BehaviorTree| export(t, &library, Format::StringForm);
+    println!("goals: {}", text(&goals));
+
+    // GP with structure changes, then BO on the best tree's parameters.
+    session.set_goals(&goals);
+    for phase in ["GP", "BO"] {
+        if phase == "BO" {
+            session.allow_structure_changes(false);
+        }
+        while let Some(e) = session.next_event(Duration::from_secs(60)) {
+            match e {
+                Event::Planned { tree, .. } => println!("planned: {tree}"),
+                Event::Improved {
+                    score,
+                    success,
+                    evaluations,
+                    ..
+                } => println!(
+                    "{phase}: score {score:.1} after {evaluations} evaluations{}",
+                    if success { ", goals reached" } else { "" }
+                ),
+                Event::Error { method, message } => println!("{method}: {message}"),
+                Event::Finished { reason, .. } => {
+                    println!("{phase} finished ({reason})");
+                    break;
+                }
+                Event::GoalsTranslated { .. } => {}
+            }
+        }
+    }
+    let best = session.best().context("the assistant found no tree")?;
+    let score = session.simulate(&best)?;
+    println!("best tree ({} nodes): {}", best.size(), text(&best));
+    println!(
+        "score {:.1} in {} ticks; {}",
+        score.value,
+        score.ticks,
+        score
+            .goals
+            .iter()
+            .map(|g| format!("{}: {}", g.goal, if g.holds { "yes" } else { "no" }))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    session.close();
+    Ok(())
+}

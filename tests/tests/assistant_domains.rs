@@ -1,0 +1,175 @@
+//! Sessions beyond the study's tasks and the offline methods: a robot of one's own (the
+//! delivery cart of the `custom_robot` example), and a language model on a local
+//! OpenAI-compatible server that answers well, answers garbage, or hangs.
+
+#![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
+
+use bt_assistant::{Event, Session, Settings, StudyTask, reaches_goals};
+use bt_core::prelude::*;
+use bt_examples::delivery::{Delivery, Rail};
+use bt_llm::{OpenAiClient, OpenAiConfig};
+use std::thread;
+use std::time::Duration;
+
+fn until_finished<D: bt_assistant::Domain>(s: &Session<D>) -> Vec<Event> {
+    let mut seen = Vec::new();
+    while let Some(e) = s.next_event(Duration::from_secs(60)) {
+        let done = matches!(e, Event::Finished { .. });
+        seen.push(e);
+        if done {
+            return seen;
+        }
+    }
+    panic!("the session did not finish; saw {seen:?}");
+}
+
+fn cart_run(seed: u64) -> (Vec<Event>, String) {
+    let domain = Delivery::new(Rail::default()).unwrap();
+    let goals = domain.goal_tree().unwrap();
+    let settings = Settings {
+        evaluations: Some(160),
+        seed,
+        ..Settings::default()
+    };
+    let s = Session::with_domain(domain, settings).unwrap();
+    s.set_goals(&goals);
+    let events = until_finished(&s);
+    let best = s.best().unwrap();
+    let score = s.simulate(&best).unwrap();
+    assert!(reaches_goals(&score), "the best tree delivers both parcels");
+    let text = export(
+        &best,
+        bt_assistant::Domain::library(s.domain()),
+        Format::StringForm,
+    );
+    s.close();
+    (events, text)
+}
+
+#[test]
+fn a_robot_of_ones_own_gets_planned_and_optimised_trees() {
+    let (events, best) = cart_run(1);
+    let planned = events.iter().find_map(|e| match e {
+        Event::Planned { tree, .. } => Some(tree.clone()),
+        _ => None,
+    });
+    let planned = planned.expect("the planner ran on the cart's library");
+    for leaf in [
+        "go to \"shelf b\"",
+        "pick \"blue box\"",
+        "put \"red box\" on \"shelf a\"",
+    ] {
+        assert!(planned.contains(leaf), "{leaf} in {planned}");
+    }
+    let scores: Vec<f64> = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Improved { score, success, .. } => {
+                assert!(*success, "every improvement delivers: {e:?}");
+                Some(*score)
+            }
+            _ => None,
+        })
+        .collect();
+    assert!(
+        scores.len() >= 2,
+        "GP improved on the planned tree: {scores:?}"
+    );
+    assert!(scores.windows(2).all(|w| w[1] > w[0]));
+    assert_eq!(cart_run(1).1, best, "same seed, same tree");
+}
+
+/// A chat-completions server on 127.0.0.1 answering each request with the next reply
+/// (content, delay); every wait is bounded.
+fn serve(replies: Vec<(&'static str, Duration)>) -> (String, thread::JoinHandle<()>) {
+    let server = tiny_http::Server::http("127.0.0.1:0").unwrap();
+    let url = format!("http://{}/v1", server.server_addr().to_ip().unwrap());
+    let handle = thread::spawn(move || {
+        for (content, delay) in replies {
+            let Ok(Some(mut req)) = server.recv_timeout(Duration::from_secs(20)) else {
+                return;
+            };
+            let _ = std::io::Read::read_to_string(req.as_reader(), &mut String::new());
+            thread::sleep(delay);
+            let body = serde_json::json!({"choices": [{"message": {"role": "assistant", "content": content}}]});
+            let json = "Content-Type: application/json"
+                .parse::<tiny_http::Header>()
+                .unwrap();
+            let _ =
+                req.respond(tiny_http::Response::from_string(body.to_string()).with_header(json));
+        }
+    });
+    (url, handle)
+}
+
+fn translated_by(reply: &'static str, delay: Duration) -> (Vec<(String, String)>, String) {
+    let (url, server) = serve(vec![(reply, delay)]);
+    let mut config = OpenAiConfig::new(&url, "test-model");
+    config.timeout = Duration::from_millis(500);
+    config.retries = 0;
+    let s = Session::builder(StudyTask::load("demo").unwrap())
+        .settings(Settings {
+            evaluations: Some(32),
+            ..Settings::default()
+        })
+        .language_model(OpenAiClient::new(config).unwrap())
+        .start()
+        .unwrap();
+    s.set_goals_text("put the red ball in the goal area");
+    let events = until_finished(&s);
+    s.close();
+    server.join().unwrap();
+    let errors = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Error { method, message } => Some((method.clone(), message.clone())),
+            _ => None,
+        })
+        .collect();
+    let translator = events.iter().find_map(|e| match e {
+        Event::GoalsTranslated {
+            translator, goals, ..
+        } => {
+            assert_eq!(goals, &[r#""red ball" in "goal area"?"#.to_string()]);
+            Some(translator.clone())
+        }
+        _ => None,
+    });
+    (errors, translator.expect("the goals were translated"))
+}
+
+#[test]
+fn a_language_model_translates_and_a_failing_one_falls_back_offline() {
+    let check = |reply, delay, want_translator: &str, want_error: Option<&str>| {
+        let (errors, translator) = translated_by(reply, delay);
+        assert_eq!(translator, want_translator, "{reply:?}: {errors:?}");
+        match want_error {
+            None => assert!(errors.is_empty(), "{errors:?}"),
+            Some(needle) => assert!(
+                errors.len() == 1
+                    && errors[0].0 == "goal translator (llm)"
+                    && errors[0].1.contains(needle),
+                "{reply:?}: {errors:?}"
+            ),
+        }
+    };
+    let fast = Duration::ZERO;
+    check(
+        "Conditions:\n1. \"red ball\" in \"goal area\"?\n",
+        fast,
+        "llm",
+        None,
+    );
+    check(
+        "I would rather not.",
+        fast,
+        "offline",
+        Some("no goal condition"),
+    );
+    check(
+        "Conditions:\n1. \"red ball\" in \"goal area\"?\n",
+        Duration::from_secs(2),
+        "offline",
+        Some("no answer within"),
+    );
+}
