@@ -3,7 +3,10 @@
 //! (normalised true score, mean and sd per task and variant) and a CSV of every run.
 //!
 //! `cargo run --release --example experiment -- [--tasks a,b] [--variants FULL,NO_GP,...]
-//! [--seeds N] [--seconds S | --evaluations N] [--out DIR]`
+//! [--seeds N] [--seconds S | --evaluations N] [--then-parameters] [--out DIR]`
+//!
+//! `--then-parameters` runs a second phase of the same budget with structure changes off
+//! (the user's switch: BO, or GP on parameters for NO_BO), from the best tree so far.
 
 #![allow(
     clippy::print_stdout,
@@ -29,7 +32,13 @@ struct Run {
     seconds: f64,
 }
 
-fn one(task: &str, variant: Variant, seed: u64, budget: &Settings) -> anyhow::Result<Run> {
+fn one(
+    task: &str,
+    variant: Variant,
+    seed: u64,
+    budget: &Settings,
+    parameters_phase: bool,
+) -> anyhow::Result<Run> {
     let settings = Settings {
         variant,
         seed,
@@ -45,36 +54,48 @@ fn one(task: &str, variant: Variant, seed: u64, budget: &Settings) -> anyhow::Re
         session.set_goals_text(&scene.goal_text);
     }
     let start = Instant::now();
-    let (mut best, mut evaluations) = (None, 0);
-    loop {
-        match session.next_event(Duration::from_millis(200)) {
-            Some(Event::Improved {
-                normalised,
-                true_score,
-                success,
-                size,
-                evaluations: e,
-                ..
-            }) => {
-                evaluations = e;
-                best = Some((normalised.unwrap_or(f64::NAN), true_score, success, size));
+    // best: (score the optimiser maximises, normalised, true score, success, size).
+    let (mut best, mut evaluations) = (None::<(f64, f64, f64, bool, usize)>, 0);
+    for phase in 0..if parameters_phase { 2 } else { 1 } {
+        if phase == 1 {
+            // The user's switch: structure changes off, the optimiser restarts on the best.
+            session.allow_structure_changes(false);
+        }
+        let mut phase_evaluations = 0;
+        loop {
+            match session.next_event(Duration::from_millis(200)) {
+                Some(Event::Improved {
+                    score,
+                    normalised,
+                    true_score,
+                    success,
+                    size,
+                    evaluations: e,
+                    ..
+                }) => {
+                    phase_evaluations = e;
+                    if best.is_none_or(|b| score > b.0) {
+                        let n = normalised.unwrap_or(f64::NAN);
+                        best = Some((score, n, true_score, success, size));
+                    }
+                }
+                Some(Event::Finished { evaluations: e, .. }) => {
+                    evaluations += phase_evaluations.max(e);
+                    break;
+                }
+                Some(Event::Error { method, message }) => {
+                    eprintln!("{task} {variant} {seed}: {method}: {message}")
+                }
+                Some(_) => {}
+                None if start.elapsed() > Duration::from_secs(7200) => {
+                    bail!("{task} {variant} {seed}: no end")
+                }
+                None => {}
             }
-            Some(Event::Finished { evaluations: e, .. }) => {
-                evaluations = evaluations.max(e);
-                break;
-            }
-            Some(Event::Error { method, message }) => {
-                eprintln!("{task} {variant} {seed}: {method}: {message}")
-            }
-            Some(_) => {}
-            None if start.elapsed() > Duration::from_secs(7200) => {
-                bail!("{task} {variant} {seed}: no end")
-            }
-            None => {}
         }
     }
     session.close();
-    let (normalised, true_score, success, size) = best.context("no tree")?;
+    let (_, normalised, true_score, success, size) = best.context("no tree")?;
     Ok(Run {
         task: task.into(),
         variant,
@@ -97,6 +118,7 @@ fn run() -> anyhow::Result<()> {
     ];
     let mut variants = Variant::ALL.to_vec();
     let (mut seeds, mut out) = (5u64, PathBuf::from("experiment"));
+    let mut parameters_phase = false;
     let mut budget = Settings {
         seconds: Some(60.0),
         ..Settings::default()
@@ -127,6 +149,7 @@ fn run() -> anyhow::Result<()> {
                 }
             }
             "--out" => out = PathBuf::from(value()?),
+            "--then-parameters" => parameters_phase = true,
             other => bail!("unknown argument {other:?}"),
         }
     }
@@ -137,7 +160,7 @@ fn run() -> anyhow::Result<()> {
     for task in &tasks {
         for &variant in &variants {
             for seed in 0..seeds {
-                let r = one(task, variant, seed, &budget)?;
+                let r = one(task, variant, seed, &budget, parameters_phase)?;
                 eprintln!(
                     "{task} {variant} seed {seed}: normalised {:.1} ({} evaluations, {:.1} s)",
                     r.normalised, r.evaluations, r.seconds
@@ -160,11 +183,14 @@ fn run() -> anyhow::Result<()> {
             }
         }
     }
-    let budget_text = match (budget.seconds, budget.evaluations) {
+    let mut budget_text = match (budget.seconds, budget.evaluations) {
         (Some(s), _) => format!("{s} s"),
         (_, Some(n)) => format!("{n} evaluations"),
         _ => "no budget".into(),
     };
+    if parameters_phase {
+        budget_text = format!("{budget_text} with structure changes, then {budget_text} without");
+    }
     let mut md = format!(
         "Normalised true score, mean (sd) over {seeds} seeds, {budget_text} per run, `{}`\n\n| variant |",
         std::env::args().collect::<Vec<_>>().join(" ")

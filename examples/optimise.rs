@@ -1,12 +1,15 @@
 //! GP, fixed-structure GP, BO or random search under an evaluation budget, printing the
 //! curve of the best normalised true score against evaluations.
 //!
-//! `cargo run --release --example optimise -- --task NAME [--method gp|gp-fixed|bo|bo-uniform|random]
-//! [--start planned|perturbed] [--evaluations N] [--seed S] [--json]`
+//! `cargo run --release --example optimise -- --task NAME [--method gp|gp-fixed|bo|bo-study|random]
+//! [--start planned|perturbed] [--evaluations N] [--seed S] [--perturbed K] [--json]`
 //!
 //! `planned`: the task's goal sentence, parsed and planned. `perturbed`: the task's reference
 //! solution with every continuous parameter moved by one Gaussian step of its sigma
 //! (generator seeded with 1000 + S), to measure how much of the lost score a method recovers.
+//! `bo` is bt-bo's defaults (trust region, ARD kernel); `bo-study` the study's design
+//! (uniform candidates, isotropic kernel); `--perturbed K` sets how many coordinates a
+//! trust-region candidate moves on average.
 
 #![allow(
     clippy::print_stdout,
@@ -22,35 +25,8 @@ use bt_llm::OfflineGoalParser;
 use bt_planner::{Planner, PlannerParams, expansion};
 use bt_sim::planning::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, TaskSimulator};
-use rand::SeedableRng;
 use serde_json::json;
 use std::sync::Arc;
-
-/// Every continuous parameter of every non-goal leaf moved by one Gaussian step.
-fn perturb(tree: &BehaviorTree, library: &NodeLibrary, seed: u64) -> BehaviorTree {
-    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
-    let goals = bt_bo::goal_conditions(tree);
-    let mut t = tree.clone();
-    for n in tree.root().preorder() {
-        let Some(leaf) = n.as_leaf() else { continue };
-        if goals.contains(&n.id()) {
-            continue;
-        }
-        let Some(b) = library.get(&leaf.behavior) else {
-            continue;
-        };
-        for p in &b.params {
-            if let Some(new) = leaf
-                .params
-                .get(&p.name)
-                .and_then(|v| bt_gp::operators::mutate_value(&mut rng, &p.ty, v))
-            {
-                let _ = t.set_param(library, n.id(), &p.name, new);
-            }
-        }
-    }
-    t
-}
 
 fn run() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
@@ -62,13 +38,15 @@ fn run() -> anyhow::Result<()> {
         0u64,
         false,
     );
+    // BO's expected number of coordinates moved per trust-region candidate.
+    let mut perturbed = 20.0;
     while let Some(a) = args.next() {
         match a.as_str() {
             "--task" => task = Some(args.next().context("--task needs a name")?),
             "--method" => {
                 method = args
                     .next()
-                    .context("--method needs gp, gp-fixed, bo, bo-uniform or random")?
+                    .context("--method needs gp, gp-fixed, bo, bo-study or random")?
             }
             "--start" => start_from = args.next().context("--start needs planned or perturbed")?,
             "--evaluations" => {
@@ -79,6 +57,9 @@ fn run() -> anyhow::Result<()> {
             }
             "--seed" => seed = args.next().context("--seed needs a number")?.parse()?,
             "--json" => as_json = true,
+            "--perturbed" => {
+                perturbed = args.next().context("--perturbed needs a number")?.parse()?
+            }
             other => bail!("unknown argument {other:?}"),
         }
     }
@@ -110,7 +91,10 @@ fn run() -> anyhow::Result<()> {
                 Format::StringForm,
                 &Origin::File(path),
             )?;
-            (perturb(&reference, &library, 1000 + seed), Some(reference))
+            (
+                bt_examples::perturbed(&reference, &library, 1000 + seed),
+                Some(reference),
+            )
         }
         other => bail!("--start must be planned or perturbed, not {other:?}"),
     };
@@ -145,8 +129,13 @@ fn run() -> anyhow::Result<()> {
                 })),
             )
         }
-        "bo" => Box::new(bt_bo::Bo::new(
-            bt_bo::params().seed(seed).check()?,
+        "bo" | "bo-study" => Box::new(bt_bo::Bo::new(
+            bt_bo::params()
+                .seed(seed)
+                .trust_region(method == "bo")
+                .ard(method == "bo")
+                .perturbed(perturbed)
+                .check()?,
             library.clone(),
             &sim,
             make_scorer,
@@ -157,7 +146,7 @@ fn run() -> anyhow::Result<()> {
             &sim,
             make_scorer,
         )),
-        other => bail!("--method must be gp, gp-fixed, bo or random, not {other:?}"),
+        other => bail!("--method must be gp, gp-fixed, bo, bo-study or random, not {other:?}"),
     };
     // The curve: after every step, the best so far.
     let mut curve: Vec<(u64, f64, Option<f64>)> = Vec::new();

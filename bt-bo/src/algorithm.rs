@@ -3,7 +3,8 @@
 //! per step. A new seed with the same structure continues the run; a new structure restarts.
 
 use crate::params::{BoParams, CheckedBoParams};
-use crate::surrogate::{Surrogate, maximise_ei};
+use crate::surrogate::{Fit, Surrogate, maximise_ei};
+use crate::trust_region::TrustRegion;
 use crate::variables::{Variable, decode, encode, structure_key, variables};
 use bt_core::prelude::*;
 use rand::{RngExt, SeedableRng};
@@ -36,6 +37,10 @@ pub struct Bo<'s, S: Simulator, F> {
     best: Option<Candidate>,
     /// Last fitted hyperparameters and the sample count they were fitted at.
     hyper: Option<(crate::surrogate::Hyper, usize)>,
+    /// The region candidates are drawn from (with `trust_region`).
+    region: TrustRegion,
+    /// Initial-design points still to draw (after the queued ones).
+    initial: usize,
 }
 
 impl<S: Simulator, F> std::fmt::Debug for Bo<'_, S, F> {
@@ -97,6 +102,8 @@ where
             cache: BTreeMap::new(),
             best: None,
             hyper: None,
+            region: TrustRegion::default(),
+            initial: 0,
         }
     }
 
@@ -114,6 +121,49 @@ where
         (0..self.vars.len())
             .map(|_| self.rng.random::<f64>())
             .collect()
+    }
+
+    /// The best sample so far.
+    fn incumbent(&self) -> Option<Vec<f64>> {
+        self.ys
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(i, _)| self.xs[i].clone())
+    }
+
+    /// A point to try without the surrogate: uniform for random search and the study's
+    /// design, in the trust region around the best sample otherwise.
+    fn exploratory_point(&mut self) -> Vec<f64> {
+        match self.incumbent() {
+            Some(c) if self.params.trust_region && self.strategy == Strategy::Bayesian => self
+                .region
+                .candidate(&c, self.params.perturbed, &mut self.rng),
+            _ => self.random_point(),
+        }
+    }
+
+    /// EI candidates and the box the local search stays in.
+    fn ei_candidates(&mut self) -> (Vec<Vec<f64>>, Vec<f64>, Vec<f64>) {
+        let d = self.vars.len();
+        let n = self.params.random_candidates;
+        match self.incumbent().filter(|_| self.params.trust_region) {
+            Some(c) => {
+                let points = (0..n)
+                    .map(|_| {
+                        self.region
+                            .candidate(&c, self.params.perturbed, &mut self.rng)
+                    })
+                    .collect();
+                let (lo, hi) = self.region.bounds(&c);
+                (points, lo, hi)
+            }
+            None => (
+                (0..n).map(|_| self.random_point()).collect(),
+                vec![0.0; d],
+                vec![1.0; d],
+            ),
+        }
     }
 }
 
@@ -139,12 +189,9 @@ where
             self.queue.clear();
             self.best = None;
             self.hyper = None;
+            self.region = TrustRegion::default();
+            self.initial = self.params.min_initial.max(self.vars.len());
             self.queue.push_back(encode(seed, &self.vars));
-            let initial = self.params.min_initial.max(self.vars.len());
-            for _ in 0..initial {
-                let p = self.random_point();
-                self.queue.push_back(p);
-            }
         }
         self.seed = Some(seed.clone());
         Ok(())
@@ -165,44 +212,41 @@ where
         let start = Instant::now();
         let x = match self.queue.pop_front() {
             Some(x) => x,
-            None if self.strategy == Strategy::Random || self.xs.len() < 2 => self.random_point(),
+            None if self.initial > 0 || self.strategy == Strategy::Random || self.xs.len() < 2 => {
+                self.initial = self.initial.saturating_sub(1);
+                self.exploratory_point()
+            }
             None => {
                 let n = self.ys.len();
-                let reuse = self
-                    .hyper
-                    .filter(|(_, at)| n < at + self.params.refit_every)
-                    .map(|(h, _)| h);
+                // Refit every `refit_every` samples, from friedrich's heuristics (starting from
+                // the last fit was faster but repaired less: bt-bo/README.md); reuse in between.
+                let fit = match self.hyper.clone() {
+                    Some((h, at)) if n < at + self.params.refit_every => Fit::Reuse(h),
+                    _ => Fit::Fresh,
+                };
+                let refit = !matches!(fit, Fit::Reuse(_));
                 let s = Surrogate::fit(
                     &self.xs,
                     &self.ys,
                     self.params.noise,
-                    self.params.fit_iterations,
-                    reuse,
+                    (self.params.fit_iterations, self.params.ard),
+                    fit,
                 );
-                if reuse.is_none() {
+                if refit {
                     self.hyper = Some((s.hyper(), n));
                 }
                 let fit = start.elapsed().as_secs_f64() * 1000.0;
-                let incumbent = self
-                    .ys
-                    .iter()
-                    .enumerate()
-                    .max_by(|a, b| a.1.total_cmp(b.1))
-                    .map(|(i, _)| self.xs[i].clone());
+                let (candidates, lo, hi) = self.ei_candidates();
                 let (x, ei) = maximise_ei(
                     &s,
-                    self.vars.len(),
                     self.params.xi,
-                    self.params.random_candidates,
-                    self.params.local_starts,
-                    self.params.local_iterations,
-                    incumbent
-                        .as_deref()
-                        .filter(|_| self.params.local_candidates),
-                    &mut self.rng,
+                    candidates,
+                    (self.params.local_starts, self.params.local_iterations),
+                    (&lo, &hi),
                 );
                 report.metrics.insert("fit_ms".into(), fit);
                 report.metrics.insert("ei".into(), ei);
+                report.metrics.insert("region".into(), self.region.length);
                 x
             }
         };
@@ -223,11 +267,19 @@ where
         // The sample is the rounded point that was simulated.
         self.xs.push(encode(&tree, &self.vars));
         self.ys.push(score.value);
-        if self
+        let improved = self
             .best
             .as_ref()
-            .is_none_or(|b| score.value > b.score.value)
-        {
+            .is_none_or(|b| score.value > b.score.value);
+        if self.ys.len() > 1 {
+            // TuRBO's rule: only an improvement by 0.1 % of the best counts as a success.
+            let clear = self
+                .best
+                .as_ref()
+                .is_none_or(|b| score.value > b.score.value + 1e-3 * b.score.value.abs());
+            self.region.update(clear);
+        }
+        if improved {
             self.best = Some(Candidate { tree, score });
         }
         report.metrics.insert(

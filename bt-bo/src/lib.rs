@@ -5,12 +5,16 @@
 //! - [`Bo`]: a [`bt_core::suggester::Suggester`], one step = one evaluation;
 //!   [`Bo::random_search`] is the baseline on the same variables.
 //! - [`variables`]: which numbers are optimised, and how trees encode to points.
+//! - [`kernel`]: Matern 5/2, isotropic or with a length scale per variable (ARD).
 //! - [`surrogate`]: the model and the acquisition.
+//! - [`trust_region`]: where candidates are drawn (around the best sample).
 
 pub mod algorithm;
 pub mod error;
+pub mod kernel;
 pub mod params;
 pub mod surrogate;
+pub mod trust_region;
 pub mod variables;
 
 pub use algorithm::{Bo, params};

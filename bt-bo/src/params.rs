@@ -14,7 +14,9 @@ pub struct BoParams {
     pub(crate) noise: f64,
     pub(crate) fit_iterations: usize,
     pub(crate) refit_every: usize,
-    pub(crate) local_candidates: bool,
+    pub(crate) trust_region: bool,
+    pub(crate) ard: bool,
+    pub(crate) perturbed: f64,
     pub(crate) seed: u64,
 }
 
@@ -30,7 +32,9 @@ impl Default for BoParams {
             noise: 1e-4,
             fit_iterations: 60,
             refit_every: 5,
-            local_candidates: false,
+            trust_region: true,
+            ard: true,
+            perturbed: 20.0,
             seed: 0,
         }
     }
@@ -85,11 +89,26 @@ impl BoParams {
         self.refit_every = v;
         self
     }
-    /// Draw half of the random EI candidates around the best sample so far (false, the
-    /// study's all-uniform draw; measured no better on the perturbed reference solutions,
-    /// see bt-bo/README.md).
-    pub fn local_candidates(mut self, v: bool) -> Self {
-        self.local_candidates = v;
+    /// Search in a trust region around the best sample (true): the initial points and the
+    /// EI candidates move a random subset of its coordinates within a box that grows on
+    /// improvements and shrinks on failures (`trust_region.rs`). False is the study's
+    /// uniform draw over [0, 1]^d. Measured on the perturbed reference solutions
+    /// (bt-bo/README.md).
+    pub fn trust_region(mut self, v: bool) -> Self {
+        self.trust_region = v;
+        self
+    }
+    /// One kernel length scale per variable (ARD; true) instead of one shared (false, the
+    /// study's isotropic kernel). Measured on the perturbed reference solutions
+    /// (bt-bo/README.md).
+    pub fn ard(mut self, v: bool) -> Self {
+        self.ard = v;
+        self
+    }
+    /// Expected number of coordinates a trust-region candidate moves (20, TuRBO's
+    /// `min(1, 20/d)` per coordinate; > 0).
+    pub fn perturbed(mut self, v: f64) -> Self {
+        self.perturbed = v;
         self
     }
     /// Seed of the run's generator (0).
@@ -113,6 +132,13 @@ impl BoParams {
             return bad(
                 "noise",
                 self.noise.to_string(),
+                "must be a finite number > 0",
+            );
+        }
+        if !self.perturbed.is_finite() || self.perturbed <= 0.0 {
+            return bad(
+                "perturbed",
+                self.perturbed.to_string(),
                 "must be a finite number > 0",
             );
         }

@@ -1,19 +1,19 @@
-//! The surrogate (a Gaussian process with a Matern 5/2 kernel, friedrich) and expected
-//! improvement, maximised by random points plus Nelder-Mead (argmin) from the best few.
+//! The surrogate (a friedrich Gaussian process with our Matern 5/2 kernel, isotropic or
+//! ARD) and expected improvement, maximised over candidates plus Nelder-Mead (argmin) from
+//! the best few.
 
+use crate::kernel::Matern52;
 use argmin::core::{CostFunction, Executor};
 use argmin::solver::neldermead::NelderMead;
 use friedrich::gaussian_process::GaussianProcess;
-use friedrich::kernel::Matern2;
 use friedrich::prior::ConstantPrior;
-use rand::{Rng, RngExt};
 use statrs::distribution::{Continuous, ContinuousCDF, Normal};
 
 /// Fitted hyperparameters, reused between refits.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Hyper {
-    /// Kernel length scale.
-    pub length_scale: f64,
+    /// Kernel length scales (one, or one per input).
+    pub length_scales: Vec<f64>,
     /// Kernel amplitude.
     pub amplitude: f64,
     /// Observation noise.
@@ -22,7 +22,7 @@ pub struct Hyper {
 
 /// A fitted surrogate over inputs in [0, 1]^d and standardised outputs.
 pub struct Surrogate {
-    gp: GaussianProcess<Matern2, ConstantPrior>,
+    gp: GaussianProcess<Matern52, ConstantPrior>,
     mean: f64,
     std: f64,
     /// Best standardised observation.
@@ -32,44 +32,56 @@ pub struct Surrogate {
 impl std::fmt::Debug for Surrogate {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Surrogate")
-            .field("length_scale", &self.gp.kernel.ls)
+            .field("length_scales", &self.gp.kernel.length_scales)
             .field("noise", &self.gp.noise)
             .finish()
     }
 }
 
+/// Where a fit starts.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Fit {
+    /// From friedrich's heuristics (mean distance, output variance).
+    Fresh,
+    /// With these hyperparameters, not refitted (one Cholesky, no ADAM).
+    Reuse(Hyper),
+}
+
 impl Surrogate {
-    /// Fits kernel and prior to `xs`, `ys` (maximised), `fit_iterations` ADAM steps; with
-    /// `reuse`, trains on those hyperparameters without refitting (one Cholesky, no ADAM).
+    /// Fits kernel and prior to `xs`, `ys` (maximised), at most `fit_iterations` ADAM steps,
+    /// with one length scale per input when `ard`, starting as `start` says.
     pub fn fit(
         xs: &[Vec<f64>],
         ys: &[f64],
         noise: f64,
-        fit_iterations: usize,
-        reuse: Option<Hyper>,
+        (fit_iterations, ard): (usize, bool),
+        start: Fit,
     ) -> Surrogate {
         let n = ys.len().max(1) as f64;
         let mean = ys.iter().sum::<f64>() / n;
         let var = ys.iter().map(|y| (y - mean).powi(2)).sum::<f64>() / n;
         let std = if var > 1e-12 { var.sqrt() } else { 1.0 };
         let zs: Vec<f64> = ys.iter().map(|y| (y - mean) / std).collect();
-        let gp = match reuse {
-            Some(h) => GaussianProcess::builder(xs.to_vec(), zs.clone())
-                .set_kernel(Matern2 {
-                    ls: h.length_scale,
-                    ampl: h.amplitude,
-                })
-                .set_noise(h.noise)
-                .set_prior(ConstantPrior::new(0.0))
-                .set_cholesky_epsilon(Some(1e-9))
-                .train(),
-            None => GaussianProcess::builder(xs.to_vec(), zs.clone())
-                .set_kernel(Matern2::default())
+        let fitted = |h: Hyper| Matern52 {
+            length_scales: h.length_scales,
+            amplitude: h.amplitude,
+        };
+        let builder = GaussianProcess::builder(xs.to_vec(), zs.clone())
+            .set_cholesky_epsilon(Some(1e-9))
+            .set_prior(ConstantPrior::new(0.0));
+        // ADAM may drive the noise through zero; friedrich refuses (panics on) a negative one.
+        let sane = |h: &Hyper| h.noise.abs().max(1e-9);
+        let gp = match start {
+            Fit::Reuse(h) => builder.set_noise(sane(&h)).set_kernel(fitted(h)).train(),
+            Fit::Fresh => builder
                 .set_noise(noise)
-                .set_cholesky_epsilon(Some(1e-9))
+                .set_kernel(if ard {
+                    Matern52::ard(xs.first().map_or(1, Vec::len))
+                } else {
+                    Matern52::isotropic()
+                })
                 .set_fit_parameters(fit_iterations, 0.05)
                 .fit_kernel()
-                .fit_prior()
                 .train(),
         };
         let best = zs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -84,8 +96,8 @@ impl Surrogate {
     /// The hyperparameters in use.
     pub fn hyper(&self) -> Hyper {
         Hyper {
-            length_scale: self.gp.kernel.ls,
-            amplitude: self.gp.kernel.ampl,
+            length_scales: self.gp.kernel.length_scales.clone(),
+            amplitude: self.gp.kernel.amplitude,
             noise: self.gp.noise,
         }
     }
@@ -110,56 +122,38 @@ impl Surrogate {
     }
 }
 
-fn normal(rng: &mut impl Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-}
-
 struct NegEi<'a> {
     s: &'a Surrogate,
     xi: f64,
+    lower: &'a [f64],
+    upper: &'a [f64],
 }
 
 impl CostFunction for NegEi<'_> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
-        // Nelder-Mead is unbounded: points outside [0, 1]^d are clamped.
-        let c: Vec<f64> = x.iter().map(|v| v.clamp(0.0, 1.0)).collect();
-        Ok(-self.s.expected_improvement(&c, self.xi))
+        // Nelder-Mead is unbounded: points outside the box are clamped.
+        Ok(-self
+            .s
+            .expected_improvement(&clamp_to_box(x, self.lower, self.upper), self.xi))
     }
 }
 
-/// The point of [0, 1]^d with the highest EI found by `candidates` random points and
-/// Nelder-Mead from the best `starts` of them; returns the point and its EI. With
-/// `incumbent`, half of the random points are drawn around it (a Gaussian of standard
-/// deviation 0.1 in the unit cube).
-#[allow(
-    clippy::too_many_arguments,
-    reason = "the acquisition's settings, each independent"
-)]
+/// The point with the highest EI among `candidates` and the results of Nelder-Mead
+/// (argmin) from the best `starts` of them, kept within the box `lower`..`upper`; returns
+/// the point and its EI.
 pub fn maximise_ei(
     s: &Surrogate,
-    d: usize,
     xi: f64,
-    candidates: usize,
-    starts: usize,
-    iterations: u64,
-    incumbent: Option<&[f64]>,
-    rng: &mut impl Rng,
+    candidates: Vec<Vec<f64>>,
+    (starts, iterations): (usize, u64),
+    (lower, upper): (&[f64], &[f64]),
 ) -> (Vec<f64>, f64) {
-    let mut points: Vec<(f64, Vec<f64>)> = (0..candidates)
-        .map(|k| {
-            let x: Vec<f64> = match incumbent {
-                Some(best) if k % 2 == 1 => best
-                    .iter()
-                    .map(|b| (b + 0.1 * normal(rng)).clamp(0.0, 1.0))
-                    .collect(),
-                _ => (0..d).map(|_| rng.random::<f64>()).collect(),
-            };
-            (s.expected_improvement(&x, xi), x)
-        })
+    let d = lower.len();
+    let mut points: Vec<(f64, Vec<f64>)> = candidates
+        .into_iter()
+        .map(|x| (s.expected_improvement(&x, xi), x))
         .collect();
     points.sort_by(|a, b| b.0.total_cmp(&a.0));
     let mut best = points.first().cloned().unwrap_or((0.0, vec![0.5; d]));
@@ -167,20 +161,30 @@ pub fn maximise_ei(
         let mut simplex = vec![start.clone()];
         for k in 0..d {
             let mut p = start.clone();
-            p[k] = if p[k] > 0.5 { p[k] - 0.05 } else { p[k] + 0.05 };
+            let step = 0.05f64.min((upper[k] - lower[k]) / 2.0).max(1e-3);
+            p[k] = if p[k] + step > upper[k] {
+                p[k] - step
+            } else {
+                p[k] + step
+            };
             simplex.push(p);
         }
         let Ok(nm) = NelderMead::new(simplex).with_sd_tolerance(1e-6) else {
             continue;
         };
-        let problem = NegEi { s, xi };
+        let problem = NegEi {
+            s,
+            xi,
+            lower,
+            upper,
+        };
         let found = Executor::new(problem, nm)
             .configure(|st| st.max_iters(iterations))
             .run()
             .ok()
             .and_then(|r| r.state().best_param.clone());
         if let Some(x) = found {
-            let x: Vec<f64> = x.iter().map(|v| v.clamp(0.0, 1.0)).collect();
+            let x = clamp_to_box(&x, lower, upper);
             let ei = s.expected_improvement(&x, xi);
             if ei > best.0 {
                 best = (ei, x);
@@ -188,4 +192,11 @@ pub fn maximise_ei(
         }
     }
     (best.1, best.0)
+}
+
+fn clamp_to_box(x: &[f64], lower: &[f64], upper: &[f64]) -> Vec<f64> {
+    x.iter()
+        .zip(lower.iter().zip(upper))
+        .map(|(v, (l, h))| v.clamp(*l, *h))
+        .collect()
 }

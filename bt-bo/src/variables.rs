@@ -17,6 +17,28 @@ pub struct Variable {
     pub lower: f64,
     /// Upper bound.
     pub upper: f64,
+    /// The parameter's grid when it is coarse (at most [`COARSE`] steps across its range),
+    /// else 0: such values are optimised on the grid.
+    pub grid: f64,
+}
+
+/// A grid of at most this many steps across the range is kept by BO (e.g. the study's
+/// angles, 1.57 rad steps over [-3.14, 3.14]); finer grids are treated as continuous.
+pub const COARSE: f64 = 10.0;
+
+fn grid_of(ty: &ParamType, lower: f64, upper: f64) -> f64 {
+    let step = match ty {
+        ParamType::Vec3 { step, .. }
+        | ParamType::Vec2 { step, .. }
+        | ParamType::Angle { step, .. }
+        | ParamType::Float { step, .. } => *step,
+        _ => 0.0,
+    };
+    if step > 0.0 && (upper - lower) / step <= COARSE + 1e-9 {
+        step
+    } else {
+        0.0
+    }
 }
 
 /// The goal conditions of a tree: the root's condition children and the first child of each
@@ -68,6 +90,7 @@ pub fn variables(tree: &BehaviorTree, library: &NodeLibrary) -> Vec<Variable> {
                         component,
                         lower: *lo,
                         upper: *hi,
+                        grid: grid_of(&p.ty, *lo, *hi),
                     });
                 }
             }
@@ -95,7 +118,8 @@ pub fn encode(tree: &BehaviorTree, vars: &[Variable]) -> Vec<f64> {
         .collect()
 }
 
-/// The tree with the values `x` (in [0, 1]) written back, rounded to `decimals`.
+/// The tree with the values `x` (in [0, 1]) written back, rounded to `decimals` (or snapped
+/// to a coarse grid).
 pub fn decode(
     tree: &BehaviorTree,
     vars: &[Variable],
@@ -107,7 +131,11 @@ pub fn decode(
     let mut t = tree.clone();
     for (v, xi) in vars.iter().zip(x) {
         let value = ((v.lower + xi.clamp(0.0, 1.0) * (v.upper - v.lower)) * scale).round() / scale;
-        let value = value.clamp(v.lower, v.upper);
+        let value = if v.grid > 0.0 {
+            ParamType::snap(value, v.lower, v.upper, v.grid)
+        } else {
+            value.clamp(v.lower, v.upper)
+        };
         let Some(leaf) = t.find(v.node).and_then(Node::as_leaf).cloned() else {
             continue;
         };

@@ -31,3 +31,30 @@ pub fn write_tree(path: &Path, tree: &BehaviorTree, library: &NodeLibrary) -> an
     std::fs::write(path, export(tree, library, format))
         .with_context(|| format!("cannot write {}", path.display()))
 }
+
+/// `tree` with every continuous parameter of every non-goal leaf moved by one Gaussian step
+/// of its sigma (the BO repair benchmark; generator seeded with `seed`).
+pub fn perturbed(tree: &BehaviorTree, library: &NodeLibrary, seed: u64) -> BehaviorTree {
+    let mut rng = <rand_xoshiro::Xoshiro256PlusPlus as rand::SeedableRng>::seed_from_u64(seed);
+    let goals = bt_bo::goal_conditions(tree);
+    let mut t = tree.clone();
+    for n in tree.root().preorder() {
+        let Some(leaf) = n.as_leaf() else { continue };
+        if goals.contains(&n.id()) {
+            continue;
+        }
+        let Some(b) = library.get(&leaf.behavior) else {
+            continue;
+        };
+        for p in &b.params {
+            if let Some(new) = leaf
+                .params
+                .get(&p.name)
+                .and_then(|v| bt_gp::operators::mutate_value(&mut rng, &p.ty, v))
+            {
+                let _ = t.set_param(library, n.id(), &p.name, new);
+            }
+        }
+    }
+    t
+}

@@ -165,6 +165,12 @@ fn bad_parameters_are_refused_with_the_value() {
             .is_err_and(|e| e.to_string().contains("noise = 0"))
     );
     assert!(bt_bo::params().random_candidates(0).check().is_err());
+    assert!(
+        bt_bo::params()
+            .perturbed(f64::NAN)
+            .check()
+            .is_err_and(|e| e.to_string().contains("perturbed = NaN"))
+    );
 }
 
 #[test]
@@ -208,4 +214,71 @@ fn bo_repairs_a_perturbed_parameter_deterministically() {
     assert_eq!(a.to_bits(), run(3).0.to_bits(), "same seed, same result");
     let start = sim.episode(&seed, &mut sim.scorer(None)).unwrap().value;
     assert!(a > start, "BO improves the perturbed tree: {start} -> {a}");
+}
+
+#[test]
+fn bo_in_its_trust_region_beats_random_search_on_a_perturbed_tableware_solution() {
+    // The issue's repair benchmark at one seed (bt-bo/README.md has six): tableware's
+    // reference solution, every continuous parameter moved one sigma, 150 evaluations.
+    let sim = TaskSimulator::load("tableware").unwrap();
+    let lib = NodeLibrary::study();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../bt-sim/tasks/solutions/tableware.bt"
+    ))
+    .unwrap();
+    let reference = import(&text, &lib, Format::StringForm, &Origin::Code).unwrap();
+    let perturbed = bt_examples::perturbed(&reference, &lib, 1000);
+    let score = |t: &BehaviorTree| sim.episode(t, &mut sim.scorer(None)).unwrap().value;
+    let (lost_from, lost_to) = (score(&perturbed), score(&reference));
+    let recovered = |random: bool| {
+        let params = bt_bo::params().seed(0).check().unwrap();
+        let make = || sim.scorer(None);
+        let mut bo = if random {
+            bt_bo::Bo::random_search(params, lib.clone(), &sim, make)
+        } else {
+            bt_bo::Bo::new(params, lib.clone(), &sim, make)
+        };
+        let r = Driver::new(Budget::default().evaluations(150))
+            .run(&mut bo, &perturbed)
+            .unwrap();
+        (r.best.unwrap().score.value - lost_from) / (lost_to - lost_from)
+    };
+    let (bo, random) = (recovered(false), recovered(true));
+    assert!(bo > 0.5, "BO recovers most of the lost score: {bo:.2}");
+    assert!(
+        bo > random + 0.1,
+        "BO {bo:.2} beats random search {random:.2}"
+    );
+}
+
+#[test]
+fn bo_keeps_coarse_grids_and_rounds_the_rest() {
+    let lib = NodeLibrary::study();
+    let tree = import(
+        r#"s( f( "red cube" in "bowl"? move to "bowl" (0.33, -0.4) 1.57! ) )"#,
+        &lib,
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap();
+    let vars = bt_bo::variables::variables(&tree, &lib);
+    let grids: Vec<(String, usize, f64)> = vars
+        .iter()
+        .map(|v| (v.param.clone(), v.component, v.grid))
+        .collect();
+    // Offsets: 0.1 steps over 2 m (20 steps, continuous); the angle: 1.57 over 6.28 (4 steps).
+    assert_eq!(
+        grids,
+        [
+            ("offset".to_string(), 0, 0.0),
+            ("offset".to_string(), 1, 0.0),
+            ("angle".to_string(), 0, 1.57)
+        ]
+    );
+    let out = bt_bo::decode(&tree, &vars, &[0.123, 0.5, 0.3], 2, &lib);
+    assert_eq!(
+        export(&out, &lib, Format::StringForm),
+        r#"s( f( "red cube" in "bowl"? move to "bowl" (-0.75, 0.0) -1.57! ) )"#
+    );
 }
