@@ -1,17 +1,18 @@
 //! Sessions beyond the study's tasks and the offline methods: a robot of one's own (the
-//! delivery cart of the `custom_robot` example), and a language model on a local
-//! OpenAI-compatible server that answers well, answers garbage, or hangs.
+//! delivery cart of the `custom_robot` example, and one with a skill that panics), and a
+//! language model on a local OpenAI-compatible server that answers well, answers garbage,
+//! or hangs.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use bt_assistant::{Event, Session, Settings, StudyTask, reaches_goals};
+use bt_assistant::{Domain, Event, Session, Settings, StudyTask, reaches_goals};
 use bt_core::prelude::*;
 use bt_examples::delivery::{Delivery, Rail};
 use bt_llm::{OpenAiClient, OpenAiConfig};
 use std::thread;
 use std::time::Duration;
 
-fn until_finished<D: bt_assistant::Domain>(s: &Session<D>) -> Vec<Event> {
+fn until_finished<D: Domain>(s: &Session<D>) -> Vec<Event> {
     let mut seen = Vec::new();
     while let Some(e) = s.next_event(Duration::from_secs(60)) {
         let done = matches!(e, Event::Finished { .. });
@@ -37,11 +38,7 @@ fn cart_run(seed: u64) -> (Vec<Event>, String) {
     let best = s.best().unwrap();
     let score = s.simulate(&best).unwrap();
     assert!(reaches_goals(&score), "the best tree delivers both parcels");
-    let text = export(
-        &best,
-        bt_assistant::Domain::library(s.domain()),
-        Format::StringForm,
-    );
+    let text = export(&best, s.domain().library(), Format::StringForm);
     s.close();
     (events, text)
 }
@@ -172,4 +169,98 @@ fn a_language_model_translates_and_a_failing_one_falls_back_offline() {
         "offline",
         Some("no answer within"),
     );
+}
+
+/// The cart with a skill that panics when driven faster than 0.95 m/tick: a custom skill
+/// with a bug.
+struct Reckless {
+    cart: Delivery,
+    sim: RecklessSim,
+}
+
+struct RecklessSim(bt_examples::delivery::CartSimulator);
+
+impl Simulator for RecklessSim {
+    type Session = bt_examples::delivery::CartEpisode;
+    fn session(&self, tree: &BehaviorTree) -> Result<Self::Session, CoreError> {
+        let too_fast = tree.root().preorder().iter().any(|n| {
+            n.as_leaf().is_some_and(|l| {
+                l.behavior == "go to"
+                    && l.params.get("speed").is_some_and(|v| v.numbers()[0] > 0.95)
+            })
+        });
+        assert!(!too_fast, "the custom skill panics at full speed");
+        self.0.session(tree)
+    }
+}
+
+impl Domain for Reckless {
+    type Simulator = RecklessSim;
+    type Scorer = bt_examples::delivery::CartScorer;
+    type PlanningWorld = bt_examples::delivery::CartWorld;
+    fn name(&self) -> &str {
+        "reckless cart"
+    }
+    fn library(&self) -> &NodeLibrary {
+        self.cart.library()
+    }
+    fn simulator(&self) -> &RecklessSim {
+        &self.sim
+    }
+    fn scorer(&self, goals: Option<&BehaviorTree>) -> Self::Scorer {
+        self.cart.scorer(goals)
+    }
+    fn planning_world(&self) -> Self::PlanningWorld {
+        self.cart.planning_world()
+    }
+}
+
+#[test]
+fn a_panicking_custom_skill_is_an_error_event_and_the_session_goes_on() {
+    let cart = Delivery::new(Rail::default()).unwrap();
+    let sim = RecklessSim(cart.simulator().clone());
+    let goals = cart.goal_tree().unwrap();
+    let settings = Settings {
+        evaluations: Some(150),
+        seed: 2,
+        ..Settings::default()
+    };
+    let s = Session::with_domain(Reckless { cart, sim }, settings).unwrap();
+    s.set_goals(&goals);
+    // GP: episodes that panic inside a batch score as failures; the run goes on.
+    let gp = until_finished(&s);
+    assert!(
+        gp.iter()
+            .any(|e| matches!(e, Event::Improved { success: true, .. }))
+    );
+    // BO samples speeds up to 1.0: the first panic stops BO with an error event.
+    s.allow_structure_changes(false);
+    let bo = until_finished_or_error(&s);
+    assert!(
+        bo.iter()
+            .any(|e| matches!(e, Event::Error { method, message }
+            if method == "optimiser" && message.contains("panicked"))),
+        "{bo:?}"
+    );
+    // The session carries on: a run on demand, and a new seed restarts GP.
+    let best = s.best().unwrap();
+    assert!(reaches_goals(&s.simulate(&best).unwrap()));
+    s.allow_structure_changes(true);
+    assert!(matches!(
+        until_finished(&s).last(),
+        Some(Event::Finished { .. })
+    ));
+    s.close();
+}
+
+fn until_finished_or_error<D: Domain>(s: &Session<D>) -> Vec<Event> {
+    let mut seen = Vec::new();
+    while let Some(e) = s.next_event(Duration::from_secs(60)) {
+        let done = matches!(e, Event::Finished { .. } | Event::Error { .. });
+        seen.push(e);
+        if done {
+            return seen;
+        }
+    }
+    panic!("the session neither finished nor failed; saw {seen:?}");
 }
