@@ -44,6 +44,14 @@ params = [
 ]
 
 [[behaviors]]
+name = "unwrapped"
+model_id = "Unwrapped"
+kind = "condition"
+description = "the parcel's wrapping is off (pick fails on a wrapped parcel)"
+template = "unwrapped {parcel}"
+params = [{ name = "parcel", type = { type = "object", domain = "movable" } }]
+
+[[behaviors]]
 name = "go to"
 model_id = "GoTo"
 kind = "action"
@@ -64,6 +72,16 @@ template = "pick {parcel}"
 params = [{ name = "parcel", type = { type = "object", domain = "movable" } }]
 preconditions = [{ behavior = "near", args = { place = { param = "parcel" } } }]
 postconditions = [{ behavior = "holding", args = { parcel = { param = "parcel" } } }]
+
+[[behaviors]]
+name = "unwrap"
+model_id = "Unwrap"
+kind = "action"
+description = "take the wrapping off the parcel"
+template = "unwrap {parcel}"
+params = [{ name = "parcel", type = { type = "object", domain = "movable" } }]
+preconditions = [{ behavior = "near", args = { place = { param = "parcel" } } }]
+postconditions = [{ behavior = "unwrapped", args = { parcel = { param = "parcel" } } }]
 
 [[behaviors]]
 name = "put"
@@ -93,6 +111,9 @@ pub struct Rail {
     pub shelves: Vec<(String, f64)>,
     /// The goals as (parcel, shelf).
     pub goals: Vec<(String, String)>,
+    /// Parcels still wrapped: `pick` fails on them ("Parcel is wrapped"), a precondition the
+    /// library does not name, for a resolver to find.
+    pub wrapped: Vec<String>,
 }
 
 impl Default for Rail {
@@ -105,6 +126,7 @@ impl Default for Rail {
                 ("red box".into(), "shelf a".into()),
                 ("blue box".into(), "shelf b".into()),
             ],
+            wrapped: Vec::new(),
         }
     }
 }
@@ -117,6 +139,8 @@ pub struct CartWorld {
     travelled: f64,
     /// Target and speed of the `go to` under way.
     driving: Option<(f64, f64)>,
+    /// Parcels still wrapped.
+    wrapped: Vec<String>,
     /// Actions finish within the tick they start in (for the planner, which ticks once).
     instant: bool,
 }
@@ -137,6 +161,7 @@ impl CartWorld {
             },
             travelled: 0.0,
             driving: None,
+            wrapped: rail.wrapped.clone(),
             instant: false,
         }
     }
@@ -178,6 +203,10 @@ impl World for CartWorld {
         Ok(match c.behavior.as_str() {
             "near" => (self.x_of(c, "place")? - cart).abs() <= 0.15,
             "holding" => held(c.object("parcel").unwrap_or_default()),
+            "unwrapped" => !self
+                .wrapped
+                .iter()
+                .any(|w| Some(w.as_str()) == c.object("parcel")),
             "on" => {
                 !held(c.object("parcel").unwrap_or_default())
                     && (self.x_of(c, "parcel")? - self.x_of(c, "shelf")?).abs() <= 0.1
@@ -207,8 +236,23 @@ impl World for CartWorld {
                 if (self.x_of(a, "parcel")? - cart).abs() > 0.15 {
                     return Ok(ActionOutcome::Failure("Parcel out of reach".into()));
                 }
+                if self
+                    .wrapped
+                    .iter()
+                    .any(|w| Some(w.as_str()) == a.object("parcel"))
+                {
+                    return Ok(ActionOutcome::Failure("Parcel is wrapped".into()));
+                }
                 let p = self.parcel(a)?;
                 self.state.held = Some(p.name.clone());
+                Ok(ActionOutcome::Success)
+            }
+            "unwrap" => {
+                if (self.x_of(a, "parcel")? - cart).abs() > 0.15 {
+                    return Ok(ActionOutcome::Failure("Parcel out of reach".into()));
+                }
+                let name = a.object("parcel").unwrap_or_default();
+                self.wrapped.retain(|w| w != name);
                 Ok(ActionOutcome::Success)
             }
             "put" => {

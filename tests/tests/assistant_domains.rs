@@ -264,3 +264,71 @@ fn until_finished_or_error<D: Domain>(s: &Session<D>) -> Vec<Event> {
     }
     panic!("the session neither finished nor failed; saw {seen:?}");
 }
+
+fn wrapped_cart_session(url: &str) -> Vec<Event> {
+    let rail = Rail {
+        wrapped: vec!["blue box".into()],
+        ..Rail::default()
+    };
+    let cart = Delivery::new(rail).unwrap();
+    let goals = cart.goal_tree().unwrap();
+    let mut config = OpenAiConfig::new(url, "test-model");
+    config.timeout = Duration::from_millis(500);
+    config.retries = 0;
+    let s = Session::builder(cart)
+        .settings(Settings {
+            evaluations: Some(64),
+            ..Settings::default()
+        })
+        .language_model(OpenAiClient::new(config).unwrap())
+        .start()
+        .unwrap();
+    s.set_goals(&goals);
+    let events = until_finished(&s);
+    s.close();
+    events
+}
+
+#[test]
+fn a_language_model_resolves_a_missing_precondition_inside_a_session() {
+    // pick fails on the wrapped parcel; the library does not say why. The model names the
+    // missing condition, the planner achieves it with unwrap.
+    let (url, server) = serve(vec![(
+        "Reasoning: the box must be unwrapped before it can be picked.\nConditions:\n1. unwrapped \"blue box\"?\n",
+        Duration::ZERO,
+    )]);
+    let events = wrapped_cart_session(&url);
+    server.join().unwrap();
+    let rounds = events.iter().find_map(|e| match e {
+        Event::Planned { rounds, tree } => Some((rounds.clone(), tree.clone())),
+        _ => None,
+    });
+    let (rounds, tree) = rounds.expect("planned");
+    assert_eq!(rounds.len(), 1, "{rounds:?}");
+    assert_eq!(rounds[0].1, "Parcel is wrapped");
+    assert_eq!(rounds[0].2, ["unwrapped \"blue box\"?"]);
+    assert!(tree.contains("unwrap \"blue box\"!"), "{tree}");
+    assert!(
+        events
+            .iter()
+            .any(|e| matches!(e, Event::Improved { success: true, .. })),
+        "the resolved plan delivers both parcels"
+    );
+
+    // The model is down: both resolvers fail with error events, the session still plans
+    // what it can and optimises.
+    let closed = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let url = format!("http://{}/v1", closed.local_addr().unwrap());
+    drop(closed);
+    let events = wrapped_cart_session(&url);
+    let errors: Vec<&str> = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Error { method, .. } => Some(method.as_str()),
+            _ => None,
+        })
+        .collect();
+    assert!(errors.contains(&"resolver (llm)"), "{errors:?}");
+    assert!(events.iter().any(|e| matches!(e, Event::Planned { .. })));
+    assert!(matches!(events.last(), Some(Event::Finished { .. })));
+}
