@@ -197,7 +197,6 @@ impl<D: Domain> Worker<D> {
         let v = self.settings.variant;
         let d = self.domain.clone();
         let make = move || d.scorer(Some(&goals));
-        let _ = (&make, sim, seed);
         if allow && v.uses_gp() {
             return self.gp(sim, seed, make, false);
         }
