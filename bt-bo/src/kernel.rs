@@ -1,5 +1,5 @@
 //! The surrogate's kernel: Matern 5/2 with one length scale per input (ARD) or one shared,
-//! as a friedrich [`Kernel`](friedrich::kernel::Kernel).
+//! as a friedrich [`Kernel`].
 //!
 //! Why our own: friedrich's kernels are isotropic, and its `Matern2` reports a length-scale
 //! gradient that is not the derivative of its kernel (at distance 0 it is `a(2l/3 + 1)`
