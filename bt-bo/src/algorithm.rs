@@ -1,6 +1,7 @@
 //! The BO run (ALGORITHMS.md, "Bayesian optimisation"): the current values first, then
-//! max(5, d) random points, then the point of highest expected improvement, one evaluation
-//! per step. A new seed with the same structure continues the run; a new structure restarts.
+//! max(5, d) exploratory points (in the trust region around the best sample, or uniform as
+//! the study drew them), then the point of highest expected improvement, one evaluation per
+//! step. A new seed with the same structure continues the run; a new structure restarts.
 
 use crate::params::{BoParams, CheckedBoParams};
 use crate::surrogate::{Fit, Surrogate, maximise_ei};
