@@ -43,12 +43,19 @@ impl Matern52 {
         }
     }
 
+    /// Which length scale input `i` uses (none for an empty list, which means 1).
+    fn slot(&self, i: usize) -> Option<usize> {
+        match self.length_scales.len() {
+            0 => None,
+            1 => Some(0),
+            n => Some(i % n),
+        }
+    }
+
     fn scale(&self, i: usize) -> f64 {
-        let n = self.length_scales.len();
         // Parameters may turn negative during the fit; friedrich asks kernels to use |l|.
-        self.length_scales[if n == 1 { 0 } else { i % n }]
-            .abs()
-            .max(1e-9)
+        self.slot(i)
+            .map_or(1.0, |j| self.length_scales[j].abs().max(1e-9))
     }
 
     /// `x = √5 r`, calling `each(i, (Δ_i / l_i)²)` on the way.
@@ -100,7 +107,9 @@ impl Kernel for Matern52 {
         let n = self.length_scales.len();
         let mut grad = vec![0.0; n + 1];
         let x = self.scaled_distance(x1, x2, |i, t| {
-            grad[if n == 1 { 0 } else { i % n }] += t / self.scale(i);
+            if let Some(j) = self.slot(i) {
+                grad[j] += t / self.scale(i);
+            }
         });
         let common = self.amplitude.abs() * 5.0 / 3.0 * (1.0 + x) * (-x).exp();
         grad[..n].iter_mut().for_each(|g| *g *= common);
@@ -198,5 +207,12 @@ mod tests {
             ..iso.clone()
         };
         assert!((iso.kernel(&x1, &x2) - same.kernel(&x1, &x2)).abs() < 1e-12);
+        // No length scales at all (public fields): scale 1, no panic.
+        let empty = Matern52 {
+            length_scales: Vec::new(),
+            amplitude: 1.0,
+        };
+        assert!(empty.kernel(&x1, &x2).is_finite());
+        assert_eq!(empty.gradient(&x1, &x2).len(), 1);
     }
 }
