@@ -224,7 +224,11 @@ impl World for CartWorld {
         match a.behavior.as_str() {
             "go to" => {
                 let place = self.x_of(a, "place")?;
-                let speed = a.params.get("speed").map_or(0.3, |v| v.numbers()[0]);
+                let speed = a
+                    .params
+                    .get("speed")
+                    .and_then(|v| v.numbers().first().copied())
+                    .unwrap_or(0.3);
                 let target = place + (place - cart).signum() * 0.2 * speed * speed;
                 self.driving = Some((target, speed));
                 Ok(self.drive())

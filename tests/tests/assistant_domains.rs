@@ -186,7 +186,9 @@ impl Simulator for RecklessSim {
         let too_fast = tree.root().preorder().iter().any(|n| {
             n.as_leaf().is_some_and(|l| {
                 l.behavior == "go to"
-                    && l.params.get("speed").is_some_and(|v| v.numbers()[0] > 0.95)
+                    && l.params
+                        .get("speed")
+                        .is_some_and(|v| v.numbers().first() > Some(&0.95))
             })
         });
         assert!(!too_fast, "the custom skill panics at full speed");
