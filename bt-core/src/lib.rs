@@ -17,6 +17,7 @@ pub mod tree;
 pub mod validate;
 pub mod value;
 pub mod world;
+pub mod world_session;
 
 pub use error::{CoreError, Origin};
 pub use library::NodeLibrary;
@@ -46,4 +47,5 @@ pub mod prelude {
     };
     pub use crate::value::ParamValue;
     pub use crate::world::{ActionOutcome, World, WorldError};
+    pub use crate::world_session::{ObservedWorld, WorldSession};
 }

@@ -5,13 +5,13 @@ use crate::error::CoreError;
 use crate::library::{LeafKind, NodeLibrary, ParamType};
 use crate::observation::{EpisodeEnd, Observation, WorldState};
 use crate::score::{Score, Scorer};
-use crate::simulator::{EndRule, SimSession, Simulator};
+use crate::simulator::Simulator;
 use crate::status::Status;
 use crate::suggester::{DriverEvent, Observer, StopReason};
-use crate::tick::{Executor, TickReport};
 use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId};
 use crate::value::ParamValue;
 use crate::world::{ActionOutcome, World, WorldError};
+use crate::world_session::{ObservedWorld, WorldSession};
 use rand::{Rng, RngExt};
 use std::collections::BTreeMap;
 
@@ -64,6 +64,8 @@ pub struct ScriptedWorld {
     actions: std::collections::BTreeSet<NodeId>,
     /// Every call, in order.
     pub calls: Vec<LeafCall>,
+    /// Always empty (see [`ObservedWorld`]).
+    state: WorldState,
 }
 
 impl ScriptedWorld {
@@ -162,77 +164,19 @@ pub struct ScriptedSimulator {
 }
 
 /// A session of [`ScriptedSimulator`].
-#[derive(Debug, Clone)]
-pub struct ScriptedSession {
-    start: ScriptedWorld,
-    world: ScriptedWorld,
-    exec: Executor,
-    fresh: Executor,
-    rule: EndRule,
-    limit: u64,
-    end: Option<EpisodeEnd>,
-    size: usize,
-    depth: usize,
-    state: WorldState,
-}
+pub type ScriptedSession = WorldSession<ScriptedWorld>;
 
 impl Simulator for ScriptedSimulator {
     type Session = ScriptedSession;
     fn session(&self, tree: &BehaviorTree) -> Result<ScriptedSession, CoreError> {
-        let exec = Executor::new(tree, &self.library)?;
-        Ok(ScriptedSession {
-            start: self.world.clone(),
-            world: self.world.clone(),
-            fresh: exec.clone(),
-            exec,
-            rule: EndRule::new(self.tick_limit),
-            limit: self.tick_limit,
-            end: None,
-            size: tree.size(),
-            depth: tree.depth(),
-            state: WorldState::default(),
-        })
+        WorldSession::new(tree, &self.library, self.world.clone(), self.tick_limit)
     }
 }
 
-impl SimSession for ScriptedSession {
-    fn reset(&mut self) {
-        self.world = self.start.clone();
-        self.exec = self.fresh.clone();
-        self.rule = EndRule::new(self.limit);
-        self.end = None;
-    }
-    fn tick(&mut self) -> Result<(), CoreError> {
-        if self.end.is_some() {
-            return Ok(());
-        }
-        let r = self.exec.tick(&mut self.world)?;
-        let root = r.root.unwrap_or(Status::Failure);
-        self.end = self.rule.update(r.tick, root);
-        Ok(())
-    }
-    fn observation(&self) -> Observation<'_> {
-        let r = self.exec.report();
-        Observation {
-            tick: r.tick,
-            tick_limit: self.limit,
-            root: r.root.unwrap_or(Status::Failure),
-            size: self.size,
-            depth: self.depth,
-            failed_actions: r.failures.len(),
-            running_action: r.running_action,
-            previous_action: None,
-            tcp_travel: 0.0,
-            base_travel: 0.0,
-            world: &self.state,
-            end: self.end,
-        }
-    }
-    fn report(&self) -> &TickReport {
-        self.exec.report()
-    }
-    fn end(&self) -> Option<EpisodeEnd> {
-        self.end
+/// A scripted world has no robot and no objects: scorers see an empty state.
+impl ObservedWorld for ScriptedWorld {
+    fn state(&self) -> &WorldState {
+        &self.state
     }
 }
 

@@ -136,6 +136,7 @@ impl Default for Rail {
 pub struct CartWorld {
     /// Cart position, parcels and shelves as objects, the parcel on the cart.
     pub state: WorldState,
+    /// Base travel since the last tick ended.
     travelled: f64,
     /// Target and speed of the `go to` under way.
     driving: Option<(f64, f64)>,
@@ -324,78 +325,24 @@ pub struct CartSimulator {
     pub library: NodeLibrary,
 }
 
-/// One episode on the rail.
-#[derive(Debug)]
-pub struct CartEpisode {
-    fresh: (Executor, CartWorld),
-    exec: Executor,
-    world: CartWorld,
-    rule: EndRule,
-    end: Option<EpisodeEnd>,
-    travel: f64,
-    size: usize,
-    depth: usize,
-}
+/// One episode on the rail: bt-core's session does the ticking, the end rules and the
+/// observations.
+pub type CartEpisode = WorldSession<CartWorld>;
 
-impl SimSession for CartEpisode {
-    fn reset(&mut self) {
-        (self.exec, self.world) = self.fresh.clone();
-        self.rule = EndRule::new(TICK_LIMIT);
-        self.end = None;
+impl ObservedWorld for CartWorld {
+    fn state(&self) -> &WorldState {
+        &self.state
     }
-    fn tick(&mut self) -> Result<(), CoreError> {
-        if self.end.is_some() {
-            return Ok(());
-        }
-        let before = self.world.travelled;
-        let report = self.exec.tick(&mut self.world)?;
-        self.world.carry();
-        self.travel = self.world.travelled - before;
-        self.end = self
-            .rule
-            .update(report.tick, report.root.unwrap_or(Status::Failure));
-        Ok(())
-    }
-    fn observation(&self) -> Observation<'_> {
-        let r = self.exec.report();
-        Observation {
-            tick: r.tick,
-            tick_limit: TICK_LIMIT,
-            root: r.root.unwrap_or(Status::Failure),
-            size: self.size,
-            depth: self.depth,
-            failed_actions: r.failures.len(),
-            running_action: r.running_action,
-            previous_action: None,
-            tcp_travel: 0.0,
-            base_travel: self.travel,
-            world: &self.world.state,
-            end: self.end,
-        }
-    }
-    fn report(&self) -> &TickReport {
-        self.exec.report()
-    }
-    fn end(&self) -> Option<EpisodeEnd> {
-        self.end
+    fn end_tick(&mut self) -> (f64, f64) {
+        self.carry();
+        (0.0, std::mem::take(&mut self.travelled))
     }
 }
 
 impl Simulator for CartSimulator {
     type Session = CartEpisode;
     fn session(&self, tree: &BehaviorTree) -> Result<CartEpisode, CoreError> {
-        let exec = Executor::new(tree, &self.library)?;
-        let world = CartWorld::new(&self.rail);
-        Ok(CartEpisode {
-            fresh: (exec.clone(), world.clone()),
-            exec,
-            world,
-            rule: EndRule::new(TICK_LIMIT),
-            end: None,
-            travel: 0.0,
-            size: tree.size(),
-            depth: tree.depth(),
-        })
+        WorldSession::new(tree, &self.library, CartWorld::new(&self.rail), TICK_LIMIT)
     }
 }
 

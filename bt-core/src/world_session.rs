@@ -1,0 +1,120 @@
+//! A [`SimSession`] for any world that can say what it looks like: the executor, the study's
+//! end rules and the observation, so that a simulator of one's own only builds worlds.
+
+use crate::error::CoreError;
+use crate::library::NodeLibrary;
+use crate::observation::{EpisodeEnd, Observation, WorldState};
+use crate::simulator::{EndRule, SimSession};
+use crate::status::Status;
+use crate::tick::{Executor, TickReport};
+use crate::tree::BehaviorTree;
+use crate::world::World;
+
+/// A [`World`] a [`WorldSession`] can run: the leaf interface plus what a scorer sees.
+pub trait ObservedWorld: World + Clone {
+    /// The robot and the objects now.
+    fn state(&self) -> &WorldState;
+    /// Called after every tick; returns that tick's (TCP, base) travel in metres.
+    fn end_tick(&mut self) -> (f64, f64) {
+        (0.0, 0.0)
+    }
+}
+
+/// One episode of a tree in an [`ObservedWorld`] under the study's end rules ([`EndRule`]):
+/// reset goes back to the world it was started with.
+#[derive(Debug, Clone)]
+pub struct WorldSession<W> {
+    start: W,
+    world: W,
+    fresh: Executor,
+    exec: Executor,
+    rule: EndRule,
+    limit: u64,
+    end: Option<EpisodeEnd>,
+    travel: (f64, f64),
+    size: usize,
+    depth: usize,
+    running: Option<usize>,
+    previous: Option<usize>,
+}
+
+impl<W: ObservedWorld> WorldSession<W> {
+    /// An episode of `tree` (checked against `library`) starting from `world`.
+    pub fn new(
+        tree: &BehaviorTree,
+        library: &NodeLibrary,
+        world: W,
+        tick_limit: u64,
+    ) -> Result<Self, CoreError> {
+        let exec = Executor::new(tree, library)?;
+        Ok(WorldSession {
+            start: world.clone(),
+            world,
+            fresh: exec.clone(),
+            exec,
+            rule: EndRule::new(tick_limit),
+            limit: tick_limit,
+            end: None,
+            travel: (0.0, 0.0),
+            size: tree.size(),
+            depth: tree.depth(),
+            running: None,
+            previous: None,
+        })
+    }
+
+    /// The world as the last tick left it.
+    pub fn world(&self) -> &W {
+        &self.world
+    }
+}
+
+impl<W: ObservedWorld> SimSession for WorldSession<W> {
+    fn reset(&mut self) {
+        self.world = self.start.clone();
+        self.exec = self.fresh.clone();
+        self.rule = EndRule::new(self.limit);
+        self.end = None;
+        self.travel = (0.0, 0.0);
+        (self.running, self.previous) = (None, None);
+    }
+
+    fn tick(&mut self) -> Result<(), CoreError> {
+        if self.end.is_some() {
+            return Ok(());
+        }
+        let report = self.exec.tick(&mut self.world)?;
+        let (tick, root) = (report.tick, report.root.unwrap_or(Status::Failure));
+        self.previous = self.running;
+        self.running = report.running_action;
+        self.travel = self.world.end_tick();
+        self.end = self.rule.update(tick, root);
+        Ok(())
+    }
+
+    fn observation(&self) -> Observation<'_> {
+        let r = self.exec.report();
+        Observation {
+            tick: r.tick,
+            tick_limit: self.limit,
+            root: r.root.unwrap_or(Status::Failure),
+            size: self.size,
+            depth: self.depth,
+            failed_actions: r.failures.len(),
+            running_action: self.running,
+            previous_action: self.previous,
+            tcp_travel: self.travel.0,
+            base_travel: self.travel.1,
+            world: self.world.state(),
+            end: self.end,
+        }
+    }
+
+    fn report(&self) -> &TickReport {
+        self.exec.report()
+    }
+
+    fn end(&self) -> Option<EpisodeEnd> {
+        self.end
+    }
+}
