@@ -64,20 +64,14 @@ impl<D: Domain> SessionBuilder<D> {
 
     /// Adds a goal translator, tried before the offline parser.
     pub fn translator(mut self, name: &str, t: Box<dyn GoalTranslator + Send>) -> Self {
-        let at = self.translators.len() - self.offline_count();
-        self.translators.insert(at, (name.into(), t));
+        self.translators.push((name.into(), t));
         self
     }
 
     /// Adds a resolver, tried before the offline resolver.
     pub fn resolver(mut self, name: &str, r: Box<dyn Resolver + Send>) -> Self {
-        let at = self.resolvers.len() - self.offline_count();
-        self.resolvers.insert(at, (name.into(), r));
+        self.resolvers.push((name.into(), r));
         self
-    }
-
-    fn offline_count(&self) -> usize {
-        usize::from(cfg!(feature = "llm"))
     }
 
     /// Translates goals and resolves failed plans with `model` (the offline methods stay as
@@ -113,7 +107,19 @@ impl<D: Domain> SessionBuilder<D> {
     }
 
     /// Starts the worker thread; it waits for goals or a seed.
-    pub fn start(self) -> Result<Session<D>, CoreError> {
+    #[cfg_attr(
+        not(feature = "llm"),
+        allow(unused_mut, reason = "offline methods need llm")
+    )]
+    pub fn start(mut self) -> Result<Session<D>, CoreError> {
+        // The offline methods answer last, after everything added.
+        #[cfg(feature = "llm")]
+        {
+            self.translators
+                .push(("offline".into(), Box::new(bt_llm::OfflineGoalParser)));
+            self.resolvers
+                .push(("offline".into(), Box::new(bt_llm::OfflineResolver)));
+        }
         let domain = Arc::new(self.domain);
         let (ctx, crx) = mpsc::channel();
         let (etx, erx) = mpsc::channel();
@@ -189,20 +195,11 @@ impl Session<crate::StudyTask> {
 impl<D: Domain> Session<D> {
     /// A builder for a session on `domain`.
     pub fn builder(domain: D) -> SessionBuilder<D> {
-        #[allow(unused_mut, reason = "filled only with feature llm")]
-        let mut translators: Vec<NamedTranslator> = Vec::new();
-        #[allow(unused_mut, reason = "filled only with feature llm")]
-        let mut resolvers: Vec<NamedResolver> = Vec::new();
-        #[cfg(feature = "llm")]
-        {
-            translators.push(("offline".into(), Box::new(bt_llm::OfflineGoalParser)));
-            resolvers.push(("offline".into(), Box::new(bt_llm::OfflineResolver)));
-        }
         SessionBuilder {
             domain,
             settings: Settings::default(),
-            translators,
-            resolvers,
+            translators: Vec::new(),
+            resolvers: Vec::new(),
             startup_errors: Vec::new(),
         }
     }

@@ -58,17 +58,18 @@ impl Matern52 {
             .map_or(1.0, |j| self.length_scales[j].abs().max(1e-9))
     }
 
-    /// `x = √5 r`, calling `each(i, (Δ_i / l_i)²)` on the way.
+    /// `x = √5 r`, calling `each(i, (Δ_i / l_i)², l_i)` on the way.
     fn scaled_distance<S1: Storage<f64, U1, Dyn>, S2: Storage<f64, U1, Dyn>>(
         &self,
         x1: &SRowVector<S1>,
         x2: &SRowVector<S2>,
-        mut each: impl FnMut(usize, f64),
+        mut each: impl FnMut(usize, f64, f64),
     ) -> f64 {
         let mut r2 = 0.0;
         for i in 0..x1.len() {
-            let t = ((x1[i] - x2[i]) / self.scale(i)).powi(2);
-            each(i, t);
+            let l = self.scale(i);
+            let t = ((x1[i] - x2[i]) / l).powi(2);
+            each(i, t, l);
             r2 += t;
         }
         (5.0 * r2).sqrt()
@@ -93,7 +94,7 @@ impl Kernel for Matern52 {
         x1: &SRowVector<S1>,
         x2: &SRowVector<S2>,
     ) -> f64 {
-        let x = self.scaled_distance(x1, x2, |_, _| {});
+        let x = self.scaled_distance(x1, x2, |_, _, _| {});
         self.amplitude.abs() * (1.0 + x + x * x / 3.0) * (-x).exp()
     }
 
@@ -106,9 +107,9 @@ impl Kernel for Matern52 {
         // the sums first, the common factor once x is known.
         let n = self.length_scales.len();
         let mut grad = vec![0.0; n + 1];
-        let x = self.scaled_distance(x1, x2, |i, t| {
+        let x = self.scaled_distance(x1, x2, |i, t, l| {
             if let Some(j) = self.slot(i) {
-                grad[j] += t / self.scale(i);
+                grad[j] += t / l;
             }
         });
         let common = self.amplitude.abs() * 5.0 / 3.0 * (1.0 + x) * (-x).exp();
