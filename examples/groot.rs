@@ -74,7 +74,7 @@ fn run() -> anyhow::Result<()> {
     println!(
         "wrote {out}: {} nodes, {} behaviours in the node model",
         tree.size(),
-        library.behaviors.len()
+        library.behaviors().len()
     );
     session.close();
     Ok(())

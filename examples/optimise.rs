@@ -90,7 +90,7 @@ fn run() -> anyhow::Result<()> {
                 &library,
                 Format::StringForm,
                 &Origin::File(path),
-            )?;
+            )?.tree;
             (
                 bt_examples::perturbed(&reference, &library, 1000 + seed),
                 Some(reference),

@@ -1,6 +1,8 @@
 //! The crate's error type. Every message names the bad value and where it came from.
 
+use crate::params::ParamError;
 use std::fmt;
+use std::sync::Arc;
 use thiserror::Error;
 
 /// Where some input came from, for error messages.
@@ -24,17 +26,36 @@ impl fmt::Display for Origin {
     }
 }
 
+/// The operating system's error behind [`CoreError::Io`], shared so that errors stay
+/// `Clone`; two are equal when their kind and message are.
+#[derive(Debug, Clone, Error)]
+#[error(transparent)]
+pub struct IoSource(pub Arc<std::io::Error>);
+
+impl From<std::io::Error> for IoSource {
+    fn from(e: std::io::Error) -> Self {
+        IoSource(Arc::new(e))
+    }
+}
+
+impl PartialEq for IoSource {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.kind() == other.0.kind() && self.0.to_string() == other.0.to_string()
+    }
+}
+
 /// Errors of bt-core.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum CoreError {
     /// A file could not be read or written.
-    #[error("{path}: {message}")]
+    #[error("{path}: {source}")]
     Io {
         /// The file.
         path: String,
         /// What the OS said.
-        message: String,
+        #[source]
+        source: IoSource,
     },
     /// Malformed input at a known line and column (1-based).
     #[error("{origin}:{line}:{column}: {message}")]
@@ -85,14 +106,21 @@ pub enum CoreError {
         /// The world's message.
         message: String,
     },
-    /// A parameter was refused by a checked builder.
-    #[error("parameter {name} = {value}: {message}")]
-    Param {
-        /// The parameter.
-        name: &'static str,
-        /// The bad value as text.
-        value: String,
-        /// The allowed range.
+    /// A parameter was refused by a `check` ([`crate::params::ParamGuard`]).
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// A suggester was stepped or asked for its best before `init` gave it a seed.
+    #[error("{method} was stepped before it was initialised with a seed")]
+    NotInitialised {
+        /// The suggester (`"GP"`, `"BO"`, ...).
+        method: &'static str,
+    },
+    /// A thread could not be started.
+    #[error("cannot start {what}: {message}")]
+    Thread {
+        /// The thread's role.
+        what: &'static str,
+        /// What the OS said.
         message: String,
     },
 }
@@ -128,13 +156,4 @@ impl CoreError {
             other => other,
         }
     }
-}
-
-/// 1-based line and column of a byte offset in `text`.
-pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = text.get(..offset).unwrap_or(text);
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, col)
 }

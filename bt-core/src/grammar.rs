@@ -1,6 +1,6 @@
 //! The study's validity rules for GP (ALGORITHMS.md) as a checkable grammar.
 
-use crate::library::LeafKind;
+use crate::tree::LeafKind;
 use crate::tree::{BehaviorTree, Control, Node, NodeKind};
 use crate::validate::path_label;
 use serde::{Deserialize, Serialize};

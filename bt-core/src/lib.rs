@@ -1,23 +1,33 @@
 #![doc = include_str!("../README.md")]
 
+// The modules in layers: each uses only those above it (ARCHITECTURE.md, "bt-core in layers").
+// 1. values
 pub mod error;
-pub mod format;
-pub mod goals;
-pub mod grammar;
+pub mod params;
+pub mod status;
+pub mod text;
+pub mod value;
+// 2. the tree model
+pub mod tree;
+// 3. the node library
 pub mod library;
+// 4. checks and formats
+pub mod format;
+pub mod grammar;
+pub mod validate;
+// 5. running trees
+pub mod tick;
+pub mod world;
+// 6. the roles around a run
+pub mod goals;
 pub mod observation;
 pub mod score;
 pub mod simulator;
-pub mod status;
 pub mod suggester;
+pub mod world_session;
+// 7. test doubles
 #[cfg(feature = "testing")]
 pub mod testing;
-pub mod tick;
-pub mod tree;
-pub mod validate;
-pub mod value;
-pub mod world;
-pub mod world_session;
 
 pub use error::{CoreError, Origin};
 pub use library::NodeLibrary;
@@ -25,13 +35,13 @@ pub use library::NodeLibrary;
 /// The names most users need, in one import.
 pub mod prelude {
     pub use crate::error::{CoreError, Origin};
-    pub use crate::format::{Format, export, import};
+    pub use crate::format::{Format, Imported, export, import};
     pub use crate::goals::{
         GoalTranslator, PlanFailure, Proposal, Rejected, Resolver, SceneInfo, SceneObject,
     };
     pub use crate::grammar::{Grammar, Rule, Violation};
     pub use crate::library::{
-        Behavior, ConditionTemplate, LeafKind, NodeLibrary, ObjectDomain, ParamSpec, ParamType,
+        Behavior, ConditionTemplate, NodeLibrary, ObjectDomain, ParamSpec, ParamType,
     };
     pub use crate::observation::{EpisodeEnd, ObjectState, Observation, WorldState};
     pub use crate::score::{GoalStatus, Score, Scorer};
@@ -43,7 +53,8 @@ pub mod prelude {
     };
     pub use crate::tick::{Executor, TickReport};
     pub use crate::tree::{
-        BehaviorTree, Control, Decorator, Leaf, Node, NodeId, NodeInfo, NodeKind, NodeKindRef, Tree,
+        BehaviorTree, Control, Decorator, Leaf, LeafKind, Node, NodeId, NodeInfo, NodeKind,
+        NodeKindRef, Tree,
     };
     pub use crate::value::ParamValue;
     pub use crate::world::{ActionOutcome, World, WorldError};

@@ -2,7 +2,8 @@
 //! script, a simulator over it, a fixed scorer, a recording observer, and random trees.
 
 use crate::error::CoreError;
-use crate::library::{LeafKind, NodeLibrary, ParamType};
+use crate::library::{NodeLibrary, ParamType};
+use crate::tree::LeafKind;
 use crate::observation::{EpisodeEnd, Observation, WorldState};
 use crate::score::{Score, Scorer};
 use crate::simulator::Simulator;
@@ -29,13 +30,10 @@ pub fn scripted_library() -> NodeLibrary {
         postconditions: vec![],
         cost: 1.0,
     };
-    NodeLibrary {
-        version: crate::library::LIBRARY_VERSION,
-        behaviors: vec![
-            b("c", "C", LeafKind::Condition),
-            b("a", "A", LeafKind::Action),
-        ],
-    }
+    NodeLibrary::unchecked(vec![
+        b("c", "C", LeafKind::Condition),
+        b("a", "A", LeafKind::Action),
+    ])
 }
 
 /// What a scripted world saw.
@@ -285,7 +283,7 @@ fn random_value(rng: &mut impl Rng, ty: &ParamType, objects: &[&str]) -> ParamVa
 /// A random leaf of `library` with valid parameters (distinct objects from `objects`, which
 /// needs at least as many names as a behaviour has object parameters).
 pub fn random_leaf(rng: &mut impl Rng, library: &NodeLibrary, objects: &[&str]) -> Leaf {
-    let b = &library.behaviors[rng.random_range(0..library.behaviors.len())];
+    let b = &library.behaviors()[rng.random_range(0..library.behaviors().len())];
     let mut params = BTreeMap::new();
     let mut used: Vec<String> = Vec::new();
     for p in &b.params {
@@ -375,7 +373,7 @@ pub fn random_tree(
     // Always valid by construction; fall back to a one-leaf tree rather than panic.
     BehaviorTree::new(root).unwrap_or_else(|_| {
         let leaf = Leaf {
-            behavior: library.behaviors[0].name.clone(),
+            behavior: library.behaviors()[0].name.clone(),
             kind: LeafKind::Condition,
             params: BTreeMap::new(),
         };

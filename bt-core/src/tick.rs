@@ -5,7 +5,8 @@
 //! `Repeat` and `RetryUntilSuccessful` do after each completed cycle).
 
 use crate::error::CoreError;
-use crate::library::{LeafKind, NodeLibrary};
+use crate::library::NodeLibrary;
+use crate::tree::LeafKind;
 use crate::status::Status;
 use crate::tree::{BehaviorTree, Control, Decorator, Leaf, NodeId, NodeKind};
 use crate::world::{ActionOutcome, World};

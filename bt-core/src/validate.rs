@@ -3,28 +3,47 @@
 
 use crate::error::CoreError;
 use crate::library::{NodeLibrary, ParamType};
-use crate::tree::{BehaviorTree, Control, Decorator, Node, NodeKind};
+use crate::tree::structure::{invalid, structure_errors, walk};
+use crate::tree::{BehaviorTree, Node, NodeId, NodeKind};
 use crate::value::ParamValue;
 
-/// Path of a node for messages: child indices from the root and the node's label,
-/// e.g. `/0/2 (grasp)`; the root is `/`.
-pub fn path_label(path: &[usize], node: &Node) -> String {
-    let p: String = path.iter().map(|i| format!("/{i}")).collect();
-    format!(
-        "{} ({})",
-        if p.is_empty() { "/".to_string() } else { p },
-        node.label()
-    )
-}
+pub use crate::tree::{check_structure, path_label};
 
-/// Checks the shape rules that hold for every tree, with or without a library: control
-/// nodes have children, decorators exactly one, leaves none, thresholds and counts in range.
-pub fn check_structure(root: &Node) -> Result<(), CoreError> {
-    let mut errors = Vec::new();
-    walk(root, &mut Vec::new(), &mut |path, n| {
-        structure_errors(path, n, &mut errors)
-    });
-    errors.into_iter().next().map_or(Ok(()), Err)
+// The one edit that needs the library lives here, above it, so that the tree layer does not
+// depend on the library layer.
+impl BehaviorTree {
+    /// Sets parameter `name` of leaf `id`, checked against the library (type, bounds, finite).
+    pub fn set_param(
+        &mut self,
+        library: &NodeLibrary,
+        id: NodeId,
+        name: &str,
+        value: ParamValue,
+    ) -> Result<(), CoreError> {
+        self.edit(|t| {
+            t.refuse_locked(id)?;
+            match &mut t.node_mut(id)?.kind {
+                NodeKind::Leaf(leaf) => {
+                    let b = library.get(&leaf.behavior).ok_or_else(|| {
+                        CoreError::Edit(format!(
+                            "behaviour {:?} is not in the library",
+                            leaf.behavior
+                        ))
+                    })?;
+                    if b.param(name).is_none() {
+                        return Err(CoreError::Edit(format!(
+                            "{:?} has no parameter {name:?}",
+                            leaf.behavior
+                        )));
+                    }
+                    leaf.params.insert(name.to_string(), value);
+                }
+                _ => return Err(CoreError::Edit(format!("node {id} is not a leaf"))),
+            }
+            validate(t, library).map_err(|e| CoreError::Edit(e.to_string()))
+        })
+    }
+
 }
 
 /// Checks `tree` against `library`; the first problem found in pre-order.
@@ -45,83 +64,6 @@ pub fn validate_all(tree: &BehaviorTree, library: &NodeLibrary) -> Vec<CoreError
         }
     });
     errors
-}
-
-fn walk(n: &Node, path: &mut Vec<usize>, f: &mut dyn FnMut(&[usize], &Node)) {
-    f(path, n);
-    for (i, c) in n.children().iter().enumerate() {
-        path.push(i);
-        walk(c, path, f);
-        path.pop();
-    }
-}
-
-fn invalid(path: &[usize], n: &Node, message: String) -> CoreError {
-    CoreError::Invalid {
-        path: path_label(path, n),
-        message,
-    }
-}
-
-fn structure_errors(path: &[usize], n: &Node, out: &mut Vec<CoreError>) {
-    let count = n.children().len();
-    match n.kind() {
-        NodeKind::Control(c) => {
-            if count == 0 {
-                out.push(invalid(path, n, "control node has no children".into()));
-            }
-            if let Control::Parallel {
-                success_threshold,
-                failure_threshold,
-            } = c
-            {
-                for (what, t) in [
-                    ("success_threshold", success_threshold),
-                    ("failure_threshold", failure_threshold),
-                ] {
-                    let needed = if *t < 0 {
-                        count as i64 + *t as i64 + 1
-                    } else {
-                        *t as i64
-                    };
-                    if *t == 0 || needed < 1 || needed > count as i64 {
-                        out.push(invalid(
-                            path,
-                            n,
-                            format!("{what} {t} does not fit {count} children"),
-                        ));
-                    }
-                }
-            }
-        }
-        NodeKind::Decorator(d) => {
-            if count != 1 {
-                out.push(invalid(
-                    path,
-                    n,
-                    format!("decorator has {count} children, needs exactly 1"),
-                ));
-            }
-            let bad = match d {
-                Decorator::Repeat { cycles: x }
-                | Decorator::RetryUntilSuccessful { attempts: x } => *x == 0 || *x < -1,
-                Decorator::Timeout { ticks } => *ticks == 0,
-                _ => false,
-            };
-            if bad {
-                out.push(invalid(
-                    path,
-                    n,
-                    format!("{d:?}: the count must be at least 1 (or -1 for forever)"),
-                ));
-            }
-        }
-        NodeKind::Leaf(_) => {
-            if count != 0 {
-                out.push(invalid(path, n, format!("leaf has {count} children")));
-            }
-        }
-    }
 }
 
 fn leaf_errors(path: &[usize], n: &Node, library: &NodeLibrary, out: &mut Vec<CoreError>) {

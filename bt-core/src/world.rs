@@ -44,7 +44,7 @@ pub struct WorldError {
 ///     }
 /// }
 /// let lib = NodeLibrary::study();
-/// let tree = import(r#"s( grasp "bowl"! )"#, &lib, Format::StringForm, &Origin::Code)?;
+/// let tree = import(r#"s( grasp "bowl"! )"#, &lib, Format::StringForm, &Origin::Code)?.tree;
 /// let mut exec = Executor::new(&tree, &lib)?;
 /// let mut robot = Slow::default();
 /// let roots: Vec<_> = (0..3).map(|_| exec.tick(&mut robot).map(|r| r.root)).collect::<Result<_, _>>()?;

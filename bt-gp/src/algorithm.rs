@@ -456,7 +456,7 @@ pub fn leaves_for(library: &NodeLibrary, seed: &BehaviorTree) -> Vec<Leaf> {
         }
     }
     let mut out = Vec::new();
-    for b in &library.behaviors {
+    for b in library.behaviors() {
         let object_params: Vec<&str> = b
             .params
             .iter()

@@ -65,7 +65,8 @@ pub fn parse_answer(text: &str, library: &NodeLibrary, scene: &SceneInfo) -> Pro
             Format::StringForm,
             &Origin::Text("answer".into()),
         ) {
-            Ok(tree) => {
+            Ok(imported) => {
+                let tree = imported.tree;
                 let node = tree.root().clone();
                 let leaf = match node.kind() {
                     NodeKind::Leaf(l) => Some(l.clone()),

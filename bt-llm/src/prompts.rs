@@ -5,7 +5,8 @@
 use crate::model::{ChatRequest, Message};
 use bt_core::format::string::leaf_to_string;
 use bt_core::goals::{PlanFailure, SceneInfo};
-use bt_core::library::{LeafKind, NodeLibrary, ParamType};
+use bt_core::library::{NodeLibrary, ParamType};
+use bt_core::tree::LeafKind;
 
 /// The study's sampling temperature.
 pub const TEMPERATURE: f64 = 0.1;
@@ -13,7 +14,7 @@ pub const TEMPERATURE: f64 = 0.1;
 fn templates(library: &NodeLibrary) -> String {
     let mut out = String::new();
     for b in library
-        .behaviors
+        .behaviors()
         .iter()
         .filter(|b| b.kind == LeafKind::Condition)
     {

@@ -17,7 +17,7 @@ fn reference(task: &str, sim: &TaskSimulator) -> BehaviorTree {
         Format::StringForm,
         &Origin::Code,
     )
-    .unwrap()
+    .unwrap().tree
 }
 
 fn episode(c: &mut Criterion) {

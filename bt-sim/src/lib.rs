@@ -15,7 +15,7 @@
 //! use bt_sim::TaskSimulator;
 //!
 //! let sim = TaskSimulator::load("cubes_and_bowl")?;
-//! let tree = import(r#"s( grasped "red cube"? )"#, sim.library(), Format::StringForm, &Origin::Code)?;
+//! let tree = import(r#"s( grasped "red cube"? )"#, sim.library(), Format::StringForm, &Origin::Code)?.tree;
 //! let mut scorer = sim.scorer(None);
 //! let score = sim.episode(&tree, &mut scorer)?;
 //! assert_eq!(score.end, Some(EpisodeEnd::Failure));

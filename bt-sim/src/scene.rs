@@ -396,7 +396,7 @@ impl Scene {
     /// Parses and checks a scene from JSON.
     pub fn from_json_str(text: &str, origin: &str) -> Result<Scene, SimError> {
         let scene: Scene =
-            bt_core::format::json::from_str_at(text, &bt_core::Origin::Text(origin.into()))?;
+            bt_core::text::json_from_str(text, &bt_core::Origin::Text(origin.into()))?;
         scene.check()?;
         Ok(scene)
     }
@@ -415,7 +415,7 @@ impl Scene {
             .map(|g| {
                 let origin = bt_core::Origin::Text(format!("goal of {}", self.name));
                 bt_core::format::import(g, &lib, bt_core::format::Format::StringForm, &origin)
-                    .map(|t| t.root().clone())
+                    .map(|t| t.tree.root().clone())
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(bt_core::tree::BehaviorTree::new(
@@ -510,7 +510,7 @@ impl Scene {
                 &lib,
                 bt_core::format::Format::StringForm,
                 &bt_core::Origin::Text(format!("goal of {}", self.name)),
-            )?;
+            )?.tree;
             for n in tree.root().preorder() {
                 if let Some(leaf) = n.as_leaf() {
                     crate::resolve::check_leaf(self, &lib, n.id(), leaf)?;

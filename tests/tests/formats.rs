@@ -30,8 +30,8 @@ proptest! {
         let tree = tree_from_seed(seed, size);
         for format in [Format::Json, Format::Xml, Format::StringForm] {
             let text = export(&tree, &lib, format);
-            let back = import(&text, &lib, format, &Origin::Code);
-            prop_assert_eq!(back.as_ref(), Ok(&tree), "{:?}:\n{}", format, text);
+            let back = import(&text, &lib, format, &Origin::Code).map(|i| i.tree);
+            prop_assert_eq!(back.as_ref().ok(), Some(&tree), "{:?}:\n{}", format, text);
             // Same tree, same bytes.
             prop_assert_eq!(export(&tree, &lib, format), text);
         }
@@ -46,7 +46,7 @@ proptest! {
         let id = tree.insert(root, 0, leaf.named("first")).expect("insert into root");
         tree.set_locked(id, true).expect("lock");
         let back = import(&export(&tree, &lib, Format::Json), &lib, Format::Json, &Origin::Code);
-        prop_assert_eq!(back, Ok(tree));
+        prop_assert_eq!(back.ok().map(|i| i.tree), Some(tree));
     }
 }
 
@@ -266,7 +266,7 @@ fn invalid_trees_are_refused_with_node_path_and_value() {
 fn groot2_files_import_to_the_same_tree() {
     let lib = NodeLibrary::study();
     let text = r#"s( f( "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? s( grasp "red cube"! move to "yellow cube" (-0.4, 0.0) 0.0! place "red cube" at "yellow cube" (0.0, 0.0, 0.06) 0.0! ) ) )"#;
-    let tree = import(text, &lib, Format::StringForm, &Origin::Code).expect("study example parses");
+    let tree = import(text, &lib, Format::StringForm, &Origin::Code).expect("study example parses").tree;
     // As Groot2 saves it: no main_tree_to_execute, `name` everywhere, attributes reordered,
     // the explicit <Action ID=...> form, comments.
     let groot = r#"<?xml version="1.0" encoding="UTF-8"?>
@@ -299,6 +299,12 @@ fn groot2_files_import_to_the_same_tree() {
         "{:?}",
         imported.warnings
     );
+    // The format-agnostic import keeps them too (issue 16: it used to drop them).
+    let via_import = import(&scripted, &lib, Format::Xml, &Origin::Code).expect("loads");
+    assert_eq!(via_import.warnings, imported.warnings);
+    let from_string = import(&export(&tree, &lib, Format::StringForm), &lib, Format::StringForm, &Origin::Code)
+        .expect("loads");
+    assert!(from_string.warnings.is_empty());
 }
 
 fn strip_names(t: &BehaviorTree) -> BehaviorTree {
@@ -328,7 +334,7 @@ fn pictures_are_deterministic_and_escape_names() {
         Format::StringForm,
         &Origin::Code,
     )
-    .expect("parses");
+    .expect("parses").tree;
     let svg = export(&odd, &lib, Format::Svg);
     assert!(svg.contains("&lt;odd&gt; &amp; name"), "{svg}");
     assert!(!svg.contains("<odd>"));

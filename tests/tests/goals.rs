@@ -17,7 +17,7 @@ fn truth(scene: &Scene) -> Vec<Node> {
         .iter()
         .map(|g| {
             import(g, &lib, Format::StringForm, &Origin::Code)
-                .unwrap()
+                .unwrap().tree
                 .root()
                 .clone()
         })

@@ -17,7 +17,7 @@ fn parse(text: &str) -> BehaviorTree {
         Format::StringForm,
         &Origin::Code,
     )
-    .expect("test tree parses")
+    .expect("test tree parses").tree
 }
 
 const PLAN: &str = r#"s( f( "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? s( grasp "red cube"! move to "yellow cube" (-0.4, 0.0) 0.0! place "red cube" at "yellow cube" (0.0, 0.0, 0.06) 0.0! ) ) )"#;
@@ -331,9 +331,7 @@ fn the_tree_trait_reads_any_model() {
     assert_eq!((Tree::size(&t), t.tree_depth()), (7, 3));
     let boxed: Box<BehaviorTree> = Box::new(t.clone());
     assert_eq!(
-        boxed
-            .string_form(&NodeLibrary::study())
-            .expect("string form"),
+        bt_core::format::string::of_tree(&boxed, &NodeLibrary::study()).expect("string form"),
         PLAN
     );
     fn count<T: Tree>(t: T) -> usize {

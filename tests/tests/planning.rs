@@ -15,7 +15,7 @@ fn goal_tree(lib: &NodeLibrary, goals: &[&str]) -> BehaviorTree {
         Format::StringForm,
         &Origin::Code,
     )
-    .unwrap()
+    .unwrap().tree
 }
 
 fn physics(task: &str, tree: &BehaviorTree) -> bt_score::StudyScore {
@@ -211,7 +211,7 @@ fn planned_moves_avoid_the_table() {
     let lib = NodeLibrary::study();
     let text = |o: [f64; 2], y: f64| format!(r#"s( move to "plate" ({}, {}) {}! )"#, o[0], o[1], y);
     let run = |t: &str| {
-        let tree = import(t, &lib, Format::StringForm, &Origin::Code).unwrap();
+        let tree = import(t, &lib, Format::StringForm, &Origin::Code).unwrap().tree;
         let mut s = sim.session(&tree).unwrap();
         let mut failures = Vec::new();
         while s.end().is_none() {

@@ -16,7 +16,7 @@ fn leaves(texts: &[&str]) -> Vec<Leaf> {
         .iter()
         .map(|t| {
             import(t, &lib, Format::StringForm, &Origin::Code)
-                .unwrap()
+                .unwrap().tree
                 .root()
                 .as_leaf()
                 .unwrap()

@@ -27,7 +27,7 @@ fn tree(sim: &TaskSimulator, text: &str) -> BehaviorTree {
         Format::StringForm,
         &Origin::Text("test tree".into()),
     )
-    .unwrap()
+    .unwrap().tree
 }
 
 fn run(sim: &TaskSimulator, text: &str) -> StudyScore {
@@ -55,7 +55,7 @@ fn reference_solutions_reach_every_goal_in_physics() {
             Format::Json,
             &Origin::Code,
         )
-        .unwrap();
+        .unwrap().tree;
         assert_eq!(json, tree(&sim, &solution(task)), "{task}");
     }
 }
@@ -231,7 +231,7 @@ fn the_planning_world_completes_at_once_and_fails_alike() {
     let scene = Arc::new(Scene::task("cubes_and_bowl").unwrap());
     let lib = NodeLibrary::study();
     let plan = |text: &str| {
-        let t = import(text, &lib, Format::StringForm, &Origin::Code).unwrap();
+        let t = import(text, &lib, Format::StringForm, &Origin::Code).unwrap().tree;
         let mut exec = Executor::new(&t, &lib).unwrap();
         let mut world = PlanningWorld::new(scene.clone());
         let r = exec.tick(&mut world).unwrap().clone();
@@ -269,7 +269,7 @@ fn the_planning_world_completes_at_once_and_fails_alike() {
         Format::StringForm,
         &Origin::Code,
     )
-    .unwrap();
+    .unwrap().tree;
     let mut world = PlanningWorld::new(tableware);
     let r = Executor::new(&t, &lib)
         .unwrap()

@@ -1,7 +1,8 @@
 //! Graphviz DOT pictures of trees, in the study's convention: `?` conditions (ellipses),
 //! `!` actions (boxes), `->` Sequence, `?` Fallback; an episode's last statuses as borders.
 
-use crate::library::{LeafKind, NodeLibrary};
+use crate::library::NodeLibrary;
+use crate::tree::LeafKind;
 use crate::status::Status;
 use crate::tree::{BehaviorTree, Control, Decorator, Node, NodeKind};
 

@@ -1,9 +1,8 @@
 //! JSON: the natural serde form with a version field. Unknown fields are errors with the
 //! path to the field.
 
-use crate::error::{CoreError, Origin, line_col};
+use crate::error::{CoreError, Origin};
 use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId, NodeKind};
-use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 /// Version of the tree JSON format.
@@ -92,7 +91,7 @@ pub fn to_string(tree: &BehaviorTree) -> String {
 
 /// Reads a tree from JSON (structure checked; validate against a library separately).
 pub fn from_str(text: &str, origin: &Origin) -> Result<BehaviorTree, CoreError> {
-    let j: TreeJson = from_str_at(text, origin)?;
+    let j: TreeJson = crate::text::json_from_str(text, origin)?;
     if j.version != TREE_VERSION {
         return Err(CoreError::Parse {
             origin: origin.clone(),
@@ -105,25 +104,3 @@ pub fn from_str(text: &str, origin: &Origin) -> Result<BehaviorTree, CoreError> 
     BehaviorTree::with_ids(from_json(j.root, "root")?)
 }
 
-/// Deserialises any configuration type, reporting line, column and the path to the bad field.
-pub fn from_str_at<T: DeserializeOwned>(text: &str, origin: &Origin) -> Result<T, CoreError> {
-    let de = &mut serde_json::Deserializer::from_str(text);
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        let inner = e.into_inner();
-        let (line, column) = if inner.line() == 0 {
-            line_col(text, text.len())
-        } else {
-            (inner.line(), inner.column())
-        };
-        // serde_json appends its own "at line L column C"; the position is in the fields.
-        let text = inner.to_string();
-        let message = text.split(" at line ").next().unwrap_or(&text).to_string();
-        CoreError::Syntax {
-            origin: origin.clone(),
-            line,
-            column,
-            message: format!("at {path}: {message}"),
-        }
-    })
-}

@@ -64,17 +64,31 @@ pub fn export(tree: &BehaviorTree, library: &NodeLibrary, format: Format) -> Str
     }
 }
 
-/// Reads a tree in `format` and validates it against `library`.
+/// A tree read by [`import`], with what the format could not keep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Imported {
+    /// The tree, validated against the library.
+    pub tree: BehaviorTree,
+    /// What was read but not kept, each naming its place (BT.CPP's reserved attributes in
+    /// XML, with their line); empty for JSON and the string form.
+    pub warnings: Vec<String>,
+}
+
+/// Reads a tree in `format` and validates it against `library`; nothing is dropped
+/// silently: what the tree model cannot hold is in [`Imported::warnings`].
 pub fn import(
     text: &str,
     library: &NodeLibrary,
     format: Format,
     origin: &Origin,
-) -> Result<BehaviorTree, CoreError> {
-    let tree = match format {
-        Format::Json => json::from_str(text, origin)?,
-        Format::Xml => xml::from_str(text, library, origin)?.tree,
-        Format::StringForm => string::from_str(text, library, origin)?,
+) -> Result<Imported, CoreError> {
+    let (tree, warnings) = match format {
+        Format::Json => (json::from_str(text, origin)?, Vec::new()),
+        Format::Xml => {
+            let x = xml::from_str(text, library, origin)?;
+            (x.tree, x.warnings)
+        }
+        Format::StringForm => (string::from_str(text, library, origin)?, Vec::new()),
         Format::Dot | Format::Svg => {
             return Err(CoreError::Parse {
                 origin: origin.clone(),
@@ -83,5 +97,5 @@ pub fn import(
         }
     };
     crate::validate::validate(&tree, library)?;
-    Ok(tree)
+    Ok(Imported { tree, warnings })
 }

@@ -8,43 +8,14 @@
 //! `inverter(`, `force_success(`, `force_failure(`, `repeat:N(`, `retry:N(`, `timeout:N(`.
 //! `~cond?` is an Inverter over a condition. Ids, locks and names are not kept.
 
-use crate::error::{CoreError, Origin, line_col};
+use crate::error::{CoreError, Origin};
+use crate::text::line_col;
 use crate::library::template::{Piece, pieces, render};
-use crate::library::{LeafKind, NodeLibrary, ParamType};
-use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeKind};
+use crate::library::{NodeLibrary, ParamType};
+use crate::tree::LeafKind;
+use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeKind, Tree};
 use crate::value::ParamValue;
 use std::collections::BTreeMap;
-
-/// The opening token of a control node.
-pub fn control_token(c: &Control) -> String {
-    match c {
-        Control::Sequence => "s(".into(),
-        Control::Fallback => "f(".into(),
-        Control::SequenceWithMemory => "sm(".into(),
-        Control::FallbackWithMemory => "fm(".into(),
-        Control::SequenceStar => "ss(".into(),
-        Control::Parallel {
-            success_threshold: -1,
-            failure_threshold: 1,
-        } => "p(".into(),
-        Control::Parallel {
-            success_threshold,
-            failure_threshold,
-        } => format!("p:{success_threshold}:{failure_threshold}("),
-    }
-}
-
-/// The opening token of a decorator.
-pub fn decorator_token(d: &Decorator) -> String {
-    match d {
-        Decorator::Inverter => "inverter(".into(),
-        Decorator::ForceSuccess => "force_success(".into(),
-        Decorator::ForceFailure => "force_failure(".into(),
-        Decorator::Repeat { cycles } => format!("repeat:{cycles}("),
-        Decorator::RetryUntilSuccessful { attempts } => format!("retry:{attempts}("),
-        Decorator::Timeout { ticks } => format!("timeout:{ticks}("),
-    }
-}
 
 fn parse_opener(word: &str) -> Option<NodeKind> {
     let body = word.strip_suffix('(')?;
@@ -116,6 +87,11 @@ fn escape(s: &str) -> String {
     s.replace('\\', "\\\\").replace('"', "\\\"")
 }
 
+/// The string form of any [`Tree`] (an editor's own document model, say).
+pub fn of_tree<T: Tree + ?Sized>(tree: &T, library: &NodeLibrary) -> Result<String, CoreError> {
+    Ok(to_string(&tree.to_behavior_tree()?, library))
+}
+
 /// The tree in the string form (the canonical key for caches and comparisons).
 pub fn to_string(tree: &BehaviorTree, library: &NodeLibrary) -> String {
     let mut tokens = Vec::new();
@@ -137,8 +113,8 @@ fn write_node(n: &Node, library: &NodeLibrary, out: &mut Vec<String>) {
             }
             return;
         }
-        NodeKind::Control(c) => control_token(c),
-        NodeKind::Decorator(d) => decorator_token(d),
+        NodeKind::Control(c) => c.token(),
+        NodeKind::Decorator(d) => d.token(),
     };
     out.push(opener);
     for c in n.children() {
@@ -278,7 +254,7 @@ fn clip(s: &str) -> String {
 /// Matches leaf text (without `?`/`!`) against the library's templates of `kind`.
 pub fn match_leaf(body: &str, kind: LeafKind, library: &NodeLibrary) -> Option<Leaf> {
     library
-        .behaviors
+        .behaviors()
         .iter()
         .filter(|b| b.kind == kind)
         .find_map(|b| {

@@ -3,7 +3,8 @@
 //! grey not ticked).
 
 use super::dot::{fill_colour, label, status_colour};
-use crate::library::{LeafKind, NodeLibrary};
+use crate::library::NodeLibrary;
+use crate::tree::LeafKind;
 use crate::status::Status;
 use crate::tree::{BehaviorTree, Node, NodeKind};
 

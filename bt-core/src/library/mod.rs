@@ -6,22 +6,14 @@ pub(crate) mod template;
 pub use template::{Arg, ConditionTemplate};
 
 use crate::error::{CoreError, Origin};
+use crate::tree::LeafKind;
 use crate::value::ParamValue;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::sync::LazyLock;
 
 /// The format version written into and expected from library files.
 pub const LIBRARY_VERSION: u32 = 1;
-
-/// Whether a leaf checks or acts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LeafKind {
-    /// Returns Success or Failure within the tick; written with a trailing `?`.
-    Condition,
-    /// May return Running over several ticks; written with a trailing `!`.
-    Action,
-}
 
 /// Which objects of a scene an object parameter accepts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -245,11 +237,13 @@ impl Behavior {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NodeLibrary {
-    /// File format version; must be [`LIBRARY_VERSION`].
-    pub version: u32,
-    /// The behaviours.
-    pub behaviors: Vec<Behavior>,
+    version: u32,
+    behaviors: Vec<Behavior>,
 }
+
+/// The study's library, parsed once; a unit test fails loudly if the shipped file breaks.
+static STUDY: LazyLock<Result<NodeLibrary, CoreError>> =
+    LazyLock::new(|| NodeLibrary::from_json_str(STUDY_LIBRARY_JSON));
 
 /// The study's library (TASKS.md), shipped as data.
 pub const STUDY_LIBRARY_JSON: &str = include_str!("study.json");
@@ -267,9 +261,9 @@ impl NodeLibrary {
 
     /// The study's node library (TASKS.md): five conditions and five actions.
     pub fn study() -> Self {
-        // The shipped file is checked by a unit test, so this cannot fail at run time.
-        match Self::from_json_str(STUDY_LIBRARY_JSON) {
-            Ok(lib) => lib,
+        match &*STUDY {
+            Ok(lib) => lib.clone(),
+            // Unreachable while `study_library_is_valid` passes: the file is compiled in.
             Err(_) => NodeLibrary {
                 version: LIBRARY_VERSION,
                 behaviors: Vec::new(),
@@ -277,10 +271,29 @@ impl NodeLibrary {
         }
     }
 
+    /// A library that is known to be consistent (the test doubles'), unchecked.
+    #[cfg(feature = "testing")]
+    pub(crate) fn unchecked(behaviors: Vec<Behavior>) -> Self {
+        NodeLibrary {
+            version: LIBRARY_VERSION,
+            behaviors,
+        }
+    }
+
+    /// The file format version ([`LIBRARY_VERSION`]).
+    pub fn version(&self) -> u32 {
+        self.version
+    }
+
+    /// The behaviours, in library order.
+    pub fn behaviors(&self) -> &[Behavior] {
+        &self.behaviors
+    }
+
     /// Loads a library from JSON text.
     pub fn from_json_str(text: &str) -> Result<Self, CoreError> {
         let origin = Origin::Text("library JSON".into());
-        let lib: NodeLibrary = crate::format::json::from_str_at(text, &origin)?;
+        let lib: NodeLibrary = crate::text::json_from_str(text, &origin)?;
         lib.check(&origin)?;
         Ok(lib)
     }
@@ -300,7 +313,7 @@ impl NodeLibrary {
     pub fn from_path(path: &std::path::Path) -> Result<Self, CoreError> {
         let text = std::fs::read_to_string(path).map_err(|e| CoreError::Io {
             path: path.display().to_string(),
-            message: e.to_string(),
+            source: e.into(),
         })?;
         let res = if path.extension().is_some_and(|e| e == "toml") {
             Self::from_toml_str(&text)
@@ -366,7 +379,7 @@ impl NodeLibrary {
             if names.insert(b.name.as_str(), ()).is_some() {
                 return Err(bad(format!("behaviour {:?} is defined twice", b.name)));
             }
-            if !crate::format::xml::is_valid_xml_name(&b.model_id) {
+            if !crate::text::is_valid_xml_name(&b.model_id) {
                 return Err(bad(format!(
                     "model ID {:?} of {:?} breaks BT.CPP's name rules",
                     b.model_id, b.name
@@ -383,7 +396,7 @@ impl NodeLibrary {
             }
             let mut pnames = BTreeMap::new();
             for p in &b.params {
-                if !crate::format::xml::is_valid_xml_name(&p.name)
+                if !crate::text::is_valid_xml_name(&p.name)
                     || p.name.starts_with('_')
                     || p.name == "name"
                 {

@@ -3,8 +3,6 @@
 
 use super::{BehaviorTree, Node, NodeId, NodeKind};
 use crate::error::CoreError;
-use crate::library::NodeLibrary;
-use crate::value::ParamValue;
 
 impl BehaviorTree {
     /// The node with id `id`.
@@ -139,38 +137,6 @@ impl BehaviorTree {
         })
     }
 
-    /// Sets parameter `name` of leaf `id`, checked against the library (type, bounds, finite).
-    pub fn set_param(
-        &mut self,
-        library: &NodeLibrary,
-        id: NodeId,
-        name: &str,
-        value: ParamValue,
-    ) -> Result<(), CoreError> {
-        self.edit(|t| {
-            t.refuse_locked(id)?;
-            match &mut t.node_mut(id)?.kind {
-                NodeKind::Leaf(leaf) => {
-                    let b = library.get(&leaf.behavior).ok_or_else(|| {
-                        CoreError::Edit(format!(
-                            "behaviour {:?} is not in the library",
-                            leaf.behavior
-                        ))
-                    })?;
-                    if b.param(name).is_none() {
-                        return Err(CoreError::Edit(format!(
-                            "{:?} has no parameter {name:?}",
-                            leaf.behavior
-                        )));
-                    }
-                    leaf.params.insert(name.to_string(), value);
-                }
-                _ => return Err(CoreError::Edit(format!("node {id} is not a leaf"))),
-            }
-            crate::validate::validate(t, library).map_err(|e| CoreError::Edit(e.to_string()))
-        })
-    }
-
     /// Locks or unlocks node `id` (always allowed).
     pub fn set_locked(&mut self, id: NodeId, locked: bool) -> Result<(), CoreError> {
         self.node_mut(id)?.locked = locked;
@@ -194,18 +160,18 @@ impl BehaviorTree {
     }
 
     /// Runs `f` on a copy and keeps the result only if `f` succeeds and the structure stays valid.
-    fn edit<R>(
+    pub(crate) fn edit<R>(
         &mut self,
         f: impl FnOnce(&mut BehaviorTree) -> Result<R, CoreError>,
     ) -> Result<R, CoreError> {
         let mut copy = self.clone();
         let r = f(&mut copy)?;
-        crate::validate::check_structure(&copy.root).map_err(|e| CoreError::Edit(e.to_string()))?;
+        super::check_structure(&copy.root).map_err(|e| CoreError::Edit(e.to_string()))?;
         *self = copy;
         Ok(r)
     }
 
-    fn node_mut(&mut self, id: NodeId) -> Result<&mut Node, CoreError> {
+    pub(crate) fn node_mut(&mut self, id: NodeId) -> Result<&mut Node, CoreError> {
         let path = self
             .path_of(id)
             .ok_or_else(|| CoreError::Edit(format!("no node {id} in the tree")))?;
@@ -216,7 +182,7 @@ impl BehaviorTree {
         Ok(n)
     }
 
-    fn refuse_locked(&self, id: NodeId) -> Result<(), CoreError> {
+    pub(crate) fn refuse_locked(&self, id: NodeId) -> Result<(), CoreError> {
         match self.find(id) {
             None => Err(CoreError::Edit(format!("no node {id} in the tree"))),
             Some(n) if n.subtree_locked() => Err(CoreError::Edit(format!(

@@ -1,11 +1,12 @@
 //! The tree model: nodes with stable ids, control nodes, decorators and leaves.
 
 mod edit;
+pub(crate) mod structure;
 mod view;
 
+pub use structure::{check_structure, path_label};
 pub use view::{NodeInfo, NodeKindRef, Tree};
 
-use crate::library::LeafKind;
 use crate::value::ParamValue;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -20,6 +21,16 @@ impl fmt::Display for NodeId {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "#{}", self.0)
     }
+}
+
+/// Whether a leaf checks or acts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LeafKind {
+    /// Returns Success or Failure within the tick; written with a trailing `?`.
+    Condition,
+    /// May return Running over several ticks; written with a trailing `!`.
+    Action,
 }
 
 /// Control nodes. The first two are the study's memoryless (reactive) nodes.
@@ -48,6 +59,28 @@ pub enum Control {
     },
 }
 
+impl Control {
+    /// The node's opening token in the study's string form, e.g. `s(` or `p:2:1(`; also
+    /// its label in messages and pictures (without the parenthesis).
+    pub fn token(&self) -> String {
+        match self {
+            Control::Sequence => "s(".into(),
+            Control::Fallback => "f(".into(),
+            Control::SequenceWithMemory => "sm(".into(),
+            Control::FallbackWithMemory => "fm(".into(),
+            Control::SequenceStar => "ss(".into(),
+            Control::Parallel {
+                success_threshold: -1,
+                failure_threshold: 1,
+            } => "p(".into(),
+            Control::Parallel {
+                success_threshold,
+                failure_threshold,
+            } => format!("p:{success_threshold}:{failure_threshold}("),
+        }
+    }
+}
+
 /// Decorators: exactly one child.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
@@ -74,6 +107,20 @@ pub enum Decorator {
         /// 0.2 s in the study's world).
         ticks: u32,
     },
+}
+
+impl Decorator {
+    /// The node's opening token in the study's string form, e.g. `repeat:3(`.
+    pub fn token(&self) -> String {
+        match self {
+            Decorator::Inverter => "inverter(".into(),
+            Decorator::ForceSuccess => "force_success(".into(),
+            Decorator::ForceFailure => "force_failure(".into(),
+            Decorator::Repeat { cycles } => format!("repeat:{cycles}("),
+            Decorator::RetryUntilSuccessful { attempts } => format!("retry:{attempts}("),
+            Decorator::Timeout { ticks } => format!("timeout:{ticks}("),
+        }
+    }
 }
 
 /// A leaf: a condition or action of a behaviour of the node library, with its parameters.
@@ -266,12 +313,8 @@ impl Node {
     /// Label used in messages and pictures: the control or decorator name or the behaviour.
     pub fn label(&self) -> String {
         match &self.kind {
-            NodeKind::Control(c) => crate::format::string::control_token(c)
-                .trim_end_matches('(')
-                .to_string(),
-            NodeKind::Decorator(d) => crate::format::string::decorator_token(d)
-                .trim_end_matches('(')
-                .to_string(),
+            NodeKind::Control(c) => c.token().trim_end_matches('(').to_string(),
+            NodeKind::Decorator(d) => d.token().trim_end_matches('(').to_string(),
             NodeKind::Leaf(l) => l.behavior.clone(),
         }
     }
@@ -307,7 +350,7 @@ impl BehaviorTree {
             root,
             next_id: next,
         };
-        crate::validate::check_structure(&tree.root)?;
+        check_structure(&tree.root)?;
         Ok(tree)
     }
 
@@ -323,7 +366,7 @@ impl BehaviorTree {
             }
         }
         let next_id = seen.last().map_or(0, |i| i.0.saturating_add(1));
-        crate::validate::check_structure(&root)?;
+        check_structure(&root)?;
         Ok(BehaviorTree { root, next_id })
     }
 

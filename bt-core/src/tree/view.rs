@@ -125,14 +125,6 @@ pub trait Tree {
         }
         BehaviorTree::with_ids(build(self, self.root()))
     }
-
-    /// The study's string form (see [`crate::format::string`]).
-    fn string_form(&self, library: &crate::NodeLibrary) -> Result<String, crate::CoreError> {
-        Ok(crate::format::string::to_string(
-            &self.to_behavior_tree()?,
-            library,
-        ))
-    }
 }
 
 impl Tree for BehaviorTree {

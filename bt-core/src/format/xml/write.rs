@@ -1,0 +1,162 @@
+//! Writing a tree as BT.CPP v4 XML through quick_xml's writer, which indents and escapes.
+
+use super::{MSEC_PER_TICK, XmlOptions, value_text};
+use crate::library::{NodeLibrary, ParamType};
+use crate::tree::{BehaviorTree, Control, Decorator, LeafKind, Node, NodeKind};
+use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
+use std::io;
+
+fn element_name(kind: &NodeKind, library: &NodeLibrary) -> String {
+    match kind {
+        NodeKind::Control(c) => match c {
+            Control::Sequence => "ReactiveSequence",
+            Control::Fallback => "ReactiveFallback",
+            Control::SequenceWithMemory => "Sequence",
+            Control::FallbackWithMemory => "Fallback",
+            Control::SequenceStar => "SequenceWithMemory",
+            Control::Parallel { .. } => "Parallel",
+        }
+        .to_string(),
+        NodeKind::Decorator(d) => match d {
+            Decorator::Inverter => "Inverter",
+            Decorator::ForceSuccess => "ForceSuccess",
+            Decorator::ForceFailure => "ForceFailure",
+            Decorator::Repeat { .. } => "Repeat",
+            Decorator::RetryUntilSuccessful { .. } => "RetryUntilSuccessful",
+            Decorator::Timeout { .. } => "Timeout",
+        }
+        .to_string(),
+        NodeKind::Leaf(l) => library
+            .get(&l.behavior)
+            .map_or_else(|| l.behavior.clone(), |b| b.model_id.clone()),
+    }
+}
+
+fn attributes(n: &Node, library: &NodeLibrary, opts: &XmlOptions) -> Vec<(String, String)> {
+    let mut a = Vec::new();
+    if let Some(name) = n.name() {
+        a.push(("name".to_string(), name.to_string()));
+    }
+    match n.kind() {
+        NodeKind::Control(Control::Parallel {
+            success_threshold,
+            failure_threshold,
+        }) => {
+            a.push(("success_count".into(), success_threshold.to_string()));
+            a.push(("failure_count".into(), failure_threshold.to_string()));
+        }
+        NodeKind::Decorator(Decorator::Repeat { cycles }) => {
+            a.push(("num_cycles".into(), cycles.to_string()))
+        }
+        NodeKind::Decorator(Decorator::RetryUntilSuccessful { attempts }) => {
+            a.push(("num_attempts".into(), attempts.to_string()))
+        }
+        NodeKind::Decorator(Decorator::Timeout { ticks }) => a.push((
+            "msec".into(),
+            (u64::from(*ticks) * u64::from(MSEC_PER_TICK)).to_string(),
+        )),
+        NodeKind::Leaf(l) if opts.ports => {
+            // Library order, so that the output does not depend on map order.
+            if let Some(b) = library.get(&l.behavior) {
+                for p in &b.params {
+                    if let Some(v) = l.params.get(&p.name) {
+                        a.push((p.name.clone(), value_text(v)));
+                    }
+                }
+            }
+        }
+        _ => {}
+    }
+    a
+}
+
+fn port_type(ty: &ParamType) -> &'static str {
+    match ty {
+        ParamType::Angle { .. } | ParamType::Float { .. } => "double",
+        ParamType::Int { .. } => "int",
+        ParamType::Bool { .. } => "bool",
+        _ => "std::string",
+    }
+}
+
+/// The tree as BT.CPP v4 XML.
+pub fn to_string(tree: &BehaviorTree, library: &NodeLibrary, opts: &XmlOptions) -> String {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    // Writing into a Vec<u8> cannot fail.
+    let _ = write_document(&mut w, tree, library, opts);
+    let mut out = String::from_utf8_lossy(&w.into_inner()).into_owned();
+    out.push('\n');
+    out
+}
+
+type Xml = Writer<Vec<u8>>;
+
+fn write_document(
+    w: &mut Xml,
+    tree: &BehaviorTree,
+    library: &NodeLibrary,
+    opts: &XmlOptions,
+) -> io::Result<()> {
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    let mut root = BytesStart::new("root");
+    root.push_attribute(("BTCPP_format", "4"));
+    root.push_attribute(("main_tree_to_execute", opts.tree_id.as_str()));
+    w.write_event(Event::Start(root))?;
+    let mut bt = BytesStart::new("BehaviorTree");
+    bt.push_attribute(("ID", opts.tree_id.as_str()));
+    w.write_event(Event::Start(bt))?;
+    write_node(w, tree.root(), library, opts)?;
+    w.write_event(Event::End(BytesEnd::new("BehaviorTree")))?;
+    if opts.model {
+        write_model(w, library, opts)?;
+    }
+    w.write_event(Event::End(BytesEnd::new("root")))
+}
+
+fn write_node(w: &mut Xml, n: &Node, library: &NodeLibrary, opts: &XmlOptions) -> io::Result<()> {
+    let name = element_name(n.kind(), library);
+    let mut start = BytesStart::new(name.as_str());
+    for (k, v) in attributes(n, library, opts) {
+        start.push_attribute((k.as_str(), v.as_str()));
+    }
+    if n.children().is_empty() {
+        return w.write_event(Event::Empty(start));
+    }
+    w.write_event(Event::Start(start))?;
+    for c in n.children() {
+        write_node(w, c, library, opts)?;
+    }
+    w.write_event(Event::End(BytesEnd::new(name.as_str())))
+}
+
+fn write_model(w: &mut Xml, library: &NodeLibrary, opts: &XmlOptions) -> io::Result<()> {
+    w.write_event(Event::Start(BytesStart::new("TreeNodesModel")))?;
+    for b in library.behaviors() {
+        let tag = if b.kind == LeafKind::Condition {
+            "Condition"
+        } else {
+            "Action"
+        };
+        let mut el = BytesStart::new(tag);
+        el.push_attribute(("ID", b.model_id.as_str()));
+        if !opts.ports || b.params.is_empty() {
+            w.write_event(Event::Empty(el))?;
+            continue;
+        }
+        w.write_event(Event::Start(el))?;
+        for p in &b.params {
+            let mut port = BytesStart::new("input_port");
+            port.push_attribute(("name", p.name.as_str()));
+            port.push_attribute(("type", port_type(&p.ty)));
+            if let Some(v) = p.ty.default_value() {
+                port.push_attribute(("default", value_text(&v).as_str()));
+            }
+            w.write_event(Event::Start(port))?;
+            w.write_event(Event::Text(BytesText::new(&p.description)))?;
+            w.write_event(Event::End(BytesEnd::new("input_port")))?;
+        }
+        w.write_event(Event::End(BytesEnd::new(tag)))?;
+    }
+    w.write_event(Event::End(BytesEnd::new("TreeNodesModel")))
+}
