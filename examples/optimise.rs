@@ -20,7 +20,7 @@
 use anyhow::{Context, bail};
 use bt_core::goals::GoalTranslator;
 use bt_core::prelude::*;
-use bt_gp::{Gp, leaves_for};
+use bt_gp::{Gp, GpParams, leaves_for};
 use bt_llm::OfflineGoalParser;
 use bt_planner::{Planner, PlannerParams, expansion};
 use bt_sim::planning::{planned_defaults, scene_info};
@@ -110,7 +110,7 @@ fn run() -> anyhow::Result<()> {
     let make_scorer = || sim.scorer(Some(&goal_tree));
     let mut suggester: Box<dyn Suggester + '_> = match method.as_str() {
         "gp" | "gp-fixed" => {
-            let params = Gp::params()
+            let params = GpParams::study()
                 .seed(seed)
                 .fixed_structure(method == "gp-fixed")
                 .check()?;
@@ -130,7 +130,7 @@ fn run() -> anyhow::Result<()> {
             )
         }
         "bo" | "bo-study" => Box::new(bt_bo::Bo::new(
-            bt_bo::params()
+            bt_bo::BoParams::default()
                 .seed(seed)
                 .trust_region(method == "bo")
                 .ard(method == "bo")
@@ -141,7 +141,7 @@ fn run() -> anyhow::Result<()> {
             make_scorer,
         )),
         "random" => Box::new(bt_bo::Bo::random_search(
-            bt_bo::params().seed(seed).check()?,
+            bt_bo::BoParams::default().seed(seed).check()?,
             library.clone(),
             &sim,
             make_scorer,

@@ -150,7 +150,10 @@ impl<D: Domain> SessionBuilder<D> {
                 }
                 worker.run(crx)
             })
-            .map_err(|e| CoreError::Edit(format!("cannot start the assistant's thread: {e}")))?;
+            .map_err(|e| CoreError::Thread {
+                what: "the assistant's worker",
+                message: e.to_string(),
+            })?;
         Ok(Session {
             commands: ctx,
             events: erx,

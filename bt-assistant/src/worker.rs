@@ -203,7 +203,7 @@ impl<D: Domain> Worker<D> {
         if v.uses_bo() {
             #[cfg(feature = "bo")]
             {
-                let p = bt_bo::params()
+                let p = bt_bo::BoParams::default()
                     .seed(self.settings.seed)
                     .check()
                     .map_err(|e| e.to_string())?;
@@ -234,7 +234,7 @@ impl<D: Domain> Worker<D> {
     ) -> Result<Option<Box<dyn Suggester + 's>>, String> {
         #[cfg(feature = "gp")]
         {
-            let p = bt_gp::Gp::params()
+            let p = bt_gp::GpParams::study()
                 .seed(self.settings.seed)
                 .threads(self.settings.threads)
                 .fixed_structure(fixed)

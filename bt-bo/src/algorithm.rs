@@ -3,7 +3,7 @@
 //! the study drew them), then the point of highest expected improvement, one evaluation per
 //! step. A new seed with the same structure continues the run; a new structure restarts.
 
-use crate::params::{BoParams, CheckedBoParams};
+use crate::params::BoValidParams;
 use crate::surrogate::{Fit, Surrogate, maximise_ei};
 use crate::trust_region::TrustRegion;
 use crate::variables::{Variable, decode, encode, structure_key, variables};
@@ -22,7 +22,7 @@ enum Strategy {
 
 /// Bayesian optimisation of a fixed-structure tree's continuous parameters.
 pub struct Bo<'s, S: Simulator, F> {
-    params: CheckedBoParams,
+    params: BoValidParams,
     library: NodeLibrary,
     sim: &'s S,
     make_scorer: F,
@@ -53,11 +53,6 @@ impl<S: Simulator, F> std::fmt::Debug for Bo<'_, S, F> {
     }
 }
 
-/// The study's BO settings, to adjust and `check()`.
-pub fn params() -> BoParams {
-    BoParams::default()
-}
-
 impl<'s, S, F, Sc> Bo<'s, S, F>
 where
     S: Simulator,
@@ -65,13 +60,13 @@ where
     Sc: Scorer,
 {
     /// BO with `params` over trees of `library`, evaluated by `sim`.
-    pub fn new(params: CheckedBoParams, library: NodeLibrary, sim: &'s S, make_scorer: F) -> Self {
+    pub fn new(params: BoValidParams, library: NodeLibrary, sim: &'s S, make_scorer: F) -> Self {
         Self::with_strategy(params, library, sim, make_scorer, Strategy::Bayesian)
     }
 
     /// Random search on the same variables: the baseline BO is measured against.
     pub fn random_search(
-        params: CheckedBoParams,
+        params: BoValidParams,
         library: NodeLibrary,
         sim: &'s S,
         make_scorer: F,
@@ -80,7 +75,7 @@ where
     }
 
     fn with_strategy(
-        params: CheckedBoParams,
+        params: BoValidParams,
         library: NodeLibrary,
         sim: &'s S,
         make_scorer: F,
@@ -202,7 +197,7 @@ where
         let seed = self
             .seed
             .clone()
-            .ok_or_else(|| CoreError::Edit("BO not initialised".into()))?;
+            .ok_or_else(|| CoreError::NotInitialised { method: "BO" })?;
         if self.vars.is_empty() && !self.ys.is_empty() {
             return Ok(StepReport {
                 finished: true,

@@ -10,14 +10,12 @@
 //! - [`trust_region`]: where candidates are drawn (around the best sample).
 
 pub mod algorithm;
-pub mod error;
 pub mod kernel;
 pub mod params;
 pub mod surrogate;
 pub mod trust_region;
 pub mod variables;
 
-pub use algorithm::{Bo, params};
-pub use error::BoError;
-pub use params::{BoParams, CheckedBoParams};
+pub use algorithm::Bo;
+pub use params::{BoParams, BoValidParams};
 pub use variables::{Variable, decode, encode, goal_conditions, structure_key};

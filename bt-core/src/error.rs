@@ -115,6 +115,14 @@ pub enum CoreError {
         /// The suggester (`"GP"`, `"BO"`, ...).
         method: &'static str,
     },
+    /// A method (the planner, a resolver, a language model) failed for a reason of its own.
+    #[error("{method}: {message}")]
+    Method {
+        /// The method.
+        method: &'static str,
+        /// What went wrong.
+        message: String,
+    },
     /// A thread could not be started.
     #[error("cannot start {what}: {message}")]
     Thread {

@@ -40,6 +40,7 @@ pub mod prelude {
         GoalTranslator, PlanFailure, Proposal, Rejected, Resolver, SceneInfo, SceneObject,
     };
     pub use crate::grammar::{Grammar, Rule, Violation};
+    pub use crate::params::{ParamError, ParamGuard};
     pub use crate::library::{
         Behavior, ConditionTemplate, NodeLibrary, ObjectDomain, ParamSpec, ParamType,
     };

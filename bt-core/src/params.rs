@@ -73,3 +73,83 @@ pub trait ParamGuard {
     /// Checks every value and returns the valid parameters.
     fn check(self) -> Result<Self::Checked, ParamError>;
 }
+
+/// Declares an algorithm's parameters in the one pattern: the valid type with a getter per
+/// field, the unchecked builder (a newtype over it) with a consuming setter per field, its
+/// `Default` (the listed values) and [`ParamGuard`] through the crate's own `rules`
+/// function (`fn(&Valid) -> Result<(), ParamError>`). Each field's doc is its setter's and
+/// getter's doc and states the default and the range.
+///
+/// ```
+/// bt_core::algorithm_params! {
+///     /// Checked settings of a demo search.
+///     valid DemoValidParams;
+///     /// Unchecked settings of a demo search.
+///     params DemoParams;
+///     rules demo_rules;
+///     fields {
+///         /// Steps to take (10; at least 1).
+///         steps: usize = 10,
+///         /// Step length (0.5; > 0).
+///         length: f64 = 0.5,
+///     }
+/// }
+/// fn demo_rules(p: &DemoValidParams) -> Result<(), bt_core::params::ParamError> {
+///     if p.steps() == 0 {
+///         return Err(bt_core::params::ParamError::new("demo", "steps", 0, "must be at least 1"));
+///     }
+///     Ok(())
+/// }
+/// use bt_core::params::ParamGuard;
+/// let valid = DemoParams::default().steps(3).check().unwrap();
+/// assert_eq!((valid.steps(), valid.length()), (3, 0.5));
+/// assert!(DemoParams::default().steps(0).check().is_err());
+/// ```
+#[macro_export]
+macro_rules! algorithm_params {
+    (
+        $(#[$valid_doc:meta])* valid $valid:ident;
+        $(#[$params_doc:meta])* params $params:ident;
+        rules $rules:path;
+        fields { $( $(#[$doc:meta])* $name:ident : $ty:ty = $default:expr ),* $(,)? }
+    ) => {
+        $(#[$valid_doc])*
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct $valid {
+            $( pub(crate) $name: $ty, )*
+        }
+
+        impl $valid {
+            $( $(#[$doc])* pub fn $name(&self) -> $ty { self.$name } )*
+        }
+
+        $(#[$params_doc])*
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct $params($valid);
+
+        impl Default for $params {
+            fn default() -> Self {
+                $params($valid { $( $name: $default, )* })
+            }
+        }
+
+        impl $params {
+            $( $(#[$doc])* pub fn $name(mut self, value: $ty) -> Self {
+                self.0.$name = value;
+                self
+            } )*
+        }
+
+        impl $crate::params::ParamGuard for $params {
+            type Checked = $valid;
+            fn check_ref(&self) -> Result<&$valid, $crate::params::ParamError> {
+                $rules(&self.0)?;
+                Ok(&self.0)
+            }
+            fn check(self) -> Result<$valid, $crate::params::ParamError> {
+                $rules(&self.0)?;
+                Ok(self.0)
+            }
+        }
+    };
+}

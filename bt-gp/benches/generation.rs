@@ -5,7 +5,7 @@
 #![allow(clippy::unwrap_used, reason = "benchmarks abort on setup errors")]
 
 use bt_core::prelude::*;
-use bt_gp::{Gp, leaves_for};
+use bt_gp::{Gp, GpParams, leaves_for};
 use bt_sim::TaskSimulator;
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -28,7 +28,7 @@ fn generation(c: &mut Criterion) {
             || {
                 // A fresh run after its first generation, so each measured step is one
                 // generation of 32 new children (the fitness cache starts empty for them).
-                let params = Gp::params().seed(1).threads(2).check().unwrap();
+                let params = GpParams::study().seed(1).threads(2).check().unwrap();
                 let mut gp = Gp::new(
                     params,
                     lib.clone(),

@@ -2,7 +2,7 @@
 //! fitness cache keyed by the canonical string form, one parallel batch per generation.
 
 use crate::operators;
-use crate::params::{CheckedGpParams, GpParams};
+use crate::params::GpValidParams;
 use bt_core::grammar::Grammar;
 use bt_core::prelude::*;
 use rand::{Rng, RngExt, SeedableRng};
@@ -28,7 +28,7 @@ pub type PlannedSubtree = Box<dyn Fn(&Leaf) -> Option<Node> + Send + Sync>;
 /// [`Scorer`]. One [`Suggester::step`] is one generation (the first evaluates the seed
 /// population).
 pub struct Gp<'s, S: Simulator, F> {
-    params: CheckedGpParams,
+    params: GpValidParams,
     library: NodeLibrary,
     grammar: Grammar,
     sim: &'s S,
@@ -53,40 +53,6 @@ impl<S: Simulator, F> std::fmt::Debug for Gp<'_, S, F> {
     }
 }
 
-impl Gp<'static, NoSimulator, ()> {
-    /// The study's settings, to adjust and `check()`.
-    pub fn params() -> GpParams {
-        GpParams::default()
-    }
-}
-
-/// A placeholder type for `Gp::params()`.
-#[derive(Debug)]
-pub enum NoSimulator {}
-
-impl SimSession for NoSimulator {
-    fn reset(&mut self) {}
-    fn tick(&mut self) -> Result<(), CoreError> {
-        Ok(())
-    }
-    fn observation(&self) -> Observation<'_> {
-        match *self {}
-    }
-    fn report(&self) -> &TickReport {
-        match *self {}
-    }
-    fn end(&self) -> Option<EpisodeEnd> {
-        None
-    }
-}
-
-impl Simulator for NoSimulator {
-    type Session = NoSimulator;
-    fn session(&self, _: &BehaviorTree) -> Result<NoSimulator, CoreError> {
-        Err(CoreError::Edit("no simulator".into()))
-    }
-}
-
 impl<'s, S, F, Sc> Gp<'s, S, F>
 where
     S: Simulator,
@@ -97,7 +63,7 @@ where
     /// `make_scorer`. `leaves` are the leaves "add a node" may add (e.g. every behaviour over
     /// the seed's objects).
     pub fn new(
-        params: CheckedGpParams,
+        params: GpValidParams,
         library: NodeLibrary,
         sim: &'s S,
         make_scorer: F,
@@ -266,7 +232,7 @@ where
         let seed = self
             .seed
             .clone()
-            .ok_or_else(|| CoreError::Edit("GP not initialised".into()))?;
+            .ok_or_else(|| CoreError::NotInitialised { method: "GP" })?;
         let mut trees = vec![seed.clone()];
         let mut taken: BTreeSet<String> = [self.seed_key.clone()].into();
         while trees.len() < self.params.population {

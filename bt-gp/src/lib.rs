@@ -3,16 +3,14 @@
 //! ## Modules
 //!
 //! - [`Gp`]: the run, a [`bt_core::suggester::Suggester`] (one step = one generation).
-//! - [`GpParams`]: `Gp::params()...check()?`, the study's values as defaults.
+//! - [`GpParams`]: `GpParams::study()...check()?`, the study's values as defaults.
 //! - [`genome`]: the token-list encoding; [`operators`]: mutations and crossover.
 
 pub mod algorithm;
-pub mod error;
 pub mod genome;
 pub mod operators;
 pub mod params;
 
 pub use algorithm::{Gp, Member, PlannedSubtree, leaves_for};
-pub use error::GpError;
 pub use genome::{Genome, Token};
-pub use params::{CheckedGpParams, GpParams};
+pub use params::{GpParams, GpValidParams};

@@ -10,15 +10,8 @@ pub enum PlanError {
     #[error(transparent)]
     Core(#[from] bt_core::CoreError),
     /// A parameter was refused by `PlannerParams::check`.
-    #[error("planner parameter {name} = {value}: {message}")]
-    Param {
-        /// The parameter.
-        name: &'static str,
-        /// Its value.
-        value: String,
-        /// The allowed range.
-        message: String,
-    },
+    #[error(transparent)]
+    Param(#[from] bt_core::params::ParamError),
     /// The resolver failed (an LLM that timed out, say).
     #[error("resolver failed in round {round}: {message}")]
     Resolver {

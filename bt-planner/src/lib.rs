@@ -19,7 +19,7 @@ pub mod resolve_loop;
 pub mod suggester;
 
 pub use error::PlanError;
-pub use params::{CheckedParams, PlannerParams};
+pub use params::{PlannerParams, PlannerValidParams};
 pub use planner::{FailedAction, Plan, Planner, achiever, expansion, remove_redundant};
 pub use resolve_loop::{Resolved, Round, plan_and_resolve};
 pub use suggester::PlanSuggester;

@@ -3,7 +3,7 @@
 //! expanded by Fallback(condition, Sequence(preconditions..., achieving action)).
 
 use crate::error::PlanError;
-use crate::params::CheckedParams;
+use crate::params::PlannerValidParams;
 use bt_core::prelude::*;
 
 /// An action that failed in the planning world.
@@ -37,7 +37,7 @@ pub struct Plan {
 /// The planner over any node library with pre- and postconditions.
 pub struct Planner<'a> {
     library: &'a NodeLibrary,
-    params: CheckedParams,
+    params: PlannerValidParams,
     defaults: &'a dyn Fn(&mut Leaf),
 }
 
@@ -119,7 +119,7 @@ impl<'a> Planner<'a> {
     /// A planner for `library`; `defaults` sets world-specific parameters of planned actions.
     pub fn new(
         library: &'a NodeLibrary,
-        params: CheckedParams,
+        params: PlannerValidParams,
         defaults: &'a dyn Fn(&mut Leaf),
     ) -> Self {
         Planner {
@@ -135,7 +135,7 @@ impl<'a> Planner<'a> {
     }
 
     /// The checked parameters.
-    pub fn params(&self) -> &CheckedParams {
+    pub fn params(&self) -> &PlannerValidParams {
         &self.params
     }
 

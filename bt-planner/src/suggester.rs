@@ -1,6 +1,6 @@
 //! The planner as a `Suggester`: one step, the planned tree.
 
-use crate::params::CheckedParams;
+use crate::params::PlannerValidParams;
 use crate::planner::Planner;
 use bt_core::prelude::*;
 
@@ -11,7 +11,7 @@ where
     E: FnMut(&BehaviorTree) -> Result<Score, CoreError>,
 {
     library: NodeLibrary,
-    params: CheckedParams,
+    params: PlannerValidParams,
     defaults: Box<dyn Fn(&mut Leaf)>,
     make_world: M,
     evaluate: E,
@@ -28,7 +28,7 @@ where
     /// A suggester planning with `library` in worlds from `make_world`.
     pub fn new(
         library: NodeLibrary,
-        params: CheckedParams,
+        params: PlannerValidParams,
         defaults: Box<dyn Fn(&mut Leaf)>,
         make_world: M,
         evaluate: E,
@@ -69,7 +69,11 @@ where
             .plan(&seed, &mut self.make_world)
             .map_err(|e| match e {
                 crate::PlanError::Core(c) => c,
-                other => CoreError::Edit(other.to_string()),
+                crate::PlanError::Param(p) => CoreError::Param(p),
+                other => CoreError::Method {
+                    method: "planner",
+                    message: other.to_string(),
+                },
             })?;
         let score = (self.evaluate)(&plan.tree)?;
         let mut report = StepReport {

@@ -4,7 +4,7 @@
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
 use bt_core::prelude::*;
-use bt_gp::{Genome, Gp, leaves_for};
+use bt_gp::{Genome, Gp, GpParams, leaves_for};
 use bt_sim::TaskSimulator;
 
 fn reference(sim: &TaskSimulator, task: &str) -> BehaviorTree {
@@ -29,7 +29,7 @@ fn gp_run(
     generations: u64,
 ) -> (Candidate, Vec<String>) {
     let lib = NodeLibrary::study();
-    let params = Gp::params()
+    let params = GpParams::study()
         .seed(gp_seed)
         .threads(threads)
         .population(12)
@@ -84,7 +84,7 @@ fn gp_children_keep_locked_nodes_and_the_grammar() {
     seed.set_locked(goal, true).unwrap();
     seed.set_locked(place, true).unwrap();
     let lib = NodeLibrary::study();
-    let params = Gp::params()
+    let params = GpParams::study()
         .population(16)
         .mutation_parents(6)
         .check()
@@ -110,7 +110,7 @@ fn gp_children_keep_locked_nodes_and_the_grammar() {
         assert!(m.tree.size() >= 5);
     }
     // Fixed structure: only the numbers change.
-    let params = Gp::params()
+    let params = GpParams::study()
         .population(8)
         .mutation_parents(4)
         .fixed_structure(true)
@@ -136,13 +136,13 @@ fn gp_children_keep_locked_nodes_and_the_grammar() {
 
 #[test]
 fn bad_parameters_are_refused_with_the_value() {
-    let cases: [(Result<bt_gp::CheckedGpParams, bt_gp::GpError>, &str); 5] = [
-        (Gp::params().p_swap(1.5).check(), "p_swap = 1.5"),
-        (Gp::params().p_add(f64::NAN).check(), "p_add = NaN"),
-        (Gp::params().population(0).check(), "population = 0"),
-        (Gp::params().elites(40).check(), "elites = 40"),
+    let cases: [(Result<bt_gp::GpValidParams, ParamError>, &str); 5] = [
+        (GpParams::study().p_swap(1.5).check(), "p_swap = 1.5"),
+        (GpParams::study().p_add(f64::NAN).check(), "p_add = NaN"),
+        (GpParams::study().population(0).check(), "population = 0"),
+        (GpParams::study().elites(40).check(), "elites = 40"),
         (
-            Gp::params().crossover_children(3).check(),
+            GpParams::study().crossover_children(3).check(),
             "crossover_children = 3",
         ),
     ];
@@ -153,20 +153,20 @@ fn bad_parameters_are_refused_with_the_value() {
         );
     }
     assert!(
-        bt_bo::params()
+        bt_bo::BoParams::default()
             .xi(f64::NAN)
             .check()
             .is_err_and(|e| e.to_string().contains("xi = NaN"))
     );
     assert!(
-        bt_bo::params()
+        bt_bo::BoParams::default()
             .noise(0.0)
             .check()
             .is_err_and(|e| e.to_string().contains("noise = 0"))
     );
-    assert!(bt_bo::params().random_candidates(0).check().is_err());
+    assert!(bt_bo::BoParams::default().random_candidates(0).check().is_err());
     assert!(
-        bt_bo::params()
+        bt_bo::BoParams::default()
             .perturbed(f64::NAN)
             .check()
             .is_err_and(|e| e.to_string().contains("perturbed = NaN"))
@@ -197,7 +197,7 @@ fn bo_repairs_a_perturbed_parameter_deterministically() {
     let seed = import(&bad, &lib, Format::StringForm, &Origin::Code).unwrap().tree;
     let run = |s: u64| {
         let mut bo = bt_bo::Bo::new(
-            bt_bo::params().seed(s).check().unwrap(),
+            bt_bo::BoParams::default().seed(s).check().unwrap(),
             lib.clone(),
             &sim,
             || sim.scorer(None),
@@ -232,7 +232,7 @@ fn bo_in_its_trust_region_beats_random_search_on_a_perturbed_tableware_solution(
     let score = |t: &BehaviorTree| sim.episode(t, &mut sim.scorer(None)).unwrap().value;
     let (lost_from, lost_to) = (score(&perturbed), score(&reference));
     let recovered = |random: bool| {
-        let params = bt_bo::params().seed(0).check().unwrap();
+        let params = bt_bo::BoParams::default().seed(0).check().unwrap();
         let make = || sim.scorer(None);
         let mut bo = if random {
             bt_bo::Bo::random_search(params, lib.clone(), &sim, make)
