@@ -90,7 +90,8 @@ fn run() -> anyhow::Result<()> {
                 &library,
                 Format::StringForm,
                 &Origin::File(path),
-            )?.tree;
+            )?
+            .tree;
             (
                 bt_examples::perturbed(&reference, &library, 1000 + seed),
                 Some(reference),

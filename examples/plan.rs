@@ -98,7 +98,7 @@ fn run() -> anyhow::Result<()> {
         }
         other => bail!("--resolver must be offline or llm, not {other:?}"),
     };
-    let held = |w: &PlanningWorld| w.state.world.held.clone();
+    let held = |w: &PlanningWorld| w.sim_state().world.held.clone();
     let resolved = plan_and_resolve(
         &planner,
         &seed,

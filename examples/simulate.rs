@@ -55,12 +55,12 @@ fn run() -> anyhow::Result<()> {
     let tree = read_tree(&a.tree, sim.library())?;
     let mut scorer = sim.scorer(None);
     let mut session = sim.session(&tree)?;
-    let mut frames = vec![("start".to_string(), session.world().state.clone())];
+    let mut frames = vec![("start".to_string(), session.world().sim_state().clone())];
     let mut last_held = None;
     while session.end().is_none() {
         session.tick()?;
         scorer.observe(&session.observation());
-        let state = &session.world().state;
+        let state = session.world().sim_state();
         if a.trace {
             let r = session.report();
             let running = r.running_action.and_then(|i| {
@@ -92,7 +92,7 @@ fn run() -> anyhow::Result<()> {
     }
     frames.push((
         format!("end, tick {}", session.ticks()),
-        session.world().state.clone(),
+        session.world().sim_state().clone(),
     ));
     let physics_steps = session.world().physics_steps();
     let report = scorer.finish_report();

@@ -163,7 +163,7 @@ fn run() -> anyhow::Result<()> {
             dir.join("scene_end.svg"),
             scene_svg(
                 &scene,
-                &episode.world().state,
+                &episode.world().sim_state(),
                 &goals_now,
                 "end of the episode",
             ),

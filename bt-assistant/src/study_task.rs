@@ -78,7 +78,7 @@ impl Domain for StudyTask {
         PlanningWorld::new(self.scene.clone())
     }
     fn held(&self, world: &PlanningWorld) -> Option<String> {
-        world.state.world.held.clone()
+        world.sim_state().world.held.clone()
     }
     fn scene(&self) -> SceneInfo {
         self.info.clone()

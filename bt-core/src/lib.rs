@@ -40,11 +40,11 @@ pub mod prelude {
         GoalTranslator, PlanFailure, Proposal, Rejected, Resolver, SceneInfo, SceneObject,
     };
     pub use crate::grammar::{Grammar, Rule, Violation};
-    pub use crate::params::{ParamError, ParamGuard};
     pub use crate::library::{
         Behavior, ConditionTemplate, NodeLibrary, ObjectDomain, ParamSpec, ParamType,
     };
     pub use crate::observation::{EpisodeEnd, ObjectState, Observation, WorldState};
+    pub use crate::params::{ParamError, ParamGuard};
     pub use crate::score::{GoalStatus, Score, Scorer};
     pub use crate::simulator::{EndRule, SimSession, Simulator};
     pub use crate::status::Status;

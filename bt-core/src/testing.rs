@@ -3,12 +3,12 @@
 
 use crate::error::CoreError;
 use crate::library::{NodeLibrary, ParamType};
-use crate::tree::LeafKind;
 use crate::observation::{EpisodeEnd, Observation, WorldState};
 use crate::score::{Score, Scorer};
 use crate::simulator::Simulator;
 use crate::status::Status;
 use crate::suggester::{DriverEvent, Observer, StopReason};
+use crate::tree::LeafKind;
 use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId};
 use crate::value::ParamValue;
 use crate::world::{ActionOutcome, World, WorldError};
@@ -175,6 +175,13 @@ impl Simulator for ScriptedSimulator {
 impl ObservedWorld for ScriptedWorld {
     fn state(&self) -> &WorldState {
         &self.state
+    }
+    /// Every script starts again at its first entry; the calls are forgotten.
+    fn reset(&mut self) {
+        for (_, next) in self.scripts.values_mut() {
+            *next = 0;
+        }
+        self.calls.clear();
     }
 }
 

@@ -6,8 +6,8 @@
 
 use crate::error::CoreError;
 use crate::library::NodeLibrary;
-use crate::tree::LeafKind;
 use crate::status::Status;
+use crate::tree::LeafKind;
 use crate::tree::{BehaviorTree, Control, Decorator, Leaf, NodeId, NodeKind};
 use crate::world::{ActionOutcome, World};
 

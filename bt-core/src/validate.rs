@@ -43,7 +43,6 @@ impl BehaviorTree {
             validate(t, library).map_err(|e| CoreError::Edit(e.to_string()))
         })
     }
-
 }
 
 /// Checks `tree` against `library`; the first problem found in pre-order.

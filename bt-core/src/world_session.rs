@@ -10,21 +10,24 @@ use crate::tick::{Executor, TickReport};
 use crate::tree::BehaviorTree;
 use crate::world::World;
 
-/// A [`World`] a [`WorldSession`] can run: the leaf interface plus what a scorer sees.
-pub trait ObservedWorld: World + Clone {
+/// A [`World`] a [`WorldSession`] can run: the leaf interface, what a scorer sees, and how
+/// to go back to the start.
+pub trait ObservedWorld: World {
     /// The robot and the objects now.
     fn state(&self) -> &WorldState;
     /// Called after every tick; returns that tick's (TCP, base) travel in metres.
     fn end_tick(&mut self) -> (f64, f64) {
         (0.0, 0.0)
     }
+    /// Puts the world back where its episodes start ([`SimSession::reset`]). A world that
+    /// is cheap to clone can keep a copy of its start; a physics world rebuilds itself.
+    fn reset(&mut self);
 }
 
 /// One episode of a tree in an [`ObservedWorld`] under the study's end rules ([`EndRule`]):
-/// reset goes back to the world it was started with.
+/// reset puts the world back through [`ObservedWorld::reset`].
 #[derive(Debug, Clone)]
 pub struct WorldSession<W> {
-    start: W,
     world: W,
     fresh: Executor,
     exec: Executor,
@@ -47,8 +50,13 @@ impl<W: ObservedWorld> WorldSession<W> {
         tick_limit: u64,
     ) -> Result<Self, CoreError> {
         let exec = Executor::new(tree, library)?;
-        Ok(WorldSession {
-            start: world.clone(),
+        Ok(Self::from_executor(exec, tree, world, tick_limit))
+    }
+
+    /// An episode of `tree` already turned into `exec` (which checked it against its
+    /// library), for simulators that check more before they build the world.
+    pub fn from_executor(exec: Executor, tree: &BehaviorTree, world: W, tick_limit: u64) -> Self {
+        WorldSession {
             world,
             fresh: exec.clone(),
             exec,
@@ -60,18 +68,23 @@ impl<W: ObservedWorld> WorldSession<W> {
             depth: tree.depth(),
             running: None,
             previous: None,
-        })
+        }
     }
 
     /// The world as the last tick left it.
     pub fn world(&self) -> &W {
         &self.world
     }
+
+    /// Ticks run.
+    pub fn ticks(&self) -> u64 {
+        self.exec.report().tick
+    }
 }
 
 impl<W: ObservedWorld> SimSession for WorldSession<W> {
     fn reset(&mut self) {
-        self.world = self.start.clone();
+        self.world.reset();
         self.exec = self.fresh.clone();
         self.rule = EndRule::new(self.limit);
         self.end = None;

@@ -21,7 +21,8 @@ fn generation(c: &mut Criterion) {
         Format::StringForm,
         &Origin::Code,
     )
-    .unwrap().tree;
+    .unwrap()
+    .tree;
     let lib = NodeLibrary::study();
     c.bench_function("gp/generation_32_cubes_and_bowl_2threads", |b| {
         b.iter_batched(

@@ -363,7 +363,9 @@ pub struct OfflineResolver;
 
 fn goal_for(object: &str, goals: &[String], library: &NodeLibrary) -> Option<Node> {
     goals.iter().find_map(|g| {
-        let tree = import(g, library, Format::StringForm, &Origin::Text("goal".into())).ok()?.tree;
+        let tree = import(g, library, Format::StringForm, &Origin::Text("goal".into()))
+            .ok()?
+            .tree;
         let node = tree.root().clone();
         node.as_leaf()
             .filter(|l| l.object("target_object") == Some(object))

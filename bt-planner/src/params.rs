@@ -26,10 +26,20 @@ bt_core::algorithm_params! {
 
 fn rules(p: &PlannerValidParams) -> Result<(), ParamError> {
     if !(1..=1000).contains(&p.iterations) {
-        return Err(ParamError::new("planner", "iterations", p.iterations, "must be 1 to 1000"));
+        return Err(ParamError::new(
+            "planner",
+            "iterations",
+            p.iterations,
+            "must be 1 to 1000",
+        ));
     }
     if p.rounds > 100 {
-        return Err(ParamError::new("planner", "rounds", p.rounds, "must be 0 to 100"));
+        return Err(ParamError::new(
+            "planner",
+            "rounds",
+            p.rounds,
+            "must be 0 to 100",
+        ));
     }
     Ok(())
 }

@@ -17,7 +17,8 @@ fn reference(task: &str, sim: &TaskSimulator) -> BehaviorTree {
         Format::StringForm,
         &Origin::Code,
     )
-    .unwrap().tree
+    .unwrap()
+    .tree
 }
 
 fn episode(c: &mut Criterion) {

@@ -1,8 +1,8 @@
 //! Episodes: a tree ticked in the physics world every 0.2 s under the study's end rules,
 //! each tick's observation streamed to a scorer; and the step-by-step session for editors.
 
+use crate::binding::{check_leaf, goals_of_tree, true_goals};
 use crate::error::SimError;
-use crate::resolve::{check_leaf, goals_of_tree, true_goals};
 use crate::scene::Scene;
 use crate::state::Geometry;
 use crate::worlds::PhysicsWorld;
@@ -100,45 +100,9 @@ impl TaskSimulator {
     }
 }
 
-/// One episode, tick by tick.
-#[derive(Debug)]
-pub struct Episode {
-    scene: Arc<Scene>,
-    geometry: Arc<Geometry>,
-    world: PhysicsWorld,
-    fresh: Executor,
-    exec: Executor,
-    rule: EndRule,
-    limit: u64,
-    end: Option<EpisodeEnd>,
-    size: usize,
-    depth: usize,
-    travel: (f64, f64),
-    running: Option<usize>,
-    previous: Option<usize>,
-}
-
-impl Episode {
-    /// The world now.
-    pub fn world(&self) -> &PhysicsWorld {
-        &self.world
-    }
-
-    /// Ticks run.
-    pub fn ticks(&self) -> u64 {
-        self.exec.report().tick
-    }
-
-    /// A top-down picture of this moment, with the task's goals as outlines.
-    pub fn picture(&self, label: &str) -> String {
-        crate::picture::scene_svg(
-            &self.scene,
-            &self.world.state,
-            &true_goals(&self.scene),
-            label,
-        )
-    }
-}
+/// One episode in physics, tick by tick: bt-core's [`WorldSession`] over a
+/// [`PhysicsWorld`] (reset rebuilds the world from the shared geometry).
+pub type Episode = WorldSession<PhysicsWorld>;
 
 impl Simulator for TaskSimulator {
     type Session = Episode;
@@ -147,21 +111,13 @@ impl Simulator for TaskSimulator {
         // Executor::new validates against the library; only the objects are left to check.
         let exec = Executor::new(tree, &self.library)?;
         self.check_objects(tree)?;
-        Ok(Episode {
-            scene: self.scene.clone(),
-            geometry: self.geometry.clone(),
-            world: PhysicsWorld::with_geometry(self.scene.clone(), self.geometry.clone()),
-            fresh: exec.clone(),
+        let world = PhysicsWorld::with_geometry(self.scene.clone(), self.geometry.clone());
+        Ok(WorldSession::from_executor(
             exec,
-            rule: EndRule::new(self.scene.tick_limit),
-            limit: self.scene.tick_limit,
-            end: None,
-            size: tree.size(),
-            depth: tree.depth(),
-            travel: (0.0, 0.0),
-            running: None,
-            previous: None,
-        })
+            tree,
+            world,
+            self.scene.tick_limit,
+        ))
     }
 
     /// Episodes of many trees on a rayon pool of `threads` threads; the results are in
@@ -194,56 +150,5 @@ impl Simulator for TaskSimulator {
                 .map(|t| self.episode(t, &mut make_scorer()))
                 .collect(),
         }
-    }
-}
-
-impl SimSession for Episode {
-    fn reset(&mut self) {
-        self.world = PhysicsWorld::with_geometry(self.scene.clone(), self.geometry.clone());
-        self.exec = self.fresh.clone();
-        self.rule = EndRule::new(self.limit);
-        self.end = None;
-        self.travel = (0.0, 0.0);
-        (self.running, self.previous) = (None, None);
-    }
-
-    fn tick(&mut self) -> Result<(), CoreError> {
-        if self.end.is_some() {
-            return Ok(());
-        }
-        let report = self.exec.tick(&mut self.world)?;
-        let root = report.root.unwrap_or(Status::Failure);
-        let tick = report.tick;
-        self.previous = self.running;
-        self.running = report.running_action;
-        self.travel = self.world.end_tick();
-        self.end = self.rule.update(tick, root);
-        Ok(())
-    }
-
-    fn observation(&self) -> Observation<'_> {
-        let r = self.exec.report();
-        Observation {
-            tick: r.tick,
-            tick_limit: self.limit,
-            root: r.root.unwrap_or(Status::Failure),
-            size: self.size,
-            depth: self.depth,
-            failed_actions: r.failures.len(),
-            running_action: self.running,
-            previous_action: self.previous,
-            tcp_travel: self.travel.0,
-            base_travel: self.travel.1,
-            world: &self.world.state.world,
-            end: self.end,
-        }
-    }
-
-    fn report(&self) -> &TickReport {
-        self.exec.report()
-    }
-
-    fn end(&self) -> Option<EpisodeEnd> {
-        self.end
     }
 }

@@ -8,7 +8,7 @@
 //! - [`worlds`]: [`PhysicsWorld`] and [`PlanningWorld`], both [`bt_core::world::World`]s.
 //! - [`episode`]: [`TaskSimulator`], a [`bt_core::simulator::Simulator`], and [`Episode`].
 //! - [`picture`]: top-down SVG of a moment, and key-frame strips.
-//! - [`skills::messages`]: the failure messages, worded as in the study.
+//! - [`messages`]: the failure messages, worded as in the study.
 //!
 //! ```
 //! use bt_core::prelude::*;
@@ -22,19 +22,21 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod binding;
 pub mod episode;
 pub mod error;
-pub mod physics;
+mod physics;
 pub mod picture;
 pub mod planning;
 pub mod preview;
-pub mod resolve;
 pub mod scene;
-pub mod skills;
-pub mod state;
+mod skills;
+mod state;
 pub mod worlds;
 
 pub use episode::{Episode, TaskSimulator};
 pub use error::SimError;
 pub use scene::{ObjectSpec, RobotParams, Scene, Shape};
+pub use skills::messages;
+pub use state::SimState;
 pub use worlds::{PhysicsWorld, PlanningWorld};

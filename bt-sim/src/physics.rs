@@ -25,7 +25,7 @@ const BOWL_SEGMENTS: usize = 16;
 
 /// The physics half of the simulated world (rapier's world is not `Clone`: episodes
 /// rebuild it from the scene, which takes microseconds).
-pub struct Physics {
+pub(crate) struct Physics {
     world: PhysicsWorld,
     bodies: Vec<Option<RigidBodyHandle>>,
     substeps: u32,
@@ -113,7 +113,7 @@ fn colliders(o: &ObjectSpec) -> Vec<ColliderBuilder> {
 
 impl Physics {
     /// Builds the world of `scene`; movable objects start asleep at their rest poses.
-    pub fn new(scene: &Scene) -> Self {
+    pub(crate) fn new(scene: &Scene) -> Self {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -9.81);
         world.integration_parameters.dt =
@@ -176,7 +176,7 @@ impl Physics {
 
     /// Applies this tick's grasps and releases, steps physics if anything is awake, and
     /// reads the new poses into `state`.
-    pub fn sync(&mut self, state: &mut SimState) {
+    pub(crate) fn sync(&mut self, state: &mut SimState) {
         for (i, handle) in self.bodies.iter().enumerate() {
             let Some(h) = *handle else { continue };
             let Some(body) = self.world.bodies.get_mut(h) else {
@@ -245,7 +245,7 @@ impl Physics {
     /// Whether a free (not held) movable body is awake. The held object alone does not
     /// make physics step: it follows the TCP kinematically and does not push others while
     /// nothing else moves (our simplification; the study's gripper had no friction model).
-    pub fn awake(&self, state: &SimState) -> bool {
+    pub(crate) fn awake(&self, state: &SimState) -> bool {
         self.bodies.iter().enumerate().any(|(i, h)| {
             state.held != Some(i)
                 && self.calm[i] < 2

@@ -3,8 +3,8 @@
 //! objects are placed in their container, grasped objects in the gripper; a circular
 //! reference, two goals for one object, or a pose that collides is refused with the reason.
 
+use crate::binding::goal_of;
 use crate::picture::scene_svg;
-use crate::resolve::goal_of;
 use crate::scene::Scene;
 use crate::state::{Geometry, SimState};
 use bt_core::prelude::*;

@@ -510,10 +510,11 @@ impl Scene {
                 &lib,
                 bt_core::format::Format::StringForm,
                 &bt_core::Origin::Text(format!("goal of {}", self.name)),
-            )?.tree;
+            )?
+            .tree;
             for n in tree.root().preorder() {
                 if let Some(leaf) = n.as_leaf() {
-                    crate::resolve::check_leaf(self, &lib, n.id(), leaf)?;
+                    crate::binding::check_leaf(self, &lib, n.id(), leaf)?;
                 }
             }
         }

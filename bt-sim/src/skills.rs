@@ -1,7 +1,7 @@
 //! The robot's skills as tick-by-tick motions (TASKS.md "Skill motions"), and their
 //! feasibility checks, shared by the physics world and the planning world.
 
-use crate::resolve::params;
+use crate::binding::params;
 use crate::state::{Geometry, SimState, dist, to_base};
 use bt_core::tree::Leaf;
 use bt_score::yaw_error;

@@ -1,8 +1,8 @@
 //! The two leaf-execution worlds: the physics world (skills take ticks, objects fall) and
 //! the kinematic planning world (skills complete at once when feasible).
 
+use crate::binding::{goal_of, true_goals};
 use crate::physics::Physics;
-use crate::resolve::goal_of;
 use crate::scene::Scene;
 use crate::skills::{Progress, Skill};
 use crate::state::{Geometry, SimState};
@@ -45,8 +45,7 @@ fn outcome(p: Progress) -> ActionOutcome {
 pub struct PhysicsWorld {
     pub(crate) scene: Arc<Scene>,
     pub(crate) geometry: Arc<Geometry>,
-    /// Robot and objects.
-    pub state: SimState,
+    state: SimState,
     pub(crate) physics: Physics,
     running: BTreeMap<NodeId, Skill>,
 }
@@ -73,9 +72,30 @@ impl PhysicsWorld {
         &self.scene
     }
 
+    /// The robot and the objects now, as rapier last left them.
+    pub fn sim_state(&self) -> &SimState {
+        &self.state
+    }
+
+    /// A top-down picture of this moment, with the task's goals as outlines.
+    pub fn picture(&self, label: &str) -> String {
+        crate::picture::scene_svg(&self.scene, &self.state, &true_goals(&self.scene), label)
+    }
+
+    /// Physics steps run so far.
+    pub fn physics_steps(&self) -> u64 {
+        self.physics.steps
+    }
+}
+
+impl ObservedWorld for PhysicsWorld {
+    fn state(&self) -> &WorldState {
+        &self.state.world
+    }
+
     /// Ends a tick: applies grasps and releases to physics, steps it while needed, and
     /// returns this tick's (TCP travel, base travel), resetting them.
-    pub fn end_tick(&mut self) -> (f64, f64) {
+    fn end_tick(&mut self) -> (f64, f64) {
         self.physics.sync(&mut self.state);
         let travel = (self.state.tcp_travel, self.state.base_travel);
         self.state.tcp_travel = 0.0;
@@ -83,9 +103,10 @@ impl PhysicsWorld {
         travel
     }
 
-    /// Physics steps run so far.
-    pub fn physics_steps(&self) -> u64 {
-        self.physics.steps
+    /// Rebuilds the start from the shared scene and geometry (cheaper than keeping a clone
+    /// of a rapier world per episode).
+    fn reset(&mut self) {
+        *self = PhysicsWorld::with_geometry(self.scene.clone(), self.geometry.clone());
     }
 }
 
@@ -126,8 +147,7 @@ impl World for PhysicsWorld {
 pub struct PlanningWorld {
     scene: Arc<Scene>,
     geometry: Arc<Geometry>,
-    /// Robot and objects.
-    pub state: SimState,
+    state: SimState,
 }
 
 impl PlanningWorld {
@@ -138,6 +158,11 @@ impl PlanningWorld {
             geometry: Arc::new(Geometry::new(&scene)),
             scene,
         }
+    }
+
+    /// The robot and the objects now.
+    pub fn sim_state(&self) -> &SimState {
+        &self.state
     }
 }
 

@@ -144,6 +144,8 @@ pub struct CartWorld {
     wrapped: Vec<String>,
     /// Actions finish within the tick they start in (for the planner, which ticks once).
     instant: bool,
+    /// The rail it started on, for resets.
+    rail: Rail,
 }
 
 impl CartWorld {
@@ -164,6 +166,7 @@ impl CartWorld {
             driving: None,
             wrapped: rail.wrapped.clone(),
             instant: false,
+            rail: rail.clone(),
         }
     }
 
@@ -336,6 +339,12 @@ impl ObservedWorld for CartWorld {
     fn end_tick(&mut self) -> (f64, f64) {
         self.carry();
         (0.0, std::mem::take(&mut self.travelled))
+    }
+    fn reset(&mut self) {
+        *self = CartWorld {
+            instant: self.instant,
+            ..CartWorld::new(&self.rail)
+        };
     }
 }
 

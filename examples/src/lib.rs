@@ -22,7 +22,8 @@ pub fn read_tree(path: &Path, library: &NodeLibrary) -> anyhow::Result<BehaviorT
         library,
         format,
         &Origin::File(path.display().to_string()),
-    )?.tree)
+    )?
+    .tree)
 }
 
 /// Writes `tree` to `path`, the format chosen by its extension.

@@ -161,7 +161,8 @@ fn variants_and_failures_are_reported_not_fatal() {
         Format::StringForm,
         &Origin::Code,
     )
-    .unwrap().tree;
+    .unwrap()
+    .tree;
     s.set_goals(&goals);
     let events = wait_for(&s, "end", |e| matches!(e, Event::Finished { .. }));
     assert!(

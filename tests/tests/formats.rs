@@ -266,7 +266,9 @@ fn invalid_trees_are_refused_with_node_path_and_value() {
 fn groot2_files_import_to_the_same_tree() {
     let lib = NodeLibrary::study();
     let text = r#"s( f( "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? s( grasp "red cube"! move to "yellow cube" (-0.4, 0.0) 0.0! place "red cube" at "yellow cube" (0.0, 0.0, 0.06) 0.0! ) ) )"#;
-    let tree = import(text, &lib, Format::StringForm, &Origin::Code).expect("study example parses").tree;
+    let tree = import(text, &lib, Format::StringForm, &Origin::Code)
+        .expect("study example parses")
+        .tree;
     // As Groot2 saves it: no main_tree_to_execute, `name` everywhere, attributes reordered,
     // the explicit <Action ID=...> form, comments.
     let groot = r#"<?xml version="1.0" encoding="UTF-8"?>
@@ -302,8 +304,13 @@ fn groot2_files_import_to_the_same_tree() {
     // The format-agnostic import keeps them too (issue 16: it used to drop them).
     let via_import = import(&scripted, &lib, Format::Xml, &Origin::Code).expect("loads");
     assert_eq!(via_import.warnings, imported.warnings);
-    let from_string = import(&export(&tree, &lib, Format::StringForm), &lib, Format::StringForm, &Origin::Code)
-        .expect("loads");
+    let from_string = import(
+        &export(&tree, &lib, Format::StringForm),
+        &lib,
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .expect("loads");
     assert!(from_string.warnings.is_empty());
 }
 
@@ -334,7 +341,8 @@ fn pictures_are_deterministic_and_escape_names() {
         Format::StringForm,
         &Origin::Code,
     )
-    .expect("parses").tree;
+    .expect("parses")
+    .tree;
     let svg = export(&odd, &lib, Format::Svg);
     assert!(svg.contains("&lt;odd&gt; &amp; name"), "{svg}");
     assert!(!svg.contains("<odd>"));

@@ -17,7 +17,8 @@ fn truth(scene: &Scene) -> Vec<Node> {
         .iter()
         .map(|g| {
             import(g, &lib, Format::StringForm, &Origin::Code)
-                .unwrap().tree
+                .unwrap()
+                .tree
                 .root()
                 .clone()
         })

@@ -17,7 +17,8 @@ fn parse(text: &str) -> BehaviorTree {
         Format::StringForm,
         &Origin::Code,
     )
-    .expect("test tree parses").tree
+    .expect("test tree parses")
+    .tree
 }
 
 const PLAN: &str = r#"s( f( "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? s( grasp "red cube"! move to "yellow cube" (-0.4, 0.0) 0.0! place "red cube" at "yellow cube" (0.0, 0.0, 0.06) 0.0! ) ) )"#;

@@ -18,7 +18,8 @@ fn reference(sim: &TaskSimulator, task: &str) -> BehaviorTree {
         Format::StringForm,
         &Origin::Code,
     )
-    .unwrap().tree
+    .unwrap()
+    .tree
 }
 
 fn gp_run(
@@ -164,7 +165,12 @@ fn bad_parameters_are_refused_with_the_value() {
             .check()
             .is_err_and(|e| e.to_string().contains("noise = 0"))
     );
-    assert!(bt_bo::BoParams::default().random_candidates(0).check().is_err());
+    assert!(
+        bt_bo::BoParams::default()
+            .random_candidates(0)
+            .check()
+            .is_err()
+    );
     assert!(
         bt_bo::BoParams::default()
             .perturbed(f64::NAN)
@@ -194,7 +200,9 @@ fn bo_repairs_a_perturbed_parameter_deterministically() {
         "move to \"yellow cube\" (-0.5, 0.0) 0.0!",
         "move to \"yellow cube\" (-0.9, 0.9) 3.0!",
     );
-    let seed = import(&bad, &lib, Format::StringForm, &Origin::Code).unwrap().tree;
+    let seed = import(&bad, &lib, Format::StringForm, &Origin::Code)
+        .unwrap()
+        .tree;
     let run = |s: u64| {
         let mut bo = bt_bo::Bo::new(
             bt_bo::BoParams::default().seed(s).check().unwrap(),
@@ -227,7 +235,9 @@ fn bo_in_its_trust_region_beats_random_search_on_a_perturbed_tableware_solution(
         "/../bt-sim/tasks/solutions/tableware.bt"
     ))
     .unwrap();
-    let reference = import(&text, &lib, Format::StringForm, &Origin::Code).unwrap().tree;
+    let reference = import(&text, &lib, Format::StringForm, &Origin::Code)
+        .unwrap()
+        .tree;
     let perturbed = bt_examples::perturbed(&reference, &lib, 1000);
     let score = |t: &BehaviorTree| sim.episode(t, &mut sim.scorer(None)).unwrap().value;
     let (lost_from, lost_to) = (score(&perturbed), score(&reference));
@@ -261,7 +271,8 @@ fn bo_keeps_coarse_grids_and_rounds_the_rest() {
         Format::StringForm,
         &Origin::Code,
     )
-    .unwrap().tree;
+    .unwrap()
+    .tree;
     let vars = bt_bo::variables::variables(&tree, &lib);
     let grids: Vec<(String, usize, f64)> = vars
         .iter()

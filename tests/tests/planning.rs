@@ -15,7 +15,8 @@ fn goal_tree(lib: &NodeLibrary, goals: &[&str]) -> BehaviorTree {
         Format::StringForm,
         &Origin::Code,
     )
-    .unwrap().tree
+    .unwrap()
+    .tree
 }
 
 fn physics(task: &str, tree: &BehaviorTree) -> bt_score::StudyScore {
@@ -105,7 +106,7 @@ fn resolve_cubes(resolver: &mut dyn bt_core::goals::Resolver) -> bt_planner::Res
     );
     let seed = goal_tree(&lib, &BLOCKED_ORDER);
     let goals: Vec<String> = BLOCKED_ORDER.iter().map(|s| s.to_string()).collect();
-    let held = |w: &PlanningWorld| w.state.world.held.clone();
+    let held = |w: &PlanningWorld| w.sim_state().world.held.clone();
     plan_and_resolve(
         &planner,
         &seed,
@@ -211,7 +212,9 @@ fn planned_moves_avoid_the_table() {
     let lib = NodeLibrary::study();
     let text = |o: [f64; 2], y: f64| format!(r#"s( move to "plate" ({}, {}) {}! )"#, o[0], o[1], y);
     let run = |t: &str| {
-        let tree = import(t, &lib, Format::StringForm, &Origin::Code).unwrap().tree;
+        let tree = import(t, &lib, Format::StringForm, &Origin::Code)
+            .unwrap()
+            .tree;
         let mut s = sim.session(&tree).unwrap();
         let mut failures = Vec::new();
         while s.end().is_none() {
@@ -233,7 +236,7 @@ fn locked_nodes_survive_or_the_seed_comes_back() {
     let mut seed = goal_tree(&lib, &BLOCKED_ORDER[..1]);
     let goal = seed.root().children()[0].id();
     seed.set_locked(goal, true).unwrap();
-    let held = |w: &PlanningWorld| w.state.world.held.clone();
+    let held = |w: &PlanningWorld| w.sim_state().world.held.clone();
     let r = plan_and_resolve(
         &planner,
         &seed,

@@ -16,7 +16,8 @@ fn leaves(texts: &[&str]) -> Vec<Leaf> {
         .iter()
         .map(|t| {
             import(t, &lib, Format::StringForm, &Origin::Code)
-                .unwrap().tree
+                .unwrap()
+                .tree
                 .root()
                 .as_leaf()
                 .unwrap()

@@ -5,8 +5,8 @@
 
 use bt_core::prelude::*;
 use bt_score::StudyScore;
+use bt_sim::messages;
 use bt_sim::picture::scene_svg;
-use bt_sim::skills::messages;
 use bt_sim::{PlanningWorld, Scene, TaskSimulator};
 use std::sync::Arc;
 
@@ -27,7 +27,8 @@ fn tree(sim: &TaskSimulator, text: &str) -> BehaviorTree {
         Format::StringForm,
         &Origin::Text("test tree".into()),
     )
-    .unwrap().tree
+    .unwrap()
+    .tree
 }
 
 fn run(sim: &TaskSimulator, text: &str) -> StudyScore {
@@ -55,7 +56,8 @@ fn reference_solutions_reach_every_goal_in_physics() {
             Format::Json,
             &Origin::Code,
         )
-        .unwrap().tree;
+        .unwrap()
+        .tree;
         assert_eq!(json, tree(&sim, &solution(task)), "{task}");
     }
 }
@@ -231,7 +233,9 @@ fn the_planning_world_completes_at_once_and_fails_alike() {
     let scene = Arc::new(Scene::task("cubes_and_bowl").unwrap());
     let lib = NodeLibrary::study();
     let plan = |text: &str| {
-        let t = import(text, &lib, Format::StringForm, &Origin::Code).unwrap().tree;
+        let t = import(text, &lib, Format::StringForm, &Origin::Code)
+            .unwrap()
+            .tree;
         let mut exec = Executor::new(&t, &lib).unwrap();
         let mut world = PlanningWorld::new(scene.clone());
         let r = exec.tick(&mut world).unwrap().clone();
@@ -249,7 +253,12 @@ fn the_planning_world_completes_at_once_and_fails_alike() {
         r#"s( move to "green cube" (-0.5, 0.0) 0.0! grasp "green cube"! move to "bowl" (-0.5, 0.0) 0.0! place "green cube" in "bowl"! )"#,
     );
     assert_eq!(r.root, Some(Status::Success), "{:?}", r.failures);
-    let green = world.state.world.object("green cube").unwrap().position;
+    let green = world
+        .sim_state()
+        .world
+        .object("green cube")
+        .unwrap()
+        .position;
     assert!(
         (green[0] - 2.0).abs() < 1e-9 && (green[1] + 0.3).abs() < 1e-9,
         "{green:?}"
@@ -269,7 +278,8 @@ fn the_planning_world_completes_at_once_and_fails_alike() {
         Format::StringForm,
         &Origin::Code,
     )
-    .unwrap().tree;
+    .unwrap()
+    .tree;
     let mut world = PlanningWorld::new(tableware);
     let r = Executor::new(&t, &lib)
         .unwrap()
@@ -291,7 +301,7 @@ fn physics_settles_dropped_objects() {
     }
     let red = session
         .world()
-        .state
+        .sim_state()
         .world
         .object("red cube")
         .unwrap()
@@ -397,7 +407,7 @@ fn scene_pictures_show_the_moment() {
     let session = sim.session(&t).unwrap();
     let svg = scene_svg(
         sim.scene(),
-        &session.world().state,
+        &session.world().sim_state(),
         &sim.true_goals(),
         "start & <goals>",
     );

@@ -28,8 +28,9 @@ fn status(ch: char) -> Status {
 #[track_caller]
 fn check(tree: &str, scripts: &[(u32, &str)], expected: &[&str]) {
     let lib = library();
-    let t =
-        import(tree, &lib, Format::StringForm, &Origin::Text("case".into())).expect("case parses").tree;
+    let t = import(tree, &lib, Format::StringForm, &Origin::Text("case".into()))
+        .expect("case parses")
+        .tree;
     let mut world = ScriptedWorld::new();
     for (id, s) in scripts {
         world = world.script(NodeId(*id), &s.chars().map(status).collect::<Vec<_>>());
@@ -268,7 +269,8 @@ fn actions_check_their_postcondition_first() {
         Format::StringForm,
         &Origin::Code,
     )
-    .expect("parses").tree;
+    .expect("parses")
+    .tree;
     let mut world = ScriptedWorld::for_tree(&tree).postcondition(NodeId(1), true);
     let mut exec = Executor::new(&tree, &lib).expect("compiles");
     assert_eq!(
@@ -302,7 +304,9 @@ fn actions_check_their_postcondition_first() {
 #[test]
 fn statuses_of_the_tick() {
     let lib = library();
-    let t = import("f( c? a! c? )", &lib, Format::StringForm, &Origin::Code).expect("parses").tree;
+    let t = import("f( c? a! c? )", &lib, Format::StringForm, &Origin::Code)
+        .expect("parses")
+        .tree;
     let mut world = ScriptedWorld::new()
         .script(NodeId(1), &[Status::Failure])
         .script(NodeId(2), &[Status::Running]);

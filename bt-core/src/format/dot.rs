@@ -2,8 +2,8 @@
 //! `!` actions (boxes), `->` Sequence, `?` Fallback; an episode's last statuses as borders.
 
 use crate::library::NodeLibrary;
-use crate::tree::LeafKind;
 use crate::status::Status;
+use crate::tree::LeafKind;
 use crate::tree::{BehaviorTree, Control, Decorator, Node, NodeKind};
 
 /// Short symbol of a control node or decorator.

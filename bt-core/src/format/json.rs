@@ -103,4 +103,3 @@ pub fn from_str(text: &str, origin: &Origin) -> Result<BehaviorTree, CoreError> 
     }
     BehaviorTree::with_ids(from_json(j.root, "root")?)
 }
-

@@ -9,9 +9,9 @@
 //! `~cond?` is an Inverter over a condition. Ids, locks and names are not kept.
 
 use crate::error::{CoreError, Origin};
-use crate::text::line_col;
 use crate::library::template::{Piece, pieces, render};
 use crate::library::{NodeLibrary, ParamType};
+use crate::text::line_col;
 use crate::tree::LeafKind;
 use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeKind, Tree};
 use crate::value::ParamValue;

@@ -4,8 +4,8 @@
 
 use super::dot::{fill_colour, label, status_colour};
 use crate::library::NodeLibrary;
-use crate::tree::LeafKind;
 use crate::status::Status;
+use crate::tree::LeafKind;
 use crate::tree::{BehaviorTree, Node, NodeKind};
 
 const CHAR_W: f64 = 7.0;

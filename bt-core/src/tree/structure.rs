@@ -101,4 +101,3 @@ pub(crate) fn structure_errors(path: &[usize], n: &Node, out: &mut Vec<CoreError
         }
     }
 }
-

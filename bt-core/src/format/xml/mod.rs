@@ -55,7 +55,6 @@ impl Default for XmlOptions {
     }
 }
 
-
 /// The XML text of a parameter value.
 pub fn value_text(v: &ParamValue) -> String {
     match v {
@@ -75,4 +74,3 @@ pub fn value_text(v: &ParamValue) -> String {
         ParamValue::Bool(b) => b.to_string(),
     }
 }
-

@@ -1,5 +1,5 @@
-//! From leaves to scene objects: checks that a leaf names objects the scene has (of the
-//! right kind), and turns condition leaves into score goals.
+//! Binding leaves to the scene (not the failed-plan resolver of bt-planner and bt-llm): checks
+//! that a leaf names objects of the right kind, and turns condition leaves into score goals.
 
 use crate::error::SimError;
 use crate::scene::Scene;
@@ -15,7 +15,7 @@ fn leaf_error(id: NodeId, leaf: &Leaf, message: String) -> SimError {
 }
 
 /// Checks every object parameter of `leaf` against `scene` and `library`'s domains.
-pub fn check_leaf(
+pub(crate) fn check_leaf(
     scene: &Scene,
     library: &NodeLibrary,
     id: NodeId,
@@ -86,7 +86,7 @@ fn obj(leaf: &Leaf, name: &str) -> String {
 }
 
 /// The score goal of a condition leaf of the study library (`negated` for `~grasped`).
-pub fn goal_of(scene: &Scene, leaf: &Leaf, negated: bool) -> Option<Goal> {
+pub(crate) fn goal_of(scene: &Scene, leaf: &Leaf, negated: bool) -> Option<Goal> {
     Some(match leaf.behavior.as_str() {
         "at pos" => Goal::AtPos {
             target: obj(leaf, "target_object"),
@@ -120,7 +120,7 @@ pub fn goal_of(scene: &Scene, leaf: &Leaf, negated: bool) -> Option<Goal> {
 }
 
 /// The goals of a tree of conditions (a goal Sequence, or one condition), in order.
-pub fn goals_of_tree(scene: &Scene, tree: &BehaviorTree) -> Vec<Goal> {
+pub(crate) fn goals_of_tree(scene: &Scene, tree: &BehaviorTree) -> Vec<Goal> {
     let conditions = tree
         .root()
         .preorder()
@@ -133,7 +133,7 @@ pub fn goals_of_tree(scene: &Scene, tree: &BehaviorTree) -> Vec<Goal> {
 }
 
 /// The task's ground-truth goals as score goals.
-pub fn true_goals(scene: &Scene) -> Vec<Goal> {
+pub(crate) fn true_goals(scene: &Scene) -> Vec<Goal> {
     scene
         .goal_tree()
         .map(|t| goals_of_tree(scene, &t))
