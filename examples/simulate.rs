@@ -54,15 +54,15 @@ fn run() -> anyhow::Result<()> {
     let sim = TaskSimulator::load(&a.task)?;
     let tree = read_tree(&a.tree, sim.library())?;
     let mut scorer = sim.scorer(None);
-    let mut session = sim.session(&tree)?;
-    let mut frames = vec![("start".to_string(), session.world().sim_state().clone())];
+    let mut episode = sim.start(&tree)?;
+    let mut frames = vec![("start".to_string(), episode.world().sim_state().clone())];
     let mut last_held = None;
-    while session.end().is_none() {
-        session.tick()?;
-        scorer.observe(&session.observation());
-        let state = session.world().sim_state();
+    while episode.end().is_none() {
+        episode.tick()?;
+        scorer.observe(&episode.observation());
+        let state = episode.world().sim_state();
         if a.trace {
-            let r = session.report();
+            let r = episode.report();
             let running = r.running_action.and_then(|i| {
                 tree.root()
                     .preorder()
@@ -71,7 +71,7 @@ fn run() -> anyhow::Result<()> {
                     .map(|l| l.behavior.clone())
             });
             let failures: Vec<&str> = r.failures.iter().map(|f| f.message.as_str()).collect();
-            let b = state.world.base;
+            let b = state.world.base.to_array();
             eprintln!(
                 "tick {:3} root {:7} running {:10} base ({:5.2}, {:5.2}, {:5.2}) held {:12} {}",
                 r.tick,
@@ -87,14 +87,14 @@ fn run() -> anyhow::Result<()> {
         // Key frames: every grasp and release, and the end.
         if state.world.held != last_held {
             last_held = state.world.held.clone();
-            frames.push((format!("tick {}", session.ticks()), state.clone()));
+            frames.push((format!("tick {}", episode.ticks()), state.clone()));
         }
     }
     frames.push((
-        format!("end, tick {}", session.ticks()),
-        session.world().sim_state().clone(),
+        format!("end, tick {}", episode.ticks()),
+        episode.world().sim_state().clone(),
     ));
-    let physics_steps = session.world().physics_steps();
+    let physics_steps = episode.world().physics_steps();
     let report = scorer.finish_report();
     let normalised = sim
         .normaliser()

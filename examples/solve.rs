@@ -154,7 +154,7 @@ fn run() -> anyhow::Result<()> {
         ] {
             std::fs::write(dir.join(name), export(&tree, &library, format))?;
         }
-        let mut episode = session.domain().task_simulator().session(&tree)?;
+        let mut episode = session.domain().task_simulator().start(&tree)?;
         while episode.end().is_none() {
             episode.tick()?;
         }

@@ -38,7 +38,7 @@ pub trait Domain: Send + Sync + 'static {
         None
     }
     /// The objects and words goal translators and resolvers see.
-    fn scene(&self) -> SceneInfo {
+    fn scene_info(&self) -> SceneInfo {
         SceneInfo::default()
     }
     /// Fills in the parameters of an action the planner adds (e.g. a collision-free offset).

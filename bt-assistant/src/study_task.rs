@@ -47,7 +47,7 @@ impl StudyTask {
     }
 
     /// The scene.
-    pub fn scene_data(&self) -> &Scene {
+    pub fn scene(&self) -> &Scene {
         &self.scene
     }
 
@@ -80,7 +80,7 @@ impl Domain for StudyTask {
     fn held(&self, world: &PlanningWorld) -> Option<String> {
         world.sim_state().world.held.clone()
     }
-    fn scene(&self) -> SceneInfo {
+    fn scene_info(&self) -> SceneInfo {
         self.info.clone()
     }
     fn planned_defaults(&self, action: &mut Leaf) {

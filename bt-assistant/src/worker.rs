@@ -79,7 +79,7 @@ impl<D: Domain> Worker<D> {
             );
             return None;
         }
-        let scene = self.domain.scene();
+        let scene = self.domain.scene_info();
         let mut translators = std::mem::take(&mut self.translators);
         let (found, failures) = translate_first(&mut translators, text, &scene);
         self.translators = translators;
@@ -131,7 +131,7 @@ impl<D: Domain> Worker<D> {
             failures: Vec::new(),
         };
         let use_resolver = self.settings.variant.translates() && !chain.resolvers.is_empty();
-        let scene = d.scene();
+        let scene = d.scene_info();
         let outcome = catch_unwind(AssertUnwindSafe(|| {
             plan_and_resolve(
                 &planner,

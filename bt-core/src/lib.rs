@@ -24,7 +24,7 @@ pub mod observation;
 pub mod score;
 pub mod simulator;
 pub mod suggester;
-pub mod world_session;
+pub mod world_episode;
 // 7. test doubles
 #[cfg(feature = "testing")]
 pub mod testing;
@@ -43,10 +43,10 @@ pub mod prelude {
     pub use crate::library::{
         Behavior, ConditionTemplate, NodeLibrary, ObjectDomain, ParamSpec, ParamType,
     };
-    pub use crate::observation::{EpisodeEnd, ObjectState, Observation, WorldState};
+    pub use crate::observation::{BasePose, EpisodeEnd, ObjectState, Observation, WorldState};
     pub use crate::params::{ParamError, ParamGuard};
     pub use crate::score::{GoalStatus, Score, Scorer};
-    pub use crate::simulator::{EndRule, SimSession, Simulator};
+    pub use crate::simulator::{EndRule, Episode, Simulator};
     pub use crate::status::Status;
     pub use crate::suggester::{
         Budget, CancelToken, Candidate, Driver, DriverEvent, Observer, RunSummary, StepReport,
@@ -59,5 +59,5 @@ pub mod prelude {
     };
     pub use crate::value::ParamValue;
     pub use crate::world::{ActionOutcome, World, WorldError};
-    pub use crate::world_session::{ObservedWorld, WorldSession};
+    pub use crate::world_episode::{ObservedWorld, WorldEpisode};
 }

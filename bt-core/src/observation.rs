@@ -14,11 +14,35 @@ pub struct ObjectState {
     pub yaw: f64,
 }
 
+/// Where the robot's base stands on the floor: a position in the plane and a heading.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct BasePose {
+    /// Metres, world frame.
+    pub x: f64,
+    /// Metres, world frame.
+    pub y: f64,
+    /// Heading, radians, counter-clockwise from +x.
+    pub yaw: f64,
+}
+
+impl BasePose {
+    /// As `[x, y, yaw]`, the form pose arithmetic and scene files use.
+    pub fn to_array(self) -> [f64; 3] {
+        [self.x, self.y, self.yaw]
+    }
+}
+
+impl From<[f64; 3]> for BasePose {
+    fn from([x, y, yaw]: [f64; 3]) -> Self {
+        BasePose { x, y, yaw }
+    }
+}
+
 /// The robot and the objects after a tick.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct WorldState {
-    /// Base pose (x, y, yaw).
-    pub base: [f64; 3],
+    /// The base's pose.
+    pub base: BasePose,
     /// Every object of the scene, in scene order.
     pub objects: Vec<ObjectState>,
     /// The object in the gripper.

@@ -8,7 +8,7 @@ use crate::tick::TickReport;
 use crate::tree::BehaviorTree;
 
 /// A step-by-step run of one tree, for editors that show a running tree.
-pub trait SimSession {
+pub trait Episode {
     /// Back to the start of the episode.
     fn reset(&mut self);
     /// Runs one tick (a no-op once the episode has ended).
@@ -23,21 +23,21 @@ pub trait SimSession {
 
 /// Runs trees in a world and reports what happened.
 ///
-/// Implementors provide [`Simulator::session`]; episodes and parallel batches come with it.
+/// Implementors provide [`Simulator::start`]; episodes and parallel batches come with it.
 /// A batch gives the same results, in the same order, for any number of threads.
 pub trait Simulator: Sync {
-    /// The step-by-step session type.
-    type Session: SimSession;
+    /// The step-by-step episode type.
+    type Episode: Episode;
 
-    /// A session for `tree`, at the start of the episode.
-    fn session(&self, tree: &BehaviorTree) -> Result<Self::Session, CoreError>;
+    /// Starts an episode of `tree`.
+    fn start(&self, tree: &BehaviorTree) -> Result<Self::Episode, CoreError>;
 
     /// Runs one whole episode, streaming every tick's observation into `scorer`.
     fn episode(&self, tree: &BehaviorTree, scorer: &mut dyn Scorer) -> Result<Score, CoreError> {
-        let mut session = self.session(tree)?;
-        while session.end().is_none() {
-            session.tick()?;
-            scorer.observe(&session.observation());
+        let mut episode = self.start(tree)?;
+        while episode.end().is_none() {
+            episode.tick()?;
+            scorer.observe(&episode.observation());
         }
         Ok(scorer.finish())
     }

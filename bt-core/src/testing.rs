@@ -12,7 +12,7 @@ use crate::tree::LeafKind;
 use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId};
 use crate::value::ParamValue;
 use crate::world::{ActionOutcome, World, WorldError};
-use crate::world_session::{ObservedWorld, WorldSession};
+use crate::world_episode::{ObservedWorld, WorldEpisode};
 use rand::{Rng, RngExt};
 use std::collections::BTreeMap;
 
@@ -162,12 +162,12 @@ pub struct ScriptedSimulator {
 }
 
 /// A session of [`ScriptedSimulator`].
-pub type ScriptedSession = WorldSession<ScriptedWorld>;
+pub type ScriptedEpisode = WorldEpisode<ScriptedWorld>;
 
 impl Simulator for ScriptedSimulator {
-    type Session = ScriptedSession;
-    fn session(&self, tree: &BehaviorTree) -> Result<ScriptedSession, CoreError> {
-        WorldSession::new(tree, &self.library, self.world.clone(), self.tick_limit)
+    type Episode = ScriptedEpisode;
+    fn start(&self, tree: &BehaviorTree) -> Result<ScriptedEpisode, CoreError> {
+        WorldEpisode::new(tree, &self.library, self.world.clone(), self.tick_limit)
     }
 }
 

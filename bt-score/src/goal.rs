@@ -197,16 +197,16 @@ impl Goal {
                 yaw,
             } => {
                 let (px, _) = pose(w, target)?;
-                let d = (w.base[0] - px[0] - offset[0]).hypot(w.base[1] - px[1] - offset[1]);
+                let d = (w.base.x - px[0] - offset[0]).hypot(w.base.y - px[1] - offset[1]);
                 Measure::Base {
                     d,
-                    yaw: yaw_error(w.base[2], *yaw),
+                    yaw: yaw_error(w.base.yaw, *yaw),
                 }
             }
             Goal::RobotNear { target } => {
                 let (px, _) = pose(w, target)?;
                 Measure::Near {
-                    d: (w.base[0] - px[0]).hypot(w.base[1] - px[1]),
+                    d: (w.base.x - px[0]).hypot(w.base.y - px[1]),
                     held: held(target),
                 }
             }

@@ -19,7 +19,7 @@
 //! let goal = Goal::RobotNear { target: "bowl".into() };
 //! let mut scorer = StudyScorer::new(vec![goal.clone()], vec![goal], Weights::default(), Tolerances::default());
 //! let world = WorldState {
-//!     base: [0.0, 0.0, 0.0],
+//!     base: BasePose::default(),
 //!     objects: vec![ObjectState { name: "bowl".into(), position: [4.0, 0.0, 0.0], yaw: 0.0 }],
 //!     held: None,
 //! };

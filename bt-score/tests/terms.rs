@@ -8,7 +8,7 @@ use bt_score::{Footprint, Goal, StudyScorer, Tolerances, Weights};
 
 fn world(base: [f64; 3], held: Option<&str>, objects: &[(&str, [f64; 3], f64)]) -> WorldState {
     WorldState {
-        base,
+        base: base.into(),
         objects: objects
             .iter()
             .map(|(n, p, y)| ObjectState {

@@ -100,19 +100,19 @@ impl TaskSimulator {
     }
 }
 
-/// One episode in physics, tick by tick: bt-core's [`WorldSession`] over a
+/// One episode in physics, tick by tick: bt-core's [`WorldEpisode`] over a
 /// [`PhysicsWorld`] (reset rebuilds the world from the shared geometry).
-pub type Episode = WorldSession<PhysicsWorld>;
+pub type PhysicsEpisode = WorldEpisode<PhysicsWorld>;
 
 impl Simulator for TaskSimulator {
-    type Session = Episode;
+    type Episode = PhysicsEpisode;
 
-    fn session(&self, tree: &BehaviorTree) -> Result<Episode, CoreError> {
+    fn start(&self, tree: &BehaviorTree) -> Result<PhysicsEpisode, CoreError> {
         // Executor::new validates against the library; only the objects are left to check.
         let exec = Executor::new(tree, &self.library)?;
         self.check_objects(tree)?;
         let world = PhysicsWorld::with_geometry(self.scene.clone(), self.geometry.clone());
-        Ok(WorldSession::from_executor(
+        Ok(WorldEpisode::from_executor(
             exec,
             tree,
             world,

@@ -6,7 +6,7 @@
 //!
 //! - [`scene`]: scenes as data (JSON or TOML); the four tasks ship as files.
 //! - [`worlds`]: [`PhysicsWorld`] and [`PlanningWorld`], both [`bt_core::world::World`]s.
-//! - [`episode`]: [`TaskSimulator`], a [`bt_core::simulator::Simulator`], and [`Episode`].
+//! - [`episode`]: [`TaskSimulator`], a [`bt_core::simulator::Simulator`], and [`PhysicsEpisode`].
 //! - [`picture`]: top-down SVG of a moment, and key-frame strips.
 //! - [`messages`]: the failure messages, worded as in the study.
 //!
@@ -34,7 +34,7 @@ mod skills;
 mod state;
 pub mod worlds;
 
-pub use episode::{Episode, TaskSimulator};
+pub use episode::{PhysicsEpisode, TaskSimulator};
 pub use error::SimError;
 pub use scene::{ObjectSpec, RobotParams, Scene, Shape};
 pub use skills::messages;

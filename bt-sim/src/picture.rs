@@ -26,7 +26,7 @@ impl View {
             grow(o.position[0], o.position[1], h[0].hypot(h[1]));
         }
         for s in states {
-            grow(s.world.base[0], s.world.base[1], scene.robot.reach);
+            grow(s.world.base.x, s.world.base.y, scene.robot.reach);
         }
         View {
             min: [min[0] - 0.2, min[1] - 0.2],
@@ -157,7 +157,7 @@ fn frame(
         }
     }
     // The robot: reach circle, footprint, heading.
-    let b = state.world.base;
+    let b = state.world.base.to_array();
     let (bx, by) = view.pt(b[0], b[1]);
     out.push_str(&format!(
         "<circle cx=\"{bx:.1}\" cy=\"{by:.1}\" r=\"{:.1}\" fill=\"none\" stroke=\"#1f77b4\" stroke-dasharray=\"2 4\"/>\n",

@@ -179,7 +179,7 @@ impl Skill {
             match phase {
                 Phase::Arm(_) | Phase::Tuck => {
                     let target = match phase {
-                        Phase::Arm(w) => to_base(state.world.base, w),
+                        Phase::Arm(w) => to_base(state.world.base.to_array(), w),
                         _ => g.robot.tuck,
                     };
                     let d = dist(state.tcp, target);
@@ -203,7 +203,7 @@ impl Skill {
                 Phase::Close(a) => {
                     state.held = Some(a);
                     state.world.held = Some(state.world.objects[a].name.clone());
-                    state.held_yaw = state.world.objects[a].yaw - state.world.base[2];
+                    state.held_yaw = state.world.objects[a].yaw - state.world.base.yaw;
                     state.carry();
                     self.at += 1;
                     break;
@@ -220,7 +220,7 @@ impl Skill {
                     break;
                 }
                 Phase::Drive(target, _) => {
-                    let base = state.world.base;
+                    let base = state.world.base.to_array();
                     let (dx, dy) = (target[0] - base[0], target[1] - base[1]);
                     let d = dx.hypot(dy);
                     let step = d.min(g.robot.base_speed * dt);
@@ -245,11 +245,11 @@ impl Skill {
                     match g.base_collision(next) {
                         Some(name) => self.blocked_by = Some(name.to_string()),
                         None => {
-                            state.world.base = next;
+                            state.world.base = next.into();
                             state.base_travel += step;
                             state.carry();
                             if d - step <= 1e-9 && turn_err - turn <= 1e-9 {
-                                state.world.base[2] = target[2];
+                                state.world.base.yaw = target[2];
                                 self.at += 1;
                             }
                         }
@@ -274,7 +274,7 @@ impl Skill {
         for phase in self.phases.clone() {
             match phase {
                 Phase::Arm(w) => {
-                    state.tcp = to_base(state.world.base, w);
+                    state.tcp = to_base(state.world.base.to_array(), w);
                     state.carry();
                 }
                 Phase::Tuck => {
@@ -284,7 +284,7 @@ impl Skill {
                 Phase::Close(a) => {
                     state.held = Some(a);
                     state.world.held = Some(state.world.objects[a].name.clone());
-                    state.held_yaw = state.world.objects[a].yaw - state.world.base[2];
+                    state.held_yaw = state.world.objects[a].yaw - state.world.base.yaw;
                 }
                 Phase::Open(pos, yaw) => {
                     if let Some(a) = state.held.take() {
@@ -307,7 +307,7 @@ impl Skill {
                     let (dt, near) = (g.tick, g.near);
                     let goal = state.pos(x);
                     for _ in 0..10_000 {
-                        let base = state.world.base;
+                        let base = state.world.base.to_array();
                         if (base[0] - goal[0]).hypot(base[1] - goal[1]) <= near {
                             break;
                         }
@@ -339,7 +339,7 @@ impl Skill {
                                 return Progress::Failed(messages::base_blocked(name));
                             }
                         }
-                        state.world.base = next;
+                        state.world.base = next.into();
                     }
                     state.carry();
                 }

@@ -162,7 +162,7 @@ impl SimState {
             .collect();
         SimState {
             world: WorldState {
-                base: scene.base_start,
+                base: scene.base_start.into(),
                 objects,
                 held: None,
             },
@@ -186,12 +186,12 @@ impl SimState {
 
     /// TCP in the world frame.
     pub fn tcp_world(&self) -> [f64; 3] {
-        to_world(self.world.base, self.tcp)
+        to_world(self.world.base.to_array(), self.tcp)
     }
 
     /// Whether a world point is within the arm's reach from the current base.
     pub(crate) fn reachable(&self, g: &Geometry, p: [f64; 3]) -> bool {
-        let b = to_base(self.world.base, p);
+        let b = to_base(self.world.base.to_array(), p);
         let horizontal = b[0].hypot(b[1]);
         let d = (horizontal.powi(2) + (b[2] - g.robot.shoulder_height).powi(2)).sqrt();
         d <= g.robot.reach && horizontal >= g.robot.min_reach
@@ -265,7 +265,7 @@ impl SimState {
     pub(crate) fn carry(&mut self) {
         if let Some(i) = self.held {
             let p = self.tcp_world();
-            let yaw = self.world.base[2] + self.held_yaw;
+            let yaw = self.world.base.yaw + self.held_yaw;
             let o = &mut self.world.objects[i];
             o.position = p;
             o.yaw = yaw;

@@ -202,7 +202,7 @@ impl CartWorld {
 
 impl World for CartWorld {
     fn check(&mut self, _: NodeId, c: &Leaf) -> Result<bool, WorldError> {
-        let cart = self.state.base[0];
+        let cart = self.state.base.x;
         let held = |p: &str| self.state.held.as_deref() == Some(p);
         Ok(match c.behavior.as_str() {
             "near" => (self.x_of(c, "place")? - cart).abs() <= 0.15,
@@ -224,7 +224,7 @@ impl World for CartWorld {
     }
 
     fn start(&mut self, _: NodeId, a: &Leaf) -> Result<ActionOutcome, WorldError> {
-        let cart = self.state.base[0];
+        let cart = self.state.base.x;
         match a.behavior.as_str() {
             "go to" => {
                 let place = self.x_of(a, "place")?;
@@ -297,10 +297,10 @@ impl CartWorld {
             return ActionOutcome::Failure("Not driving".into());
         };
         let reach = if self.instant { f64::INFINITY } else { speed };
-        let step = (target - self.state.base[0]).clamp(-reach, reach);
-        self.state.base[0] += step;
+        let step = (target - self.state.base.x).clamp(-reach, reach);
+        self.state.base.x += step;
         self.travelled += step.abs();
-        if (target - self.state.base[0]).abs() < 1e-9 {
+        if (target - self.state.base.x).abs() < 1e-9 {
             self.driving = None;
             ActionOutcome::Success
         } else {
@@ -310,7 +310,7 @@ impl CartWorld {
 
     /// Moves the parcel on the cart with it (after each tick).
     fn carry(&mut self) {
-        let cart = self.state.base[0];
+        let cart = self.state.base.x;
         if let Some(h) = self.state.held.clone()
             && let Some(o) = self.state.objects.iter_mut().find(|o| o.name == h)
         {
@@ -330,7 +330,7 @@ pub struct CartSimulator {
 
 /// One episode on the rail: bt-core's session does the ticking, the end rules and the
 /// observations.
-pub type CartEpisode = WorldSession<CartWorld>;
+pub type CartEpisode = WorldEpisode<CartWorld>;
 
 impl ObservedWorld for CartWorld {
     fn state(&self) -> &WorldState {
@@ -349,9 +349,9 @@ impl ObservedWorld for CartWorld {
 }
 
 impl Simulator for CartSimulator {
-    type Session = CartEpisode;
-    fn session(&self, tree: &BehaviorTree) -> Result<CartEpisode, CoreError> {
-        WorldSession::new(tree, &self.library, CartWorld::new(&self.rail), TICK_LIMIT)
+    type Episode = CartEpisode;
+    fn start(&self, tree: &BehaviorTree) -> Result<CartEpisode, CoreError> {
+        WorldEpisode::new(tree, &self.library, CartWorld::new(&self.rail), TICK_LIMIT)
     }
 }
 
@@ -475,7 +475,7 @@ impl Domain for Delivery {
     fn held(&self, world: &CartWorld) -> Option<String> {
         world.state.held.clone()
     }
-    fn scene(&self) -> SceneInfo {
+    fn scene_info(&self) -> SceneInfo {
         let rail = &self.sim.rail;
         let obj = |(name, x): &(String, f64), movable| SceneObject {
             name: name.clone(),

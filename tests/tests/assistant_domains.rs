@@ -181,8 +181,8 @@ struct Reckless {
 struct RecklessSim(bt_examples::delivery::CartSimulator);
 
 impl Simulator for RecklessSim {
-    type Session = bt_examples::delivery::CartEpisode;
-    fn session(&self, tree: &BehaviorTree) -> Result<Self::Session, CoreError> {
+    type Episode = bt_examples::delivery::CartEpisode;
+    fn start(&self, tree: &BehaviorTree) -> Result<Self::Episode, CoreError> {
         let too_fast = tree.root().preorder().iter().any(|n| {
             n.as_leaf().is_some_and(|l| {
                 l.behavior == "go to"
@@ -192,7 +192,7 @@ impl Simulator for RecklessSim {
             })
         });
         assert!(!too_fast, "the custom skill panics at full speed");
-        self.0.session(tree)
+        self.0.start(tree)
     }
 }
 

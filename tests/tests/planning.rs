@@ -215,7 +215,7 @@ fn planned_moves_avoid_the_table() {
         let tree = import(t, &lib, Format::StringForm, &Origin::Code)
             .unwrap()
             .tree;
-        let mut s = sim.session(&tree).unwrap();
+        let mut s = sim.start(&tree).unwrap();
         let mut failures = Vec::new();
         while s.end().is_none() {
             s.tick().unwrap();

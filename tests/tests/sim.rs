@@ -166,7 +166,7 @@ fn score_checks_of_score_md() {
 fn check_message(task: &str, text: &str, message: &str) {
     let sim = TaskSimulator::load(task).unwrap();
     let t = tree(&sim, text);
-    let mut session = sim.session(&t).unwrap();
+    let mut session = sim.start(&t).unwrap();
     let mut seen = Vec::new();
     while session.end().is_none() {
         session.tick().unwrap();
@@ -213,7 +213,7 @@ fn a_slow_robot_runs_out_of_time() {
     scene.robot.base_speed = 0.05;
     let sim = TaskSimulator::new(scene);
     let t = tree(&sim, r#"s( move to "yellow cube" (-0.5, 0.0) 0.0! )"#);
-    let mut session = sim.session(&t).unwrap();
+    let mut session = sim.start(&t).unwrap();
     let mut seen = Vec::new();
     while session.end().is_none() {
         session.tick().unwrap();
@@ -295,7 +295,7 @@ fn physics_settles_dropped_objects() {
     let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
     let text = r#"s( grasp "red cube"! move to "yellow cube" (-0.5, 0.0) 0.0! place "red cube" at "yellow cube" (0.0, 0.0, 0.06) 0.0! idle! )"#;
     let t = tree(&sim, text);
-    let mut session = sim.session(&t).unwrap();
+    let mut session = sim.start(&t).unwrap();
     for _ in 0..60 {
         session.tick().unwrap();
     }
@@ -404,7 +404,7 @@ fn episodes_are_deterministic_on_any_thread_count() {
 fn scene_pictures_show_the_moment() {
     let sim = TaskSimulator::load("tableware").unwrap();
     let t = tree(&sim, &solution("tableware"));
-    let session = sim.session(&t).unwrap();
+    let session = sim.start(&t).unwrap();
     let svg = scene_svg(
         sim.scene(),
         &session.world().sim_state(),

@@ -1,16 +1,16 @@
-//! A [`SimSession`] for any world that can say what it looks like: the executor, the study's
+//! A [`Episode`] for any world that can say what it looks like: the executor, the study's
 //! end rules and the observation, so that a simulator of one's own only builds worlds.
 
 use crate::error::CoreError;
 use crate::library::NodeLibrary;
 use crate::observation::{EpisodeEnd, Observation, WorldState};
-use crate::simulator::{EndRule, SimSession};
+use crate::simulator::{EndRule, Episode};
 use crate::status::Status;
 use crate::tick::{Executor, TickReport};
 use crate::tree::BehaviorTree;
 use crate::world::World;
 
-/// A [`World`] a [`WorldSession`] can run: the leaf interface, what a scorer sees, and how
+/// A [`World`] a [`WorldEpisode`] can run: the leaf interface, what a scorer sees, and how
 /// to go back to the start.
 pub trait ObservedWorld: World {
     /// The robot and the objects now.
@@ -19,7 +19,7 @@ pub trait ObservedWorld: World {
     fn end_tick(&mut self) -> (f64, f64) {
         (0.0, 0.0)
     }
-    /// Puts the world back where its episodes start ([`SimSession::reset`]). A world that
+    /// Puts the world back where its episodes start ([`Episode::reset`]). A world that
     /// is cheap to clone can keep a copy of its start; a physics world rebuilds itself.
     fn reset(&mut self);
 }
@@ -27,7 +27,7 @@ pub trait ObservedWorld: World {
 /// One episode of a tree in an [`ObservedWorld`] under the study's end rules ([`EndRule`]):
 /// reset puts the world back through [`ObservedWorld::reset`].
 #[derive(Debug, Clone)]
-pub struct WorldSession<W> {
+pub struct WorldEpisode<W> {
     world: W,
     fresh: Executor,
     exec: Executor,
@@ -41,7 +41,7 @@ pub struct WorldSession<W> {
     previous: Option<usize>,
 }
 
-impl<W: ObservedWorld> WorldSession<W> {
+impl<W: ObservedWorld> WorldEpisode<W> {
     /// An episode of `tree` (checked against `library`) starting from `world`.
     pub fn new(
         tree: &BehaviorTree,
@@ -56,7 +56,7 @@ impl<W: ObservedWorld> WorldSession<W> {
     /// An episode of `tree` already turned into `exec` (which checked it against its
     /// library), for simulators that check more before they build the world.
     pub fn from_executor(exec: Executor, tree: &BehaviorTree, world: W, tick_limit: u64) -> Self {
-        WorldSession {
+        WorldEpisode {
             world,
             fresh: exec.clone(),
             exec,
@@ -82,7 +82,7 @@ impl<W: ObservedWorld> WorldSession<W> {
     }
 }
 
-impl<W: ObservedWorld> SimSession for WorldSession<W> {
+impl<W: ObservedWorld> Episode for WorldEpisode<W> {
     fn reset(&mut self) {
         self.world.reset();
         self.exec = self.fresh.clone();
