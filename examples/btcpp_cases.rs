@@ -10,10 +10,10 @@
     reason = "a command-line example reports on the terminal"
 )]
 
-use anyhow::Context;
 use bt_core::format::xml::{XmlOptions, to_string as to_xml};
 use bt_core::prelude::*;
 use bt_core::testing::{LeafCall, ScriptedWorld, random_tree, scripted_library};
+use bt_examples::cli::{self, SeedArg};
 use rand::{RngExt, SeedableRng};
 use serde_json::json;
 
@@ -24,18 +24,22 @@ fn has_timeout(n: &Node) -> bool {
         || n.children().iter().any(has_timeout)
 }
 
+/// Tick-semantics cases for the check against BehaviorTree.CPP.
+#[derive(Debug, clap::Parser)]
+#[command(name = "btcpp_cases")]
+struct Args {
+    /// The JSON file to write.
+    out: String,
+    /// Random trees to write.
+    #[arg(long, default_value_t = 60)]
+    trees: u64,
+    #[command(flatten)]
+    seed: SeedArg,
+}
+
 fn run() -> anyhow::Result<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let out = args
-        .first()
-        .context("usage: btcpp_cases OUT.json [--trees N] [--seed S]")?;
-    let flag = |name: &str, default: u64| -> anyhow::Result<u64> {
-        match args.iter().position(|a| a == name) {
-            Some(i) => Ok(args.get(i + 1).context("missing value")?.parse()?),
-            None => Ok(default),
-        }
-    };
-    let (count, seed) = (flag("--trees", 60)?, flag("--seed", 7)?);
+    let (a, _) = cli::parse::<Args>(&[("seed", "7")]);
+    let (out, count, seed) = (&a.out, a.trees, a.seed.seed);
     let library = scripted_library();
     let mut rng = rand::rngs::SmallRng::seed_from_u64(seed);
     let mut cases = Vec::new();

@@ -9,32 +9,27 @@
     reason = "a command-line example reports on the terminal"
 )]
 
-use anyhow::{Context, bail};
 use bt_core::prelude::*;
+use bt_examples::cli;
 use bt_examples::{read_tree, write_tree};
 use std::path::PathBuf;
 
+/// Converts a behaviour tree between formats, chosen by the files' extensions.
+#[derive(Debug, clap::Parser)]
+#[command(name = "convert")]
+struct Args {
+    /// The tree to read (.json, .xml or .bt).
+    input: PathBuf,
+    /// The file to write (.json, .xml, .bt, .dot or .svg).
+    output: PathBuf,
+    /// A node library of one's own (.json or .toml; default: the study's).
+    #[arg(long)]
+    library: Option<PathBuf>,
+}
+
 fn run() -> anyhow::Result<()> {
-    let mut args = std::env::args().skip(1);
-    let (mut files, mut library) = (Vec::new(), None);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--library" => {
-                library = Some(PathBuf::from(
-                    args.next().context("--library needs a file")?,
-                ))
-            }
-            "-h" | "--help" => {
-                bail!(
-                    "usage: convert IN OUT [--library FILE]   (formats by extension: .json .xml .bt .dot .svg)"
-                )
-            }
-            _ => files.push(PathBuf::from(a)),
-        }
-    }
-    let [input, output] = files.as_slice() else {
-        bail!("usage: convert IN OUT [--library FILE]");
-    };
+    let (a, _) = cli::parse::<Args>(&[]);
+    let (input, output, library) = (&a.input, &a.output, a.library.clone());
     // Optional: a node library of one's own (JSON or TOML); the study's by default.
     let library = match library {
         Some(path) => NodeLibrary::from_path(&path)?,

@@ -6,27 +6,32 @@
 //! cargo run --release --example custom_robot -- [--evaluations N] [--seed S]
 //! ```
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use bt_assistant::{Event, Session, Settings};
 use bt_core::prelude::*;
+use bt_examples::cli::{self, SeedArg};
 use bt_examples::delivery::{Delivery, Rail};
 use std::time::Duration;
 
+/// A delivery cart of one's own, planned and optimised by an assistant session.
+#[derive(Debug, clap::Parser)]
+#[command(name = "custom_robot")]
+struct Args {
+    /// Evaluation budget in episodes of each run (GP, then BO).
+    #[arg(long, default_value_t = 600)]
+    evaluations: u64,
+    #[command(flatten)]
+    seed: SeedArg,
+}
+
 #[allow(clippy::print_stdout, reason = "an example prints its results")]
 fn main() -> anyhow::Result<()> {
-    let mut settings = Settings {
-        evaluations: Some(600),
+    let (a, _) = cli::parse::<Args>(&[]);
+    let settings = Settings {
+        evaluations: Some(a.evaluations),
+        seed: a.seed.seed,
         ..Settings::default()
     };
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        let mut value = || args.next().with_context(|| format!("{a} needs a value"));
-        match a.as_str() {
-            "--evaluations" => settings.evaluations = Some(value()?.parse()?),
-            "--seed" => settings.seed = value()?.parse()?,
-            other => bail!("unknown argument {other:?}: use --evaluations N or --seed S"),
-        }
-    }
     let domain = Delivery::new(Rail::default())?;
     let goals = domain.goal_tree()?;
     let library = bt_assistant::Domain::library(&domain).clone();

@@ -3,7 +3,7 @@
 //! (normalised true score, mean and sd per task and variant) and a CSV of every run.
 //!
 //! `cargo run --release --example experiment -- [--tasks a,b] [--variants FULL,NO_GP,...]
-//! [--seeds N] [--seconds S | --evaluations N] [--then-parameters] [--out DIR]`
+//! [--seeds N] [--seconds S] [--evaluations N] [--then-parameters] [--out DIR]`
 //!
 //! `--then-parameters` runs a second phase of the same budget with structure changes off
 //! (the user's switch: BO, or GP on parameters for NO_BO), from the best tree so far.
@@ -16,6 +16,8 @@
 
 use anyhow::{Context, bail};
 use bt_assistant::{Event, Session, Settings, Variant};
+use bt_examples::cli::{self, BudgetArgs, OutArg};
+use statrs::statistics::Statistics;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -109,50 +111,48 @@ fn one(
     })
 }
 
+/// Tasks x variants x seeds, each a fresh assistant session.
+#[derive(Debug, clap::Parser)]
+#[command(name = "experiment")]
+struct Args {
+    /// Tasks, comma-separated.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "cubes_and_bowl,tableware,trashpicking"
+    )]
+    tasks: Vec<String>,
+    /// Variants, comma-separated (default: all six).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "FULL,NO_BO,NO_GP,NO_LLM,NO_PLANNER,MANUAL_ONLY"
+    )]
+    variants: Vec<Variant>,
+    /// Seeds per task and variant (0 to N-1).
+    #[arg(long, default_value_t = 5)]
+    seeds: u64,
+    #[command(flatten)]
+    budget: BudgetArgs,
+    /// A second phase of the same budget with structure changes off.
+    #[arg(long)]
+    then_parameters: bool,
+    #[command(flatten)]
+    out: OutArg,
+}
+
 fn run() -> anyhow::Result<()> {
-    let mut args = std::env::args().skip(1);
-    let mut tasks = vec![
-        "cubes_and_bowl".to_string(),
-        "tableware".into(),
-        "trashpicking".into(),
-    ];
-    let mut variants = Variant::ALL.to_vec();
-    let (mut seeds, mut out) = (5u64, PathBuf::from("experiment"));
-    let mut parameters_phase = false;
-    let mut budget = Settings {
-        seconds: Some(60.0),
+    // 60 s per run unless an evaluation budget is given alone.
+    let (a, matches) = cli::parse::<Args>(&[("seconds", "60"), ("out", "experiment")]);
+    let (seconds, evaluations) = a.budget.resolve(&matches);
+    let budget = Settings {
+        seconds,
+        evaluations,
         ..Settings::default()
     };
-    while let Some(a) = args.next() {
-        let mut value = || args.next().with_context(|| format!("{a} needs a value"));
-        match a.as_str() {
-            "--tasks" => tasks = value()?.split(',').map(str::to_string).collect(),
-            "--variants" => {
-                variants = value()?
-                    .split(',')
-                    .map(|v| v.parse::<Variant>().map_err(anyhow::Error::msg))
-                    .collect::<Result<_, _>>()?
-            }
-            "--seeds" => seeds = value()?.parse()?,
-            "--seconds" => {
-                budget = Settings {
-                    seconds: Some(value()?.parse()?),
-                    evaluations: None,
-                    ..budget
-                }
-            }
-            "--evaluations" => {
-                budget = Settings {
-                    evaluations: Some(value()?.parse()?),
-                    seconds: None,
-                    ..budget
-                }
-            }
-            "--out" => out = PathBuf::from(value()?),
-            "--then-parameters" => parameters_phase = true,
-            other => bail!("unknown argument {other:?}"),
-        }
-    }
+    let (tasks, variants, seeds, parameters_phase) =
+        (a.tasks, a.variants, a.seeds, a.then_parameters);
+    let out = a.out.out.unwrap_or_else(|| PathBuf::from("experiment"));
     std::fs::create_dir_all(&out)?;
     let mut runs = Vec::new();
     let mut csv =
@@ -209,10 +209,17 @@ fn run() -> anyhow::Result<()> {
                 .filter(|r| &r.task == t && r.variant == v)
                 .map(|r| r.normalised)
                 .collect();
-            let n = xs.len().max(1) as f64;
-            let mean = xs.iter().sum::<f64>() / n;
-            let sd =
-                (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
+            // Sample standard deviation; one run has none (0).
+            let mean = if xs.is_empty() {
+                f64::NAN
+            } else {
+                xs.iter().mean()
+            };
+            let sd = if xs.len() < 2 {
+                0.0
+            } else {
+                xs.iter().std_dev()
+            };
             let _ = write!(md, " {mean:.1} ({sd:.1}) |");
         }
         md.push('\n');

@@ -9,29 +9,29 @@
     reason = "a command-line example reports on the terminal"
 )]
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use bt_assistant::{Event, Session, Settings};
 use bt_core::format::xml::{XmlOptions, to_string};
 use bt_core::prelude::*;
+use bt_examples::cli::{self, TaskArg};
 use std::time::Duration;
 
+/// The assistant's best tree with its node model, for Groot2.
+#[derive(Debug, clap::Parser)]
+#[command(name = "groot")]
+struct Args {
+    #[command(flatten)]
+    task: TaskArg,
+    /// Evaluation budget in episodes.
+    #[arg(long, default_value_t = 500)]
+    evaluations: u64,
+    /// The XML file to write.
+    out: String,
+}
+
 fn run() -> anyhow::Result<()> {
-    let mut args = std::env::args().skip(1);
-    let (mut task, mut evaluations, mut out) = ("cubes_and_bowl".to_string(), 500u64, None);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--task" => task = args.next().context("--task needs a name")?,
-            "--evaluations" => {
-                evaluations = args
-                    .next()
-                    .context("--evaluations needs a number")?
-                    .parse()?
-            }
-            path if !path.starts_with("--") => out = Some(path.to_string()),
-            other => bail!("unknown argument {other:?}"),
-        }
-    }
-    let out = out.context("usage: groot [--task NAME] [--evaluations N] OUT.xml")?;
+    let (a, _) = cli::parse::<Args>(&[]);
+    let (task, evaluations, out) = (a.task.task, a.evaluations, a.out);
     let session = Session::start(
         &task,
         Settings {

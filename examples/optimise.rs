@@ -1,7 +1,7 @@
 //! GP, fixed-structure GP, BO or random search under an evaluation budget, printing the
 //! curve of the best normalised true score against evaluations.
 //!
-//! `cargo run --release --example optimise -- --task NAME [--method gp|gp-fixed|bo|bo-study|random]
+//! `cargo run --release --example optimise -- [--task NAME] [--method gp|gp-fixed|bo|bo-study|random]
 //! [--start planned|perturbed] [--evaluations N] [--seed S] [--perturbed K] [--json]`
 //!
 //! `planned`: the task's goal sentence, parsed and planned. `perturbed`: the task's reference
@@ -20,6 +20,7 @@
 use anyhow::{Context, bail};
 use bt_core::goals::GoalTranslator;
 use bt_core::prelude::*;
+use bt_examples::cli::{self, JsonArg, SeedArg, TaskArg};
 use bt_gp::{Gp, GpParams, leaves_for};
 use bt_llm::OfflineGoalParser;
 use bt_planner::{Planner, PlannerParams, expansion};
@@ -28,42 +29,41 @@ use bt_sim::{PlanningWorld, TaskSimulator};
 use serde_json::json;
 use std::sync::Arc;
 
+/// GP, fixed-structure GP, BO or random search, with the curve of the best score.
+#[derive(Debug, clap::Parser)]
+#[command(name = "optimise")]
+struct Args {
+    #[command(flatten)]
+    task: TaskArg,
+    /// The optimiser.
+    #[arg(long, default_value = "gp", value_parser = ["gp", "gp-fixed", "bo", "bo-study", "random"])]
+    method: String,
+    /// Where it starts: the planned tree or the perturbed reference solution.
+    #[arg(long, default_value = "planned", value_parser = ["planned", "perturbed"])]
+    start: String,
+    /// Evaluation budget in episodes.
+    #[arg(long, default_value_t = 2000)]
+    evaluations: u64,
+    #[command(flatten)]
+    seed: SeedArg,
+    /// BO's expected number of coordinates a trust-region candidate moves.
+    #[arg(long, default_value_t = 20.0)]
+    perturbed: f64,
+    #[command(flatten)]
+    json: JsonArg,
+}
+
 fn run() -> anyhow::Result<()> {
-    let mut args = std::env::args().skip(1);
-    let (mut task, mut method, mut start_from, mut budget, mut seed, mut as_json) = (
-        None,
-        "gp".to_string(),
-        "planned".to_string(),
-        2000u64,
-        0u64,
-        false,
+    let (a, _) = cli::parse::<Args>(&[]);
+    let (method, start_from, budget, seed, as_json, perturbed) = (
+        a.method.clone(),
+        a.start.clone(),
+        a.evaluations,
+        a.seed.seed,
+        a.json.json,
+        a.perturbed,
     );
-    // BO's expected number of coordinates moved per trust-region candidate.
-    let mut perturbed = 20.0;
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--task" => task = Some(args.next().context("--task needs a name")?),
-            "--method" => {
-                method = args
-                    .next()
-                    .context("--method needs gp, gp-fixed, bo, bo-study or random")?
-            }
-            "--start" => start_from = args.next().context("--start needs planned or perturbed")?,
-            "--evaluations" => {
-                budget = args
-                    .next()
-                    .context("--evaluations needs a number")?
-                    .parse()?
-            }
-            "--seed" => seed = args.next().context("--seed needs a number")?.parse()?,
-            "--json" => as_json = true,
-            "--perturbed" => {
-                perturbed = args.next().context("--perturbed needs a number")?.parse()?
-            }
-            other => bail!("unknown argument {other:?}"),
-        }
-    }
-    let sim = TaskSimulator::load(&task.context("--task is required")?)?;
+    let sim = TaskSimulator::load(&a.task.task)?;
     let scene = Arc::new(sim.scene().clone());
     let library = NodeLibrary::study();
     let goals = OfflineGoalParser.translate(&scene.goal_text, &scene_info(&scene))?;

@@ -1,6 +1,6 @@
 //! Goals from text, a back-chaining plan, and resolution of failed plans.
 //!
-//! `cargo run --release --example plan -- --task NAME [--goals "TEXT" | --goals-file FILE]
+//! `cargo run --release --example plan -- [--task NAME] [--goals "TEXT" | --goals-file FILE]
 //! [--resolver offline|llm] [--json]`
 //!
 //! With `--resolver llm` the language model comes from `BETR_LLM_BASE_URL`, `BETR_LLM_MODEL`
@@ -16,6 +16,7 @@
 use anyhow::{Context, bail};
 use bt_core::goals::{GoalTranslator, Resolver};
 use bt_core::prelude::*;
+use bt_examples::cli::{self, JsonArg, TaskArg};
 use bt_llm::{
     LanguageModel, LlmResolver, OfflineGoalParser, OfflineResolver, OpenAiClient, OpenAiConfig,
     Recorder, Replayer,
@@ -24,6 +25,7 @@ use bt_planner::{Planner, PlannerParams, plan_and_resolve};
 use bt_sim::planning::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, TaskSimulator};
 use serde_json::json;
+use std::path::PathBuf;
 use std::sync::Arc;
 
 fn language_model() -> anyhow::Result<Box<dyn LanguageModel>> {
@@ -40,25 +42,36 @@ fn language_model() -> anyhow::Result<Box<dyn LanguageModel>> {
     })
 }
 
+/// Goals from text, a back-chaining plan, and resolution of failed plans.
+#[derive(Debug, clap::Parser)]
+#[command(name = "plan")]
+struct Args {
+    #[command(flatten)]
+    task: TaskArg,
+    /// The goal in words (default: the task's own sentence).
+    #[arg(long, conflicts_with = "goals_file")]
+    goals: Option<String>,
+    /// A file holding the goal in words.
+    #[arg(long)]
+    goals_file: Option<PathBuf>,
+    /// Who resolves a failed plan: offline (the rule-based resolver) or llm.
+    #[arg(long, default_value = "offline", value_parser = ["offline", "llm"])]
+    resolver: String,
+    #[command(flatten)]
+    json: JsonArg,
+}
+
 fn run() -> anyhow::Result<()> {
-    let mut args = std::env::args().skip(1);
-    let (mut task, mut goals, mut resolver, mut as_json) =
-        (None, None, "offline".to_string(), false);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--task" => task = Some(args.next().context("--task needs a name")?),
-            "--goals" => goals = Some(args.next().context("--goals needs text")?),
-            "--goals-file" => {
-                goals = Some(std::fs::read_to_string(
-                    args.next().context("--goals-file needs a file")?,
-                )?)
-            }
-            "--resolver" => resolver = args.next().context("--resolver needs offline or llm")?,
-            "--json" => as_json = true,
-            other => bail!("unknown argument {other:?}"),
-        }
-    }
-    let sim = TaskSimulator::load(&task.context("--task is required")?)?;
+    let (a, _) = cli::parse::<Args>(&[]);
+    let goals = match &a.goals_file {
+        Some(path) => Some(
+            std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?,
+        ),
+        None => a.goals.clone(),
+    };
+    let (resolver, as_json) = (a.resolver.clone(), a.json.json);
+    let sim = TaskSimulator::load(&a.task.task)?;
     let scene = Arc::new(sim.scene().clone());
     let info = scene_info(&scene);
     let library = NodeLibrary::study();

@@ -1,6 +1,6 @@
 //! Runs one episode of a tree in a task's physics world and reports the study's scores.
 //!
-//! `cargo run --release --example simulate -- --task NAME|SCENE_FILE --tree FILE [--json]
+//! `cargo run --release --example simulate -- [--task NAME|SCENE_FILE] --tree FILE [--json]
 //! [--svg OUT.svg] [--trace]`
 
 #![allow(
@@ -9,49 +9,36 @@
     reason = "a command-line example reports on the terminal"
 )]
 
-use anyhow::{Context, bail};
 use bt_core::prelude::*;
+use bt_examples::cli::{self, JsonArg, TaskArg};
 use bt_examples::read_tree;
 use bt_sim::TaskSimulator;
 use bt_sim::picture::strip_svg;
 use serde_json::json;
 use std::path::PathBuf;
 
+/// One episode of a tree in a task's physics world, with the study's scores.
+#[derive(Debug, clap::Parser)]
+#[command(name = "simulate")]
 struct Args {
-    task: String,
+    #[command(flatten)]
+    task: TaskArg,
+    /// The tree (.bt, .json or .xml).
+    #[arg(long)]
     tree: PathBuf,
-    json: bool,
+    #[command(flatten)]
+    json: JsonArg,
+    /// Write a strip of key frames (start, each grasp and release, end) as SVG here.
+    #[arg(long)]
     svg: Option<PathBuf>,
+    /// Print every tick on stderr.
+    #[arg(long)]
     trace: bool,
 }
 
-fn args() -> anyhow::Result<Args> {
-    let mut it = std::env::args().skip(1);
-    let (mut task, mut tree, mut json, mut svg, mut trace) = (None, None, false, None, false);
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--task" => task = Some(it.next().context("--task needs a name or file")?),
-            "--tree" => tree = Some(PathBuf::from(it.next().context("--tree needs a file")?)),
-            "--json" => json = true,
-            "--svg" => svg = Some(PathBuf::from(it.next().context("--svg needs a file")?)),
-            "--trace" => trace = true,
-            other => bail!(
-                "unknown argument {other:?}; usage: simulate --task NAME|FILE --tree FILE [--json] [--svg OUT] [--trace]"
-            ),
-        }
-    }
-    Ok(Args {
-        task: task.context("--task is required")?,
-        tree: tree.context("--tree is required")?,
-        json,
-        svg,
-        trace,
-    })
-}
-
 fn run() -> anyhow::Result<()> {
-    let a = args()?;
-    let sim = TaskSimulator::load(&a.task)?;
+    let (a, _) = cli::parse::<Args>(&[]);
+    let sim = TaskSimulator::load(&a.task.task)?;
     let tree = read_tree(&a.tree, sim.library())?;
     let mut scorer = sim.scorer(None);
     let mut episode = sim.start(&tree)?;
@@ -103,7 +90,7 @@ fn run() -> anyhow::Result<()> {
     if let Some(path) = &a.svg {
         std::fs::write(path, strip_svg(sim.scene(), &frames, &sim.true_goals()))?;
     }
-    if a.json {
+    if a.json.json {
         let out = json!({
             "task": sim.scene().name,
             "score": report.score,

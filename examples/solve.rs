@@ -14,68 +14,63 @@
 use anyhow::{Context, bail};
 use bt_assistant::{Event, Session, Settings, Variant};
 use bt_core::prelude::*;
+use bt_examples::cli::{self, BudgetArgs, JsonArg, OutArg, SeedArg, TaskArg};
 use bt_sim::picture::scene_svg;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+/// The assistant solving a task from a goal as a person would type it.
+#[derive(Debug, clap::Parser)]
+#[command(name = "solve")]
 struct Args {
-    task: String,
+    #[command(flatten)]
+    task: TaskArg,
+    /// The goal in words (default: the task's own sentence), translated offline or by the
+    /// model named by BETR_LLM_BASE_URL / BETR_LLM_MODEL.
+    #[arg(long)]
     goals: Option<String>,
-    settings: Settings,
-    out: Option<PathBuf>,
-    json: bool,
+    /// The assistant's variant: FULL, NO_BO, NO_GP, NO_LLM, NO_PLANNER or MANUAL_ONLY.
+    #[arg(long, default_value = "FULL")]
+    variant: Variant,
+    #[command(flatten)]
+    budget: BudgetArgs,
+    #[command(flatten)]
+    seed: SeedArg,
+    #[command(flatten)]
+    out: OutArg,
+    #[command(flatten)]
+    json: JsonArg,
 }
 
-fn args() -> anyhow::Result<Args> {
-    let mut a = Args {
-        task: "cubes_and_bowl".into(),
-        goals: None,
-        settings: Settings {
-            seconds: Some(60.0),
-            ..Settings::default()
-        },
-        out: None,
-        json: false,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(x) = it.next() {
-        let mut value = || it.next().with_context(|| format!("{x} needs a value"));
-        match x.as_str() {
-            "--task" => a.task = value()?,
-            "--goals" => a.goals = Some(value()?),
-            "--variant" => {
-                a.settings.variant = value()?.parse::<Variant>().map_err(anyhow::Error::msg)?
-            }
-            "--seconds" => a.settings.seconds = Some(value()?.parse()?),
-            "--evaluations" => a.settings.evaluations = Some(value()?.parse()?),
-            "--seed" => a.settings.seed = value()?.parse()?,
-            "--out" => a.out = Some(PathBuf::from(value()?)),
-            "--json" => a.json = true,
-            other => bail!("unknown argument {other:?}"),
-        }
-    }
-    if a.settings.evaluations.is_some() && !std::env::args().any(|x| x == "--seconds") {
-        a.settings.seconds = None; // an evaluation budget alone is deterministic
-    }
-    Ok(a)
+fn args() -> Args {
+    // 60 s unless an evaluation budget is given alone.
+    let (mut a, matches) = cli::parse::<Args>(&[("seconds", "60")]);
+    (a.budget.seconds, a.budget.evaluations) = a.budget.resolve(&matches);
+    a
 }
 
 fn run() -> anyhow::Result<()> {
-    let a = args()?;
-    let session = Session::start(&a.task, a.settings.clone())?;
+    let a = args();
+    let settings = Settings {
+        variant: a.variant,
+        seconds: a.budget.seconds,
+        evaluations: a.budget.evaluations,
+        seed: a.seed.seed,
+        ..Settings::default()
+    };
+    let session = Session::start(&a.task.task, settings.clone())?;
     let scene = session.domain().task_simulator().scene().clone();
     let library = NodeLibrary::study();
     let text = a.goals.clone().unwrap_or_else(|| scene.goal_text.clone());
     // 1. Goals: text for the variants that translate, the task's conditions otherwise.
-    if !a.settings.variant.translates() {
+    if !settings.variant.translates() {
         session.set_goals(&scene.goal_tree()?);
     } else {
         session.set_goals_text(&text);
     }
     // 2. Progress until the session reports the end.
-    let bar = if a.json {
+    let bar = if a.json.json {
         ProgressBar::hidden()
     } else {
         ProgressBar::new_spinner()
@@ -144,7 +139,7 @@ fn run() -> anyhow::Result<()> {
         .filter(|g| g.goal.starts_with("true: "))
         .collect();
     let reached = truth.iter().filter(|g| g.holds).count();
-    if let Some(dir) = &a.out {
+    if let Some(dir) = &a.out.out {
         std::fs::create_dir_all(dir)?;
         for (name, format) in [
             ("tree.xml", Format::Xml),
@@ -171,9 +166,9 @@ fn run() -> anyhow::Result<()> {
         std::fs::write(dir.join("session.jsonl"), session.log_jsonl())?;
     }
     let seconds = start.elapsed().as_secs_f64();
-    if a.json {
+    if a.json.json {
         let out = json!({
-            "task": scene.name, "variant": a.settings.variant.to_string(), "seed": a.settings.seed,
+            "task": scene.name, "variant": settings.variant.to_string(), "seed": settings.seed,
             "goals": goals, "score": score, "true_score": true_score, "normalised": normalised,
             "success": success, "goals_reached": reached, "size": tree.size(), "evaluations": evaluations,
             "seconds": seconds, "tree": export(&tree, &library, Format::StringForm),
@@ -182,7 +177,7 @@ fn run() -> anyhow::Result<()> {
     } else {
         println!(
             "{} ({}), {evaluations} evaluations in {seconds:.1} s",
-            scene.name, a.settings.variant
+            scene.name, settings.variant
         );
         println!("goals: {}", goals.join(" "));
         println!(
@@ -195,7 +190,7 @@ fn run() -> anyhow::Result<()> {
             normalised.map_or("-".into(), |n| format!("{n:.1}")),
             truth.len()
         );
-        if let Some(dir) = &a.out {
+        if let Some(dir) = &a.out.out {
             println!(
                 "wrote tree.xml, tree.json, tree.svg, tree.bt, scene_end.svg and session.jsonl to {}",
                 dir.display()

@@ -8,6 +8,7 @@ use argmin::solver::neldermead::NelderMead;
 use friedrich::gaussian_process::GaussianProcess;
 use friedrich::prior::ConstantPrior;
 use statrs::distribution::{Continuous, ContinuousCDF, Normal};
+use statrs::statistics::Statistics;
 
 /// Fitted hyperparameters, reused between refits.
 #[derive(Debug, Clone, PartialEq)]
@@ -57,9 +58,11 @@ impl Surrogate {
         (fit_iterations, ard): (usize, bool),
         start: Fit,
     ) -> Surrogate {
-        let n = ys.len().max(1) as f64;
-        let mean = ys.iter().sum::<f64>() / n;
-        let var = ys.iter().map(|y| (y - mean).powi(2)).sum::<f64>() / n;
+        let (mean, var) = if ys.is_empty() {
+            (0.0, 0.0)
+        } else {
+            (ys.mean(), ys.population_variance())
+        };
         let std = if var > 1e-12 { var.sqrt() } else { 1.0 };
         let zs: Vec<f64> = ys.iter().map(|y| (y - mean) / std).collect();
         let fitted = |h: Hyper| Matern52 {

@@ -9,11 +9,9 @@ use rand::{Rng, RngExt};
 /// A leaf's planned subtree, if it has one.
 pub type Planned = dyn Fn(&Leaf) -> Option<Node>;
 
-/// A standard normal sample (Box-Muller).
+/// A standard normal sample.
 fn normal(rng: &mut impl Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    rng.sample(rand_distr::StandardNormal)
 }
 
 fn pick<'a, T>(rng: &mut impl Rng, items: &'a [T]) -> Option<&'a T> {

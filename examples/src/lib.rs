@@ -1,6 +1,7 @@
 //! Helpers shared by the examples: reading and writing trees by file extension, and the
 //! delivery cart of the `custom_robot` example.
 
+pub mod cli;
 pub mod delivery;
 
 use anyhow::Context;
