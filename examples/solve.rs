@@ -158,7 +158,7 @@ fn run() -> anyhow::Result<()> {
             dir.join("scene_end.svg"),
             scene_svg(
                 &scene,
-                &episode.world().sim_state(),
+                episode.world().sim_state(),
                 &goals_now,
                 "end of the episode",
             ),

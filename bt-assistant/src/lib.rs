@@ -58,3 +58,15 @@ pub use session::{Session, SessionBuilder, Settings};
 #[cfg(feature = "study-tasks")]
 pub use study_task::StudyTask;
 pub use variant::Variant;
+
+// Compile-time checks (after rapier's `check_pipeline_send_sync`): a session can move to
+// the thread that owns an editor's connection, and a study task is shared with the worker.
+#[cfg(feature = "study-tasks")]
+const _: () = {
+    const fn send<T: Send>() {}
+    const fn send_sync<T: Send + Sync>() {}
+    send::<Session<StudyTask>>();
+    send_sync::<StudyTask>();
+    send_sync::<Settings>();
+    send_sync::<Event>();
+};

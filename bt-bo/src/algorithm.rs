@@ -197,7 +197,7 @@ where
         let seed = self
             .seed
             .clone()
-            .ok_or_else(|| CoreError::NotInitialised { method: "BO" })?;
+            .ok_or(CoreError::NotInitialised { method: "BO" })?;
         if self.vars.is_empty() && !self.ys.is_empty() {
             return Ok(StepReport {
                 finished: true,

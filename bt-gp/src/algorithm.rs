@@ -232,7 +232,7 @@ where
         let seed = self
             .seed
             .clone()
-            .ok_or_else(|| CoreError::NotInitialised { method: "GP" })?;
+            .ok_or(CoreError::NotInitialised { method: "GP" })?;
         let mut trees = vec![seed.clone()];
         let mut taken: BTreeSet<String> = [self.seed_key.clone()].into();
         while trees.len() < self.params.population {

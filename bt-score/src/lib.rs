@@ -42,3 +42,10 @@ pub use goal::{Footprint, Goal, Tolerances, yaw_error};
 pub use normalise::{Normaliser, study_best};
 pub use scorer::{StudyScore, StudyScorer, TERMS};
 pub use weights::Weights;
+
+// Compile-time check: a scorer is made on one thread and fed on the episode's.
+const _: () = {
+    const fn send_sync<T: Send + Sync>() {}
+    send_sync::<StudyScorer>();
+    send_sync::<Normaliser>();
+};

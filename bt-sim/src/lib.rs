@@ -40,3 +40,15 @@ pub use scene::{ObjectSpec, RobotParams, Scene, Shape};
 pub use skills::messages;
 pub use state::SimState;
 pub use worlds::{PhysicsWorld, PlanningWorld};
+
+// Compile-time checks: one simulator is shared by the threads of a batch, and an episode
+// (with its rapier world) moves to the thread that runs it.
+const _: () = {
+    const fn send<T: Send>() {}
+    const fn send_sync<T: Send + Sync>() {}
+    send_sync::<TaskSimulator>();
+    send_sync::<Scene>();
+    send::<PhysicsEpisode>();
+    send::<PhysicsWorld>();
+    send_sync::<PlanningWorld>();
+};

@@ -407,7 +407,7 @@ fn scene_pictures_show_the_moment() {
     let session = sim.start(&t).unwrap();
     let svg = scene_svg(
         sim.scene(),
-        &session.world().sim_state(),
+        session.world().sim_state(),
         &sim.true_goals(),
         "start & <goals>",
     );
