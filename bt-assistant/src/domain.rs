@@ -8,7 +8,7 @@ use bt_core::prelude::*;
 ///
 /// The session evaluates trees through [`Domain::simulator`] and [`Domain::scorer`], plans in
 /// [`Domain::planning_world`] (feature `planner`), and translates goals and resolves failed
-/// plans against [`Domain::scene`]. Only the simulator and the scorer are needed for GP and
+/// plans against [`Domain::scene_info`]. Only the simulator and the scorer are needed for GP and
 /// BO; the others have defaults (no resolver hints, no scene for translators, no
 /// parameter defaults, no normalisation).
 pub trait Domain: Send + Sync + 'static {
