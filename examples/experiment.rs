@@ -16,7 +16,7 @@
 
 use anyhow::{Context, bail};
 use bt_assistant::{Event, Session, Settings, Variant};
-use bt_examples::cli::{self, BudgetArgs, OutArg};
+use bt_examples::cli::{self, BudgetArgs, OutArg, OutDir, ThreadsArg};
 use statrs::statistics::Statistics;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -134,6 +134,8 @@ struct Args {
     seeds: u64,
     #[command(flatten)]
     budget: BudgetArgs,
+    #[command(flatten)]
+    threads: ThreadsArg,
     /// A second phase of the same budget with structure changes off.
     #[arg(long)]
     then_parameters: bool,
@@ -148,12 +150,13 @@ fn run() -> anyhow::Result<()> {
     let budget = Settings {
         seconds,
         evaluations,
+        threads: a.threads.threads,
         ..Settings::default()
     };
     let (tasks, variants, seeds, parameters_phase) =
         (a.tasks, a.variants, a.seeds, a.then_parameters);
     let out = a.out.out.unwrap_or_else(|| PathBuf::from("experiment"));
-    std::fs::create_dir_all(&out)?;
+    let out = OutDir::prepare(&out)?;
     let mut runs = Vec::new();
     let mut csv =
         String::from("task,variant,seed,normalised,true_score,success,size,evaluations,seconds\n");
@@ -178,7 +181,7 @@ fn run() -> anyhow::Result<()> {
                     r.evaluations,
                     r.seconds
                 );
-                std::fs::write(out.join("runs.csv"), &csv)?;
+                out.write("runs.csv", &csv)?;
                 runs.push(r);
             }
         }
@@ -224,7 +227,7 @@ fn run() -> anyhow::Result<()> {
         }
         md.push('\n');
     }
-    std::fs::write(out.join("table.md"), &md)?;
+    out.write("table.md", &md)?;
     println!("{md}");
     Ok(())
 }

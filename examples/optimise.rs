@@ -20,7 +20,7 @@
 use anyhow::{Context, bail};
 use bt_core::goals::GoalTranslator;
 use bt_core::prelude::*;
-use bt_examples::cli::{self, JsonArg, SeedArg, TaskArg};
+use bt_examples::cli::{self, JsonArg, SeedArg, TaskArg, ThreadsArg};
 use bt_gp::{Gp, GpParams, leaves_for};
 use bt_llm::OfflineGoalParser;
 use bt_planner::{Planner, PlannerParams, expansion};
@@ -46,6 +46,8 @@ struct Args {
     evaluations: u64,
     #[command(flatten)]
     seed: SeedArg,
+    #[command(flatten)]
+    threads: ThreadsArg,
     /// BO's expected number of coordinates a trust-region candidate moves.
     #[arg(long, default_value_t = 20.0)]
     perturbed: f64,
@@ -113,6 +115,7 @@ fn run() -> anyhow::Result<()> {
         "gp" | "gp-fixed" => {
             let params = GpParams::study()
                 .seed(seed)
+                .threads(a.threads.threads)
                 .fixed_structure(method == "gp-fixed")
                 .check()?;
             let lib2 = library.clone();

@@ -14,7 +14,7 @@
 use anyhow::{Context, bail};
 use bt_assistant::{Event, Session, Settings, Variant};
 use bt_core::prelude::*;
-use bt_examples::cli::{self, BudgetArgs, JsonArg, OutArg, SeedArg, TaskArg};
+use bt_examples::cli::{self, BudgetArgs, JsonArg, OutArg, SeedArg, TaskArg, ThreadsArg};
 use bt_sim::picture::scene_svg;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
@@ -38,6 +38,8 @@ struct Args {
     #[command(flatten)]
     seed: SeedArg,
     #[command(flatten)]
+    threads: ThreadsArg,
+    #[command(flatten)]
     out: OutArg,
     #[command(flatten)]
     json: JsonArg,
@@ -52,11 +54,13 @@ fn args() -> Args {
 
 fn run() -> anyhow::Result<()> {
     let a = args();
+    let out = a.out.prepare()?;
     let settings = Settings {
         variant: a.variant,
         seconds: a.budget.seconds,
         evaluations: a.budget.evaluations,
         seed: a.seed.seed,
+        threads: a.threads.threads,
         ..Settings::default()
     };
     let session = Session::start(&a.task.task, settings.clone())?;
@@ -94,7 +98,7 @@ fn run() -> anyhow::Result<()> {
                 goals: g, rejected, ..
             } => {
                 for r in rejected {
-                    bar.println(format!("could not parse {:?}: {}", r.line, r.reason));
+                    bar.suspend(|| eprintln!("could not parse {:?}: {}", r.line, r.reason));
                 }
                 goals = g;
             }
@@ -122,7 +126,12 @@ fn run() -> anyhow::Result<()> {
                 ));
                 best = Some((tree, score, true_score, normalised, success));
             }
-            Event::Error { method, message } => bar.println(format!("{method}: {message}")),
+            // Every error on stderr, one line each, whether or not a terminal shows the bar
+            // (indicatif's `println` is silent when the bar is hidden; issue 10, item 5).
+            Event::Error { method, message } => {
+                let line = format!("error: {method}: {}", message.replace('\n', " "));
+                bar.suspend(|| eprintln!("{line}"));
+            }
             Event::Finished { evaluations: e, .. } => {
                 evaluations = evaluations.max(e);
                 break;
@@ -139,23 +148,22 @@ fn run() -> anyhow::Result<()> {
         .filter(|g| g.goal.starts_with("true: "))
         .collect();
     let reached = truth.iter().filter(|g| g.holds).count();
-    if let Some(dir) = &a.out.out {
-        std::fs::create_dir_all(dir)?;
+    if let Some(dir) = &out {
         for (name, format) in [
             ("tree.xml", Format::Xml),
             ("tree.json", Format::Json),
             ("tree.svg", Format::Svg),
             ("tree.bt", Format::StringForm),
         ] {
-            std::fs::write(dir.join(name), export(&tree, &library, format))?;
+            dir.write(name, export(&tree, &library, format))?;
         }
         let mut episode = session.domain().task_simulator().start(&tree)?;
         while episode.end().is_none() {
             episode.tick()?;
         }
         let goals_now = session.domain().task_simulator().true_goals();
-        std::fs::write(
-            dir.join("scene_end.svg"),
+        dir.write(
+            "scene_end.svg",
             scene_svg(
                 &scene,
                 episode.world().sim_state(),
@@ -163,7 +171,7 @@ fn run() -> anyhow::Result<()> {
                 "end of the episode",
             ),
         )?;
-        std::fs::write(dir.join("session.jsonl"), session.log_jsonl())?;
+        dir.write("session.jsonl", session.log_jsonl())?;
     }
     let seconds = start.elapsed().as_secs_f64();
     if a.json.json {

@@ -374,7 +374,12 @@ impl<D: Domain> Worker<D> {
 
     /// One step of the run; false once it has finished.
     fn step(&self, r: &mut Run<'_>) -> bool {
+        let remaining = self
+            .settings
+            .evaluations
+            .map(|n| n.saturating_sub(r.evaluations));
         let step = catch_unwind(AssertUnwindSafe(|| {
+            r.optimiser.limit_evaluations(remaining);
             r.optimiser
                 .step()
                 .map(|rep| (rep, r.optimiser.best().cloned()))

@@ -7,6 +7,22 @@ use crate::status::Status;
 use crate::tick::TickReport;
 use crate::tree::BehaviorTree;
 
+/// One whole episode of `tree` in `sim`, every tick's observation streamed into `scorer`:
+/// what [`Simulator::episode`] does unless a simulator wraps it (bt-sim catches physics
+/// panics around it).
+pub fn run_episode<S: Simulator + ?Sized>(
+    sim: &S,
+    tree: &BehaviorTree,
+    scorer: &mut dyn Scorer,
+) -> Result<Score, CoreError> {
+    let mut episode = sim.start(tree)?;
+    while episode.end().is_none() {
+        episode.tick()?;
+        scorer.observe(&episode.observation());
+    }
+    Ok(scorer.finish())
+}
+
 /// A step-by-step run of one tree, for editors that show a running tree.
 pub trait Episode {
     /// Back to the start of the episode.
@@ -34,12 +50,7 @@ pub trait Simulator: Sync {
 
     /// Runs one whole episode, streaming every tick's observation into `scorer`.
     fn episode(&self, tree: &BehaviorTree, scorer: &mut dyn Scorer) -> Result<Score, CoreError> {
-        let mut episode = self.start(tree)?;
-        while episode.end().is_none() {
-            episode.tick()?;
-            scorer.observe(&episode.observation());
-        }
-        Ok(scorer.finish())
+        run_episode(self, tree, scorer)
     }
 
     /// Runs one episode per tree on `threads` threads (at least 1), each with a fresh scorer.

@@ -58,6 +58,12 @@ pub trait Suggester {
     fn step(&mut self) -> Result<StepReport, CoreError>;
     /// The best tree so far.
     fn best(&self) -> Option<&Candidate>;
+    /// Told before each step how many evaluations the budget has left (`None`: no
+    /// evaluation budget); a suggester that evaluates in batches trims its next batch to
+    /// it, so that a run never overshoots. The default ignores it.
+    fn limit_evaluations(&mut self, remaining: Option<u64>) {
+        let _ = remaining;
+    }
 }
 
 impl<S: Suggester + ?Sized> Suggester for Box<S> {
@@ -69,6 +75,9 @@ impl<S: Suggester + ?Sized> Suggester for Box<S> {
     }
     fn best(&self) -> Option<&Candidate> {
         (**self).best()
+    }
+    fn limit_evaluations(&mut self, remaining: Option<u64>) {
+        (**self).limit_evaluations(remaining)
     }
 }
 
@@ -255,6 +264,11 @@ impl<'o> Driver<'o> {
             if let Some(r) = self.check(iteration, evaluations, best_value, start) {
                 break r;
             }
+            let remaining = self
+                .budget
+                .evaluations
+                .map(|n| n.saturating_sub(evaluations));
+            suggester.limit_evaluations(remaining);
             let report = suggester.step()?;
             iteration += 1;
             evaluations += report.evaluations;

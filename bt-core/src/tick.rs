@@ -59,6 +59,11 @@ struct Flat {
     post: Vec<(Leaf, bool)>,
 }
 
+/// Re-ticks of the root within one tick when a node asks to be woken up (`Repeat`,
+/// `RetryUntilSuccessful` and `SequenceStar` after a child that finished at once). Bounds
+/// the work of one tick; every tree of the BT.CPP comparison stays below it.
+pub const MAX_WAKE_UPS: u32 = 64;
+
 /// Runs a tree tick by tick against a [`World`], keeping every node's state.
 #[derive(Debug, Clone)]
 pub struct Executor {
@@ -162,7 +167,7 @@ impl Executor {
         &self.report
     }
 
-    /// Ticks the tree once (BT.CPP `tickOnce`).
+    /// Ticks the tree once (BT.CPP `tickOnce`, with at most [`MAX_WAKE_UPS`] re-ticks).
     pub fn tick(&mut self, world: &mut dyn World) -> Result<&TickReport, CoreError> {
         let r = &mut self.report;
         r.tick += 1;
@@ -172,13 +177,20 @@ impl Executor {
         r.halted.clear();
         r.failures.clear();
         r.running_action = None;
+        let mut wake_ups = 0;
         loop {
             let s = self.tick_node(0, world)?;
             self.report.root = Some(s);
             // Like BT.CPP's wake-up signal, the flag survives a tick whose root completed and
-            // is consumed by the next Running root (measured with behaviortreepy).
-            if s == Status::Running && self.wake_up {
+            // is consumed by the next Running root (measured with behaviortreepy). Unlike
+            // BT.CPP's tickOnce, which re-ticks for as long as it is woken (forever, for
+            // `retry:-1( c? )` over a failing condition), at most MAX_WAKE_UPS re-ticks run in
+            // one tick; the flag then stays set and the next tick goes on (issue 10).
+            if s == Status::Running && self.wake_up && wake_ups < MAX_WAKE_UPS {
                 self.wake_up = false;
+                wake_ups += 1;
+            } else if s == Status::Running && self.wake_up {
+                break;
             } else {
                 if s.is_completed() {
                     // BT.CPP resets the root's own status after it completes.

@@ -42,6 +42,8 @@ pub struct Gp<'s, S: Simulator, F> {
     cache: BTreeMap<String, Score>,
     generation: u64,
     best: Option<Candidate>,
+    /// Evaluations the budget has left ([`Suggester::limit_evaluations`]).
+    remaining: Option<u64>,
 }
 
 impl<S: Simulator, F> std::fmt::Debug for Gp<'_, S, F> {
@@ -85,6 +87,7 @@ where
             cache: BTreeMap::new(),
             generation: 0,
             best: None,
+            remaining: None,
         }
     }
 
@@ -189,6 +192,11 @@ where
                 todo.push(i);
             }
         }
+        // The last generation of a budget evaluates only what is left of it; children left
+        // unevaluated are dropped (issue 10: `--evaluations 400` used to make 413).
+        if let Some(left) = self.remaining {
+            todo.truncate(usize::try_from(left).unwrap_or(usize::MAX));
+        }
         let batch: Vec<BehaviorTree> = todo.iter().map(|&i| trees[i].clone()).collect();
         let results = self
             .sim
@@ -207,15 +215,18 @@ where
             self.cache.insert(keys[i].clone(), score);
         }
         let evaluations = todo.len() as u64;
-        let hits = trees.len() as u64 - evaluations;
-        let members = trees
+        if let Some(left) = &mut self.remaining {
+            *left = left.saturating_sub(evaluations);
+        }
+        let members: Vec<Member> = trees
             .into_iter()
             .zip(keys)
-            .map(|(tree, key)| {
-                let score = self.cache.get(&key).cloned().unwrap_or_default();
-                Member { tree, key, score }
+            .filter_map(|(tree, key)| {
+                let score = self.cache.get(&key).cloned()?;
+                Some(Member { tree, key, score })
             })
             .collect();
+        let hits = members.len() as u64 - evaluations;
         Ok((members, evaluations, hits))
     }
 
@@ -403,6 +414,10 @@ where
 
     fn best(&self) -> Option<&Candidate> {
         self.best.as_ref()
+    }
+
+    fn limit_evaluations(&mut self, remaining: Option<u64>) {
+        self.remaining = remaining;
     }
 }
 

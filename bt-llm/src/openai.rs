@@ -134,6 +134,21 @@ impl OpenAiClient {
         Ok(OpenAiClient { config, agent })
     }
 
+    /// `text` with every secret the client sends (the API key, the organisation, extra
+    /// header values) replaced by `<redacted>`, so that a server that echoes the request
+    /// cannot put them into messages, logs or recordings. Secrets shorter than 4 characters
+    /// are left alone: replacing them would mangle ordinary text.
+    fn redact(&self, text: &str) -> String {
+        let secrets = self
+            .config
+            .api_key
+            .iter()
+            .chain(&self.config.organization)
+            .chain(self.config.headers.iter().map(|(_, v)| v))
+            .filter(|s| s.chars().count() >= 4);
+        secrets.fold(text.to_string(), |t, s| t.replace(s.as_str(), "<redacted>"))
+    }
+
     fn url(&self) -> String {
         format!("{}/chat/completions", self.config.base_url)
     }
@@ -166,7 +181,7 @@ impl OpenAiClient {
             e => (
                 LlmError::Transport {
                     url: url.clone(),
-                    message: e.to_string(),
+                    message: self.redact(&e.to_string()),
                 },
                 false,
             ),
@@ -174,6 +189,8 @@ impl OpenAiClient {
         let mut resp = req.send_json(&body).map_err(transport)?;
         let status = resp.status().as_u16();
         let text = resp.body_mut().read_to_string().map_err(transport)?;
+        // Whatever the status: an error body, an excerpt and an answer alike.
+        let text = self.redact(&text);
         if status != 200 {
             let detail = match status {
                 401 | 403 => "unauthorized: check OPENAI_API_KEY".to_string(),

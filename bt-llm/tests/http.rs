@@ -21,6 +21,9 @@ enum Reply {
     Status(u16, String),
     Raw(String),
     Slow(Duration, String),
+    /// Answers with this status, quoting the request's Authorization header in the body (a
+    /// chat answer for 200).
+    Echo(u16),
 }
 
 /// What the server saw of one request.
@@ -72,6 +75,16 @@ fn serve(replies: Vec<Reply>) -> (String, mpsc::Receiver<Seen>, thread::JoinHand
                     tiny_http::Response::from_string(body).with_status_code(code)
                 }
                 Reply::Raw(body) => tiny_http::Response::from_string(body).with_header(json),
+                Reply::Echo(200) => tiny_http::Response::from_string(chat_json(&format!(
+                    "you sent {}",
+                    authorization_echo(&req)
+                )))
+                .with_header(json),
+                Reply::Echo(code) => tiny_http::Response::from_string(format!(
+                    "{{\"error\": \"bad request with Authorization: {}\"}}",
+                    authorization_echo(&req)
+                ))
+                .with_status_code(code),
                 Reply::Slow(wait, content) => {
                     thread::sleep(wait);
                     tiny_http::Response::from_string(chat_json(&content)).with_header(json)
@@ -81,6 +94,13 @@ fn serve(replies: Vec<Reply>) -> (String, mpsc::Receiver<Seen>, thread::JoinHand
         }
     });
     (format!("http://127.0.0.1:{port}/v1"), rx, handle)
+}
+
+fn authorization_echo(req: &tiny_http::Request) -> String {
+    req.headers()
+        .iter()
+        .find(|h| h.field.equiv("Authorization"))
+        .map_or_else(String::new, |h| h.value.to_string())
 }
 
 fn client(url: &str) -> OpenAiClient {
@@ -275,4 +295,35 @@ fn configuration_errors_and_the_environment() {
     c.api_key = Some("sk-do-not-print".into());
     assert!(!format!("{c:?}").contains("sk-do-not-print"));
     assert_eq!(c.base_url, "http://127.0.0.1:9/v1");
+}
+
+/// Issue 10, item 3: a server that echoes the request (a 400 quoting the Authorization
+/// header, a 500 excerpt, an answer) never gets the key into an error, a reply or a
+/// recording.
+#[test]
+fn issue_10_an_echoing_server_never_shows_the_key() {
+    let (url, _seen, h) = serve(vec![
+        Reply::Echo(400),
+        Reply::Echo(500),
+        Reply::Echo(500),
+        Reply::Echo(500),
+        Reply::Echo(200),
+    ]);
+    let mut c = client(&url);
+    let e = c.complete(&request()).unwrap_err();
+    assert!(matches!(e, LlmError::Status { status: 400, .. }), "{e:?}");
+    let text = format!("{e} {e:?}");
+    assert!(!text.contains("sk-secret"), "{text}");
+    assert!(text.contains("<redacted>"), "{text}");
+    // Three 500s exhaust the retries; the last one's excerpt is redacted too.
+    let e = c.complete(&request()).unwrap_err();
+    assert!(!format!("{e} {e:?}").contains("sk-secret"), "{e}");
+    let file = std::env::temp_dir().join(format!("betr_echo_{}.jsonl", std::process::id()));
+    let mut recorder = Recorder::new(c, &file);
+    let reply = recorder.complete(&request()).unwrap();
+    assert!(!reply.text.contains("sk-secret"), "{}", reply.text);
+    let recorded = std::fs::read_to_string(&file).unwrap();
+    assert!(!recorded.contains("sk-secret"), "{recorded}");
+    let _ = std::fs::remove_file(&file);
+    h.join().unwrap();
 }

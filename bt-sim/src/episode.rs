@@ -120,6 +120,29 @@ impl Simulator for TaskSimulator {
         ))
     }
 
+    /// One episode; a panic inside the physics engine (parry3d on extreme geometry, say)
+    /// is caught and becomes this episode's error instead of ending the batch or the
+    /// caller's thread.
+    fn episode(&self, tree: &BehaviorTree, scorer: &mut dyn Scorer) -> Result<Score, CoreError> {
+        let run =
+            std::panic::AssertUnwindSafe(|| bt_core::simulator::run_episode(self, tree, scorer));
+        std::panic::catch_unwind(run).unwrap_or_else(|payload| {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "no message".into());
+            Err(CoreError::Method {
+                method: "physics",
+                message: format!(
+                    "the episode panicked in scene {:?}: {}",
+                    self.scene.name,
+                    what.chars().take(200).collect::<String>()
+                ),
+            })
+        })
+    }
+
     /// Episodes of many trees on a rayon pool of `threads` threads; the results are in
     /// input order and bit-identical to a sequential run (each episode owns its world).
     fn run_batch<S, F>(

@@ -95,21 +95,17 @@ fn frame(
     for i in order {
         let spec = &scene.objects[i];
         let o = &state.world.objects[i];
+        // Scenes are checked (`Scene::check`); escaped all the same, as every text here is.
+        let colour = xml_escape(&spec.colour);
         let style = if spec.container {
             format!(
                 "fill=\"{}\" fill-opacity=\"0.25\" stroke=\"{}\" stroke-width=\"3\"",
-                spec.colour, spec.colour
+                colour, colour
             )
         } else if spec.obstacle {
-            format!(
-                "fill=\"{}\" stroke=\"#333\" stroke-width=\"1.5\"",
-                spec.colour
-            )
+            format!("fill=\"{}\" stroke=\"#333\" stroke-width=\"1.5\"", colour)
         } else {
-            format!(
-                "fill=\"{}\" stroke=\"#222\" stroke-width=\"1\"",
-                spec.colour
-            )
+            format!("fill=\"{}\" stroke=\"#222\" stroke-width=\"1\"", colour)
         };
         out.push_str(&shape_svg(
             view,

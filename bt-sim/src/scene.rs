@@ -147,6 +147,26 @@ fn default_front() -> [f64; 2] {
     [1.0, 0.0]
 }
 
+/// An SVG colour of the two kinds scene files use: `#` with 3, 4, 6 or 8 hex digits, or a
+/// named colour (ASCII letters, at most 30). Anything else could break out of an attribute.
+pub(crate) fn is_colour(c: &str) -> bool {
+    match c.strip_prefix('#') {
+        Some(hex) => {
+            matches!(hex.len(), 3 | 4 | 6 | 8) && hex.chars().all(|x| x.is_ascii_hexdigit())
+        }
+        None => (1..=30).contains(&c.len()) && c.chars().all(|x| x.is_ascii_alphabetic()),
+    }
+}
+
+/// A number for a message: at most about 12 characters (1e308 is not 309 digits).
+fn short_number(x: f64) -> String {
+    if x.is_finite() && x.abs() < 1e6 {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 fn default_colour() -> String {
     "#999999".into()
 }
@@ -435,6 +455,112 @@ impl Scene {
         }
     }
 
+    /// Every number of the scene within a physically sensible range (issue 10: a bin of
+    /// 3.4e38 m panicked inside parry3d, 1e9 substeps hung, a position of 1e300 scored
+    /// minus infinity). The error names the field, its value and the range.
+    fn check_ranges(&self) -> Result<(), SimError> {
+        let range = |what: &str, x: f64, lo: f64, hi: f64| -> Result<(), SimError> {
+            if x.is_finite() && (lo..=hi).contains(&x) {
+                return Ok(());
+            }
+            Err(self.bad(format!(
+                "{what} = {} is outside [{lo}, {hi}]",
+                short_number(x)
+            )))
+        };
+        let positive = |what: &str, x: f64, hi: f64| -> Result<(), SimError> {
+            if x.is_finite() && x > 0.0 && x <= hi {
+                return Ok(());
+            }
+            Err(self.bad(format!("{what} = {} is outside (0, {hi}]", short_number(x))))
+        };
+        let count = |what: &str, n: u64, hi: u64| -> Result<(), SimError> {
+            if (1..=hi).contains(&n) {
+                return Ok(());
+            }
+            Err(self.bad(format!("{what} = {n} is outside [1, {hi}]")))
+        };
+        const WORLD: f64 = 50.0; // metres from the origin, any axis
+        const TURNS: f64 = 100.0; // radians
+        count("tick_limit", self.tick_limit, 100_000)?;
+        for (k, x) in self.base_start[..2].iter().enumerate() {
+            range(&format!("base_start[{k}]"), *x, -WORLD, WORLD)?;
+        }
+        range("base_start[2] (yaw)", self.base_start[2], -TURNS, TURNS)?;
+        for (k, x) in self.right.iter().chain(&self.front).enumerate() {
+            range(&format!("right/front[{k}]"), *x, -1.0, 1.0)?;
+        }
+        let r = &self.robot;
+        for (k, x) in r.footprint.iter().enumerate() {
+            positive(&format!("robot.footprint[{k}]"), *x, 5.0)?;
+        }
+        positive("robot.base_speed", r.base_speed, 10.0)?;
+        positive("robot.turn_speed", r.turn_speed, 20.0)?;
+        positive("robot.tcp_speed", r.tcp_speed, 10.0)?;
+        positive("robot.reach", r.reach, 5.0)?;
+        range("robot.min_reach", r.min_reach, 0.0, r.reach)?;
+        range("robot.shoulder_height", r.shoulder_height, 0.0, 5.0)?;
+        for (k, x) in r.tuck.iter().enumerate() {
+            range(&format!("robot.tuck[{k}]"), *x, -5.0, 5.0)?;
+        }
+        range("robot.approach_height", r.approach_height, 0.0, 2.0)?;
+        range("robot.release_gap", r.release_gap, 0.0, 0.5)?;
+        let b = &r.budgets;
+        for (what, n) in [
+            ("robot.budgets.grasp", b.grasp),
+            ("robot.budgets.place", b.place),
+            ("robot.budgets.place_in", b.place_in),
+            ("robot.budgets.move_to", b.move_to),
+        ] {
+            count(what, u64::from(n), 10_000)?;
+        }
+        positive("timing.tick", self.timing.tick, 10.0)?;
+        count("timing.substeps", u64::from(self.timing.substeps), 1000)?;
+        range(
+            "timing.time_until_sleep",
+            self.timing.time_until_sleep,
+            0.0,
+            100.0,
+        )?;
+        for (what, t) in [
+            ("conditions", &self.conditions),
+            ("score.tolerances", &self.score.tolerances),
+        ] {
+            for (field, x) in [
+                ("pos", t.pos),
+                ("angle", t.angle),
+                ("robot_pos", t.robot_pos),
+                ("robot_angle", t.robot_angle),
+                ("near", t.near),
+            ] {
+                positive(&format!("{what}.{field}"), x, 10.0)?;
+            }
+        }
+        // The weights: any finite number of a sensible size (the study's are at most 1000).
+        if let Ok(serde_json::Value::Object(weights)) = serde_json::to_value(self.score.weights) {
+            for (field, v) in weights {
+                if let Some(x) = v.as_f64() {
+                    range(&format!("score.weights.{field}"), x, -1e6, 1e6)?;
+                }
+            }
+        }
+        for o in &self.objects {
+            for (k, x) in o.position.iter().enumerate() {
+                range(
+                    &format!("object {:?} position[{k}]", o.name),
+                    *x,
+                    -WORLD,
+                    WORLD,
+                )?;
+            }
+            range(&format!("object {:?} yaw", o.name), o.yaw, -TURNS, TURNS)?;
+            for s in o.shape.sizes() {
+                positive(&format!("object {:?} size", o.name), s, 20.0)?;
+            }
+        }
+        Ok(())
+    }
+
     /// Checks sizes, names, numbers, overlaps at start and the goals.
     pub fn check(&self) -> Result<(), SimError> {
         if self.version != SCENE_VERSION {
@@ -446,6 +572,7 @@ impl Scene {
         if self.tick_limit == 0 {
             return Err(self.bad("tick_limit must be at least 1".into()));
         }
+        self.check_ranges()?;
         let finite = |what: &str, xs: &[f64]| -> Result<(), SimError> {
             match xs.iter().find(|x| !x.is_finite()) {
                 Some(x) => Err(self.bad(format!("{what}: {x} is not a finite number"))),
@@ -459,6 +586,13 @@ impl Scene {
             }
             if self.objects[..i].iter().any(|p| p.name == o.name) {
                 return Err(self.bad(format!("object {:?} is defined twice", o.name)));
+            }
+            if !is_colour(&o.colour) {
+                return Err(self.bad(format!(
+                    "object {:?} colour {:?} is not a colour: use #rgb, #rrggbb (with or without alpha) or a name of letters",
+                    o.name,
+                    o.colour.chars().take(80).collect::<String>()
+                )));
             }
             finite(&format!("object {:?} position", o.name), &o.position)?;
             finite(&format!("object {:?} yaw", o.name), &[o.yaw])?;

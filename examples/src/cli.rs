@@ -1,9 +1,10 @@
 //! The flags the examples share, defined once (clap derive), and one parser that sets each
 //! example's own defaults so that `--help` shows them.
 
+use anyhow::{Context, bail};
 use clap::parser::ValueSource;
 use clap::{ArgMatches, Parser};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// `--task`.
 #[derive(Debug, Clone, clap::Args)]
@@ -45,12 +46,80 @@ impl BudgetArgs {
     }
 }
 
+/// `--threads`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ThreadsArg {
+    /// Threads that run episodes (results do not depend on it); without the flag,
+    /// RAYON_NUM_THREADS.
+    #[arg(
+        long,
+        env = "RAYON_NUM_THREADS",
+        default_value_t = 2,
+        value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024)
+    )]
+    pub threads: usize,
+}
+
 /// `--out`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct OutArg {
     /// Directory the results are written to.
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+impl OutArg {
+    /// Checks the directory before the run (issue 10): created if missing, refused when it
+    /// is a file or a symbolic link or cannot be written to, each error naming the path.
+    pub fn prepare(&self) -> anyhow::Result<Option<OutDir>> {
+        self.out.as_deref().map(OutDir::prepare).transpose()
+    }
+}
+
+/// An output directory that was checked to be a writable directory.
+#[derive(Debug, Clone)]
+pub struct OutDir(PathBuf);
+
+impl OutDir {
+    /// Creates `dir` if needed and checks that files can be written into it.
+    pub fn prepare(dir: &Path) -> anyhow::Result<Self> {
+        if let Ok(meta) = std::fs::symlink_metadata(dir) {
+            if meta.file_type().is_symlink() {
+                bail!(
+                    "--out {}: is a symbolic link; give the directory itself",
+                    dir.display()
+                );
+            }
+            if !meta.is_dir() {
+                bail!("--out {}: exists and is not a directory", dir.display());
+            }
+        }
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("--out {}: cannot create the directory", dir.display()))?;
+        let probe = dir.join(".betr-write-check");
+        std::fs::write(&probe, b"")
+            .with_context(|| format!("--out {}: cannot write into the directory", dir.display()))?;
+        let _ = std::fs::remove_file(&probe);
+        Ok(OutDir(dir.to_path_buf()))
+    }
+
+    /// The directory.
+    pub fn path(&self) -> &Path {
+        &self.0
+    }
+
+    /// Writes `name` in the directory, refusing to write through a symbolic link; the error
+    /// names the file.
+    pub fn write(&self, name: &str, contents: impl AsRef<[u8]>) -> anyhow::Result<()> {
+        let path = self.0.join(name);
+        if std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_symlink()) {
+            bail!(
+                "{}: is a symbolic link; not writing through it",
+                path.display()
+            );
+        }
+        std::fs::write(&path, contents).with_context(|| format!("cannot write {}", path.display()))
+    }
 }
 
 /// `--json`.
@@ -72,5 +141,46 @@ pub fn parse<T: Parser>(defaults: &[(&'static str, &'static str)]) -> (T, ArgMat
     match T::from_arg_matches(&matches) {
         Ok(args) => (args, matches),
         Err(e) => e.exit(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, reason = "tests fail by panicking")]
+    use super::OutDir;
+
+    /// Issue 10, item 6: `--out` problems show before the run, with the path.
+    #[test]
+    fn issue_10_out_is_checked_before_the_run_and_names_the_path() {
+        let root = std::env::temp_dir().join(format!("betr-out-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        std::fs::create_dir_all(&root).unwrap();
+        let file = root.join("a_file");
+        std::fs::write(&file, "x").unwrap();
+        let e = OutDir::prepare(&file).unwrap_err().to_string();
+        assert!(e.contains("a_file") && e.contains("not a directory"), "{e}");
+        let real = root.join("real");
+        let out = OutDir::prepare(&real).unwrap();
+        out.write("tree.bt", "s( )").unwrap();
+        assert_eq!(
+            std::fs::read_to_string(real.join("tree.bt")).unwrap(),
+            "s( )"
+        );
+        #[cfg(unix)]
+        {
+            let link = root.join("link");
+            std::os::unix::fs::symlink(&real, &link).unwrap();
+            let e = OutDir::prepare(&link).unwrap_err().to_string();
+            assert!(e.contains("symbolic link"), "{e}");
+            std::os::unix::fs::symlink(&file, real.join("tree.xml")).unwrap();
+            let e = out.write("tree.xml", "<root/>").unwrap_err().to_string();
+            assert!(e.contains("tree.xml") && e.contains("symbolic link"), "{e}");
+            assert_eq!(
+                std::fs::read_to_string(&file).unwrap(),
+                "x",
+                "the target is untouched"
+            );
+        }
+        let _ = std::fs::remove_dir_all(&root);
     }
 }

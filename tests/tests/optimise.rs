@@ -293,3 +293,49 @@ fn bo_keeps_coarse_grids_and_rounds_the_rest() {
         r#"s( f( "red cube" in "bowl"? move to "bowl" (-0.75, 0.0) -1.57! ) )"#
     );
 }
+
+/// Issue 10, item 8: an evaluation budget is met exactly, not overshot by the last
+/// generation (400 used to make 413), through the driver and inside a session.
+#[test]
+fn issue_10_gp_stops_at_its_evaluation_budget() {
+    let sim = TaskSimulator::load("trashpicking").unwrap();
+    let seed = reference(&sim, "trashpicking");
+    let lib = NodeLibrary::study();
+    for budget in [1, 5, 37, 60] {
+        let params = GpParams::study()
+            .seed(3)
+            .population(12)
+            .mutation_parents(5)
+            .check()
+            .unwrap();
+        let mut gp = Gp::new(
+            params,
+            lib.clone(),
+            &sim,
+            || sim.scorer(None),
+            leaves_for(&lib, &seed),
+        );
+        let run = Driver::new(Budget::default().evaluations(budget))
+            .run(&mut gp, &seed)
+            .unwrap();
+        assert_eq!(run.evaluations, budget, "budget {budget}");
+        assert_eq!(run.reason, StopReason::Evaluations);
+        assert!(run.best.is_some());
+    }
+    let settings = bt_assistant::Settings {
+        evaluations: Some(45),
+        seconds: None,
+        ..bt_assistant::Settings::default()
+    };
+    let session = bt_assistant::Session::start("trashpicking", settings).unwrap();
+    session.set_goals_text(&sim.scene().goal_text.clone());
+    let finished = loop {
+        match session.next_event(std::time::Duration::from_secs(120)) {
+            Some(bt_assistant::Event::Finished { evaluations, .. }) => break evaluations,
+            Some(_) => {}
+            None => panic!("no Finished event"),
+        }
+    };
+    assert_eq!(finished, 45);
+    session.close();
+}

@@ -339,7 +339,7 @@ fn bad_scenes_are_refused_with_the_reason() {
                     height: 0.1,
                 }
             }),
-            "size -0.2",
+            "size = -0.2",
         ),
         (
             edit(&|s| s.objects[3].position[2] = 0.05),
@@ -361,12 +361,28 @@ fn bad_scenes_are_refused_with_the_reason() {
             good.replacen("\"tick_limit\"", "\"tick_limits\"", 1),
             "unknown field",
         ),
+        // Issue 10, item 4: a colour that would break out of an SVG attribute.
+        (
+            edit(&|s| s.objects[3].colour = r#""/><script>alert(1)</script><x a=""#.into()),
+            "is not a colour",
+        ),
+        (
+            edit(&|s| s.objects[3].colour = "#12345".into()),
+            "is not a colour",
+        ),
     ];
     for (text, needle) in cases {
         let e = Scene::from_json_str(&text, "test").unwrap_err().to_string();
         assert!(e.contains(needle), "{e} should mention {needle}");
     }
     assert!(Scene::load("no_such_task").is_err_and(|e| e.to_string().contains("unknown task")));
+    for colour in ["#abc", "#a1b2c3", "#a1b2c3d4", "tomato"] {
+        let text = edit(&|s| s.objects[3].colour = colour.into());
+        assert!(
+            Scene::from_json_str(&text, "test").is_ok(),
+            "{colour} is a colour"
+        );
+    }
     // Scenes load from TOML as well.
     let dir = std::env::temp_dir().join(format!("betr-scene-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -418,4 +434,66 @@ fn scene_pictures_show_the_moment() {
         "three goal outlines"
     );
     assert!(svg.contains(">plate</text>") && svg.contains(">chair</text>"));
+}
+
+/// Issue 10, item 2: extreme numbers are refused when a scene loads, naming the field and
+/// the range; a scene built in code that makes the physics engine panic gives that
+/// episode an error instead of ending the batch or the caller's thread.
+#[test]
+fn issue_10_extreme_scenes_are_refused_and_physics_panics_are_caught() {
+    let base = Scene::task("trashpicking").unwrap();
+    let bin = base
+        .objects
+        .iter()
+        .position(|o| o.name == "yellow bin")
+        .unwrap();
+    let edit = |f: &dyn Fn(&mut Scene)| {
+        let mut s = base.clone();
+        f(&mut s);
+        s.to_json()
+    };
+    let huge_bin = |s: &mut Scene| {
+        s.objects[bin].shape = bt_sim::Shape::OpenBox {
+            size: [0.3, 3.4e38],
+            height: 0.2,
+        }
+    };
+    let cases: [(String, &str); 6] = [
+        (
+            edit(&huge_bin),
+            "\"yellow bin\" size = 3.4e38 is outside (0, 20]",
+        ),
+        (
+            edit(&|s| s.timing.substeps = 0),
+            "timing.substeps = 0 is outside [1, 1000]",
+        ),
+        (
+            edit(&|s| s.timing.substeps = 1_000_000_000),
+            "timing.substeps = 1000000000",
+        ),
+        (
+            edit(&|s| s.objects[0].position[0] = 1e300),
+            "position[0] = 1e300 is outside [-50, 50]",
+        ),
+        (
+            edit(&|s| s.robot.base_speed = 0.0),
+            "robot.base_speed = 0 is outside (0, 10]",
+        ),
+        (edit(&|s| s.timing.tick = -0.2), "timing.tick = -0.2"),
+    ];
+    for (text, needle) in cases {
+        let e = Scene::from_json_str(&text, "test").unwrap_err().to_string();
+        assert!(e.contains(needle), "{e} should mention {needle}");
+        assert!(e.len() < 300, "short message: {e}");
+    }
+    // Built in code, past the checks: the episode reports the panic as its error.
+    let mut scene = base.clone();
+    huge_bin(&mut scene);
+    let sim = TaskSimulator::new(scene);
+    let t = tree(&sim, &solution("trashpicking"));
+    let results = sim.run_batch(&[t.clone(), t], || sim.scorer(None), 2);
+    for r in results {
+        let e = r.expect_err("parry3d panics on this bin");
+        assert!(e.to_string().contains("the episode panicked"), "{e}");
+    }
 }

@@ -323,3 +323,63 @@ fn statuses_of_the_tick() {
     );
     assert_eq!(r.running_action, Some(2));
 }
+
+/// Issue 10, item 1: decorators that cycle within a tick for ever (`retry:-1` over a failing
+/// condition, `repeat:-1` over a succeeding one, two billion cycles) used to hang inside
+/// one tick. Now a tick re-ticks at most `MAX_WAKE_UPS` times, yields Running and the next
+/// tick goes on where it stopped.
+#[test]
+fn issue_10_endless_decorator_cycles_yield_to_the_next_tick() {
+    use bt_core::tick::MAX_WAKE_UPS;
+    let lib = library();
+    let per_tick = MAX_WAKE_UPS as usize + 1;
+    for (tree, script) in [
+        ("retry:-1( c? )", "F"),
+        ("repeat:-1( c? )", "S"),
+        ("repeat:2000000000( c? )", "S"),
+        ("s( repeat:-1( c? ) a! )", "S"),
+    ] {
+        let t = import(tree, &lib, Format::StringForm, &Origin::Code)
+            .unwrap()
+            .tree;
+        let world = ScriptedWorld::new().script(
+            NodeId(1 + tree.starts_with("s(") as u32),
+            &[status(script.chars().next().unwrap())],
+        );
+        let mut world = world;
+        let mut exec = Executor::new(&t, &lib).unwrap();
+        for tick in 1..=3 {
+            let before = world.calls.len();
+            let root = exec.tick(&mut world).unwrap().root;
+            assert_eq!(root, Some(Status::Running), "{tree} tick {tick}");
+            assert_eq!(world.calls.len() - before, per_tick, "{tree} tick {tick}");
+        }
+    }
+    // A repeat that ends within the bound still completes in its tick, as in BT.CPP.
+    check("repeat:3( c? )", &[], &["S: c1 c1 c1"]);
+    // One that needs more cycles than the bound completes a tick later.
+    let t = import("repeat:100( c? )", &lib, Format::StringForm, &Origin::Code)
+        .unwrap()
+        .tree;
+    let mut world = ScriptedWorld::new();
+    let mut exec = Executor::new(&t, &lib).unwrap();
+    assert_eq!(exec.tick(&mut world).unwrap().root, Some(Status::Running));
+    assert_eq!(exec.tick(&mut world).unwrap().root, Some(Status::Success));
+    assert_eq!(world.calls.len(), 100);
+}
+
+/// The same in physics: an episode of an endless retry ends at the tick limit.
+#[test]
+fn issue_10_an_endless_retry_times_out_in_physics() {
+    let sim = bt_sim::TaskSimulator::load("cubes_and_bowl").unwrap();
+    for text in [
+        r#"retry:-1( grasped "red cube"? )"#,
+        r#"repeat:-1( ~grasped "red cube"? )"#,
+    ] {
+        let t = import(text, sim.library(), Format::StringForm, &Origin::Code)
+            .unwrap()
+            .tree;
+        let score = sim.episode(&t, &mut sim.scorer(None)).unwrap();
+        assert_eq!(score.end, Some(EpisodeEnd::Timeout), "{text}");
+    }
+}

@@ -13,12 +13,9 @@ const BOX_H: f64 = 28.0;
 const GAP_X: f64 = 14.0;
 const GAP_Y: f64 = 60.0;
 
-/// Escapes text for XML content and attributes.
+/// Escapes text for XML content and attributes (quick_xml's escape: `& < > " '`).
 pub fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    quick_xml::escape::escape(s).into_owned()
 }
 
 struct Placed {
