@@ -3,6 +3,7 @@
 
 use crate::error::CoreError;
 use crate::library::{NodeLibrary, ParamType};
+use crate::text::{clip, short_number};
 use crate::tree::structure::{invalid, structure_errors, walk};
 use crate::tree::{BehaviorTree, Node, NodeId, NodeKind};
 use crate::value::ParamValue;
@@ -99,8 +100,9 @@ fn leaf_errors(path: &[usize], n: &Node, library: &NodeLibrary, out: &mut Vec<Co
                 path,
                 n,
                 format!(
-                    "parameter {:?} = {v} should be a {}",
+                    "parameter {:?} = {} should be a {}",
                     spec.name,
+                    clip(&v.to_string()),
                     spec.ty.name()
                 ),
             ));
@@ -110,7 +112,7 @@ fn leaf_errors(path: &[usize], n: &Node, library: &NodeLibrary, out: &mut Vec<Co
             out.push(invalid(
                 path,
                 n,
-                format!("parameter {:?} = {v}: {m}", spec.name),
+                format!("parameter {:?} = {}: {m}", spec.name, clip(&v.to_string())),
             ));
         }
     }
@@ -152,14 +154,14 @@ fn leaf_errors(path: &[usize], n: &Node, library: &NodeLibrary, out: &mut Vec<Co
 pub fn value_problem(ty: &ParamType, v: &ParamValue) -> Option<String> {
     let nums = v.numbers();
     if let Some(x) = nums.iter().find(|x| !x.is_finite()) {
-        return Some(format!("{x} is not a finite number"));
+        return Some(format!("{} is not a finite number", short_number(*x)));
     }
     let (lower, upper) = ty.bounds()?;
     // A small slack so that values snapped to the step grid (0.1 + 0.2...) are not refused.
     const SLACK: f64 = 1e-9;
     for ((x, l), u) in nums.iter().zip(&lower).zip(&upper) {
         if *x < l - SLACK || *x > u + SLACK {
-            return Some(format!("{x} lies outside [{l}, {u}]"));
+            return Some(format!("{} lies outside [{l}, {u}]", short_number(*x)));
         }
     }
     None

@@ -158,15 +158,6 @@ pub(crate) fn is_colour(c: &str) -> bool {
     }
 }
 
-/// A number for a message: at most about 12 characters (1e308 is not 309 digits).
-fn short_number(x: f64) -> String {
-    if x.is_finite() && x.abs() < 1e6 {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
-}
-
 fn default_colour() -> String {
     "#999999".into()
 }
@@ -465,14 +456,17 @@ impl Scene {
             }
             Err(self.bad(format!(
                 "{what} = {} is outside [{lo}, {hi}]",
-                short_number(x)
+                bt_core::text::short_number(x)
             )))
         };
         let positive = |what: &str, x: f64, hi: f64| -> Result<(), SimError> {
             if x.is_finite() && x > 0.0 && x <= hi {
                 return Ok(());
             }
-            Err(self.bad(format!("{what} = {} is outside (0, {hi}]", short_number(x))))
+            Err(self.bad(format!(
+                "{what} = {} is outside (0, {hi}]",
+                bt_core::text::short_number(x)
+            )))
         };
         let count = |what: &str, n: u64, hi: u64| -> Result<(), SimError> {
             if (1..=hi).contains(&n) {

@@ -355,3 +355,92 @@ fn pictures_are_deterministic_and_escape_names() {
         "{dot}"
     );
 }
+
+/// Issue 10, item 7: the parsers refuse or warn alike and say where; messages quote at
+/// most about 80 characters of a value.
+#[test]
+fn issue_10_parsers_refuse_trailing_text_duplicates_and_includes() {
+    let lib = NodeLibrary::study();
+    let text = r#"s( f( grasped "red cube"? grasp "red cube"! ) )"#;
+    let tree = import(text, &lib, Format::StringForm, &Origin::Code)
+        .unwrap()
+        .tree;
+    let json = export(&tree, &lib, Format::Json);
+    let xml = export(&tree, &lib, Format::Xml);
+    let refused: Vec<(String, Format, &str)> = vec![
+        (
+            format!("{json} garbage"),
+            Format::Json,
+            "unexpected text after the JSON value",
+        ),
+        (
+            json.replacen(
+                r#""target_object""#,
+                r#""target_object": {"object": "blue cube"}, "target_object""#,
+                1,
+            ),
+            Format::Json,
+            "\"target_object\" is given twice",
+        ),
+        (
+            xml.replacen(
+                "</root>",
+                "<BehaviorTree ID=\"MainTree\"><AlwaysSuccess/></BehaviorTree></root>",
+                1,
+            ),
+            Format::Xml,
+            "a second <BehaviorTree> with ID \"MainTree\"",
+        ),
+        (
+            xml.replacen(
+                "<BehaviorTree",
+                "<include path=\"other.xml\"/><BehaviorTree",
+                1,
+            ),
+            Format::Xml,
+            "<include> is not supported",
+        ),
+        (
+            xml.replacen(
+                "target_object=\"red cube\"",
+                &format!(
+                    "target_object=\"red cube\" bogus=\"{}\"",
+                    "x".repeat(10_000_000)
+                ),
+                1,
+            ),
+            Format::Xml,
+            "(10000000 characters)",
+        ),
+    ];
+    for (input, format, needle) in refused {
+        let e = import(&input, &lib, format, &Origin::Text("input".into()))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(needle), "{e} should mention {needle}");
+        assert!(e.len() < 400, "a short message, got {} bytes", e.len());
+    }
+    // A byte-order mark is accepted by every reader.
+    for (input, format) in [
+        (&json, Format::Json),
+        (&xml, Format::Xml),
+        (&export(&tree, &lib, Format::StringForm), Format::StringForm),
+    ] {
+        let with_bom = format!("\u{feff}{input}");
+        assert_eq!(
+            import(&with_bom, &lib, format, &Origin::Code).unwrap().tree,
+            tree.renumbered(),
+            "{format:?}"
+        );
+    }
+    // 1e308 is named as 1e308, not with 309 digits.
+    let ty = ParamType::Float {
+        lower: 0.0,
+        upper: 1.0,
+        step: 0.0,
+        sigma: 0.1,
+        default: 0.0,
+    };
+    let m = bt_core::validate::value_problem(&ty, &ParamValue::Float(1e308)).unwrap();
+    assert_eq!(m, "1e308 lies outside [0, 1]");
+}

@@ -11,7 +11,7 @@
 use crate::error::{CoreError, Origin};
 use crate::library::template::{Piece, pieces, render};
 use crate::library::{NodeLibrary, ParamType};
-use crate::text::line_col;
+use crate::text::{clip, line_col};
 use crate::tree::LeafKind;
 use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeKind, Tree};
 use crate::value::ParamValue;
@@ -162,7 +162,7 @@ impl<'a> Parser<'a> {
         let word = rest.split(char::is_whitespace).next().unwrap_or("");
         if word.ends_with('(') && !word.starts_with('"') {
             let kind = parse_opener(word)
-                .ok_or_else(|| self.err(start, format!("unknown node {word:?}")))?;
+                .ok_or_else(|| self.err(start, format!("unknown node {:?}", clip(word))))?;
             self.pos += word.len();
             let mut children = Vec::new();
             loop {
@@ -172,7 +172,9 @@ impl<'a> Parser<'a> {
                     break;
                 }
                 if self.pos >= self.text.len() {
-                    return Err(self.err(start, format!("{word:?} is never closed with ')'")));
+                    return Err(
+                        self.err(start, format!("{:?} is never closed with ')'", clip(word)))
+                    );
                 }
                 children.push(self.node(depth + 1)?);
             }
@@ -245,10 +247,6 @@ impl<'a> Parser<'a> {
         }
         Ok(Node::leaf(leaf))
     }
-}
-
-fn clip(s: &str) -> String {
-    s.chars().take(60).collect()
 }
 
 /// Matches leaf text (without `?`/`!`) against the library's templates of `kind`.
@@ -368,6 +366,8 @@ pub fn from_str(
     library: &NodeLibrary,
     origin: &Origin,
 ) -> Result<BehaviorTree, CoreError> {
+    // A byte-order mark is skipped, as in JSON and XML.
+    let text = crate::text::strip_bom(text);
     let mut p = Parser {
         text,
         pos: 0,

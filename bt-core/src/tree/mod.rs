@@ -131,8 +131,8 @@ pub struct Leaf {
     pub behavior: String,
     /// Condition or action (must agree with the library).
     pub kind: LeafKind,
-    /// Parameter values by name.
-    #[serde(default)]
+    /// Parameter values by name (a name given twice in a file is refused).
+    #[serde(default, deserialize_with = "crate::text::unique_keys")]
     pub params: BTreeMap<String, ParamValue>,
 }
 

@@ -4,7 +4,7 @@
 use super::{MSEC_PER_TICK, RESERVED};
 use crate::error::{CoreError, Origin};
 use crate::library::{NodeLibrary, ParamType};
-use crate::text::line_col;
+use crate::text::{clip, line_col};
 use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId, NodeKind};
 use crate::value::ParamValue;
 use quick_xml::XmlVersion;
@@ -166,7 +166,10 @@ pub fn from_str(
     {
         return Err(ctx.err(
             root.pos,
-            format!("BTCPP_format=\"{v}\" is not supported (expected \"4\")"),
+            format!(
+                "BTCPP_format=\"{}\" is not supported (expected \"4\")",
+                clip(&v)
+            ),
         ));
     }
     let main = attr(&root, "main_tree_to_execute");
@@ -176,13 +179,29 @@ pub fn from_str(
         .filter(|c| c.name == "BehaviorTree")
         .collect();
     for c in &root.children {
-        if !matches!(
-            c.name.as_str(),
-            "BehaviorTree" | "TreeNodesModel" | "include"
-        ) {
+        if c.name == "include" {
+            // It used to be skipped, so the tree it names silently went missing.
             return Err(ctx.err(
                 c.pos,
-                format!("unsupported element <{}> under <root>", c.name),
+                "<include> is not supported: put the included trees into this file".into(),
+            ));
+        }
+        if !matches!(c.name.as_str(), "BehaviorTree" | "TreeNodesModel") {
+            return Err(ctx.err(
+                c.pos,
+                format!("unsupported element <{}> under <root>", clip(&c.name)),
+            ));
+        }
+    }
+    for (k, t) in trees.iter().enumerate() {
+        let id = attr(t, "ID");
+        if trees[..k].iter().any(|u| attr(u, "ID") == id) {
+            return Err(ctx.err(
+                t.pos,
+                format!(
+                    "a second <BehaviorTree> with ID {:?}",
+                    clip(id.as_deref().unwrap_or(""))
+                ),
             ));
         }
     }
@@ -229,7 +248,8 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
         } else if RESERVED.contains(&k.as_str()) {
             let (line, _) = line_col(ctx.text, e.pos);
             ctx.warnings.push(format!(
-                "line {line}: attribute {k}=\"{v}\" on <{}> is not supported and was not kept",
+                "line {line}: attribute {k}=\"{}\" on <{}> is not supported and was not kept",
+                clip(v),
                 e.name
             ));
         } else {
@@ -245,20 +265,23 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
         other => (other.to_string(), false),
     };
     let _ = explicit;
-    let int =
-        |ctx: &Ctx<'_>,
-         attrs: &mut BTreeMap<&str, &str>,
-         key: &str,
-         default: Option<i64>|
-         -> Result<i64, CoreError> {
-            match attrs.remove(key) {
-                Some(v) => v.trim().parse::<i64>().map_err(|_| {
-                    ctx.err(e.pos, format!("{key}=\"{v}\" on <{tag}> is not an integer"))
-                }),
-                None => default
-                    .ok_or_else(|| ctx.err(e.pos, format!("<{tag}> needs the attribute {key}"))),
+    let int = |ctx: &Ctx<'_>,
+               attrs: &mut BTreeMap<&str, &str>,
+               key: &str,
+               default: Option<i64>|
+     -> Result<i64, CoreError> {
+        match attrs.remove(key) {
+            Some(v) => v.trim().parse::<i64>().map_err(|_| {
+                ctx.err(
+                    e.pos,
+                    format!("{key}=\"{}\" on <{tag}> is not an integer", clip(v)),
+                )
+            }),
+            None => {
+                default.ok_or_else(|| ctx.err(e.pos, format!("<{tag}> needs the attribute {key}")))
             }
-        };
+        }
+    };
     let to_i32 = |ctx: &Ctx<'_>, x: i64, key: &str| {
         i32::try_from(x)
             .map_err(|_| ctx.err(e.pos, format!("{key}=\"{x}\" on <{tag}> is out of range")))
@@ -313,7 +336,10 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
             for p in &b.params {
                 let value = match attrs.remove(p.name.as_str()) {
                     Some(v) => parse_port(v, &p.ty).map_err(|m| {
-                        ctx.err(e.pos, format!("port {}=\"{v}\" of <{model}>: {m}", p.name))
+                        ctx.err(
+                            e.pos,
+                            format!("port {}=\"{}\" of <{model}>: {m}", p.name, clip(v)),
+                        )
                     })?,
                     None => p.ty.default_value().ok_or_else(|| {
                         ctx.err(e.pos, format!("<{model}> needs the port {}", p.name))
@@ -334,7 +360,7 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
     if let Some((k, v)) = attrs.iter().next() {
         return Err(ctx.err(
             e.pos,
-            format!("unknown attribute {k}=\"{v}\" on <{}>", e.name),
+            format!("unknown attribute {k}=\"{}\" on <{}>", clip(v), e.name),
         ));
     }
     let children = e
@@ -358,7 +384,7 @@ fn parse_port(v: &str, ty: &ParamType) -> Result<ParamValue, String> {
     let num = |s: &str| {
         s.trim()
             .parse::<f64>()
-            .map_err(|_| format!("{s:?} is not a number"))
+            .map_err(|_| format!("{:?} is not a number", clip(s)))
     };
     let nums = |n: usize| -> Result<Vec<f64>, String> {
         let parts: Vec<&str> = v.split(';').collect();
@@ -383,12 +409,12 @@ fn parse_port(v: &str, ty: &ParamType) -> Result<ParamValue, String> {
         ParamType::Int { .. } => ParamValue::Int(
             v.trim()
                 .parse()
-                .map_err(|_| format!("{v:?} is not an integer"))?,
+                .map_err(|_| format!("{:?} is not an integer", clip(v)))?,
         ),
         ParamType::Bool { .. } => match v.trim() {
             "true" | "1" => ParamValue::Bool(true),
             "false" | "0" => ParamValue::Bool(false),
-            _ => return Err(format!("{v:?} is not true or false")),
+            _ => return Err(format!("{:?} is not true or false", clip(v))),
         },
     })
 }
