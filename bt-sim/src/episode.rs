@@ -127,17 +127,12 @@ impl Simulator for TaskSimulator {
         let run =
             std::panic::AssertUnwindSafe(|| bt_core::simulator::run_episode(self, tree, scorer));
         std::panic::catch_unwind(run).unwrap_or_else(|payload| {
-            let what = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "no message".into());
             Err(CoreError::Method {
                 method: "physics",
                 message: format!(
                     "the episode panicked in scene {:?}: {}",
                     self.scene.name,
-                    what.chars().take(200).collect::<String>()
+                    crate::worlds::panic_message(payload.as_ref())
                 ),
             })
         })

@@ -48,6 +48,19 @@ pub struct PhysicsWorld {
     state: SimState,
     pub(crate) physics: Physics,
     running: BTreeMap<NodeId, Skill>,
+    /// Why physics stopped (a panic inside rapier or parry3d); every later leaf call fails
+    /// with it, so a step-by-step episode reports it instead of going on or unwinding.
+    failed: Option<String>,
+}
+
+/// The text of a panic's payload.
+pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    let text = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "no message".into());
+    text.chars().take(200).collect()
 }
 
 impl PhysicsWorld {
@@ -64,12 +77,22 @@ impl PhysicsWorld {
             geometry,
             scene,
             running: BTreeMap::new(),
+            failed: None,
         }
     }
 
     /// The scene.
     pub fn scene(&self) -> &Scene {
         &self.scene
+    }
+
+    fn refuse_if_failed(&self) -> Result<(), WorldError> {
+        match &self.failed {
+            Some(why) => Err(WorldError {
+                message: format!("physics panicked in an earlier tick: {why}"),
+            }),
+            None => Ok(()),
+        }
     }
 
     /// The robot and the objects now, as rapier last left them.
@@ -96,7 +119,15 @@ impl ObservedWorld for PhysicsWorld {
     /// Ends a tick: applies grasps and releases to physics, steps it while needed, and
     /// returns this tick's (TCP travel, base travel), resetting them.
     fn end_tick(&mut self) -> (f64, f64) {
-        self.physics.sync(&mut self.state);
+        if self.failed.is_some() {
+            return (0.0, 0.0);
+        }
+        let (physics, state) = (&mut self.physics, &mut self.state);
+        let step = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| physics.sync(state)));
+        if let Err(payload) = step {
+            self.failed = Some(panic_message(payload.as_ref()));
+            return (0.0, 0.0);
+        }
         let travel = (self.state.tcp_travel, self.state.base_travel);
         self.state.tcp_travel = 0.0;
         self.state.base_travel = 0.0;
@@ -112,10 +143,12 @@ impl ObservedWorld for PhysicsWorld {
 
 impl World for PhysicsWorld {
     fn check(&mut self, id: NodeId, condition: &Leaf) -> Result<bool, WorldError> {
+        self.refuse_if_failed()?;
         check(&self.scene, &self.state, id, condition)
     }
 
     fn start(&mut self, id: NodeId, action: &Leaf) -> Result<ActionOutcome, WorldError> {
+        self.refuse_if_failed()?;
         match Skill::plan(action, &self.state, &self.geometry) {
             Ok(skill) => {
                 self.running.insert(id, skill);
@@ -126,6 +159,7 @@ impl World for PhysicsWorld {
     }
 
     fn resume(&mut self, id: NodeId, action: &Leaf) -> Result<ActionOutcome, WorldError> {
+        self.refuse_if_failed()?;
         let Some(skill) = self.running.get_mut(&id) else {
             return self.start(id, action);
         };

@@ -494,6 +494,14 @@ fn issue_10_extreme_scenes_are_refused_and_physics_panics_are_caught() {
     let results = sim.run_batch(&[t.clone(), t], || sim.scorer(None), 2);
     for r in results {
         let e = r.expect_err("parry3d panics on this bin");
-        assert!(e.to_string().contains("the episode panicked"), "{e}");
+        assert!(e.to_string().contains("panicked"), "{e}");
     }
+    // Step by step (an editor's episode): the tick after the panic is an error.
+    let mut episode = sim.start(&tree(&sim, &solution("trashpicking"))).unwrap();
+    let mut error = None;
+    while episode.end().is_none() && error.is_none() {
+        error = episode.tick().err();
+    }
+    let e = error.expect("a physics error").to_string();
+    assert!(e.contains("physics panicked in an earlier tick"), "{e}");
 }
