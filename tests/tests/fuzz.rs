@@ -249,10 +249,10 @@ fn scene_target(input: Result<Scene, bt_sim::SimError>) -> Result<bool, String> 
                 .map(|o| o.name.clone());
             if let Some(name) = name {
                 let text = format!("s( grasp \"{name}\"! )");
-                if let Ok(t) = import(&text, sim.library(), Format::StringForm, &Origin::Code) {
-                    if let Err(e) = sim.episode(&t.tree, &mut sim.scorer(None)) {
-                        bounded(e)?;
-                    }
+                if let Ok(t) = import(&text, sim.library(), Format::StringForm, &Origin::Code)
+                    && let Err(e) = sim.episode(&t.tree, &mut sim.scorer(None))
+                {
+                    bounded(e)?;
                 }
             }
             Ok(true)
