@@ -355,6 +355,13 @@ fn issue_10_endless_decorator_cycles_yield_to_the_next_tick() {
             assert_eq!(world.calls.len() - before, per_tick, "{tree} tick {tick}");
         }
     }
+    // The same through BT.CPP XML: RetryUntilSuccessful num_attempts="-1".
+    let xml = r#"<root BTCPP_format="4"><BehaviorTree ID="T"><RetryUntilSuccessful num_attempts="-1"><C/></RetryUntilSuccessful></BehaviorTree></root>"#;
+    let t = import(xml, &lib, Format::Xml, &Origin::Code).unwrap().tree;
+    let mut world = ScriptedWorld::new().script(NodeId(1), &[Status::Failure]);
+    let mut exec = Executor::new(&t, &lib).unwrap();
+    assert_eq!(exec.tick(&mut world).unwrap().root, Some(Status::Running));
+    assert_eq!(world.calls.len(), per_tick);
     // A repeat that ends within the bound still completes in its tick, as in BT.CPP.
     check("repeat:3( c? )", &[], &["S: c1 c1 c1"]);
     // One that needs more cycles than the bound completes a tick later.
