@@ -22,6 +22,24 @@ fn reference(sim: &TaskSimulator, task: &str) -> BehaviorTree {
     .tree
 }
 
+/// GP with `params` over the study library, scored against the ground truth, its "add"
+/// leaves from `seed`.
+fn gp_with<'s>(
+    sim: &'s TaskSimulator,
+    seed: &BehaviorTree,
+    params: GpParams,
+) -> Gp<'s, TaskSimulator, impl Fn() -> bt_score::StudyScorer + Sync + 's> {
+    let lib = NodeLibrary::study();
+    let leaves = leaves_for(&lib, seed);
+    Gp::new(
+        params.check().unwrap(),
+        lib,
+        sim,
+        || sim.scorer(None),
+        leaves,
+    )
+}
+
 fn gp_run(
     sim: &TaskSimulator,
     seed: &BehaviorTree,
@@ -29,21 +47,12 @@ fn gp_run(
     threads: usize,
     generations: u64,
 ) -> (Candidate, Vec<String>) {
-    let lib = NodeLibrary::study();
     let params = GpParams::study()
         .seed(gp_seed)
         .threads(threads)
         .population(12)
-        .mutation_parents(5)
-        .check()
-        .unwrap();
-    let mut gp = Gp::new(
-        params,
-        lib.clone(),
-        sim,
-        || sim.scorer(None),
-        leaves_for(&lib, seed),
-    );
+        .mutation_parents(5);
+    let mut gp = gp_with(sim, seed, params);
     let run = Driver::new(Budget::default().iterations(generations))
         .run(&mut gp, seed)
         .unwrap();
@@ -84,18 +93,10 @@ fn gp_children_keep_locked_nodes_and_the_grammar() {
         .id();
     seed.set_locked(goal, true).unwrap();
     seed.set_locked(place, true).unwrap();
-    let lib = NodeLibrary::study();
-    let params = GpParams::study()
-        .population(16)
-        .mutation_parents(6)
-        .check()
-        .unwrap();
-    let mut gp = Gp::new(
-        params,
-        lib.clone(),
+    let mut gp = gp_with(
         &sim,
-        || sim.scorer(None),
-        leaves_for(&lib, &seed),
+        &seed,
+        GpParams::study().population(16).mutation_parents(6),
     );
     Driver::new(Budget::default().iterations(3))
         .run(&mut gp, &seed)
@@ -114,19 +115,12 @@ fn gp_children_keep_locked_nodes_and_the_grammar() {
     let params = GpParams::study()
         .population(8)
         .mutation_parents(4)
-        .fixed_structure(true)
-        .check()
-        .unwrap();
-    let mut gp = Gp::new(
-        params,
-        lib.clone(),
-        &sim,
-        || sim.scorer(None),
-        leaves_for(&lib, &seed),
-    );
+        .fixed_structure(true);
+    let mut gp = gp_with(&sim, &seed, params);
     Driver::new(Budget::default().iterations(2))
         .run(&mut gp, &seed)
         .unwrap();
+    let lib = NodeLibrary::study();
     let shape = bt_bo::structure_key(&seed, &lib);
     assert!(
         gp.population()
@@ -300,21 +294,9 @@ fn bo_keeps_coarse_grids_and_rounds_the_rest() {
 fn issue_10_gp_stops_at_its_evaluation_budget() {
     let sim = TaskSimulator::load("trashpicking").unwrap();
     let seed = reference(&sim, "trashpicking");
-    let lib = NodeLibrary::study();
     for budget in [1, 5, 37, 60] {
-        let params = GpParams::study()
-            .seed(3)
-            .population(12)
-            .mutation_parents(5)
-            .check()
-            .unwrap();
-        let mut gp = Gp::new(
-            params,
-            lib.clone(),
-            &sim,
-            || sim.scorer(None),
-            leaves_for(&lib, &seed),
-        );
+        let params = GpParams::study().seed(3).population(12).mutation_parents(5);
+        let mut gp = gp_with(&sim, &seed, params);
         let run = Driver::new(Budget::default().evaluations(budget))
             .run(&mut gp, &seed)
             .unwrap();
