@@ -1,5 +1,6 @@
 //! Reading text, below every format: JSON into any serde type with the line, column and
-//! path of a bad field; the name rule that XML IDs and port names follow.
+//! path of a bad field, maps whose keys must differ, the name rule of XML IDs and port
+//! names, and short quotes of bad values for messages.
 
 use crate::error::{CoreError, Origin};
 use serde::de::DeserializeOwned;
