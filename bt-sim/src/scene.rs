@@ -563,17 +563,8 @@ impl Scene {
                 self.version
             )));
         }
-        if self.tick_limit == 0 {
-            return Err(self.bad("tick_limit must be at least 1".into()));
-        }
+        // Every number first: finite, positive where it must be, within its range.
         self.check_ranges()?;
-        let finite = |what: &str, xs: &[f64]| -> Result<(), SimError> {
-            match xs.iter().find(|x| !x.is_finite()) {
-                Some(x) => Err(self.bad(format!("{what}: {x} is not a finite number"))),
-                None => Ok(()),
-            }
-        };
-        finite("base_start", &self.base_start)?;
         for (i, o) in self.objects.iter().enumerate() {
             if o.name.trim().is_empty() || o.name.contains('"') {
                 return Err(self.bad(format!("object {i} has an empty name or one with a '\"'")));
@@ -585,20 +576,7 @@ impl Scene {
                 return Err(self.bad(format!(
                     "object {:?} colour {:?} is not a colour: use #rgb, #rrggbb (with or without alpha) or a name of letters",
                     o.name,
-                    o.colour.chars().take(80).collect::<String>()
-                )));
-            }
-            finite(&format!("object {:?} position", o.name), &o.position)?;
-            finite(&format!("object {:?} yaw", o.name), &[o.yaw])?;
-            if let Some(s) = o
-                .shape
-                .sizes()
-                .into_iter()
-                .find(|s| !s.is_finite() || *s <= 0.0)
-            {
-                return Err(self.bad(format!(
-                    "object {:?} has size {s}; sizes must be positive",
-                    o.name
+                    bt_core::text::clip(&o.colour)
                 )));
             }
             if o.container
