@@ -6,7 +6,7 @@
 use crate::params::BoValidParams;
 use crate::surrogate::{Fit, Surrogate, maximise_ei};
 use crate::trust_region::TrustRegion;
-use crate::variables::{Variable, decode, encode, structure_key, variables};
+use bt_core::param_vector::{Decoding, Variable, decode, encode, structure_key, variables};
 use bt_core::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -174,8 +174,9 @@ where
         let structure = structure_key(seed, &self.library);
         let vars = variables(seed, &self.library);
         if structure == self.structure && !self.ys.is_empty() {
-            // Same structure, new values: continue with them next.
-            self.queue.push_front(encode(seed, &vars));
+            // Same structure, new values: continue with them next (the ids may differ).
+            self.vars = vars;
+            self.queue.push_front(encode(seed, &self.vars));
         } else {
             self.structure = structure;
             self.rng = Xoshiro256PlusPlus::seed_from_u64(self.params.seed);
@@ -249,7 +250,12 @@ where
         report
             .metrics
             .insert("choose_ms".into(), start.elapsed().as_secs_f64() * 1000.0);
-        let tree = decode(&seed, &self.vars, &x, self.params.decimals, &self.library);
+        let how = Decoding {
+            decimals: Some(self.params.decimals),
+            snap_coarse: self.params.snap_coarse,
+        };
+        // The seed's own point decodes to the seed exactly: it is evaluated as it is.
+        let tree = decode(&seed, &self.vars, &x, how, &self.library);
         let key = export(&tree, &self.library, Format::StringForm);
         let score = match self.cache.get(&key) {
             Some(s) => s.clone(),

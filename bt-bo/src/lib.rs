@@ -4,7 +4,8 @@
 //!
 //! - [`Bo`]: a [`bt_core::suggester::Suggester`], one step = one evaluation;
 //!   [`Bo::random_search`] is the baseline on the same variables.
-//! - [`variables`]: which numbers are optimised, and how trees encode to points.
+//! - the variables (which numbers are optimised, and how trees encode to points) are
+//!   bt-core's [`bt_core::param_vector`], shared with every parameter optimiser.
 //! - [`kernel`]: Matern 5/2, isotropic or with a length scale per variable (ARD).
 //! - [`surrogate`]: the model and the acquisition.
 //! - [`trust_region`]: where candidates are drawn (around the best sample).
@@ -14,8 +15,9 @@ pub mod kernel;
 pub mod params;
 pub mod surrogate;
 pub mod trust_region;
-pub mod variables;
 
 pub use algorithm::Bo;
 pub use params::{BoParams, BoValidParams};
-pub use variables::{Variable, decode, encode, goal_conditions, structure_key};
+pub use bt_core::param_vector::{
+    Decoding, Variable, decode, encode, goal_conditions, structure_key, variables,
+};

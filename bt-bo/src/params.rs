@@ -47,6 +47,10 @@ bt_core::algorithm_params! {
         /// Expected number of coordinates a trust-region candidate moves (20, TuRBO's
         /// `min(1, 20/d)` per coordinate; > 0).
         perturbed: f64 = 20.0,
+        /// Snap the values BO proposes to their parameter's coarse grid (true; e.g. the
+        /// study's angles in 1.57 rad steps). The seed's own values are evaluated as they
+        /// are either way.
+        snap_coarse: bool = true,
         /// Seed of the run's generator (0).
         seed: u64 = 0,
     }

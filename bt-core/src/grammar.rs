@@ -198,12 +198,24 @@ fn locked_spots(tree: &BehaviorTree) -> Vec<LockedSpot> {
 }
 
 /// Whether every locked node of `seed` appears in `tree` in the same pre-order order, at
-/// the same depth, with the same content (ids may differ).
+/// the same depth, with the same content: its kind and parameters and, for a control node
+/// or decorator, the same children in the same order, recursively (ids, display names and
+/// the lock flags inside it may differ).
 pub fn locks_kept(tree: &BehaviorTree, seed: &BehaviorTree) -> bool {
     let wanted = locked_spots(seed);
     let have = locked_spots(tree);
     let mut it = have.iter();
     wanted
         .iter()
-        .all(|w| it.any(|h| h.depth == w.depth && h.node.kind() == w.node.kind()))
+        .all(|w| it.any(|h| h.depth == w.depth && same_content(&h.node, &w.node)))
+}
+
+/// Same kind and parameters and the same children in order, ignoring ids, names and locks.
+fn same_content(a: &Node, b: &Node) -> bool {
+    a.kind() == b.kind()
+        && a.children().len() == b.children().len()
+        && a.children()
+            .iter()
+            .zip(b.children())
+            .all(|(x, y)| same_content(x, y))
 }

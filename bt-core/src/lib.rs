@@ -14,6 +14,7 @@ pub mod library;
 // 4. checks and formats
 pub mod format;
 pub mod grammar;
+pub mod param_vector;
 pub mod validate;
 // 5. running trees
 pub mod tick;

@@ -57,11 +57,11 @@ fn next_permutation(p: &mut [usize]) -> bool {
 pub(crate) const MAX_EXHAUSTIVE: usize = 5;
 
 /// The orders of `n` goal subtrees worth trying, the given order first; an order may not
-/// move a locked subtree.
-pub(crate) fn orders(kids: &[Node]) -> Vec<Vec<usize>> {
+/// move a subtree holding a locked node, nor reorder a locked root.
+pub(crate) fn orders(kids: &[Node], root_locked: bool) -> Vec<Vec<usize>> {
     let n = kids.len();
     let mut order: Vec<usize> = (0..n).collect();
-    if !(2..=MAX_EXHAUSTIVE).contains(&n) {
+    if root_locked || !(2..=MAX_EXHAUSTIVE).contains(&n) {
         return vec![order];
     }
     let mut out = vec![order.clone()];
@@ -69,12 +69,16 @@ pub(crate) fn orders(kids: &[Node]) -> Vec<Vec<usize>> {
         if !order
             .iter()
             .enumerate()
-            .any(|(pos, &k)| kids[k].is_locked() && pos != k)
+            .any(|(pos, &k)| pos != k && holds_lock(&kids[k]))
         {
             out.push(order.clone());
         }
     }
     out
+}
+
+fn holds_lock(n: &Node) -> bool {
+    n.preorder().iter().any(|d| d.is_locked())
 }
 
 /// The tree with the root's children in `order`, and the goals that moved.
@@ -86,9 +90,9 @@ pub(crate) fn permuted(
     let mut t = tree.clone();
     let kids = t.root().children().to_vec();
     let root = t.root().id();
+    t.reorder_children(root, order)?;
     let mut moved = Vec::new();
     for (pos, &k) in order.iter().enumerate() {
-        t.move_subtree(kids[k].id(), root, pos)?;
         if k != pos {
             moved.push(
                 goal_of(&kids[k])

@@ -156,7 +156,8 @@ impl<'a> Planner<'a> {
         let mut tree = plan.tree.clone();
         if matches!(tree.root().kind(), NodeKind::Control(Control::Sequence)) {
             for child in tree.root().children().to_vec() {
-                if child.is_locked() {
+                if tree.is_protected(child.id()) || child.preorder().iter().any(|n| n.is_locked())
+                {
                     continue;
                 }
                 let alone = self.expand(&BehaviorTree::new(child.clone())?, make_world, 0)?;
@@ -172,7 +173,7 @@ impl<'a> Planner<'a> {
         );
         if matches!(tree.root().kind(), NodeKind::Control(Control::Sequence)) {
             let n = tree.root().children().len();
-            for order in crate::conflicts::orders(tree.root().children())
+            for order in crate::conflicts::orders(tree.root().children(), tree.root().is_locked())
                 .into_iter()
                 .skip(1)
             {
@@ -273,8 +274,7 @@ impl<'a> Planner<'a> {
             {
                 continue;
             }
-            let Some(node) = tree.find(id) else { continue };
-            if node.is_locked() {
+            if tree.find(id).is_none() || tree.is_protected(id) {
                 continue;
             }
             // The left child of a Fallback is already expanded (or chosen by the user);
@@ -310,8 +310,8 @@ pub fn remove_redundant(
             let (Some(cl), Some(al)) = (c.as_leaf(), a.as_leaf()) else {
                 return None;
             };
-            if c.is_locked()
-                || n.is_locked()
+            if t.is_protected(n.id())
+                || c.is_locked()
                 || cl.kind != LeafKind::Condition
                 || al.kind != LeafKind::Action
             {

@@ -133,6 +133,10 @@ fn insert_before(
     let Some((parent, index)) = t.parent_of(id) else {
         return Ok((t, Vec::new()));
     };
+    // Inside a locked node nothing is inserted: the user's subtree is kept as it is.
+    if t.is_protected(parent) || t.is_protected(id) {
+        return Ok((t, Vec::new()));
+    }
     let parent_is_sequence = t
         .find(parent)
         .is_some_and(|p| matches!(p.kind(), NodeKind::Control(Control::Sequence)));

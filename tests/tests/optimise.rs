@@ -267,7 +267,7 @@ fn bo_keeps_coarse_grids_and_rounds_the_rest() {
     )
     .unwrap()
     .tree;
-    let vars = bt_bo::variables::variables(&tree, &lib);
+    let vars = bt_core::param_vector::variables(&tree, &lib);
     let grids: Vec<(String, usize, f64)> = vars
         .iter()
         .map(|v| (v.param.clone(), v.component, v.grid))
@@ -281,7 +281,13 @@ fn bo_keeps_coarse_grids_and_rounds_the_rest() {
             ("angle".to_string(), 0, 1.57)
         ]
     );
-    let out = bt_bo::decode(&tree, &vars, &[0.123, 0.5, 0.3], 2, &lib);
+    let out = bt_core::param_vector::decode(
+        &tree,
+        &vars,
+        &[0.123, 0.5, 0.3],
+        bt_core::param_vector::Decoding { decimals: Some(2), snap_coarse: true },
+        &lib,
+    );
     assert_eq!(
         export(&out, &lib, Format::StringForm),
         r#"s( f( "red cube" in "bowl"? move to "bowl" (-0.75, 0.0) -1.57! ) )"#

@@ -1,5 +1,7 @@
 //! Editing operations for editors and GP. Each is checked: on error the tree is unchanged.
-//! Locked nodes cannot be removed, replaced, moved or re-parameterised until unlocked.
+//! A locked node is kept whole until unlocked: it cannot be removed, replaced, moved or
+//! re-parameterised, and nothing inside it can be added, removed, reordered or changed.
+//! Additions beside it (to its parent) stay allowed.
 
 use super::{BehaviorTree, Node, NodeId, NodeKind};
 use crate::error::CoreError;
@@ -47,6 +49,7 @@ impl BehaviorTree {
             let mut subtree = subtree;
             t.assign_fresh_ids(&mut subtree);
             let new_id = subtree.id;
+            t.refuse_frozen(parent)?;
             let p = t.node_mut(parent)?;
             if matches!(p.kind, NodeKind::Leaf(_)) {
                 return Err(CoreError::Edit(format!(
@@ -102,6 +105,7 @@ impl BehaviorTree {
                 )));
             }
             t.refuse_locked(id)?;
+            t.refuse_frozen(new_parent)?;
             let (parent, at) = t.parent_of(id).ok_or_else(|| {
                 CoreError::Edit(format!("node {id} is the root or does not exist"))
             })?;
@@ -120,6 +124,7 @@ impl BehaviorTree {
     /// Swaps children `i` and `j` of `parent`.
     pub fn swap_children(&mut self, parent: NodeId, i: usize, j: usize) -> Result<(), CoreError> {
         self.edit(|t| {
+            t.refuse_frozen(parent)?;
             let p = t.node_mut(parent)?;
             let n = p.children.len();
             if i >= n || j >= n {
@@ -134,6 +139,56 @@ impl BehaviorTree {
             }
             p.children.swap(i, j);
             Ok(())
+        })
+    }
+
+    /// Puts the children of `parent` in `order` (a permutation of their indices: child
+    /// `order[k]` becomes child `k`). Children holding a locked node keep their index.
+    pub fn reorder_children(&mut self, parent: NodeId, order: &[usize]) -> Result<(), CoreError> {
+        self.edit(|t| {
+            t.refuse_frozen(parent)?;
+            let p = t.node_mut(parent)?;
+            let n = p.children.len();
+            let mut seen = vec![false; n];
+            let permutation = order.len() == n
+                && order
+                    .iter()
+                    .all(|&k| k < n && !std::mem::replace(&mut seen[k], true));
+            if !permutation {
+                return Err(CoreError::Edit(format!(
+                    "{order:?} is not an order of the {n} children of node {parent}"
+                )));
+            }
+            if let Some((pos, &k)) = order
+                .iter()
+                .enumerate()
+                .find(|&(pos, &k)| pos != k && p.children[k].subtree_locked())
+            {
+                return Err(CoreError::Edit(format!(
+                    "child {k} of node {parent} holds a locked node and cannot move to {pos}"
+                )));
+            }
+            let old = std::mem::take(&mut p.children);
+            let mut slots: Vec<Option<Node>> = old.into_iter().map(Some).collect();
+            p.children = order.iter().filter_map(|&k| slots[k].take()).collect();
+            Ok(())
+        })
+    }
+
+    /// Whether node `id` is locked or lies inside a locked node: then no edit may change it.
+    pub fn is_protected(&self, id: NodeId) -> bool {
+        self.path_of(id).is_some_and(|path| {
+            let mut n = &self.root;
+            if n.locked {
+                return true;
+            }
+            for i in path {
+                n = &n.children[i];
+                if n.locked {
+                    return true;
+                }
+            }
+            false
         })
     }
 
@@ -182,14 +237,28 @@ impl BehaviorTree {
         Ok(n)
     }
 
+    /// Refuses changing node `id` itself: it is, holds or lies inside a locked node.
     pub(crate) fn refuse_locked(&self, id: NodeId) -> Result<(), CoreError> {
         match self.find(id) {
             None => Err(CoreError::Edit(format!("no node {id} in the tree"))),
             Some(n) if n.subtree_locked() => Err(CoreError::Edit(format!(
                 "node {id} is or holds a locked node"
             ))),
-            Some(_) => Ok(()),
+            Some(_) => self.refuse_frozen(id),
         }
+    }
+
+    /// Refuses changing what node `id` holds: it is or lies inside a locked node.
+    pub(crate) fn refuse_frozen(&self, id: NodeId) -> Result<(), CoreError> {
+        if self.find(id).is_none() {
+            return Err(CoreError::Edit(format!("no node {id} in the tree")));
+        }
+        if self.is_protected(id) {
+            return Err(CoreError::Edit(format!(
+                "node {id} is or lies inside a locked node, whose children are kept"
+            )));
+        }
+        Ok(())
     }
 
     fn assign_fresh_ids(&mut self, subtree: &mut Node) {

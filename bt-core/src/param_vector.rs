@@ -1,8 +1,30 @@
-//! The variable vector: every continuous parameter of every non-locked leaf that is not a
-//! goal condition, in tree order, scaled to [0, 1] by its bounds. Objects are not optimised.
+//! The parameter vector of a tree, for any parameter optimiser (BO, an evolution strategy,
+//! a researcher's own): every continuous parameter of every leaf that is neither protected
+//! by a lock nor a goal condition, in tree order, scaled to [0, 1] by its bounds. Objects
+//! and integers are not optimised.
+//!
+//! [`decode`] keeps the tree's own value wherever the point did not move, so
+//! `decode(&t, &vars, &encode(&t, &vars), ..)` is `t` exactly, whatever grids or rounding
+//! [`Decoding`] asks for elsewhere.
+//!
+//! ```
+//! use bt_core::param_vector::{Decoding, decode, encode, variables};
+//! use bt_core::prelude::*;
+//! let library = NodeLibrary::study();
+//! let text = r#"s( f( "red cube" in "bowl"? move to "bowl" (0.33, -0.4) -0.79! ) )"#;
+//! let tree = import(text, &library, Format::StringForm, &Origin::Code)?.tree;
+//! let vars = variables(&tree, &library);
+//! assert_eq!(vars.len(), 3);
+//! let x = encode(&tree, &vars);
+//! let snapped = Decoding { decimals: Some(2), snap_coarse: true };
+//! assert_eq!(decode(&tree, &vars, &x, snapped, &library), tree);
+//! # Ok::<(), CoreError>(())
+//! ```
 
-use bt_core::library::ParamType;
-use bt_core::prelude::*;
+use crate::format::{Format, export};
+use crate::library::{NodeLibrary, ParamType};
+use crate::tree::{BehaviorTree, Control, Node, NodeId, NodeKind};
+use crate::value::ParamValue;
 
 /// One variable: a component of a numeric parameter of a leaf.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,8 +44,8 @@ pub struct Variable {
     pub grid: f64,
 }
 
-/// A grid of at most this many steps across the range is kept by BO (e.g. the study's
-/// angles, 1.57 rad steps over [-3.14, 3.14]); finer grids are treated as continuous.
+/// A grid of at most this many steps across the range is coarse (e.g. the study's angles,
+/// 1.57 rad steps over [-3.14, 3.14]); finer grids are treated as continuous.
 pub const COARSE: f64 = 10.0;
 
 fn grid_of(ty: &ParamType, lower: f64, upper: f64) -> f64 {
@@ -69,7 +91,7 @@ pub fn variables(tree: &BehaviorTree, library: &NodeLibrary) -> Vec<Variable> {
     let mut out = Vec::new();
     for n in tree.root().preorder() {
         let Some(leaf) = n.as_leaf() else { continue };
-        if n.is_locked() || goals.contains(&n.id()) {
+        if tree.is_protected(n.id()) || goals.contains(&n.id()) {
             continue;
         }
         let Some(b) = library.get(&leaf.behavior) else {
@@ -103,35 +125,51 @@ fn component(v: &ParamValue, k: usize) -> Option<f64> {
     v.numbers().get(k).copied()
 }
 
+/// How [`decode`] turns a point back into values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Decoding {
+    /// Round moved values to this many decimals (`None`: keep every digit).
+    pub decimals: Option<i32>,
+    /// Snap moved values to their coarse grid ([`Variable::grid`]).
+    pub snap_coarse: bool,
+}
+
+fn value_of(tree: &BehaviorTree, v: &Variable) -> f64 {
+    tree.find(v.node)
+        .and_then(Node::as_leaf)
+        .and_then(|l| l.params.get(&v.param))
+        .and_then(|p| component(p, v.component))
+        .unwrap_or(v.lower)
+}
+
 /// The tree's current values, scaled to [0, 1].
 pub fn encode(tree: &BehaviorTree, vars: &[Variable]) -> Vec<f64> {
     vars.iter()
-        .map(|v| {
-            let x = tree
-                .find(v.node)
-                .and_then(Node::as_leaf)
-                .and_then(|l| l.params.get(&v.param))
-                .and_then(|p| component(p, v.component))
-                .unwrap_or(v.lower);
-            ((x - v.lower) / (v.upper - v.lower)).clamp(0.0, 1.0)
-        })
+        .map(|v| ((value_of(tree, v) - v.lower) / (v.upper - v.lower)).clamp(0.0, 1.0))
         .collect()
 }
 
-/// The tree with the values `x` (in [0, 1]) written back, rounded to `decimals` (or snapped
-/// to a coarse grid).
+/// The tree with the values `x` (in [0, 1]) written back as `how` says. A coordinate equal
+/// to the tree's own encoding keeps the tree's value exactly (no rounding, no snapping).
 pub fn decode(
     tree: &BehaviorTree,
     vars: &[Variable],
     x: &[f64],
-    decimals: i32,
+    how: Decoding,
     library: &NodeLibrary,
 ) -> BehaviorTree {
-    let scale = 10f64.powi(decimals);
     let mut t = tree.clone();
-    for (v, xi) in vars.iter().zip(x) {
-        let value = ((v.lower + xi.clamp(0.0, 1.0) * (v.upper - v.lower)) * scale).round() / scale;
-        let value = if v.grid > 0.0 {
+    let own = encode(tree, vars);
+    for ((v, xi), oi) in vars.iter().zip(x).zip(own) {
+        if *xi == oi || !xi.is_finite() {
+            continue;
+        }
+        let mut value = v.lower + xi.clamp(0.0, 1.0) * (v.upper - v.lower);
+        if let Some(d) = how.decimals {
+            let scale = 10f64.powi(d);
+            value = (value * scale).round() / scale;
+        }
+        let value = if how.snap_coarse && v.grid > 0.0 {
             ParamType::snap(value, v.lower, v.upper, v.grid)
         } else {
             value.clamp(v.lower, v.upper)
@@ -155,14 +193,15 @@ pub fn decode(
             ParamValue::Float(_) => ParamValue::Float(value),
             other => other,
         };
-        // Values come from the bounds, so the edit is valid; a locked leaf never is a variable.
+        // Values come from the bounds, so the edit is valid; a protected leaf never is a variable.
         let _ = t.set_param(library, v.node, &v.param, new);
     }
     t
 }
 
-/// The structure of a tree: its string form with every number replaced by `#`, so that two
-/// trees differing only in values compare equal.
+/// The structure of a tree: its string form with every number replaced by `#`, and the
+/// positions of its locked nodes, so that two trees differing only in values compare equal
+/// (and have the same variables).
 pub fn structure_key(tree: &BehaviorTree, library: &NodeLibrary) -> String {
     let s = export(tree, library, Format::StringForm);
     let mut out = String::with_capacity(s.len());
@@ -182,6 +221,18 @@ pub fn structure_key(tree: &BehaviorTree, library: &NodeLibrary) -> String {
             in_number = false;
             out.push(c);
         }
+    }
+    let locked: Vec<String> = tree
+        .root()
+        .preorder()
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.is_locked())
+        .map(|(i, _)| i.to_string())
+        .collect();
+    if !locked.is_empty() {
+        out.push_str(" locked ");
+        out.push_str(&locked.join(","));
     }
     out
 }
