@@ -28,7 +28,7 @@ struct Args {
 fn main() -> anyhow::Result<()> {
     let (a, _) = cli::parse::<Args>(&[]);
     let settings = Settings {
-        evaluations: Some(a.evaluations),
+        budget: bt_assistant::bt_core::prelude::Budget::default().evaluations(a.evaluations),
         seed: a.seed.seed,
         ..Settings::default()
     };
@@ -40,14 +40,14 @@ fn main() -> anyhow::Result<()> {
     println!("goals: {}", text(&goals));
 
     // GP with structure changes, then BO on the best tree's parameters.
-    session.set_goals(&goals);
+    let mut run = session.set_goals(&goals)?;
     for phase in ["GP", "BO"] {
         if phase == "BO" {
-            session.allow_structure_changes(false);
+            run = session.allow_structure_changes(false);
         }
         while let Some(e) = session.next_event(Duration::from_secs(60)) {
             match e {
-                Event::Planned { tree, .. } => println!("planned: {tree}"),
+                Event::Planned { text, .. } => println!("planned: {text}"),
                 Event::Improved {
                     score,
                     success,
@@ -57,16 +57,18 @@ fn main() -> anyhow::Result<()> {
                     "{phase}: score {score:.1} after {evaluations} evaluations{}",
                     if success { ", goals reached" } else { "" }
                 ),
-                Event::Error { method, message } => println!("{method}: {message}"),
-                Event::Finished { reason, .. } => {
-                    println!("{phase} finished ({reason})");
+                Event::Error {
+                    source, message, ..
+                } => println!("{source}: {message}"),
+                Event::Finished { run: r, reason, .. } if r == run => {
+                    println!("{phase} finished ({reason:?})");
                     break;
                 }
-                Event::GoalsTranslated { .. } => {}
+                _ => {}
             }
         }
     }
-    let best = session.best().context("the assistant found no tree")?;
+    let best = session.best().context("the assistant found no tree")?.tree;
     let score = session.simulate(&best)?;
     println!("best tree ({} nodes): {}", best.size(), text(&best));
     println!(

@@ -15,6 +15,7 @@
 )]
 
 use anyhow::{Context, bail};
+use bt_assistant::bt_core::prelude::Budget;
 use bt_assistant::{Event, Session, Settings, Variant};
 use bt_examples::cli::{self, BudgetArgs, OutArg, OutDir, ThreadsArg};
 use statrs::statistics::Statistics;
@@ -50,18 +51,18 @@ fn one(
     let scene = session.domain().task_simulator().scene().clone();
     // NO_HUMAN: the goals fixed from the task's sentence; NO_LLM and MANUAL_ONLY get them as
     // conditions.
-    if !variant.translates() {
-        session.set_goals(&scene.goal_tree()?);
+    let mut run = if !variant.translates() {
+        session.set_goals(&scene.goal_tree()?)?
     } else {
-        session.set_goals_text(&scene.goal_text);
-    }
+        session.set_goals_text(&scene.goal_text)?.run
+    };
     let start = Instant::now();
     // best: (score the optimiser maximises, normalised, true score, success, size).
     let (mut best, mut evaluations) = (None::<(f64, f64, f64, bool, usize)>, 0);
     for phase in 0..if parameters_phase { 2 } else { 1 } {
         if phase == 1 {
             // The user's switch: structure changes off, the optimiser restarts on the best.
-            session.allow_structure_changes(false);
+            run = session.allow_structure_changes(false);
         }
         let mut phase_evaluations = 0;
         loop {
@@ -81,12 +82,18 @@ fn one(
                         best = Some((score, n, true_score, success, size));
                     }
                 }
-                Some(Event::Finished { evaluations: e, .. }) => {
+                Some(Event::Finished {
+                    run: r,
+                    evaluations: e,
+                    ..
+                }) if r == run => {
                     evaluations += phase_evaluations.max(e);
                     break;
                 }
-                Some(Event::Error { method, message }) => {
-                    eprintln!("{task} {variant} {seed}: {method}: {message}")
+                Some(Event::Error {
+                    source, message, ..
+                }) => {
+                    eprintln!("{task} {variant} {seed}: {source}: {message}")
                 }
                 Some(_) => {}
                 None if start.elapsed() > Duration::from_secs(7200) => {
@@ -148,8 +155,11 @@ fn run() -> anyhow::Result<()> {
     let (a, matches) = cli::parse::<Args>(&[("seconds", "60"), ("out", "experiment")]);
     let (seconds, evaluations) = a.budget.resolve(&matches);
     let budget = Settings {
-        seconds,
-        evaluations,
+        budget: Budget {
+            wall_time: seconds.map(Duration::from_secs_f64),
+            evaluations,
+            ..Budget::default()
+        },
         threads: a.threads.threads,
         ..Settings::default()
     };
@@ -186,8 +196,8 @@ fn run() -> anyhow::Result<()> {
             }
         }
     }
-    let mut budget_text = match (budget.seconds, budget.evaluations) {
-        (Some(s), _) => format!("{s} s"),
+    let mut budget_text = match (budget.budget.wall_time, budget.budget.evaluations) {
+        (Some(s), _) => format!("{} s", s.as_secs_f64()),
         (_, Some(n)) => format!("{n} evaluations"),
         _ => "no budget".into(),
     };

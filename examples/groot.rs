@@ -35,16 +35,17 @@ fn run() -> anyhow::Result<()> {
     let session = Session::start(
         &task,
         Settings {
-            evaluations: Some(evaluations),
+            budget: bt_assistant::bt_core::prelude::Budget::default().evaluations(evaluations),
             ..Settings::default()
         },
     )?;
-    session.set_goals_text(&session.domain().task_simulator().scene().goal_text.clone());
+    let text = session.domain().task_simulator().scene().goal_text.clone();
+    let run = session.set_goals_text(&text)?.run;
     while !matches!(
         session.next_event(Duration::from_secs(600)),
-        Some(Event::Finished { .. }) | None
+        Some(Event::Finished { run: r, .. }) if r == run
     ) {}
-    let tree = session.best().context("the assistant found no tree")?;
+    let tree = session.best().context("the assistant found no tree")?.tree;
     // Node names make the tree readable in Groot2; ids keep them unique.
     let mut named = tree.clone();
     for n in tree.root().preorder() {

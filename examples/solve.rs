@@ -1,9 +1,11 @@
 //! The main job: the assistant solving a task from a goal as a person would type it.
 //!
 //! `cargo run --release --example solve -- [--task NAME] [--goals "TEXT"] [--variant V]
-//! [--seconds S] [--evaluations N] [--seed S] [--out DIR] [--json]`
+//! [--seconds S] [--evaluations N] [--seed S] [--config FILE] [--out DIR] [--json]`
 //!
 //! Defaults: cubes_and_bowl, the task's own goal sentence (translated offline), FULL, 60 s.
+//! `--config` reads settings and method parameters (JSON or TOML, `bt_assistant::Config`);
+//! flags given on the command line override its settings.
 
 #![allow(
     clippy::print_stdout,
@@ -12,7 +14,7 @@
 )]
 
 use anyhow::{Context, bail};
-use bt_assistant::{Event, Session, Settings, Variant};
+use bt_assistant::{Config, Event, Session, StudyTask, Variant};
 use bt_core::prelude::*;
 use bt_examples::cli::{self, BudgetArgs, JsonArg, OutArg, SeedArg, TaskArg, ThreadsArg};
 use bt_sim::picture::scene_svg;
@@ -30,9 +32,13 @@ struct Args {
     /// model named by BETR_LLM_BASE_URL / BETR_LLM_MODEL.
     #[arg(long)]
     goals: Option<String>,
-    /// The assistant's variant: FULL, NO_BO, NO_GP, NO_LLM, NO_PLANNER or MANUAL_ONLY.
-    #[arg(long, default_value = "FULL")]
-    variant: Variant,
+    /// The assistant's variant: FULL, NO_BO, NO_GP, NO_LLM, NO_PLANNER or MANUAL_ONLY
+    /// (default FULL, or the config's).
+    #[arg(long)]
+    variant: Option<Variant>,
+    /// Settings and method parameters (JSON or TOML; see bt_assistant::Config).
+    #[arg(long)]
+    config: Option<std::path::PathBuf>,
     #[command(flatten)]
     budget: BudgetArgs,
     #[command(flatten)]
@@ -45,34 +51,60 @@ struct Args {
     json: JsonArg,
 }
 
-fn args() -> Args {
+fn args() -> (Args, clap::ArgMatches) {
     // 60 s unless an evaluation budget is given alone.
     let (mut a, matches) = cli::parse::<Args>(&[("seconds", "60")]);
     (a.budget.seconds, a.budget.evaluations) = a.budget.resolve(&matches);
-    a
+    (a, matches)
+}
+
+/// The config file's, with the flags given on the command line (or without a file, all
+/// flags) over it.
+fn config(a: &Args, matches: &clap::ArgMatches) -> anyhow::Result<Config> {
+    let given = |id: &str| matches.value_source(id) == Some(clap::parser::ValueSource::CommandLine);
+    let (mut c, all) = match &a.config {
+        Some(path) => (Config::load(path)?, false),
+        None => (Config::default(), true),
+    };
+    let s = &mut c.settings;
+    if let Some(v) = a.variant {
+        s.variant = v;
+    }
+    if all || given("seed") {
+        s.seed = a.seed.seed;
+    }
+    if all || given("threads") {
+        s.threads = a.threads.threads;
+    }
+    if all || given("seconds") || given("evaluations") {
+        s.budget.wall_time = a.budget.seconds.map(Duration::from_secs_f64);
+        s.budget.evaluations = a.budget.evaluations;
+    }
+    Ok(c)
 }
 
 fn run() -> anyhow::Result<()> {
-    let a = args();
+    let (a, matches) = args();
     let out = a.out.prepare()?;
-    let settings = Settings {
-        variant: a.variant,
-        seconds: a.budget.seconds,
-        evaluations: a.budget.evaluations,
-        seed: a.seed.seed,
-        threads: a.threads.threads,
-        ..Settings::default()
-    };
-    let session = Session::start(&a.task.task, settings.clone())?;
+    let config = config(&a, &matches)?;
+    let settings = config.settings.clone();
+    let mut builder = Session::builder(StudyTask::load(&a.task.task)?)
+        .config(config)
+        .language_model_from_env();
+    if let Some(dir) = &out {
+        builder = builder.log_file(&dir.path().join("session.jsonl"))?;
+    }
+    let session = builder.start()?;
     let scene = session.domain().task_simulator().scene().clone();
     let library = NodeLibrary::study();
     let text = a.goals.clone().unwrap_or_else(|| scene.goal_text.clone());
-    // 1. Goals: text for the variants that translate, the task's conditions otherwise.
-    if !settings.variant.translates() {
-        session.set_goals(&scene.goal_tree()?);
+    // 1. Goals: text for the variants that translate, the task's conditions otherwise. A
+    // goal nobody understands ends the job at once, with the translators' reasons.
+    let run = if !settings.variant.translates() {
+        session.set_goals(&scene.goal_tree()?)?
     } else {
-        session.set_goals_text(&text);
-    }
+        session.set_goals_text(&text)?.run
+    };
     // 2. Progress until the session reports the end.
     let bar = if a.json.json {
         ProgressBar::hidden()
@@ -85,6 +117,7 @@ fn run() -> anyhow::Result<()> {
     );
     let start = Instant::now();
     let (mut best, mut evaluations, mut goals) = (None, 0u64, Vec::new());
+    let mut errors = Vec::new();
     loop {
         let Some(event) = session.next_event(Duration::from_millis(100)) else {
             bar.tick();
@@ -103,9 +136,10 @@ fn run() -> anyhow::Result<()> {
                 goals = g;
             }
             Event::Planned { rounds, .. } => {
-                for (action, message, inserted) in rounds {
+                for r in rounds {
                     bar.println(format!(
-                        "resolved {action} ({message}): inserted {inserted:?}"
+                        "resolved {} ({}): added {:?}",
+                        r.action, r.failure, r.added
                     ));
                 }
             }
@@ -117,6 +151,7 @@ fn run() -> anyhow::Result<()> {
                 size,
                 success,
                 evaluations: e,
+                ..
             } => {
                 evaluations = e;
                 bar.set_message(format!(
@@ -128,25 +163,34 @@ fn run() -> anyhow::Result<()> {
             }
             // Every error on stderr, one line each, whether or not a terminal shows the bar
             // (indicatif's `println` is silent when the bar is hidden; issue 10, item 5).
-            Event::Error { method, message } => {
-                let line = format!("error: {method}: {}", message.replace('\n', " "));
+            Event::Error {
+                source, message, ..
+            } => {
+                let line = format!("error: {source}: {}", message.replace('\n', " "));
                 bar.suspend(|| eprintln!("{line}"));
+                errors.push(line);
             }
-            Event::Finished { evaluations: e, .. } => {
+            Event::Finished {
+                run: r,
+                reason,
+                evaluations: e,
+                ..
+            } if r == run => {
                 evaluations = evaluations.max(e);
+                if reason == StopReason::Failed {
+                    bar.finish_and_clear();
+                    bail!("the run failed: {}", errors.join("; "));
+                }
                 break;
             }
+            _ => {}
         }
     }
     bar.finish_and_clear();
     let (tree, score, true_score, normalised, success) =
         best.context("the assistant found no tree")?;
     let report = session.simulate(&tree)?;
-    let truth: Vec<_> = report
-        .goals
-        .iter()
-        .filter(|g| g.goal.starts_with("true: "))
-        .collect();
+    let truth = report.truth.as_ref().map_or(&report.goals, |t| &t.goals);
     let reached = truth.iter().filter(|g| g.holds).count();
     if let Some(dir) = &out {
         for (name, format) in [
@@ -171,7 +215,6 @@ fn run() -> anyhow::Result<()> {
                 "end of the episode",
             ),
         )?;
-        dir.write("session.jsonl", session.log_jsonl())?;
     }
     let seconds = start.elapsed().as_secs_f64();
     if a.json.json {
@@ -180,6 +223,7 @@ fn run() -> anyhow::Result<()> {
             "goals": goals, "score": score, "true_score": true_score, "normalised": normalised,
             "success": success, "goals_reached": reached, "size": tree.size(), "evaluations": evaluations,
             "seconds": seconds, "tree": export(&tree, &library, Format::StringForm),
+            "config": session.config(),
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {

@@ -51,28 +51,3 @@ pub trait Domain: Send + Sync + 'static {
         None
     }
 }
-
-/// The true score of a [`Score`]: its `true_score` metric, else its value.
-pub fn true_score(score: &Score) -> f64 {
-    score
-        .metrics
-        .get("true_score")
-        .copied()
-        .unwrap_or(score.value)
-}
-
-/// Whether a score reaches every ground-truth goal: those named `true: ...` when the scorer
-/// reports them, else every goal it reports.
-pub fn reaches_goals(score: &Score) -> bool {
-    let truth: Vec<_> = score
-        .goals
-        .iter()
-        .filter(|g| g.goal.starts_with("true: "))
-        .collect();
-    let goals: Vec<_> = if truth.is_empty() {
-        score.goals.iter().collect()
-    } else {
-        truth
-    };
-    !goals.is_empty() && goals.iter().all(|g| g.holds)
-}

@@ -1,102 +1,124 @@
-//! What a session reports, and its log of calls and events (JSON lines).
+//! What a session reports. Events are serde types: serialised, each is one protocol event
+//! (`{"event": "improved", ...}`, PROTOCOL.md) and one line of the session log.
 
 use bt_core::goals::Rejected;
 use bt_core::prelude::*;
-use std::sync::Mutex;
-use std::time::{SystemTime, UNIX_EPOCH};
+use serde::{Deserialize, Serialize};
+use std::fmt;
 
-/// What the session reports.
-#[derive(Debug, Clone, PartialEq)]
+/// The identity of one run: what a goals, send or structure-switch command started. Its
+/// events carry it; each run ends with exactly one [`Event::Finished`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct RunId(pub u64);
+
+impl fmt::Display for RunId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "run {}", self.0)
+    }
+}
+
+/// One round of the plan-resolve loop: an action failed in the planning world, the
+/// resolver added conditions before it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanRound {
+    /// The failing action, in the string form.
+    pub action: String,
+    /// Its failure message.
+    pub failure: String,
+    /// The conditions added before it, in the string form.
+    pub added: Vec<String>,
+}
+
+/// What the session reports. New variants may come (match with a `_` arm).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "event", rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Event {
-    /// Goal text became goal conditions, for the user to check.
+    /// Goal text became goal conditions, for the user to check; the run planning them follows.
     GoalsTranslated {
-        /// The conditions, in the string form.
-        goals: Vec<String>,
-        /// What could not be understood.
-        rejected: Vec<Rejected>,
+        /// The run that plans and optimises these goals.
+        run: RunId,
         /// Which translator produced them (`llm`, `offline`, or a custom name).
         translator: String,
+        /// The conditions, each in the string form (importable).
+        goals: Vec<String>,
+        /// Lines of the answer that were refused, with the reasons.
+        rejected: Vec<Rejected>,
     },
-    /// The planner expanded the seed.
+    /// The planner expanded (and the resolver completed) the run's seed.
     Planned {
-        /// The planned tree, in the string form.
-        tree: String,
-        /// Resolution rounds: (failing action, message, inserted conditions).
-        rounds: Vec<(String, String, Vec<String>)>,
+        /// The run.
+        run: RunId,
+        /// The planned tree (ids, locks).
+        tree: BehaviorTree,
+        /// The same in the string form.
+        text: String,
+        /// The resolution rounds.
+        rounds: Vec<PlanRound>,
+        /// Goals moved in front of others to resolve conflicts (string form).
+        reordered: Vec<String>,
     },
-    /// A better tree.
+    /// A tree better than every earlier one of the session (scored against the user's goals).
     Improved {
+        /// The run that found it.
+        run: RunId,
         /// The tree.
         tree: BehaviorTree,
+        /// The same in the string form.
+        text: String,
+        /// What produced it: `seed` (the run's seed, evaluated as it is), `gp`, `bo`, or a
+        /// registered optimiser's name.
+        method: String,
         /// Its score against the user's goals.
         score: f64,
-        /// Its true score.
+        /// Its score against the task's ground-truth goals.
         true_score: f64,
-        /// Its normalised true score, for the study's tasks.
+        /// Its normalised true score (the study's 0-100 scale), for the study's tasks.
         normalised: Option<f64>,
-        /// Its size.
+        /// Its size (nodes).
         size: usize,
         /// Whether it reaches every ground-truth goal.
         success: bool,
-        /// Evaluations used for this seed so far.
+        /// How many ground-truth goals it reaches.
+        goals_reached: usize,
+        /// Per ground-truth goal (string form), whether it holds at the end.
+        goals: Vec<GoalStatus>,
+        /// Evaluations of this run so far (the seed's included).
         evaluations: u64,
     },
     /// A method failed; the session carries on with what works.
     Error {
-        /// The method.
-        method: String,
+        /// The run it happened in, if any.
+        run: Option<RunId>,
+        /// Which method or role (`goal translator (llm)`, `planner`, `optimiser`, ...).
+        source: String,
         /// What happened.
         message: String,
     },
-    /// Optimisation of the current seed stopped.
+    /// A run stopped; every run ends with exactly one.
     Finished {
-        /// Why.
-        reason: String,
-        /// Evaluations used for this seed.
+        /// The run.
+        run: RunId,
+        /// Why: the driver's stop reason, or `superseded` (a new command replaced it),
+        /// `failed` (an error event says why), `cancelled`.
+        reason: StopReason,
+        /// Evaluations the run used (its seed's included).
         evaluations: u64,
+        /// The optimiser's own figures at its last step (BO: `samples`, ...).
+        metrics: std::collections::BTreeMap<String, f64>,
     },
 }
 
-/// One line of the session log.
-pub(crate) fn log_line(log: &Mutex<Vec<String>>, kind: &str, what: serde_json::Value) {
-    let t = SystemTime::now()
-        .duration_since(UNIX_EPOCH)
-        .map_or(0.0, |d| d.as_secs_f64());
-    if let Ok(mut l) = log.lock() {
-        l.push(serde_json::json!({ "t": t, "kind": kind, "what": what }).to_string());
-    }
-}
-
-pub(crate) fn event_json(e: &Event, library: &NodeLibrary) -> serde_json::Value {
-    match e {
-        Event::GoalsTranslated {
-            goals,
-            rejected,
-            translator,
-        } => {
-            serde_json::json!({"event": "goals_translated", "goals": goals, "translator": translator,
-                "rejected": rejected.iter().map(|r| &r.line).collect::<Vec<_>>()})
+impl Event {
+    /// The run the event belongs to, if any.
+    pub fn run(&self) -> Option<RunId> {
+        match self {
+            Event::GoalsTranslated { run, .. }
+            | Event::Planned { run, .. }
+            | Event::Improved { run, .. }
+            | Event::Finished { run, .. } => Some(*run),
+            Event::Error { run, .. } => *run,
         }
-        Event::Planned { tree, rounds } => {
-            serde_json::json!({"event": "planned", "tree": tree, "rounds": rounds.len()})
-        }
-        Event::Improved {
-            tree,
-            score,
-            true_score,
-            normalised,
-            size,
-            success,
-            evaluations,
-        } => serde_json::json!({
-            "event": "improved", "tree": export(tree, library, Format::StringForm), "score": score, "true_score": true_score,
-            "normalised": normalised, "size": size, "success": success, "evaluations": evaluations }),
-        Event::Error { method, message } => {
-            serde_json::json!({"event": "error", "method": method, "message": message})
-        }
-        Event::Finished {
-            reason,
-            evaluations,
-        } => serde_json::json!({"event": "finished", "reason": reason, "evaluations": evaluations}),
     }
 }

@@ -4,8 +4,9 @@
 //! (translated by a language model or offline) or as a tree; the planner expands them; GP
 //! (structure changes allowed) or BO (parameters only) optimise on a background thread;
 //! progress arrives as [`Event`]s; the caller can send a new seed with locked nodes, switch
-//! structure changes, cancel, or run a tree on demand at any moment. Every call and event is
-//! kept in a session log (JSON lines with timestamps).
+//! structure changes, cancel, or run a tree on demand at any moment. Every call and event can
+//! go to a session log (JSON lines with timestamps, [`SessionBuilder::log_to`]). The
+//! [`protocol`] module speaks the same session as JSON to any language (PROTOCOL.md).
 //!
 //! A session works on any [`Domain`]: a robot's node library, a [`Simulator`](bt_core::prelude::Simulator),
 //! a [`Scorer`](bt_core::prelude::Scorer) and a planning world. [`StudyTask`] is the study's
@@ -25,16 +26,17 @@
 //!
 //! ```
 //! use bt_assistant::{Event, Session, Settings};
+//! use bt_core::prelude::Budget;
 //! use std::time::Duration;
 //!
-//! let settings = Settings { evaluations: Some(32), ..Settings::default() };
+//! let settings = Settings { budget: Budget::default().evaluations(32), ..Settings::default() };
 //! let session = Session::start("demo", settings)?;
-//! session.set_goals_text("put the red ball in the goal area");
+//! let run = session.set_goals_text("put the red ball in the goal area")?.run;
 //! let mut success = false;
 //! while let Some(e) = session.next_event(Duration::from_secs(30)) {
 //!     match e {
 //!         Event::Improved { success: s, .. } => success = s,
-//!         Event::Finished { .. } => break,
+//!         Event::Finished { run: r, .. } if r == run => break,
 //!         _ => {}
 //!     }
 //! }
@@ -43,18 +45,27 @@
 //! # Ok::<(), bt_core::CoreError>(())
 //! ```
 
+pub mod config;
 pub mod domain;
 mod events;
+pub mod log;
 mod methods;
+pub mod optimisers;
+pub mod protocol;
 pub mod session;
 #[cfg(feature = "study-tasks")]
 pub mod study_task;
 pub mod variant;
 mod worker;
 
-pub use domain::{Domain, reaches_goals, true_score};
-pub use events::Event;
-pub use session::{Session, SessionBuilder, Settings};
+/// bt-core, the types every session call takes and returns.
+pub use bt_core;
+pub use config::{BoPreset, Config, Settings};
+pub use domain::Domain;
+pub use events::{Event, PlanRound, RunId};
+pub use log::{LogEntry, LogLine, read_events};
+pub use optimisers::{Evaluator, OptimiserContext, OptimiserFactory, Role};
+pub use session::{Session, SessionBuilder, Translation};
 #[cfg(feature = "study-tasks")]
 pub use study_task::StudyTask;
 pub use variant::Variant;

@@ -3,8 +3,7 @@
 //! the session.
 
 use bt_core::goals::{GoalTranslator, Proposal, Resolver, SceneInfo};
-#[cfg(feature = "planner")]
-use bt_core::prelude::CoreError;
+use bt_core::prelude::*;
 
 /// A named goal translator.
 pub(crate) type NamedTranslator = (String, Box<dyn GoalTranslator + Send>);
@@ -14,17 +13,22 @@ pub(crate) type NamedResolver = (String, Box<dyn Resolver + Send>);
 /// Why a method failed: (method, message).
 pub(crate) type Failure = (String, String);
 
-/// Tries each translator in turn; returns the first proposal with conditions (and the
-/// translator's name) and the failures before it.
+/// Tries each translator in turn; returns the first proposal with conditions that the
+/// domain's library knows (and the translator's name), and the failures before it.
 pub(crate) fn translate_first(
     translators: &mut [NamedTranslator],
     text: &str,
     scene: &SceneInfo,
+    library: &NodeLibrary,
+    domain: &str,
 ) -> (Option<(String, Proposal)>, Vec<Failure>) {
     let mut failures = Vec::new();
     for (name, t) in translators.iter_mut() {
         match t.translate(text, scene) {
-            Ok(p) if !p.conditions.is_empty() => return (Some((name.clone(), p)), failures),
+            Ok(p) if !p.conditions.is_empty() => match unknown_to(&p.conditions, library, domain) {
+                None => return (Some((name.clone(), p)), failures),
+                Some(why) => failures.push((name.clone(), why)),
+            },
             Ok(p) => failures.push((
                 name.clone(),
                 format!(
@@ -40,6 +44,21 @@ pub(crate) fn translate_first(
         }
     }
     (None, failures)
+}
+
+/// Why `conditions` do not fit the domain's library, if they do not.
+fn unknown_to(conditions: &[Node], library: &NodeLibrary, domain: &str) -> Option<String> {
+    conditions.iter().find_map(|c| {
+        let tree = BehaviorTree::new(Node::sequence(vec![c.clone()])).ok()?;
+        bt_core::validate::validate(&tree, library).err().map(|e| {
+            let behaviours: Vec<&str> = c
+                .preorder()
+                .iter()
+                .filter_map(|n| n.as_leaf().map(|l| l.behavior.as_str()))
+                .collect();
+            format!("goal {behaviours:?} does not fit the node library of {domain:?}: {e}")
+        })
+    })
 }
 
 /// A [`Resolver`] over several, tried in order; remembers why the earlier ones failed.

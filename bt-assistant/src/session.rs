@@ -1,64 +1,118 @@
 //! The assistant session an editor holds: commands go to a background worker, events come
-//! back; every call and event is logged.
+//! back; every call and event goes to the session log, when there is one.
 
+use crate::config::{Config, Settings};
 use crate::domain::Domain;
-use crate::events::{Event, log_line};
-use crate::methods::{NamedResolver, NamedTranslator};
-use crate::variant::Variant;
+use crate::events::{Event, RunId};
+use crate::log::{LogEntry, SessionLog};
+use crate::methods::{NamedResolver, NamedTranslator, translate_first};
+use crate::optimisers::{MethodParams, OptimiserContext, Registered, Role};
 use crate::worker::{Command, Worker};
-use bt_core::goals::{GoalTranslator, Resolver};
+use bt_core::goals::{GoalTranslator, Rejected, Resolver};
 use bt_core::prelude::*;
+use std::io::Write;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-/// Session settings.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Settings {
-    /// Which methods may run (FULL).
-    pub variant: Variant,
-    /// Seed of every generator (0).
-    pub seed: u64,
-    /// Threads evaluating trees (2).
-    pub threads: usize,
-    /// Stop optimising after this many evaluations per seed (unlimited).
-    pub evaluations: Option<u64>,
-    /// Stop optimising after this long per seed (unlimited).
-    pub seconds: Option<f64>,
-    /// Allow structure changes: GP; otherwise BO on the parameters (true).
-    pub allow_structure: bool,
+/// State the caller's thread and the worker share.
+pub(crate) struct Shared {
+    /// The best tree of the session, against the current goals.
+    pub(crate) best: Mutex<Option<Candidate>>,
 }
 
-impl Default for Settings {
-    fn default() -> Self {
-        Settings {
-            variant: Variant::Full,
-            seed: 0,
-            threads: 2,
-            evaluations: None,
-            seconds: None,
-            allow_structure: true,
+/// Sends events to the caller and the log; a log that fails is reported once.
+#[derive(Clone)]
+pub(crate) struct Emitter {
+    tx: Sender<Event>,
+    log: Arc<SessionLog>,
+    log_failed: Arc<AtomicBool>,
+}
+
+impl Emitter {
+    pub(crate) fn emit(&self, e: Event) {
+        let logged = self.log.write(LogEntry::Event(Box::new(e.clone())));
+        // A caller that dropped its receiver has closed the session; nothing to tell.
+        let _ = self.tx.send(e);
+        self.log_result(logged);
+    }
+
+    fn log_result(&self, r: Result<(), String>) {
+        if let Err(message) = r
+            && !self.log_failed.swap(true, Ordering::SeqCst)
+        {
+            let _ = self.tx.send(Event::Error {
+                run: None,
+                source: "session log".into(),
+                message: format!("{message}; later lines are lost"),
+            });
         }
     }
 }
 
-/// Sets up a session: settings, goal translators and resolvers, then [`SessionBuilder::start`].
+/// What [`Session::set_goals_text`] understood.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Translation {
+    /// The run planning and optimising the goals.
+    pub run: RunId,
+    /// Which translator understood the text.
+    pub translator: String,
+    /// The goal conditions, each in the string form.
+    pub goals: Vec<String>,
+    /// Lines of the answer that were refused, with the reasons.
+    pub rejected: Vec<Rejected>,
+}
+
+/// Sets up a session: settings and method parameters, goal translators, resolvers, your
+/// own optimisers and a log, then [`SessionBuilder::start`].
 ///
 /// Translators and resolvers are tried in the order added, each failure an
 /// [`Event::Error`]; with feature `llm` the offline ones come last as the fallback.
 pub struct SessionBuilder<D: Domain> {
     domain: D,
-    settings: Settings,
+    config: Config,
     translators: Vec<NamedTranslator>,
     resolvers: Vec<NamedResolver>,
+    optimisers: Vec<Registered>,
+    log: Option<Box<dyn Write + Send>>,
     startup_errors: Vec<(String, String)>,
 }
 
 impl<D: Domain> SessionBuilder<D> {
     /// The settings (default: [`Settings::default`]).
     pub fn settings(mut self, settings: Settings) -> Self {
-        self.settings = settings;
+        self.config.settings = settings;
+        self
+    }
+
+    /// Settings and every method's parameters at once (e.g. from [`Config::load`]).
+    pub fn config(mut self, config: Config) -> Self {
+        self.config = config;
+        self
+    }
+
+    /// The planner's parameters (default: [`bt_planner::PlannerParams::default`]).
+    #[cfg(feature = "planner")]
+    pub fn planner(mut self, params: bt_planner::PlannerParams) -> Self {
+        self.config.planner = params;
+        self
+    }
+
+    /// GP's parameters (default: the study's); `seed` and `threads` come from the settings.
+    #[cfg(feature = "gp")]
+    pub fn gp(mut self, params: bt_gp::GpParams) -> Self {
+        self.config.gp = params;
+        self
+    }
+
+    /// BO's parameters (default: ours; the study's is [`bt_bo::BoParams::study`]); `seed`
+    /// comes from the settings.
+    #[cfg(feature = "bo")]
+    pub fn bo(mut self, params: bt_bo::BoParams) -> Self {
+        self.config.bo = params;
+        self.config.bo_preset = crate::config::BoPreset::Ours;
         self
     }
 
@@ -72,6 +126,39 @@ impl<D: Domain> SessionBuilder<D> {
     pub fn resolver(mut self, name: &str, r: Box<dyn Resolver + Send>) -> Self {
         self.resolvers.push((name.into(), r));
         self
+    }
+
+    /// Runs your own optimiser in `role` in place of GP (structure) or BO (parameters), with
+    /// the same events (method `name`), locks, budget and cancellation. `factory` builds it
+    /// from an [`OptimiserContext`] for each run (for the parameter role, once per goals).
+    /// The first registered for a role wins. See the `custom_optimiser` example.
+    pub fn optimiser<F>(mut self, name: &str, role: Role, factory: F) -> Self
+    where
+        F: for<'a> Fn(OptimiserContext<'a>) -> Result<Box<dyn Suggester + 'a>, CoreError>
+            + Send
+            + 'static,
+    {
+        self.optimisers.push(Registered {
+            name: name.into(),
+            role,
+            factory: Box::new(factory),
+        });
+        self
+    }
+
+    /// Writes the session log (JSON lines, [`crate::LogLine`]) to `writer`, flushed per line.
+    pub fn log_to(mut self, writer: Box<dyn Write + Send>) -> Self {
+        self.log = Some(writer);
+        self
+    }
+
+    /// Writes the session log to a new file at `path`.
+    pub fn log_file(self, path: &std::path::Path) -> Result<Self, CoreError> {
+        let file = std::fs::File::create(path).map_err(|e| CoreError::Io {
+            path: path.display().to_string(),
+            source: e.into(),
+        })?;
+        Ok(self.log_to(Box::new(std::io::BufWriter::new(file))))
     }
 
     /// Translates goals and resolves failed plans with `model` (the offline methods stay as
@@ -106,12 +193,17 @@ impl<D: Domain> SessionBuilder<D> {
         }
     }
 
-    /// Starts the worker thread; it waits for goals or a seed.
+    /// Checks every parameter and starts the worker thread; it waits for goals or a tree.
     #[cfg_attr(
         not(feature = "llm"),
         allow(unused_mut, reason = "offline methods need llm")
     )]
     pub fn start(mut self) -> Result<Session<D>, CoreError> {
+        let params = MethodParams::check(&self.config)?;
+        let s = &self.config.settings;
+        if s.threads == 0 {
+            return Err(ParamError::new("session", "threads", 0, "must be at least 1").into());
+        }
         // The offline methods answer last, after everything added.
         #[cfg(feature = "llm")]
         {
@@ -123,33 +215,48 @@ impl<D: Domain> SessionBuilder<D> {
         let domain = Arc::new(self.domain);
         let (ctx, crx) = mpsc::channel();
         let (etx, erx) = mpsc::channel();
-        let log = Arc::new(Mutex::new(Vec::new()));
-        let best = Arc::new(Mutex::new(None));
-        log_line(
-            &log,
-            "call",
-            serde_json::json!({"start": domain.name(), "variant": self.settings.variant.to_string(),
-                "seed": self.settings.seed, "translators": self.translators.iter().map(|(n, _)| n).collect::<Vec<_>>(),
-                "resolvers": self.resolvers.iter().map(|(n, _)| n).collect::<Vec<_>>()}),
-        );
+        let log = Arc::new(SessionLog::new(self.log));
+        let emitter = Emitter {
+            tx: etx,
+            log: log.clone(),
+            log_failed: Arc::new(AtomicBool::new(false)),
+        };
+        let shared = Arc::new(Shared {
+            best: Mutex::new(None),
+        });
+        emitter.log_result(log.call(
+            "start",
+            serde_json::json!({
+                "domain": domain.name(),
+                "config": &self.config,
+                "translators": self.translators.iter().map(|(n, _)| n).collect::<Vec<_>>(),
+                "resolvers": self.resolvers.iter().map(|(n, _)| n).collect::<Vec<_>>(),
+                "optimisers": self.optimisers.iter().map(|r| &r.name).collect::<Vec<_>>(),
+            }),
+        ));
+        for (method, message) in self.startup_errors {
+            emitter.emit(Event::Error {
+                run: None,
+                source: method,
+                message,
+            });
+        }
         let worker = Worker {
             domain: domain.clone(),
-            settings: self.settings,
-            events: etx,
-            log: log.clone(),
-            best: best.clone(),
-            translators: self.translators,
-            resolvers: self.resolvers,
+            variant: s.variant,
+            seed: s.seed,
+            threads: s.threads,
+            budget: s.budget,
+            allow: s.allow_structure,
+            params,
+            emitter: emitter.clone(),
+            shared: shared.clone(),
+            resolvers: Mutex::new(self.resolvers),
+            optimisers: self.optimisers,
         };
-        let startup_errors = self.startup_errors;
         let handle = std::thread::Builder::new()
             .name("bt-assistant".into())
-            .spawn(move || {
-                for (method, message) in startup_errors {
-                    worker.error(&method, message);
-                }
-                worker.run(crx)
-            })
+            .spawn(move || worker.run(crx))
             .map_err(|e| CoreError::Thread {
                 what: "the assistant's worker",
                 message: e.to_string(),
@@ -158,9 +265,13 @@ impl<D: Domain> SessionBuilder<D> {
             commands: ctx,
             events: erx,
             worker: Some(handle),
-            log,
             domain,
-            best,
+            shared,
+            emitter,
+            log,
+            translators: Mutex::new(self.translators),
+            next_run: AtomicU64::new(1),
+            config: self.config,
         })
     }
 }
@@ -170,9 +281,13 @@ pub struct Session<D: Domain> {
     commands: Sender<Command>,
     events: Receiver<Event>,
     worker: Option<JoinHandle<()>>,
-    log: Arc<Mutex<Vec<String>>>,
     domain: Arc<D>,
-    best: Arc<Mutex<Option<BehaviorTree>>>,
+    shared: Arc<Shared>,
+    emitter: Emitter,
+    log: Arc<SessionLog>,
+    translators: Mutex<Vec<NamedTranslator>>,
+    next_run: AtomicU64,
+    config: Config,
 }
 
 impl<D: Domain> std::fmt::Debug for Session<D> {
@@ -188,7 +303,18 @@ impl Session<crate::StudyTask> {
     /// Starts a session for a shipped task or a scene file, with the language model from
     /// the environment when one is configured (feature `http`), else the offline methods.
     pub fn start(task: &str, settings: Settings) -> Result<Self, CoreError> {
-        let builder = Session::builder(crate::StudyTask::load(task)?).settings(settings);
+        Self::start_with(
+            task,
+            Config {
+                settings,
+                ..Config::default()
+            },
+        )
+    }
+
+    /// As [`Session::start`], with every method's parameters.
+    pub fn start_with(task: &str, config: Config) -> Result<Self, CoreError> {
+        let builder = Session::builder(crate::StudyTask::load(task)?).config(config);
         #[cfg(feature = "http")]
         let builder = builder.language_model_from_env();
         builder.start()
@@ -200,9 +326,11 @@ impl<D: Domain> Session<D> {
     pub fn builder(domain: D) -> SessionBuilder<D> {
         SessionBuilder {
             domain,
-            settings: Settings::default(),
+            config: Config::default(),
             translators: Vec::new(),
             resolvers: Vec::new(),
+            optimisers: Vec::new(),
+            log: None,
             startup_errors: Vec::new(),
         }
     }
@@ -212,75 +340,152 @@ impl<D: Domain> Session<D> {
         Session::builder(domain).settings(settings).start()
     }
 
-    fn send(&self, what: &str, value: serde_json::Value, c: Command) {
-        log_line(&self.log, "call", serde_json::json!({ what: value }));
+    fn call(&self, name: &str, args: serde_json::Value) {
+        self.emitter.log_result(self.log.call(name, args));
+    }
+
+    fn command(&self, c: Command) {
         // A worker that is gone has reported why in its events; nothing to add here.
         let _ = self.commands.send(c);
     }
 
-    fn text(&self, tree: &BehaviorTree) -> String {
-        export(tree, self.domain.library(), Format::StringForm)
+    fn new_run(&self) -> RunId {
+        RunId(self.next_run.fetch_add(1, Ordering::SeqCst))
     }
 
-    /// Goals in words: translated, then planned and optimised.
-    pub fn set_goals_text(&self, text: &str) {
-        self.send(
-            "goals_text",
-            text.into(),
-            Command::GoalsText(text.to_string()),
+    fn checked(&self, tree: &BehaviorTree) -> Result<(), CoreError> {
+        bt_core::validate::validate(tree, self.domain.library())
+    }
+
+    /// Goals in words: translated now (on the caller's thread), then planned and optimised
+    /// in a new run. Errors when no translator understands the text or its goals need
+    /// what the domain's library lacks; the message says why for each translator.
+    pub fn set_goals_text(&self, text: &str) -> Result<Translation, CoreError> {
+        self.call("goals_text", text.into());
+        let variant = self.config.settings.variant;
+        let refuse = |message: String| CoreError::Method {
+            method: "goal translator",
+            message,
+        };
+        if !variant.translates() {
+            return Err(refuse(format!(
+                "variant {variant} takes goals as conditions, not text"
+            )));
+        }
+        let mut translators = self.translators.lock().unwrap_or_else(|p| p.into_inner());
+        if translators.is_empty() {
+            return Err(refuse(
+                "no goal translator in this build (feature llm) or session".into(),
+            ));
+        }
+        let scene = self.domain.scene_info();
+        let (found, failures) = translate_first(
+            &mut translators,
+            text,
+            &scene,
+            self.domain.library(),
+            self.domain.name(),
         );
+        drop(translators);
+        let Some((translator, p)) = found else {
+            let why: Vec<String> = failures
+                .iter()
+                .map(|(name, message)| format!("{name}: {message}"))
+                .collect();
+            return Err(refuse(format!(
+                "no goals understood in {text:?} ({})",
+                why.join("; ")
+            )));
+        };
+        let run = self.new_run();
+        for (name, message) in failures {
+            self.emitter.emit(Event::Error {
+                run: Some(run),
+                source: format!("goal translator ({name})"),
+                message,
+            });
+        }
+        let library = self.domain.library();
+        let goals: Vec<String> = p
+            .conditions
+            .iter()
+            .filter_map(|c| BehaviorTree::new(c.clone()).ok())
+            .map(|t| export(&t, library, Format::StringForm))
+            .collect();
+        let tree = BehaviorTree::new(Node::sequence(p.conditions))?;
+        self.emitter.emit(Event::GoalsTranslated {
+            run,
+            translator: translator.clone(),
+            goals: goals.clone(),
+            rejected: p.rejected.clone(),
+        });
+        self.command(Command::Goals { run, goals: tree });
+        Ok(Translation {
+            run,
+            translator,
+            goals,
+            rejected: p.rejected,
+        })
     }
 
-    /// Goals as a tree of conditions (a goal Sequence).
-    pub fn set_goals(&self, goals: &BehaviorTree) {
-        self.send(
-            "goals",
-            self.text(goals).into(),
-            Command::Goals(goals.clone()),
-        );
+    /// Goals as a tree of conditions (a goal Sequence), checked against the domain's
+    /// library: a new run plans and optimises them, and the session's best starts afresh.
+    pub fn set_goals(&self, goals: &BehaviorTree) -> Result<RunId, CoreError> {
+        self.call("goals", tree_json(goals));
+        self.checked(goals)?;
+        let run = self.new_run();
+        self.command(Command::Goals {
+            run,
+            goals: goals.clone(),
+        });
+        Ok(run)
     }
 
-    /// A seed from the user's editor, with its locked nodes: the optimiser restarts from it.
-    pub fn send_seed(&self, seed: &BehaviorTree) {
-        let locks: Vec<u32> = seed.locked_nodes().iter().map(|i| i.0).collect();
-        self.send(
-            "seed",
-            serde_json::json!({"tree": self.text(seed), "locked": locks}),
-            Command::Seed(seed.clone()),
-        );
+    /// The study's Send: the editor's tree, with its locked nodes, checked against the
+    /// domain's library. A new run plans and resolves it (structure changes on, as the
+    /// variant allows), evaluates it as it is, then optimises it; a running run ends as
+    /// superseded.
+    pub fn send(&self, tree: &BehaviorTree) -> Result<RunId, CoreError> {
+        self.call("send", tree_json(tree));
+        self.checked(tree)?;
+        let run = self.new_run();
+        self.command(Command::Send {
+            run,
+            tree: tree.clone(),
+        });
+        Ok(run)
     }
 
-    /// Allow (GP) or forbid (BO) structure changes; restarts the optimiser on the best tree.
-    pub fn allow_structure_changes(&self, allow: bool) {
-        self.send(
-            "allow_structure",
-            allow.into(),
-            Command::AllowStructure(allow),
-        );
+    /// Allow (planner + GP) or forbid (BO on the current structure) structure changes; a
+    /// new run restarts from the session's best tree.
+    pub fn allow_structure_changes(&self, allow: bool) -> RunId {
+        self.call("allow_structure", allow.into());
+        let run = self.new_run();
+        self.command(Command::AllowStructure { run, allow });
+        run
     }
 
-    /// Stops optimising; the session stays open.
+    /// Stops the running run (its Finished says `cancelled`); the session stays open.
     pub fn cancel(&self) {
-        self.send("cancel", serde_json::Value::Null, Command::Cancel);
+        self.call("cancel", serde_json::Value::Null);
+        self.command(Command::Cancel);
     }
 
     /// Runs `tree` in the simulator now, on the caller's thread, scored against the
     /// domain's own goals.
     pub fn simulate(&self, tree: &BehaviorTree) -> Result<Score, CoreError> {
-        log_line(
-            &self.log,
-            "call",
-            serde_json::json!({"simulate": self.text(tree)}),
-        );
+        self.call("simulate", tree_json(tree));
+        self.checked(tree)?;
         self.domain
             .simulator()
             .episode(tree, &mut self.domain.scorer(None))
     }
 
-    /// The best tree so far ("load the best tree").
-    pub fn best(&self) -> Option<BehaviorTree> {
-        log_line(&self.log, "call", serde_json::json!({"load_best": true}));
-        self.best.lock().ok().and_then(|b| b.clone())
+    /// The best tree of the session and its score against the user's goals ("load the best
+    /// tree"): the best of every run and seed since the goals were set.
+    pub fn best(&self) -> Option<Candidate> {
+        self.call("best", serde_json::Value::Null);
+        self.shared.best.lock().ok().and_then(|b| b.clone())
     }
 
     /// The next event, waiting at most `timeout`.
@@ -293,22 +498,21 @@ impl<D: Domain> Session<D> {
         self.events.try_iter().collect()
     }
 
-    /// The session log so far, as JSON lines.
-    pub fn log_jsonl(&self) -> String {
-        self.log
-            .lock()
-            .map(|l| l.join("\n") + "\n")
-            .unwrap_or_default()
-    }
-
     /// The robot and world of the session.
     pub fn domain(&self) -> &D {
         &self.domain
     }
 
-    /// Ends the session and waits for its thread.
-    pub fn close(mut self) {
+    /// The settings and parameters the session runs with.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// Ends the session and waits for its thread (a running run ends as cancelled); returns
+    /// the events not yet taken.
+    pub fn close(mut self) -> Vec<Event> {
         self.shutdown();
+        self.events.try_iter().collect()
     }
 
     fn shutdown(&mut self) {
@@ -317,6 +521,10 @@ impl<D: Domain> Session<D> {
             let _ = w.join();
         }
     }
+}
+
+fn tree_json(tree: &BehaviorTree) -> serde_json::Value {
+    serde_json::to_value(tree).unwrap_or_default()
 }
 
 impl<D: Domain> Drop for Session<D> {

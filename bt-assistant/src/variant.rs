@@ -1,12 +1,15 @@
 //! The study's variants (for the ablation study).
 
+use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
 
-/// Which methods the assistant may use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// Which methods the assistant may use; as serde, the study's names (`"FULL"`, `"NO_GP"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "SCREAMING_SNAKE_CASE")]
 pub enum Variant {
     /// Everything: goal translation, planner, resolver, GP or BO.
+    #[default]
     Full,
     /// No Bayesian optimisation (GP also when structure changes are off, parameters only).
     NoBo,

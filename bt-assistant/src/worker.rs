@@ -1,227 +1,449 @@
-//! The session's background worker: owns the optimiser, reads commands between steps.
+//! The session's background worker: plans what it is sent, runs one optimiser at a time
+//! through bt-core's resumable [`Driver`], and reads commands between steps.
 
-use crate::domain::{Domain, reaches_goals, true_score};
-use crate::events::{Event, event_json, log_line};
-use crate::methods::{NamedResolver, NamedTranslator, translate_first};
-use crate::session::Settings;
+use crate::domain::Domain;
+use crate::events::{Event, RunId};
+use crate::methods::NamedResolver;
+use crate::optimisers::{Evaluator, MethodParams, OptimiserContext, Registered, Role};
+use crate::session::{Emitter, Shared};
+use crate::variant::Variant;
 use bt_core::prelude::*;
+use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
+use std::sync::mpsc::{Receiver, RecvTimeoutError};
 use std::sync::{Arc, Mutex};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 pub(crate) enum Command {
-    GoalsText(String),
-    Goals(BehaviorTree),
-    Seed(BehaviorTree),
-    AllowStructure(bool),
+    /// New goal conditions: plan and optimise them (the session's best starts afresh).
+    Goals {
+        run: RunId,
+        goals: BehaviorTree,
+    },
+    /// The study's Send: plan the tree (structure changes on), then optimise it.
+    Send {
+        run: RunId,
+        tree: BehaviorTree,
+    },
+    /// The structure switch; restarts from the session's best tree.
+    AllowStructure {
+        run: RunId,
+        allow: bool,
+    },
     Cancel,
     Shutdown,
 }
 
 pub(crate) struct Worker<D: Domain> {
     pub(crate) domain: Arc<D>,
-    pub(crate) settings: Settings,
-    pub(crate) events: Sender<Event>,
-    pub(crate) log: Arc<Mutex<Vec<String>>>,
-    pub(crate) best: Arc<Mutex<Option<BehaviorTree>>>,
-    pub(crate) translators: Vec<NamedTranslator>,
+    pub(crate) variant: Variant,
+    pub(crate) seed: u64,
+    pub(crate) threads: usize,
+    pub(crate) budget: Budget,
+    pub(crate) allow: bool,
+    #[cfg_attr(
+        not(any(feature = "planner", feature = "gp", feature = "bo")),
+        allow(dead_code, reason = "the parameters of the methods built")
+    )]
+    pub(crate) params: MethodParams,
+    pub(crate) emitter: Emitter,
+    pub(crate) shared: Arc<Shared>,
     #[cfg_attr(
         not(feature = "planner"),
         allow(dead_code, reason = "used by the planner")
     )]
-    pub(crate) resolvers: Vec<NamedResolver>,
+    pub(crate) resolvers: Mutex<Vec<NamedResolver>>,
+    pub(crate) optimisers: Vec<Registered>,
 }
 
-/// The optimiser of the current seed, with the run's counters.
-struct Run<'s> {
+/// An optimiser with its name (the `method` of its events).
+type Named<'s> = (String, Box<dyn Suggester + 's>);
+
+/// The run being optimised.
+struct Active<'s> {
+    run: RunId,
+    method: String,
     optimiser: Box<dyn Suggester + 's>,
-    evaluations: u64,
-    started: Instant,
-    best_value: f64,
+    /// Whether the optimiser is the session's parameter optimiser (kept after the run).
+    kept: bool,
+    driver: Driver<'static>,
+    state: RunState,
+    metrics: BTreeMap<String, f64>,
+}
+
+/// The goals and what is built on them: the scorer's goals and the parameter optimiser that
+/// continues across runs while they stay.
+struct Context<'s> {
+    library: &'s NodeLibrary,
+    goals: Option<BehaviorTree>,
+    evaluate: Evaluator<'s>,
+    parameters: Option<Named<'s>>,
+    last_seed: Option<BehaviorTree>,
 }
 
 impl<D: Domain> Worker<D> {
-    fn emit(&self, e: Event) {
-        log_line(&self.log, "event", event_json(&e, self.domain.library()));
-        let _ = self.events.send(e);
-    }
-
-    pub(crate) fn error(&self, method: &str, message: String) {
-        self.emit(Event::Error {
-            method: method.into(),
+    fn error(&self, run: Option<RunId>, source: &str, message: String) {
+        self.emitter.emit(Event::Error {
+            run,
+            source: source.into(),
             message,
         });
     }
 
-    fn string_form(&self, node: &Node) -> Option<String> {
-        BehaviorTree::new(node.clone())
-            .ok()
-            .map(|t| export(&t, self.domain.library(), Format::StringForm))
-    }
-
-    /// Goal text to a goal Sequence, through the first translator that understands it.
-    fn translate(&mut self, text: &str) -> Option<BehaviorTree> {
-        if !self.settings.variant.translates() {
-            self.error(
-                "goal translator",
-                format!(
-                    "variant {} takes goals as conditions, not text",
-                    self.settings.variant
-                ),
-            );
-            return None;
-        }
-        if self.translators.is_empty() {
-            self.error(
-                "goal translator",
-                "no goal translator in this build (feature llm) or session".into(),
-            );
-            return None;
-        }
-        let scene = self.domain.scene_info();
-        let mut translators = std::mem::take(&mut self.translators);
-        let (found, failures) = translate_first(&mut translators, text, &scene);
-        self.translators = translators;
-        for (name, message) in failures {
-            self.error(&format!("goal translator ({name})"), message);
-        }
-        let (name, p) = found?;
-        let goals = p
-            .conditions
-            .iter()
-            .filter_map(|c| self.string_form(c))
-            .collect();
-        self.emit(Event::GoalsTranslated {
-            goals,
-            rejected: p.rejected,
-            translator: name,
+    fn finished(
+        &self,
+        run: RunId,
+        reason: StopReason,
+        evaluations: u64,
+        metrics: BTreeMap<String, f64>,
+    ) {
+        self.emitter.emit(Event::Finished {
+            run,
+            reason,
+            evaluations,
+            metrics,
         });
-        BehaviorTree::new(Node::sequence(p.conditions)).ok()
     }
 
-    /// The planned seed (or the goals themselves without a planner).
-    #[cfg(feature = "planner")]
-    fn plan(&mut self, goals: &BehaviorTree) -> BehaviorTree {
-        use crate::methods::ResolverChain;
-        use bt_planner::{Planner, PlannerParams, plan_and_resolve};
-        if !self.settings.variant.plans() {
-            return goals.clone();
-        }
+    fn text(&self, tree: &BehaviorTree) -> String {
+        export(tree, self.domain.library(), Format::StringForm)
+    }
+
+    fn evaluator<'s>(&self, sim: &'s D::Simulator, goals: Option<BehaviorTree>) -> Evaluator<'s> {
         let d = self.domain.clone();
-        let params = match PlannerParams::default().check() {
-            Ok(p) => p,
-            Err(e) => {
-                self.error("planner", e.to_string());
-                return goals.clone();
+        Arc::new(move |t: &BehaviorTree| sim.episode(t, &mut d.scorer(goals.as_ref())))
+    }
+
+    pub(crate) fn run(mut self, commands: Receiver<Command>) {
+        let domain = self.domain.clone();
+        let sim = domain.simulator();
+        let mut cx = Context {
+            library: domain.library(),
+            goals: None,
+            evaluate: self.evaluator(sim, None),
+            parameters: None,
+            last_seed: None,
+        };
+        let mut active: Option<Active<'_>> = None;
+        loop {
+            // Wait for a command when idle; only look when optimising.
+            let command = if active.is_some() {
+                commands.try_recv().ok()
+            } else {
+                match commands.recv_timeout(Duration::from_millis(200)) {
+                    Ok(c) => Some(c),
+                    Err(RecvTimeoutError::Timeout) => continue,
+                    Err(RecvTimeoutError::Disconnected) => return,
+                }
+            };
+            match command {
+                Some(Command::Shutdown) => {
+                    if let Some(a) = active.take() {
+                        self.end(a, StopReason::Cancelled, &mut cx);
+                    }
+                    return;
+                }
+                Some(Command::Cancel) => {
+                    if let Some(a) = active.take() {
+                        self.end(a, StopReason::Cancelled, &mut cx);
+                    }
+                }
+                Some(Command::Goals { run, goals }) => {
+                    if let Some(a) = active.take() {
+                        self.end(a, StopReason::Superseded, &mut cx);
+                    }
+                    // New goals: a new scorer, a new parameter optimiser, a new best.
+                    cx.evaluate = self.evaluator(sim, Some(goals.clone()));
+                    cx.goals = Some(goals.clone());
+                    cx.parameters = None;
+                    if let Ok(mut b) = self.shared.best.lock() {
+                        *b = None;
+                    }
+                    active = self.start(sim, run, goals, &mut cx);
+                }
+                Some(Command::Send { run, tree }) => {
+                    if let Some(a) = active.take() {
+                        self.end(a, StopReason::Superseded, &mut cx);
+                    }
+                    active = self.start(sim, run, tree, &mut cx);
+                }
+                Some(Command::AllowStructure { run, allow }) => {
+                    if let Some(a) = active.take() {
+                        self.end(a, StopReason::Superseded, &mut cx);
+                    }
+                    self.allow = allow;
+                    let from = self
+                        .shared
+                        .best
+                        .lock()
+                        .ok()
+                        .and_then(|b| b.as_ref().map(|c| c.tree.clone()))
+                        .or_else(|| cx.last_seed.clone());
+                    match from {
+                        Some(seed) => active = self.start(sim, run, seed, &mut cx),
+                        None => self.finished(run, StopReason::Finished, 0, BTreeMap::new()),
+                    }
+                }
+                None => {}
             }
-        };
-        let defaults = |l: &mut Leaf| d.planned_defaults(l);
-        let planner = Planner::new(d.library(), params, &defaults);
-        let held = |w: &D::PlanningWorld| d.held(w);
-        let goal_texts: Vec<String> = goals
-            .root()
-            .children()
-            .iter()
-            .filter_map(|c| self.string_form(c))
-            .collect();
-        let mut resolvers = std::mem::take(&mut self.resolvers);
-        let mut chain = ResolverChain {
-            resolvers: &mut resolvers,
-            failures: Vec::new(),
-        };
-        let use_resolver = self.settings.variant.translates() && !chain.resolvers.is_empty();
-        let scene = d.scene_info();
-        let outcome = catch_unwind(AssertUnwindSafe(|| {
-            plan_and_resolve(
-                &planner,
-                goals,
-                &mut || d.planning_world(),
-                &held,
-                use_resolver.then_some(&mut chain as &mut dyn bt_core::goals::Resolver),
-                &scene,
-                &goal_texts,
-            )
-        }));
-        let failures = std::mem::take(&mut chain.failures);
-        self.resolvers = resolvers;
-        for (name, message) in failures {
-            self.error(&format!("resolver ({name})"), message);
+            if let Some(mut a) = active.take() {
+                match self.step(&mut a, &cx) {
+                    None => active = Some(a),
+                    Some(reason) => self.end(a, reason, &mut cx),
+                }
+            }
         }
-        match outcome {
-            Ok(Ok(r)) => {
-                let rounds = r
-                    .rounds
-                    .iter()
-                    .map(|x| (x.action.clone(), x.message.clone(), x.inserted.clone()))
-                    .collect();
-                self.emit(Event::Planned {
-                    tree: export(&r.tree, d.library(), Format::StringForm),
-                    rounds,
-                });
-                r.tree
-            }
+    }
+
+    /// Ends a run with its one Finished; a kept parameter optimiser goes back for the next.
+    fn end<'s>(&self, mut a: Active<'s>, reason: StopReason, cx: &mut Context<'s>) {
+        let reason = match a.driver.stop(&mut a.state, reason) {
+            Progress::Stopped(r) => r,
+            _ => reason,
+        };
+        self.finished(a.run, reason, a.state.evaluations() + 1, a.metrics);
+        if a.kept {
+            cx.parameters = Some((a.method, a.optimiser));
+        }
+    }
+
+    /// Starts run `run` from `seed`: validate, plan (structure changes on), evaluate the
+    /// seed as it is, then the optimiser. A run that cannot start ends here, with its Finished.
+    fn start<'s>(
+        &self,
+        sim: &'s D::Simulator,
+        run: RunId,
+        seed: BehaviorTree,
+        cx: &mut Context<'s>,
+    ) -> Option<Active<'s>> {
+        let library = self.domain.library();
+        if let Err(e) = bt_core::validate::validate(&seed, library) {
+            self.error(Some(run), "seed", e.to_string());
+            self.finished(run, StopReason::Failed, 0, BTreeMap::new());
+            return None;
+        }
+        let seed = if self.allow && self.variant.plans() {
+            self.plan(run, &seed)
+        } else {
+            seed
+        };
+        cx.last_seed = Some(seed.clone());
+        match catch_unwind(AssertUnwindSafe(|| (cx.evaluate)(&seed))) {
+            Ok(Ok(score)) => self.consider(run, &seed, &score, "seed", 1, cx),
             Ok(Err(e)) => {
-                self.error("planner", e.to_string());
-                goals.clone()
+                self.error(Some(run), "simulator", e.to_string());
+                self.finished(run, StopReason::Failed, 1, BTreeMap::new());
+                return None;
             }
             Err(_) => {
                 self.error(
-                    "planner",
-                    "the planner panicked (a custom world?); the goals are the seed".into(),
+                    Some(run),
+                    "simulator",
+                    "the simulator panicked on the seed (a custom skill?)".into(),
                 );
-                goals.clone()
+                self.finished(run, StopReason::Failed, 1, BTreeMap::new());
+                return None;
+            }
+        }
+        let role = if self.allow && self.variant.uses_gp() {
+            Role::Structure
+        } else {
+            Role::Parameters
+        };
+        let built = if role == Role::Parameters && cx.parameters.is_some() {
+            cx.parameters.take().map(Ok)
+        } else {
+            self.optimiser(sim, role, &seed, cx)
+        };
+        let (method, mut optimiser) = match built {
+            None => {
+                // MANUAL_ONLY, or no method in this build: the seed is all there is.
+                self.finished(run, StopReason::Finished, 1, BTreeMap::new());
+                return None;
+            }
+            Some(Err(e)) => {
+                self.error(Some(run), "optimiser", e.to_string());
+                self.finished(run, StopReason::Failed, 1, BTreeMap::new());
+                return None;
+            }
+            Some(Ok(o)) => o,
+        };
+        // The seed's evaluation is one of the run's budget.
+        let mut budget = self.budget;
+        budget.evaluations = budget.evaluations.map(|n| n.saturating_sub(1));
+        let mut driver = Driver::new(budget);
+        let began = catch_unwind(AssertUnwindSafe(|| driver.begin(&mut optimiser, &seed)));
+        let state = match began {
+            Ok(Ok(state)) => state,
+            Ok(Err(e)) => {
+                self.error(Some(run), &method, e.to_string());
+                self.finished(run, StopReason::Failed, 1, BTreeMap::new());
+                return None;
+            }
+            Err(_) => {
+                self.error(Some(run), &method, "the optimiser panicked in init".into());
+                self.finished(run, StopReason::Failed, 1, BTreeMap::new());
+                return None;
+            }
+        };
+        Some(Active {
+            run,
+            method,
+            optimiser,
+            kept: role == Role::Parameters,
+            driver,
+            state,
+            metrics: BTreeMap::new(),
+        })
+    }
+
+    /// One driver step; the stop reason once the run is over.
+    fn step<'s>(&self, a: &mut Active<'s>, cx: &Context<'s>) -> Option<StopReason> {
+        let progress = catch_unwind(AssertUnwindSafe(|| {
+            a.driver.step(&mut a.optimiser, &mut a.state)
+        }));
+        match progress {
+            Ok(Ok(Progress::Stepped { report, improved })) => {
+                a.metrics = report.metrics;
+                if improved && let Some(c) = a.optimiser.best().cloned() {
+                    let evaluations = a.state.evaluations() + 1;
+                    self.consider(a.run, &c.tree, &c.score, &a.method, evaluations, cx);
+                }
+                a.state.reason()
+            }
+            Ok(Ok(Progress::Stopped(reason))) => Some(reason),
+            Ok(Ok(_)) => None,
+            Ok(Err(e)) => {
+                self.error(Some(a.run), &a.method, e.to_string());
+                Some(StopReason::Failed)
+            }
+            Err(_) => {
+                self.error(
+                    Some(a.run),
+                    &a.method,
+                    "the optimiser panicked (a custom skill?); the session goes on".into(),
+                );
+                Some(StopReason::Failed)
             }
         }
     }
 
-    #[cfg(not(feature = "planner"))]
-    fn plan(&mut self, goals: &BehaviorTree) -> BehaviorTree {
-        if self.settings.variant.plans() {
-            self.error(
-                "planner",
-                "not in this build (feature planner); the goals are the seed".into(),
-            );
+    /// Reports `tree` when it beats the session's best (against the user's goals).
+    fn consider(
+        &self,
+        run: RunId,
+        tree: &BehaviorTree,
+        score: &Score,
+        method: &str,
+        evaluations: u64,
+        cx: &Context<'_>,
+    ) {
+        let Ok(mut best) = self.shared.best.lock() else {
+            return;
+        };
+        // A run's seed replaces an equally good best: it is the user's latest version of
+        // it (with the locks they just set); an optimiser's tree has to be better.
+        let replaces = |b: &Candidate| {
+            score.value > b.score.value || (method == "seed" && score.value == b.score.value)
+        };
+        if best.as_ref().is_some_and(|b| !replaces(b)) {
+            return;
         }
-        goals.clone()
+        *best = Some(Candidate {
+            tree: tree.clone(),
+            score: score.clone(),
+        });
+        drop(best);
+        // A scorer that does not report the truth gets one more episode against the
+        // domain's own goals (bt-score's reports it).
+        let truth = if score.truth.is_some() || cx.goals.is_none() {
+            Ok(score.clone())
+        } else {
+            self.domain
+                .simulator()
+                .episode(tree, &mut self.domain.scorer(None))
+        };
+        let truth = match truth {
+            Ok(t) => t,
+            Err(e) => {
+                self.error(Some(run), "simulator", e.to_string());
+                return;
+            }
+        };
+        let goals = truth
+            .truth
+            .as_ref()
+            .map_or_else(|| truth.goals.clone(), |t| t.goals.clone());
+        let t = truth.true_score();
+        self.emitter.emit(Event::Improved {
+            run,
+            tree: tree.clone(),
+            text: self.text(tree),
+            method: method.into(),
+            score: score.value,
+            true_score: t,
+            normalised: self.domain.normalise(t),
+            size: tree.size(),
+            success: truth.reaches_goals(),
+            goals_reached: goals.iter().filter(|g| g.holds).count(),
+            goals,
+            evaluations,
+        });
     }
 
-    /// The optimiser for `seed` under the variant and the structure switch.
+    /// The optimiser of `role`: a registered one, else GP or BO as the variant allows.
     fn optimiser<'s>(
         &self,
         sim: &'s D::Simulator,
+        role: Role,
         seed: &BehaviorTree,
-        goals: BehaviorTree,
-        allow: bool,
-    ) -> Result<Option<Box<dyn Suggester + 's>>, String> {
-        let v = self.settings.variant;
+        cx: &Context<'s>,
+    ) -> Option<Result<Named<'s>, CoreError>> {
+        let v = self.variant;
+        if v == Variant::ManualOnly {
+            return None;
+        }
+        if let Some(r) = self.optimisers.iter().find(|r| r.role.covers(role)) {
+            let context = OptimiserContext {
+                library: cx.library,
+                evaluate: cx.evaluate.clone(),
+                seed: self.seed,
+                threads: self.threads,
+                role,
+            };
+            return Some((r.factory)(context).map(|o| (r.name.clone(), o)));
+        }
+        let goals = cx.goals.clone();
         let d = self.domain.clone();
-        let make = move || d.scorer(Some(&goals));
-        if allow && v.uses_gp() {
-            return self.gp(sim, seed, make, false);
-        }
-        if v.uses_bo() {
-            #[cfg(feature = "bo")]
-            {
-                let p = bt_bo::BoParams::default()
-                    .seed(self.settings.seed)
-                    .check()
-                    .map_err(|e| e.to_string())?;
-                return Ok(Some(Box::new(bt_bo::Bo::new(
-                    p,
-                    self.domain.library().clone(),
-                    sim,
-                    make,
-                ))));
-            }
-            #[cfg(not(feature = "bo"))]
-            return Err("BO is not in this build (feature bo)".into());
-        }
-        if v.uses_gp() {
+        let make = move || d.scorer(goals.as_ref());
+        match role {
+            Role::Structure => self.gp(sim, seed, make, false),
+            _ if v.uses_bo() => self.bo(sim, make),
             // NO_BO with structure changes off: GP on the parameters only.
-            return self.gp(sim, seed, make, true);
+            _ if v.uses_gp() => self.gp(sim, seed, make, true),
+            _ => None,
         }
-        Ok(None)
+    }
+
+    #[allow(unused_variables, reason = "without feature bo nothing is built")]
+    fn bo<'s, Sc: Scorer + 's>(
+        &self,
+        sim: &'s D::Simulator,
+        make: impl Fn() -> Sc + Sync + Send + 's,
+    ) -> Option<Result<Named<'s>, CoreError>> {
+        #[cfg(feature = "bo")]
+        {
+            let built = self.params.bo.clone().check().map(|p| {
+                let bo = bt_bo::Bo::new(p, self.domain.library().clone(), sim, make);
+                ("bo".to_string(), Box::new(bo) as Box<dyn Suggester + 's>)
+            });
+            Some(built.map_err(CoreError::from))
+        }
+        #[cfg(not(feature = "bo"))]
+        Some(Err(CoreError::Method {
+            method: "BO",
+            message: "not in this build (feature bo)".into(),
+        }))
     }
 
     #[allow(unused_variables, reason = "without feature gp nothing is built")]
@@ -229,17 +451,15 @@ impl<D: Domain> Worker<D> {
         &self,
         sim: &'s D::Simulator,
         seed: &BehaviorTree,
-        make: impl Fn() -> Sc + Sync + 's,
+        make: impl Fn() -> Sc + Sync + Send + 's,
         fixed: bool,
-    ) -> Result<Option<Box<dyn Suggester + 's>>, String> {
+    ) -> Option<Result<Named<'s>, CoreError>> {
         #[cfg(feature = "gp")]
         {
-            let p = bt_gp::GpParams::study()
-                .seed(self.settings.seed)
-                .threads(self.settings.threads)
-                .fixed_structure(fixed)
-                .check()
-                .map_err(|e| e.to_string())?;
+            let p = match self.params.gp.clone().fixed_structure(fixed).check() {
+                Ok(p) => p,
+                Err(e) => return Some(Err(e.into())),
+            };
             let library = self.domain.library().clone();
             let leaves = if fixed {
                 Vec::new()
@@ -252,207 +472,114 @@ impl<D: Domain> Worker<D> {
             )]
             let mut gp = bt_gp::Gp::new(p, library, sim, make, leaves);
             #[cfg(feature = "planner")]
-            if !fixed && self.settings.variant.plans() {
+            if !fixed && self.variant.plans() {
                 let d = self.domain.clone();
                 gp = gp.with_planned_subtrees(Box::new(move |leaf: &Leaf| {
                     bt_planner::expansion(d.library(), leaf, &|l: &mut Leaf| d.planned_defaults(l))
                 }));
             }
-            Ok(Some(Box::new(gp)))
+            Some(Ok(("gp".into(), Box::new(gp))))
         }
         #[cfg(not(feature = "gp"))]
-        Err("GP is not in this build (feature gp)".into())
+        Some(Err(CoreError::Method {
+            method: "GP",
+            message: "not in this build (feature gp)".into(),
+        }))
     }
 
-    pub(crate) fn run(mut self, commands: Receiver<Command>) {
-        let domain = self.domain.clone();
-        let sim = domain.simulator();
-        let mut goals: Option<BehaviorTree> = None;
-        let mut allow = self.settings.allow_structure;
-        let mut run: Option<Run<'_>> = None;
-        let mut current_seed: Option<BehaviorTree> = None;
-        loop {
-            // Wait for a command when idle; only look when optimising.
-            let command = if run.is_some() {
-                commands.try_recv().ok()
-            } else {
-                match commands.recv_timeout(Duration::from_millis(200)) {
-                    Ok(c) => Some(c),
-                    Err(RecvTimeoutError::Timeout) => continue,
-                    Err(RecvTimeoutError::Disconnected) => return,
-                }
-            };
-            let mut restart_from: Option<BehaviorTree> = None;
-            match command {
-                Some(Command::Shutdown) => return,
-                Some(Command::Cancel) => {
-                    if let Some(r) = run.take() {
-                        self.emit(Event::Finished {
-                            reason: "cancelled".into(),
-                            evaluations: r.evaluations,
-                        });
-                    }
-                }
-                Some(Command::GoalsText(text)) => {
-                    if let Some(g) = self.translate(&text) {
-                        restart_from = Some(self.plan(&g));
-                        goals = Some(g);
-                    }
-                }
-                Some(Command::Goals(g)) => {
-                    restart_from = Some(self.plan(&g));
-                    goals = Some(g);
-                }
-                Some(Command::Seed(seed)) => restart_from = Some(seed),
-                Some(Command::AllowStructure(a)) => {
-                    allow = a;
-                    restart_from = self
-                        .best
-                        .lock()
-                        .ok()
-                        .and_then(|b| b.clone())
-                        .or_else(|| current_seed.clone());
-                }
-                None => {}
-            }
-            if let Some(seed) = restart_from {
-                current_seed = Some(seed.clone());
-                run = self.start_run(
-                    sim,
-                    &seed,
-                    goals.clone().unwrap_or_else(|| seed.clone()),
-                    allow,
-                );
-            }
-            if let Some(r) = run.as_mut()
-                && !self.step(r)
-            {
-                run = None;
-            }
-        }
-    }
-
-    fn start_run<'s>(
-        &self,
-        sim: &'s D::Simulator,
-        seed: &BehaviorTree,
-        goals: BehaviorTree,
-        allow: bool,
-    ) -> Option<Run<'s>> {
-        let mut optimiser = match self.optimiser(sim, seed, goals, allow) {
-            Ok(o) => o,
-            Err(e) => {
-                self.error("optimiser", e);
-                None
-            }
+    /// The planned and resolved seed (the seed itself when planning fails).
+    #[cfg(feature = "planner")]
+    fn plan(&self, run: RunId, seed: &BehaviorTree) -> BehaviorTree {
+        use crate::events::PlanRound;
+        use crate::methods::ResolverChain;
+        use bt_planner::{Planner, plan_and_resolve};
+        let d = self.domain.clone();
+        let defaults = |l: &mut Leaf| d.planned_defaults(l);
+        let planner = Planner::new(d.library(), self.params.planner.clone(), &defaults);
+        let held = |w: &D::PlanningWorld| d.held(w);
+        let goals = bt_core::param_vector::goal_conditions(seed);
+        let goal_texts: Vec<String> = goals
+            .iter()
+            .filter_map(|id| seed.find(*id))
+            .filter_map(|n| n.as_leaf())
+            .map(|l| bt_core::format::string::leaf_to_string(l, d.library()))
+            .collect();
+        // The worker is the only user of its resolvers; a poisoned lock still holds them.
+        let mut resolvers = self.resolvers.lock().unwrap_or_else(|p| p.into_inner());
+        let mut chain = ResolverChain {
+            resolvers: &mut resolvers[..],
+            failures: Vec::new(),
         };
-        if let Some(o) = optimiser.as_mut()
-            && let Err(e) = o.init(seed)
-        {
-            self.error("optimiser", e.to_string());
-            optimiser = None;
-        }
-        let Some(optimiser) = optimiser else {
-            // MANUAL_ONLY, or nothing can run: report the seed itself.
-            match sim.episode(seed, &mut self.domain.scorer(None)) {
-                Ok(score) => self.improved(seed, &score, 0),
-                Err(e) => self.error("simulator", e.to_string()),
-            }
-            self.emit(Event::Finished {
-                reason: "nothing to optimise".into(),
-                evaluations: 0,
-            });
-            return None;
-        };
-        Some(Run {
-            optimiser,
-            evaluations: 0,
-            started: Instant::now(),
-            best_value: f64::NEG_INFINITY,
-        })
-    }
-
-    /// One step of the run; false once it has finished.
-    fn step(&self, r: &mut Run<'_>) -> bool {
-        let remaining = self
-            .settings
-            .evaluations
-            .map(|n| n.saturating_sub(r.evaluations));
-        let step = catch_unwind(AssertUnwindSafe(|| {
-            r.optimiser.limit_evaluations(remaining);
-            r.optimiser
-                .step()
-                .map(|rep| (rep, r.optimiser.best().cloned()))
+        let use_resolver = self.variant.translates() && !chain.resolvers.is_empty();
+        let scene = d.scene_info();
+        let outcome = catch_unwind(AssertUnwindSafe(|| {
+            plan_and_resolve(
+                &planner,
+                seed,
+                &mut || d.planning_world(),
+                &held,
+                use_resolver.then_some(&mut chain as &mut dyn bt_core::goals::Resolver),
+                &scene,
+                &goal_texts,
+            )
         }));
-        match step {
-            Ok(Ok((report, best))) => {
-                r.evaluations += report.evaluations;
-                if let Some(c) = best.filter(|c| c.score.value > r.best_value) {
-                    r.best_value = c.score.value;
-                    // Scored against the user's goals; a scorer that does not also report
-                    // the truth (bt-score's does) gets one more episode for it.
-                    let truth = if c.score.metrics.contains_key("true_score") {
-                        Ok(c.score.clone())
-                    } else {
-                        let mut scorer = self.domain.scorer(None);
-                        self.domain.simulator().episode(&c.tree, &mut scorer)
-                    };
-                    match truth {
-                        Ok(t) => self.improved_with(&c.tree, &c.score, &t, r.evaluations),
-                        Err(e) => self.error("simulator", e.to_string()),
-                    }
+        let failures = std::mem::take(&mut chain.failures);
+        drop(resolvers);
+        for (name, message) in failures {
+            self.error(Some(run), &format!("resolver ({name})"), message);
+        }
+        match outcome {
+            Ok(Ok(r)) => {
+                if let Some(why) = &r.kept_seed {
+                    self.error(
+                        Some(run),
+                        "planner",
+                        format!("{why}; the sent tree is the seed"),
+                    );
                 }
-                let out_of_evals = self
-                    .settings
-                    .evaluations
-                    .is_some_and(|n| r.evaluations >= n);
-                let out_of_time = self
-                    .settings
-                    .seconds
-                    .is_some_and(|s| r.started.elapsed().as_secs_f64() >= s);
-                if !(report.finished || out_of_evals || out_of_time) {
-                    return true;
-                }
-                let reason = if report.finished {
-                    "finished"
-                } else if out_of_evals {
-                    "evaluations"
-                } else {
-                    "wall time"
-                };
-                self.emit(Event::Finished {
-                    reason: reason.into(),
-                    evaluations: r.evaluations,
+                self.emitter.emit(Event::Planned {
+                    run,
+                    tree: r.tree.clone(),
+                    text: self.text(&r.tree),
+                    rounds: r
+                        .rounds
+                        .iter()
+                        .map(|x| PlanRound {
+                            action: x.action.clone(),
+                            failure: x.message.clone(),
+                            added: x.inserted.clone(),
+                        })
+                        .collect(),
+                    reordered: r.plan.reordered.clone(),
                 });
+                r.tree
             }
-            Ok(Err(e)) => self.error("optimiser", e.to_string()),
-            Err(_) => self.error(
-                "optimiser",
-                "a method panicked (a custom skill?); optimisation stopped, the session goes on"
-                    .into(),
-            ),
+            Ok(Err(e)) => {
+                self.error(
+                    Some(run),
+                    "planner",
+                    format!("{e}; the sent tree is the seed"),
+                );
+                seed.clone()
+            }
+            Err(_) => {
+                self.error(
+                    Some(run),
+                    "planner",
+                    "the planner panicked (a custom world?); the sent tree is the seed".into(),
+                );
+                seed.clone()
+            }
         }
-        false
     }
 
-    fn improved(&self, tree: &BehaviorTree, score: &Score, evaluations: u64) {
-        self.improved_with(tree, score, score, evaluations);
-    }
-
-    /// Reports a better tree: `score` against the user's goals, `truth` against the domain's.
-    fn improved_with(&self, tree: &BehaviorTree, score: &Score, truth: &Score, evaluations: u64) {
-        if let Ok(mut b) = self.best.lock() {
-            *b = Some(tree.clone());
-        }
-        let t = true_score(truth);
-        self.emit(Event::Improved {
-            tree: tree.clone(),
-            score: score.value,
-            true_score: t,
-            normalised: self.domain.normalise(t),
-            size: tree.size(),
-            success: reaches_goals(truth),
-            evaluations,
-        });
+    #[cfg(not(feature = "planner"))]
+    fn plan(&self, run: RunId, seed: &BehaviorTree) -> BehaviorTree {
+        self.error(
+            Some(run),
+            "planner",
+            "not in this build (feature planner); the sent tree is the seed".into(),
+        );
+        seed.clone()
     }
 }

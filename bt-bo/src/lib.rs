@@ -17,7 +17,7 @@ pub mod surrogate;
 pub mod trust_region;
 
 pub use algorithm::Bo;
-pub use params::{BoParams, BoValidParams};
 pub use bt_core::param_vector::{
     Decoding, Variable, decode, encode, goal_conditions, structure_key, variables,
 };
+pub use params::{BoParams, BoValidParams};

@@ -46,12 +46,12 @@ pub mod prelude {
     };
     pub use crate::observation::{BasePose, EpisodeEnd, ObjectState, Observation, WorldState};
     pub use crate::params::{ParamError, ParamGuard};
-    pub use crate::score::{GoalStatus, Score, Scorer};
+    pub use crate::score::{GoalStatus, Score, Scorer, Truth};
     pub use crate::simulator::{EndRule, Episode, Simulator};
     pub use crate::status::Status;
     pub use crate::suggester::{
-        Budget, CancelToken, Candidate, Driver, DriverEvent, Observer, RunSummary, StepReport,
-        StopReason, Suggester,
+        Budget, CancelToken, Candidate, Driver, DriverEvent, Observer, Progress, RunState,
+        RunSummary, StepReport, StopReason, Suggester,
     };
     pub use crate::tick::{Executor, TickReport};
     pub use crate::tree::{

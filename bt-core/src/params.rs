@@ -80,6 +80,10 @@ pub trait ParamGuard {
 /// function (`fn(&Valid) -> Result<(), ParamError>`). Each field's doc is its setter's and
 /// getter's doc and states the default and the range.
 ///
+/// Both types are serde types (the calling crate depends on `serde`): a map of the fields,
+/// missing ones taking their default, unknown ones refused by name. Deserialising does not
+/// check; [`ParamGuard::check`] does.
+///
 /// ```
 /// bt_core::algorithm_params! {
 ///     /// Checked settings of a demo search.
@@ -114,9 +118,16 @@ macro_rules! algorithm_params {
         fields { $( $(#[$doc:meta])* $name:ident : $ty:ty = $default:expr ),* $(,)? }
     ) => {
         $(#[$valid_doc])*
-        #[derive(Debug, Clone, PartialEq)]
+        #[derive(Debug, Clone, PartialEq, ::serde::Serialize, ::serde::Deserialize)]
+        #[serde(deny_unknown_fields, default)]
         pub struct $valid {
             $( pub(crate) $name: $ty, )*
+        }
+
+        impl Default for $valid {
+            fn default() -> Self {
+                $valid { $( $name: $default, )* }
+            }
         }
 
         impl $valid {
@@ -124,14 +135,9 @@ macro_rules! algorithm_params {
         }
 
         $(#[$params_doc])*
-        #[derive(Debug, Clone, PartialEq)]
+        #[derive(Debug, Clone, PartialEq, Default, ::serde::Serialize, ::serde::Deserialize)]
+        #[serde(transparent)]
         pub struct $params($valid);
-
-        impl Default for $params {
-            fn default() -> Self {
-                $params($valid { $( $name: $default, )* })
-            }
-        }
 
         impl $params {
             $( $(#[$doc])* pub fn $name(mut self, value: $ty) -> Self {

@@ -7,10 +7,20 @@ use std::collections::BTreeMap;
 /// Whether one goal holds at the end of an episode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GoalStatus {
-    /// The goal in the string form.
+    /// The goal condition in the string form (importable), e.g. `"red cube" in "bowl"?`.
     pub goal: String,
     /// Whether it holds.
     pub holds: bool,
+}
+
+/// The domain's own side of a score: how the episode does against the task's ground-truth
+/// goals, when the scorer knows them (bt-score's does) and the user's goals differ.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Truth {
+    /// The score against the ground-truth goals (the study's "true score").
+    pub score: f64,
+    /// Per ground-truth goal, whether it holds at the end.
+    pub goals: Vec<GoalStatus>,
 }
 
 /// A score with its breakdown; higher is better.
@@ -20,14 +30,31 @@ pub struct Score {
     pub value: f64,
     /// Contribution of each term, summing to `value`.
     pub breakdown: BTreeMap<String, f64>,
-    /// Other figures of the same episode (e.g. `true_score`, `net_score`).
+    /// Other figures of the same episode (e.g. `net_score`).
     pub metrics: BTreeMap<String, f64>,
     /// Ticks run.
     pub ticks: u64,
     /// How the episode ended.
     pub end: Option<EpisodeEnd>,
-    /// Per goal, whether it holds at the end.
+    /// Per goal the scorer was given, whether it holds at the end.
     pub goals: Vec<GoalStatus>,
+    /// Against the task's ground-truth goals, when the scorer knows them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub truth: Option<Truth>,
+}
+
+impl Score {
+    /// The true score: [`Truth::score`] when there is a truth, else [`Score::value`].
+    pub fn true_score(&self) -> f64 {
+        self.truth.as_ref().map_or(self.value, |t| t.score)
+    }
+
+    /// Whether every ground-truth goal holds (every scored goal when there is no truth);
+    /// false when there are no goals at all.
+    pub fn reaches_goals(&self) -> bool {
+        let goals = self.truth.as_ref().map_or(&self.goals, |t| &t.goals);
+        !goals.is_empty() && goals.iter().all(|g| g.holds)
+    }
 }
 
 /// Turns the observations of an episode into a score, one tick at a time, so nobody stores

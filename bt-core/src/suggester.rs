@@ -3,6 +3,7 @@
 use crate::error::CoreError;
 use crate::score::Score;
 use crate::tree::BehaviorTree;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -81,17 +82,51 @@ impl<S: Suggester + ?Sized> Suggester for Box<S> {
     }
 }
 
-/// Limits of a run; unset limits do not apply. Build with the setters.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// Limits of a run; unset limits do not apply. Build with the setters. As serde, a map of
+/// `iterations`, `evaluations`, `seconds` (the wall time, a number >= 0) and `target_score`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct Budget {
     /// Maximum steps.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub iterations: Option<u64>,
     /// Maximum evaluations (episodes).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub evaluations: Option<u64>,
     /// Maximum wall time.
+    #[serde(
+        rename = "seconds",
+        with = "seconds",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub wall_time: Option<Duration>,
     /// Stop as soon as the best score reaches this.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub target_score: Option<f64>,
+}
+
+/// A wall time as seconds (a finite number >= 0).
+mod seconds {
+    use serde::{Deserialize, Deserializer, Serializer, de::Error};
+    use std::time::Duration;
+
+    pub(super) fn serialize<S: Serializer>(d: &Option<Duration>, s: S) -> Result<S::Ok, S::Error> {
+        match d {
+            Some(d) => s.serialize_f64(d.as_secs_f64()),
+            None => s.serialize_none(),
+        }
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<Option<Duration>, D::Error> {
+        match Option::<f64>::deserialize(d)? {
+            None => Ok(None),
+            Some(x) => Duration::try_from_secs_f64(x).map(Some).map_err(|_| {
+                D::Error::custom(format!("seconds = {x}: must be a finite number >= 0"))
+            }),
+        }
+    }
 }
 
 impl Budget {
@@ -117,8 +152,10 @@ impl Budget {
     }
 }
 
-/// Why a run stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// Why a run stopped (as serde, the protocol's names: `"iterations"`, `"evaluations"`,
+/// `"time"`, `"target"`, `"cancelled"`, `"done"`, `"superseded"`, `"failed"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum StopReason {
     /// The step budget ran out.
@@ -126,13 +163,20 @@ pub enum StopReason {
     /// The evaluation budget ran out.
     Evaluations,
     /// The wall-time budget ran out.
+    #[serde(rename = "time")]
     WallTime,
     /// The target score was reached.
+    #[serde(rename = "target")]
     TargetReached,
     /// Cancelled through the [`CancelToken`].
     Cancelled,
     /// The method said it has nothing more to try.
+    #[serde(rename = "done")]
     Finished,
+    /// A new command (a new seed or goals, the structure switch) replaced the run.
+    Superseded,
+    /// The method failed; the run's error says why.
+    Failed,
 }
 
 /// Cancels a running driver from another thread.
@@ -214,6 +258,60 @@ pub struct RunSummary {
     pub elapsed: Duration,
 }
 
+/// Where a run stands: counters and, once stopped, why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunState {
+    start: Instant,
+    iteration: u64,
+    evaluations: u64,
+    best_value: Option<f64>,
+    reason: Option<StopReason>,
+}
+
+impl RunState {
+    /// Steps run.
+    pub fn iterations(&self) -> u64 {
+        self.iteration
+    }
+    /// Evaluations used.
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+    /// Why the run stopped, once it has.
+    pub fn reason(&self) -> Option<StopReason> {
+        self.reason
+    }
+    /// Wall time since the run began.
+    pub fn elapsed(&self) -> Duration {
+        self.start.elapsed()
+    }
+    /// The summary of the run, stopped for `reason`.
+    pub fn summary<S: Suggester + ?Sized>(&self, suggester: &S, reason: StopReason) -> RunSummary {
+        RunSummary {
+            best: suggester.best().cloned(),
+            reason: self.reason.unwrap_or(reason),
+            iterations: self.iteration,
+            evaluations: self.evaluations,
+            elapsed: self.start.elapsed(),
+        }
+    }
+}
+
+/// What one [`Driver::step`] did.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Progress {
+    /// The suggester stepped; `improved` when its best got better.
+    Stepped {
+        /// The step's report.
+        report: StepReport,
+        /// Whether the best score improved.
+        improved: bool,
+    },
+    /// The run has stopped (this call or before).
+    Stopped(StopReason),
+}
+
 /// The one loop that runs any suggester: step, observe, check the budget, stop.
 pub struct Driver<'o> {
     budget: Budget,
@@ -256,52 +354,114 @@ impl<'o> Driver<'o> {
         suggester: &mut S,
         seed: &BehaviorTree,
     ) -> Result<RunSummary, CoreError> {
-        let start = Instant::now();
-        suggester.init(seed)?;
-        let (mut iteration, mut evaluations) = (0u64, 0u64);
-        let mut best_value = suggester.best().map(|c| c.score.value);
+        let mut state = self.begin(suggester, seed)?;
         let reason = loop {
-            if let Some(r) = self.check(iteration, evaluations, best_value, start) {
+            if let Progress::Stopped(r) = self.step(suggester, &mut state)? {
                 break r;
             }
-            let remaining = self
-                .budget
-                .evaluations
-                .map(|n| n.saturating_sub(evaluations));
-            suggester.limit_evaluations(remaining);
-            let report = suggester.step()?;
-            iteration += 1;
-            evaluations += report.evaluations;
-            let best = suggester.best();
-            let value = best.map(|c| c.score.value);
-            if let (Some(c), Some(v)) = (best, value)
-                && best_value.is_none_or(|b| v > b)
-            {
-                let c = c.clone();
-                self.emit(&DriverEvent::Improved {
-                    iteration,
-                    candidate: &c,
-                });
-            }
-            best_value = value.or(best_value);
-            self.emit(&DriverEvent::Step {
-                iteration,
-                evaluations,
-                report: &report,
-                best: best_value,
-            });
-            if report.finished {
-                break StopReason::Finished;
-            }
         };
-        self.emit(&DriverEvent::Finished { reason });
-        Ok(RunSummary {
-            best: suggester.best().cloned(),
-            reason,
-            iterations: iteration,
-            evaluations,
-            elapsed: start.elapsed(),
+        Ok(state.summary(suggester, reason))
+    }
+
+    /// Starts a run that the caller steps with [`Driver::step`], so that it can do other
+    /// work (read commands, say) between steps.
+    ///
+    /// ```
+    /// use bt_core::prelude::*;
+    /// /// Never finishes on its own.
+    /// struct Idle;
+    /// impl Suggester for Idle {
+    ///     fn init(&mut self, _: &BehaviorTree) -> Result<(), CoreError> { Ok(()) }
+    ///     fn step(&mut self) -> Result<StepReport, CoreError> { Ok(StepReport::default()) }
+    ///     fn best(&self) -> Option<&Candidate> { None }
+    /// }
+    /// let seed = BehaviorTree::new(Node::sequence(vec![Node::leaf(Leaf::action("idle", []))]))?;
+    /// let mut s = Idle;
+    /// let mut driver = Driver::new(Budget::default().iterations(3));
+    /// let mut run = driver.begin(&mut s, &seed)?;
+    /// let mut steps = 0;
+    /// while let Progress::Stepped { .. } = driver.step(&mut s, &mut run)? {
+    ///     steps += 1; // the caller's own work goes here
+    /// }
+    /// assert_eq!((steps, run.reason()), (3, Some(StopReason::Iterations)));
+    /// # Ok::<(), CoreError>(())
+    /// ```
+    pub fn begin<S: Suggester + ?Sized>(
+        &mut self,
+        suggester: &mut S,
+        seed: &BehaviorTree,
+    ) -> Result<RunState, CoreError> {
+        let start = Instant::now();
+        suggester.init(seed)?;
+        Ok(RunState {
+            start,
+            iteration: 0,
+            evaluations: 0,
+            best_value: suggester.best().map(|c| c.score.value),
+            reason: None,
         })
+    }
+
+    /// One step of a run from [`Driver::begin`]: stops (once, telling the observers) when
+    /// the budget, the target, the cancel token or the method says so, else steps.
+    pub fn step<S: Suggester + ?Sized>(
+        &mut self,
+        suggester: &mut S,
+        state: &mut RunState,
+    ) -> Result<Progress, CoreError> {
+        if let Some(r) = state.reason {
+            return Ok(Progress::Stopped(r));
+        }
+        if let Some(r) = self.check(
+            state.iteration,
+            state.evaluations,
+            state.best_value,
+            state.start,
+        ) {
+            return Ok(self.stop(state, r));
+        }
+        let remaining = self
+            .budget
+            .evaluations
+            .map(|n| n.saturating_sub(state.evaluations));
+        suggester.limit_evaluations(remaining);
+        let report = suggester.step()?;
+        state.iteration += 1;
+        state.evaluations += report.evaluations;
+        let best = suggester.best();
+        let value = best.map(|c| c.score.value);
+        let mut improved = false;
+        if let (Some(c), Some(v)) = (best, value)
+            && state.best_value.is_none_or(|b| v > b)
+        {
+            improved = true;
+            let c = c.clone();
+            self.emit(&DriverEvent::Improved {
+                iteration: state.iteration,
+                candidate: &c,
+            });
+        }
+        state.best_value = value.or(state.best_value);
+        self.emit(&DriverEvent::Step {
+            iteration: state.iteration,
+            evaluations: state.evaluations,
+            report: &report,
+            best: state.best_value,
+        });
+        if report.finished {
+            self.stop(state, StopReason::Finished);
+        }
+        Ok(Progress::Stepped { report, improved })
+    }
+
+    /// Ends a run early for a reason of the caller's (superseded, failed): the observers
+    /// are told once; later steps do nothing.
+    pub fn stop(&mut self, state: &mut RunState, reason: StopReason) -> Progress {
+        if state.reason.is_none() {
+            state.reason = Some(reason);
+            self.emit(&DriverEvent::Finished { reason });
+        }
+        Progress::Stopped(state.reason.unwrap_or(reason))
     }
 
     fn check(

@@ -156,8 +156,7 @@ impl<'a> Planner<'a> {
         let mut tree = plan.tree.clone();
         if matches!(tree.root().kind(), NodeKind::Control(Control::Sequence)) {
             for child in tree.root().children().to_vec() {
-                if tree.is_protected(child.id()) || child.preorder().iter().any(|n| n.is_locked())
-                {
+                if tree.is_protected(child.id()) || child.preorder().iter().any(|n| n.is_locked()) {
                     continue;
                 }
                 let alone = self.expand(&BehaviorTree::new(child.clone())?, make_world, 0)?;

@@ -1,6 +1,9 @@
 //! Goals the score is measured against, and the geometry that decides whether they hold.
 
+use bt_core::NodeLibrary;
 use bt_core::observation::WorldState;
+use bt_core::tree::Leaf;
+use bt_core::value::ParamValue;
 use serde::{Deserialize, Serialize};
 
 /// A container's footprint, around its position (the centre of its base).
@@ -257,32 +260,76 @@ impl Goal {
         }
     }
 
-    /// The goal in words, for reports.
-    pub fn describe(&self) -> String {
+    /// The goal as a condition leaf of the study's library and whether it is negated.
+    pub fn condition(&self) -> (Leaf, bool) {
+        let obj = |s: &str| ParamValue::Object(s.to_string());
         match self {
             Goal::AtPos {
                 target,
                 relative,
                 offset,
                 yaw,
-            } => {
-                format!(
-                    "{target:?} at pos {relative:?} ({}, {}, {}) {yaw}",
-                    offset[0], offset[1], offset[2]
-                )
-            }
+            } => (
+                Leaf::condition(
+                    "at pos",
+                    [
+                        ("target_object", obj(target)),
+                        ("relative_object", obj(relative)),
+                        ("offset", ParamValue::Vec3(*offset)),
+                        ("angle", ParamValue::Angle(*yaw)),
+                    ],
+                ),
+                false,
+            ),
             Goal::In {
                 target, container, ..
-            } => format!("{target:?} in {container:?}"),
+            } => (
+                Leaf::condition(
+                    "in",
+                    [
+                        ("target_object", obj(target)),
+                        ("relative_object", obj(container)),
+                    ],
+                ),
+                false,
+            ),
             Goal::RobotAt {
                 target,
                 offset,
                 yaw,
-            } => format!("robot at {target:?} ({}, {}) {yaw}", offset[0], offset[1]),
-            Goal::RobotNear { target } => format!("robot near {target:?}"),
-            Goal::Grasped { target, negated } => {
-                format!("{}grasped {target:?}", if *negated { "~" } else { "" })
-            }
+            } => (
+                Leaf::condition(
+                    "robot at",
+                    [
+                        ("target_object", obj(target)),
+                        ("offset", ParamValue::Vec2(*offset)),
+                        ("angle", ParamValue::Angle(*yaw)),
+                    ],
+                ),
+                false,
+            ),
+            Goal::RobotNear { target } => (
+                Leaf::condition("robot near", [("target_object", obj(target))]),
+                false,
+            ),
+            Goal::Grasped { target, negated } => (
+                Leaf::condition("grasped", [("target_object", obj(target))]),
+                *negated,
+            ),
+        }
+    }
+
+    /// The goal in the string form (importable), e.g. `"red cube" in "bowl"?`; a negated
+    /// goal is wrapped in `inverter( ... )`.
+    pub fn describe(&self) -> String {
+        static LIBRARY: std::sync::LazyLock<NodeLibrary> =
+            std::sync::LazyLock::new(NodeLibrary::study);
+        let (leaf, negated) = self.condition();
+        let text = bt_core::format::string::leaf_to_string(&leaf, &LIBRARY);
+        if negated {
+            format!("inverter( {text} )")
+        } else {
+            text
         }
     }
 }

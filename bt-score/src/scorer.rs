@@ -3,7 +3,7 @@
 use crate::goal::{Goal, Tolerances};
 use crate::weights::Weights;
 use bt_core::observation::{EpisodeEnd, Observation};
-use bt_core::score::{GoalStatus, Score, Scorer};
+use bt_core::score::{GoalStatus, Score, Scorer, Truth};
 use bt_core::status::Status;
 use std::collections::BTreeMap;
 
@@ -51,28 +51,18 @@ impl StudyScore {
 impl From<StudyScore> for Score {
     fn from(s: StudyScore) -> Score {
         let mut metrics = BTreeMap::new();
-        metrics.insert("true_score".to_string(), s.true_score);
         metrics.insert("net_score".to_string(), s.net_score);
-        metrics.insert(
-            "true_goals_reached".to_string(),
-            s.true_goals.iter().filter(|g| g.holds).count() as f64,
-        );
-        let goals = s
-            .goals
-            .iter()
-            .cloned()
-            .chain(s.true_goals.iter().map(|g| GoalStatus {
-                goal: format!("true: {}", g.goal),
-                holds: g.holds,
-            }))
-            .collect();
         Score {
             value: s.score,
             breakdown: s.breakdown,
             metrics,
             ticks: s.ticks,
             end: s.end,
-            goals,
+            goals: s.goals,
+            truth: Some(Truth {
+                score: s.true_score,
+                goals: s.true_goals,
+            }),
         }
     }
 }

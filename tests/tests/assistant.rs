@@ -1,69 +1,99 @@
 //! The assistant driven like an editor drives it: goals as text, improvements arrive, two
-//! nodes locked, the seed sent again, locked nodes survive, cancel, and no thread is left.
+//! nodes locked, the tree sent again, locked nodes survive, the structure switch, runs
+//! with ids that always finish, a best that never gets worse, and no thread left behind.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use bt_assistant::{Event, Settings, StudyTask, Variant};
+use bt_assistant::{Domain, Event, RunId, Settings, StudyTask, Variant};
 use bt_core::prelude::*;
 use std::time::Duration;
 
 type Session = bt_assistant::Session<StudyTask>;
 
-fn wait_for<F: Fn(&Event) -> bool>(s: &Session, what: &str, f: F) -> Vec<Event> {
+fn settings(evaluations: u64, seed: u64) -> Settings {
+    Settings {
+        budget: Budget::default().evaluations(evaluations),
+        seed,
+        ..Settings::default()
+    }
+}
+
+/// Events until run `run` finishes (at most 120 s).
+fn until_finished(s: &Session, run: RunId) -> Vec<Event> {
     let mut seen = Vec::new();
-    for _ in 0..600 {
+    for _ in 0..1200 {
         if let Some(e) = s.next_event(Duration::from_millis(100)) {
-            let done = f(&e);
+            let done = matches!(&e, Event::Finished { run: r, .. } if *r == run);
             seen.push(e);
             if done {
                 return seen;
             }
         }
     }
-    panic!("no {what} within 60 s; saw {seen:?}");
+    panic!("{run} did not finish within 120 s; saw {seen:?}");
 }
+
+fn improved(events: &[Event]) -> Vec<(BehaviorTree, f64, bool)> {
+    events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Improved {
+                tree,
+                score,
+                success,
+                ..
+            } => Some((tree.clone(), *score, *success)),
+            _ => None,
+        })
+        .collect()
+}
+
+fn finished(events: &[Event]) -> Vec<(RunId, StopReason)> {
+    events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Finished { run, reason, .. } => Some((*run, *reason)),
+            _ => None,
+        })
+        .collect()
+}
+
+fn string_form(text: &str) -> BehaviorTree {
+    import(
+        text,
+        &NodeLibrary::study(),
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap()
+    .tree
+}
+
+const CUBES: &str = "put the red cube on the yellow cube, the blue cube on the red cube and the green cube in the bowl";
 
 #[test]
 fn an_editor_session() {
-    let settings = Settings {
-        evaluations: Some(96),
-        seed: 3,
-        ..Settings::default()
-    };
-    let s = Session::start("cubes_and_bowl", settings).unwrap();
-    s.set_goals_text("put the red cube on the yellow cube, the blue cube on the red cube and the green cube in the bowl");
-    let events = wait_for(&s, "end of the first run", |e| {
-        matches!(e, Event::Finished { .. })
-    });
+    let s = Session::start("cubes_and_bowl", settings(96, 3)).unwrap();
+    let t = s.set_goals_text(CUBES).unwrap();
+    assert_eq!((t.goals.len(), t.translator.as_str()), (3, "offline"));
+    let events = until_finished(&s, t.run);
     assert!(
-        matches!(&events[0], Event::GoalsTranslated { goals, rejected, translator } if goals.len() == 3 && rejected.is_empty() && translator == "offline"),
+        matches!(&events[0], Event::GoalsTranslated { goals, rejected, run, .. }
+            if goals.len() == 3 && rejected.is_empty() && *run == t.run),
         "{:?}",
         events[0]
     );
     assert!(events.iter().any(|e| matches!(e, Event::Planned { .. })));
-    let improved: Vec<(f64, bool)> = events
-        .iter()
-        .filter_map(|e| {
-            if let Event::Improved { score, success, .. } = e {
-                Some((*score, *success))
-            } else {
-                None
-            }
-        })
-        .collect();
-    assert!(!improved.is_empty());
+    let first = improved(&events);
     assert!(
-        improved.windows(2).all(|w| w[1].0 > w[0].0),
-        "each improvement is better: {improved:?}"
+        first.windows(2).all(|w| w[1].1 > w[0].1),
+        "each improvement is better"
     );
-    assert!(
-        improved.last().unwrap().1,
-        "the best tree reaches the goals"
-    );
+    assert!(first.last().unwrap().2, "the best tree reaches the goals");
 
-    // The user loads the best tree, locks two nodes and sends it back.
-    let mut tree = s.best().unwrap();
-    let first = tree.root().children()[0].id();
+    // The user loads the best tree, locks its first subtree and last leaf, sends it back.
+    let mut tree = s.best().unwrap().tree;
+    let subtree = tree.root().children()[0].id();
     let last_leaf = tree
         .root()
         .preorder()
@@ -72,65 +102,201 @@ fn an_editor_session() {
         .find(|n| n.as_leaf().is_some())
         .unwrap()
         .id();
-    tree.set_locked(first, true).unwrap();
+    tree.set_locked(subtree, true).unwrap();
     tree.set_locked(last_leaf, true).unwrap();
-    s.send_seed(&tree);
-    let events = wait_for(&s, "end of the second run", |e| {
-        matches!(e, Event::Finished { .. })
-    });
+    let run = s.send(&tree).unwrap();
+    let events = until_finished(&s, run);
     let grammar = bt_core::grammar::Grammar::default();
+    let mut seen = 0;
     for e in &events {
-        if let Event::Improved { tree: t, .. } = e {
+        if let Event::Planned { tree: t, .. } | Event::Improved { tree: t, .. } = e {
+            seen += 1;
             assert!(
                 bt_core::grammar::locks_kept(t, &tree),
-                "locked nodes survive: {}",
+                "locked nodes survive Send: {}",
                 export(t, &NodeLibrary::study(), Format::StringForm)
             );
             assert!(grammar.is_valid(t, &tree));
         }
     }
+    assert!(seen >= 1, "Send planned the tree: {events:?}");
     // Cancel a run in progress; the session stays usable; closing joins the thread.
-    s.allow_structure_changes(false);
+    let run = s.allow_structure_changes(false);
     s.cancel();
-    let report = s.simulate(&s.best().unwrap()).unwrap();
-    assert!(bt_assistant::reaches_goals(&report));
-    let log = s.log_jsonl();
-    for needle in [
-        "\"goals_text\"",
-        "\"seed\"",
-        "\"locked\"",
-        "\"allow_structure\"",
-        "\"cancel\"",
-        "\"simulate\"",
-        "\"improved\"",
-        "\"finished\"",
-    ] {
-        assert!(log.contains(needle), "the session log records {needle}");
-    }
+    let events = until_finished(&s, run);
     assert!(
-        log.lines()
-            .all(|l| serde_json::from_str::<serde_json::Value>(l).is_ok())
+        matches!(finished(&events).last(), Some((r, StopReason::Cancelled | StopReason::Evaluations)) if *r == run),
+        "{events:?}"
     );
+    let report = s.simulate(&s.best().unwrap().tree).unwrap();
+    assert!(report.reaches_goals());
+    s.close();
+}
+
+#[test]
+fn two_quick_sends_give_two_finished_events_with_their_run_ids() {
+    let s = Session::start("cubes_and_bowl", settings(400, 1)).unwrap();
+    let goals = s.domain().scene().goal_tree().unwrap();
+    let a = s.send(&goals).unwrap();
+    let b = s.send(&goals).unwrap();
+    assert_ne!(a, b);
+    let events = until_finished(&s, b);
+    let ends = finished(&events);
+    assert_eq!(ends.len(), 2, "{ends:?}");
+    assert_eq!(ends[0], (a, StopReason::Superseded));
+    assert_eq!(ends[1].0, b);
+    for e in &events {
+        assert!(e.run() == Some(a) || e.run() == Some(b), "{e:?}");
+    }
+    s.close();
+}
+
+#[test]
+fn a_failing_run_ends_with_finished() {
+    let s = Session::start("cubes_and_bowl", settings(50, 0)).unwrap();
+    let seed = string_form(r#"s( f( grasped "purple cube"? grasp "purple cube"! ) )"#);
+    let run = s.send(&seed).unwrap();
+    let events = until_finished(&s, run);
+    assert!(
+        events
+            .iter()
+            .any(|e| matches!(e, Event::Error { run: Some(r), .. } if *r == run)),
+        "{events:?}"
+    );
+    assert_eq!(finished(&events), [(run, StopReason::Failed)]);
+    // Goal text nobody understands is refused at once, naming why.
+    let e = s.set_goals_text("make the robot dance").unwrap_err();
+    assert!(e.to_string().contains("no goals understood"), "{e}");
+    s.close();
+}
+
+#[test]
+fn send_plans_bare_goal_conditions_and_no_planner_does_not() {
+    let check = |variant: Variant, plans: bool| {
+        let s = Session::start(
+            "cubes_and_bowl",
+            Settings {
+                variant,
+                ..settings(1, 0)
+            },
+        )
+        .unwrap();
+        let goals = s.domain().scene().goal_tree().unwrap();
+        let run = s.send(&goals).unwrap();
+        let events = until_finished(&s, run);
+        let planned = events.iter().any(|e| matches!(e, Event::Planned { .. }));
+        assert_eq!(planned, plans, "{variant}: {events:?}");
+        let best = s.best().unwrap();
+        let reached = s.simulate(&best.tree).unwrap().reaches_goals();
+        assert_eq!(
+            reached, plans,
+            "{variant}: the seed is planned to reach every goal"
+        );
+        s.close();
+    };
+    check(Variant::Full, true);
+    check(Variant::NoPlanner, false);
+}
+
+#[test]
+fn the_best_is_never_worse_than_the_planned_seed() {
+    // NO_GP on trashpicking with one evaluation: BO used to snap the planner's angles and
+    // report a worse tree than the one planned.
+    let s = Session::start(
+        "trashpicking",
+        Settings {
+            variant: Variant::NoGp,
+            ..settings(1, 0)
+        },
+    )
+    .unwrap();
+    let goals = s.domain().scene().goal_tree().unwrap();
+    let run = s.send(&goals).unwrap();
+    let events = until_finished(&s, run);
+    let planned = events
+        .iter()
+        .find_map(|e| match e {
+            Event::Planned { tree, .. } => Some(tree.clone()),
+            _ => None,
+        })
+        .unwrap();
+    let mut scorer = s.domain().scorer(Some(&goals));
+    let planned_score = s
+        .domain()
+        .simulator()
+        .episode(&planned, &mut scorer)
+        .unwrap()
+        .value;
+    let best = s.best().unwrap();
+    assert!(
+        best.score.value >= planned_score,
+        "{} < {planned_score}",
+        best.score.value
+    );
+    assert_eq!(
+        best.tree, planned,
+        "one evaluation: the planned tree itself"
+    );
+    assert_eq!(finished(&events), [(run, StopReason::Evaluations)]);
+    // Across runs the best only gets better: a worse seed does not replace it.
+    let worse = string_form(r#"s( "paper" in "green bin"? )"#);
+    let run = s.send(&worse).unwrap();
+    until_finished(&s, run);
+    assert_eq!(s.best().unwrap().tree, planned);
+    s.close();
+}
+
+#[test]
+fn bo_continues_on_an_unchanged_structure_and_restarts_on_a_new_one() {
+    let samples = |events: &[Event]| {
+        events
+            .iter()
+            .find_map(|e| match e {
+                Event::Finished { metrics, .. } => metrics.get("samples").copied(),
+                _ => None,
+            })
+            .unwrap()
+    };
+    let s = Session::start(
+        "cubes_and_bowl",
+        Settings {
+            allow_structure: false,
+            ..settings(13, 0)
+        },
+    )
+    .unwrap();
+    let tree = string_form(
+        r#"s( f( "green cube" at pos "bowl" (0.0, 0.0, 0.02) 0.0? s( grasp "green cube"! place "green cube" at "bowl" (0.05, 0.0, 0.02) 0.0! ) ) )"#,
+    );
+    let first = until_finished(&s, s.send(&tree).unwrap());
+    let n1 = samples(&first);
+    assert!(
+        n1 >= 12.0,
+        "12 BO evaluations after the seed's: {n1} samples"
+    );
+    // The switch off again: same structure, the samples continue.
+    let second = until_finished(&s, s.allow_structure_changes(false));
+    assert!(samples(&second) > n1, "{} after {n1}", samples(&second));
+    // A new structure restarts BO.
+    let other = string_form(
+        r#"s( f( "green cube" at pos "bowl" (0.0, 0.0, 0.02) 0.0? s( grasp "green cube"! place "green cube" at "bowl" (0.05, 0.0, 0.02) 0.0! ) ) move to "red cube" (0.4, 0.0) 3.14! )"#,
+    );
+    let third = until_finished(&s, s.send(&other).unwrap());
+    assert!(samples(&third) < samples(&second), "{third:?}");
     s.close();
 }
 
 #[test]
 fn sessions_are_deterministic_under_an_evaluation_budget() {
     let run = || {
-        let s = Session::start(
-            "trashpicking",
-            Settings {
-                evaluations: Some(64),
-                seed: 5,
-                ..Settings::default()
-            },
-        )
-        .unwrap();
-        s.set_goals_text("put the paper in the green bin, the can in the yellow bin and the banana in the blue bin");
-        let events = wait_for(&s, "end", |e| matches!(e, Event::Finished { .. }));
+        let s = Session::start("trashpicking", settings(64, 5)).unwrap();
+        let t = s
+            .set_goals_text("put the paper in the green bin, the can in the yellow bin and the banana in the blue bin")
+            .unwrap();
+        let events = until_finished(&s, t.run);
         let best = s
             .best()
-            .map(|t| export(&t, &NodeLibrary::study(), Format::StringForm));
+            .map(|c| export(&c.tree, &NodeLibrary::study(), Format::StringForm));
         s.close();
         (events.len(), best)
     };
@@ -138,40 +304,29 @@ fn sessions_are_deterministic_under_an_evaluation_budget() {
 }
 
 #[test]
-fn variants_and_failures_are_reported_not_fatal() {
-    // NO_LLM refuses text goals with an error event and keeps going.
+fn variants_and_refusals() {
+    let goals = string_form(r#"s( "red ball" in "goal area"? )"#);
+    // NO_LLM refuses text goals, and works with goals as conditions.
     let s = Session::start(
         "demo",
         Settings {
             variant: Variant::NoLlm,
-            evaluations: Some(32),
-            ..Settings::default()
+            ..settings(32, 0)
         },
     )
     .unwrap();
-    s.set_goals_text("put the red ball in the goal area");
-    let events = wait_for(&s, "an error", |e| matches!(e, Event::Error { .. }));
-    assert!(
-        matches!(events.last(), Some(Event::Error { method, .. }) if method == "goal translator")
-    );
-    // ... and works with goals as conditions.
-    let goals = import(
-        r#"s( "red ball" in "goal area"? )"#,
-        &NodeLibrary::study(),
-        Format::StringForm,
-        &Origin::Code,
-    )
-    .unwrap()
-    .tree;
-    s.set_goals(&goals);
-    let events = wait_for(&s, "end", |e| matches!(e, Event::Finished { .. }));
-    assert!(
-        events
-            .iter()
-            .any(|e| matches!(e, Event::Improved { success: true, .. }))
-    );
+    let e = s
+        .set_goals_text("put the red ball in the goal area")
+        .unwrap_err();
+    assert!(e.to_string().contains("NO_LLM"), "{e}");
+    let events = until_finished(&s, s.set_goals(&goals).unwrap());
+    assert!(improved(&events).iter().any(|i| i.2));
+    // A tree that does not fit the library is refused before any run.
+    let alien =
+        BehaviorTree::new(Node::sequence(vec![Node::leaf(Leaf::action("dance", []))])).unwrap();
+    assert!(s.send(&alien).unwrap_err().to_string().contains("dance"));
     s.close();
-    // MANUAL_ONLY only reports the seed.
+    // MANUAL_ONLY only evaluates the seed.
     let s = Session::start(
         "demo",
         Settings {
@@ -180,12 +335,49 @@ fn variants_and_failures_are_reported_not_fatal() {
         },
     )
     .unwrap();
-    s.set_goals(&goals);
-    let events = wait_for(&s, "end", |e| matches!(e, Event::Finished { .. }));
+    let run = s.set_goals(&goals).unwrap();
+    let events = until_finished(&s, run);
     assert!(
-        matches!(events.last(), Some(Event::Finished { reason, evaluations: 0 }) if reason == "nothing to optimise")
+        matches!(
+            events.last(),
+            Some(Event::Finished {
+                reason: StopReason::Finished,
+                evaluations: 1,
+                ..
+            })
+        ),
+        "{events:?}"
     );
     s.close();
     assert_eq!("no-gp".parse::<Variant>(), Ok(Variant::NoGp));
     assert!("SOMETIMES".parse::<Variant>().is_err());
+}
+
+#[test]
+fn the_session_log_is_written_per_line_and_reads_back_into_events() {
+    let dir = std::env::temp_dir().join(format!("betr-log-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("session.jsonl");
+    let s = bt_assistant::Session::builder(StudyTask::load("demo").unwrap())
+        .settings(settings(16, 0))
+        .log_file(&path)
+        .unwrap()
+        .start()
+        .unwrap();
+    let t = s
+        .set_goals_text("put the red ball in the goal area")
+        .unwrap();
+    let mut seen = until_finished(&s, t.run);
+    // Written and flushed as they happen: readable while the session is open.
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("\"goals_text\"") && text.contains("\"finished\""));
+    s.cancel();
+    seen.extend(s.close());
+    let back = bt_assistant::read_events(
+        std::io::BufReader::new(std::fs::File::open(&path).unwrap()),
+        "log",
+    )
+    .unwrap();
+    assert_eq!(back, seen);
+    std::fs::remove_dir_all(&dir).unwrap();
 }

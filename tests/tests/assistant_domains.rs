@@ -5,7 +5,7 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use bt_assistant::{Domain, Event, Session, Settings, StudyTask, reaches_goals};
+use bt_assistant::{Domain, Event, Session, Settings, StudyTask};
 use bt_core::prelude::*;
 use bt_examples::delivery::{Delivery, Rail};
 use bt_llm::{OpenAiClient, OpenAiConfig};
@@ -28,16 +28,16 @@ fn cart_run(seed: u64) -> (Vec<Event>, String) {
     let domain = Delivery::new(Rail::default()).unwrap();
     let goals = domain.goal_tree().unwrap();
     let settings = Settings {
-        evaluations: Some(160),
+        budget: Budget::default().evaluations(160),
         seed,
         ..Settings::default()
     };
     let s = Session::with_domain(domain, settings).unwrap();
-    s.set_goals(&goals);
+    s.set_goals(&goals).unwrap();
     let events = until_finished(&s);
-    let best = s.best().unwrap();
+    let best = s.best().unwrap().tree;
     let score = s.simulate(&best).unwrap();
-    assert!(reaches_goals(&score), "the best tree delivers both parcels");
+    assert!(score.reaches_goals(), "the best tree delivers both parcels");
     let text = export(&best, s.domain().library(), Format::StringForm);
     s.close();
     (events, text)
@@ -47,7 +47,7 @@ fn cart_run(seed: u64) -> (Vec<Event>, String) {
 fn a_robot_of_ones_own_gets_planned_and_optimised_trees() {
     let (events, best) = cart_run(1);
     let planned = events.iter().find_map(|e| match e {
-        Event::Planned { tree, .. } => Some(tree.clone()),
+        Event::Planned { text, .. } => Some(text.clone()),
         _ => None,
     });
     let planned = planned.expect("the planner ran on the cart's library");
@@ -61,8 +61,14 @@ fn a_robot_of_ones_own_gets_planned_and_optimised_trees() {
     let scores: Vec<f64> = events
         .iter()
         .filter_map(|e| match e {
-            Event::Improved { score, success, .. } => {
-                assert!(*success, "every improvement delivers: {e:?}");
+            Event::Improved {
+                score,
+                success,
+                method,
+                ..
+            } => {
+                // The planned seed is reported first, as it is; GP's trees deliver.
+                assert!(*success || method == "seed", "GP's trees deliver: {e:?}");
                 Some(*score)
             }
             _ => None,
@@ -106,20 +112,23 @@ fn translated_by(reply: &'static str, delay: Duration) -> (Vec<(String, String)>
     config.retries = 0;
     let s = Session::builder(StudyTask::load("demo").unwrap())
         .settings(Settings {
-            evaluations: Some(32),
+            budget: Budget::default().evaluations(32),
             ..Settings::default()
         })
         .language_model(OpenAiClient::new(config).unwrap())
         .start()
         .unwrap();
-    s.set_goals_text("put the red ball in the goal area");
+    s.set_goals_text("put the red ball in the goal area")
+        .unwrap();
     let events = until_finished(&s);
     s.close();
     server.join().unwrap();
     let errors = events
         .iter()
         .filter_map(|e| match e {
-            Event::Error { method, message } => Some((method.clone(), message.clone())),
+            Event::Error {
+                source, message, ..
+            } => Some((source.clone(), message.clone())),
             _ => None,
         })
         .collect();
@@ -223,48 +232,47 @@ fn a_panicking_custom_skill_is_an_error_event_and_the_session_goes_on() {
     let sim = RecklessSim(cart.simulator().clone());
     let goals = cart.goal_tree().unwrap();
     let settings = Settings {
-        evaluations: Some(150),
+        budget: Budget::default().evaluations(150),
         seed: 2,
         ..Settings::default()
     };
     let s = Session::with_domain(Reckless { cart, sim }, settings).unwrap();
-    s.set_goals(&goals);
+    s.set_goals(&goals).unwrap();
     // GP: episodes that panic inside a batch score as failures; the run goes on.
     let gp = until_finished(&s);
     assert!(
         gp.iter()
             .any(|e| matches!(e, Event::Improved { success: true, .. }))
     );
-    // BO samples speeds up to 1.0: the first panic stops BO with an error event.
+    // BO samples speeds up to 1.0: the first panic stops BO with an error event, and
+    // the run ends as failed.
     s.allow_structure_changes(false);
-    let bo = until_finished_or_error(&s);
+    let bo = until_finished(&s);
     assert!(
         bo.iter()
-            .any(|e| matches!(e, Event::Error { method, message }
-            if method == "optimiser" && message.contains("panicked"))),
+            .any(|e| matches!(e, Event::Error { source, message, .. }
+            if source == "bo" && message.contains("panicked"))),
+        "{bo:?}"
+    );
+    assert!(
+        matches!(
+            bo.last(),
+            Some(Event::Finished {
+                reason: StopReason::Failed,
+                ..
+            })
+        ),
         "{bo:?}"
     );
     // The session carries on: a run on demand, and a new seed restarts GP.
     let best = s.best().unwrap();
-    assert!(reaches_goals(&s.simulate(&best).unwrap()));
+    assert!(s.simulate(&best.tree).unwrap().reaches_goals());
     s.allow_structure_changes(true);
     assert!(matches!(
         until_finished(&s).last(),
         Some(Event::Finished { .. })
     ));
     s.close();
-}
-
-fn until_finished_or_error<D: Domain>(s: &Session<D>) -> Vec<Event> {
-    let mut seen = Vec::new();
-    while let Some(e) = s.next_event(Duration::from_secs(60)) {
-        let done = matches!(e, Event::Finished { .. } | Event::Error { .. });
-        seen.push(e);
-        if done {
-            return seen;
-        }
-    }
-    panic!("the session neither finished nor failed; saw {seen:?}");
 }
 
 fn wrapped_cart_session(url: &str) -> Vec<Event> {
@@ -279,13 +287,13 @@ fn wrapped_cart_session(url: &str) -> Vec<Event> {
     config.retries = 0;
     let s = Session::builder(cart)
         .settings(Settings {
-            evaluations: Some(64),
+            budget: Budget::default().evaluations(64),
             ..Settings::default()
         })
         .language_model(OpenAiClient::new(config).unwrap())
         .start()
         .unwrap();
-    s.set_goals(&goals);
+    s.set_goals(&goals).unwrap();
     let events = until_finished(&s);
     s.close();
     events
@@ -302,13 +310,13 @@ fn a_language_model_resolves_a_missing_precondition_inside_a_session() {
     let events = wrapped_cart_session(&url);
     server.join().unwrap();
     let rounds = events.iter().find_map(|e| match e {
-        Event::Planned { rounds, tree } => Some((rounds.clone(), tree.clone())),
+        Event::Planned { rounds, text, .. } => Some((rounds.clone(), text.clone())),
         _ => None,
     });
     let (rounds, tree) = rounds.expect("planned");
     assert_eq!(rounds.len(), 1, "{rounds:?}");
-    assert_eq!(rounds[0].1, "Parcel is wrapped");
-    assert_eq!(rounds[0].2, ["unwrapped \"blue box\"?"]);
+    assert_eq!(rounds[0].failure, "Parcel is wrapped");
+    assert_eq!(rounds[0].added, ["unwrapped \"blue box\"?"]);
     assert!(tree.contains("unwrap \"blue box\"!"), "{tree}");
     assert!(
         events
@@ -326,7 +334,7 @@ fn a_language_model_resolves_a_missing_precondition_inside_a_session() {
     let errors: Vec<&str> = events
         .iter()
         .filter_map(|e| match e {
-            Event::Error { method, .. } => Some(method.as_str()),
+            Event::Error { source, .. } => Some(source.as_str()),
             _ => None,
         })
         .collect();

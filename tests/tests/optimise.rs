@@ -285,7 +285,10 @@ fn bo_keeps_coarse_grids_and_rounds_the_rest() {
         &tree,
         &vars,
         &[0.123, 0.5, 0.3],
-        bt_core::param_vector::Decoding { decimals: Some(2), snap_coarse: true },
+        bt_core::param_vector::Decoding {
+            decimals: Some(2),
+            snap_coarse: true,
+        },
         &lib,
     );
     assert_eq!(
@@ -311,12 +314,13 @@ fn issue_10_gp_stops_at_its_evaluation_budget() {
         assert!(run.best.is_some());
     }
     let settings = bt_assistant::Settings {
-        evaluations: Some(45),
-        seconds: None,
+        budget: Budget::default().evaluations(45),
         ..bt_assistant::Settings::default()
     };
     let session = bt_assistant::Session::start("trashpicking", settings).unwrap();
-    session.set_goals_text(&sim.scene().goal_text.clone());
+    session
+        .set_goals_text(&sim.scene().goal_text.clone())
+        .unwrap();
     let finished = loop {
         match session.next_event(std::time::Duration::from_secs(120)) {
             Some(bt_assistant::Event::Finished { evaluations, .. }) => break evaluations,

@@ -286,5 +286,6 @@ fn the_planner_is_a_suggester() {
     );
     let best = run.best.unwrap();
     assert!(best.tree.size() > seed.size());
-    assert_eq!(best.score.metrics["true_goals_reached"], 1.0);
+    let truth = best.score.truth.as_ref().unwrap();
+    assert_eq!(truth.goals.iter().filter(|g| g.holds).count(), 1);
 }

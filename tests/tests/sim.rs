@@ -408,11 +408,7 @@ fn episodes_are_deterministic_on_any_thread_count() {
     let one = sim.run_batch(&trees, || sim.scorer(None), 1);
     let two = sim.run_batch(&trees, || sim.scorer(None), 2);
     assert_eq!(one, two);
-    let bits = |r: &Result<Score, CoreError>| {
-        r.as_ref()
-            .map(|s| s.metrics["true_score"].to_bits())
-            .unwrap()
-    };
+    let bits = |r: &Result<Score, CoreError>| r.as_ref().map(|s| s.true_score().to_bits()).unwrap();
     assert_eq!(bits(&one[0]), bits(&one[5]));
 }
 

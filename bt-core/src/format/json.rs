@@ -103,3 +103,31 @@ pub fn from_str(text: &str, origin: &Origin) -> Result<BehaviorTree, CoreError> 
     }
     BehaviorTree::with_ids(from_json(j.root, "root")?)
 }
+
+/// A tree is a serde type in the JSON tree format (`version`, `root`, node ids and locks),
+/// so it can sit inside a caller's messages (the assistant's events and protocol).
+impl Serialize for BehaviorTree {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        TreeJson {
+            version: TREE_VERSION,
+            root: to_json(self.root()),
+        }
+        .serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for BehaviorTree {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let j = TreeJson::deserialize(d)?;
+        if j.version != TREE_VERSION {
+            return Err(D::Error::custom(format!(
+                "tree version {} is not supported (expected {TREE_VERSION})",
+                j.version
+            )));
+        }
+        from_json(j.root, "root")
+            .and_then(BehaviorTree::with_ids)
+            .map_err(D::Error::custom)
+    }
+}

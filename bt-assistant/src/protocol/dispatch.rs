@@ -1,0 +1,341 @@
+//! One request line in, one reply line out, over a [`Session`].
+
+use super::args::{self, Allow, Export, NoArgs, Start, Text, TreeOnly};
+use super::{COMMANDS, ErrorKind, NOT_IMPLEMENTED, PROTOCOL_VERSION, ProtocolError};
+use crate::config::Config;
+use crate::domain::Domain;
+use crate::events::Event;
+use crate::session::Session;
+use crate::variant::Variant;
+use bt_core::prelude::*;
+use serde_json::{Map, Value, json};
+use std::time::Duration;
+
+/// Opens the session of a `start` command: its `task` argument and the configuration.
+pub type Opener<D> = Box<dyn Fn(&Value, Config) -> Result<Session<D>, CoreError> + Send>;
+
+/// Serves the protocol over one session at a time: [`Dispatcher::handle`] answers a line,
+/// [`Dispatcher::events`] hands over the events raised since.
+pub struct Dispatcher<D: Domain> {
+    tasks: Vec<String>,
+    open: Opener<D>,
+    session: Option<Session<D>>,
+    /// Events of a closed session, still to hand over.
+    leftover: Vec<Event>,
+    closed: bool,
+}
+
+#[cfg(feature = "study-tasks")]
+impl Dispatcher<crate::StudyTask> {
+    /// The study's tasks: `start` takes a shipped task's name or a scene object.
+    pub fn study() -> Self {
+        let tasks = bt_sim::scene::task_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        Dispatcher::new(
+            tasks,
+            Box::new(|task: &Value, config: Config| {
+                let domain = match task {
+                    Value::String(name) => crate::StudyTask::load(name)?,
+                    scene => crate::StudyTask::new(
+                        bt_sim::Scene::from_json_str(&scene.to_string(), "start.task")
+                            .map_err(CoreError::from)?,
+                    ),
+                };
+                let builder = Session::builder(domain).config(config);
+                #[cfg(feature = "http")]
+                let builder = builder.language_model_from_env();
+                builder.start()
+            }),
+        )
+    }
+}
+
+fn reply(id: &Value, result: Result<Map<String, Value>, ProtocolError>) -> String {
+    let mut out = Map::new();
+    out.insert("reply".into(), id.clone());
+    match result {
+        Ok(fields) => {
+            out.insert("ok".into(), true.into());
+            out.extend(fields);
+        }
+        Err(e) => {
+            out.insert("ok".into(), false.into());
+            out.insert("error".into(), json!(e));
+        }
+    }
+    Value::Object(out).to_string()
+}
+
+fn fields(v: Value) -> Map<String, Value> {
+    match v {
+        Value::Object(m) => m,
+        _ => Map::new(),
+    }
+}
+
+fn session_error(e: CoreError) -> ProtocolError {
+    ProtocolError::new(ErrorKind::Session, e.to_string())
+}
+
+impl<D: Domain> Dispatcher<D> {
+    /// A dispatcher whose `start` opens sessions with `open`; `tasks` are listed by `hello`.
+    pub fn new(tasks: Vec<String>, open: Opener<D>) -> Self {
+        Dispatcher {
+            tasks,
+            open,
+            session: None,
+            leftover: Vec::new(),
+            closed: false,
+        }
+    }
+
+    /// Whether a `close` was answered (the transport then ends).
+    pub fn is_closed(&self) -> bool {
+        self.closed
+    }
+
+    /// The events raised since the last call, as protocol lines.
+    pub fn events(&mut self) -> Vec<String> {
+        let mut events = std::mem::take(&mut self.leftover);
+        if let Some(s) = &self.session {
+            events.extend(s.events());
+        }
+        events
+            .iter()
+            .filter_map(|e| serde_json::to_string(e).ok())
+            .collect()
+    }
+
+    /// Waits up to `timeout` for the next event of the session.
+    pub fn wait_event(&mut self, timeout: Duration) -> Option<String> {
+        if let Some(e) = self.leftover.pop() {
+            return serde_json::to_string(&e).ok();
+        }
+        let e = self.session.as_ref()?.next_event(timeout)?;
+        serde_json::to_string(&e).ok()
+    }
+
+    /// The reply to one request line.
+    pub fn handle(&mut self, line: &str) -> String {
+        let value: Value = match serde_json::from_str(line) {
+            Ok(v) => v,
+            Err(e) => {
+                let m = format!("the line is not JSON ({e}): {}", bt_core::text::clip(line));
+                return reply(&Value::Null, Err(ProtocolError::new(ErrorKind::Parse, m)));
+            }
+        };
+        let Value::Object(mut request) = value else {
+            let m = format!(
+                "a request is a JSON object, not {}",
+                bt_core::text::clip(&value.to_string())
+            );
+            return reply(
+                &Value::Null,
+                Err(ProtocolError::new(ErrorKind::InvalidRequest, m)),
+            );
+        };
+        let id = request.remove("id").unwrap_or(Value::Null);
+        if !(id.is_null() || id.is_number() || id.is_string()) {
+            let m = format!("id must be a number or a string, not {id}");
+            return reply(
+                &Value::Null,
+                Err(ProtocolError::new(ErrorKind::InvalidRequest, m)),
+            );
+        }
+        let cmd = match request.remove("cmd") {
+            Some(Value::String(c)) => c,
+            Some(other) => {
+                let m = format!("cmd must be a string, not {other}");
+                return reply(&id, Err(ProtocolError::new(ErrorKind::InvalidRequest, m)));
+            }
+            None => {
+                let m = "the request has no \"cmd\"";
+                return reply(&id, Err(ProtocolError::new(ErrorKind::InvalidRequest, m)));
+            }
+        };
+        reply(&id, self.command(&cmd, request))
+    }
+
+    fn command(
+        &mut self,
+        cmd: &str,
+        a: Map<String, Value>,
+    ) -> Result<Map<String, Value>, ProtocolError> {
+        if !COMMANDS.contains(&cmd) {
+            return Err(ProtocolError::new(
+                ErrorKind::UnknownCommand,
+                format!(
+                    "unknown command {:?}; the commands are {}",
+                    bt_core::text::clip(cmd),
+                    COMMANDS.join(", ")
+                ),
+            ));
+        }
+        if NOT_IMPLEMENTED.contains(&cmd) {
+            return Err(ProtocolError::new(
+                ErrorKind::NotImplemented,
+                format!("{cmd} is part of protocol {PROTOCOL_VERSION} but not built yet"),
+            ));
+        }
+        match cmd {
+            "hello" => {
+                args::parse::<NoArgs>(cmd, a)?;
+                Ok(self.hello())
+            }
+            "start" => self.start(args::parse(cmd, a)?),
+            "close" => {
+                args::parse::<NoArgs>(cmd, a)?;
+                if let Some(s) = self.session.take() {
+                    self.leftover.extend(s.close());
+                }
+                self.closed = true;
+                Ok(Map::new())
+            }
+            _ => self.session_command(cmd, a),
+        }
+    }
+
+    fn hello(&self) -> Map<String, Value> {
+        let features: Vec<&str> = [
+            ("study-tasks", cfg!(feature = "study-tasks")),
+            ("planner", cfg!(feature = "planner")),
+            ("llm", cfg!(feature = "llm")),
+            ("http", cfg!(feature = "http")),
+            ("gp", cfg!(feature = "gp")),
+            ("bo", cfg!(feature = "bo")),
+        ]
+        .into_iter()
+        .filter_map(|(name, on)| on.then_some(name))
+        .collect();
+        let variants: Vec<String> = Variant::ALL.iter().map(|v| v.to_string()).collect();
+        fields(json!({
+            "protocol": PROTOCOL_VERSION,
+            "tasks": self.tasks,
+            "variants": variants,
+            "features": features,
+            "commands": COMMANDS,
+        }))
+    }
+
+    fn start(&mut self, a: Start) -> Result<Map<String, Value>, ProtocolError> {
+        let mut config = a.config.unwrap_or_default();
+        let s = &mut config.settings;
+        if let Some(v) = a.variant {
+            s.variant = v;
+        }
+        if let Some(seed) = a.seed {
+            s.seed = seed;
+        }
+        if let Some(n) = a.evaluations {
+            s.budget.evaluations = Some(n);
+        }
+        if let Some(x) = a.seconds {
+            s.budget.wall_time = Some(Duration::try_from_secs_f64(x).map_err(|_| {
+                ProtocolError::new(
+                    ErrorKind::InvalidArgument,
+                    format!("start at seconds: {x} is not a finite number >= 0"),
+                )
+            })?);
+        }
+        if let Some(allow) = a.allow_structure {
+            s.allow_structure = allow;
+        }
+        if let Some(old) = self.session.take() {
+            self.leftover.extend(old.close());
+        }
+        let session = (self.open)(&a.task, config).map_err(session_error)?;
+        let out = json!({
+            "session": {
+                "domain": session.domain().name(),
+                "library": session.domain().library(),
+                "objects": session.domain().scene_info(),
+                "config": session.config(),
+            }
+        });
+        self.session = Some(session);
+        Ok(fields(out))
+    }
+
+    fn session_command(
+        &mut self,
+        cmd: &str,
+        a: Map<String, Value>,
+    ) -> Result<Map<String, Value>, ProtocolError> {
+        let Some(s) = &self.session else {
+            return Err(ProtocolError::new(
+                ErrorKind::NoSession,
+                format!("{cmd} needs a session: send start first"),
+            ));
+        };
+        let library = s.domain().library();
+        let with_tree =
+            |t: &BehaviorTree| json!({"tree": t, "text": export(t, library, Format::StringForm)});
+        Ok(match cmd {
+            "goals_text" => {
+                let a: Text = args::parse(cmd, a)?;
+                let t = s.set_goals_text(&a.text).map_err(session_error)?;
+                fields(json!({
+                    "run": t.run, "translator": t.translator, "goals": t.goals,
+                    "unparsed": t.rejected,
+                }))
+            }
+            "goals" => {
+                let a: TreeOnly = args::parse(cmd, a)?;
+                let tree = args::tree(a.tree, library, "goals.tree")?;
+                fields(json!({"run": s.set_goals(&tree).map_err(session_error)?}))
+            }
+            "send" => {
+                let a: TreeOnly = args::parse(cmd, a)?;
+                let tree = args::tree(a.tree, library, "send.tree")?;
+                fields(json!({"run": s.send(&tree).map_err(session_error)?}))
+            }
+            "allow_structure" => {
+                let a: Allow = args::parse(cmd, a)?;
+                fields(json!({"run": s.allow_structure_changes(a.allow)}))
+            }
+            "simulate" => {
+                let a: TreeOnly = args::parse(cmd, a)?;
+                let tree = args::tree(a.tree, library, "simulate.tree")?;
+                let score = s.simulate(&tree).map_err(session_error)?;
+                let t = score.true_score();
+                let goals = score.truth.as_ref().map_or(&score.goals, |x| &x.goals);
+                fields(json!({
+                    "score": score.value, "true_score": t, "normalised": s.domain().normalise(t),
+                    "success": score.reaches_goals(), "goals": goals,
+                    "goals_reached": goals.iter().filter(|g| g.holds).count(),
+                    "ticks": score.ticks, "end": score.end, "breakdown": score.breakdown,
+                }))
+            }
+            "best" => {
+                args::parse::<NoArgs>(cmd, a)?;
+                match s.best() {
+                    Some(c) => {
+                        let mut m = fields(with_tree(&c.tree));
+                        m.insert("score".into(), json!(c.score.value));
+                        m.insert("true_score".into(), json!(c.score.true_score()));
+                        m
+                    }
+                    None => fields(json!({"tree": null})),
+                }
+            }
+            "export" => {
+                let a: Export = args::parse(cmd, a)?;
+                let tree = args::tree(a.tree, library, "export.tree")?;
+                fields(json!({"text": export(&tree, library, a.format.into())}))
+            }
+            "cancel" => {
+                args::parse::<NoArgs>(cmd, a)?;
+                s.cancel();
+                Map::new()
+            }
+            other => {
+                return Err(ProtocolError::new(
+                    ErrorKind::UnknownCommand,
+                    format!("unknown command {other:?}"),
+                ));
+            }
+        })
+    }
+}

@@ -1,0 +1,100 @@
+//! The assistant protocol, version 1 (PROTOCOL.md): a session driven with JSON messages
+//! from any language. [`Dispatcher`] turns one request line into one reply line over a
+//! [`Session`](crate::Session); [`serve`] is the stdio transport (JSON lines), writing the
+//! session's events between replies.
+//!
+//! ```
+//! use bt_assistant::protocol::Dispatcher;
+//! let mut d = Dispatcher::study();
+//! let hello: serde_json::Value = serde_json::from_str(&d.handle(r#"{"id": 1, "cmd": "hello"}"#))?;
+//! assert_eq!((hello["reply"].as_i64(), hello["ok"].as_bool()), (Some(1), Some(true)));
+//! assert_eq!(hello["protocol"], 1);
+//! let bad: serde_json::Value = serde_json::from_str(&d.handle(r#"{"cmd": "dance"}"#))?;
+//! assert_eq!(bad["error"]["kind"], "unknown_command");
+//! # Ok::<(), serde_json::Error>(())
+//! ```
+
+mod args;
+mod dispatch;
+mod stdio;
+
+pub use dispatch::{Dispatcher, Opener};
+pub use stdio::serve;
+
+use serde::{Deserialize, Serialize};
+
+/// The protocol version in the `hello` reply; a later incompatible change raises it.
+pub const PROTOCOL_VERSION: u32 = 1;
+
+/// The longest request line accepted (1 MiB); longer lines are refused and skipped.
+pub const MAX_LINE: usize = 1 << 20;
+
+/// Every command of version 1 (those of the editor-features issue answer `not_implemented`).
+pub const COMMANDS: [&str; 18] = [
+    "hello",
+    "start",
+    "goals_text",
+    "goals",
+    "send",
+    "allow_structure",
+    "simulate",
+    "replay",
+    "picture",
+    "preview",
+    "expand",
+    "skills",
+    "complete",
+    "feedback",
+    "best",
+    "export",
+    "cancel",
+    "close",
+];
+
+/// Commands of the protocol not built yet; they answer `ok: false` with `not_implemented`.
+pub const NOT_IMPLEMENTED: [&str; 7] = [
+    "replay", "picture", "preview", "expand", "skills", "complete", "feedback",
+];
+
+/// What kind of error a reply reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// The line is not JSON (or not UTF-8).
+    Parse,
+    /// The line is JSON but not a request object (`cmd` missing, `id` of the wrong type).
+    InvalidRequest,
+    /// `cmd` names no command.
+    UnknownCommand,
+    /// An argument is missing, unknown or of the wrong type.
+    InvalidArgument,
+    /// A tree does not parse or does not fit the domain's node library.
+    InvalidTree,
+    /// The command needs a session: send `start` first.
+    NoSession,
+    /// The command is in the protocol but not built yet.
+    NotImplemented,
+    /// The line is longer than [`MAX_LINE`].
+    LineTooLong,
+    /// The session refused the call (bad goals, a failed simulation, ...).
+    Session,
+}
+
+/// An error reply's `error` object.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProtocolError {
+    /// What kind of error.
+    pub kind: ErrorKind,
+    /// What was wrong, naming the field and the value.
+    pub message: String,
+}
+
+impl ProtocolError {
+    pub(crate) fn new(kind: ErrorKind, message: impl Into<String>) -> Self {
+        ProtocolError {
+            kind,
+            message: message.into(),
+        }
+    }
+}
