@@ -42,7 +42,13 @@ pub struct Bo<'s, S: Simulator, F> {
     region: TrustRegion,
     /// Initial-design points still to draw (after the queued ones).
     initial: usize,
+    /// Steps in a row whose tree was simulated before.
+    repeats: usize,
 }
+
+/// After this many steps in a row that propose only trees simulated before (a small grid
+/// of coarse values, say), the run reports that it has nothing new to try.
+pub const MAX_REPEATS: usize = 50;
 
 impl<S: Simulator, F> std::fmt::Debug for Bo<'_, S, F> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -100,6 +106,7 @@ where
             hyper: None,
             region: TrustRegion::default(),
             initial: 0,
+            repeats: 0,
         }
     }
 
@@ -188,6 +195,7 @@ where
             self.hyper = None;
             self.region = TrustRegion::default();
             self.initial = self.params.min_initial.max(self.vars.len());
+            self.repeats = 0;
             self.queue.push_back(encode(seed, &self.vars));
         }
         self.seed = Some(seed.clone());
@@ -258,10 +266,23 @@ where
         let tree = decode(&seed, &self.vars, &x, how, &self.library);
         let key = export(&tree, &self.library, Format::StringForm);
         let score = match self.cache.get(&key) {
-            Some(s) => s.clone(),
+            Some(_) => {
+                // A tree simulated before (rounding or a coarse grid mapped the point onto
+                // an earlier one): not a new sample, which would only make the surrogate
+                // ill-conditioned; an exploratory point comes next.
+                self.repeats += 1;
+                let next = self.exploratory_point();
+                self.queue.push_front(next);
+                report.finished = self.repeats >= MAX_REPEATS;
+                report
+                    .metrics
+                    .insert("samples".into(), self.ys.len() as f64);
+                return Ok(report);
+            }
             None => {
                 let s = self.sim.episode(&tree, &mut (self.make_scorer)())?;
                 report.evaluations = 1;
+                self.repeats = 0;
                 self.cache.insert(key, s.clone());
                 s
             }

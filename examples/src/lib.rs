@@ -1,8 +1,10 @@
 //! Helpers shared by the examples: reading and writing trees by file extension, and the
-//! delivery cart of the `custom_robot` example.
+//! delivery cart of the `custom_robot` example, and the (1+1) evolution strategy of the
+//! `custom_optimiser` example.
 
 pub mod cli;
 pub mod delivery;
+pub mod one_plus_one;
 
 use anyhow::Context;
 use bt_core::prelude::*;

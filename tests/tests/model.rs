@@ -385,3 +385,80 @@ params = [ { name = "times", type = { type = "int", lower = 1, upper = 5, defaul
             .is_err_and(|e| e.to_string().contains("unknown field `price`"))
     );
 }
+
+/// Issue 11: a locked node keeps its kind and its children; additions beside it stay
+/// allowed. Each refused edit leaves the tree as it was.
+#[test]
+fn a_lock_protects_what_a_node_holds() {
+    let lib = NodeLibrary::study();
+    let base = import(
+        r#"s( f( grasped "red cube"? grasp "red cube"! ) idle! )"#,
+        &lib,
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap()
+    .tree;
+    let mut tree = base.clone();
+    let root = tree.root().id();
+    let fallback = tree.root().children()[0].id();
+    let [cond, act] = [0, 1].map(|i| tree.root().children()[0].children()[i].id());
+    tree.set_locked(fallback, true).unwrap();
+    let idle = || Node::leaf(Leaf::action("idle", []));
+    type Edit = Box<dyn Fn(&mut BehaviorTree) -> Result<(), CoreError>>;
+    let check = |name: &str, edit: Edit, allowed: bool| {
+        let mut t = tree.clone();
+        let r = edit(&mut t);
+        assert_eq!(r.is_ok(), allowed, "{name}: {r:?}");
+        if !allowed {
+            assert_eq!(t, tree, "{name}: a refused edit changes nothing");
+        }
+        assert!(bt_core::grammar::locks_kept(&t, &tree), "{name}");
+    };
+    let cases: Vec<(&str, Edit, bool)> = vec![
+        (
+            "swap its children",
+            Box::new(move |t| t.swap_children(fallback, 0, 1)),
+            false,
+        ),
+        (
+            "remove a child",
+            Box::new(move |t| t.remove(cond).map(|_| ())),
+            false,
+        ),
+        (
+            "insert a child",
+            Box::new(move |t| t.insert(fallback, 2, idle()).map(|_| ())),
+            false,
+        ),
+        (
+            "replace a child",
+            Box::new(move |t| t.replace(act, idle()).map(|_| ())),
+            false,
+        ),
+        (
+            "move a child out",
+            Box::new(move |t| t.move_subtree(act, root, 0)),
+            false,
+        ),
+        (
+            "reorder its children",
+            Box::new(move |t| t.reorder_children(fallback, &[1, 0])),
+            false,
+        ),
+        (
+            "add beside it",
+            Box::new(move |t| t.insert(root, 2, idle()).map(|_| ())),
+            true,
+        ),
+    ];
+    for (name, edit, allowed) in cases {
+        check(name, edit, allowed);
+    }
+    // locks_kept compares what the node holds, not only its kind.
+    let mut swapped = base.clone();
+    swapped.swap_children(fallback, 0, 1).unwrap();
+    swapped.set_locked(fallback, true).unwrap();
+    assert!(!bt_core::grammar::locks_kept(&swapped, &tree));
+    assert!(tree.is_protected(cond) && !tree.is_protected(root));
+}

@@ -331,3 +331,52 @@ fn issue_10_gp_stops_at_its_evaluation_budget() {
     assert_eq!(finished, 45);
     session.close();
 }
+
+/// Issue 11: a lock protects what a node holds. With the first subtree's Fallback locked,
+/// 2,000 GP evaluations never swap, delete, add or change anything inside it.
+#[test]
+fn a_locked_subtree_survives_2000_gp_evaluations_unchanged() {
+    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    let lib = NodeLibrary::study();
+    let mut seed = reference(&sim, "cubes_and_bowl");
+    let first = seed.root().children()[0].clone();
+    assert!(
+        first.children().len() >= 2,
+        "a Fallback over its goal and plan"
+    );
+    seed.set_locked(first.id(), true).unwrap();
+    let text = |n: &Node| {
+        export(
+            &BehaviorTree::new(n.clone()).unwrap(),
+            &lib,
+            Format::StringForm,
+        )
+    };
+    let want = text(&first);
+    let mut gp = gp_with(&sim, &seed, GpParams::study().seed(7));
+    let mut seen = 0usize;
+    let mut every_best = |e: &DriverEvent<'_>| {
+        if let DriverEvent::Improved { candidate, .. } = e {
+            seen += 1;
+            assert!(bt_core::grammar::locks_kept(&candidate.tree, &seed));
+        }
+    };
+    let run = Driver::new(Budget::default().evaluations(2000))
+        .observe(&mut every_best)
+        .run(&mut gp, &seed)
+        .unwrap();
+    assert_eq!(run.evaluations, 2000);
+    assert!(seen >= 1);
+    for m in gp.population() {
+        assert!(bt_core::grammar::locks_kept(&m.tree, &seed), "{}", m.key);
+        // Additions beside it are allowed, so it need not be the first child any more.
+        let kept = m
+            .tree
+            .root()
+            .preorder()
+            .into_iter()
+            .find(|n| n.is_locked())
+            .unwrap();
+        assert_eq!(text(kept), want, "the locked subtree is unchanged");
+    }
+}

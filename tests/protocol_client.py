@@ -1,0 +1,208 @@
+#!/usr/bin/env python3
+"""A client of the assistant protocol (PROTOCOL.md, v1) in another language, standard
+library only: it drives `serve` over stdio through a whole editor session, then sends
+garbage and checks that every bad line gets `ok: false` naming the field while the server
+keeps serving.
+
+    python3 tests/protocol_client.py target/release/examples/serve
+"""
+
+import json
+import queue
+import subprocess
+import sys
+import threading
+
+TIMEOUT = 300  # seconds any one answer may take
+
+
+class Server:
+    """`serve` as a child process: requests in, replies and events out."""
+
+    def __init__(self, path):
+        self.proc = subprocess.Popen(
+            [path], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1
+        )
+        self.lines = queue.Queue()
+        self.events = []
+        self.next_id = 0
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self):
+        for line in self.proc.stdout:
+            self.lines.put(json.loads(line))
+        self.lines.put(None)
+
+    def _next(self):
+        msg = self.lines.get(timeout=TIMEOUT)
+        if msg is None:
+            raise AssertionError("the server closed its output")
+        return msg
+
+    def send_raw(self, text):
+        self.proc.stdin.write(text + "\n")
+        self.proc.stdin.flush()
+
+    def reply(self):
+        """The next reply; events before it are kept in order."""
+        while True:
+            msg = self._next()
+            if "event" in msg:
+                self.events.append(msg)
+            else:
+                return msg
+
+    def call(self, cmd, **args):
+        self.next_id += 1
+        self.send_raw(json.dumps({"id": self.next_id, "cmd": cmd, **args}))
+        r = self.reply()
+        assert r["reply"] == self.next_id, r
+        return r
+
+    def ok(self, cmd, **args):
+        r = self.call(cmd, **args)
+        assert r["ok"], f"{cmd}: {r}"
+        return r
+
+    def until_finished(self, run):
+        """Events of run `run` up to its one `finished`."""
+        seen = []
+        while True:
+            if self.events:
+                e = self.events.pop(0)
+            else:
+                e = self._next()
+                assert "event" in e, f"a reply nobody asked for: {e}"
+            if e.get("run") == run:
+                seen.append(e)
+                if e["event"] == "finished":
+                    return seen
+
+
+def strip_ids(node):
+    """A node's content without ids, names and locks (what a lock protects)."""
+    out = {k: v for k, v in node.items() if k not in ("id", "name", "locked", "children")}
+    out["children"] = [strip_ids(c) for c in node.get("children", [])]
+    return out
+
+
+def preorder(node, depth=0):
+    yield node, depth
+    for c in node.get("children", []):
+        yield from preorder(c, depth + 1)
+
+
+def locks_kept(tree, seed):
+    """Every locked node of `seed` in `tree`, in order, at its depth, with its content."""
+    want = [(strip_ids(n), d) for n, d in preorder(seed["root"]) if n.get("locked")]
+    have = iter([(strip_ids(n), d) for n, d in preorder(tree["root"]) if n.get("locked")])
+    return all(any(h == w for h in have) for w in want)
+
+
+GOALS = (
+    's( "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? '
+    '"blue cube" at pos "red cube" (0.0, 0.0, 0.06) 0.0? "green cube" in "bowl"? )'
+)
+
+
+def editor_session(path):
+    s = Server(path)
+    hello = s.ok("hello")
+    assert hello["protocol"] == 1 and "cubes_and_bowl" in hello["tasks"], hello
+    start = s.ok("start", task="cubes_and_bowl", evaluations=160, seed=1)
+    assert start["session"]["library"]["behaviors"], start
+
+    # A seed of bare goal conditions: Send plans it, then GP improves it.
+    run = s.ok("send", tree=GOALS)["run"]
+    events = s.until_finished(run)
+    kinds = [e["event"] for e in events]
+    assert "planned" in kinds, kinds
+    improved = [e for e in events if e["event"] == "improved"]
+    assert improved and improved[-1]["success"], improved[-1:]
+    assert improved[-1]["goals_reached"] == 3, improved[-1]
+    scores = [e["score"] for e in improved]
+    assert scores == sorted(scores), scores
+
+    # Lock two nodes of the best tree (the first subtree and the last leaf), send it again.
+    best = s.ok("best")
+    tree = best["tree"]
+    tree["root"]["children"][0]["locked"] = True
+    leaves = [n for n, _ in preorder(tree["root"]) if "leaf" in n]
+    leaves[-1]["locked"] = True
+    run = s.ok("send", tree=tree)["run"]
+    events = s.until_finished(run)
+    later = [e for e in events if e["event"] in ("planned", "improved")]
+    assert later, events
+    for e in later:
+        assert locks_kept(e["tree"], tree), e["text"]
+    print(f"locks kept in {len(later)} planned and improved trees")
+
+    # Structure changes off: BO on the current structure improves the best.
+    run = s.ok("allow_structure", allow=False)["run"]
+    events = s.until_finished(run)
+    bo = [e for e in events if e["event"] == "improved" and e["method"] == "bo"]
+    finished = events[-1]
+    assert finished["metrics"].get("samples", 0) > 0, finished
+    assert bo, f"BO improved nothing: {events}"
+    for e in bo:
+        assert locks_kept(e["tree"], tree), e["text"]
+    print(f"BO improved {len(bo)} times; best score {bo[-1]['score']:.2f}")
+
+    best = s.ok("best")
+    sim = s.ok("simulate", tree=best["tree"])
+    assert sim["success"] and sim["goals_reached"] == 3, sim
+    xml = s.ok("export", tree=best["text"], format="xml")["text"]
+    assert "<root" in xml and "BTCPP_format" in xml, xml[:200]
+
+    run = s.ok("allow_structure", allow=True)["run"]
+    s.ok("cancel")
+    events = s.until_finished(run)
+    assert events[-1]["reason"] in ("cancelled", "evaluations"), events[-1]
+    s.ok("close")
+    assert s.proc.wait(timeout=TIMEOUT) == 0
+    print("editor session: ok")
+
+
+def garbage(path):
+    s = Server(path)
+
+    def refused(line, kind, *needles):
+        s.send_raw(line)
+        r = s.reply()
+        assert r["ok"] is False and r["error"]["kind"] == kind, (line[:80], r)
+        for n in needles:
+            assert n in r["error"]["message"], (n, r)
+
+    refused("this is not json", "parse")
+    refused("[1, 2]", "invalid_request")
+    refused('{"id": [1], "cmd": "hello"}', "invalid_request", "id")
+    refused('{"id": 1}', "invalid_request", "cmd")
+    refused('{"id": 2, "cmd": "dance"}', "unknown_command", "dance")
+    refused('{"id": 3, "cmd": "send", "tree": "s( idle! )"}', "no_session", "start")
+    refused('{"id": 4, "cmd": "start", "task": 5}', "session")
+    refused('{"id": 5, "cmd": "start", "task": "cubes_and_bowl", "seed": "x"}', "invalid_argument", "seed")
+    refused('{"id": 6, "cmd": "start", "task": "cubes_and_bowl", "colour": 1}', "invalid_argument", "colour")
+    refused('{"id": 7, "cmd": "start", "task": "cubes_and_bowl", "config": {"gp": {"populaton": 3}}}',
+            "invalid_argument", "populaton")
+    s.ok("start", task="cubes_and_bowl", evaluations=10)
+    refused('{"id": 8, "cmd": "send", "tree": "s( dance! )"}', "invalid_tree", "dance")
+    refused('{"id": 9, "cmd": "send", "tree": {"version": 1, "root": {"id": 0}}}', "invalid_tree", "tree")
+    refused('{"id": 10, "cmd": "send", "tree": 7}', "invalid_tree", "tree")
+    refused('{"id": 11, "cmd": "goals_text", "text": 7}', "invalid_argument", "text")
+    refused('{"id": 12, "cmd": "allow_structure"}', "invalid_argument", "allow")
+    refused('{"id": 13, "cmd": "export", "tree": "s( idle! )", "format": "pdf"}', "invalid_argument", "format")
+    refused('{"id": 14, "cmd": "goals_text", "text": "make the robot dance"}', "session", "dance")
+    refused('{"id": 15, "cmd": "replay", "tree": "s( idle! )"}', "not_implemented", "replay")
+    refused('{"id": 16, "cmd": "hello", "pad": "' + "x" * (2 << 20) + '"}', "line_too_long", "limit")
+    # Still serving.
+    assert s.ok("hello")["protocol"] == 1
+    assert s.ok("simulate", tree="s( idle! )")["ticks"] >= 1
+    s.ok("close")
+    assert s.proc.wait(timeout=TIMEOUT) == 0
+    print("garbage: every bad line refused, naming the field; the server kept serving")
+
+
+if __name__ == "__main__":
+    serve = sys.argv[1] if len(sys.argv) > 1 else "target/release/examples/serve"
+    editor_session(serve)
+    garbage(serve)
