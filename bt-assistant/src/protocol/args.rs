@@ -108,8 +108,9 @@ pub(crate) fn tree(
             } else {
                 Format::StringForm
             };
+            // The error names the field through its origin (`send.tree:1:4: ...`).
             import(&text, library, format, &Origin::Text(field.into()))
-                .map_err(|e| bad(e.to_string()))?
+                .map_err(|e| ProtocolError::new(ErrorKind::InvalidTree, e.to_string()))?
                 .tree
         }
         v @ serde_json::Value::Object(_) => serde_path_to_error::deserialize(v).map_err(|e| {
