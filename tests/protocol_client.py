@@ -154,6 +154,24 @@ def editor_session(path):
     xml = s.ok("export", tree=best["text"], format="xml")["text"]
     assert "<root" in xml and "BTCPP_format" in xml, xml[:200]
 
+    # Editor features: watch the best tree run, a picture, the goal preview, plan in place.
+    replay = s.ok("replay", tree=best["tree"], every=10)
+    last = replay["frames"][-1]
+    assert last["root"] == "success" and replay["end"] == "success", last
+    assert {o["name"] for o in last["objects"]} >= {"red cube", "yellow cube"}, last
+    assert replay["svg"].startswith("<svg"), replay["svg"][:40]
+    assert "tick 5" in s.ok("picture", tree=best["tree"], tick=5)["svg"]
+    one = 's( "green cube" in "bowl"? )'
+    expanded = s.ok("expand", tree=one, node=1)
+    assert expanded["text"].count("!") >= 2, expanded["text"]
+    assert s.ok("simulate", tree=expanded["tree"])["goals_reached"] >= 1
+    run = s.ok("goals", tree=GOALS)["run"]
+    preview = s.ok("preview")
+    assert len(preview["moved"]) == 3 and "goal preview" in preview["svg"], preview["moved"]
+    s.ok("cancel")
+    s.until_finished(run)
+    print("editor features: replay, picture, expand, preview ok")
+
     run = s.ok("allow_structure", allow=True)["run"]
     s.ok("cancel")
     events = s.until_finished(run)
@@ -192,7 +210,10 @@ def garbage(path):
     refused('{"id": 12, "cmd": "allow_structure"}', "invalid_argument", "allow")
     refused('{"id": 13, "cmd": "export", "tree": "s( idle! )", "format": "pdf"}', "invalid_argument", "format")
     refused('{"id": 14, "cmd": "goals_text", "text": "make the robot dance"}', "session", "dance")
-    refused('{"id": 15, "cmd": "replay", "tree": "s( idle! )"}', "not_implemented", "replay")
+    refused('{"id": 15, "cmd": "skills", "enabled": []}', "not_implemented", "skills")
+    refused('{"id": 17, "cmd": "replay", "tree": "s( idle! )", "every": 0}', "session", "every")
+    refused('{"id": 18, "cmd": "expand", "tree": "s( idle! )", "node": 1}', "session", "not a condition")
+    refused('{"id": 19, "cmd": "preview"}', "session", "no goals")
     refused('{"id": 16, "cmd": "hello", "pad": "' + "x" * (2 << 20) + '"}', "line_too_long", "limit")
     # Still serving.
     assert s.ok("hello")["protocol"] == 1

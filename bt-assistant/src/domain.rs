@@ -3,6 +3,18 @@
 
 use bt_core::goals::SceneInfo;
 use bt_core::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// The goal state of a set of goals ([`Domain::preview`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GoalPreview {
+    /// The objects the goals move, at their goal poses.
+    pub moved: Vec<ObjectState>,
+    /// Every object at the goal state.
+    pub objects: Vec<ObjectState>,
+    /// The goal state as an SVG picture, where the domain draws one.
+    pub svg: Option<String>,
+}
 
 /// A robot, its behaviours and its simulated world, as the assistant sees them.
 ///
@@ -49,5 +61,18 @@ pub trait Domain: Send + Sync + 'static {
     fn normalise(&self, true_score: f64) -> Option<f64> {
         let _ = true_score;
         None
+    }
+    /// The scene as an SVG picture after `tick` ticks of `tree` (0: the start), for
+    /// editors; `Ok(None)` when the domain draws no pictures (the default).
+    fn picture(&self, tree: &BehaviorTree, tick: u64) -> Result<Option<String>, CoreError> {
+        let _ = (tree, tick);
+        Ok(None)
+    }
+    /// The world state `goals` (a Sequence of goal conditions) describe, before anything is
+    /// planned, or why they cannot all hold (two goals for one object, a circular
+    /// reference, colliding poses); `Ok(None)` when the domain has no preview (the default).
+    fn preview(&self, goals: &BehaviorTree) -> Result<Option<GoalPreview>, CoreError> {
+        let _ = goals;
+        Ok(None)
     }
 }

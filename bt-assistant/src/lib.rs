@@ -56,12 +56,13 @@ pub mod session;
 #[cfg(feature = "study-tasks")]
 pub mod study_task;
 pub mod variant;
+pub mod watch;
 mod worker;
 
 /// bt-core, the types every session call takes and returns.
 pub use bt_core;
 pub use config::{BoPreset, Config, Settings};
-pub use domain::Domain;
+pub use domain::{Domain, GoalPreview};
 pub use events::{Event, PlanRound, RunId};
 pub use log::{LogEntry, LogLine, read_events};
 pub use optimisers::{Evaluator, OptimiserContext, OptimiserFactory, Role};
@@ -69,6 +70,7 @@ pub use session::{Session, SessionBuilder, Translation};
 #[cfg(feature = "study-tasks")]
 pub use study_task::StudyTask;
 pub use variant::Variant;
+pub use watch::{Frame, FrameFailure, NodeStatus, Replay};
 
 // Compile-time checks (after rapier's `check_pipeline_send_sync`): a session can move to
 // the thread that owns an editor's connection, and a study task is shared with the worker.

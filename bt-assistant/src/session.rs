@@ -272,6 +272,7 @@ impl<D: Domain> SessionBuilder<D> {
             translators: Mutex::new(self.translators),
             next_run: AtomicU64::new(1),
             config: self.config,
+            goals: Mutex::new(None),
         })
     }
 }
@@ -288,6 +289,8 @@ pub struct Session<D: Domain> {
     translators: Mutex<Vec<NamedTranslator>>,
     next_run: AtomicU64,
     config: Config,
+    /// The goals last set, for the preview.
+    goals: Mutex<Option<BehaviorTree>>,
 }
 
 impl<D: Domain> std::fmt::Debug for Session<D> {
@@ -413,6 +416,7 @@ impl<D: Domain> Session<D> {
             .map(|t| export(&t, library, Format::StringForm))
             .collect();
         let tree = BehaviorTree::new(Node::sequence(p.conditions))?;
+        self.remember_goals(&tree);
         self.emitter.emit(Event::GoalsTranslated {
             run,
             translator: translator.clone(),
@@ -433,6 +437,7 @@ impl<D: Domain> Session<D> {
     pub fn set_goals(&self, goals: &BehaviorTree) -> Result<RunId, CoreError> {
         self.call("goals", tree_json(goals));
         self.checked(goals)?;
+        self.remember_goals(goals);
         let run = self.new_run();
         self.command(Command::Goals {
             run,
@@ -486,6 +491,120 @@ impl<D: Domain> Session<D> {
     pub fn best(&self) -> Option<Candidate> {
         self.call("best", serde_json::Value::Null);
         self.shared.best.lock().ok().and_then(|b| b.clone())
+    }
+
+    fn remember_goals(&self, goals: &BehaviorTree) {
+        if let Ok(mut g) = self.goals.lock() {
+            *g = Some(goals.clone());
+        }
+    }
+
+    /// Runs `tree` and records every `every`-th tick (and the last): node statuses by id,
+    /// the running action, failures, held object, base and object poses, and the picture
+    /// of the last frame where the domain draws one.
+    pub fn replay(&self, tree: &BehaviorTree, every: u64) -> Result<crate::Replay, CoreError> {
+        self.call(
+            "replay",
+            serde_json::json!({"tree": tree_json(tree), "every": every}),
+        );
+        self.checked(tree)?;
+        crate::watch::replay(&*self.domain, tree, every)
+    }
+
+    /// The scene after `tick` ticks of `tree`, as an SVG picture; an error when the domain
+    /// draws none.
+    pub fn picture(&self, tree: &BehaviorTree, tick: u64) -> Result<String, CoreError> {
+        self.call(
+            "picture",
+            serde_json::json!({"tree": tree_json(tree), "tick": tick}),
+        );
+        self.checked(tree)?;
+        self.domain
+            .picture(tree, tick)?
+            .ok_or_else(|| CoreError::Method {
+                method: "picture",
+                message: format!("domain {:?} draws no pictures", self.domain.name()),
+            })
+    }
+
+    /// The goal state of the goals last set, with a picture where the domain draws one, or
+    /// why the goals cannot all hold.
+    pub fn preview(&self) -> Result<crate::GoalPreview, CoreError> {
+        self.call("preview", serde_json::Value::Null);
+        let goals = self.goals.lock().ok().and_then(|g| g.clone());
+        let refuse = |message: String| CoreError::Method {
+            method: "preview",
+            message,
+        };
+        let goals = goals.ok_or_else(|| refuse("no goals yet: set goals first".into()))?;
+        self.domain.preview(&goals)?.ok_or_else(|| {
+            refuse(format!(
+                "domain {:?} has no goal preview",
+                self.domain.name()
+            ))
+        })
+    }
+
+    /// Plan in place: the planner expands condition `node` of `tree` into the subtree that
+    /// achieves it from the start of the episode (as when a condition is dropped into an
+    /// editor); the rest of the tree stays as it is.
+    #[cfg(feature = "planner")]
+    pub fn expand(&self, tree: &BehaviorTree, node: NodeId) -> Result<BehaviorTree, CoreError> {
+        self.call(
+            "expand",
+            serde_json::json!({"tree": tree_json(tree), "node": node}),
+        );
+        self.checked(tree)?;
+        let refuse = |message: String| CoreError::Method {
+            method: "expand",
+            message,
+        };
+        let leaf = match tree.find(node).map(|n| (n, n.as_leaf())) {
+            None => return Err(refuse(format!("no node {node} in the tree"))),
+            Some((_, Some(l))) if l.kind == LeafKind::Condition => l.clone(),
+            Some((n, _)) => {
+                return Err(refuse(format!(
+                    "node {node} ({}) is not a condition",
+                    n.label()
+                )));
+            }
+        };
+        if tree.is_protected(node) {
+            return Err(refuse(format!(
+                "node {node} is locked or inside a locked node"
+            )));
+        }
+        let parent = tree.parent_of(node).and_then(|(p, _)| tree.find(p));
+        if parent.is_some_and(|p| matches!(p.kind(), NodeKind::Decorator(_))) {
+            return Err(refuse(format!(
+                "node {node} sits under a decorator (a negated goal?); the planner achieves \
+                 conditions as they are"
+            )));
+        }
+        let d = &self.domain;
+        let defaults = |l: &mut Leaf| d.planned_defaults(l);
+        let params = self.config.planner.clone().check()?;
+        let planner = bt_planner::Planner::new(d.library(), params, &defaults);
+        let alone = BehaviorTree::new(Node::sequence(vec![Node::leaf(leaf.clone())]))?;
+        let plan = planner
+            .plan(&alone, &mut || d.planning_world())
+            .map_err(|e| refuse(e.to_string()))?;
+        let root = plan.tree.root();
+        let sub = match root.children() {
+            [only] => only.clone(),
+            _ => root.clone(),
+        };
+        if sub.as_leaf() == Some(&leaf) {
+            let text = bt_core::format::string::leaf_to_string(&leaf, d.library());
+            return Err(refuse(if plan.status == Some(Status::Success) {
+                format!("{text} holds at the start already; nothing to expand")
+            } else {
+                format!("the planner has no action that achieves {text}")
+            }));
+        }
+        let mut out = tree.clone();
+        out.replace(node, sub)?;
+        Ok(out)
     }
 
     /// The next event, waiting at most `timeout`.

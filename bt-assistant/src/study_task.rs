@@ -1,10 +1,11 @@
 //! The study's tasks as a [`Domain`]: bt-sim's physics world and bt-score's scorer
 //! (feature `study-tasks`).
 
-use crate::domain::Domain;
+use crate::domain::{Domain, GoalPreview};
 use bt_core::goals::SceneInfo;
 use bt_core::prelude::*;
 use bt_score::{Normaliser, StudyScorer};
+use bt_sim::picture::scene_svg;
 use bt_sim::planning::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, Scene, TaskSimulator};
 use std::sync::Arc;
@@ -88,5 +89,41 @@ impl Domain for StudyTask {
     }
     fn normalise(&self, true_score: f64) -> Option<f64> {
         self.normaliser.and_then(|n| n.normalise(true_score))
+    }
+    fn picture(&self, tree: &BehaviorTree, tick: u64) -> Result<Option<String>, CoreError> {
+        let mut episode = self.sim.start(tree)?;
+        while episode.observation().tick < tick && episode.end().is_none() {
+            episode.tick()?;
+        }
+        let at = episode.observation().tick;
+        let label = format!("tick {at}");
+        let state = episode.world().sim_state();
+        Ok(Some(scene_svg(
+            &self.scene,
+            state,
+            &self.sim.true_goals(),
+            &label,
+        )))
+    }
+    fn preview(&self, goals: &BehaviorTree) -> Result<Option<GoalPreview>, CoreError> {
+        let leaves: Vec<Leaf> = goals
+            .root()
+            .preorder()
+            .iter()
+            .filter_map(|n| n.as_leaf())
+            .filter(|l| l.kind == LeafKind::Condition)
+            .cloned()
+            .collect();
+        let p = bt_sim::preview::goal_preview(&self.scene, &leaves)?;
+        let pose = |(name, position, yaw): &(String, [f64; 3], f64)| ObjectState {
+            name: name.clone(),
+            position: *position,
+            yaw: *yaw,
+        };
+        Ok(Some(GoalPreview {
+            moved: p.moved.iter().map(pose).collect(),
+            objects: p.state.world.objects.clone(),
+            svg: Some(p.svg),
+        }))
     }
 }

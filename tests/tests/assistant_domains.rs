@@ -342,3 +342,20 @@ fn a_language_model_resolves_a_missing_precondition_inside_a_session() {
     assert!(events.iter().any(|e| matches!(e, Event::Planned { .. })));
     assert!(matches!(events.last(), Some(Event::Finished { .. })));
 }
+
+/// Issue 11: the offline parser speaks the study's behaviours; on a robot whose library
+/// lacks them, the translation is refused at once with one error naming what is missing,
+/// instead of error events from every method after it.
+#[test]
+fn goals_a_domain_cannot_express_are_one_clear_error() {
+    let domain = Delivery::new(Rail::default()).unwrap();
+    let s = Session::with_domain(domain, Settings::default()).unwrap();
+    let e = s
+        .set_goals_text("put the red box in the blue box")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("does not fit the node library"), "{e}");
+    assert!(e.contains("in"), "{e}");
+    assert!(s.events().is_empty(), "no run started: {:?}", s.events());
+    s.close();
+}

@@ -40,6 +40,38 @@ pub(crate) struct TreeOnly {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
+pub(crate) struct Replay {
+    pub(crate) tree: serde_json::Value,
+    /// Every how many ticks a frame is kept (1).
+    #[serde(default = "one")]
+    pub(crate) every: u64,
+}
+
+fn one() -> u64 {
+    1
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Picture {
+    pub(crate) tree: serde_json::Value,
+    pub(crate) tick: u64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+#[cfg_attr(
+    not(feature = "planner"),
+    allow(dead_code, reason = "checked, then refused without the planner")
+)]
+pub(crate) struct Expand {
+    pub(crate) tree: serde_json::Value,
+    /// The id of the condition to expand.
+    pub(crate) node: NodeId,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 pub(crate) struct Allow {
     pub(crate) allow: bool,
 }

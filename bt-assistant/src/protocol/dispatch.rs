@@ -1,6 +1,7 @@
 //! One request line in, one reply line out, over a [`Session`].
 
 use super::args::{self, Allow, Export, NoArgs, Start, Text, TreeOnly};
+use super::args::{Expand, Picture, Replay};
 use super::{COMMANDS, ErrorKind, NOT_IMPLEMENTED, PROTOCOL_VERSION, ProtocolError};
 use crate::config::Config;
 use crate::domain::Domain;
@@ -329,6 +330,37 @@ impl<D: Domain> Dispatcher<D> {
                 args::parse::<NoArgs>(cmd, a)?;
                 s.cancel();
                 Map::new()
+            }
+            "replay" => {
+                let a: Replay = args::parse(cmd, a)?;
+                let tree = args::tree(a.tree, library, "replay.tree")?;
+                fields(json!(s.replay(&tree, a.every).map_err(session_error)?))
+            }
+            "picture" => {
+                let a: Picture = args::parse(cmd, a)?;
+                let tree = args::tree(a.tree, library, "picture.tree")?;
+                fields(json!({"svg": s.picture(&tree, a.tick).map_err(session_error)?}))
+            }
+            "preview" => {
+                args::parse::<NoArgs>(cmd, a)?;
+                fields(json!(s.preview().map_err(session_error)?))
+            }
+            #[cfg(feature = "planner")]
+            "expand" => {
+                let a: Expand = args::parse(cmd, a)?;
+                let tree = args::tree(a.tree, library, "expand.tree")?;
+                with_tree(&s.expand(&tree, a.node).map_err(session_error)?)
+                    .as_object()
+                    .cloned()
+                    .unwrap_or_default()
+            }
+            #[cfg(not(feature = "planner"))]
+            "expand" => {
+                let _: Expand = args::parse(cmd, a)?;
+                return Err(ProtocolError::new(
+                    ErrorKind::NotImplemented,
+                    "expand needs the planner (bt-assistant's feature planner)",
+                ));
             }
             other => {
                 return Err(ProtocolError::new(

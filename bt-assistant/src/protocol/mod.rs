@@ -29,7 +29,7 @@ pub const PROTOCOL_VERSION: u32 = 1;
 /// The longest request line accepted (1 MiB); longer lines are refused and skipped.
 pub const MAX_LINE: usize = 1 << 20;
 
-/// Every command of version 1 (those of the editor-features issue answer `not_implemented`).
+/// Every command of version 1 (those in [`NOT_IMPLEMENTED`] answer `not_implemented`).
 pub const COMMANDS: [&str; 18] = [
     "hello",
     "start",
@@ -52,9 +52,7 @@ pub const COMMANDS: [&str; 18] = [
 ];
 
 /// Commands of the protocol not built yet; they answer `ok: false` with `not_implemented`.
-pub const NOT_IMPLEMENTED: [&str; 7] = [
-    "replay", "picture", "preview", "expand", "skills", "complete", "feedback",
-];
+pub const NOT_IMPLEMENTED: [&str; 3] = ["skills", "complete", "feedback"];
 
 /// What kind of error a reply reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]

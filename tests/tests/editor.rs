@@ -1,0 +1,130 @@
+//! Editor features through the `Session` API (issue 12): watch a tree run, pictures, goal
+//! preview, plan in place.
+
+#![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
+
+use bt_assistant::{Settings, StudyTask};
+use bt_core::prelude::*;
+
+type Session = bt_assistant::Session<StudyTask>;
+
+fn tree(text: &str) -> BehaviorTree {
+    import(
+        text,
+        &NodeLibrary::study(),
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap()
+    .tree
+}
+
+fn solution(task: &str) -> BehaviorTree {
+    let path = format!(
+        "{}/../bt-sim/tasks/solutions/{task}.bt",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    tree(&std::fs::read_to_string(path).unwrap())
+}
+
+#[test]
+fn replay_of_the_reference_solution_ends_in_success_at_the_goal_poses() {
+    let s = Session::start("cubes_and_bowl", Settings::default()).unwrap();
+    let t = solution("cubes_and_bowl");
+    let r = s.replay(&t, 5).unwrap();
+    let (first, last) = (&r.frames[0], r.frames.last().unwrap());
+    assert_eq!(first.tick, 5);
+    assert!(r.frames.windows(2).all(|w| w[1].tick > w[0].tick));
+    assert_eq!(
+        first.statuses[0].node,
+        t.root().id(),
+        "statuses by node id, root first"
+    );
+    assert_eq!(first.statuses[0].status, Status::Running);
+    assert!(
+        first.running.is_some()
+            && first
+                .running_action
+                .as_deref()
+                .is_some_and(|a| a.ends_with('!'))
+    );
+    assert_eq!(
+        (last.root, r.end),
+        (Some(Status::Success), Some(EpisodeEnd::Success))
+    );
+    let pose = |name: &str| {
+        last.objects
+            .iter()
+            .find(|o| o.name == name)
+            .unwrap()
+            .position
+    };
+    let (red, yellow) = (pose("red cube"), pose("yellow cube"));
+    assert!(
+        (red[2] - yellow[2] - 0.06).abs() < 0.02,
+        "red on yellow: {red:?} {yellow:?}"
+    );
+    assert!(r.svg.as_deref().is_some_and(|s| s.starts_with("<svg")));
+    // A picture at any tick; replay refuses every = 0.
+    assert!(s.picture(&t, 10).unwrap().contains("tick 10"));
+    assert!(s.replay(&t, 0).unwrap_err().to_string().contains("every"));
+    s.close();
+}
+
+#[test]
+fn preview_shows_the_goal_state_or_refuses_goals_that_cannot_all_hold() {
+    let s = Session::start("cubes_and_bowl", Settings::default()).unwrap();
+    assert!(s.preview().unwrap_err().to_string().contains("no goals"));
+    let goals = s.domain().scene().goal_tree().unwrap();
+    s.set_goals(&goals).unwrap();
+    let p = s.preview().unwrap();
+    let moved: Vec<&str> = p.moved.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(moved.len(), 3, "{moved:?}");
+    assert!(p.svg.unwrap().contains("goal preview"));
+    let circular = tree(
+        r#"s( "red cube" at pos "blue cube" (0.0, 0.0, 0.06) 0.0? "blue cube" at pos "red cube" (0.0, 0.0, 0.06) 0.0? )"#,
+    );
+    s.set_goals(&circular).unwrap();
+    let e = s.preview().unwrap_err().to_string();
+    assert!(e.contains("circular"), "{e}");
+    s.cancel();
+    s.close();
+}
+
+#[test]
+fn expand_plans_one_condition_in_place() {
+    let s = Session::start("cubes_and_bowl", Settings::default()).unwrap();
+    let t = tree(r#"s( "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? idle! )"#);
+    let goal = t.root().children()[0].id();
+    let out = s.expand(&t, goal).unwrap();
+    assert!(out.size() > t.size());
+    assert_eq!(out.root().children().len(), 2, "the rest stays: {out:?}");
+    let truth = s.simulate(&out).unwrap().truth.unwrap();
+    let reached = truth
+        .goals
+        .iter()
+        .find(|g| g.goal.starts_with(r#""red cube" at pos "yellow cube""#))
+        .unwrap();
+    assert!(reached.holds, "the expanded subtree reaches the condition");
+    // Not a condition, a locked one, or a negated one: refused, naming why.
+    let idle = t.root().children()[1].id();
+    assert!(
+        s.expand(&t, idle)
+            .unwrap_err()
+            .to_string()
+            .contains("not a condition")
+    );
+    let mut locked = t.clone();
+    locked.set_locked(goal, true).unwrap();
+    assert!(
+        s.expand(&locked, goal)
+            .unwrap_err()
+            .to_string()
+            .contains("locked")
+    );
+    let holds = tree(r#"s( ~grasped "red cube"? idle! )"#);
+    let id = holds.root().preorder()[2].id();
+    let e = s.expand(&holds, id).unwrap_err().to_string();
+    assert!(e.contains("decorator"), "{e}");
+    s.close();
+}
