@@ -170,7 +170,9 @@ def editor_session(path):
     assert len(preview["moved"]) == 3 and "goal preview" in preview["svg"], preview["moved"]
     s.ok("cancel")
     s.until_finished(run)
-    print("editor features: replay, picture, expand, preview ok")
+    enabled = ["at pos", "grasped", "in", "robot near", "grasp", "place", "place in", "move to"]
+    assert s.ok("skills", enabled=enabled)["enabled"] == enabled
+    print("editor features: replay, picture, expand, preview, skills ok")
 
     run = s.ok("allow_structure", allow=True)["run"]
     s.ok("cancel")
@@ -210,7 +212,8 @@ def garbage(path):
     refused('{"id": 12, "cmd": "allow_structure"}', "invalid_argument", "allow")
     refused('{"id": 13, "cmd": "export", "tree": "s( idle! )", "format": "pdf"}', "invalid_argument", "format")
     refused('{"id": 14, "cmd": "goals_text", "text": "make the robot dance"}', "session", "dance")
-    refused('{"id": 15, "cmd": "skills", "enabled": []}', "not_implemented", "skills")
+    refused('{"id": 15, "cmd": "feedback", "text": "no"}', "not_implemented", "feedback")
+    refused('{"id": 20, "cmd": "skills", "enabled": ["fly"]}', "session", "fly")
     refused('{"id": 17, "cmd": "replay", "tree": "s( idle! )", "every": 0}', "session", "every")
     refused('{"id": 18, "cmd": "expand", "tree": "s( idle! )", "node": 1}', "session", "not a condition")
     refused('{"id": 19, "cmd": "preview"}', "session", "no goals")

@@ -253,6 +253,7 @@ impl<D: Domain> SessionBuilder<D> {
             shared: shared.clone(),
             resolvers: Mutex::new(self.resolvers),
             optimisers: self.optimisers,
+            skills: None,
         };
         let handle = std::thread::Builder::new()
             .name("bt-assistant".into())
@@ -273,6 +274,7 @@ impl<D: Domain> SessionBuilder<D> {
             next_run: AtomicU64::new(1),
             config: self.config,
             goals: Mutex::new(None),
+            skills: Mutex::new(None),
         })
     }
 }
@@ -291,6 +293,8 @@ pub struct Session<D: Domain> {
     config: Config,
     /// The goals last set, for the preview.
     goals: Mutex<Option<BehaviorTree>>,
+    /// The enabled skills, when the user restricted them.
+    skills: Mutex<Option<NodeLibrary>>,
 }
 
 impl<D: Domain> std::fmt::Debug for Session<D> {
@@ -360,6 +364,47 @@ impl<D: Domain> Session<D> {
         bt_core::validate::validate(tree, self.domain.library())
     }
 
+    /// Refuses goals that only a disabled skill achieves, naming the skill.
+    fn achievable(&self, tree: &BehaviorTree) -> Result<(), CoreError> {
+        let Some(skills) = self.skills.lock().ok().and_then(|s| s.clone()) else {
+            return Ok(());
+        };
+        let full = self.domain.library();
+        for id in bt_core::param_vector::goal_conditions(tree) {
+            let Some(leaf) = tree.find(id).and_then(Node::as_leaf) else {
+                continue;
+            };
+            let needed = full.achievers(&leaf.behavior);
+            if !needed.is_empty() && skills.achievers(&leaf.behavior).is_empty() {
+                let names: Vec<&str> = needed.iter().map(|b| b.name.as_str()).collect();
+                return Err(CoreError::Method {
+                    method: "skills",
+                    message: format!(
+                        "goal {} needs {}, which is not enabled",
+                        bt_core::format::string::leaf_to_string(leaf, full),
+                        names.join(" or ")
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Skills for the AI: the planner plans with only these behaviours and GP adds only
+    /// these; goals that need another are refused, naming it. Returns the enabled set, in
+    /// library order.
+    pub fn set_skills<S: AsRef<str>>(&self, enabled: &[S]) -> Result<Vec<String>, CoreError> {
+        let names: Vec<&str> = enabled.iter().map(AsRef::as_ref).collect();
+        self.call("skills", serde_json::json!(names));
+        let library = self.domain.library().subset(&names)?;
+        let set = library.behaviors().iter().map(|b| b.name.clone()).collect();
+        if let Ok(mut s) = self.skills.lock() {
+            *s = Some(library.clone());
+        }
+        self.command(Command::Skills(library));
+        Ok(set)
+    }
+
     /// Goals in words: translated now (on the caller's thread), then planned and optimised
     /// in a new run. Errors when no translator understands the text or its goals need
     /// what the domain's library lacks; the message says why for each translator.
@@ -416,6 +461,7 @@ impl<D: Domain> Session<D> {
             .map(|t| export(&t, library, Format::StringForm))
             .collect();
         let tree = BehaviorTree::new(Node::sequence(p.conditions))?;
+        self.achievable(&tree)?;
         self.remember_goals(&tree);
         self.emitter.emit(Event::GoalsTranslated {
             run,
@@ -437,6 +483,7 @@ impl<D: Domain> Session<D> {
     pub fn set_goals(&self, goals: &BehaviorTree) -> Result<RunId, CoreError> {
         self.call("goals", tree_json(goals));
         self.checked(goals)?;
+        self.achievable(goals)?;
         self.remember_goals(goals);
         let run = self.new_run();
         self.command(Command::Goals {
@@ -453,6 +500,7 @@ impl<D: Domain> Session<D> {
     pub fn send(&self, tree: &BehaviorTree) -> Result<RunId, CoreError> {
         self.call("send", tree_json(tree));
         self.checked(tree)?;
+        self.achievable(tree)?;
         let run = self.new_run();
         self.command(Command::Send {
             run,

@@ -25,6 +25,8 @@ pub(crate) enum Command {
         run: RunId,
         tree: BehaviorTree,
     },
+    /// The skills the methods may use (a subset of the domain's library).
+    Skills(NodeLibrary),
     /// The structure switch; restarts from the session's best tree.
     AllowStructure {
         run: RunId,
@@ -54,6 +56,9 @@ pub(crate) struct Worker<D: Domain> {
     )]
     pub(crate) resolvers: Mutex<Vec<NamedResolver>>,
     pub(crate) optimisers: Vec<Registered>,
+    /// The enabled skills, when the user restricted them: the planner plans with them and
+    /// GP adds only them.
+    pub(crate) skills: Option<NodeLibrary>,
 }
 
 /// An optimiser with its name (the `method` of its events).
@@ -143,6 +148,7 @@ impl<D: Domain> Worker<D> {
                     }
                     return;
                 }
+                Some(Command::Skills(library)) => self.skills = Some(library),
                 Some(Command::Cancel) => {
                     if let Some(a) = active.take() {
                         self.end(a, StopReason::Cancelled, &mut cx);
@@ -464,7 +470,7 @@ impl<D: Domain> Worker<D> {
             let leaves = if fixed {
                 Vec::new()
             } else {
-                bt_gp::leaves_for(&library, seed)
+                bt_gp::leaves_for(self.skills.as_ref().unwrap_or(&library), seed)
             };
             #[cfg_attr(
                 not(feature = "planner"),
@@ -474,8 +480,10 @@ impl<D: Domain> Worker<D> {
             #[cfg(feature = "planner")]
             if !fixed && self.variant.plans() {
                 let d = self.domain.clone();
+                let skills = self.skills.clone();
                 gp = gp.with_planned_subtrees(Box::new(move |leaf: &Leaf| {
-                    bt_planner::expansion(d.library(), leaf, &|l: &mut Leaf| d.planned_defaults(l))
+                    let library = skills.as_ref().unwrap_or(d.library());
+                    bt_planner::expansion(library, leaf, &|l: &mut Leaf| d.planned_defaults(l))
                 }));
             }
             Some(Ok(("gp".into(), Box::new(gp))))
@@ -495,7 +503,8 @@ impl<D: Domain> Worker<D> {
         use bt_planner::{Planner, plan_and_resolve};
         let d = self.domain.clone();
         let defaults = |l: &mut Leaf| d.planned_defaults(l);
-        let planner = Planner::new(d.library(), self.params.planner.clone(), &defaults);
+        let library = self.skills.as_ref().unwrap_or(d.library());
+        let planner = Planner::new(library, self.params.planner.clone(), &defaults);
         let held = |w: &D::PlanningWorld| d.held(w);
         let goals = bt_core::param_vector::goal_conditions(seed);
         let goal_texts: Vec<String> = goals

@@ -21,14 +21,15 @@ pub struct TaskSimulator {
 }
 
 impl TaskSimulator {
-    /// A simulator for `scene` with the study's node library.
+    /// A simulator for `scene` with the task's node library ([`Scene::library`]: the
+    /// study's, restricted to the scene's skills; a checked scene names only known ones).
     pub fn new(scene: Scene) -> Self {
         let scene = Arc::new(scene);
         TaskSimulator {
             geometry: Arc::new(Geometry::new(&scene)),
             truth: Arc::new(true_goals(&scene)),
+            library: scene.library().unwrap_or_else(|_| NodeLibrary::study()),
             scene,
-            library: NodeLibrary::study(),
         }
     }
 

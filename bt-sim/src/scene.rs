@@ -333,6 +333,10 @@ pub struct Scene {
     /// Goal as a person would type it.
     #[serde(default)]
     pub goal_text: String,
+    /// The behaviours of the study's library this task offers, by name (empty: all of
+    /// them). Tableware's has no container nodes, as in the study.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub skills: Vec<String>,
     /// Tick limit of an episode.
     pub tick_limit: u64,
     /// Base start pose (x, y, yaw).
@@ -555,7 +559,17 @@ impl Scene {
         Ok(())
     }
 
-    /// Checks sizes, names, numbers, overlaps at start and the goals.
+    /// The task's node library: the study's, restricted to [`Scene::skills`].
+    pub fn library(&self) -> Result<bt_core::NodeLibrary, bt_core::CoreError> {
+        let study = bt_core::NodeLibrary::study();
+        if self.skills.is_empty() {
+            Ok(study)
+        } else {
+            study.subset(&self.skills)
+        }
+    }
+
+    /// Checks sizes, names, numbers, overlaps at start, the skills and the goals.
     pub fn check(&self) -> Result<(), SimError> {
         if self.version != SCENE_VERSION {
             return Err(self.bad(format!(
@@ -565,6 +579,7 @@ impl Scene {
         }
         // Every number first: finite, positive where it must be, within its range.
         self.check_ranges()?;
+        self.library().map_err(|e| self.bad(e.to_string()))?;
         for (i, o) in self.objects.iter().enumerate() {
             if o.name.trim().is_empty() || o.name.contains('"') {
                 return Err(self.bad(format!("object {i} has an empty name or one with a '\"'")));

@@ -351,11 +351,11 @@ fn goals_a_domain_cannot_express_are_one_clear_error() {
     let domain = Delivery::new(Rail::default()).unwrap();
     let s = Session::with_domain(domain, Settings::default()).unwrap();
     let e = s
-        .set_goals_text("put the red box in the blue box")
+        .set_goals_text("put the red box on the blue box")
         .unwrap_err()
         .to_string();
     assert!(e.contains("does not fit the node library"), "{e}");
-    assert!(e.contains("in"), "{e}");
+    assert!(e.contains("at pos"), "{e}");
     assert!(s.events().is_empty(), "no run started: {:?}", s.events());
     s.close();
 }

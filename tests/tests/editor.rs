@@ -128,3 +128,103 @@ fn expand_plans_one_condition_in_place() {
     assert!(e.contains("decorator"), "{e}");
     s.close();
 }
+
+fn behaviours_of(t: &BehaviorTree) -> Vec<String> {
+    t.root()
+        .preorder()
+        .iter()
+        .filter_map(|n| n.as_leaf().map(|l| l.behavior.clone()))
+        .collect()
+}
+
+/// Behaviours in the planned and improved trees of one goals run with `skills`.
+fn used_with(skills: Option<&[&str]>) -> Vec<String> {
+    let s = Session::start(
+        "cubes_and_bowl",
+        Settings {
+            budget: Budget::default().evaluations(300),
+            seed: 4,
+            ..Settings::default()
+        },
+    )
+    .unwrap();
+    if let Some(k) = skills {
+        assert_eq!(s.set_skills(k).unwrap().len(), k.len());
+    }
+    let run = s
+        .set_goals(&s.domain().scene().goal_tree().unwrap())
+        .unwrap();
+    let mut used = Vec::new();
+    while let Some(e) = s.next_event(std::time::Duration::from_secs(120)) {
+        match e {
+            bt_assistant::Event::Planned { tree, .. }
+            | bt_assistant::Event::Improved { tree, .. } => used.extend(behaviours_of(&tree)),
+            bt_assistant::Event::Finished { run: r, .. } if r == run => break,
+            _ => {}
+        }
+    }
+    s.close();
+    used
+}
+
+#[test]
+fn skills_limit_what_the_planner_and_gp_use_and_refuse_goals_that_need_others() {
+    // Without "robot at" and "idle", no planned or improved tree uses them; without the
+    // restriction GP does add them (so the check can fail).
+    let all = used_with(None);
+    let enabled = [
+        "at pos",
+        "grasped",
+        "in",
+        "robot near",
+        "grasp",
+        "place",
+        "place in",
+        "move to",
+    ];
+    let limited = used_with(Some(&enabled));
+    assert!(
+        limited.iter().all(|b| enabled.contains(&b.as_str())),
+        "{limited:?}"
+    );
+    assert!(
+        all.iter().any(|b| b == "robot at" || b == "idle"),
+        "{all:?}"
+    );
+    // A goal that needs a disabled skill is refused, naming it.
+    let s = Session::start("trashpicking", Settings::default()).unwrap();
+    let without = [
+        "at pos",
+        "grasped",
+        "in",
+        "robot at",
+        "robot near",
+        "grasp",
+        "place",
+        "move to",
+        "idle",
+    ];
+    s.set_skills(&without).unwrap();
+    let e = s
+        .set_goals_text(&s.domain().scene().goal_text.clone())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("place in") && e.contains("not enabled"), "{e}");
+    assert!(
+        s.set_skills(&["fly"])
+            .unwrap_err()
+            .to_string()
+            .contains("fly")
+    );
+    s.close();
+    // The per-task library: tableware has no container nodes, as in the study.
+    let t = bt_sim::TaskSimulator::load("tableware").unwrap();
+    assert!(t.library().get("place in").is_none() && t.library().get("in").is_none());
+    assert!(
+        bt_sim::TaskSimulator::load("trashpicking")
+            .unwrap()
+            .library()
+            .get("place in")
+            .is_some()
+    );
+}

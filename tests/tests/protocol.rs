@@ -207,7 +207,7 @@ fn the_stdio_transport_serves_until_close_and_survives_garbage() {
         json!({"id": 2, "cmd": "send", "tree": {"version": 1, "root": {"id": 0, "control": "sequence"}}}).to_string(),
         json!({"id": 3, "cmd": "goals", "tree": r#"s( "red ball" in "goal area"? )"#}).to_string(),
         format!(r#"{{"id": 4, "cmd": "hello", "pad": "{}"}}"#, "x".repeat(bt_assistant::protocol::MAX_LINE)),
-        json!({"id": 5, "cmd": "skills", "enabled": []}).to_string(),
+        json!({"id": 5, "cmd": "feedback", "text": "no"}).to_string(),
         json!({"id": 6, "cmd": "close"}).to_string(),
         json!({"id": 7, "cmd": "hello"}).to_string(),
     ]

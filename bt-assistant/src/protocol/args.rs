@@ -72,6 +72,13 @@ pub(crate) struct Expand {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
+pub(crate) struct Skills {
+    /// Behaviour names.
+    pub(crate) enabled: Vec<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 pub(crate) struct Allow {
     pub(crate) allow: bool,
 }

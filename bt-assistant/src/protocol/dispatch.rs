@@ -1,7 +1,7 @@
 //! One request line in, one reply line out, over a [`Session`].
 
 use super::args::{self, Allow, Export, NoArgs, Start, Text, TreeOnly};
-use super::args::{Expand, Picture, Replay};
+use super::args::{Expand, Picture, Replay, Skills};
 use super::{COMMANDS, ErrorKind, NOT_IMPLEMENTED, PROTOCOL_VERSION, ProtocolError};
 use crate::config::Config;
 use crate::domain::Domain;
@@ -340,6 +340,10 @@ impl<D: Domain> Dispatcher<D> {
                 let a: Picture = args::parse(cmd, a)?;
                 let tree = args::tree(a.tree, library, "picture.tree")?;
                 fields(json!({"svg": s.picture(&tree, a.tick).map_err(session_error)?}))
+            }
+            "skills" => {
+                let a: Skills = args::parse(cmd, a)?;
+                fields(json!({"enabled": s.set_skills(&a.enabled).map_err(session_error)?}))
             }
             "preview" => {
                 args::parse::<NoArgs>(cmd, a)?;

@@ -259,6 +259,31 @@ impl NodeLibrary {
         Ok(lib)
     }
 
+    /// The behaviours named in `names`, in library order (a robot's enabled skills, a
+    /// task's own library); an unknown name is an error naming it.
+    pub fn subset<S: AsRef<str>>(&self, names: &[S]) -> Result<NodeLibrary, CoreError> {
+        if let Some(unknown) = names.iter().find(|n| self.get(n.as_ref()).is_none()) {
+            let known: Vec<&str> = self.behaviors.iter().map(|b| b.name.as_str()).collect();
+            return Err(CoreError::Invalid {
+                path: "skills".into(),
+                message: format!(
+                    "{:?} is not a behaviour of the library ({})",
+                    unknown.as_ref(),
+                    known.join(", ")
+                ),
+            });
+        }
+        Ok(NodeLibrary {
+            version: self.version,
+            behaviors: self
+                .behaviors
+                .iter()
+                .filter(|b| names.iter().any(|n| n.as_ref() == b.name))
+                .cloned()
+                .collect(),
+        })
+    }
+
     /// The study's node library (TASKS.md): five conditions and five actions.
     pub fn study() -> Self {
         match &*STUDY {
