@@ -170,9 +170,11 @@ def editor_session(path):
     assert len(preview["moved"]) == 3 and "goal preview" in preview["svg"], preview["moved"]
     s.ok("cancel")
     s.until_finished(run)
+    suggestions = s.ok("complete", tree=one)["suggestions"]
+    assert len(suggestions) == 1 and "place \"green cube\" in \"bowl\"!" in suggestions[0]["text"], suggestions
     enabled = ["at pos", "grasped", "in", "robot near", "grasp", "place", "place in", "move to"]
     assert s.ok("skills", enabled=enabled)["enabled"] == enabled
-    print("editor features: replay, picture, expand, preview, skills ok")
+    print("editor features: replay, picture, expand, preview, complete, skills ok")
 
     run = s.ok("allow_structure", allow=True)["run"]
     s.ok("cancel")

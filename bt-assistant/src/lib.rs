@@ -66,7 +66,7 @@ pub use domain::{Domain, GoalPreview};
 pub use events::{Event, PlanRound, RunId};
 pub use log::{LogEntry, LogLine, read_events};
 pub use optimisers::{Evaluator, OptimiserContext, OptimiserFactory, Role};
-pub use session::{Session, SessionBuilder, Translation};
+pub use session::{Completion, Session, SessionBuilder, Translation};
 #[cfg(feature = "study-tasks")]
 pub use study_task::StudyTask;
 pub use variant::Variant;

@@ -52,6 +52,19 @@ impl Emitter {
     }
 }
 
+/// An addition to the user's tree proposed by [`Session::complete`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Completion {
+    /// The user's tree with the additions.
+    pub tree: BehaviorTree,
+    /// The same in the string form.
+    pub text: String,
+    /// Who proposed it (`planner` offline).
+    pub method: String,
+    /// The conditions that were expanded (string form).
+    pub expanded: Vec<String>,
+}
+
 /// What [`Session::set_goals_text`] understood.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Translation {
@@ -653,6 +666,38 @@ impl<D: Domain> Session<D> {
         let mut out = tree.clone();
         out.replace(node, sub)?;
         Ok(out)
+    }
+
+    /// Auto-complete: additions to the user's tree, proposed without simulation and
+    /// validated against the library. Offline (the only proposer so far) the planner
+    /// expands the conditions that fail when the tree is ticked in the planning world,
+    /// with the enabled skills, keeping locked nodes; an empty list when nothing fails.
+    #[cfg(feature = "planner")]
+    pub fn complete(&self, tree: &BehaviorTree) -> Result<Vec<Completion>, CoreError> {
+        self.call("complete", tree_json(tree));
+        self.checked(tree)?;
+        let d = &self.domain;
+        let skills = self.skills.lock().ok().and_then(|s| s.clone());
+        let library = skills.as_ref().unwrap_or(d.library());
+        let defaults = |l: &mut Leaf| d.planned_defaults(l);
+        let params = self.config.planner.clone().check()?;
+        let planner = bt_planner::Planner::new(library, params, &defaults);
+        let plan = planner
+            .plan(tree, &mut || d.planning_world())
+            .map_err(|e| CoreError::Method {
+                method: "complete",
+                message: e.to_string(),
+            })?;
+        if plan.expanded.is_empty() || !bt_core::grammar::locks_kept(&plan.tree, tree) {
+            return Ok(Vec::new());
+        }
+        bt_core::validate::validate(&plan.tree, d.library())?;
+        Ok(vec![Completion {
+            text: export(&plan.tree, d.library(), Format::StringForm),
+            tree: plan.tree,
+            method: "planner".into(),
+            expanded: plan.expanded,
+        }])
     }
 
     /// The next event, waiting at most `timeout`.

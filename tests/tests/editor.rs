@@ -3,7 +3,7 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use bt_assistant::{Settings, StudyTask};
+use bt_assistant::{Domain, Settings, StudyTask};
 use bt_core::prelude::*;
 
 type Session = bt_assistant::Session<StudyTask>;
@@ -227,4 +227,41 @@ fn skills_limit_what_the_planner_and_gp_use_and_refuse_goals_that_need_others() 
             .get("place in")
             .is_some()
     );
+}
+
+#[test]
+fn complete_proposes_the_planned_additions_without_simulating() {
+    let s = Session::start("cubes_and_bowl", Settings::default()).unwrap();
+    let t = tree(
+        r#"s( "green cube" in "bowl"? "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? )"#,
+    );
+    let out = s.complete(&t).unwrap();
+    assert_eq!(out.len(), 1);
+    let c = &out[0];
+    assert_eq!(c.method, "planner");
+    assert!(
+        c.expanded.iter().any(|e| e.contains("green cube")),
+        "{:?}",
+        c.expanded
+    );
+    assert!(
+        c.tree.size() > t.size() && c.text.contains("place \"green cube\" in \"bowl\"!"),
+        "{}",
+        c.text
+    );
+    bt_core::validate::validate(&c.tree, s.domain().library()).unwrap();
+    // A locked condition stays as it is; a tree that already succeeds gets no proposal.
+    let mut locked = t.clone();
+    let green = locked.root().children()[0].id();
+    locked.set_locked(green, true).unwrap();
+    for c in s.complete(&locked).unwrap() {
+        assert!(bt_core::grammar::locks_kept(&c.tree, &locked));
+        assert!(
+            !c.expanded.iter().any(|e| e.contains("green cube")),
+            "{:?}",
+            c.expanded
+        );
+    }
+    assert!(s.complete(&solution("cubes_and_bowl")).unwrap().is_empty());
+    s.close();
 }

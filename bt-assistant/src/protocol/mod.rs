@@ -52,7 +52,7 @@ pub const COMMANDS: [&str; 18] = [
 ];
 
 /// Commands of the protocol not built yet; they answer `ok: false` with `not_implemented`.
-pub const NOT_IMPLEMENTED: [&str; 2] = ["complete", "feedback"];
+pub const NOT_IMPLEMENTED: [&str; 1] = ["feedback"];
 
 /// What kind of error a reply reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
