@@ -170,11 +170,16 @@ def editor_session(path):
     assert len(preview["moved"]) == 3 and "goal preview" in preview["svg"], preview["moved"]
     s.ok("cancel")
     s.until_finished(run)
+    fb = s.ok("feedback", text="No, move the green cube first")
+    assert fb["request"] == {"kind": "first", "object": "green cube"}, fb
+    # Structure changes are off here, so the reordered goals are optimised, not planned.
+    assert fb["changes"][0].startswith('goal order: s( "green cube" in "bowl"?'), fb
+    assert s.until_finished(fb["run"])[0]["event"] == "feedback_applied"
     suggestions = s.ok("complete", tree=one)["suggestions"]
     assert len(suggestions) == 1 and "place \"green cube\" in \"bowl\"!" in suggestions[0]["text"], suggestions
     enabled = ["at pos", "grasped", "in", "robot near", "grasp", "place", "place in", "move to"]
     assert s.ok("skills", enabled=enabled)["enabled"] == enabled
-    print("editor features: replay, picture, expand, preview, complete, skills ok")
+    print("editor features: replay, picture, expand, preview, complete, skills, feedback ok")
 
     run = s.ok("allow_structure", allow=True)["run"]
     s.ok("cancel")
@@ -214,7 +219,7 @@ def garbage(path):
     refused('{"id": 12, "cmd": "allow_structure"}', "invalid_argument", "allow")
     refused('{"id": 13, "cmd": "export", "tree": "s( idle! )", "format": "pdf"}', "invalid_argument", "format")
     refused('{"id": 14, "cmd": "goals_text", "text": "make the robot dance"}', "session", "dance")
-    refused('{"id": 15, "cmd": "feedback", "text": "no"}', "not_implemented", "feedback")
+    refused('{"id": 15, "cmd": "feedback", "text": "no"}', "session", "names no object")
     refused('{"id": 20, "cmd": "skills", "enabled": ["fly"]}', "session", "fly")
     refused('{"id": 17, "cmd": "replay", "tree": "s( idle! )", "every": 0}', "session", "every")
     refused('{"id": 18, "cmd": "expand", "tree": "s( idle! )", "node": 1}', "session", "not a condition")

@@ -87,6 +87,15 @@ pub enum Event {
         /// Evaluations of this run so far (the seed's included).
         evaluations: u64,
     },
+    /// A sentence of feedback was applied; the run it started follows.
+    FeedbackApplied {
+        /// The run re-planning with the change.
+        run: RunId,
+        /// What was understood.
+        request: crate::feedback::Request,
+        /// What changed, in words.
+        changes: Vec<String>,
+    },
     /// A method failed; the session carries on with what works.
     Error {
         /// The run it happened in, if any.
@@ -117,6 +126,7 @@ impl Event {
             Event::GoalsTranslated { run, .. }
             | Event::Planned { run, .. }
             | Event::Improved { run, .. }
+            | Event::FeedbackApplied { run, .. }
             | Event::Finished { run, .. } => Some(*run),
             Event::Error { run, .. } => *run,
         }

@@ -48,6 +48,7 @@
 pub mod config;
 pub mod domain;
 mod events;
+pub mod feedback;
 pub mod log;
 mod methods;
 pub mod optimisers;
@@ -66,7 +67,7 @@ pub use domain::{Domain, GoalPreview};
 pub use events::{Event, PlanRound, RunId};
 pub use log::{LogEntry, LogLine, read_events};
 pub use optimisers::{Evaluator, OptimiserContext, OptimiserFactory, Role};
-pub use session::{Completion, Session, SessionBuilder, Translation};
+pub use session::{Completion, Feedback, Session, SessionBuilder, Translation};
 #[cfg(feature = "study-tasks")]
 pub use study_task::StudyTask;
 pub use variant::Variant;

@@ -52,6 +52,17 @@ impl Emitter {
     }
 }
 
+/// What [`Session::feedback`] did.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Feedback {
+    /// The run re-planning or re-optimising with the change.
+    pub run: RunId,
+    /// What was understood.
+    pub request: crate::feedback::Request,
+    /// What changed, in words.
+    pub changes: Vec<String>,
+}
+
 /// An addition to the user's tree proposed by [`Session::complete`].
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Completion {
@@ -698,6 +709,90 @@ impl<D: Domain> Session<D> {
             method: "planner".into(),
             expanded: plan.expanded,
         }])
+    }
+
+    /// Feedback while editing, offline ([`crate::feedback::parse`]): "move the red cube
+    /// first" reorders the goals, "a bit further left" nudges one, and both re-plan them;
+    /// "don't touch the glass" and "keep the knife's angle" lock nodes of the best tree and
+    /// send it. Says back what changed (also as [`Event::FeedbackApplied`]).
+    pub fn feedback(&self, text: &str) -> Result<Feedback, CoreError> {
+        use crate::feedback::{Request, first, locked, nudged, parse};
+        self.call("feedback", text.into());
+        let refuse = |message: String| CoreError::Method {
+            method: "feedback",
+            message,
+        };
+        let request = parse(text, &self.domain.scene_info()).map_err(refuse)?;
+        let library = self.domain.library();
+        let goals = || {
+            self.goals
+                .lock()
+                .ok()
+                .and_then(|g| g.clone())
+                .ok_or_else(|| refuse("no goals yet: set goals first".into()))
+        };
+        let words = |t: &BehaviorTree| export(t, library, Format::StringForm);
+        let (tree, changes, replan) = match &request {
+            Request::First { object } => {
+                let g = first(&goals()?, object)
+                    .ok_or_else(|| refuse(format!("no goal concerns {object:?}")))?;
+                let order = words(&g);
+                (g, vec![format!("goal order: {order}")], true)
+            }
+            Request::Nudge { object, offset } => {
+                let g = nudged(&goals()?, object, *offset, library)
+                    .ok_or_else(|| refuse(format!("no \"at pos\" goal places {object:?}")))?;
+                let [dx, dy] = offset;
+                (
+                    g.clone(),
+                    vec![format!(
+                        "goal of {object:?} moved by ({dx:.2}, {dy:.2}): {}",
+                        words(&g)
+                    )],
+                    true,
+                )
+            }
+            Request::Keep { object } | Request::KeepAngle { object } => {
+                let best = self
+                    .shared
+                    .best
+                    .lock()
+                    .ok()
+                    .and_then(|b| b.as_ref().map(|c| c.tree.clone()))
+                    .ok_or_else(|| refuse("no tree yet to lock nodes in".into()))?;
+                let angle = matches!(request, Request::KeepAngle { .. });
+                let (t, ids) = locked(&best, object, angle);
+                if ids.is_empty() {
+                    return Err(refuse(format!(
+                        "no node of the best tree concerns {object:?}"
+                    )));
+                }
+                let what: Vec<String> = ids
+                    .iter()
+                    .filter_map(|id| t.find(*id))
+                    .map(|n| format!("locked node {} ({})", n.id(), n.label()))
+                    .collect();
+                (t, what, false)
+            }
+        };
+        self.checked(&tree)?;
+        let run = self.new_run();
+        self.emitter.emit(Event::FeedbackApplied {
+            run,
+            request: request.clone(),
+            changes: changes.clone(),
+        });
+        if replan {
+            self.remember_goals(&tree);
+            self.command(Command::Goals { run, goals: tree });
+        } else {
+            self.command(Command::Send { run, tree });
+        }
+        Ok(Feedback {
+            run,
+            request,
+            changes,
+        })
     }
 
     /// The next event, waiting at most `timeout`.

@@ -265,3 +265,81 @@ fn complete_proposes_the_planned_additions_without_simulating() {
     assert!(s.complete(&solution("cubes_and_bowl")).unwrap().is_empty());
     s.close();
 }
+
+#[test]
+fn feedback_reorders_nudges_and_locks_then_replans() {
+    let s = Session::start(
+        "cubes_and_bowl",
+        Settings {
+            budget: Budget::default().evaluations(40),
+            ..Settings::default()
+        },
+    )
+    .unwrap();
+    let until = |run| {
+        let mut seen = Vec::new();
+        while let Some(e) = s.next_event(std::time::Duration::from_secs(120)) {
+            let done = matches!(&e, bt_assistant::Event::Finished { run: r, .. } if *r == run);
+            seen.push(e);
+            if done {
+                return seen;
+            }
+        }
+        panic!("no end of {run}");
+    };
+    assert!(
+        s.feedback("move the green cube first")
+            .unwrap_err()
+            .to_string()
+            .contains("no goals")
+    );
+    until(
+        s.set_goals(&s.domain().scene().goal_tree().unwrap())
+            .unwrap(),
+    );
+    // Ordering: the planned tree starts with the green cube's subtree.
+    let f = s.feedback("No, move the green cube first").unwrap();
+    assert_eq!(
+        f.request,
+        bt_assistant::feedback::Request::First {
+            object: "green cube".into()
+        }
+    );
+    let events = until(f.run);
+    assert!(
+        matches!(&events[0], bt_assistant::Event::FeedbackApplied { run, .. } if *run == f.run)
+    );
+    let planned = events
+        .iter()
+        .find_map(|e| match e {
+            bt_assistant::Event::Planned { text, .. } => Some(text.clone()),
+            _ => None,
+        })
+        .unwrap();
+    assert!(
+        planned.starts_with(r#"s( f( "green cube" in "bowl"?"#),
+        "{planned}"
+    );
+    // Nudging: the blue cube's goal a bit further left (the person's left, from the
+    // scene's `right` direction): its offset moves by 5 cm and the goals are re-planned.
+    let f = s.feedback("put the blue cube a bit further left").unwrap();
+    until(f.run);
+    assert!(f.changes[0].contains("blue cube"), "{:?}", f.changes);
+    // Locking: the red cube's subtree of the best tree is locked and kept.
+    let f = s.feedback("don't touch the red cube").unwrap();
+    let events = until(f.run);
+    let best = s.best().unwrap().tree;
+    assert!(!best.locked_nodes().is_empty(), "{:?}", f.changes);
+    for e in &events {
+        if let bt_assistant::Event::Improved { tree: t, .. } = e {
+            assert_eq!(t.locked_nodes().len(), best.locked_nodes().len());
+        }
+    }
+    assert!(
+        s.feedback("sing a song")
+            .unwrap_err()
+            .to_string()
+            .contains("names no object")
+    );
+    s.close();
+}

@@ -341,6 +341,10 @@ impl<D: Domain> Dispatcher<D> {
                 let tree = args::tree(a.tree, library, "picture.tree")?;
                 fields(json!({"svg": s.picture(&tree, a.tick).map_err(session_error)?}))
             }
+            "feedback" => {
+                let a: Text = args::parse(cmd, a)?;
+                fields(json!(s.feedback(&a.text).map_err(session_error)?))
+            }
             "skills" => {
                 let a: Skills = args::parse(cmd, a)?;
                 fields(json!({"enabled": s.set_skills(&a.enabled).map_err(session_error)?}))

@@ -51,8 +51,9 @@ pub const COMMANDS: [&str; 18] = [
     "close",
 ];
 
-/// Commands of the protocol not built yet; they answer `ok: false` with `not_implemented`.
-pub const NOT_IMPLEMENTED: [&str; 1] = ["feedback"];
+/// Commands of the protocol not built yet; they answer `ok: false` with `not_implemented`
+/// (none in this build; kept for transports and clients that check).
+pub const NOT_IMPLEMENTED: [&str; 0] = [];
 
 /// What kind of error a reply reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
