@@ -1,5 +1,7 @@
 //! Top-down SVG pictures of a scene: objects, containers, obstacles, the robot's footprint
-//! and reach circle, and goal poses as dashed outlines; one moment, or a strip of key frames.
+//! and reach circle, goal poses as dashed outlines, the held object ringed, a scale bar, and
+//! labels placed so that they do not overprint each other (stacked objects share a
+//! position); one moment, or a strip of key frames.
 
 use crate::scene::{Scene, Shape};
 use crate::state::SimState;
@@ -84,7 +86,9 @@ fn frame(
     let mut out = format!("<g transform=\"translate({dx:.1} 0)\">\n");
     let (w, h) = view.size();
     out.push_str(&format!("<rect x=\"0\" y=\"0\" width=\"{w:.1}\" height=\"{h:.1}\" fill=\"#fbfbf7\" stroke=\"#ccc\"/>\n"));
-    // Static objects first (areas, furniture, containers), movable objects on top.
+    // Static objects first (areas, furniture, containers), movable objects on top; their
+    // labels after everything, so that none is hidden.
+    let mut labels: Vec<(String, f64, f64, f64)> = Vec::new();
     let mut order: Vec<usize> = (0..scene.objects.len()).collect();
     order.sort_by_key(|&i| {
         (
@@ -117,12 +121,22 @@ fn frame(
         ));
         out.push('\n');
         let (tx, ty) = view.pt(o.position[0], o.position[1]);
-        out.push_str(&format!(
-            "<text x=\"{tx:.1}\" y=\"{:.1}\" font-size=\"10\" text-anchor=\"middle\" fill=\"#333\">{}</text>\n",
-            ty - spec.shape.half_extents()[0] * PX - 3.0,
-            xml_escape(&spec.name)
-        ));
+        let held = state.world.held.as_deref() == Some(spec.name.as_str());
+        if held {
+            out.push_str(&format!(
+                "<circle cx=\"{tx:.1}\" cy=\"{ty:.1}\" r=\"{:.1}\" fill=\"none\" stroke=\"#ff7f0e\" stroke-width=\"2.5\"/>\n",
+                spec.shape.half_extents()[0].max(spec.shape.half_extents()[1]) * PX + 5.0
+            ));
+        }
+        let name = if held {
+            format!("{} (held)", spec.name)
+        } else {
+            spec.name.clone()
+        };
+        labels.push((name, tx, ty, spec.shape.half_extents()[0] * PX));
     }
+    out.push_str(&place_labels(&labels, w, h));
+    out.push_str(&scale_bar(h));
     // Goal poses as dashed outlines of the target object.
     for g in goals {
         if let Goal::AtPos {
@@ -184,6 +198,77 @@ fn frame(
     ));
     out.push_str("</g>\n");
     out
+}
+
+/// Label height and width per character at font size 10, pixels (Helvetica, roughly).
+const LINE: f64 = 11.0;
+const CHAR: f64 = 5.6;
+
+/// The label rectangle (x0, y0, x1, y1) of `text` centred at x with its baseline at y.
+fn label_box(text: &str, x: f64, y: f64) -> [f64; 4] {
+    let half = CHAR * text.chars().count() as f64 / 2.0;
+    [x - half, y - LINE + 2.0, x + half, y + 2.0]
+}
+
+fn overlaps(a: &[f64; 4], b: &[f64; 4]) -> bool {
+    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+/// Each label (text, object centre x, y, object half height in pixels) at the first free
+/// place among: above the object, below it, then further above in steps of a line; a
+/// label that moved away from its object gets a thin leader line.
+pub(crate) fn place_labels(labels: &[(String, f64, f64, f64)], w: f64, h: f64) -> String {
+    let mut placed: Vec<[f64; 4]> = Vec::new();
+    let mut out = String::new();
+    for (text, x, y, half) in labels {
+        let above = y - half - 3.0;
+        let below = y + half + LINE;
+        let candidates = [above, below]
+            .into_iter()
+            .chain((1..12).map(|k| above - k as f64 * LINE))
+            .chain((1..12).map(|k| below + k as f64 * LINE));
+        let mut chosen = above;
+        for cy in candidates {
+            let b = label_box(text, *x, cy);
+            let inside = b[1] >= 0.0 && b[3] <= h && b[0] >= 0.0 && b[2] <= w;
+            if inside && !placed.iter().any(|p| overlaps(p, &b)) {
+                chosen = cy;
+                break;
+            }
+        }
+        placed.push(label_box(text, *x, chosen));
+        if (chosen - above).abs() > 0.5 && (chosen - below).abs() > 0.5 {
+            let end = if chosen < *y {
+                chosen + 2.0
+            } else {
+                chosen - LINE + 2.0
+            };
+            out.push_str(&format!(
+                "<line x1=\"{x:.1}\" y1=\"{y:.1}\" x2=\"{x:.1}\" y2=\"{end:.1}\" stroke=\"#999\" stroke-width=\"0.7\"/>\n"
+            ));
+        }
+        out.push_str(&format!(
+            "<text x=\"{x:.1}\" y=\"{chosen:.1}\" font-size=\"10\" text-anchor=\"middle\" fill=\"#333\" paint-order=\"stroke\" stroke=\"#fbfbf7\" stroke-width=\"3\">{}</text>\n",
+            xml_escape(text)
+        ));
+    }
+    out
+}
+
+/// A half-metre scale bar in the bottom-left corner.
+fn scale_bar(h: f64) -> String {
+    let (x0, y) = (8.0, h - 10.0);
+    let x1 = x0 + 0.5 * PX;
+    format!(
+        "<g class=\"scale\"><line x1=\"{x0:.1}\" y1=\"{y:.1}\" x2=\"{x1:.1}\" y2=\"{y:.1}\" stroke=\"#222\" stroke-width=\"2\"/>\
+         <line x1=\"{x0:.1}\" y1=\"{:.1}\" x2=\"{x0:.1}\" y2=\"{y:.1}\" stroke=\"#222\"/>\
+         <line x1=\"{x1:.1}\" y1=\"{:.1}\" x2=\"{x1:.1}\" y2=\"{y:.1}\" stroke=\"#222\"/>\
+         <text x=\"{:.1}\" y=\"{:.1}\" font-size=\"10\" text-anchor=\"middle\" fill=\"#222\">0.5 m</text></g>\n",
+        y - 4.0,
+        y - 4.0,
+        (x0 + x1) / 2.0,
+        y - 4.0
+    )
 }
 
 /// One moment of `scene` as a standalone SVG, with `goals` drawn as outlines.

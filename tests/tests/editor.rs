@@ -343,3 +343,57 @@ fn feedback_reorders_nudges_and_locks_then_replans() {
     );
     s.close();
 }
+
+/// Label boxes of a picture's object labels (font size 10), estimated as the picture
+/// places them: 5.6 px per character, 11 px high.
+fn label_boxes(svg: &str) -> Vec<(String, [f64; 4])> {
+    svg.split("<text ")
+        .skip(1)
+        .filter(|t| t.contains("font-size=\"10\"") && !t.contains(">0.5 m<"))
+        .map(|t| {
+            let num = |key: &str| -> f64 {
+                let at = t.find(key).unwrap() + key.len();
+                t[at..].split('"').next().unwrap().parse().unwrap()
+            };
+            let name = t
+                .split('>')
+                .nth(1)
+                .unwrap()
+                .split('<')
+                .next()
+                .unwrap()
+                .to_string();
+            let (x, y) = (num("x=\""), num("y=\""));
+            let half = 5.6 * name.chars().count() as f64 / 2.0;
+            (name, [x - half, y - 9.0, x + half, y + 2.0])
+        })
+        .collect()
+}
+
+#[test]
+fn pictures_are_readable_labels_do_not_collide_and_the_held_object_shows() {
+    let s = Session::start("cubes_and_bowl", Settings::default()).unwrap();
+    let t = solution("cubes_and_bowl");
+    let replay = s.replay(&t, 1).unwrap();
+    for tick in [1, 10, replay.frames.len() as u64] {
+        let svg = s.picture(&t, tick).unwrap();
+        let boxes = label_boxes(&svg);
+        assert!(boxes.len() >= 5, "{boxes:?}");
+        for (i, (a, ba)) in boxes.iter().enumerate() {
+            for (b, bb) in &boxes[i + 1..] {
+                let apart = ba[2] <= bb[0] || bb[2] <= ba[0] || ba[3] <= bb[1] || bb[3] <= ba[1];
+                assert!(apart, "tick {tick}: labels {a:?} and {b:?} overprint");
+            }
+        }
+        assert!(svg.contains(">0.5 m<"), "a scale bar");
+    }
+    let held = replay.frames.iter().find(|f| f.held.is_some()).unwrap();
+    let svg = s.picture(&t, held.tick).unwrap();
+    assert!(svg.contains(&format!("{} (held)", held.held.as_deref().unwrap())));
+    s.close();
+    // Static obstacles are drawn and named: tableware's table and chair.
+    let s = Session::start("tableware", Settings::default()).unwrap();
+    let svg = s.picture(&solution("tableware"), 0).unwrap();
+    assert!(svg.contains(">table<") && svg.contains(">chair<"));
+    s.close();
+}
