@@ -121,3 +121,7 @@ impl<M: bt_llm::LanguageModel> bt_llm::LanguageModel for SharedModel<M> {
         m.complete(request)
     }
 }
+
+/// Writes a whole tree for goals (string form): a language model's, in the GP population.
+pub(crate) type TreeWriter =
+    Box<dyn FnMut(&[String], &SceneInfo) -> Result<BehaviorTree, CoreError> + Send>;

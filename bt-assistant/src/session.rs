@@ -102,6 +102,7 @@ pub struct SessionBuilder<D: Domain> {
     optimisers: Vec<Registered>,
     log: Option<Box<dyn Write + Send>>,
     startup_errors: Vec<(String, String)>,
+    writer: Option<crate::methods::TreeWriter>,
 }
 
 impl<D: Domain> SessionBuilder<D> {
@@ -185,8 +186,8 @@ impl<D: Domain> SessionBuilder<D> {
         Ok(self.log_to(Box::new(std::io::BufWriter::new(file))))
     }
 
-    /// Translates goals and resolves failed plans with `model` (the offline methods stay as
-    /// the fallback).
+    /// Translates goals, resolves failed plans and writes a whole tree for GP's population
+    /// with `model` (the offline methods stay as the fallback).
     #[cfg(feature = "llm")]
     pub fn language_model<M: bt_llm::LanguageModel + Send + 'static>(self, model: M) -> Self {
         let shared = Arc::new(Mutex::new(model));
@@ -195,9 +196,18 @@ impl<D: Domain> SessionBuilder<D> {
             crate::methods::SharedModel(shared.clone()),
             library.clone(),
         );
-        let resolver = bt_llm::LlmResolver::new(crate::methods::SharedModel(shared), library);
-        self.translator("llm", Box::new(translator))
-            .resolver("llm", Box::new(resolver))
+        let resolver =
+            bt_llm::LlmResolver::new(crate::methods::SharedModel(shared.clone()), library.clone());
+        let mut writer = bt_llm::LlmTreeWriter::new(crate::methods::SharedModel(shared), library);
+        let mut b = self
+            .translator("llm", Box::new(translator))
+            .resolver("llm", Box::new(resolver));
+        b.writer = Some(Box::new(
+            move |goals: &[String], scene: &bt_core::goals::SceneInfo| {
+                writer.write(goals, scene).map(|w| w.tree)
+            },
+        ));
+        b
     }
 
     /// Uses the OpenAI-compatible server named by `BETR_LLM_BASE_URL` and `BETR_LLM_MODEL`
@@ -278,6 +288,7 @@ impl<D: Domain> SessionBuilder<D> {
             resolvers: Mutex::new(self.resolvers),
             optimisers: self.optimisers,
             skills: None,
+            writer: Mutex::new(self.writer),
         };
         let handle = std::thread::Builder::new()
             .name("bt-assistant".into())
@@ -363,6 +374,7 @@ impl<D: Domain> Session<D> {
             optimisers: Vec::new(),
             log: None,
             startup_errors: Vec::new(),
+            writer: None,
         }
     }
 

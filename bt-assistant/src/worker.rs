@@ -59,6 +59,8 @@ pub(crate) struct Worker<D: Domain> {
     /// The enabled skills, when the user restricted them: the planner plans with them and
     /// GP adds only them.
     pub(crate) skills: Option<NodeLibrary>,
+    /// A language model writing a whole tree for the goals, offered to GP's population.
+    pub(crate) writer: Mutex<Option<crate::methods::TreeWriter>>,
 }
 
 /// An optimiser with its name (the `method` of its events).
@@ -292,6 +294,9 @@ impl<D: Domain> Worker<D> {
                 return None;
             }
         };
+        if role == Role::Structure && self.variant.translates() {
+            self.offer_written_tree(run, &seed, &mut optimiser);
+        }
         Some(Active {
             run,
             method,
@@ -301,6 +306,40 @@ impl<D: Domain> Worker<D> {
             state,
             metrics: BTreeMap::new(),
         })
+    }
+
+    /// Asks the language model (when one is configured) for a whole tree for the seed's
+    /// goals and offers it to the structure optimiser (GP keeps it in its population).
+    fn offer_written_tree(
+        &self,
+        run: RunId,
+        seed: &BehaviorTree,
+        optimiser: &mut Box<dyn Suggester + '_>,
+    ) {
+        let mut guard = self.writer.lock().unwrap_or_else(|p| p.into_inner());
+        let Some(write) = guard.as_mut() else { return };
+        let library = self.domain.library();
+        let goals: Vec<String> = bt_core::param_vector::goal_conditions(seed)
+            .iter()
+            .filter_map(|id| seed.find(*id).and_then(Node::as_leaf))
+            .map(|l| bt_core::format::string::leaf_to_string(l, library))
+            .collect();
+        let written = catch_unwind(AssertUnwindSafe(|| {
+            write(&goals, &self.domain.scene_info())
+        }));
+        drop(guard);
+        let outcome = match written {
+            Ok(Ok(tree)) => optimiser.inject(&tree).map(|_| ()),
+            Ok(Err(e)) => Err(e),
+            Err(_) => Err(CoreError::Method {
+                method: "tree writer",
+                message: "the language model panicked".into(),
+            }),
+        };
+        // An optimiser without a population takes nothing; that is not an error.
+        if let Err(e) = outcome {
+            self.error(Some(run), "tree writer (llm)", e.to_string());
+        }
     }
 
     /// One driver step; the stop reason once the run is over.

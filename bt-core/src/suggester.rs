@@ -65,6 +65,14 @@ pub trait Suggester {
     fn limit_evaluations(&mut self, remaining: Option<u64>) {
         let _ = remaining;
     }
+    /// A candidate from outside the method (a language model's tree for the goals, say),
+    /// offered after [`Suggester::init`]: a method that keeps a population may evaluate it
+    /// with its next step and let it compete. Returns whether it was taken; the default
+    /// takes nothing.
+    fn inject(&mut self, tree: &BehaviorTree) -> Result<bool, CoreError> {
+        let _ = tree;
+        Ok(false)
+    }
 }
 
 impl<S: Suggester + ?Sized> Suggester for Box<S> {
@@ -79,6 +87,9 @@ impl<S: Suggester + ?Sized> Suggester for Box<S> {
     }
     fn limit_evaluations(&mut self, remaining: Option<u64>) {
         (**self).limit_evaluations(remaining)
+    }
+    fn inject(&mut self, tree: &BehaviorTree) -> Result<bool, CoreError> {
+        (**self).inject(tree)
     }
 }
 

@@ -44,6 +44,8 @@ pub struct Gp<'s, S: Simulator, F> {
     best: Option<Candidate>,
     /// Evaluations the budget has left ([`Suggester::limit_evaluations`]).
     remaining: Option<u64>,
+    /// Trees from outside ([`Suggester::inject`]) for the next generation.
+    injected: Vec<BehaviorTree>,
 }
 
 impl<S: Simulator, F> std::fmt::Debug for Gp<'_, S, F> {
@@ -88,6 +90,7 @@ where
             generation: 0,
             best: None,
             remaining: None,
+            injected: Vec::new(),
         }
     }
 
@@ -246,6 +249,11 @@ where
             .ok_or(CoreError::NotInitialised { method: "GP" })?;
         let mut trees = vec![seed.clone()];
         let mut taken: BTreeSet<String> = [self.seed_key.clone()].into();
+        for t in std::mem::take(&mut self.injected) {
+            if taken.insert(self.key(&t)) {
+                trees.push(t);
+            }
+        }
         while trees.len() < self.params.population {
             let parent = seed.clone();
             match self.child(&mut |gp| gp.mutant(&parent), &taken) {
@@ -272,6 +280,11 @@ where
         let n = ranked.len();
         let mut taken: BTreeSet<String> = self.population.iter().map(|m| m.key.clone()).collect();
         let mut children = Vec::new();
+        for t in std::mem::take(&mut self.injected) {
+            if taken.insert(self.key(&t)) {
+                children.push(t);
+            }
+        }
         for _ in 0..self.params.crossover_children / 2 {
             let a = ranked[Self::rank_pick(&mut self.rng, n)].tree.clone();
             let b = ranked[Self::rank_pick(&mut self.rng, n)].tree.clone();
@@ -358,6 +371,7 @@ where
         self.population.clear();
         self.generation = 0;
         self.best = None;
+        self.injected.clear();
         Ok(())
     }
 
@@ -414,6 +428,21 @@ where
 
     fn best(&self) -> Option<&Candidate> {
         self.best.as_ref()
+    }
+
+    /// Takes a tree that is valid in the library and keeps the seed's locks; it joins the
+    /// next generation (evaluated and counted like a child; the grammar's other rules are
+    /// not asked of it, as they are not of the seed).
+    fn inject(&mut self, tree: &BehaviorTree) -> Result<bool, CoreError> {
+        let Some(seed) = &self.seed else {
+            return Err(CoreError::NotInitialised { method: "GP" });
+        };
+        bt_core::validate::validate(tree, &self.library)?;
+        if !bt_core::grammar::locks_kept(tree, seed) {
+            return Ok(false);
+        }
+        self.injected.push(tree.clone());
+        Ok(true)
     }
 
     fn limit_evaluations(&mut self, remaining: Option<u64>) {

@@ -37,6 +37,7 @@ pub mod parse;
 pub mod prompts;
 pub mod record;
 pub mod roles;
+pub mod tree_writer;
 
 pub use error::LlmError;
 pub use model::{ChatReply, ChatRequest, LanguageModel, Message, Role, Usage};
@@ -45,3 +46,4 @@ pub use offline::{OfflineGoalParser, OfflineResolver};
 pub use openai::{OpenAiClient, OpenAiConfig};
 pub use record::{Exchange, Recorder, Replayer};
 pub use roles::{LlmGoalTranslator, LlmResolver};
+pub use tree_writer::{LlmTreeWriter, WrittenTree};

@@ -105,8 +105,11 @@ fn serve(replies: Vec<(&'static str, Duration)>) -> (String, thread::JoinHandle<
     (url, handle)
 }
 
+/// A model's whole tree for the demo's goal (the tree writer's request comes second).
+const DEMO_TREE: &str = "Reasoning: grasp the ball, then place it.\nTree:\ns( f( \"red ball\" in \"goal area\"? s( grasp \"red ball\"! place \"red ball\" in \"goal area\"! ) )";
+
 fn translated_by(reply: &'static str, delay: Duration) -> (Vec<(String, String)>, String) {
-    let (url, server) = serve(vec![(reply, delay)]);
+    let (url, server) = serve(vec![(reply, delay), (DEMO_TREE, Duration::ZERO)]);
     let mut config = OpenAiConfig::new(&url, "test-model");
     config.timeout = Duration::from_millis(500);
     config.retries = 0;
@@ -123,12 +126,14 @@ fn translated_by(reply: &'static str, delay: Duration) -> (Vec<(String, String)>
     let events = until_finished(&s);
     s.close();
     server.join().unwrap();
+    // The translator's errors (the tree writer's request after it may time out too, when the
+    // server is still sleeping over the first).
     let errors = events
         .iter()
         .filter_map(|e| match e {
             Event::Error {
                 source, message, ..
-            } => Some((source.clone(), message.clone())),
+            } if source.starts_with("goal translator") => Some((source.clone(), message.clone())),
             _ => None,
         })
         .collect();

@@ -380,3 +380,46 @@ fn a_locked_subtree_survives_2000_gp_evaluations_unchanged() {
         assert_eq!(text(kept), want, "the locked subtree is unchanged");
     }
 }
+
+/// Issue 12, item 6: a language model's whole tree (a recorded answer, repaired: its last
+/// parenthesis was missing) joins GP's population beside the seed and is counted.
+#[test]
+fn a_language_model_tree_joins_the_gp_population() {
+    let sim = TaskSimulator::load("demo").unwrap();
+    let lib = NodeLibrary::study();
+    let answer = "Reasoning: grasp the ball, then place it in the area.\nTree:\n```\ns( f( \"red ball\" in \"goal area\"? s( grasp \"red ball\"! place \"red ball\" in \"goal area\"! ) )\n```";
+    let written = bt_llm::tree_writer::parse_tree_answer(answer, &lib).unwrap();
+    assert_eq!(written.repairs.len(), 2, "{:?}", written.repairs);
+    let key = export(&written.tree, &lib, Format::StringForm);
+    let seed = import(
+        r#"s( "red ball" in "goal area"? )"#,
+        &lib,
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap()
+    .tree;
+    let params = GpParams::study().population(6).mutation_parents(2);
+    let mut gp = gp_with(&sim, &seed, params);
+    assert!(
+        gp.inject(&written.tree).is_err(),
+        "before init there is no seed"
+    );
+    gp.init(&seed).unwrap();
+    assert!(gp.inject(&written.tree).unwrap());
+    let report = gp.step().unwrap();
+    assert!(
+        gp.population().iter().any(|m| m.key == key),
+        "in the population"
+    );
+    assert_eq!(
+        report.evaluations as usize,
+        gp.population().len(),
+        "every member was evaluated once"
+    );
+    // Garbage is refused with the reason.
+    for bad in ["I cannot help with that.", "Tree:\ns( fly \"red ball\"! )"] {
+        let e = bt_llm::tree_writer::parse_tree_answer(bad, &lib).unwrap_err();
+        assert!(e.contains("no tree") || e.contains("refused"), "{bad}: {e}");
+    }
+}
