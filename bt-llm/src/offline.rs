@@ -213,6 +213,16 @@ fn relation(
     if has_any(between, &["at"]) {
         return Ok(at_pos(&a.name, &b.name, [0.0; 3], yaw));
     }
+    // "get the red ball to the goal area", "bring the can over to the bin".
+    if has_any(between, &["to", "over to", "into the"]) && b.container {
+        return Ok(Leaf::condition(
+            "in",
+            [
+                ("target_object", obj(&a.name)),
+                ("relative_object", obj(&b.name)),
+            ],
+        ));
+    }
     Err("no relation between the two objects (in, on, left of, right of, behind, in front of, beside)".into())
 }
 
@@ -248,6 +258,7 @@ fn clauses(text: &str) -> Vec<String> {
 
 impl GoalTranslator for OfflineGoalParser {
     fn translate(&mut self, text: &str, scene: &SceneInfo) -> Result<Proposal, CoreError> {
+        let original = text;
         let aliases = aliases(scene);
         let mut p = Proposal {
             reasoning: "offline parser".into(),
@@ -265,6 +276,15 @@ impl GoalTranslator for OfflineGoalParser {
             }
             _ => text,
         };
+        // A tower described from the bottom up: "yellow at the bottom, then red, then blue
+        // on top"; each later object goes on the one before.
+        let tower_words = ["tower", "stack", "pile", "on top of each other"];
+        let mut tower: Option<usize> = None;
+        let tower_mode = tower_words
+            .iter()
+            .any(|w| original.to_lowercase().contains(w));
+        // The object a pronoun ("it", "that one") stands for: the last one related to.
+        let mut last_relative: Option<usize> = None;
         for clause in clauses(text) {
             let found = mentions(&clause, &aliases);
             let reject = |reason: String| Rejected {
@@ -297,6 +317,41 @@ impl GoalTranslator for OfflineGoalParser {
                         p.rejected
                             .push(reject("names no object of the scene".into()));
                     }
+                }
+                [(_, a_end, i)]
+                    if has_any(&clause, &["it", "that one", "the one", "that"])
+                        && last_relative.is_some_and(|r| r != *i) =>
+                {
+                    let (a, b) = (
+                        &scene.objects[*i],
+                        &scene.objects[last_relative.unwrap_or(*i)],
+                    );
+                    match relation(&clause[*a_end..], &clause, a, b, scene) {
+                        Ok(leaf) => p.conditions.push(Node::leaf(leaf)),
+                        Err(reason) => p.rejected.push(reject(reason)),
+                    }
+                    // In a tower "it" is the object just placed; elsewhere the reference stays.
+                    if tower_mode {
+                        last_relative = Some(*i);
+                    }
+                }
+                [(_, _, i)] if tower_mode && scene.objects[*i].movable => {
+                    let o = &scene.objects[*i];
+                    match tower {
+                        Some(below) if !has_any(&clause, &["bottom", "base"]) => {
+                            let b = &scene.objects[below];
+                            let up = o.half_extents[2] + b.half_extents[2];
+                            p.conditions.push(Node::leaf(at_pos(
+                                &o.name,
+                                &b.name,
+                                [0.0, 0.0, up],
+                                0.0,
+                            )));
+                        }
+                        _ => {}
+                    }
+                    tower = Some(*i);
+                    last_relative = Some(*i);
                 }
                 [(_, _, i)] => {
                     let o = &scene.objects[*i];
@@ -344,6 +399,10 @@ impl GoalTranslator for OfflineGoalParser {
                     match relation(&clause[*a_end..*b_start], &clause, a, b, scene) {
                         Ok(leaf) => p.conditions.push(Node::leaf(leaf)),
                         Err(reason) => p.rejected.push(reject(reason)),
+                    }
+                    last_relative = Some(found[1].2);
+                    if tower_mode {
+                        tower = Some(found[0].2);
                     }
                     if found.len() > 2 {
                         p.rejected.push(reject(

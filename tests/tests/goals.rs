@@ -94,6 +94,42 @@ fn each_tasks_goal_and_five_paraphrases() {
     );
 }
 
+/// Issue 12, item 8 (in part): towers described from the bottom up, pronouns, "get X to
+/// Y", "the far side". Every sentence here parses to the ground truth (share 100 %).
+#[test]
+fn towers_pronouns_and_get_x_to_y() {
+    check(
+        "demo",
+        &[
+            "get the red ball to the goal area",
+            "bring the red ball over to the goal area",
+            "take the red ball to the goal area",
+        ],
+    );
+    check(
+        "cubes_and_bowl",
+        &[
+            "build a tower: yellow at the bottom, then red, then blue on top, and the green cube in the bowl",
+            "make a stack with the yellow cube at the bottom, then the red cube, then the blue cube on top; the green cube goes into the bowl",
+            "stack them: yellow at the bottom, red on it, blue on it, and green into the bowl",
+        ],
+    );
+    check(
+        "tableware",
+        &[
+            "the fork left of the plate and the knife right of it, both turned half a turn, and the glass on the far side of the plate",
+            "put the glass behind the plate, the fork left of it and the knife right of it, both turned half a turn",
+        ],
+    );
+    check(
+        "trashpicking",
+        &[
+            "get the paper to the green bin, the can to the yellow bin and the banana to the blue bin",
+            "take the banana over to the blue bin, the can to the yellow bin, the paper to the green bin",
+        ],
+    );
+}
+
 #[test]
 fn says_what_it_could_not_parse() {
     let scene = Scene::task("cubes_and_bowl").unwrap();
