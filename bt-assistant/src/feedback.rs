@@ -101,14 +101,17 @@ pub(crate) fn target(leaf: &Leaf) -> Option<&str> {
         .and_then(ParamValue::as_object)
 }
 
+/// Whether any leaf of `node`'s subtree acts on `object`.
+fn concerns(node: &Node, object: &str) -> bool {
+    node.preorder()
+        .iter()
+        .any(|n| n.as_leaf().and_then(target) == Some(object))
+}
+
 /// The goals with `object`'s goal first; `None` when no goal concerns it.
 pub(crate) fn first(goals: &BehaviorTree, object: &str) -> Option<BehaviorTree> {
     let kids = goals.root().children();
-    let k = kids.iter().position(|c| {
-        c.preorder()
-            .iter()
-            .any(|n| n.as_leaf().and_then(target) == Some(object))
-    })?;
+    let k = kids.iter().position(|c| concerns(c, object))?;
     let mut order: Vec<usize> = (0..kids.len()).collect();
     order.remove(k);
     order.insert(0, k);
@@ -164,11 +167,7 @@ pub(crate) fn locked(
         tree.root()
             .children()
             .iter()
-            .filter(|c| {
-                c.preorder()
-                    .iter()
-                    .any(|n| n.as_leaf().and_then(target) == Some(object))
-            })
+            .filter(|c| concerns(c, object))
             .map(Node::id)
             .collect()
     };

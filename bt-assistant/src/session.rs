@@ -629,6 +629,27 @@ impl<D: Domain> Session<D> {
         })
     }
 
+    /// The planner's plan of `tree` in the domain's planning world, with the enabled skills
+    /// and the session's planner parameters; a failure is an error of `method`.
+    #[cfg(feature = "planner")]
+    fn plan_here(
+        &self,
+        tree: &BehaviorTree,
+        method: &'static str,
+    ) -> Result<bt_planner::Plan, CoreError> {
+        let d = &self.domain;
+        let skills = self.skills.lock().ok().and_then(|s| s.clone());
+        let library = skills.as_ref().unwrap_or(d.library());
+        let defaults = |l: &mut Leaf| d.planned_defaults(l);
+        let params = self.config.planner.clone().check()?;
+        bt_planner::Planner::new(library, params, &defaults)
+            .plan(tree, &mut || d.planning_world())
+            .map_err(|e| CoreError::Method {
+                method,
+                message: e.to_string(),
+            })
+    }
+
     /// Plan in place: the planner expands condition `node` of `tree` into the subtree that
     /// achieves it from the start of the episode (as when a condition is dropped into an
     /// editor); the rest of the tree stays as it is.
@@ -666,13 +687,8 @@ impl<D: Domain> Session<D> {
             )));
         }
         let d = &self.domain;
-        let defaults = |l: &mut Leaf| d.planned_defaults(l);
-        let params = self.config.planner.clone().check()?;
-        let planner = bt_planner::Planner::new(d.library(), params, &defaults);
         let alone = BehaviorTree::new(Node::sequence(vec![Node::leaf(leaf.clone())]))?;
-        let plan = planner
-            .plan(&alone, &mut || d.planning_world())
-            .map_err(|e| refuse(e.to_string()))?;
+        let plan = self.plan_here(&alone, "expand")?;
         let root = plan.tree.root();
         let sub = match root.children() {
             [only] => only.clone(),
@@ -700,17 +716,7 @@ impl<D: Domain> Session<D> {
         self.call("complete", tree_json(tree));
         self.checked(tree)?;
         let d = &self.domain;
-        let skills = self.skills.lock().ok().and_then(|s| s.clone());
-        let library = skills.as_ref().unwrap_or(d.library());
-        let defaults = |l: &mut Leaf| d.planned_defaults(l);
-        let params = self.config.planner.clone().check()?;
-        let planner = bt_planner::Planner::new(library, params, &defaults);
-        let plan = planner
-            .plan(tree, &mut || d.planning_world())
-            .map_err(|e| CoreError::Method {
-                method: "complete",
-                message: e.to_string(),
-            })?;
+        let plan = self.plan_here(tree, "complete")?;
         if plan.expanded.is_empty() || !bt_core::grammar::locks_kept(&plan.tree, tree) {
             return Ok(Vec::new());
         }

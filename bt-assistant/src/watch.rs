@@ -68,10 +68,13 @@ pub fn replay<D: Domain>(domain: &D, tree: &BehaviorTree, every: u64) -> Result<
         return Err(ParamError::new("replay", "every", 0, "must be at least 1").into());
     }
     let library = domain.library();
-    let ids: Vec<NodeId> = tree.root().preorder().iter().map(|n| n.id()).collect();
+    // Report indices are pre-order positions.
+    let nodes = tree.root().preorder();
+    let ids: Vec<NodeId> = nodes.iter().map(|n| n.id()).collect();
     let leaf_text = |i: usize| {
-        tree.root().preorder()[i]
-            .as_leaf()
+        nodes
+            .get(i)
+            .and_then(|n| n.as_leaf())
             .map(|l| bt_core::format::string::leaf_to_string(l, library))
     };
     let mut episode = domain.simulator().start(tree)?;

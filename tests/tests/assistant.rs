@@ -6,6 +6,7 @@
 
 use bt_assistant::{Domain, Event, RunId, Settings, StudyTask, Variant};
 use bt_core::prelude::*;
+use bt_tests::study_tree as string_form;
 use std::time::Duration;
 
 type Session = bt_assistant::Session<StudyTask>;
@@ -56,17 +57,6 @@ fn finished(events: &[Event]) -> Vec<(RunId, StopReason)> {
             _ => None,
         })
         .collect()
-}
-
-fn string_form(text: &str) -> BehaviorTree {
-    import(
-        text,
-        &NodeLibrary::study(),
-        Format::StringForm,
-        &Origin::Code,
-    )
-    .unwrap()
-    .tree
 }
 
 const CUBES: &str = "put the red cube on the yellow cube, the blue cube on the red cube and the green cube in the bowl";

@@ -5,19 +5,9 @@
 
 use bt_assistant::{Domain, Settings, StudyTask};
 use bt_core::prelude::*;
+use bt_tests::study_tree as tree;
 
 type Session = bt_assistant::Session<StudyTask>;
-
-fn tree(text: &str) -> BehaviorTree {
-    import(
-        text,
-        &NodeLibrary::study(),
-        Format::StringForm,
-        &Origin::Code,
-    )
-    .unwrap()
-    .tree
-}
 
 fn solution(task: &str) -> BehaviorTree {
     let path = format!(

@@ -2,7 +2,7 @@
 
 use super::args::{self, Allow, Export, NoArgs, Start, Text, TreeOnly};
 use super::args::{Expand, Picture, Replay, Skills};
-use super::{COMMANDS, ErrorKind, NOT_IMPLEMENTED, PROTOCOL_VERSION, ProtocolError};
+use super::{COMMANDS, ErrorKind, PROTOCOL_VERSION, ProtocolError};
 use crate::config::Config;
 use crate::domain::Domain;
 use crate::events::Event;
@@ -172,12 +172,6 @@ impl<D: Domain> Dispatcher<D> {
                     bt_core::text::clip(cmd),
                     COMMANDS.join(", ")
                 ),
-            ));
-        }
-        if NOT_IMPLEMENTED.contains(&cmd) {
-            return Err(ProtocolError::new(
-                ErrorKind::NotImplemented,
-                format!("{cmd} is part of protocol {PROTOCOL_VERSION} but not built yet"),
             ));
         }
         match cmd {

@@ -29,7 +29,7 @@ pub const PROTOCOL_VERSION: u32 = 1;
 /// The longest request line accepted (1 MiB); longer lines are refused and skipped.
 pub const MAX_LINE: usize = 1 << 20;
 
-/// Every command of version 1 (those in [`NOT_IMPLEMENTED`] answer `not_implemented`).
+/// Every command of version 1.
 pub const COMMANDS: [&str; 18] = [
     "hello",
     "start",
@@ -51,10 +51,6 @@ pub const COMMANDS: [&str; 18] = [
     "close",
 ];
 
-/// Commands of the protocol not built yet; they answer `ok: false` with `not_implemented`
-/// (none in this build; kept for transports and clients that check).
-pub const NOT_IMPLEMENTED: [&str; 0] = [];
-
 /// What kind of error a reply reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -72,7 +68,8 @@ pub enum ErrorKind {
     InvalidTree,
     /// The command needs a session: send `start` first.
     NoSession,
-    /// The command is in the protocol but not built yet.
+    /// The command is in the protocol but not in this build (`expand` and `complete`
+    /// without the feature `planner`).
     NotImplemented,
     /// The line is longer than [`MAX_LINE`].
     LineTooLong,
