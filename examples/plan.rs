@@ -78,8 +78,11 @@ fn run() -> anyhow::Result<()> {
     // 1. Goals: the text (or the task's own sentence) through the offline parser.
     let text = goals.unwrap_or_else(|| scene.goal_text.clone());
     let proposal = OfflineGoalParser.translate(&text, &info)?;
+    for r in &proposal.unparsed {
+        eprintln!("not understood {:?}: {}", r.line, r.reason);
+    }
     for r in &proposal.rejected {
-        eprintln!("could not parse {:?}: {}", r.line, r.reason);
+        eprintln!("refused {:?}: {}", r.line, r.reason);
     }
     anyhow::ensure!(
         !proposal.conditions.is_empty(),

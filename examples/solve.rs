@@ -128,10 +128,16 @@ fn run() -> anyhow::Result<()> {
         };
         match event {
             Event::GoalsTranslated {
-                goals: g, rejected, ..
+                goals: g,
+                rejected,
+                unparsed,
+                ..
             } => {
-                for r in rejected {
-                    bar.suspend(|| eprintln!("could not parse {:?}: {}", r.line, r.reason));
+                for r in &unparsed {
+                    bar.suspend(|| eprintln!("not understood {:?}: {}", r.line, r.reason));
+                }
+                for r in &rejected {
+                    bar.suspend(|| eprintln!("refused {:?}: {}", r.line, r.reason));
                 }
                 goals = g;
             }

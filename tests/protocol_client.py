@@ -177,6 +177,12 @@ def editor_session(path):
     assert s.until_finished(fb["run"])[0]["event"] == "feedback_applied"
     suggestions = s.ok("complete", tree=one)["suggestions"]
     assert len(suggestions) == 1 and "place \"green cube\" in \"bowl\"!" in suggestions[0]["text"], suggestions
+    said = s.ok("goals_text", text="stack them: yellow at the bottom, then red, then blue on top, "
+                "and the green cube in the bowl, then tidy up")
+    assert len(said["goals"]) == 3 and said["rejected"] == [], said
+    assert said["unparsed"] == [{"line": "tidy up", "reason": "names no object of the scene"}], said
+    s.ok("cancel")
+    s.until_finished(said["run"])
     enabled = ["at pos", "grasped", "in", "robot near", "grasp", "place", "place in", "move to"]
     assert s.ok("skills", enabled=enabled)["enabled"] == enabled
     print("editor features: replay, picture, expand, preview, complete, skills, feedback ok")

@@ -45,6 +45,9 @@ pub enum Event {
         goals: Vec<String>,
         /// Lines of the answer that were refused, with the reasons.
         rejected: Vec<Rejected>,
+        /// Parts of the text not understood, with the reasons (words to rephrase).
+        #[serde(default)]
+        unparsed: Vec<Rejected>,
     },
     /// The planner expanded (and the resolver completed) the run's seed.
     Planned {

@@ -97,9 +97,8 @@ impl Resolver for ResolverChain<'_> {
         }
         last.unwrap_or_else(|| {
             Ok(Proposal {
-                conditions: Vec::new(),
-                rejected: Vec::new(),
                 reasoning: "no resolver".into(),
+                ..Proposal::default()
             })
         })
     }

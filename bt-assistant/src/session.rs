@@ -87,6 +87,8 @@ pub struct Translation {
     pub goals: Vec<String>,
     /// Lines of the answer that were refused, with the reasons.
     pub rejected: Vec<Rejected>,
+    /// Parts of the text not understood, with the reasons: words to rephrase.
+    pub unparsed: Vec<Rejected>,
 }
 
 /// Sets up a session: settings and method parameters, goal translators, resolvers, your
@@ -504,6 +506,7 @@ impl<D: Domain> Session<D> {
             translator: translator.clone(),
             goals: goals.clone(),
             rejected: p.rejected.clone(),
+            unparsed: p.unparsed.clone(),
         });
         self.command(Command::Goals { run, goals: tree });
         Ok(Translation {
@@ -511,6 +514,7 @@ impl<D: Domain> Session<D> {
             translator,
             goals,
             rejected: p.rejected,
+            unparsed: p.unparsed,
         })
     }
 

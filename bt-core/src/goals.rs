@@ -55,8 +55,12 @@ pub struct Proposal {
     /// Conditions, in the order they should hold: condition leaves, or an Inverter over one
     /// for a negated condition (`~grasped "x"?`).
     pub conditions: Vec<Node>,
-    /// Lines that were not understood.
+    /// Lines that were understood but refused (a condition outside the library, an
+    /// object that cannot be moved, a container that is none), with the reasons.
     pub rejected: Vec<Rejected>,
+    /// Parts of the text that were not understood at all, with the reasons: the user's
+    /// words to rephrase (PROTOCOL.md's `goals_translated.unparsed`).
+    pub unparsed: Vec<Rejected>,
     /// The method's reasoning, if it gave any.
     pub reasoning: String,
 }

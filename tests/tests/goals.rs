@@ -140,9 +140,10 @@ fn says_what_it_could_not_parse() {
         )
         .unwrap();
     assert_eq!(p.conditions.len(), 1);
-    assert_eq!(p.rejected.len(), 1);
-    assert_eq!(p.rejected[0].line, "make everything tidy");
-    assert!(p.rejected[0].reason.contains("names no object"));
+    assert!(p.rejected.is_empty());
+    assert_eq!(p.unparsed.len(), 1);
+    assert_eq!(p.unparsed[0].line, "make everything tidy");
+    assert!(p.unparsed[0].reason.contains("names no object"));
     let p = OfflineGoalParser
         .translate("put the red cube in the yellow cube", &scene_info(&scene))
         .unwrap();

@@ -155,13 +155,15 @@ fn the_dispatcher_answers_each_request_once_and_streams_events() {
     );
     let goals = call(
         &mut d,
-        json!({"id": 2, "cmd": "goals_text", "text": "put the red ball in the goal area"}),
+        json!({"id": 2, "cmd": "goals_text", "text": "put the red ball in the goal area, then tidy up"}),
     );
     assert_eq!(
         goals["goals"],
         json!([r#""red ball" in "goal area"?"#]),
         "{goals}"
     );
+    // What the parser did not understand comes back, to rephrase.
+    assert_eq!(goals["unparsed"][0]["line"], "tidy up", "{goals}");
     let run = goals["run"].clone();
     let mut events: Vec<Value> = Vec::new();
     while !events

@@ -273,7 +273,7 @@ impl<D: Domain> Dispatcher<D> {
                 let t = s.set_goals_text(&a.text).map_err(session_error)?;
                 fields(json!({
                     "run": t.run, "translator": t.translator, "goals": t.goals,
-                    "unparsed": t.rejected,
+                    "rejected": t.rejected, "unparsed": t.unparsed,
                 }))
             }
             "goals" => {
