@@ -1,7 +1,8 @@
-//! Talking to the assistant while editing (issue 12, item 7), offline: a small rule set
-//! turns a sentence into goal reordering ("move the red cube first"), locks ("don't touch
-//! the glass"), a parameter kept ("keep the knife's angle") or a nudged goal ("put the fork
-//! a bit further left"). A language model for the rest is future work.
+//! Talking to the assistant while editing (issue 12, item 7): a sentence becomes goal
+//! reordering ("move the red cube first"), locks ("don't touch the glass"), a parameter
+//! kept ("keep the knife's angle") or a nudged goal ("put the fork a bit further left").
+//! A language model reads it when one is configured ([`feedback_request`],
+//! [`read_answer`]); a small offline rule set ([`parse`]) covers the same four kinds.
 
 use bt_core::goals::SceneInfo;
 use bt_core::prelude::*;
@@ -92,6 +93,73 @@ pub fn parse(text: &str, scene: &SceneInfo) -> Result<Request, String> {
              and \"put X a bit further left / right / in front / behind\""
         )),
     }
+}
+
+/// The request asking a language model what `text` wants, given the goals (string form).
+#[cfg(feature = "llm")]
+pub fn feedback_request(text: &str, goals: &[String], scene: &SceneInfo) -> bt_llm::ChatRequest {
+    let objects: Vec<String> = scene
+        .objects
+        .iter()
+        .map(|o| format!("\"{}\"", o.name))
+        .collect();
+    let [rx, ry] = scene.right;
+    let [fx, fy] = scene.front;
+    let user = format!(
+        "A person editing a robot's behaviour tree says: {text:?}\n\
+Objects: {}\nGoals, in order: {}\nRight is the direction ({rx}, {ry}); towards the viewer is ({fx}, {fy}).\n\n\
+Say what they want as one JSON object, one of:\n\
+{{\"kind\": \"first\", \"object\": O}}  achieve O's goal before the others\n\
+{{\"kind\": \"keep\", \"object\": O}}  do not change what the tree does with O\n\
+{{\"kind\": \"keep_angle\", \"object\": O}}  do not change O's angle\n\
+{{\"kind\": \"nudge\", \"object\": O, \"offset\": [dx, dy]}}  move O's goal by (dx, dy) metres; \"a bit\" is {NUDGE} m\n\
+O is an object name from the list. Answer with the JSON object only.",
+        objects.join(", "),
+        if goals.is_empty() {
+            "none yet".to_string()
+        } else {
+            goals.join(" ")
+        }
+    );
+    bt_llm::ChatRequest {
+        messages: vec![
+            bt_llm::Message::system(
+                "You turn a person's feedback on a robot program into one structured request.",
+            ),
+            bt_llm::Message::user(user),
+        ],
+        temperature: bt_llm::prompts::TEMPERATURE,
+    }
+}
+
+/// The request in a model's answer: the first JSON object in it, of a known kind, naming an
+/// object of the scene, with a finite offset of at most 0.5 m; or why not.
+pub fn read_answer(answer: &str, scene: &SceneInfo) -> Result<Request, String> {
+    let clipped = bt_core::text::clip(answer);
+    let (Some(a), Some(b)) = (answer.find('{'), answer.rfind('}')) else {
+        return Err(format!("no JSON object in the answer: {clipped}"));
+    };
+    let request: Request = serde_json::from_str(answer.get(a..=b).unwrap_or_default())
+        .map_err(|e| format!("{e} in the answer: {clipped}"))?;
+    let object = match &request {
+        Request::First { object }
+        | Request::Keep { object }
+        | Request::KeepAngle { object }
+        | Request::Nudge { object, .. } => object,
+    };
+    if !scene.objects.iter().any(|o| o.name == *object) {
+        return Err(format!(
+            "the answer names {object:?}, which is not in the scene"
+        ));
+    }
+    if let Request::Nudge { offset, .. } = &request
+        && !offset.iter().all(|v| v.is_finite() && v.abs() <= 0.5)
+    {
+        return Err(format!(
+            "the answer's offset {offset:?} is not a nudge (at most 0.5 m)"
+        ));
+    }
+    Ok(request)
 }
 
 /// The object a goal condition or a leaf acts on.

@@ -45,6 +45,7 @@
 //! # Ok::<(), bt_core::CoreError>(())
 //! ```
 
+mod completion;
 pub mod config;
 pub mod domain;
 mod events;

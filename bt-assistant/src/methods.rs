@@ -32,10 +32,13 @@ pub(crate) fn translate_first(
             Ok(p) => failures.push((
                 name.clone(),
                 format!(
-                    "no goal condition in the answer to {text:?} ({} line(s) rejected{})",
+                    "no goal condition in the answer to {text:?} ({} line(s) refused, {} not \
+                     understood{})",
                     p.rejected.len(),
+                    p.unparsed.len(),
                     p.rejected
                         .first()
+                        .or(p.unparsed.first())
                         .map(|r| format!(", first {:?}: {}", r.line, r.reason))
                         .unwrap_or_default()
                 ),
@@ -121,6 +124,82 @@ impl<M: bt_llm::LanguageModel> bt_llm::LanguageModel for SharedModel<M> {
     }
 }
 
-/// Writes a whole tree for goals (string form): a language model's, in the GP population.
-pub(crate) type TreeWriter =
-    Box<dyn FnMut(&[String], &SceneInfo) -> Result<BehaviorTree, CoreError> + Send>;
+/// What a language model does for a session beyond translating and resolving: a whole tree
+/// for GP's population, completions of the user's tree, feedback read.
+pub(crate) trait ModelHelper: Send {
+    /// A tree for `goals` (string form).
+    fn write(&mut self, goals: &[String], scene: &SceneInfo) -> Result<BehaviorTree, CoreError>;
+    /// Completed versions of `tree` (string form), and the refused ones with the reason.
+    fn complete(
+        &mut self,
+        tree: &str,
+        goals: &[String],
+        scene: &SceneInfo,
+    ) -> Result<(Vec<BehaviorTree>, Vec<String>), CoreError>;
+    /// What the feedback `text` asks for.
+    fn feedback(
+        &mut self,
+        text: &str,
+        goals: &[String],
+        scene: &SceneInfo,
+    ) -> Result<crate::feedback::Request, CoreError>;
+    /// Prompts offer only `skills`.
+    fn restrict_to(&mut self, skills: &NodeLibrary);
+}
+
+/// The [`ModelHelper`] over a language model shared with the session's other methods.
+#[cfg(feature = "llm")]
+pub(crate) struct LlmHelper<M> {
+    pub(crate) model: SharedModel<M>,
+    pub(crate) writer: bt_llm::LlmTreeWriter<SharedModel<M>>,
+}
+
+#[cfg(feature = "llm")]
+impl<M: bt_llm::LanguageModel + Send> LlmHelper<M> {
+    pub(crate) fn new(model: &std::sync::Arc<std::sync::Mutex<M>>, library: NodeLibrary) -> Self {
+        LlmHelper {
+            model: SharedModel(model.clone()),
+            writer: bt_llm::LlmTreeWriter::new(SharedModel(model.clone()), library),
+        }
+    }
+}
+
+#[cfg(feature = "llm")]
+impl<M: bt_llm::LanguageModel + Send> ModelHelper for LlmHelper<M> {
+    fn write(&mut self, goals: &[String], scene: &SceneInfo) -> Result<BehaviorTree, CoreError> {
+        self.writer.write(goals, scene).map(|w| w.tree)
+    }
+
+    fn complete(
+        &mut self,
+        tree: &str,
+        goals: &[String],
+        scene: &SceneInfo,
+    ) -> Result<(Vec<BehaviorTree>, Vec<String>), CoreError> {
+        let (trees, refused) = self.writer.complete(tree, goals, scene)?;
+        Ok((trees.into_iter().map(|w| w.tree).collect(), refused))
+    }
+
+    fn feedback(
+        &mut self,
+        text: &str,
+        goals: &[String],
+        scene: &SceneInfo,
+    ) -> Result<crate::feedback::Request, CoreError> {
+        use bt_llm::LanguageModel;
+        let error = |message: String| CoreError::Method {
+            method: "feedback",
+            message,
+        };
+        let request = crate::feedback::feedback_request(text, goals, scene);
+        let answer = self
+            .model
+            .complete(&request)
+            .map_err(|e| error(e.to_string()))?;
+        crate::feedback::read_answer(&answer.text, scene).map_err(error)
+    }
+
+    fn restrict_to(&mut self, skills: &NodeLibrary) {
+        self.writer.restrict_to(skills);
+    }
+}

@@ -63,18 +63,7 @@ pub struct Feedback {
     pub changes: Vec<String>,
 }
 
-/// An addition to the user's tree proposed by [`Session::complete`].
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Completion {
-    /// The user's tree with the additions.
-    pub tree: BehaviorTree,
-    /// The same in the string form.
-    pub text: String,
-    /// Who proposed it (`planner` offline).
-    pub method: String,
-    /// The conditions that were expanded (string form).
-    pub expanded: Vec<String>,
-}
+pub use crate::completion::Completion;
 
 /// What [`Session::set_goals_text`] understood.
 #[derive(Debug, Clone, PartialEq)]
@@ -104,8 +93,12 @@ pub struct SessionBuilder<D: Domain> {
     optimisers: Vec<Registered>,
     log: Option<Box<dyn Write + Send>>,
     startup_errors: Vec<(String, String)>,
-    writer: Option<crate::methods::TreeWriter>,
+    /// A language model's helpers: the worker's (trees for GP) and the caller's (complete,
+    /// feedback).
+    helpers: Option<(Helper, Helper)>,
 }
+
+type Helper = Box<dyn crate::methods::ModelHelper>;
 
 impl<D: Domain> SessionBuilder<D> {
     /// The settings (default: [`Settings::default`]).
@@ -188,26 +181,23 @@ impl<D: Domain> SessionBuilder<D> {
         Ok(self.log_to(Box::new(std::io::BufWriter::new(file))))
     }
 
-    /// Translates goals, resolves failed plans and writes a whole tree for GP's population
-    /// with `model` (the offline methods stay as the fallback).
+    /// With `model`: translates goals, resolves failed plans, writes a whole tree for GP's
+    /// population, proposes completions and reads feedback (the offline methods stay as the
+    /// fallback of each).
     #[cfg(feature = "llm")]
     pub fn language_model<M: bt_llm::LanguageModel + Send + 'static>(self, model: M) -> Self {
+        use crate::methods::{LlmHelper, SharedModel};
         let shared = Arc::new(Mutex::new(model));
         let library = self.domain.library().clone();
-        let translator = bt_llm::LlmGoalTranslator::new(
-            crate::methods::SharedModel(shared.clone()),
-            library.clone(),
-        );
-        let resolver =
-            bt_llm::LlmResolver::new(crate::methods::SharedModel(shared.clone()), library.clone());
-        let mut writer = bt_llm::LlmTreeWriter::new(crate::methods::SharedModel(shared), library);
+        let translator =
+            bt_llm::LlmGoalTranslator::new(SharedModel(shared.clone()), library.clone());
+        let resolver = bt_llm::LlmResolver::new(SharedModel(shared.clone()), library.clone());
         let mut b = self
             .translator("llm", Box::new(translator))
             .resolver("llm", Box::new(resolver));
-        b.writer = Some(Box::new(
-            move |goals: &[String], scene: &bt_core::goals::SceneInfo| {
-                writer.write(goals, scene).map(|w| w.tree)
-            },
+        b.helpers = Some((
+            Box::new(LlmHelper::new(&shared, library.clone())),
+            Box::new(LlmHelper::new(&shared, library)),
         ));
         b
     }
@@ -277,6 +267,10 @@ impl<D: Domain> SessionBuilder<D> {
                 message,
             });
         }
+        let (worker_helper, helper) = match self.helpers {
+            Some((w, h)) => (Some(w), Some(h)),
+            None => (None, None),
+        };
         let worker = Worker {
             domain: domain.clone(),
             variant: s.variant,
@@ -290,7 +284,7 @@ impl<D: Domain> SessionBuilder<D> {
             resolvers: Mutex::new(self.resolvers),
             optimisers: self.optimisers,
             skills: None,
-            writer: Mutex::new(self.writer),
+            writer: Mutex::new(worker_helper),
         };
         let handle = std::thread::Builder::new()
             .name("bt-assistant".into())
@@ -312,6 +306,7 @@ impl<D: Domain> SessionBuilder<D> {
             config: self.config,
             goals: Mutex::new(None),
             skills: Mutex::new(None),
+            helper: Mutex::new(helper),
         })
     }
 }
@@ -332,6 +327,8 @@ pub struct Session<D: Domain> {
     goals: Mutex<Option<BehaviorTree>>,
     /// The enabled skills, when the user restricted them.
     skills: Mutex<Option<NodeLibrary>>,
+    /// The language model's completions and feedback reading, when one is configured.
+    helper: Mutex<Option<Helper>>,
 }
 
 impl<D: Domain> std::fmt::Debug for Session<D> {
@@ -376,7 +373,7 @@ impl<D: Domain> Session<D> {
             optimisers: Vec::new(),
             log: None,
             startup_errors: Vec::new(),
-            writer: None,
+            helpers: None,
         }
     }
 
@@ -438,6 +435,22 @@ impl<D: Domain> Session<D> {
         let set = library.behaviors().iter().map(|b| b.name.clone()).collect();
         if let Ok(mut s) = self.skills.lock() {
             *s = Some(library.clone());
+        }
+        for (_, t) in self
+            .translators
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .iter_mut()
+        {
+            t.restrict_to(&library);
+        }
+        if let Some(h) = self
+            .helper
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .as_mut()
+        {
+            h.restrict_to(&library);
         }
         self.command(Command::Skills(library));
         Ok(set)
@@ -711,32 +724,100 @@ impl<D: Domain> Session<D> {
         Ok(out)
     }
 
-    /// Auto-complete: additions to the user's tree, proposed without simulation and
-    /// validated against the library. Offline (the only proposer so far) the planner
-    /// expands the conditions that fail when the tree is ticked in the planning world,
-    /// with the enabled skills, keeping locked nodes; an empty list when nothing fails.
-    #[cfg(feature = "planner")]
+    /// The goals last set, each in the string form (empty before any).
+    fn goal_texts(&self) -> Vec<String> {
+        let goals = self.goals.lock().ok().and_then(|g| g.clone());
+        let library = self.domain.library();
+        goals
+            .map(|g| {
+                bt_core::param_vector::goal_conditions(&g)
+                    .iter()
+                    .filter_map(|id| g.find(*id).and_then(Node::as_leaf))
+                    .map(|l| bt_core::format::string::leaf_to_string(l, library))
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+
+    /// Auto-complete: additions to the user's tree, proposed without simulation. Each keeps
+    /// every leaf of the user's tree in order and its locked nodes unchanged (locked again),
+    /// adds only enabled skills and is valid in the library. The language model proposes
+    /// first when one is configured (a refused proposal or a failing model is an error
+    /// event); then, offline, the planner expands the conditions that fail when the tree is
+    /// ticked in the planning world. An empty list when nothing is missing.
     pub fn complete(&self, tree: &BehaviorTree) -> Result<Vec<Completion>, CoreError> {
         self.call("complete", tree_json(tree));
         self.checked(tree)?;
         let d = &self.domain;
+        let library = d.library();
+        let skills = self.skills.lock().ok().and_then(|s| s.clone());
+        let mut out = Vec::new();
+        let mut helper = self.helper.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some(h) = helper.as_mut() {
+            let text = export(tree, library, Format::StringForm);
+            let error = |message: String| {
+                self.emitter.emit(Event::Error {
+                    run: None,
+                    source: "complete (llm)".into(),
+                    message,
+                });
+            };
+            match h.complete(&text, &self.goal_texts(), &d.scene_info()) {
+                Ok((trees, refused)) => {
+                    refused.into_iter().for_each(&error);
+                    for t in trees {
+                        match crate::completion::as_addition(tree, t, library, skills.as_ref()) {
+                            Ok((t, added)) => out.push(Completion {
+                                text: export(&t, library, Format::StringForm),
+                                tree: t,
+                                method: "llm".into(),
+                                expanded: added,
+                            }),
+                            Err(why) => error(format!("a proposal refused: {why}")),
+                        }
+                    }
+                }
+                Err(e) => error(e.to_string()),
+            }
+        }
+        drop(helper);
+        #[cfg(feature = "planner")]
+        match self.planned_completion(tree) {
+            Ok(c) => out.extend(c),
+            Err(e) if out.is_empty() => return Err(e),
+            Err(e) => self.emitter.emit(Event::Error {
+                run: None,
+                source: "complete (planner)".into(),
+                message: e.to_string(),
+            }),
+        }
+        Ok(out)
+    }
+
+    /// The planner's expansion of the conditions of `tree` that fail in the planning world,
+    /// with the enabled skills, keeping locked nodes.
+    #[cfg(feature = "planner")]
+    fn planned_completion(&self, tree: &BehaviorTree) -> Result<Option<Completion>, CoreError> {
+        let library = self.domain.library();
         let plan = self.plan_here(tree, "complete")?;
         if plan.expanded.is_empty() || !bt_core::grammar::locks_kept(&plan.tree, tree) {
-            return Ok(Vec::new());
+            return Ok(None);
         }
-        bt_core::validate::validate(&plan.tree, d.library())?;
-        Ok(vec![Completion {
-            text: export(&plan.tree, d.library(), Format::StringForm),
+        bt_core::validate::validate(&plan.tree, library)?;
+        Ok(Some(Completion {
+            text: export(&plan.tree, library, Format::StringForm),
             tree: plan.tree,
             method: "planner".into(),
             expanded: plan.expanded,
-        }])
+        }))
     }
 
-    /// Feedback while editing, offline ([`crate::feedback::parse`]): "move the red cube
-    /// first" reorders the goals, "a bit further left" nudges one, and both re-plan them;
-    /// "don't touch the glass" and "keep the knife's angle" lock nodes of the best tree and
-    /// send it. Says back what changed (also as [`Event::FeedbackApplied`]).
+    /// Feedback while editing: "move the red cube first" reorders the goals, "a bit further
+    /// left" nudges one, and both re-plan them; "don't touch the glass" and "keep the
+    /// knife's angle" lock nodes of the best tree and send it. The language model reads the
+    /// sentence when one is configured (a failure is an error event), the offline rules
+    /// ([`crate::feedback::parse`]) otherwise. Says back what changed (also as
+    /// [`Event::FeedbackApplied`]).
     pub fn feedback(&self, text: &str) -> Result<Feedback, CoreError> {
         use crate::feedback::{Request, first, locked, nudged, parse};
         self.call("feedback", text.into());
@@ -744,7 +825,25 @@ impl<D: Domain> Session<D> {
             method: "feedback",
             message,
         };
-        let request = parse(text, &self.domain.scene_info()).map_err(refuse)?;
+        let scene = self.domain.scene_info();
+        let read = {
+            let mut helper = self.helper.lock().unwrap_or_else(|p| p.into_inner());
+            helper
+                .as_mut()
+                .map(|h| h.feedback(text, &self.goal_texts(), &scene))
+        };
+        let request = match read {
+            Some(Ok(r)) => r,
+            Some(Err(e)) => {
+                self.emitter.emit(Event::Error {
+                    run: None,
+                    source: "feedback (llm)".into(),
+                    message: e.to_string(),
+                });
+                parse(text, &scene).map_err(|why| refuse(format!("{why} (the model: {e})")))?
+            }
+            None => parse(text, &scene).map_err(refuse)?,
+        };
         let library = self.domain.library();
         let goals = || {
             self.goals

@@ -60,7 +60,7 @@ pub(crate) struct Worker<D: Domain> {
     /// GP adds only them.
     pub(crate) skills: Option<NodeLibrary>,
     /// A language model writing a whole tree for the goals, offered to GP's population.
-    pub(crate) writer: Mutex<Option<crate::methods::TreeWriter>>,
+    pub(crate) writer: Mutex<Option<Box<dyn crate::methods::ModelHelper>>>,
 }
 
 /// An optimiser with its name (the `method` of its events).
@@ -150,7 +150,7 @@ impl<D: Domain> Worker<D> {
                     }
                     return;
                 }
-                Some(Command::Skills(library)) => self.skills = Some(library),
+                Some(Command::Skills(library)) => self.restrict_to(library),
                 Some(Command::Cancel) => {
                     if let Some(a) = active.take() {
                         self.end(a, StopReason::Cancelled, &mut cx);
@@ -308,6 +308,28 @@ impl<D: Domain> Worker<D> {
         })
     }
 
+    /// The user's skills: for the planner, GP's additions, the resolvers' and the tree
+    /// writer's prompts (BO changes parameters only, never which nodes a tree has).
+    fn restrict_to(&mut self, skills: NodeLibrary) {
+        for (_, r) in self
+            .resolvers
+            .get_mut()
+            .unwrap_or_else(|p| p.into_inner())
+            .iter_mut()
+        {
+            r.restrict_to(&skills);
+        }
+        if let Some(h) = self
+            .writer
+            .get_mut()
+            .unwrap_or_else(|p| p.into_inner())
+            .as_mut()
+        {
+            h.restrict_to(&skills);
+        }
+        self.skills = Some(skills);
+    }
+
     /// Asks the language model (when one is configured) for a whole tree for the seed's
     /// goals and offers it to the structure optimiser (GP keeps it in its population).
     fn offer_written_tree(
@@ -317,7 +339,7 @@ impl<D: Domain> Worker<D> {
         optimiser: &mut Box<dyn Suggester + '_>,
     ) {
         let mut guard = self.writer.lock().unwrap_or_else(|p| p.into_inner());
-        let Some(write) = guard.as_mut() else { return };
+        let Some(helper) = guard.as_mut() else { return };
         let library = self.domain.library();
         let goals: Vec<String> = bt_core::param_vector::goal_conditions(seed)
             .iter()
@@ -325,7 +347,7 @@ impl<D: Domain> Worker<D> {
             .map(|l| bt_core::format::string::leaf_to_string(l, library))
             .collect();
         let written = catch_unwind(AssertUnwindSafe(|| {
-            write(&goals, &self.domain.scene_info())
+            helper.write(&goals, &self.domain.scene_info())
         }));
         drop(guard);
         let outcome = match written {

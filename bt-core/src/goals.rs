@@ -69,6 +69,12 @@ pub struct Proposal {
 pub trait GoalTranslator {
     /// Translates `text` for `scene`.
     fn translate(&mut self, text: &str, scene: &SceneInfo) -> Result<Proposal, CoreError>;
+
+    /// The user enabled only `skills` for the AI: propose (and prompt with) only these
+    /// behaviours. A method that proposes from fixed rules may ignore it (the default).
+    fn restrict_to(&mut self, skills: &crate::library::NodeLibrary) {
+        let _ = skills;
+    }
 }
 
 /// An action that failed while planning.
@@ -89,4 +95,9 @@ pub struct PlanFailure {
 pub trait Resolver {
     /// Conditions to insert before `failure.action`.
     fn resolve(&mut self, failure: &PlanFailure, scene: &SceneInfo) -> Result<Proposal, CoreError>;
+
+    /// The user enabled only `skills` for the AI, as [`GoalTranslator::restrict_to`].
+    fn restrict_to(&mut self, skills: &crate::library::NodeLibrary) {
+        let _ = skills;
+    }
 }

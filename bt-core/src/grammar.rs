@@ -207,15 +207,5 @@ pub fn locks_kept(tree: &BehaviorTree, seed: &BehaviorTree) -> bool {
     let mut it = have.iter();
     wanted
         .iter()
-        .all(|w| it.any(|h| h.depth == w.depth && same_content(&h.node, &w.node)))
-}
-
-/// Same kind and parameters and the same children in order, ignoring ids, names and locks.
-fn same_content(a: &Node, b: &Node) -> bool {
-    a.kind() == b.kind()
-        && a.children().len() == b.children().len()
-        && a.children()
-            .iter()
-            .zip(b.children())
-            .all(|(x, y)| same_content(x, y))
+        .all(|w| it.any(|h| h.depth == w.depth && h.node.same_content(&w.node)))
 }

@@ -69,22 +69,34 @@ pub fn goal_request(text: &str, library: &NodeLibrary, scene: &SceneInfo) -> Cha
     let user = format!(
         "Conditions you can use:\n{}\nOffsets are in metres, at most 0.2 m for objects and 1.0 m for the robot base; yaw is in radians.\n\n\
 Objects in the scene: {}\nScene: {} {}\n\n\
-Examples:\n\
-Goal: put the cube on the red cube -> \"cube\" at pos \"red cube\" (0.0, 0.0, 0.06) 0.0?\n\
-Goal: put the ball in the bin -> \"ball\" in \"bin\"?\n\
-Goal: the fork 20 cm left of the plate, turned half a turn -> \"fork\" at pos \"plate\" (-0.2, 0.0, 0.0) 3.14?  (when left is -x)\n\
-Goal: drive to the table -> robot near \"table\"?\n\n\
+Examples:\n{}\n\
 Give the conditions in the order they should hold; leave out temporary conditions (what is held, where the robot is on the way); give one set only.\n{FORMAT}\n\
 Goal: {text}",
         templates(library),
         objects(scene),
         scene.description,
-        scene.relative_words
+        scene.relative_words,
+        goal_examples(library)
     );
     ChatRequest {
         messages: vec![Message::system(system), Message::user(user)],
         temperature: TEMPERATURE,
     }
+}
+
+/// Worked examples of goal translation, those whose condition the library has (the user's
+/// skills may leave some out).
+fn goal_examples(library: &NodeLibrary) -> String {
+    [
+        ("at pos", "Goal: put the cube on the red cube -> \"cube\" at pos \"red cube\" (0.0, 0.0, 0.06) 0.0?"),
+        ("in", "Goal: put the ball in the bin -> \"ball\" in \"bin\"?"),
+        ("at pos", "Goal: the fork 20 cm left of the plate, turned half a turn -> \"fork\" at pos \"plate\" (-0.2, 0.0, 0.0) 3.14?  (when left is -x)"),
+        ("robot near", "Goal: drive to the table -> robot near \"table\"?"),
+    ]
+    .iter()
+    .filter(|(behaviour, _)| library.get(behaviour).is_some())
+    .map(|(_, line)| format!("{line}\n"))
+    .collect()
 }
 
 /// The resolution request for a failed action.

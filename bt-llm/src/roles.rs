@@ -35,6 +35,10 @@ impl<M: LanguageModel> GoalTranslator for LlmGoalTranslator<M> {
             .map_err(llm_error)?;
         Ok(parse_answer(&reply.text, &self.library, scene))
     }
+
+    fn restrict_to(&mut self, skills: &NodeLibrary) {
+        self.library = skills.clone();
+    }
 }
 
 /// Resolves failed actions with a language model.
@@ -58,5 +62,9 @@ impl<M: LanguageModel> Resolver for LlmResolver<M> {
             .complete(&resolve_request(failure, &self.library, scene))
             .map_err(llm_error)?;
         Ok(parse_answer(&reply.text, &self.library, scene))
+    }
+
+    fn restrict_to(&mut self, skills: &NodeLibrary) {
+        self.library = skills.clone();
     }
 }

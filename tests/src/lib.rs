@@ -15,3 +15,83 @@ pub fn study_tree(text: &str) -> BehaviorTree {
     .expect("the test's string-form tree imports")
     .tree
 }
+
+/// An OpenAI-compatible chat server on 127.0.0.1 for tests: each request's prompt (the
+/// messages' contents, joined) is recorded and answered by `answer`; stops when dropped.
+pub struct ChatServer {
+    /// The base URL to configure the client with (`http://127.0.0.1:PORT/v1`).
+    pub url: String,
+    prompts: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
+    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    handle: Option<std::thread::JoinHandle<()>>,
+}
+
+impl ChatServer {
+    /// Starts the server; `answer` maps a prompt to the model's reply.
+    pub fn start(answer: impl Fn(&str) -> String + Send + 'static) -> Self {
+        use std::sync::atomic::Ordering;
+        let server = tiny_http::Server::http("127.0.0.1:0").expect("a port on 127.0.0.1");
+        let addr = server.server_addr().to_ip().expect("an IP address");
+        let url = format!("http://{addr}/v1");
+        let prompts = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let (seen, stopped) = (prompts.clone(), stop.clone());
+        let handle = std::thread::spawn(move || {
+            while !stopped.load(Ordering::SeqCst) {
+                let Ok(Some(mut req)) = server.recv_timeout(std::time::Duration::from_millis(50))
+                else {
+                    continue;
+                };
+                let mut body = String::new();
+                let _ = std::io::Read::read_to_string(req.as_reader(), &mut body);
+                let request: serde_json::Value = serde_json::from_str(&body).unwrap_or_default();
+                let prompt = request["messages"]
+                    .as_array()
+                    .map(|m| {
+                        m.iter()
+                            .filter_map(|m| m["content"].as_str())
+                            .collect::<Vec<_>>()
+                            .join("\n")
+                    })
+                    .unwrap_or_default();
+                let reply = answer(&prompt);
+                if let Ok(mut p) = seen.lock() {
+                    p.push(prompt);
+                }
+                let body = serde_json::json!({"choices": [{"message": {"role": "assistant", "content": reply}}]});
+                let json = tiny_http::Header::from_bytes("Content-Type", "application/json")
+                    .expect("a valid header");
+                let _ = req
+                    .respond(tiny_http::Response::from_string(body.to_string()).with_header(json));
+            }
+        });
+        ChatServer {
+            url,
+            prompts,
+            stop,
+            handle: Some(handle),
+        }
+    }
+
+    /// The prompts received so far, in order.
+    pub fn prompts(&self) -> Vec<String> {
+        self.prompts.lock().map(|p| p.clone()).unwrap_or_default()
+    }
+
+    /// A client of this server that gives up after two seconds, without retries.
+    pub fn client(&self) -> bt_llm::OpenAiClient {
+        let mut config = bt_llm::OpenAiConfig::new(&self.url, "test-model");
+        config.timeout = std::time::Duration::from_secs(2);
+        config.retries = 0;
+        bt_llm::OpenAiClient::new(config).expect("a valid client configuration")
+    }
+}
+
+impl Drop for ChatServer {
+    fn drop(&mut self) {
+        self.stop.store(true, std::sync::atomic::Ordering::SeqCst);
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}

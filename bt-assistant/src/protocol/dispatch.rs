@@ -356,19 +356,10 @@ impl<D: Domain> Dispatcher<D> {
                     .cloned()
                     .unwrap_or_default()
             }
-            #[cfg(feature = "planner")]
             "complete" => {
                 let a: TreeOnly = args::parse(cmd, a)?;
                 let tree = args::tree(a.tree, library, "complete.tree")?;
                 fields(json!({"suggestions": s.complete(&tree).map_err(session_error)?}))
-            }
-            #[cfg(not(feature = "planner"))]
-            "complete" => {
-                let _: TreeOnly = args::parse(cmd, a)?;
-                return Err(ProtocolError::new(
-                    ErrorKind::NotImplemented,
-                    "complete needs the planner (bt-assistant's feature planner)",
-                ));
             }
             #[cfg(not(feature = "planner"))]
             "expand" => {

@@ -319,6 +319,18 @@ impl Node {
         }
     }
 
+    /// Whether the two subtrees do the same: kinds, parameters and children in order,
+    /// ignoring ids, names and locks.
+    pub fn same_content(&self, other: &Node) -> bool {
+        self.kind == other.kind
+            && self.children.len() == other.children.len()
+            && self
+                .children
+                .iter()
+                .zip(&other.children)
+                .all(|(a, b)| a.same_content(b))
+    }
+
     /// Whether the two subtrees are the same ignoring ids.
     pub fn same_structure(&self, other: &Node) -> bool {
         self.kind == other.kind
