@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
 """A client of the assistant protocol (PROTOCOL.md, v1) in another language, standard
-library only: it drives `serve` over stdio through a whole editor session, then sends
-garbage and checks that every bad line gets `ok: false` naming the field while the server
-keeps serving.
+library only: it drives `serve` over stdio through a whole editor session, then through one
+with a language model (a chat server on 127.0.0.1 that this script runs, answering by what
+each prompt asks), then sends garbage and checks that every bad line gets `ok: false`
+naming the field while the server keeps serving.
 
     python3 tests/protocol_client.py target/release/examples/serve
 """
 
+import http.server
 import json
+import os
 import queue
 import subprocess
 import sys
@@ -19,9 +22,10 @@ TIMEOUT = 300  # seconds any one answer may take
 class Server:
     """`serve` as a child process: requests in, replies and events out."""
 
-    def __init__(self, path):
+    def __init__(self, path, env=None):
         self.proc = subprocess.Popen(
-            [path], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1
+            [path], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1,
+            env=env,
         )
         self.lines = queue.Queue()
         self.events = []
@@ -196,6 +200,70 @@ def editor_session(path):
     print("editor session: ok")
 
 
+DEMO_TREE = 's( f( "red ball" in "goal area"? s( grasp "red ball"! place "red ball" in "goal area"! ) ) )'
+
+
+def model_answer(prompt):
+    """What the test model says to each kind of prompt."""
+    if "Write one tree" in prompt:
+        return "Reasoning: grasp the ball, then drop it in.\nTree:\n" + DEMO_TREE
+    if "Propose up to three completed trees" in prompt:
+        return "Reasoning: add the actions.\nTree 1: " + DEMO_TREE
+    if "A person editing" in prompt:
+        return '{"kind": "first", "object": "red ball"}'
+    if "goal, given in words" in prompt:
+        return 'Reasoning: one goal.\nConditions:\n"red ball" in "goal area"?'
+    return "Conditions:\n"
+
+
+class ChatHandler(http.server.BaseHTTPRequestHandler):
+    """An OpenAI-compatible chat completions endpoint answering with `model_answer`."""
+
+    prompts = []
+
+    def do_POST(self):
+        body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
+        prompt = "\n".join(m["content"] for m in body["messages"])
+        ChatHandler.prompts.append(prompt)
+        reply = {"choices": [{"message": {"role": "assistant", "content": model_answer(prompt)}}]}
+        data = json.dumps(reply).encode()
+        self.send_response(200)
+        self.send_header("Content-Type", "application/json")
+        self.send_header("Content-Length", str(len(data)))
+        self.end_headers()
+        self.wfile.write(data)
+
+    def log_message(self, *args):
+        pass
+
+
+def model_session(path):
+    chat = http.server.ThreadingHTTPServer(("127.0.0.1", 0), ChatHandler)
+    threading.Thread(target=chat.serve_forever, daemon=True).start()
+    env = dict(os.environ, BETR_LLM_BASE_URL=f"http://127.0.0.1:{chat.server_port}/v1",
+               BETR_LLM_MODEL="test-model")
+    s = Server(path, env)
+    s.ok("start", task="demo", evaluations=60, seed=1)
+    said = s.ok("goals_text", text="the small red one should end up in the goal area")
+    assert said["translator"] == "llm" and said["goals"] == ['"red ball" in "goal area"?'], said
+    events = s.until_finished(said["run"])
+    # The model's whole tree joined GP's population and was evaluated.
+    assert events[-1]["metrics"].get("injected", 0) >= 1, events[-1]
+    suggestions = s.ok("complete", tree='s( "red ball" in "goal area"? )')["suggestions"]
+    assert [c["method"] for c in suggestions] == ["llm", "planner"], suggestions
+    assert suggestions[0]["text"] == DEMO_TREE, suggestions[0]
+    fb = s.ok("feedback", text="deal with the red ball before anything else")
+    assert fb["request"] == {"kind": "first", "object": "red ball"}, fb
+    s.until_finished(fb["run"])
+    kinds = {p.split("\n")[0][:40] for p in ChatHandler.prompts}
+    assert len(ChatHandler.prompts) >= 4, kinds
+    s.ok("close")
+    assert s.proc.wait(timeout=TIMEOUT) == 0
+    chat.shutdown()
+    print(f"model session: goals, tree for GP, completion and feedback from the model "
+          f"({len(ChatHandler.prompts)} prompts)")
+
+
 def garbage(path):
     s = Server(path)
 
@@ -230,6 +298,16 @@ def garbage(path):
     refused('{"id": 17, "cmd": "replay", "tree": "s( idle! )", "every": 0}', "session", "every")
     refused('{"id": 18, "cmd": "expand", "tree": "s( idle! )", "node": 1}', "session", "not a condition")
     refused('{"id": 19, "cmd": "preview"}', "session", "no goals")
+    circular = ('s( "red cube" at pos "blue cube" (0.0, 0.0, 0.06) 0.0? '
+                '"blue cube" at pos "red cube" (0.0, 0.0, 0.06) 0.0? )')
+    s.ok("goals", tree=circular)
+    refused('{"id": 21, "cmd": "preview"}', "session", "circular")
+    s.ok("cancel")
+    # Trashpicking with place in disabled: its goals are refused, naming the skill.
+    s.ok("start", task="trashpicking", evaluations=10)
+    s.ok("skills", enabled=["in", "grasped", "robot near", "grasp", "move to"])
+    refused('{"id": 22, "cmd": "goals_text", "text": "put the paper in the green bin"}',
+            "session", "place in", "not enabled")
     refused('{"id": 16, "cmd": "hello", "pad": "' + "x" * (2 << 20) + '"}', "line_too_long", "limit")
     # Still serving.
     assert s.ok("hello")["protocol"] == 1
@@ -242,4 +320,5 @@ def garbage(path):
 if __name__ == "__main__":
     serve = sys.argv[1] if len(sys.argv) > 1 else "target/release/examples/serve"
     editor_session(serve)
+    model_session(serve)
     garbage(serve)

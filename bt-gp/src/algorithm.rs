@@ -46,6 +46,8 @@ pub struct Gp<'s, S: Simulator, F> {
     remaining: Option<u64>,
     /// Trees from outside ([`Suggester::inject`]) for the next generation.
     injected: Vec<BehaviorTree>,
+    /// Injected trees taken into a generation (and so evaluated), since `init`.
+    injected_taken: u64,
 }
 
 impl<S: Simulator, F> std::fmt::Debug for Gp<'_, S, F> {
@@ -91,6 +93,7 @@ where
             best: None,
             remaining: None,
             injected: Vec::new(),
+            injected_taken: 0,
         }
     }
 
@@ -252,6 +255,7 @@ where
         for t in std::mem::take(&mut self.injected) {
             if taken.insert(self.key(&t)) {
                 trees.push(t);
+                self.injected_taken += 1;
             }
         }
         while trees.len() < self.params.population {
@@ -283,6 +287,7 @@ where
         for t in std::mem::take(&mut self.injected) {
             if taken.insert(self.key(&t)) {
                 children.push(t);
+                self.injected_taken += 1;
             }
         }
         for _ in 0..self.params.crossover_children / 2 {
@@ -372,6 +377,7 @@ where
         self.generation = 0;
         self.best = None;
         self.injected.clear();
+        self.injected_taken = 0;
         Ok(())
     }
 
@@ -423,6 +429,7 @@ where
         m.insert("cache_hits".into(), hits as f64);
         m.insert("evaluations".into(), evaluations as f64);
         m.insert("population".into(), self.population.len() as f64);
+        m.insert("injected".into(), self.injected_taken as f64);
         Ok(report)
     }
 

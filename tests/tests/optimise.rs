@@ -417,6 +417,7 @@ fn a_language_model_tree_joins_the_gp_population() {
         gp.population().len(),
         "every member was evaluated once"
     );
+    assert_eq!(report.metrics["injected"], 1.0, "and reported as injected");
     // Garbage is refused with the reason.
     for bad in ["I cannot help with that.", "Tree:\ns( fly \"red ball\"! )"] {
         let e = bt_llm::tree_writer::parse_tree_answer(bad, &lib).unwrap_err();
