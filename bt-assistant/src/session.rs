@@ -729,13 +729,7 @@ impl<D: Domain> Session<D> {
         let goals = self.goals.lock().ok().and_then(|g| g.clone());
         let library = self.domain.library();
         goals
-            .map(|g| {
-                bt_core::param_vector::goal_conditions(&g)
-                    .iter()
-                    .filter_map(|id| g.find(*id).and_then(Node::as_leaf))
-                    .map(|l| bt_core::format::string::leaf_to_string(l, library))
-                    .collect()
-            })
+            .map(|g| bt_core::param_vector::goal_texts(&g, library))
             .unwrap_or_default()
     }
 

@@ -341,11 +341,7 @@ impl<D: Domain> Worker<D> {
         let mut guard = self.writer.lock().unwrap_or_else(|p| p.into_inner());
         let Some(helper) = guard.as_mut() else { return };
         let library = self.domain.library();
-        let goals: Vec<String> = bt_core::param_vector::goal_conditions(seed)
-            .iter()
-            .filter_map(|id| seed.find(*id).and_then(Node::as_leaf))
-            .map(|l| bt_core::format::string::leaf_to_string(l, library))
-            .collect();
+        let goals = bt_core::param_vector::goal_texts(seed, library);
         let written = catch_unwind(AssertUnwindSafe(|| {
             helper.write(&goals, &self.domain.scene_info())
         }));

@@ -85,6 +85,15 @@ pub fn goal_conditions(tree: &BehaviorTree) -> Vec<NodeId> {
         .collect()
 }
 
+/// The goal conditions of `tree` ([`goal_conditions`]), each in the string form.
+pub fn goal_texts(tree: &BehaviorTree, library: &NodeLibrary) -> Vec<String> {
+    goal_conditions(tree)
+        .iter()
+        .filter_map(|id| tree.find(*id).and_then(Node::as_leaf))
+        .map(|l| crate::format::string::leaf_to_string(l, library))
+        .collect()
+}
+
 /// The variables of `tree`, in tree order.
 pub fn variables(tree: &BehaviorTree, library: &NodeLibrary) -> Vec<Variable> {
     let goals = goal_conditions(tree);

@@ -95,3 +95,27 @@ impl Drop for ChatServer {
         }
     }
 }
+
+/// The session's events up to the first `finished` (of `run`, when given); fails the test
+/// when none comes within two minutes.
+pub fn until_finished<D: bt_assistant::Domain>(
+    s: &bt_assistant::Session<D>,
+    run: Option<bt_assistant::RunId>,
+) -> Vec<bt_assistant::Event> {
+    use bt_assistant::Event;
+    let mut seen = Vec::new();
+    let start = std::time::Instant::now();
+    while start.elapsed() < std::time::Duration::from_secs(120) {
+        let Some(e) = s.next_event(std::time::Duration::from_millis(100)) else {
+            continue;
+        };
+        let done = matches!(&e, Event::Finished { run: r, .. } if run.is_none_or(|run| *r == run));
+        seen.push(e);
+        if done {
+            return seen;
+        }
+    }
+    let finished = false;
+    assert!(finished, "no finished event within 120 s; saw {seen:?}");
+    seen
+}

@@ -7,7 +7,7 @@
 use bt_assistant::{Domain, Event, RunId, Settings, StudyTask, Variant};
 use bt_core::prelude::*;
 use bt_tests::study_tree as string_form;
-use std::time::Duration;
+use bt_tests::until_finished;
 
 type Session = bt_assistant::Session<StudyTask>;
 
@@ -20,20 +20,6 @@ fn settings(evaluations: u64, seed: u64) -> Settings {
 }
 
 /// Events until run `run` finishes (at most 120 s).
-fn until_finished(s: &Session, run: RunId) -> Vec<Event> {
-    let mut seen = Vec::new();
-    for _ in 0..1200 {
-        if let Some(e) = s.next_event(Duration::from_millis(100)) {
-            let done = matches!(&e, Event::Finished { run: r, .. } if *r == run);
-            seen.push(e);
-            if done {
-                return seen;
-            }
-        }
-    }
-    panic!("{run} did not finish within 120 s; saw {seen:?}");
-}
-
 fn improved(events: &[Event]) -> Vec<(BehaviorTree, f64, bool)> {
     events
         .iter()
@@ -66,7 +52,7 @@ fn an_editor_session() {
     let s = Session::start("cubes_and_bowl", settings(96, 3)).unwrap();
     let t = s.set_goals_text(CUBES).unwrap();
     assert_eq!((t.goals.len(), t.translator.as_str()), (3, "offline"));
-    let events = until_finished(&s, t.run);
+    let events = until_finished(&s, Some(t.run));
     assert!(
         matches!(&events[0], Event::GoalsTranslated { goals, rejected, run, .. }
             if goals.len() == 3 && rejected.is_empty() && *run == t.run),
@@ -95,7 +81,7 @@ fn an_editor_session() {
     tree.set_locked(subtree, true).unwrap();
     tree.set_locked(last_leaf, true).unwrap();
     let run = s.send(&tree).unwrap();
-    let events = until_finished(&s, run);
+    let events = until_finished(&s, Some(run));
     let grammar = bt_core::grammar::Grammar::default();
     let mut seen = 0;
     for e in &events {
@@ -113,7 +99,7 @@ fn an_editor_session() {
     // Cancel a run in progress; the session stays usable; closing joins the thread.
     let run = s.allow_structure_changes(false);
     s.cancel();
-    let events = until_finished(&s, run);
+    let events = until_finished(&s, Some(run));
     assert!(
         matches!(finished(&events).last(), Some((r, StopReason::Cancelled | StopReason::Evaluations)) if *r == run),
         "{events:?}"
@@ -130,7 +116,7 @@ fn two_quick_sends_give_two_finished_events_with_their_run_ids() {
     let a = s.send(&goals).unwrap();
     let b = s.send(&goals).unwrap();
     assert_ne!(a, b);
-    let events = until_finished(&s, b);
+    let events = until_finished(&s, Some(b));
     let ends = finished(&events);
     assert_eq!(ends.len(), 2, "{ends:?}");
     assert_eq!(ends[0], (a, StopReason::Superseded));
@@ -146,7 +132,7 @@ fn a_failing_run_ends_with_finished() {
     let s = Session::start("cubes_and_bowl", settings(50, 0)).unwrap();
     let seed = string_form(r#"s( f( grasped "purple cube"? grasp "purple cube"! ) )"#);
     let run = s.send(&seed).unwrap();
-    let events = until_finished(&s, run);
+    let events = until_finished(&s, Some(run));
     assert!(
         events
             .iter()
@@ -173,7 +159,7 @@ fn send_plans_bare_goal_conditions_and_no_planner_does_not() {
         .unwrap();
         let goals = s.domain().scene().goal_tree().unwrap();
         let run = s.send(&goals).unwrap();
-        let events = until_finished(&s, run);
+        let events = until_finished(&s, Some(run));
         let planned = events.iter().any(|e| matches!(e, Event::Planned { .. }));
         assert_eq!(planned, plans, "{variant}: {events:?}");
         let best = s.best().unwrap();
@@ -202,7 +188,7 @@ fn the_best_is_never_worse_than_the_planned_seed() {
     .unwrap();
     let goals = s.domain().scene().goal_tree().unwrap();
     let run = s.send(&goals).unwrap();
-    let events = until_finished(&s, run);
+    let events = until_finished(&s, Some(run));
     let planned = events
         .iter()
         .find_map(|e| match e {
@@ -231,7 +217,7 @@ fn the_best_is_never_worse_than_the_planned_seed() {
     // Across runs the best only gets better: a worse seed does not replace it.
     let worse = string_form(r#"s( "paper" in "green bin"? )"#);
     let run = s.send(&worse).unwrap();
-    until_finished(&s, run);
+    until_finished(&s, Some(run));
     assert_eq!(s.best().unwrap().tree, planned);
     s.close();
 }
@@ -258,20 +244,20 @@ fn bo_continues_on_an_unchanged_structure_and_restarts_on_a_new_one() {
     let tree = string_form(
         r#"s( f( "green cube" at pos "bowl" (0.0, 0.0, 0.02) 0.0? s( grasp "green cube"! place "green cube" at "bowl" (0.05, 0.0, 0.02) 0.0! ) ) )"#,
     );
-    let first = until_finished(&s, s.send(&tree).unwrap());
+    let first = until_finished(&s, Some(s.send(&tree).unwrap()));
     let n1 = samples(&first);
     assert!(
         n1 >= 12.0,
         "12 BO evaluations after the seed's: {n1} samples"
     );
     // The switch off again: same structure, the samples continue.
-    let second = until_finished(&s, s.allow_structure_changes(false));
+    let second = until_finished(&s, Some(s.allow_structure_changes(false)));
     assert!(samples(&second) > n1, "{} after {n1}", samples(&second));
     // A new structure restarts BO.
     let other = string_form(
         r#"s( f( "green cube" at pos "bowl" (0.0, 0.0, 0.02) 0.0? s( grasp "green cube"! place "green cube" at "bowl" (0.05, 0.0, 0.02) 0.0! ) ) move to "red cube" (0.4, 0.0) 3.14! )"#,
     );
-    let third = until_finished(&s, s.send(&other).unwrap());
+    let third = until_finished(&s, Some(s.send(&other).unwrap()));
     assert!(samples(&third) < samples(&second), "{third:?}");
     s.close();
 }
@@ -283,7 +269,7 @@ fn sessions_are_deterministic_under_an_evaluation_budget() {
         let t = s
             .set_goals_text("put the paper in the green bin, the can in the yellow bin and the banana in the blue bin")
             .unwrap();
-        let events = until_finished(&s, t.run);
+        let events = until_finished(&s, Some(t.run));
         let best = s
             .best()
             .map(|c| export(&c.tree, &NodeLibrary::study(), Format::StringForm));
@@ -309,7 +295,7 @@ fn variants_and_refusals() {
         .set_goals_text("put the red ball in the goal area")
         .unwrap_err();
     assert!(e.to_string().contains("NO_LLM"), "{e}");
-    let events = until_finished(&s, s.set_goals(&goals).unwrap());
+    let events = until_finished(&s, Some(s.set_goals(&goals).unwrap()));
     assert!(improved(&events).iter().any(|i| i.2));
     // A tree that does not fit the library is refused before any run.
     let alien =
@@ -326,7 +312,7 @@ fn variants_and_refusals() {
     )
     .unwrap();
     let run = s.set_goals(&goals).unwrap();
-    let events = until_finished(&s, run);
+    let events = until_finished(&s, Some(run));
     assert!(
         matches!(
             events.last(),
@@ -357,7 +343,7 @@ fn the_session_log_is_written_per_line_and_reads_back_into_events() {
     let t = s
         .set_goals_text("put the red ball in the goal area")
         .unwrap();
-    let mut seen = until_finished(&s, t.run);
+    let mut seen = until_finished(&s, Some(t.run));
     // Written and flushed as they happen: readable while the session is open.
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("\"goals_text\"") && text.contains("\"finished\""));

@@ -9,20 +9,9 @@ use bt_assistant::{Domain, Event, Session, Settings, StudyTask};
 use bt_core::prelude::*;
 use bt_examples::delivery::{Delivery, Rail};
 use bt_llm::{OpenAiClient, OpenAiConfig};
+use bt_tests::until_finished;
 use std::thread;
 use std::time::Duration;
-
-fn until_finished<D: Domain>(s: &Session<D>) -> Vec<Event> {
-    let mut seen = Vec::new();
-    while let Some(e) = s.next_event(Duration::from_secs(60)) {
-        let done = matches!(e, Event::Finished { .. });
-        seen.push(e);
-        if done {
-            return seen;
-        }
-    }
-    panic!("the session did not finish; saw {seen:?}");
-}
 
 fn cart_run(seed: u64) -> (Vec<Event>, String) {
     let domain = Delivery::new(Rail::default()).unwrap();
@@ -34,7 +23,7 @@ fn cart_run(seed: u64) -> (Vec<Event>, String) {
     };
     let s = Session::with_domain(domain, settings).unwrap();
     s.set_goals(&goals).unwrap();
-    let events = until_finished(&s);
+    let events = until_finished(&s, None);
     let best = s.best().unwrap().tree;
     let score = s.simulate(&best).unwrap();
     assert!(score.reaches_goals(), "the best tree delivers both parcels");
@@ -123,7 +112,7 @@ fn translated_by(reply: &'static str, delay: Duration) -> (Vec<(String, String)>
         .unwrap();
     s.set_goals_text("put the red ball in the goal area")
         .unwrap();
-    let events = until_finished(&s);
+    let events = until_finished(&s, None);
     s.close();
     server.join().unwrap();
     // The translator's errors (the tree writer's request after it may time out too, when the
@@ -244,7 +233,7 @@ fn a_panicking_custom_skill_is_an_error_event_and_the_session_goes_on() {
     let s = Session::with_domain(Reckless { cart, sim }, settings).unwrap();
     s.set_goals(&goals).unwrap();
     // GP: episodes that panic inside a batch score as failures; the run goes on.
-    let gp = until_finished(&s);
+    let gp = until_finished(&s, None);
     assert!(
         gp.iter()
             .any(|e| matches!(e, Event::Improved { success: true, .. }))
@@ -252,7 +241,7 @@ fn a_panicking_custom_skill_is_an_error_event_and_the_session_goes_on() {
     // BO samples speeds up to 1.0: the first panic stops BO with an error event, and
     // the run ends as failed.
     s.allow_structure_changes(false);
-    let bo = until_finished(&s);
+    let bo = until_finished(&s, None);
     assert!(
         bo.iter()
             .any(|e| matches!(e, Event::Error { source, message, .. }
@@ -274,7 +263,7 @@ fn a_panicking_custom_skill_is_an_error_event_and_the_session_goes_on() {
     assert!(s.simulate(&best.tree).unwrap().reaches_goals());
     s.allow_structure_changes(true);
     assert!(matches!(
-        until_finished(&s).last(),
+        until_finished(&s, None).last(),
         Some(Event::Finished { .. })
     ));
     s.close();
@@ -299,7 +288,7 @@ fn wrapped_cart_session(url: &str) -> Vec<Event> {
         .start()
         .unwrap();
     s.set_goals(&goals).unwrap();
-    let events = until_finished(&s);
+    let events = until_finished(&s, None);
     s.close();
     events
 }

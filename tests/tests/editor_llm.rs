@@ -8,8 +8,8 @@
 use bt_assistant::feedback::Request;
 use bt_assistant::{Domain, Event, Session, Settings, StudyTask};
 use bt_core::prelude::*;
+use bt_tests::until_finished;
 use bt_tests::{ChatServer, study_tree as tree};
-use std::time::Duration;
 
 /// The kind of request a prompt makes (each prompt's own wording).
 fn asks(prompt: &str) -> &'static str {
@@ -35,18 +35,6 @@ fn session(server: &ChatServer) -> Session<StudyTask> {
         .language_model(server.client())
         .start()
         .unwrap()
-}
-
-fn until_finished(s: &Session<StudyTask>) -> Vec<Event> {
-    let mut seen = Vec::new();
-    while let Some(e) = s.next_event(Duration::from_secs(60)) {
-        let done = matches!(e, Event::Finished { .. });
-        seen.push(e);
-        if done {
-            return seen;
-        }
-    }
-    panic!("no finished event; saw {seen:?}");
 }
 
 fn errors_from(events: &[Event], source: &str) -> Vec<String> {
@@ -82,7 +70,7 @@ fn the_enabled_skills_are_all_the_models_prompts_offer() {
     s.set_skills(&enabled).unwrap();
     let t = s.set_goals_text("put the green cube in the bowl").unwrap();
     assert_eq!(t.translator, "llm");
-    until_finished(&s);
+    until_finished(&s, None);
     let prompts = server.prompts();
     let goals = prompts.iter().find(|p| asks(p) == "goals").unwrap();
     let written = prompts.iter().find(|p| asks(p) == "tree").unwrap();
@@ -163,7 +151,7 @@ fn the_model_reads_feedback_and_a_failing_one_leaves_it_to_the_rules() {
         "s( \"red cube\" at pos \"yellow cube\" (0.0, 0.0, 0.06) 0.0? \"blue cube\" at pos \"red cube\" (0.0, 0.0, 0.06) 0.0? \"green cube\" in \"bowl\"? )",
     );
     s.set_goals(&goals).unwrap();
-    until_finished(&s);
+    until_finished(&s, None);
     // The offline rules do not read this sentence; the model does.
     let text = "prioritise the green cube, please";
     assert!(bt_assistant::feedback::parse(text, &s.domain().scene_info()).is_err());
@@ -184,7 +172,7 @@ fn the_model_reads_feedback_and_a_failing_one_leaves_it_to_the_rules() {
         prompt.contains("\"red cube\" at pos \"yellow cube\""),
         "the goals are in the prompt"
     );
-    until_finished(&s);
+    until_finished(&s, None);
     // A model answering garbage: an error event, and the rules read the sentence.
     let f = s.feedback("No, move the red cube first").unwrap();
     assert_eq!(
@@ -193,7 +181,7 @@ fn the_model_reads_feedback_and_a_failing_one_leaves_it_to_the_rules() {
             object: "red cube".into()
         }
     );
-    let events = until_finished(&s);
+    let events = until_finished(&s, None);
     let errors = errors_from(&events, "feedback (llm)");
     assert!(
         errors.len() == 1 && errors[0].contains("no JSON object"),

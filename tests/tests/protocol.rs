@@ -7,6 +7,7 @@ use bt_assistant::protocol::{Dispatcher, serve};
 use bt_assistant::{Config, Event, Role, Session, Settings, StudyTask, Variant};
 use bt_core::prelude::*;
 use bt_examples::one_plus_one::OnePlusOne;
+use bt_tests::until_finished;
 use serde_json::{Value, json};
 use std::time::Duration;
 
@@ -69,18 +70,6 @@ fn unknown_or_bad_config_fields_are_refused_by_name() {
     assert!(e.contains("population"), "{e}");
 }
 
-fn until_finished(s: &Session<StudyTask>, run: bt_assistant::RunId) -> Vec<Event> {
-    let mut seen = Vec::new();
-    while let Some(e) = s.next_event(Duration::from_secs(120)) {
-        let done = matches!(&e, Event::Finished { run: r, .. } if *r == run);
-        seen.push(e);
-        if done {
-            return seen;
-        }
-    }
-    panic!("{run} did not finish: {seen:?}");
-}
-
 #[test]
 fn a_custom_suggester_runs_inside_a_session_and_improves_the_planned_tree() {
     let s = Session::builder(StudyTask::load("cubes_and_bowl").unwrap())
@@ -95,7 +84,7 @@ fn a_custom_suggester_runs_inside_a_session_and_improves_the_planned_tree() {
         .unwrap();
     let goals = s.domain().scene().goal_tree().unwrap();
     let run = s.send(&goals).unwrap();
-    let events = until_finished(&s, run);
+    let events = until_finished(&s, Some(run));
     let scores: Vec<(String, f64)> = events
         .iter()
         .filter_map(|e| match e {
@@ -121,7 +110,7 @@ fn a_custom_suggester_runs_inside_a_session_and_improves_the_planned_tree() {
     // The same optimiser in the parameter role, with structure changes off; cancelled.
     let run = s.allow_structure_changes(false);
     s.cancel();
-    let events = until_finished(&s, run);
+    let events = until_finished(&s, Some(run));
     assert!(matches!(
         events.last(),
         Some(Event::Finished {
