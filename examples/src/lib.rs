@@ -1,9 +1,10 @@
-//! Helpers shared by the examples: reading and writing trees by file extension, and the
-//! delivery cart of the `custom_robot` example, and the (1+1) evolution strategy of the
-//! `custom_optimiser` example.
+//! Helpers shared by the examples: reading and writing trees by file extension, the
+//! delivery cart of the `custom_robot` example, the (1+1) evolution strategy of the
+//! `custom_optimiser` example and the web editor's server (`editor`).
 
 pub mod cli;
 pub mod delivery;
+pub mod editor;
 pub mod one_plus_one;
 
 use anyhow::Context;

@@ -94,3 +94,10 @@ impl ProtocolError {
         }
     }
 }
+
+/// The reply to a line that never reached the dispatcher (too long, not UTF-8, binary):
+/// `{"reply": null, "ok": false, "error": ...}`, for transports.
+pub fn refusal(kind: ErrorKind, message: String) -> String {
+    serde_json::json!({"reply": null, "ok": false, "error": ProtocolError::new(kind, message)})
+        .to_string()
+}

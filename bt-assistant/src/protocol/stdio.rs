@@ -2,7 +2,7 @@
 //! or the end of the input.
 
 use super::dispatch::Dispatcher;
-use super::{ErrorKind, MAX_LINE, ProtocolError};
+use super::{ErrorKind, MAX_LINE};
 use crate::domain::Domain;
 use std::io::{BufRead, Write};
 use std::sync::mpsc;
@@ -52,11 +52,6 @@ fn read_line(input: &mut impl BufRead, limit: usize) -> std::io::Result<Option<L
     ))
 }
 
-fn error_line(kind: ErrorKind, message: String) -> String {
-    serde_json::json!({"reply": null, "ok": false, "error": ProtocolError::new(kind, message)})
-        .to_string()
-}
-
 /// Serves `dispatcher` over `input` and `output` (JSON lines) until `close` or the end of
 /// the input; events are written as they arrive, between replies. Input is read on a
 /// thread of its own, so events flow while the client is silent.
@@ -103,11 +98,11 @@ pub fn serve<D: Domain>(
         let reply = match line {
             Line::Text(t) if t.trim().is_empty() => continue,
             Line::Text(t) => dispatcher.handle(&t),
-            Line::TooLong(n) => error_line(
+            Line::TooLong(n) => super::refusal(
                 ErrorKind::LineTooLong,
                 format!("a line of {n} bytes is over the limit of {MAX_LINE}; it was skipped"),
             ),
-            Line::NotUtf8 => error_line(ErrorKind::Parse, "the line is not UTF-8".into()),
+            Line::NotUtf8 => super::refusal(ErrorKind::Parse, "the line is not UTF-8".into()),
         };
         write(&mut output, &reply)?;
         if dispatcher.is_closed() {

@@ -1,0 +1,316 @@
+//! The reference web editor in a real browser (issue 17): Debian's Chromium, headless,
+//! driven through WebDriver (chromedriver) with fantoccini. A person's session: pick the
+//! task, type its sentence, wait for a suggestion that reaches every goal, load it, lock a
+//! node, Send again, simulate and step through the ticks, export XML (parsed by bt-core),
+//! enter a bad parameter (the server's message beside the node, undo restores), reload, and
+//! a second tab as a session of its own.
+//!
+//! Needs /usr/bin/chromium and /usr/bin/chromedriver: `bash .ci/browser_check` installs them
+//! and runs this test. `BETR_SCREENSHOT=FILE` also writes the screenshot there.
+
+#![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
+
+use bt_core::prelude::*;
+use bt_examples::editor::{Shared, run};
+use fantoccini::{Client, ClientBuilder, Locator};
+use serde_json::{Value, json};
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+struct Driver(std::process::Child);
+
+impl Drop for Driver {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+async fn browser(profile: &std::path::Path) -> (Driver, Client) {
+    let port = free_port();
+    let driver = Driver(
+        std::process::Command::new("/usr/bin/chromedriver")
+            .arg(format!("--port={port}"))
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("chromedriver (bash .ci/browser_check installs it)"),
+    );
+    let start = Instant::now();
+    while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "chromedriver did not start"
+        );
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    let mut caps = serde_json::Map::new();
+    caps.insert(
+        "goog:chromeOptions".into(),
+        json!({
+            "binary": "/usr/bin/chromium",
+            "args": ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                     "--disable-quic", "--no-first-run", "--disable-background-networking",
+                     "--disable-component-update", "--disable-sync", "--window-size=1500,1000",
+                     format!("--user-data-dir={}", profile.display())],
+        }),
+    );
+    let connector = hyper_util::client::legacy::connect::HttpConnector::new();
+    let client = ClientBuilder::new(connector)
+        .capabilities(caps)
+        .connect(&format!("http://127.0.0.1:{port}"))
+        .await
+        .unwrap();
+    (driver, client)
+}
+
+/// Waits (up to `secs`) until `script` returns true in the page.
+async fn until(c: &Client, secs: u64, what: &str, script: &str) {
+    let start = Instant::now();
+    loop {
+        let v = c.execute(script, vec![]).await.unwrap();
+        if v == Value::Bool(true) {
+            return;
+        }
+        if start.elapsed() > Duration::from_secs(secs) {
+            let messages = c
+                .execute(
+                    "return document.getElementById('messages').innerText",
+                    vec![],
+                )
+                .await
+                .unwrap();
+            panic!("{what}: not within {secs} s; the page's messages: {messages}");
+        }
+        tokio::time::sleep(Duration::from_millis(200)).await;
+    }
+}
+
+async fn click(c: &Client, css: &str) {
+    c.find(Locator::Css(css))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+}
+
+async fn text(c: &Client, css: &str) -> String {
+    c.find(Locator::Css(css))
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap()
+}
+
+async fn sessions(shared: &Shared, want: usize) {
+    let start = Instant::now();
+    while shared.sessions.load(Ordering::SeqCst) != want {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "sessions open: {}, want {want}",
+            shared.sessions.load(Ordering::SeqCst)
+        );
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+}
+
+const CONNECTED: &str = "return document.getElementById('connection').textContent === 'connected' \
+    && document.querySelectorAll('#task option').length > 0";
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "needs Chromium and chromedriver: bash .ci/browser_check"]
+async fn a_person_builds_a_tree_with_the_assistant_in_chromium() {
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let url = format!("http://{}/", listener.local_addr().unwrap());
+    let shared = Shared::default();
+    tokio::spawn(run(listener, shared.clone()));
+    let profile = std::env::temp_dir().join(format!("betr-chromium-{}", std::process::id()));
+    let (_driver, c) = browser(&profile).await;
+    c.goto(&url).await.unwrap();
+    until(&c, 20, "the page connects", CONNECTED).await;
+    sessions(&shared, 1).await;
+
+    // Task and goals, as a person types them.
+    click(&c, "#task option[value=cubes_and_bowl]").await;
+    click(&c, "#start").await;
+    until(
+        &c,
+        20,
+        "the palette",
+        "return document.querySelectorAll('#palette li').length > 5",
+    )
+    .await;
+    let sentence = bt_sim::Scene::task("cubes_and_bowl").unwrap().goal_text;
+    c.find(Locator::Css("#goals-text"))
+        .await
+        .unwrap()
+        .send_keys(&sentence)
+        .await
+        .unwrap();
+    click(&c, "#set-goals").await;
+    until(
+        &c,
+        30,
+        "three goals understood",
+        "return document.querySelectorAll('#goals-understood li').length === 3",
+    )
+    .await;
+    until(
+        &c,
+        30,
+        "the goal preview",
+        "return document.querySelector('#preview svg') !== null",
+    )
+    .await;
+    until(
+        &c,
+        120,
+        "a suggestion reaching every goal",
+        "return document.querySelectorAll('#suggestions tr.reaches').length > 0",
+    )
+    .await;
+
+    // Load best, lock the first subtree, Send again: the run keeps the lock.
+    click(&c, "#load-best").await;
+    until(
+        &c,
+        20,
+        "the best tree in the editor",
+        "return document.querySelectorAll('#tree .node').length > 5",
+    )
+    .await;
+    click(&c, "#tree .children > div:first-child > .node").await;
+    click(&c, "#lock").await;
+    until(
+        &c,
+        10,
+        "a locked node",
+        "return document.querySelectorAll('#tree .node.locked').length === 1",
+    )
+    .await;
+    let locked_label = text(&c, "#tree .node.locked").await;
+    click(&c, "#send").await;
+    // Run 1 planned the goals; Send's run is run 2 (30 s, the page's budget per run).
+    until(
+        &c,
+        90,
+        "Send's run finished",
+        "return document.getElementById('run-status').textContent.startsWith('run 2 finished')",
+    )
+    .await;
+    click(&c, "#load-best").await;
+    until(
+        &c,
+        20,
+        "the lock kept in the best tree",
+        "return document.querySelectorAll('#tree .node.locked').length === 1",
+    )
+    .await;
+    assert_eq!(text(&c, "#tree .node.locked").await, locked_label);
+
+    // Simulate, step the slider: node statuses and the scene at that tick.
+    click(&c, "#simulate").await;
+    until(
+        &c,
+        60,
+        "the replay",
+        "return Number(document.getElementById('slider').max) > 5",
+    )
+    .await;
+    let step = "const s = document.getElementById('slider'); s.value = Math.floor(s.max / 3); \
+                s.dispatchEvent(new Event('input')); return s.value;";
+    c.execute(step, vec![]).await.unwrap();
+    until(&c, 20, "the picture at that tick", "return document.querySelector('#scene svg') !== null && document.getElementById('tick').textContent !== 'tick -'").await;
+    until(
+        &c,
+        10,
+        "node statuses on the tree",
+        "return document.querySelectorAll('#tree .node.status-running').length > 0",
+    )
+    .await;
+    let tick = text(&c, "#tick").await;
+    assert!(tick.starts_with("tick ") && tick != "tick 0", "{tick}");
+
+    // The README's picture: the tree with its statuses at that tick, beside the scene.
+    let shot = c.screenshot().await.unwrap();
+    assert!(shot.starts_with(b"\x89PNG"));
+    if let Ok(path) = std::env::var("BETR_SCREENSHOT") {
+        std::fs::write(path, &shot).unwrap();
+    }
+
+    // Export XML: bt-core's own reader takes it.
+    click(&c, "#export-xml").await;
+    until(
+        &c,
+        20,
+        "the XML",
+        "return document.getElementById('xml-out').value.includes('<root')",
+    )
+    .await;
+    let xml = c
+        .execute("return document.getElementById('xml-out').value", vec![])
+        .await
+        .unwrap();
+    let imported = import(
+        xml.as_str().unwrap(),
+        &NodeLibrary::study(),
+        Format::Xml,
+        &Origin::Text("the editor's export".into()),
+    )
+    .unwrap();
+    assert!(imported.tree.size() > 5);
+
+    // A parameter out of range: the server's message beside the node; undo restores it.
+    let before = text(&c, "#tree-text").await;
+    let select_at_pos = "[...document.querySelectorAll('#tree .node')].find(n => n.textContent.includes(' at pos ')).click()";
+    c.execute(select_at_pos, vec![]).await.unwrap();
+    let set_offset = "const i = document.querySelector(\"#params input[data-param='offset.0']\"); \
+                      i.value = '5'; i.dispatchEvent(new Event('change'));";
+    c.execute(set_offset, vec![]).await.unwrap();
+    until(
+        &c,
+        10,
+        "the message beside the node",
+        "return document.querySelector('#tree .node .err') !== null",
+    )
+    .await;
+    let beside = text(&c, "#tree .node .err").await;
+    assert!(beside.contains("outside"), "{beside}");
+    click(&c, "#undo").await;
+    until(
+        &c,
+        10,
+        "undo",
+        "return document.querySelector('#tree .node .err') === null",
+    )
+    .await;
+    assert_eq!(text(&c, "#tree-text").await, before, "nothing lost");
+
+    // Reload: a new session, the old one closed; the page works again.
+    c.refresh().await.unwrap();
+    until(&c, 20, "the page after a reload", CONNECTED).await;
+    sessions(&shared, 1).await;
+    // A second tab is a session of its own; closing it ends that session.
+    let first = c.window().await.unwrap();
+    let tab = c.new_window(true).await.unwrap();
+    c.switch_to_window(tab.handle).await.unwrap();
+    c.goto(&url).await.unwrap();
+    until(&c, 20, "the second tab", CONNECTED).await;
+    sessions(&shared, 2).await;
+    c.close_window().await.unwrap();
+    c.switch_to_window(first).await.unwrap();
+    sessions(&shared, 1).await;
+    c.close().await.unwrap();
+    sessions(&shared, 0).await;
+    let _ = std::fs::remove_dir_all(profile);
+}
