@@ -236,6 +236,17 @@ function renderNode(n) {
     state.selected = n.id;
     renderTree();
   };
+  // Drag a node onto a control node to move it in as its last child, onto another node to
+  // move it after that one.
+  if (n.id !== state.tree.root.id) {
+    row.draggable = true;
+    row.ondragstart = (ev) => ev.dataTransfer.setData("text/plain", String(n.id));
+  }
+  row.ondragover = (ev) => ev.preventDefault();
+  row.ondrop = (ev) => {
+    ev.preventDefault();
+    moveNode(Number(ev.dataTransfer.getData("text/plain")), n.id);
+  };
   box.appendChild(row);
   if ((n.children || []).length) {
     const kids = document.createElement("div");
@@ -334,6 +345,24 @@ function move(delta) {
   if (j < 0 || j >= p.children.length) return;
   edit(() => {
     [p.children[k], p.children[j]] = [p.children[j], p.children[k]];
+  });
+}
+
+/// Moves node `id` into control node `target` (last child) or after node `target`; not into
+/// its own subtree.
+function moveNode(id, target) {
+  const n = find(id);
+  const from = parentOf(id);
+  const t = find(target);
+  if (!n || !from || !t || id === target || nodes(n).some((m) => m.id === target)) return;
+  edit(() => {
+    from.children = from.children.filter((c) => c.id !== id);
+    if (t.control) t.children = [...(t.children || []), n];
+    else {
+      const p = parentOf(target);
+      p.children.splice(p.children.indexOf(t) + 1, 0, n);
+    }
+    state.selected = id;
   });
 }
 
@@ -605,7 +634,6 @@ function wire() {
     out.hidden = false;
     out.value = r.text;
   };
-  $("import-xml").onclick = () => $("xml-file").click();
   $("xml-file").onchange = async () => {
     const file = $("xml-file").files[0];
     if (!file) return;

@@ -296,6 +296,84 @@ async fn a_person_builds_a_tree_with_the_assistant_in_chromium() {
     .await;
     assert_eq!(text(&c, "#tree-text").await, before, "nothing lost");
 
+    // Move: Up swaps the top-level subtrees; dragging the last onto the first moves it in.
+    let tops = "return [...document.querySelectorAll('#tree > div > .children > div > .node')].map(n => n.textContent)";
+    let order = c.execute(tops, vec![]).await.unwrap();
+    c.execute(
+        "document.querySelectorAll('#tree > div > .children > div > .node')[1].click()",
+        vec![],
+    )
+    .await
+    .unwrap();
+    click(&c, "#up").await;
+    let swapped = c.execute(tops, vec![]).await.unwrap();
+    assert_eq!(
+        (&swapped[0], &swapped[1]),
+        (&order[1], &order[0]),
+        "{swapped}"
+    );
+    let drag = "const rows = document.querySelectorAll('#tree > div > .children > div > .node'); \
+                const dt = new DataTransfer(); \
+                rows[rows.length - 1].dispatchEvent(new DragEvent('dragstart', {dataTransfer: dt, bubbles: true})); \
+                rows[0].dispatchEvent(new DragEvent('drop', {dataTransfer: dt, bubbles: true}));";
+    c.execute(drag, vec![]).await.unwrap();
+    let moved = c.execute(tops, vec![]).await.unwrap();
+    assert_eq!(
+        moved.as_array().unwrap().len() + 1,
+        order.as_array().unwrap().len(),
+        "{moved}"
+    );
+    click(&c, "#undo").await;
+    click(&c, "#undo").await;
+    until(
+        &c,
+        10,
+        "undo of both moves",
+        &format!(
+            "return document.getElementById('tree-text').textContent === {}",
+            json!(before)
+        ),
+    )
+    .await;
+
+    // Import XML: delete a subtree, then read the exported file back in.
+    let file = profile.with_extension("xml");
+    std::fs::write(&file, xml.as_str().unwrap()).unwrap();
+    c.execute(
+        "document.querySelectorAll('#tree > div > .children > div > .node')[0].click()",
+        vec![],
+    )
+    .await
+    .unwrap();
+    click(&c, "#delete").await;
+    until(
+        &c,
+        10,
+        "the deletion",
+        &format!(
+            "return document.getElementById('tree-text').textContent !== {}",
+            json!(before)
+        ),
+    )
+    .await;
+    c.find(Locator::Css("#xml-file"))
+        .await
+        .unwrap()
+        .send_keys(&file.display().to_string())
+        .await
+        .unwrap();
+    until(
+        &c,
+        10,
+        "the imported tree",
+        &format!(
+            "return document.getElementById('tree-text').textContent === {}",
+            json!(before)
+        ),
+    )
+    .await;
+    let _ = std::fs::remove_file(file);
+
     // Reload: a new session, the old one closed; the page works again.
     c.refresh().await.unwrap();
     until(&c, 20, "the page after a reload", CONNECTED).await;
