@@ -1,6 +1,7 @@
-//! Plugging in one's own robot: the delivery cart of `bt_examples::delivery` (its library,
-//! world, simulator, scorer and `Domain` are in examples/src/delivery.rs) handed to an
-//! assistant session, which plans from the goals and optimises with GP, then BO.
+//! Plugging in one's own robot: the delivery cart of `bt_examples::delivery` (its library
+//! and its `Robot` are in examples/src/delivery.rs; `SimpleDomain` makes the simulator,
+//! the scorer and the planning world of them) handed to an assistant session, which plans
+//! from the goals and optimises with GP, then BO.
 //!
 //! ```text
 //! cargo run --release --example custom_robot -- [--evaluations N] [--seed S]
@@ -10,7 +11,7 @@ use anyhow::Context;
 use bt_assistant::{Event, Session, Settings};
 use bt_core::prelude::*;
 use bt_examples::cli::{self, SeedArg};
-use bt_examples::delivery::{Delivery, Rail};
+use bt_examples::delivery::{Rail, delivery, goal_tree};
 use std::time::Duration;
 
 /// A delivery cart of one's own, planned and optimised by an assistant session.
@@ -32,8 +33,9 @@ fn main() -> anyhow::Result<()> {
         seed: a.seed.seed,
         ..Settings::default()
     };
-    let domain = Delivery::new(Rail::default())?;
-    let goals = domain.goal_tree()?;
+    let rail = Rail::default();
+    let domain = delivery(&rail)?;
+    let goals = goal_tree(&rail)?;
     let library = bt_assistant::Domain::library(&domain).clone();
     let session = Session::with_domain(domain, settings)?;
     let text = |t: &BehaviorTree| export(t, &library, Format::StringForm);

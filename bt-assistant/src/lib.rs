@@ -55,6 +55,7 @@ mod methods;
 pub mod optimisers;
 pub mod protocol;
 pub mod session;
+pub mod simple;
 #[cfg(feature = "study-tasks")]
 pub mod study_task;
 pub mod variant;
@@ -69,6 +70,7 @@ pub use events::{Event, PlanRound, RunId};
 pub use log::{LogEntry, LogLine, read_events};
 pub use optimisers::{Evaluator, OptimiserContext, OptimiserFactory, Role};
 pub use session::{Completion, Feedback, Session, SessionBuilder, Translation};
+pub use simple::SimpleDomain;
 #[cfg(feature = "study-tasks")]
 pub use study_task::StudyTask;
 pub use variant::Variant;

@@ -915,6 +915,20 @@ impl<D: Domain> Session<D> {
         self.events.recv_timeout(timeout).ok()
     }
 
+    /// The events up to and with run `run`'s `Finished`, waiting at most `timeout` for each;
+    /// fewer (without the `Finished`) when one does not come in time.
+    pub fn wait(&self, run: RunId, timeout: Duration) -> Vec<Event> {
+        let mut seen = Vec::new();
+        while let Some(e) = self.next_event(timeout) {
+            let done = matches!(&e, Event::Finished { run: r, .. } if *r == run);
+            seen.push(e);
+            if done {
+                break;
+            }
+        }
+        seen
+    }
+
     /// The events that arrived, without waiting.
     pub fn events(&self) -> Vec<Event> {
         self.events.try_iter().collect()

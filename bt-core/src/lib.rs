@@ -26,7 +26,11 @@ pub mod score;
 pub mod simulator;
 pub mod suggester;
 pub mod world_episode;
-// 7. test doubles
+// 7. ready-made parts for a robot of one's own (issue 14)
+pub mod goal_scorer;
+pub mod robot;
+pub mod symbolic;
+// 8. test doubles
 #[cfg(feature = "testing")]
 pub mod testing;
 
@@ -37,6 +41,7 @@ pub use library::NodeLibrary;
 pub mod prelude {
     pub use crate::error::{CoreError, Origin};
     pub use crate::format::{Format, Imported, export, import};
+    pub use crate::goal_scorer::{GoalScorer, GoalWeights};
     pub use crate::goals::{
         GoalTranslator, PlanFailure, Proposal, Rejected, Resolver, SceneInfo, SceneObject,
     };
@@ -46,6 +51,7 @@ pub mod prelude {
     };
     pub use crate::observation::{BasePose, EpisodeEnd, ObjectState, Observation, WorldState};
     pub use crate::params::{ParamError, ParamGuard};
+    pub use crate::robot::{Robot, RobotSimulator, RobotWorld};
     pub use crate::score::{GoalStatus, Score, Scorer, Truth};
     pub use crate::simulator::{EndRule, Episode, Simulator};
     pub use crate::status::Status;
@@ -53,12 +59,13 @@ pub mod prelude {
         Budget, CancelToken, Candidate, Driver, DriverEvent, Observer, Progress, RunState,
         RunSummary, StepReport, StopReason, Suggester,
     };
+    pub use crate::symbolic::SymbolicWorld;
     pub use crate::tick::{Executor, TickReport};
     pub use crate::tree::{
         BehaviorTree, Control, Decorator, Leaf, LeafKind, Node, NodeId, NodeInfo, NodeKind,
         NodeKindRef, Tree,
     };
     pub use crate::value::ParamValue;
-    pub use crate::world::{ActionOutcome, World, WorldError};
+    pub use crate::world::{ActionOutcome, Checks, Conditions, World, WorldError};
     pub use crate::world_episode::{ObservedWorld, WorldEpisode};
 }

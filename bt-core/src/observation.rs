@@ -14,6 +14,17 @@ pub struct ObjectState {
     pub yaw: f64,
 }
 
+impl ObjectState {
+    /// Object `name` at `position`, yaw 0.
+    pub fn at(name: &str, position: [f64; 3]) -> Self {
+        ObjectState {
+            name: name.to_string(),
+            position,
+            yaw: 0.0,
+        }
+    }
+}
+
 /// Where the robot's base stands on the floor: a position in the plane and a heading.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct BasePose {
@@ -96,4 +107,7 @@ pub struct Observation<'a> {
     pub world: &'a WorldState,
     /// Set on the last tick of the episode.
     pub end: Option<EpisodeEnd>,
+    /// The world's own condition checks, where it offers them
+    /// ([`crate::world_episode::ObservedWorld::checks`]).
+    pub checks: crate::world::Checks<'a>,
 }

@@ -76,7 +76,7 @@ impl Score {
 /// let world = WorldState::default();
 /// let obs = Observation { tick: 3, tick_limit: 100, root: Status::Running, size: 1, depth: 0,
 ///     failed_actions: 0, running_action: None, previous_action: None, tcp_travel: 0.0,
-///     base_travel: 0.0, world: &world, end: None };
+///     base_travel: 0.0, world: &world, end: None, checks: bt_core::world::Checks::none() };
 /// s.observe(&obs);
 /// assert_eq!(s.finish().value, -3.0);
 /// ```

@@ -70,6 +70,50 @@ pub trait World {
     }
 }
 
+/// Condition checks that leave the world as it is: what a scorer may ask after a tick, so
+/// that a robot's goal logic is written once (in its world) and scored from there.
+pub trait Conditions {
+    /// Whether `condition` holds now.
+    fn holds(&self, condition: &Leaf) -> Result<bool, WorldError>;
+}
+
+/// The world's own condition checks as an observation carries them ([`Checks::none`] when
+/// the world offers none).
+#[derive(Clone, Copy, Default)]
+pub struct Checks<'a>(pub Option<&'a dyn Conditions>);
+
+impl Checks<'_> {
+    /// No checks: the world offers none.
+    pub fn none() -> Self {
+        Checks(None)
+    }
+
+    /// Whether `condition` holds, if the world can tell (a check that errs tells nothing).
+    pub fn holds(&self, condition: &Leaf) -> Option<bool> {
+        self.0.and_then(|w| w.holds(condition).ok())
+    }
+}
+
+impl std::fmt::Debug for Checks<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.0.is_some() {
+            "Checks(world)"
+        } else {
+            "Checks(none)"
+        })
+    }
+}
+
+impl PartialEq for Checks<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        match (self.0, other.0) {
+            (None, None) => true,
+            (Some(a), Some(b)) => std::ptr::addr_eq(a, b),
+            _ => false,
+        }
+    }
+}
+
 impl<W: World + ?Sized> World for &mut W {
     fn check(&mut self, node: NodeId, condition: &Leaf) -> Result<bool, WorldError> {
         (**self).check(node, condition)

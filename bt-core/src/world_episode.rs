@@ -22,6 +22,11 @@ pub trait ObservedWorld: World {
     /// Puts the world back where its episodes start ([`Episode::reset`]). A world that
     /// is cheap to clone can keep a copy of its start; a physics world rebuilds itself.
     fn reset(&mut self);
+    /// The world's condition checks for scorers ([`crate::goal_scorer::GoalScorer`]); `None` (the
+    /// default) when it offers none.
+    fn checks(&self) -> Option<&dyn crate::world::Conditions> {
+        None
+    }
 }
 
 /// One episode of a tree in an [`ObservedWorld`] under the study's end rules ([`EndRule`]):
@@ -120,6 +125,7 @@ impl<W: ObservedWorld> Episode for WorldEpisode<W> {
             base_travel: self.travel.1,
             world: self.world.state(),
             end: self.end,
+            checks: crate::world::Checks(self.world.checks()),
         }
     }
 

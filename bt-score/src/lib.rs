@@ -26,7 +26,8 @@
 //! // A two-node tree that fails on its first tick.
 //! let obs = Observation { tick: 1, tick_limit: 100, root: Status::Failure, size: 2, depth: 1,
 //!     failed_actions: 0, running_action: None, previous_action: None, tcp_travel: 0.0,
-//!     base_travel: 0.0, world: &world, end: Some(EpisodeEnd::Failure) };
+//!     base_travel: 0.0, world: &world, end: Some(EpisodeEnd::Failure),
+//!     checks: bt_core::world::Checks::none() };
 //! scorer.observe(&obs);
 //! let s = scorer.finish_report();
 //! // (-20 - 0.2 - 0.01 - 25 x sqrt(4)) x 200

@@ -62,6 +62,7 @@ fn check(goals: Vec<Goal>, w: &WorldState, t: Tick, term: &str, expected: f64) {
         base_travel: t.base,
         world: w,
         end: None,
+        checks: bt_core::world::Checks::none(),
     });
     let r = s.finish_report();
     let got = r.breakdown[term];

@@ -1,14 +1,15 @@
 //! A robot of one's own, for the `custom_robot` example: a delivery cart on a rail that
 //! carries parcels to shelves. It is everything an integrator writes to get trees from the
-//! assistant: a node library (as data), a [`World`] that executes leaves, a [`Simulator`]
-//! with the study's end rules, a [`Scorer`], and the [`Domain`] tying them together.
+//! assistant: a node library (as data) and a [`Robot`] (conditions, actions, state);
+//! [`bt_assistant::SimpleDomain`] makes the simulator, the scorer (through the cart's own
+//! checks) and the planning world (from the library) of them.
 //!
 //! The physics is a rule of thumb: the cart travels at `speed` metres per tick and
 //! overshoots its target by `0.2 * speed²` when it brakes. Fast trips are short but land
 //! far from the target: a parcel counts as on a shelf within 0.1 m, a pick reaches 0.15 m,
 //! so there is a best speed for the optimisers to find (about 0.7 m/tick).
 
-use bt_assistant::Domain;
+use bt_assistant::SimpleDomain;
 use bt_core::goals::{SceneInfo, SceneObject};
 use bt_core::prelude::*;
 
@@ -97,7 +98,10 @@ preconditions = [
   { behavior = "holding", args = { parcel = { param = "parcel" } } },
   { behavior = "near", args = { place = { param = "shelf" } } },
 ]
-postconditions = [{ behavior = "on", args = { parcel = { param = "parcel" }, shelf = { param = "shelf" } } }]
+postconditions = [
+  { behavior = "on", args = { parcel = { param = "parcel" }, shelf = { param = "shelf" } } },
+  { behavior = "holding", negated = true, args = { parcel = { param = "parcel" } } },
+]
 "#;
 
 const TICK_LIMIT: u64 = 100;
@@ -131,9 +135,9 @@ impl Default for Rail {
     }
 }
 
-/// The cart and the parcels during an episode: executes leaves.
+/// The cart and the parcels during an episode.
 #[derive(Debug, Clone)]
-pub struct CartWorld {
+pub struct Cart {
     /// Cart position, parcels and shelves as objects, the parcel on the cart.
     pub state: WorldState,
     /// Base travel since the last tick ended.
@@ -142,22 +146,17 @@ pub struct CartWorld {
     driving: Option<(f64, f64)>,
     /// Parcels still wrapped.
     wrapped: Vec<String>,
-    /// Actions finish within the tick they start in (for the planner, which ticks once).
-    instant: bool,
-    /// The rail it started on, for resets.
-    rail: Rail,
+    /// Actions finish within the tick they start in: a planning copy that knows what the
+    /// library does not (wrapping; see `tests/tests/assistant_domains.rs`).
+    pub instant: bool,
 }
 
-impl CartWorld {
-    /// The world at the start: the cart at 0, the parcels where the rail says.
+impl Cart {
+    /// The cart at 0, the parcels where the rail says.
     pub fn new(rail: &Rail) -> Self {
-        let obj = |(name, x): &(String, f64)| ObjectState {
-            name: name.clone(),
-            position: [*x, 0.0, 0.0],
-            yaw: 0.0,
-        };
+        let obj = |(name, x): &(String, f64)| ObjectState::at(name, [*x, 0.0, 0.0]);
         let objects = rail.parcels.iter().chain(&rail.shelves).map(obj).collect();
-        CartWorld {
+        Cart {
             state: WorldState {
                 objects,
                 ..WorldState::default()
@@ -166,15 +165,6 @@ impl CartWorld {
             driving: None,
             wrapped: rail.wrapped.clone(),
             instant: false,
-            rail: rail.clone(),
-        }
-    }
-
-    /// The same world for the planner: every action finishes at once.
-    pub fn planning(rail: &Rail) -> Self {
-        CartWorld {
-            instant: true,
-            ..CartWorld::new(rail)
         }
     }
 
@@ -198,10 +188,27 @@ impl CartWorld {
                 message: format!("{}: no parcel {name:?}", leaf.behavior),
             })
     }
+
+    /// One tick of driving towards the target chosen when `go to` started.
+    fn drive(&mut self) -> ActionOutcome {
+        let Some((target, speed)) = self.driving else {
+            return ActionOutcome::Failure("Not driving".into());
+        };
+        let reach = if self.instant { f64::INFINITY } else { speed };
+        let step = (target - self.state.base.x).clamp(-reach, reach);
+        self.state.base.x += step;
+        self.travelled += step.abs();
+        if (target - self.state.base.x).abs() < 1e-9 {
+            self.driving = None;
+            ActionOutcome::Success
+        } else {
+            ActionOutcome::Running
+        }
+    }
 }
 
-impl World for CartWorld {
-    fn check(&mut self, _: NodeId, c: &Leaf) -> Result<bool, WorldError> {
+impl Robot for Cart {
+    fn holds(&self, c: &Leaf) -> Result<bool, WorldError> {
         let cart = self.state.base.x;
         let held = |p: &str| self.state.held.as_deref() == Some(p);
         Ok(match c.behavior.as_str() {
@@ -223,7 +230,10 @@ impl World for CartWorld {
         })
     }
 
-    fn start(&mut self, _: NodeId, a: &Leaf) -> Result<ActionOutcome, WorldError> {
+    fn act(&mut self, a: &Leaf, running: bool) -> Result<ActionOutcome, WorldError> {
+        if running && a.behavior == "go to" && self.driving.is_some() {
+            return Ok(self.drive());
+        }
         let cart = self.state.base.x;
         match a.behavior.as_str() {
             "go to" => {
@@ -278,221 +288,63 @@ impl World for CartWorld {
         }
     }
 
-    fn resume(&mut self, id: NodeId, a: &Leaf) -> Result<ActionOutcome, WorldError> {
-        if a.behavior == "go to" && self.driving.is_some() {
-            return Ok(self.drive());
-        }
-        self.start(id, a)
+    fn state(&self) -> WorldState {
+        self.state.clone()
     }
 
-    fn halt(&mut self, _: NodeId, _: &Leaf) {
-        self.driving = None;
-    }
-}
-
-impl CartWorld {
-    /// One tick of driving towards the target chosen when `go to` started.
-    fn drive(&mut self) -> ActionOutcome {
-        let Some((target, speed)) = self.driving else {
-            return ActionOutcome::Failure("Not driving".into());
-        };
-        let reach = if self.instant { f64::INFINITY } else { speed };
-        let step = (target - self.state.base.x).clamp(-reach, reach);
-        self.state.base.x += step;
-        self.travelled += step.abs();
-        if (target - self.state.base.x).abs() < 1e-9 {
-            self.driving = None;
-            ActionOutcome::Success
-        } else {
-            ActionOutcome::Running
-        }
-    }
-
-    /// Moves the parcel on the cart with it (after each tick).
-    fn carry(&mut self) {
+    /// The parcel on the cart moves with it.
+    fn end_tick(&mut self) -> (f64, f64) {
         let cart = self.state.base.x;
         if let Some(h) = self.state.held.clone()
             && let Some(o) = self.state.objects.iter_mut().find(|o| o.name == h)
         {
             o.position[0] = cart;
         }
-    }
-}
-
-/// Runs trees on the rail under the study's end rules.
-#[derive(Debug, Clone)]
-pub struct CartSimulator {
-    /// The rail.
-    pub rail: Rail,
-    /// The library trees are checked against.
-    pub library: NodeLibrary,
-}
-
-/// One episode on the rail: bt-core's session does the ticking, the end rules and the
-/// observations.
-pub type CartEpisode = WorldEpisode<CartWorld>;
-
-impl ObservedWorld for CartWorld {
-    fn state(&self) -> &WorldState {
-        &self.state
-    }
-    fn end_tick(&mut self) -> (f64, f64) {
-        self.carry();
         (0.0, std::mem::take(&mut self.travelled))
     }
-    fn reset(&mut self) {
-        *self = CartWorld {
-            instant: self.instant,
-            ..CartWorld::new(&self.rail)
-        };
+
+    fn halt(&mut self, _: &Leaf) {
+        self.driving = None;
     }
 }
 
-impl Simulator for CartSimulator {
-    type Episode = CartEpisode;
-    fn start(&self, tree: &BehaviorTree) -> Result<CartEpisode, CoreError> {
-        WorldEpisode::new(tree, &self.library, CartWorld::new(&self.rail), TICK_LIMIT)
-    }
+/// The delivery cart on `rail` as an assistant domain: the cart, its library, its goals and
+/// what goal translators see. Scored -1 per tick, -100 per goal not reached at the end, -20
+/// for a root that failed, -0.2 per node ([`GoalWeights::default`]).
+pub fn delivery(rail: &Rail) -> Result<SimpleDomain<Cart>, CoreError> {
+    let library = NodeLibrary::from_toml_str(LIBRARY_TOML)?;
+    let obj = |(name, x): &(String, f64), movable| SceneObject {
+        name: name.clone(),
+        movable,
+        container: !movable,
+        position: [*x, 0.0, 0.0],
+        half_extents: [0.1; 3],
+    };
+    let objects = (rail.parcels.iter().map(|p| obj(p, true)))
+        .chain(rail.shelves.iter().map(|s| obj(s, false)))
+        .collect();
+    let scene = SceneInfo {
+        objects,
+        description: "a cart on a rail carrying parcels to shelves".into(),
+        ..SceneInfo::default()
+    };
+    Ok(SimpleDomain::new("delivery cart", library, Cart::new(rail))
+        .tick_limit(TICK_LIMIT)
+        .goals(goal_tree(rail)?)
+        .scene(scene)
+        .exclusive(&["near"]))
 }
 
-/// Scores an episode: -1 per tick, -100 per goal not reached at the end, -20 for a root
-/// that failed, -0.2 per node.
-#[derive(Debug, Clone)]
-pub struct CartScorer {
-    goals: Vec<(String, String)>,
-    last: Option<(u64, usize, Option<EpisodeEnd>, Vec<bool>)>,
-}
-
-impl Scorer for CartScorer {
-    fn observe(&mut self, obs: &Observation<'_>) {
-        let x = |n: &str| obs.world.object(n).map(|o| o.position[0]);
-        let holds = self
-            .goals
-            .iter()
-            .map(|(p, s)| {
-                obs.world.held.as_deref() != Some(p.as_str())
-                    && matches!((x(p), x(s)), (Some(a), Some(b)) if (a - b).abs() <= 0.1)
-            })
-            .collect();
-        self.last = Some((obs.tick, obs.size, obs.end, holds));
-    }
-    fn finish(&mut self) -> Score {
-        let (ticks, size, end, holds) = self.last.take().unwrap_or_default();
-        let missed = holds.iter().filter(|h| !**h).count() as f64;
-        let failed = if end == Some(EpisodeEnd::Failure) {
-            20.0
-        } else {
-            0.0
-        };
-        let breakdown = [
-            ("ticks", -(ticks as f64)),
-            ("goals", -100.0 * missed),
-            ("failure", -failed),
-            ("size", -0.2 * size as f64),
-        ];
-        let goals = self
-            .goals
-            .iter()
-            .zip(&holds)
-            .map(|((p, s), h)| GoalStatus {
-                goal: format!("{p} on {s}"),
-                holds: *h,
-            })
-            .collect();
-        Score {
-            value: breakdown.iter().map(|(_, v)| v).sum(),
-            breakdown: breakdown.iter().map(|(k, v)| (k.to_string(), *v)).collect(),
-            ticks,
-            end,
-            goals,
-            ..Score::default()
-        }
-    }
-}
-
-/// The delivery cart as an assistant [`Domain`].
-#[derive(Debug, Clone)]
-pub struct Delivery {
-    sim: CartSimulator,
-}
-
-impl Delivery {
-    /// The cart on `rail`.
-    pub fn new(rail: Rail) -> Result<Self, CoreError> {
-        let library = NodeLibrary::from_toml_str(LIBRARY_TOML)?;
-        Ok(Delivery {
-            sim: CartSimulator { rail, library },
-        })
-    }
-
-    /// The rail's goals as a goal Sequence (what an editor would send).
-    pub fn goal_tree(&self) -> Result<BehaviorTree, CoreError> {
-        let on = |(p, s): &(String, String)| {
-            Node::leaf(Leaf::condition(
-                "on",
-                [
-                    ("parcel", ParamValue::Object(p.clone())),
-                    ("shelf", ParamValue::Object(s.clone())),
-                ],
-            ))
-        };
-        BehaviorTree::new(Node::sequence(self.sim.rail.goals.iter().map(on).collect()))
-    }
-}
-
-impl Domain for Delivery {
-    type Simulator = CartSimulator;
-    type Scorer = CartScorer;
-    type PlanningWorld = CartWorld;
-
-    fn name(&self) -> &str {
-        "delivery cart"
-    }
-    fn library(&self) -> &NodeLibrary {
-        &self.sim.library
-    }
-    fn simulator(&self) -> &CartSimulator {
-        &self.sim
-    }
-    fn scorer(&self, goals: Option<&BehaviorTree>) -> CartScorer {
-        let from_tree = |t: &BehaviorTree| {
-            t.root()
-                .preorder()
-                .into_iter()
-                .filter_map(|n| n.as_leaf())
-                .filter(|l| l.behavior == "on")
-                .filter_map(|l| Some((l.object("parcel")?.into(), l.object("shelf")?.into())))
-                .collect()
-        };
-        CartScorer {
-            goals: goals.map_or_else(|| self.sim.rail.goals.clone(), from_tree),
-            last: None,
-        }
-    }
-    fn planning_world(&self) -> CartWorld {
-        CartWorld::planning(&self.sim.rail)
-    }
-    fn held(&self, world: &CartWorld) -> Option<String> {
-        world.state.held.clone()
-    }
-    fn scene_info(&self) -> SceneInfo {
-        let rail = &self.sim.rail;
-        let obj = |(name, x): &(String, f64), movable| SceneObject {
-            name: name.clone(),
-            movable,
-            container: !movable,
-            position: [*x, 0.0, 0.0],
-            half_extents: [0.1; 3],
-        };
-        SceneInfo {
-            objects: rail
-                .parcels
-                .iter()
-                .map(|p| obj(p, true))
-                .chain(rail.shelves.iter().map(|s| obj(s, false)))
-                .collect(),
-            description: "a cart on a rail carrying parcels to shelves".into(),
-            ..SceneInfo::default()
-        }
-    }
+/// The rail's goals as a goal Sequence (what an editor would send).
+pub fn goal_tree(rail: &Rail) -> Result<BehaviorTree, CoreError> {
+    let on = |(p, s): &(String, String)| {
+        Node::leaf(Leaf::condition(
+            "on",
+            [
+                ("parcel", ParamValue::Object(p.clone())),
+                ("shelf", ParamValue::Object(s.clone())),
+            ],
+        ))
+    };
+    BehaviorTree::new(Node::sequence(rail.goals.iter().map(on).collect()))
 }

@@ -5,17 +5,17 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use bt_assistant::{Domain, Event, Session, Settings, StudyTask};
+use bt_assistant::{Domain, Event, Session, Settings, SimpleDomain, StudyTask};
 use bt_core::prelude::*;
-use bt_examples::delivery::{Delivery, Rail};
+use bt_examples::delivery::{Cart, Rail, delivery, goal_tree};
 use bt_llm::{OpenAiClient, OpenAiConfig};
 use bt_tests::until_finished;
 use std::thread;
 use std::time::Duration;
 
 fn cart_run(seed: u64) -> (Vec<Event>, String) {
-    let domain = Delivery::new(Rail::default()).unwrap();
-    let goals = domain.goal_tree().unwrap();
+    let domain = delivery(&Rail::default()).unwrap();
+    let goals = goal_tree(&Rail::default()).unwrap();
     let settings = Settings {
         budget: Budget::default().evaluations(160),
         seed,
@@ -177,14 +177,14 @@ fn a_language_model_translates_and_a_failing_one_falls_back_offline() {
 /// The cart with a skill that panics when driven faster than 0.95 m/tick: a custom skill
 /// with a bug.
 struct Reckless {
-    cart: Delivery,
+    cart: SimpleDomain<Cart>,
     sim: RecklessSim,
 }
 
-struct RecklessSim(bt_examples::delivery::CartSimulator);
+struct RecklessSim(RobotSimulator<Cart>);
 
 impl Simulator for RecklessSim {
-    type Episode = bt_examples::delivery::CartEpisode;
+    type Episode = WorldEpisode<RobotWorld<Cart>>;
     fn start(&self, tree: &BehaviorTree) -> Result<Self::Episode, CoreError> {
         let too_fast = tree.root().preorder().iter().any(|n| {
             n.as_leaf().is_some_and(|l| {
@@ -201,8 +201,8 @@ impl Simulator for RecklessSim {
 
 impl Domain for Reckless {
     type Simulator = RecklessSim;
-    type Scorer = bt_examples::delivery::CartScorer;
-    type PlanningWorld = bt_examples::delivery::CartWorld;
+    type Scorer = GoalScorer;
+    type PlanningWorld = SymbolicWorld<RobotWorld<Cart>>;
     fn name(&self) -> &str {
         "reckless cart"
     }
@@ -222,9 +222,9 @@ impl Domain for Reckless {
 
 #[test]
 fn a_panicking_custom_skill_is_an_error_event_and_the_session_goes_on() {
-    let cart = Delivery::new(Rail::default()).unwrap();
+    let cart = delivery(&Rail::default()).unwrap();
     let sim = RecklessSim(cart.simulator().clone());
-    let goals = cart.goal_tree().unwrap();
+    let goals = goal_tree(&Rail::default()).unwrap();
     let settings = Settings {
         budget: Budget::default().evaluations(150),
         seed: 2,
@@ -269,13 +269,52 @@ fn a_panicking_custom_skill_is_an_error_event_and_the_session_goes_on() {
     s.close();
 }
 
+/// The cart whose planning world knows what the library does not (a parcel may be
+/// wrapped): a world of one's own where `SimpleDomain`'s symbolic one is not enough.
+struct WrappedCart {
+    cart: SimpleDomain<Cart>,
+    rail: Rail,
+}
+
+impl Domain for WrappedCart {
+    type Simulator = RobotSimulator<Cart>;
+    type Scorer = GoalScorer;
+    type PlanningWorld = RobotWorld<Cart>;
+    fn name(&self) -> &str {
+        "wrapped cart"
+    }
+    fn library(&self) -> &NodeLibrary {
+        self.cart.library()
+    }
+    fn simulator(&self) -> &Self::Simulator {
+        self.cart.simulator()
+    }
+    fn scorer(&self, goals: Option<&BehaviorTree>) -> GoalScorer {
+        self.cart.scorer(goals)
+    }
+    fn planning_world(&self) -> RobotWorld<Cart> {
+        let mut cart = Cart::new(&self.rail);
+        cart.instant = true;
+        RobotWorld::new(cart)
+    }
+    fn held(&self, world: &RobotWorld<Cart>) -> Option<String> {
+        world.robot().state.held.clone()
+    }
+    fn scene_info(&self) -> bt_core::goals::SceneInfo {
+        self.cart.scene_info()
+    }
+}
+
 fn wrapped_cart_session(url: &str) -> Vec<Event> {
     let rail = Rail {
         wrapped: vec!["blue box".into()],
         ..Rail::default()
     };
-    let cart = Delivery::new(rail).unwrap();
-    let goals = cart.goal_tree().unwrap();
+    let goals = goal_tree(&rail).unwrap();
+    let cart = WrappedCart {
+        cart: delivery(&rail).unwrap(),
+        rail,
+    };
     let mut config = OpenAiConfig::new(url, "test-model");
     config.timeout = Duration::from_millis(500);
     config.retries = 0;
@@ -342,7 +381,7 @@ fn a_language_model_resolves_a_missing_precondition_inside_a_session() {
 /// instead of error events from every method after it.
 #[test]
 fn goals_a_domain_cannot_express_are_one_clear_error() {
-    let domain = Delivery::new(Rail::default()).unwrap();
+    let domain = delivery(&Rail::default()).unwrap();
     let s = Session::with_domain(domain, Settings::default()).unwrap();
     let e = s
         .set_goals_text("put the red box on the blue box")

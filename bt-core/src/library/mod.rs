@@ -199,7 +199,9 @@ pub struct ParamSpec {
 pub struct Behavior {
     /// Name as used in the string form and in trees, e.g. `at pos`.
     pub name: String,
-    /// Model ID for BehaviorTree.CPP XML, e.g. `AtPos`.
+    /// Model ID for BehaviorTree.CPP XML, e.g. `AtPos`; when a library file leaves it out,
+    /// the name in camel case (`at pos` -> `AtPos`).
+    #[serde(default)]
     pub model_id: String,
     /// Condition or action.
     pub kind: LeafKind,
@@ -319,6 +321,7 @@ impl NodeLibrary {
     pub fn from_json_str(text: &str) -> Result<Self, CoreError> {
         let origin = Origin::Text("library JSON".into());
         let lib: NodeLibrary = crate::text::json_from_str(text, &origin)?;
+        let lib = lib.with_model_ids();
         lib.check(&origin)?;
         Ok(lib)
     }
@@ -330,8 +333,25 @@ impl NodeLibrary {
             origin: origin.clone(),
             message: e.to_string(),
         })?;
+        let lib = lib.with_model_ids();
         lib.check(&origin)?;
         Ok(lib)
+    }
+
+    /// Fills each model ID left out with the behaviour's name in camel case.
+    fn with_model_ids(mut self) -> Self {
+        for b in self.behaviors.iter_mut().filter(|b| b.model_id.is_empty()) {
+            b.model_id = b
+                .name
+                .split(|c: char| !c.is_alphanumeric())
+                .flat_map(|w| {
+                    let mut cs = w.chars();
+                    cs.next()
+                        .map(|f| f.to_uppercase().chain(cs).collect::<String>())
+                })
+                .collect();
+        }
+        self
     }
 
     /// Loads a library from a `.json` or `.toml` file.
