@@ -374,6 +374,72 @@ async fn a_person_builds_a_tree_with_the_assistant_in_chromium() {
     .await;
     let _ = std::fs::remove_file(file);
 
+    // Issue 12's editor features from the page. Play steps through the replay.
+    click(&c, "#simulate").await;
+    until(
+        &c,
+        60,
+        "the replay again",
+        "return Number(document.getElementById('slider').max) > 5",
+    )
+    .await;
+    c.execute("const s = document.getElementById('slider'); s.value = 0; s.dispatchEvent(new Event('input'));", vec![]).await.unwrap();
+    click(&c, "#play").await;
+    until(
+        &c,
+        20,
+        "Play moving the slider",
+        "return Number(document.getElementById('slider').value) > 3",
+    )
+    .await;
+    click(&c, "#play").await;
+    // Plan in place: a condition from the palette, expanded by the planner into actions.
+    c.execute("document.querySelector('#tree .node').click()", vec![])
+        .await
+        .unwrap();
+    click(&c, "#palette [data-add='in']").await;
+    let placed =
+        "return document.getElementById('tree-text').textContent.split('in \"bowl\"!').length - 1";
+    until(
+        &c,
+        10,
+        "the new condition",
+        "return document.getElementById('tree-text').textContent.endsWith('in \"bowl\"? )')",
+    )
+    .await;
+    let before_expand = c.execute(placed, vec![]).await.unwrap().as_u64().unwrap();
+    click(&c, "#expand").await;
+    until(
+        &c,
+        20,
+        "the expanded condition",
+        &format!("{placed} > {before_expand}"),
+    )
+    .await;
+    // Complete: proposals, or the answer that nothing is missing.
+    click(&c, "#complete").await;
+    until(&c, 20, "completions", "return document.querySelectorAll('#completions li').length > 0 || document.getElementById('messages').textContent.includes('nothing is missing')").await;
+    // Feedback: the goals reordered, said back.
+    c.find(Locator::Css("#feedback-text"))
+        .await
+        .unwrap()
+        .send_keys("No, move the green cube first")
+        .await
+        .unwrap();
+    click(&c, "#feedback").await;
+    until(
+        &c,
+        20,
+        "the feedback said back",
+        "return document.getElementById('feedback-out').textContent.includes('goal order')",
+    )
+    .await;
+    // The structure switch: off starts a BO run on the tree's parameters.
+    click(&c, "#structure").await;
+    until(&c, 20, "structure changes off", "const t = document.getElementById('run-status').textContent; \
+        return t.includes('structure changes off') || t.includes('(bo)') || t.includes('finished');").await;
+    click(&c, "#cancel").await;
+
     // Reload: a new session, the old one closed; the page works again.
     c.refresh().await.unwrap();
     until(&c, 20, "the page after a reload", CONNECTED).await;

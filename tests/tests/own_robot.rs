@@ -104,8 +104,9 @@ fn the_symbolic_world_applies_pre_and_postconditions_and_names_what_is_missing()
     assert!(!g.planning_world().holds(&leaf(r#"at "shelf"?"#)).unwrap());
 }
 
-fn observe(scorer: &mut GoalScorer, world: &dyn Conditions, state: &WorldState) -> Score {
-    scorer.observe(&Observation {
+/// The observation of tick 10 of a 7-node tree, the episode ending there on a timeout.
+fn tick_ten<'a>(state: &'a WorldState, checks: Checks<'a>) -> Observation<'a> {
+    Observation {
         tick: 10,
         tick_limit: 100,
         root: Status::Running,
@@ -118,8 +119,12 @@ fn observe(scorer: &mut GoalScorer, world: &dyn Conditions, state: &WorldState) 
         base_travel: 0.0,
         world: state,
         end: Some(EpisodeEnd::Timeout),
-        checks: Checks(Some(world)),
-    });
+        checks,
+    }
+}
+
+fn observe(scorer: &mut GoalScorer, world: &dyn Conditions, state: &WorldState) -> Score {
+    scorer.observe(&tick_ten(state, Checks(Some(world))));
     scorer.finish()
 }
 
@@ -171,10 +176,7 @@ fn the_scorers_goal_terms_are_the_worlds_checks_on_random_states() {
     assert!(reached.iter().all(|n| *n > 10 && *n < 290), "{reached:?}");
     // A world without checks reaches no goal.
     let mut scorer = GoalScorer::new(&goals, &lib, GoalWeights::default());
-    scorer.observe(&Observation {
-        checks: Checks::none(),
-        ..observation_without(&WorldState::default())
-    });
+    scorer.observe(&tick_ten(&WorldState::default(), Checks::none()));
     assert!(scorer.finish().goals.iter().all(|g| !g.holds));
     // The cart: its scorer's goals are its own `on` checks.
     let c = delivery(&Rail::default()).unwrap();
@@ -193,24 +195,6 @@ fn the_scorers_goal_terms_are_the_worlds_checks_on_random_states() {
                 Robot::holds(&cart, n.as_leaf().unwrap()).unwrap()
             );
         }
-    }
-}
-
-fn observation_without(state: &WorldState) -> Observation<'_> {
-    Observation {
-        tick: 1,
-        tick_limit: 100,
-        root: Status::Success,
-        size: 3,
-        depth: 1,
-        failed_actions: 0,
-        running_action: None,
-        previous_action: None,
-        tcp_travel: 0.0,
-        base_travel: 0.0,
-        world: state,
-        end: Some(EpisodeEnd::Success),
-        checks: Checks::none(),
     }
 }
 
