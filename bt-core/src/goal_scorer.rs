@@ -126,16 +126,20 @@ impl GoalScorer {
 
 impl Scorer for GoalScorer {
     fn observe(&mut self, obs: &Observation<'_>) {
-        // A world without checks reaches no goal: scored, not guessed.
-        let holds = self
-            .goals
-            .iter()
-            .map(|g| {
-                obs.checks
-                    .holds(&g.condition)
-                    .is_some_and(|h| h != g.negated)
-            })
-            .collect();
+        // Goals count at the end only, so they are checked on the last tick, not on every
+        // one (episodes are the GP loop's hot path). A world without checks reaches none.
+        let holds = match obs.end {
+            Some(_) => self
+                .goals
+                .iter()
+                .map(|g| {
+                    obs.checks
+                        .holds(&g.condition)
+                        .is_some_and(|h| h != g.negated)
+                })
+                .collect(),
+            None => Vec::new(),
+        };
         self.last = Some((obs.tick, obs.size, obs.end, holds));
     }
 
