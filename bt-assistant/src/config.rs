@@ -35,6 +35,20 @@ impl Default for Settings {
     }
 }
 
+impl Settings {
+    /// These settings with a budget of `n` evaluations a run.
+    pub fn evaluations(mut self, n: u64) -> Self {
+        self.budget = self.budget.evaluations(n);
+        self
+    }
+
+    /// These settings with seed `seed`.
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+}
+
 /// A named BO setting: ours (trust region, a length scale per variable) or the study's
 /// (uniform draws, one shared length scale). The preset sets `trust_region` and `ard`,
 /// overriding those two fields of [`Config::bo`].

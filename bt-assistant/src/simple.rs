@@ -60,6 +60,14 @@ impl<R: Robot> SimpleDomain<R> {
         self
     }
 
+    /// [`SimpleDomain::goals`] written in the string form over the domain's library, e.g.
+    /// `s( "apple" on "shelf"? )`; a text that does not parse is an error naming it.
+    pub fn goals_in_string_form(self, text: &str) -> Result<Self, CoreError> {
+        let origin = Origin::Text(format!("{} goals", self.name));
+        let goals = import(text, &self.sim.library, Format::StringForm, &origin)?;
+        Ok(self.goals(goals.tree))
+    }
+
     /// The objects and words goal translators and resolvers see.
     pub fn scene(mut self, scene: SceneInfo) -> Self {
         self.scene = scene;

@@ -61,6 +61,15 @@ pub struct WorldState {
 }
 
 impl WorldState {
+    /// The robot's base at `base`, the objects and what the gripper holds.
+    pub fn new(base: impl Into<BasePose>, objects: Vec<ObjectState>, held: Option<String>) -> Self {
+        WorldState {
+            base: base.into(),
+            objects,
+            held,
+        }
+    }
+
     /// The state of object `name`.
     pub fn object(&self, name: &str) -> Option<&ObjectState> {
         self.objects.iter().find(|o| o.name == name)

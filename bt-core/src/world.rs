@@ -23,6 +23,15 @@ pub struct WorldError {
     pub message: String,
 }
 
+impl WorldError {
+    /// An error saying `message`.
+    pub fn new(message: impl Into<String>) -> Self {
+        WorldError {
+            message: message.into(),
+        }
+    }
+}
+
 /// Executes leaves: the simulator, the planning world and real-robot adapters implement it.
 /// Only `check` and `start` are required; `resume` defaults to starting again and `halt`
 /// to doing nothing.

@@ -4,8 +4,8 @@
 
 #![allow(clippy::print_stdout, reason = "an example prints its results")]
 
+use anyhow::Context;
 use bt_assistant::{Event, Session, Settings};
-use bt_core::prelude::*;
 
 /// A gripper on a line, planned and tuned by an assistant session (300 evaluations).
 #[derive(Debug, clap::Parser)]
@@ -14,16 +14,8 @@ struct Args {}
 fn main() -> anyhow::Result<()> {
     let _ = bt_examples::cli::parse::<Args>(&[]);
     let domain = bt_examples::gripper::domain()?;
-    let goals = domain
-        .own_goals()
-        .cloned()
-        .ok_or(anyhow::anyhow!("no goals"))?;
-    let budget = Budget::default().evaluations(300);
-    let settings = Settings {
-        budget,
-        ..Settings::default()
-    };
-    let session = Session::with_domain(domain, settings)?;
+    let goals = domain.own_goals().cloned().context("no goals")?;
+    let session = Session::with_domain(domain, Settings::default().evaluations(300))?;
     let run = session.set_goals(&goals)?;
     for e in session.wait(run, std::time::Duration::from_secs(60)) {
         match e {

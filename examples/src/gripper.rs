@@ -2,54 +2,43 @@
 //! TOML library and one [`Robot`]; `bt_assistant::SimpleDomain` does the rest.
 
 use bt_core::prelude::*;
+use std::collections::BTreeMap;
 
-/// The gripper's behaviours.
+/// The gripper's behaviours, each named by its template's words (`drop on`).
 pub const LIBRARY: &str = r#"
 version = 1
-[[behaviors]]
-name = "at"
-kind = "condition"
+[[conditions]]
 template = "at {place}"
 params = [{ name = "place", type = { type = "object", domain = "any" } }]
-[[behaviors]]
-name = "holding"
-kind = "condition"
+[[conditions]]
 template = "holding {item}"
 params = [{ name = "item", type = { type = "object", domain = "movable" } }]
-[[behaviors]]
-name = "on"
-kind = "condition"
+[[conditions]]
 template = "{item} on {place}"
 params = [{ name = "item", type = { type = "object", domain = "movable" } }, { name = "place", type = { type = "object", domain = "container" } }]
-[[behaviors]]
-name = "move"
-kind = "action"
+[[actions]]
 template = "move to {place} {speed}"
 params = [{ name = "place", type = { type = "object", domain = "any" } }, { name = "speed", type = { type = "float", lower = 0.1, upper = 1.0, step = 0.0, sigma = 0.2, default = 0.2 } }]
-postconditions = [{ behavior = "at", args = { place = { param = "place" } } }]
-[[behaviors]]
-name = "pick"
-kind = "action"
+postconditions = ["at {place}"]
+[[actions]]
 template = "pick {item}"
 params = [{ name = "item", type = { type = "object", domain = "movable" } }]
-preconditions = [{ behavior = "at", args = { place = { param = "item" } } }]
-postconditions = [{ behavior = "holding", args = { item = { param = "item" } } }]
-[[behaviors]]
-name = "drop"
-kind = "action"
+preconditions = ["at {item}"]
+postconditions = ["holding {item}"]
+[[actions]]
 template = "drop {item} on {place}"
 params = [{ name = "item", type = { type = "object", domain = "movable" } }, { name = "place", type = { type = "object", domain = "container" } }]
-preconditions = [{ behavior = "holding", args = { item = { param = "item" } } }, { behavior = "at", args = { place = { param = "place" } } }]
-postconditions = [{ behavior = "on", args = { item = { param = "item" }, place = { param = "place" } } }, { behavior = "holding", negated = true, args = { item = { param = "item" } } }]
+preconditions = ["holding {item}", "at {place}"]
+postconditions = ["{item} on {place}", "not holding {item}"]
 "#;
 
-/// The gripper at `x`; where the apple and the shelf are; what the gripper holds.
+/// A gripper on a line and the things on it.
 #[derive(Debug, Clone)]
 pub struct Gripper {
-    /// Where the gripper is.
+    /// Where the gripper is, metres.
     pub x: f64,
-    /// The apple and the shelf, and where they are.
-    pub places: Vec<(String, f64)>,
+    /// Where the apple and the shelf are.
+    pub places: BTreeMap<String, f64>,
     /// What the gripper holds.
     pub held: Option<String>,
 }
@@ -57,10 +46,8 @@ pub struct Gripper {
 impl Gripper {
     fn x_of(&self, leaf: &Leaf, param: &str) -> Result<f64, WorldError> {
         let name = leaf.object(param).unwrap_or_default();
-        let place = self.places.iter().find(|(n, _)| n == name).map(|p| p.1);
-        place.ok_or(WorldError {
-            message: format!("no {name:?} on the line"),
-        })
+        let x = self.places.get(name).copied();
+        x.ok_or_else(|| WorldError::new(format!("no {name:?} on the line")))
     }
 }
 
@@ -78,26 +65,17 @@ impl Robot for Gripper {
         let item = a.object("item").map(str::to_string);
         let at = |to: f64| (to - self.x).abs() < 0.05;
         match a.behavior.as_str() {
-            "move" => {
-                let step = a
-                    .params
-                    .get("speed")
-                    .and_then(|v| v.numbers().pop())
-                    .unwrap_or(0.2);
-                let to = self.x_of(a, "place")?;
+            "move to" => {
+                let (to, step) = (self.x_of(a, "place")?, a.number("speed").unwrap_or(0.2));
                 self.x += (to - self.x).clamp(-step, step);
                 if (to - self.x).abs() > 1e-9 {
                     return Ok(ActionOutcome::Running);
                 }
             }
             "pick" if at(self.x_of(a, "item")?) => self.held = item,
-            "drop" if at(self.x_of(a, "place")?) && self.held == item => {
-                let x = self.x;
+            "drop on" if at(self.x_of(a, "place")?) && self.held == item => {
                 self.held = None;
-                self.places
-                    .iter_mut()
-                    .filter(|p| item == Some(p.0.clone()))
-                    .for_each(|p| p.1 = x);
+                self.places.insert(item.unwrap_or_default(), self.x);
             }
             _ => return Ok(ActionOutcome::Failure("Out of reach".into())),
         }
@@ -105,35 +83,19 @@ impl Robot for Gripper {
     }
 
     fn state(&self) -> WorldState {
-        let at = |(n, x): &(String, f64)| ObjectState::at(n, [*x, 0.0, 0.0]);
+        let at = |(n, x): (&String, &f64)| ObjectState::at(n, [*x, 0.0, 0.0]);
         let objects = self.places.iter().map(at).collect();
-        let base = BasePose {
-            x: self.x,
-            ..BasePose::default()
-        };
-        WorldState {
-            base,
-            objects,
-            held: self.held.clone(),
-        }
+        WorldState::new([self.x, 0.0, 0.0], objects, self.held.clone())
     }
 }
 
 /// The gripper at 0, the apple at 1 m and the shelf at 3 m, as a domain with its goal.
 pub fn domain() -> Result<bt_assistant::SimpleDomain<Gripper>, CoreError> {
     let library = NodeLibrary::from_toml_str(LIBRARY)?;
-    let goals = import(
-        r#"s( "apple" on "shelf"? )"#,
-        &library,
-        Format::StringForm,
-        &Origin::Code,
-    )?;
-    let places = vec![("apple".into(), 1.0), ("shelf".into(), 3.0)];
-    let robot = Gripper {
-        x: 0.0,
-        places,
-        held: None,
-    };
-    let domain = bt_assistant::SimpleDomain::new("gripper", library, robot);
-    Ok(domain.goals(goals.tree).exclusive(&["at"]))
+    let places = BTreeMap::from([("apple".into(), 1.0), ("shelf".into(), 3.0)]);
+    let (x, held) = (0.0, None);
+    let domain = bt_assistant::SimpleDomain::new("gripper", library, Gripper { x, places, held });
+    Ok(domain
+        .goals_in_string_form(r#"s( "apple" on "shelf"? )"#)?
+        .exclusive(&["at"]))
 }

@@ -157,7 +157,7 @@ fn the_scorers_goal_terms_are_the_worlds_checks_on_random_states() {
         };
         let robot = Gripper {
             x: pick(&mut rng),
-            places: vec![("apple".into(), pick(&mut rng)), ("shelf".into(), 3.0)],
+            places: [("apple".into(), pick(&mut rng)), ("shelf".into(), 3.0)].into(),
             held: rng.random_bool(0.4).then(|| "apple".to_string()),
         };
         let world = RobotWorld::new(robot.clone());

@@ -1,6 +1,7 @@
 //! The node library: which behaviours exist, their parameters, string templates, pre- and
 //! postconditions and costs. It is data: it loads from JSON or TOML and builds in code.
 
+mod file;
 pub(crate) mod template;
 
 pub use template::{Arg, ConditionTemplate};
@@ -236,8 +237,28 @@ impl Behavior {
 }
 
 /// A set of behaviours, in library order (ties between equally cheap actions keep the first).
+///
+/// Files may also use `[[conditions]]` / `[[actions]]` sections, names left to the
+/// template's words and pre-/postconditions in the string form:
+///
+/// ```
+/// # use bt_core::prelude::*;
+/// let lib = NodeLibrary::from_toml_str(r#"
+/// version = 1
+/// [[conditions]]
+/// template = "holding {item}"
+/// params = [{ name = "item", type = { type = "object", domain = "movable" } }]
+/// [[actions]]
+/// template = "drop {item}"
+/// params = [{ name = "item", type = { type = "object", domain = "movable" } }]
+/// preconditions = ["holding {item}"]
+/// postconditions = ["not holding {item}"]
+/// "#)?;
+/// assert!(lib.get("drop").unwrap().postconditions[0].negated);
+/// # Ok::<(), CoreError>(())
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "file::LibraryFile")]
 pub struct NodeLibrary {
     version: u32,
     behaviors: Vec<Behavior>,

@@ -172,6 +172,15 @@ impl Leaf {
     pub fn object(&self, name: &str) -> Option<&str> {
         self.params.get(name).and_then(ParamValue::as_object)
     }
+
+    /// The number parameter `name` (a float, an angle or an integer), if set.
+    pub fn number(&self, name: &str) -> Option<f64> {
+        match self.params.get(name)? {
+            ParamValue::Float(x) | ParamValue::Angle(x) => Some(*x),
+            ParamValue::Int(i) => Some(*i as f64),
+            _ => None,
+        }
+    }
 }
 
 /// What a node is.
