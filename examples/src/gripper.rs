@@ -1,6 +1,7 @@
 //! The gripper of the `gripper` example (issue 14): a robot of one's own on a line, in a
 //! TOML library and one [`Robot`]; `bt_assistant::SimpleDomain` does the rest.
 
+use bt_assistant::SimpleDomain;
 use bt_core::prelude::*;
 use std::collections::BTreeMap;
 
@@ -90,12 +91,10 @@ impl Robot for Gripper {
 }
 
 /// The gripper at 0, the apple at 1 m and the shelf at 3 m, as a domain with its goal.
-pub fn domain() -> Result<bt_assistant::SimpleDomain<Gripper>, CoreError> {
+pub fn domain() -> Result<SimpleDomain<Gripper>, CoreError> {
     let library = NodeLibrary::from_toml_str(LIBRARY)?;
     let places = BTreeMap::from([("apple".into(), 1.0), ("shelf".into(), 3.0)]);
-    let (x, held) = (0.0, None);
-    let domain = bt_assistant::SimpleDomain::new("gripper", library, Gripper { x, places, held });
-    Ok(domain
-        .goals_in_string_form(r#"s( "apple" on "shelf"? )"#)?
-        .exclusive(&["at"]))
+    let (x, held, goals) = (0.0, None, r#"s( "apple" on "shelf"? )"#);
+    let domain = SimpleDomain::new("gripper", library, Gripper { x, places, held });
+    domain.exclusive(&["at"]).goals_in_string_form(goals)
 }
