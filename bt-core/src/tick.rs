@@ -84,7 +84,10 @@ impl Executor {
     pub fn new(tree: &BehaviorTree, library: &NodeLibrary) -> Result<Self, CoreError> {
         crate::validate::validate(tree, library)?;
         let order = tree.root().preorder();
-        let index_of = |id: NodeId| order.iter().position(|n| n.id() == id).unwrap_or(0);
+        // Ids are unique in a validated tree, so one map makes finding each child linear.
+        let index: std::collections::HashMap<NodeId, usize> =
+            order.iter().enumerate().map(|(i, n)| (n.id(), i)).collect();
+        let index_of = |id: NodeId| index.get(&id).copied().unwrap_or(0);
         let nodes: Vec<Flat> = order
             .iter()
             .map(|n| {
