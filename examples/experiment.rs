@@ -7,6 +7,12 @@
 //!
 //! `--then-parameters` runs a second phase of the same budget with structure changes off
 //! (the user's switch: BO, or GP on parameters for NO_BO), from the best tree so far.
+//!
+//! Beyond one machine (issue 15): `--shard I/N` runs every N-th cell from the I-th and
+//! writes its own rows; `--merge DIR... --out DIR` makes the table of one run from shard
+//! directories; `--resume DIR` continues a killed run, skipping the cells already in its
+//! `runs.csv` (every file is written to a temporary name and renamed, so a kill leaves
+//! whole rows). `experiments/slurm/grid.sbatch` runs the shards as a Slurm job array.
 
 #![allow(
     clippy::print_stdout,
@@ -18,22 +24,10 @@ use anyhow::{Context, bail};
 use bt_assistant::bt_core::prelude::Budget;
 use bt_assistant::{Event, Session, Settings, Variant};
 use bt_examples::cli::{self, BudgetArgs, OutArg, OutDir, ThreadsArg};
-use statrs::statistics::Statistics;
-use std::fmt::Write as _;
+use bt_examples::grid::{Cell, Grid, Job, Row, Shard, merge, read_rows, rows_csv, table};
+use std::collections::BTreeSet;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
-
-struct Run {
-    task: String,
-    variant: Variant,
-    seed: u64,
-    normalised: f64,
-    true_score: f64,
-    success: bool,
-    size: usize,
-    evaluations: u64,
-    seconds: f64,
-}
 
 fn one(
     task: &str,
@@ -41,7 +35,7 @@ fn one(
     seed: u64,
     budget: &Settings,
     parameters_phase: bool,
-) -> anyhow::Result<Run> {
+) -> anyhow::Result<Row> {
     let settings = Settings {
         variant,
         seed,
@@ -105,7 +99,7 @@ fn one(
     }
     session.close();
     let (_, normalised, true_score, success, size) = best.context("no tree")?;
-    Ok(Run {
+    Ok(Row {
         task: task.into(),
         variant,
         seed,
@@ -146,6 +140,16 @@ struct Args {
     /// A second phase of the same budget with structure changes off.
     #[arg(long)]
     then_parameters: bool,
+    /// Run shard I of N (0-based): every N-th cell of the grid from the I-th.
+    #[arg(long, value_name = "I/N", conflicts_with_all = ["merge", "resume"])]
+    shard: Option<Shard>,
+    /// Continue the run in DIR (its grid.json says what it runs): cells already in its
+    /// runs.csv are skipped, the rest run.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["merge", "out"])]
+    resume: Option<PathBuf>,
+    /// Merge the rows of these shard directories into one table (written to --out).
+    #[arg(long, value_name = "DIR", num_args = 1..)]
+    merge: Vec<PathBuf>,
     #[command(flatten)]
     out: OutArg,
 }
@@ -153,90 +157,77 @@ struct Args {
 fn run() -> anyhow::Result<()> {
     // 60 s per run unless an evaluation budget is given alone.
     let (a, matches) = cli::parse::<Args>(&[("seconds", "60"), ("out", "experiment")]);
-    let (seconds, evaluations) = a.budget.resolve(&matches);
-    let budget = Settings {
+    let command = std::env::args().collect::<Vec<_>>().join(" ");
+    let out_dir = a
+        .out
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("experiment"));
+    if !a.merge.is_empty() {
+        let (grid, rows) = merge(&a.merge)?;
+        let out = OutDir::prepare(&out_dir)?;
+        Job {
+            grid: grid.clone(),
+            shard: Shard { index: 0, count: 1 },
+        }
+        .claim(&out)?;
+        return finish(&out, &grid, &rows, &command);
+    }
+    let (job, out) = match &a.resume {
+        Some(dir) => (Job::read(dir)?, OutDir::prepare(dir)?),
+        None => {
+            let (seconds, evaluations) = a.budget.resolve(&matches);
+            let grid = Grid {
+                tasks: a.tasks,
+                variants: a.variants,
+                seeds: a.seeds,
+                seconds,
+                evaluations,
+                then_parameters: a.then_parameters,
+            };
+            let shard = a.shard.unwrap_or(Shard { index: 0, count: 1 });
+            (Job { grid, shard }, OutDir::prepare(&out_dir)?)
+        }
+    };
+    job.claim(&out)?;
+    let grid = &job.grid;
+    let settings = Settings {
         budget: Budget {
-            wall_time: seconds.map(Duration::from_secs_f64),
-            evaluations,
+            wall_time: grid.seconds.map(Duration::from_secs_f64),
+            evaluations: grid.evaluations,
             ..Budget::default()
         },
         threads: a.threads.threads,
         ..Settings::default()
     };
-    let (tasks, variants, seeds, parameters_phase) =
-        (a.tasks, a.variants, a.seeds, a.then_parameters);
-    let out = a.out.out.unwrap_or_else(|| PathBuf::from("experiment"));
-    let out = OutDir::prepare(&out)?;
-    let mut runs = Vec::new();
-    let mut csv =
-        String::from("task,variant,seed,normalised,true_score,success,size,evaluations,seconds\n");
-    for task in &tasks {
-        for &variant in &variants {
-            for seed in 0..seeds {
-                let r = one(task, variant, seed, &budget, parameters_phase)?;
-                eprintln!(
-                    "{task} {variant} seed {seed}: normalised {:.1} ({} evaluations, {:.1} s)",
-                    r.normalised, r.evaluations, r.seconds
-                );
-                let _ = writeln!(
-                    csv,
-                    "{},{},{},{:.3},{:.3},{},{},{},{:.2}",
-                    r.task,
-                    r.variant,
-                    r.seed,
-                    r.normalised,
-                    r.true_score,
-                    r.success,
-                    r.size,
-                    r.evaluations,
-                    r.seconds
-                );
-                out.write("runs.csv", &csv)?;
-                runs.push(r);
-            }
-        }
+    // A resumed run keeps its finished rows; a run killed half-way left none, so it runs
+    // again from the start.
+    let mut rows = read_rows(out.path())?;
+    let done: BTreeSet<Cell> = rows.iter().map(Row::cell).collect();
+    let todo: Vec<Cell> = job
+        .cells()
+        .into_iter()
+        .filter(|c| !done.contains(c))
+        .collect();
+    if !done.is_empty() {
+        eprintln!("resuming: {} runs done, {} to run", done.len(), todo.len());
     }
-    let mut budget_text = match (budget.budget.wall_time, budget.budget.evaluations) {
-        (Some(s), _) => format!("{} s", s.as_secs_f64()),
-        (_, Some(n)) => format!("{n} evaluations"),
-        _ => "no budget".into(),
-    };
-    if parameters_phase {
-        budget_text = format!("{budget_text} with structure changes, then {budget_text} without");
+    for c in todo {
+        let r = one(&c.task, c.variant, c.seed, &settings, grid.then_parameters)?;
+        eprintln!(
+            "{} {} seed {}: normalised {:.1} ({} evaluations, {:.1} s)",
+            c.task, c.variant, c.seed, r.normalised, r.evaluations, r.seconds
+        );
+        rows.push(r);
+        out.write("runs.csv", rows_csv(&rows)?)?;
     }
-    let mut md = format!(
-        "Normalised true score, mean (sd) over {seeds} seeds, {budget_text} per run, `{}`\n\n| variant |",
-        std::env::args().collect::<Vec<_>>().join(" ")
-    );
-    for t in &tasks {
-        let _ = write!(md, " {t} |");
-    }
-    md.push_str("\n|---|");
-    md.push_str(&"---|".repeat(tasks.len()));
-    md.push('\n');
-    for &v in &variants {
-        let _ = write!(md, "| {v} |");
-        for t in &tasks {
-            let xs: Vec<f64> = runs
-                .iter()
-                .filter(|r| &r.task == t && r.variant == v)
-                .map(|r| r.normalised)
-                .collect();
-            // Sample standard deviation; one run has none (0).
-            let mean = if xs.is_empty() {
-                f64::NAN
-            } else {
-                xs.iter().mean()
-            };
-            let sd = if xs.len() < 2 {
-                0.0
-            } else {
-                xs.iter().std_dev()
-            };
-            let _ = write!(md, " {mean:.1} ({sd:.1}) |");
-        }
-        md.push('\n');
-    }
+    finish(&out, grid, &rows, &command)
+}
+
+/// Writes runs.csv and table.md and prints the table.
+fn finish(out: &OutDir, grid: &Grid, rows: &[Row], command: &str) -> anyhow::Result<()> {
+    out.write("runs.csv", rows_csv(rows)?)?;
+    let md = table(grid, rows, command);
     out.write("table.md", &md)?;
     println!("{md}");
     Ok(())

@@ -5,7 +5,9 @@ use std::fmt;
 use std::str::FromStr;
 
 /// Which methods the assistant may use; as serde, the study's names (`"FULL"`, `"NO_GP"`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default, Serialize, Deserialize,
+)]
 #[serde(rename_all = "SCREAMING_SNAKE_CASE")]
 pub enum Variant {
     /// Everything: goal translation, planner, resolver, GP or BO.

@@ -1,17 +1,29 @@
-//! The BO step (surrogate fit plus EI maximisation) at 50, 100 and 200 samples in 10
-//! dimensions, on a fixed random data set: a step that refits the hyperparameters (ARD, the
-//! default, and isotropic) and one that reuses the last fit.
+//! The BO step (surrogate fit plus EI maximisation) in 10 dimensions on a fixed random data
+//! set, as `Bo::step` takes it: the surrogate trained on the 256 samples nearest the best
+//! (`train_samples`), a refit fitting its hyperparameters on the nearest 96
+//! (`fit_samples`). At 200, 1,000 and 5,000 samples: a step that refits (1 in 5 by default)
+//! and one that reuses the last fit. The `all_samples` rows are the exact GP on every
+//! sample, as before issue 15.
 //!
 //! `cargo bench -p bt-bo --bench step`
 
-use bt_bo::surrogate::{Fit, Surrogate, maximise_ei};
+use bt_bo::BoParams;
+use bt_bo::surrogate::{Fit, SampleLimits, Surrogate, maximise_ei};
+use bt_core::params::ParamGuard;
 use criterion::{Criterion, criterion_group, criterion_main};
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 fn step(c: &mut Criterion) {
     let d = 10;
-    for n in [50, 100, 200] {
+    let Ok(defaults) = BoParams::default().check() else {
+        return;
+    };
+    let limits = SampleLimits {
+        train: defaults.train_samples(),
+        fit: defaults.fit_samples(),
+    };
+    for n in [200, 1_000, 5_000] {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(n as u64);
         let xs: Vec<Vec<f64>> = (0..n)
             .map(|_| (0..d).map(|_| rng.random::<f64>()).collect())
@@ -20,28 +32,41 @@ fn step(c: &mut Criterion) {
             .iter()
             .map(|x| -x.iter().map(|v| (v - 0.3).powi(2)).sum::<f64>() * 1000.0)
             .collect();
+        let best = ys
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map_or(0, |(i, _)| i);
+        let centre = xs[best].clone();
         let (lo, hi) = (vec![0.0; d], vec![1.0; d]);
         let mut candidates = || -> Vec<Vec<f64>> {
             (0..100)
                 .map(|_| (0..d).map(|_| rng.random::<f64>()).collect())
                 .collect()
         };
-        for (kernel, ard) in [("ard", true), ("isotropic", false)] {
-            c.bench_function(&format!("bo/step_{n}_samples_10d_refit_{kernel}"), |b| {
+        let fit =
+            |start: Fit| Surrogate::fit_near((&xs, &ys), &centre, limits, 1e-4, (60, true), start);
+        c.bench_function(&format!("bo/step_{n}_samples_10d_refit"), |b| {
+            b.iter(|| {
+                let s = fit(Fit::Fresh);
+                maximise_ei(&s, 1e-4, candidates(), (5, 40), (&lo, &hi))
+            })
+        });
+        let hyper = fit(Fit::Fresh).hyper();
+        c.bench_function(&format!("bo/step_{n}_samples_10d_reuse"), |b| {
+            b.iter(|| {
+                let s = fit(Fit::Reuse(hyper.clone()));
+                maximise_ei(&s, 1e-4, candidates(), (5, 40), (&lo, &hi))
+            })
+        });
+        if n == 200 {
+            c.bench_function("bo/step_200_samples_10d_refit_all_samples", |b| {
                 b.iter(|| {
-                    let s = Surrogate::fit(&xs, &ys, 1e-4, (60, ard), Fit::Fresh);
+                    let s = Surrogate::fit(&xs, &ys, 1e-4, (60, true), Fit::Fresh);
                     maximise_ei(&s, 1e-4, candidates(), (5, 40), (&lo, &hi))
                 })
             });
         }
-        // The steps between refits (4 of 5 by default) reuse the last hyperparameters.
-        let hyper = Surrogate::fit(&xs, &ys, 1e-4, (60, true), Fit::Fresh).hyper();
-        c.bench_function(&format!("bo/step_{n}_samples_10d_reuse_ard"), |b| {
-            b.iter(|| {
-                let s = Surrogate::fit(&xs, &ys, 1e-4, (60, true), Fit::Reuse(hyper.clone()));
-                maximise_ei(&s, 1e-4, candidates(), (5, 40), (&lo, &hi))
-            })
-        });
     }
 }
 

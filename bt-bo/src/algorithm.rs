@@ -4,7 +4,7 @@
 //! step. A new seed with the same structure continues the run; a new structure restarts.
 
 use crate::params::BoValidParams;
-use crate::surrogate::{Fit, Surrogate, maximise_ei};
+use crate::surrogate::{Fit, SampleLimits, Surrogate, maximise_ei};
 use crate::trust_region::TrustRegion;
 use bt_core::param_vector::{Decoding, Variable, decode, encode, structure_key, variables};
 use bt_core::prelude::*;
@@ -230,9 +230,15 @@ where
                     _ => Fit::Fresh,
                 };
                 let refit = !matches!(fit, Fit::Reuse(_));
-                let s = Surrogate::fit(
-                    &self.xs,
-                    &self.ys,
+                let centre = self.incumbent().unwrap_or_default();
+                let limits = SampleLimits {
+                    train: self.params.train_samples,
+                    fit: self.params.fit_samples,
+                };
+                let s = Surrogate::fit_near(
+                    (&self.xs, &self.ys),
+                    &centre,
+                    limits,
                     self.params.noise,
                     (self.params.fit_iterations, self.params.ard),
                     fit,

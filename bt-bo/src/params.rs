@@ -34,6 +34,13 @@ bt_core::algorithm_params! {
         /// in between the surrogate is retrained on the last fit. Measured: the ADAM refit is
         /// most of a step (about 100 ms at 200 samples in 10-D against about 10 ms without).
         refit_every: usize = 5,
+        /// Samples nearest the best one that train the surrogate (256; >= 2): the exact
+        /// GP's cost is cubic in its samples, so BO's step stays bounded at any sample count
+        /// (TuRBO's local model; bt-bo/README.md has the step times). Not in the study.
+        train_samples: usize = 256,
+        /// Samples nearest the best one that a refit fits the hyperparameters on (96;
+        /// >= 2, at most `train_samples`): the ADAM refit is the slowest part of a step.
+        fit_samples: usize = 96,
         /// Search in a trust region around the best sample (true): the initial points and
         /// the EI candidates move a random subset of its coordinates within a box that grows
         /// on improvements and shrinks on failures (`trust_region.rs`). False is the study's
@@ -80,6 +87,16 @@ fn rules(p: &BoValidParams) -> Result<(), ParamError> {
     }
     if p.random_candidates == 0 {
         return bad("random_candidates", &0, "must be at least 1");
+    }
+    if p.fit_samples < 2 {
+        return bad("fit_samples", &p.fit_samples, "must be at least 2");
+    }
+    if p.train_samples < p.fit_samples {
+        return bad(
+            "train_samples",
+            &p.train_samples,
+            "must be at least fit_samples",
+        );
     }
     if p.refit_every == 0 {
         return bad("refit_every", &0, "must be at least 1");

@@ -125,6 +125,77 @@ impl Surrogate {
     }
 }
 
+/// How many samples a surrogate sees (issue 15): the exact GP's fit is cubic in them, so
+/// past a few hundred samples a step would take seconds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SampleLimits {
+    /// Samples nearest the centre that train the surrogate (its Cholesky and predictions).
+    pub train: usize,
+    /// The nearest of those that fit the hyperparameters (ADAM), on a refit.
+    pub fit: usize,
+}
+
+/// The indices of the `k` samples nearest `centre` (Euclidean, in the unit cube), nearest
+/// first; ties keep sample order, so the choice is deterministic.
+pub fn nearest(xs: &[Vec<f64>], centre: &[f64], k: usize) -> Vec<usize> {
+    let dist = |x: &[f64]| -> f64 { x.iter().zip(centre).map(|(a, b)| (a - b).powi(2)).sum() };
+    let mut order: Vec<(f64, usize)> = xs.iter().enumerate().map(|(i, x)| (dist(x), i)).collect();
+    if order.len() > k {
+        order.select_nth_unstable_by(k, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        order.truncate(k);
+    }
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    order.into_iter().map(|(_, i)| i).collect()
+}
+
+impl Surrogate {
+    /// [`Surrogate::fit`] on the samples nearest `centre` only (TuRBO's local model): a
+    /// fresh fit finds the hyperparameters on the nearest `limits.fit`, then trains on the
+    /// nearest `limits.train` with them; a reused fit trains on the nearest `limits.train`.
+    /// A step's cost is so bounded at any sample count.
+    pub fn fit_near(
+        (xs, ys): (&[Vec<f64>], &[f64]),
+        centre: &[f64],
+        limits: SampleLimits,
+        noise: f64,
+        (fit_iterations, ard): (usize, bool),
+        start: Fit,
+    ) -> Surrogate {
+        let near = nearest(xs, centre, limits.train.max(limits.fit));
+        let pick = |k: usize| -> (Vec<Vec<f64>>, Vec<f64>) {
+            let idx = &near[..k.min(near.len())];
+            (
+                idx.iter().map(|&i| xs[i].clone()).collect(),
+                idx.iter().map(|&i| ys[i]).collect(),
+            )
+        };
+        let (train_x, train_y) = pick(limits.train);
+        let hyper = match start {
+            Fit::Reuse(h) => h,
+            Fit::Fresh if limits.fit >= train_x.len() => {
+                return Surrogate::fit(
+                    &train_x,
+                    &train_y,
+                    noise,
+                    (fit_iterations, ard),
+                    Fit::Fresh,
+                );
+            }
+            Fit::Fresh => {
+                let (fit_x, fit_y) = pick(limits.fit);
+                Surrogate::fit(&fit_x, &fit_y, noise, (fit_iterations, ard), Fit::Fresh).hyper()
+            }
+        };
+        Surrogate::fit(
+            &train_x,
+            &train_y,
+            noise,
+            (fit_iterations, ard),
+            Fit::Reuse(hyper),
+        )
+    }
+}
+
 struct NegEi<'a> {
     s: &'a Surrogate,
     xi: f64,

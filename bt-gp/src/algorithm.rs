@@ -1,6 +1,7 @@
 //! The GP run: population, rank selection, elites, insert-crossover, chained mutations, a
-//! fitness cache keyed by the canonical string form, one parallel batch per generation.
+//! bounded fitness cache keyed by a hash of the canonical string form, one parallel batch per generation.
 
+use crate::cache::{self, FitnessCache};
 use crate::operators;
 use crate::params::GpValidParams;
 use bt_core::grammar::Grammar;
@@ -39,7 +40,7 @@ pub struct Gp<'s, S: Simulator, F> {
     seed: Option<BehaviorTree>,
     seed_key: String,
     population: Vec<Member>,
-    cache: BTreeMap<String, Score>,
+    cache: FitnessCache,
     generation: u64,
     best: Option<Candidate>,
     /// Evaluations the budget has left ([`Suggester::limit_evaluations`]).
@@ -76,6 +77,7 @@ where
         leaves: Vec<Leaf>,
     ) -> Self {
         let rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
+        let cache = FitnessCache::new(params.cache_size);
         Gp {
             params,
             library,
@@ -88,7 +90,7 @@ where
             seed: None,
             seed_key: String::new(),
             population: Vec::new(),
-            cache: BTreeMap::new(),
+            cache,
             generation: 0,
             best: None,
             remaining: None,
@@ -191,10 +193,11 @@ where
     /// Scores trees, simulating only those not in the cache, as one parallel batch.
     fn evaluate(&mut self, trees: Vec<BehaviorTree>) -> Result<(Vec<Member>, u64, u64), CoreError> {
         let keys: Vec<String> = trees.iter().map(|t| self.key(t)).collect();
+        let hashes: Vec<cache::Key> = keys.iter().map(|k| cache::key_of(k)).collect();
         let mut todo: Vec<usize> = Vec::new();
-        let mut seen = BTreeSet::new();
-        for (i, k) in keys.iter().enumerate() {
-            if !self.cache.contains_key(k) && seen.insert(k.clone()) {
+        let mut seen = std::collections::HashSet::new();
+        for (i, h) in hashes.iter().enumerate() {
+            if !self.cache.contains(*h) && seen.insert(*h) {
                 todo.push(i);
             }
         }
@@ -207,6 +210,9 @@ where
         let results = self
             .sim
             .run_batch(&batch, &self.make_scorer, self.params.threads);
+        // This batch's scores stay here until the members are built: a small cache may
+        // evict them at once.
+        let mut fresh = std::collections::HashMap::new();
         for (&i, r) in todo.iter().zip(results) {
             let score = r.unwrap_or_else(|e| {
                 // A tree the world cannot run (an unknown object, say) is the worst possible.
@@ -218,20 +224,23 @@ where
                 let _ = e;
                 s
             });
-            self.cache.insert(keys[i].clone(), score);
+            self.cache.insert(hashes[i], score.clone());
+            fresh.insert(hashes[i], score);
         }
         let evaluations = todo.len() as u64;
         if let Some(left) = &mut self.remaining {
             *left = left.saturating_sub(evaluations);
         }
-        let members: Vec<Member> = trees
-            .into_iter()
-            .zip(keys)
-            .filter_map(|(tree, key)| {
-                let score = self.cache.get(&key).cloned()?;
-                Some(Member { tree, key, score })
-            })
-            .collect();
+        let mut members = Vec::with_capacity(trees.len());
+        for ((tree, key), h) in trees.into_iter().zip(keys).zip(hashes) {
+            let score = match fresh.get(&h) {
+                Some(s) => Some(s.clone()),
+                None => self.cache.get(h),
+            };
+            if let Some(score) = score {
+                members.push(Member { tree, key, score });
+            }
+        }
         let hits = members.len() as u64 - evaluations;
         Ok((members, evaluations, hits))
     }
@@ -427,6 +436,8 @@ where
             unique.len() as f64 / self.population.len().max(1) as f64,
         );
         m.insert("cache_hits".into(), hits as f64);
+        m.insert("cache_size".into(), self.cache.len() as f64);
+        m.insert("cache_hit_rate".into(), self.cache.hit_rate());
         m.insert("evaluations".into(), evaluations as f64);
         m.insert("population".into(), self.population.len() as f64);
         m.insert("injected".into(), self.injected_taken as f64);

@@ -7,6 +7,7 @@
 //! - [`genome`]: the token-list encoding; [`operators`]: mutations and crossover.
 
 pub mod algorithm;
+mod cache;
 pub mod genome;
 pub mod operators;
 pub mod params;

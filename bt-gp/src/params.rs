@@ -43,6 +43,10 @@ bt_core::algorithm_params! {
         seed: u64 = 0,
         /// Threads evaluating a generation (2; at least 1; results do not depend on it).
         threads: usize = 2,
+        /// Scores the fitness cache keeps, least recently used evicted first (20000; 0 = no
+        /// cache). About 2 KB each; a hit costs no episode. Not in the study, which does
+        /// not bound it.
+        cache_size: usize = 20_000,
         /// Parameter mutations only, structure fixed (false; the "allow structure changes"
         /// switch off).
         fixed_structure: bool = false,

@@ -76,6 +76,21 @@ impl OutArg {
     }
 }
 
+/// Writes `contents` to a temporary file beside `path`, flushes it to disk and renames it
+/// over `path`, so a kill leaves the old file or the new one, never a torn one (issue 15).
+pub fn write_atomically(path: &Path, contents: &[u8]) -> anyhow::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let fail = || format!("cannot write {}", path.display());
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).with_context(fail)?;
+    std::io::Write::write_all(&mut tmp, contents).with_context(fail)?;
+    tmp.as_file().sync_all().with_context(fail)?;
+    tmp.persist(path).map_err(|e| e.error).with_context(fail)?;
+    Ok(())
+}
+
 /// An output directory that was checked to be a writable directory.
 #[derive(Debug, Clone)]
 pub struct OutDir(PathBuf);
@@ -118,7 +133,7 @@ impl OutDir {
                 path.display()
             );
         }
-        std::fs::write(&path, contents).with_context(|| format!("cannot write {}", path.display()))
+        write_atomically(&path, contents.as_ref())
     }
 }
 

@@ -5,6 +5,7 @@
 pub mod cli;
 pub mod delivery;
 pub mod editor;
+pub mod grid;
 pub mod gripper;
 pub mod one_plus_one;
 
@@ -34,8 +35,7 @@ pub fn read_tree(path: &Path, library: &NodeLibrary) -> anyhow::Result<BehaviorT
 /// Writes `tree` to `path`, the format chosen by its extension.
 pub fn write_tree(path: &Path, tree: &BehaviorTree, library: &NodeLibrary) -> anyhow::Result<()> {
     let format = Format::from_path(path)?;
-    std::fs::write(path, export(tree, library, format))
-        .with_context(|| format!("cannot write {}", path.display()))
+    cli::write_atomically(path, export(tree, library, format).as_bytes())
 }
 
 /// `tree` with every continuous parameter of every non-goal leaf moved by one Gaussian step

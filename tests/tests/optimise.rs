@@ -424,3 +424,43 @@ fn a_language_model_tree_joins_the_gp_population() {
         assert!(e.contains("no tree") || e.contains("refused"), "{bad}: {e}");
     }
 }
+
+#[test]
+fn issue_15_a_small_fitness_cache_changes_the_cost_not_the_run() {
+    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    let seed = reference(&sim, "cubes_and_bowl");
+    let run = |cache: usize| {
+        let params = GpParams::study().seed(5).population(12).mutation_parents(5);
+        let mut gp = gp_with(&sim, &seed, params.cache_size(cache));
+        gp.init(&seed).unwrap();
+        let mut evaluations = 0;
+        let mut last = std::collections::BTreeMap::new();
+        for _ in 0..25 {
+            let report = gp.step().unwrap();
+            evaluations += report.evaluations;
+            assert!(report.metrics["cache_size"] <= cache as f64, "{report:?}");
+            last = report.metrics;
+        }
+        let keys: Vec<String> = gp.population().iter().map(|m| m.key.clone()).collect();
+        (keys, gp.best().unwrap().score.value, evaluations, last)
+    };
+    let (big_keys, big_best, big_evals, big) = run(20_000);
+    let (small_keys, small_best, small_evals, small) = run(8);
+    let (none_keys, _, none_evals, none) = run(0);
+    // The same trees get the same scores whether looked up or simulated again.
+    assert_eq!(big_keys, small_keys);
+    assert_eq!(big_keys, none_keys);
+    assert_eq!(big_best.to_bits(), small_best.to_bits());
+    // Fewer hits cost more episodes; the elites kept each generation are the hits.
+    assert!(
+        big_evals < small_evals && small_evals <= none_evals,
+        "{big_evals} {small_evals} {none_evals}"
+    );
+    assert!(
+        big["cache_hit_rate"] > small["cache_hit_rate"],
+        "{big:?} {small:?}"
+    );
+    assert_eq!(none["cache_size"], 0.0);
+    assert_eq!(none["cache_hit_rate"], 0.0);
+    assert!(big["cache_size"] > 8.0);
+}

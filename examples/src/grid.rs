@@ -1,0 +1,304 @@
+//! The `experiment` grid (issue 15): tasks x variants x seeds as cells in one fixed order, a
+//! deterministic share of them per shard (`--shard I/N`), each finished run one row of
+//! `runs.csv`, and the rows of many shards merged into the table of one run. A shard's
+//! directory also holds `grid.json`, what it was asked to run, so a merge refuses shards of
+//! different grids and a resumed run refuses a changed one.
+
+use crate::cli::OutDir;
+use anyhow::{Context, bail};
+use bt_assistant::Variant;
+use serde::{Deserialize, Serialize};
+use statrs::statistics::Statistics;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// One finished run: a row of `runs.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// The task.
+    pub task: String,
+    /// The variant.
+    pub variant: Variant,
+    /// The seed.
+    pub seed: u64,
+    /// The best tree's normalised true score.
+    pub normalised: f64,
+    /// Its true score.
+    pub true_score: f64,
+    /// Whether it reaches every ground-truth goal.
+    pub success: bool,
+    /// Its size in nodes.
+    pub size: usize,
+    /// Episodes the run simulated.
+    pub evaluations: u64,
+    /// Wall-clock seconds (the one column that differs between identical runs).
+    pub seconds: f64,
+}
+
+/// One cell of the grid.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Cell {
+    /// The task.
+    pub task: String,
+    /// The variant.
+    pub variant: Variant,
+    /// The seed.
+    pub seed: u64,
+}
+
+/// What an experiment runs; written to `grid.json` beside its rows.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Grid {
+    /// Tasks, in table order.
+    pub tasks: Vec<String>,
+    /// Variants, in table order.
+    pub variants: Vec<Variant>,
+    /// Seeds 0 to `seeds - 1` per task and variant.
+    pub seeds: u64,
+    /// Wall-clock budget of each run (phase), seconds.
+    pub seconds: Option<f64>,
+    /// Evaluation budget of each run (phase).
+    pub evaluations: Option<u64>,
+    /// A second phase of the same budget with structure changes off.
+    pub then_parameters: bool,
+}
+
+/// A shard's job, written to `grid.json` in its directory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Job {
+    /// The whole grid.
+    pub grid: Grid,
+    /// The share of it this directory runs.
+    pub shard: Shard,
+}
+
+/// `I/N`: shard I (0-based) of N.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// This shard.
+    pub index: usize,
+    /// Shards in all.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("{s:?} is not I/N with 0 <= I < N (e.g. 0/4)");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (
+            i.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl Grid {
+    /// Every cell, task by task, variant by variant, seed by seed.
+    pub fn cells(&self) -> Vec<Cell> {
+        let mut out = Vec::new();
+        for task in &self.tasks {
+            for &variant in &self.variants {
+                for seed in 0..self.seeds {
+                    out.push(Cell {
+                        task: task.clone(),
+                        variant,
+                        seed,
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// Shard `shard`'s cells: every N-th from the I-th, so shards of a grid ordered by task
+    /// get a share of every task.
+    pub fn shard(&self, shard: Shard) -> Vec<Cell> {
+        let cells = self.cells().into_iter().enumerate();
+        cells
+            .filter(|(i, _)| i % shard.count == shard.index)
+            .map(|(_, c)| c)
+            .collect()
+    }
+
+    /// The budget of each run, as the table's caption says it.
+    pub fn budget_text(&self) -> String {
+        let one = match (self.seconds, self.evaluations) {
+            (Some(s), Some(n)) => format!("{s} s or {n} evaluations"),
+            (Some(s), None) => format!("{s} s"),
+            (None, Some(n)) => format!("{n} evaluations"),
+            (None, None) => "no budget".into(),
+        };
+        match self.then_parameters {
+            true => format!("{one} with structure changes, then {one} without"),
+            false => one,
+        }
+    }
+}
+
+impl Job {
+    /// Writes `grid.json` into `out`, or, when one is there (a resumed run), checks that it
+    /// is this job.
+    pub fn claim(&self, out: &OutDir) -> anyhow::Result<()> {
+        let path = out.path().join("grid.json");
+        if path.exists() {
+            let there = Job::read(out.path())?;
+            if &there != self {
+                bail!(
+                    "{}: written for another grid or shard ({there:?}); give a new --out",
+                    path.display()
+                );
+            }
+            return Ok(());
+        }
+        out.write("grid.json", serde_json::to_string_pretty(self)?)
+    }
+
+    /// The job of the experiment directory `dir`.
+    pub fn read(dir: &Path) -> anyhow::Result<Job> {
+        let path = dir.join("grid.json");
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        serde_json::from_str(&text).with_context(|| format!("{}: not a grid", path.display()))
+    }
+
+    /// The cells of this shard.
+    pub fn cells(&self) -> Vec<Cell> {
+        self.grid.shard(self.shard)
+    }
+}
+
+impl Row {
+    /// The cell this row is the run of.
+    pub fn cell(&self) -> Cell {
+        Cell {
+            task: self.task.clone(),
+            variant: self.variant,
+            seed: self.seed,
+        }
+    }
+}
+
+/// The rows of `dir/runs.csv` (none when there is no such file); a row that does not parse
+/// is an error naming its line.
+pub fn read_rows(dir: &Path) -> anyhow::Result<Vec<Row>> {
+    let path = dir.join("runs.csv");
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let mut reader =
+        csv::Reader::from_path(&path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut rows = Vec::new();
+    for (i, row) in reader.deserialize().enumerate() {
+        rows.push(row.with_context(|| format!("{} line {}", path.display(), i + 2))?);
+    }
+    Ok(rows)
+}
+
+/// `rows` as CSV with a header.
+pub fn rows_csv(rows: &[Row]) -> anyhow::Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r)?;
+    }
+    if rows.is_empty() {
+        return Ok(
+            "task,variant,seed,normalised,true_score,success,size,evaluations,seconds\n".into(),
+        );
+    }
+    Ok(String::from_utf8(w.into_inner()?)?)
+}
+
+/// The rows of the shard directories `dirs`, one per cell, in grid order. Every directory
+/// must hold the same grid; a cell run twice must have the same result (its seconds aside).
+pub fn merge(dirs: &[std::path::PathBuf]) -> anyhow::Result<(Grid, Vec<Row>)> {
+    let Some(first) = dirs.first() else {
+        bail!("--merge needs at least one directory");
+    };
+    let grid = Job::read(first)?.grid;
+    let mut by_cell: std::collections::BTreeMap<Cell, (Row, &Path)> = Default::default();
+    for dir in dirs {
+        let g = Job::read(dir)?.grid;
+        if g != grid {
+            bail!(
+                "{} and {} hold different grids: {grid:?} and {g:?}",
+                first.display(),
+                dir.display()
+            );
+        }
+        for row in read_rows(dir)? {
+            if let Some((old, from)) = by_cell.get(&row.cell()) {
+                let same = Row {
+                    seconds: old.seconds,
+                    ..row.clone()
+                };
+                if &same != old {
+                    bail!(
+                        "{} {} seed {} differs between {} and {}",
+                        row.task,
+                        row.variant,
+                        row.seed,
+                        from.display(),
+                        dir.display()
+                    );
+                }
+                continue;
+            }
+            by_cell.insert(row.cell(), (row, dir));
+        }
+    }
+    let rows = grid
+        .cells()
+        .iter()
+        .filter_map(|c| by_cell.get(c).map(|(r, _)| r.clone()))
+        .collect();
+    Ok((grid, rows))
+}
+
+/// The Markdown table: normalised true score, mean (sample sd) per variant and task, with
+/// the count of runs where a cell lacks some.
+pub fn table(grid: &Grid, rows: &[Row], command: &str) -> String {
+    let mut md = format!(
+        "Normalised true score, mean (sd) over {} seeds, {} per run, `{command}`\n\n| variant |",
+        grid.seeds,
+        grid.budget_text()
+    );
+    for t in &grid.tasks {
+        let _ = write!(md, " {t} |");
+    }
+    md.push_str("\n|---|");
+    md.push_str(&"---|".repeat(grid.tasks.len()));
+    md.push('\n');
+    for &v in &grid.variants {
+        let _ = write!(md, "| {v} |");
+        for t in &grid.tasks {
+            let xs: Vec<f64> = rows
+                .iter()
+                .filter(|r| &r.task == t && r.variant == v)
+                .map(|r| r.normalised)
+                .collect();
+            let mean = if xs.is_empty() {
+                f64::NAN
+            } else {
+                xs.iter().mean()
+            };
+            // Sample standard deviation; one run has none (0).
+            let sd = if xs.len() < 2 {
+                0.0
+            } else {
+                xs.iter().std_dev()
+            };
+            let _ = write!(md, " {mean:.1} ({sd:.1})");
+            if (xs.len() as u64) < grid.seeds {
+                let _ = write!(md, " [{} of {} runs]", xs.len(), grid.seeds);
+            }
+            md.push_str(" |");
+        }
+        md.push('\n');
+    }
+    md
+}
