@@ -4,6 +4,9 @@
 //! [--seconds S] [--evaluations N] [--seed S] [--config FILE] [--out DIR] [--json]`
 //!
 //! Defaults: cubes_and_bowl, the task's own goal sentence (translated offline), FULL, 60 s.
+//! With `--out DIR` the run's state is checkpointed to `DIR/checkpoint.json` every
+//! `--checkpoint-every` seconds (10); `solve --resume DIR` continues a run that was killed,
+//! its evaluations counting on from the checkpoint's, its best never worse.
 //! `--config` reads settings and method parameters (JSON or TOML, `bt_assistant::Config`);
 //! flags given on the command line override its settings.
 
@@ -14,9 +17,9 @@
 )]
 
 use anyhow::{Context, bail};
-use bt_assistant::{Config, Event, Session, StudyTask, Variant};
+use bt_assistant::{Checkpoint, Config, Event, Session, StudyTask, Variant};
 use bt_core::prelude::*;
-use bt_examples::cli::{self, BudgetArgs, JsonArg, OutArg, SeedArg, TaskArg, ThreadsArg};
+use bt_examples::cli::{self, BudgetArgs, JsonArg, OutArg, OutDir, SeedArg, TaskArg, ThreadsArg};
 use bt_sim::picture::scene_svg;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
@@ -49,6 +52,19 @@ struct Args {
     out: OutArg,
     #[command(flatten)]
     json: JsonArg,
+    /// Seconds between checkpoints of the run to --out's checkpoint.json.
+    #[arg(long, default_value_t = 10.0, value_name = "SECONDS")]
+    checkpoint_every: f64,
+    /// Continue the run whose --out directory is DIR from its checkpoint.json (its task,
+    /// goals, settings and budget; --threads and --json still apply).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["goals", "variant", "config", "out", "task"])]
+    resume: Option<std::path::PathBuf>,
+}
+
+/// What `solve --resume` needs besides the checkpoint: the task as it was given.
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+struct Resumable {
+    task: String,
 }
 
 fn args() -> (Args, clap::ArgMatches) {
@@ -85,22 +101,70 @@ fn config(a: &Args, matches: &clap::ArgMatches) -> anyhow::Result<Config> {
 
 fn run() -> anyhow::Result<()> {
     let (a, matches) = args();
-    let out = a.out.prepare()?;
-    let config = config(&a, &matches)?;
+    let resumed = match &a.resume {
+        Some(dir) => {
+            let checkpoint = Checkpoint::load(&dir.join("checkpoint.json"))?;
+            let text = std::fs::read_to_string(dir.join("resume.json"))
+                .with_context(|| format!("cannot read {}", dir.join("resume.json").display()))?;
+            let r: Resumable = serde_json::from_str(&text)?;
+            Some((checkpoint, r.task, OutDir::prepare(dir)?))
+        }
+        None => None,
+    };
+    let (out, mut config, task) = match resumed {
+        Some((c, task, dir)) => (Some(dir), c.config.clone(), (task, Some(c))),
+        None => (
+            a.out.prepare()?,
+            config(&a, &matches)?,
+            (a.task.task.clone(), None),
+        ),
+    };
+    let (task, checkpoint) = task;
+    if a.resume.is_some()
+        && matches.value_source("threads") == Some(clap::parser::ValueSource::CommandLine)
+    {
+        config.settings.threads = a.threads.threads;
+    }
     let settings = config.settings.clone();
-    let mut builder = Session::builder(StudyTask::load(&a.task.task)?)
+    let mut builder = Session::builder(StudyTask::load(&task)?)
         .config(config)
         .language_model_from_env();
     if let Some(dir) = &out {
-        builder = builder.log_file(&dir.path().join("session.jsonl"))?;
+        let log = if checkpoint.is_some() {
+            "session.resumed.jsonl"
+        } else {
+            "session.jsonl"
+        };
+        let every = Duration::try_from_secs_f64(a.checkpoint_every)
+            .context("--checkpoint-every: a number of seconds >= 0")?;
+        builder = builder
+            .log_file(&dir.path().join(log))?
+            .checkpoint_to(&dir.path().join("checkpoint.json"), every);
+        dir.write(
+            "resume.json",
+            serde_json::to_string(&Resumable { task: task.clone() })?,
+        )?;
     }
     let session = builder.start()?;
     let scene = session.domain().task_simulator().scene().clone();
     let library = NodeLibrary::study();
     let text = a.goals.clone().unwrap_or_else(|| scene.goal_text.clone());
     // 1. Goals: text for the variants that translate, the task's conditions otherwise. A
-    // goal nobody understands ends the job at once, with the translators' reasons.
-    let run = if !settings.variant.translates() {
+    // goal nobody understands ends the job at once, with the translators' reasons. A
+    // resumed run has its goals in the checkpoint.
+    let mut goals = Vec::new();
+    let run = if let Some(c) = &checkpoint {
+        let g = c
+            .goals
+            .as_ref()
+            .map(|g| bt_core::param_vector::goal_texts(g, &library));
+        goals = g.unwrap_or_default();
+        eprintln!(
+            "resuming after {} evaluations ({})",
+            c.run.evaluations, c.run.method
+        );
+        session.resume(c)?
+    } else if !settings.variant.translates() {
         session.set_goals(&scene.goal_tree()?)?
     } else {
         session.set_goals_text(&text)?.run
@@ -116,7 +180,7 @@ fn run() -> anyhow::Result<()> {
             .unwrap_or_else(|_| ProgressStyle::default_spinner()),
     );
     let start = Instant::now();
-    let (mut best, mut evaluations, mut goals) = (None, 0u64, Vec::new());
+    let (mut best, mut evaluations) = (None, 0u64);
     let mut errors = Vec::new();
     loop {
         let Some(event) = session.next_event(Duration::from_millis(100)) else {
@@ -248,7 +312,7 @@ fn run() -> anyhow::Result<()> {
             normalised.map_or("-".into(), |n| format!("{n:.1}")),
             truth.len()
         );
-        if let Some(dir) = &a.out.out {
+        if let Some(dir) = out.as_ref().map(OutDir::path) {
             println!(
                 "wrote tree.xml, tree.json, tree.svg, tree.bt, scene_end.svg and session.jsonl to {}",
                 dir.display()

@@ -45,6 +45,7 @@
 //! # Ok::<(), bt_core::CoreError>(())
 //! ```
 
+pub mod checkpoint;
 mod completion;
 pub mod config;
 pub mod domain;
@@ -64,6 +65,7 @@ mod worker;
 
 /// bt-core, the types every session call takes and returns.
 pub use bt_core;
+pub use checkpoint::{Checkpoint, RunCheckpoint};
 pub use config::{BoPreset, Config, Settings};
 pub use domain::{Domain, GoalPreview};
 pub use events::{Event, PlanRound, RunId};

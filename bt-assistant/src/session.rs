@@ -96,11 +96,20 @@ pub struct SessionBuilder<D: Domain> {
     /// A language model's helpers: the worker's (trees for GP) and the caller's (complete,
     /// feedback).
     helpers: Option<(Helper, Helper)>,
+    checkpoint: Option<(std::path::PathBuf, Duration)>,
 }
 
 type Helper = Box<dyn crate::methods::ModelHelper>;
 
 impl<D: Domain> SessionBuilder<D> {
+    /// Writes the running run's state to `path` after a step at most every `every`
+    /// (issue 15; [`crate::Checkpoint`]): a new temporary file renamed over the last, so
+    /// a kill leaves a whole checkpoint for [`Session::resume`].
+    pub fn checkpoint_to(mut self, path: &std::path::Path, every: Duration) -> Self {
+        self.checkpoint = Some((path.to_path_buf(), every));
+        self
+    }
+
     /// The settings (default: [`Settings::default`]).
     pub fn settings(mut self, settings: Settings) -> Self {
         self.config.settings = settings;
@@ -285,6 +294,8 @@ impl<D: Domain> SessionBuilder<D> {
             optimisers: self.optimisers,
             skills: None,
             writer: Mutex::new(worker_helper),
+            checkpoint: self.checkpoint,
+            config: self.config.clone(),
         };
         let handle = std::thread::Builder::new()
             .name("bt-assistant".into())
@@ -374,6 +385,7 @@ impl<D: Domain> Session<D> {
             log: None,
             startup_errors: Vec::new(),
             helpers: None,
+            checkpoint: None,
         }
     }
 
@@ -542,6 +554,40 @@ impl<D: Domain> Session<D> {
         self.command(Command::Goals {
             run,
             goals: goals.clone(),
+        });
+        Ok(run)
+    }
+
+    /// Continues the run of `checkpoint` (written by a session on the same domain with
+    /// [`SessionBuilder::checkpoint_to`]): its goals, its optimiser's state, its counts (the
+    /// budget counts the whole run, so the evaluations go on from the checkpoint's) and its
+    /// best tree, simulated again, as the session's best. The run's events follow as for
+    /// any run. Start the session with the checkpoint's `config`.
+    pub fn resume(&self, checkpoint: &crate::Checkpoint) -> Result<RunId, CoreError> {
+        let origin = Origin::Text("checkpoint".into());
+        if checkpoint.domain != self.domain.name() {
+            return Err(CoreError::Parse {
+                origin,
+                message: format!(
+                    "the checkpoint is of domain {:?}, this session's is {:?}",
+                    checkpoint.domain,
+                    self.domain.name()
+                ),
+            });
+        }
+        self.call(
+            "resume",
+            serde_json::json!({"evaluations": checkpoint.run.evaluations, "method": checkpoint.run.method}),
+        );
+        self.checked(&checkpoint.run.seed)?;
+        if let Some(g) = &checkpoint.goals {
+            self.checked(g)?;
+            self.remember_goals(g);
+        }
+        let run = self.new_run();
+        self.command(Command::Resume {
+            run,
+            checkpoint: Box::new(checkpoint.clone()),
         });
         Ok(run)
     }

@@ -1,6 +1,7 @@
 //! The session's background worker: plans what it is sent, runs one optimiser at a time
 //! through bt-core's resumable [`Driver`], and reads commands between steps.
 
+use crate::checkpoint::{CHECKPOINT_VERSION, Checkpoint, RunCheckpoint};
 use crate::domain::Domain;
 use crate::events::{Event, RunId};
 use crate::methods::NamedResolver;
@@ -32,6 +33,11 @@ pub(crate) enum Command {
         run: RunId,
         allow: bool,
     },
+    /// Continue the run of a checkpoint (goals, seed, optimiser state, counts, best).
+    Resume {
+        run: RunId,
+        checkpoint: Box<Checkpoint>,
+    },
     Cancel,
     Shutdown,
 }
@@ -61,6 +67,10 @@ pub(crate) struct Worker<D: Domain> {
     pub(crate) skills: Option<NodeLibrary>,
     /// A language model writing a whole tree for the goals, offered to GP's population.
     pub(crate) writer: Mutex<Option<Box<dyn crate::methods::ModelHelper>>>,
+    /// Where and how often the running run's state is written.
+    pub(crate) checkpoint: Option<(std::path::PathBuf, Duration)>,
+    /// The session's configuration, for checkpoints.
+    pub(crate) config: crate::config::Config,
 }
 
 /// An optimiser with its name (the `method` of its events).
@@ -69,6 +79,8 @@ type Named<'s> = (String, Box<dyn Suggester + 's>);
 /// The run being optimised.
 struct Active<'s> {
     run: RunId,
+    /// What the optimiser was initialised with.
+    seed: BehaviorTree,
     method: String,
     optimiser: Box<dyn Suggester + 's>,
     /// Whether the optimiser is the session's parameter optimiser (kept after the run).
@@ -132,6 +144,7 @@ impl<D: Domain> Worker<D> {
             last_seed: None,
         };
         let mut active: Option<Active<'_>> = None;
+        let mut last_checkpoint = std::time::Instant::now();
         loop {
             // Wait for a command when idle; only look when optimising.
             let command = if active.is_some() {
@@ -169,6 +182,18 @@ impl<D: Domain> Worker<D> {
                     }
                     active = self.start(sim, run, goals, &mut cx);
                 }
+                Some(Command::Resume { run, checkpoint }) => {
+                    if let Some(a) = active.take() {
+                        self.end(a, StopReason::Superseded, &mut cx);
+                    }
+                    cx.evaluate = self.evaluator(sim, checkpoint.goals.clone());
+                    cx.goals = checkpoint.goals.clone();
+                    cx.parameters = None;
+                    if let Ok(mut b) = self.shared.best.lock() {
+                        *b = None;
+                    }
+                    active = self.resume(sim, run, *checkpoint, &mut cx);
+                }
                 Some(Command::Send { run, tree }) => {
                     if let Some(a) = active.take() {
                         self.end(a, StopReason::Superseded, &mut cx);
@@ -196,11 +221,120 @@ impl<D: Domain> Worker<D> {
             }
             if let Some(mut a) = active.take() {
                 match self.step(&mut a, &cx) {
-                    None => active = Some(a),
+                    None => {
+                        if let Some((path, every)) = &self.checkpoint
+                            && last_checkpoint.elapsed() >= *every
+                        {
+                            self.write_checkpoint(&a, &cx, path);
+                            last_checkpoint = std::time::Instant::now();
+                        }
+                        active = Some(a)
+                    }
                     Some(reason) => self.end(a, reason, &mut cx),
                 }
             }
         }
+    }
+
+    /// Writes the running run's state; a failure is an error event, the run goes on.
+    fn write_checkpoint(&self, a: &Active<'_>, cx: &Context<'_>, path: &std::path::Path) {
+        let Some(optimiser) = a.optimiser.snapshot() else {
+            return;
+        };
+        let best = self.shared.best.lock().ok().and_then(|b| {
+            b.as_ref()
+                .filter(|c| c.score.value.is_finite())
+                .map(|c| (c.tree.clone(), c.score.value))
+        });
+        let checkpoint = Checkpoint {
+            version: CHECKPOINT_VERSION,
+            domain: self.domain.name().to_string(),
+            config: self.config.clone(),
+            goals: cx.goals.clone(),
+            run: RunCheckpoint {
+                method: a.method.clone(),
+                allow_structure: self.allow,
+                seed: a.seed.clone(),
+                iterations: a.state.iterations(),
+                evaluations: a.state.evaluations() + 1,
+                seconds: a.state.elapsed().as_secs_f64(),
+                optimiser,
+            },
+            best,
+        };
+        if let Err(e) = checkpoint.save(path) {
+            self.error(Some(a.run), "checkpoint", e.to_string());
+        }
+    }
+
+    /// Continues a checkpoint's run: the optimiser of its role rebuilt and restored, the
+    /// counts going on, the best tree simulated again as the session's best.
+    fn resume<'s>(
+        &mut self,
+        sim: &'s D::Simulator,
+        run: RunId,
+        c: Checkpoint,
+        cx: &mut Context<'s>,
+    ) -> Option<Active<'s>> {
+        self.allow = c.run.allow_structure;
+        let fail = |e: String| {
+            self.error(Some(run), "checkpoint", e);
+            self.finished(run, StopReason::Failed, 0, BTreeMap::new());
+            None
+        };
+        if let Err(e) = bt_core::validate::validate(&c.run.seed, self.domain.library()) {
+            return fail(e.to_string());
+        }
+        if let Some((tree, _)) = &c.best {
+            match (cx.evaluate)(tree) {
+                Ok(score) => self.consider(run, tree, &score, "resumed", c.run.evaluations, cx),
+                Err(e) => return fail(e.to_string()),
+            }
+        }
+        let seed = c.run.seed;
+        cx.last_seed = Some(seed.clone());
+        let role = if self.allow && self.variant.uses_gp() {
+            Role::Structure
+        } else {
+            Role::Parameters
+        };
+        let (method, mut optimiser) = match self.optimiser(sim, role, &seed, cx) {
+            Some(Ok(o)) => o,
+            Some(Err(e)) => return fail(e.to_string()),
+            None => return fail("no optimiser to continue in this build".into()),
+        };
+        if method != c.run.method {
+            return fail(format!(
+                "the checkpoint's run used {:?}; this session would use {method:?}",
+                c.run.method
+            ));
+        }
+        let mut budget = self.budget;
+        budget.evaluations = budget.evaluations.map(|n| n.saturating_sub(1));
+        let mut driver = Driver::new(budget);
+        let done = (
+            c.run.iterations,
+            c.run.evaluations.saturating_sub(1),
+            Duration::from_secs_f64(c.run.seconds.max(0.0)),
+        );
+        let resumed = catch_unwind(AssertUnwindSafe(|| {
+            driver.resume(&mut optimiser, &seed, &c.run.optimiser, done)
+        }));
+        let state = match resumed {
+            Ok(Ok(state)) => state,
+            Ok(Err(e)) => return fail(e.to_string()),
+            Err(_) => return fail(format!("{method} panicked restoring its state")),
+        };
+        Some(Active {
+            run,
+            seed,
+            method,
+            optimiser,
+            kept: role == Role::Parameters,
+            driver,
+            state,
+            metrics: BTreeMap::new(),
+        })
     }
 
     /// Ends a run with its one Finished; a kept parameter optimiser goes back for the next.
@@ -299,6 +433,7 @@ impl<D: Domain> Worker<D> {
         }
         Some(Active {
             run,
+            seed,
             method,
             optimiser,
             kept: role == Role::Parameters,

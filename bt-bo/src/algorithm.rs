@@ -10,8 +10,11 @@ use bt_core::param_vector::{Decoding, Variable, decode, encode, structure_key, v
 use bt_core::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
-use std::collections::{BTreeMap, VecDeque};
+use std::collections::{BTreeSet, VecDeque};
 use std::time::Instant;
+
+#[path = "snapshot.rs"]
+mod snapshot;
 
 /// How the next point is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,7 +37,8 @@ pub struct Bo<'s, S: Simulator, F> {
     xs: Vec<Vec<f64>>,
     ys: Vec<f64>,
     queue: VecDeque<Vec<f64>>,
-    cache: BTreeMap<String, Score>,
+    /// The string forms of the trees simulated (a repeat is not a new sample).
+    cache: BTreeSet<String>,
     best: Option<Candidate>,
     /// Last fitted hyperparameters and the sample count they were fitted at.
     hyper: Option<(crate::surrogate::Hyper, usize)>,
@@ -44,6 +48,8 @@ pub struct Bo<'s, S: Simulator, F> {
     initial: usize,
     /// Steps in a row whose tree was simulated before.
     repeats: usize,
+    /// The best tree of a restored checkpoint, simulated again by the next step.
+    restored_best: Option<BehaviorTree>,
 }
 
 /// After this many steps in a row that propose only trees simulated before (a small grid
@@ -101,12 +107,13 @@ where
             xs: Vec::new(),
             ys: Vec::new(),
             queue: VecDeque::new(),
-            cache: BTreeMap::new(),
+            cache: BTreeSet::new(),
             best: None,
             hyper: None,
             region: TrustRegion::default(),
             initial: 0,
             repeats: 0,
+            restored_best: None,
         }
     }
 
@@ -199,6 +206,7 @@ where
             self.queue.push_back(encode(seed, &self.vars));
         }
         self.seed = Some(seed.clone());
+        self.restored_best = None;
         Ok(())
     }
 
@@ -212,6 +220,19 @@ where
                 finished: true,
                 ..StepReport::default()
             });
+        }
+        if let Some(tree) = self.restored_best.take() {
+            // After a restore: the best tree's score again, before new samples.
+            let score = self.sim.episode(&tree, &mut (self.make_scorer)())?;
+            self.best = Some(Candidate { tree, score });
+            let mut report = StepReport {
+                evaluations: 1,
+                ..StepReport::default()
+            };
+            report
+                .metrics
+                .insert("samples".into(), self.ys.len() as f64);
+            return Ok(report);
         }
         let mut report = StepReport::default();
         let start = Instant::now();
@@ -271,8 +292,8 @@ where
         // The seed's own point decodes to the seed exactly: it is evaluated as it is.
         let tree = decode(&seed, &self.vars, &x, how, &self.library);
         let key = export(&tree, &self.library, Format::StringForm);
-        let score = match self.cache.get(&key) {
-            Some(_) => {
+        let score = match self.cache.contains(&key) {
+            true => {
                 // A tree simulated before (rounding or a coarse grid mapped the point onto
                 // an earlier one): not a new sample, which would only make the surrogate
                 // ill-conditioned; an exploratory point comes next.
@@ -285,11 +306,11 @@ where
                     .insert("samples".into(), self.ys.len() as f64);
                 return Ok(report);
             }
-            None => {
+            false => {
                 let s = self.sim.episode(&tree, &mut (self.make_scorer)())?;
                 report.evaluations = 1;
                 self.repeats = 0;
-                self.cache.insert(key, s.clone());
+                self.cache.insert(key);
                 s
             }
         };
@@ -324,5 +345,13 @@ where
 
     fn best(&self) -> Option<&Candidate> {
         self.best.as_ref()
+    }
+
+    fn snapshot(&self) -> Option<serde_json::Value> {
+        self.save()
+    }
+
+    fn restore(&mut self, snapshot: &serde_json::Value) -> Result<(), CoreError> {
+        self.load(snapshot)
     }
 }

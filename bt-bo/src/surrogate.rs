@@ -11,7 +11,7 @@ use statrs::distribution::{Continuous, ContinuousCDF, Normal};
 use statrs::statistics::Statistics;
 
 /// Fitted hyperparameters, reused between refits.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Hyper {
     /// Kernel length scales (one, or one per input).
     pub length_scales: Vec<f64>,

@@ -9,7 +9,7 @@
 use rand::{Rng, RngExt};
 
 /// The region's state.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TrustRegion {
     /// Side of the box, in unit-cube coordinates.
     pub length: f64,

@@ -73,6 +73,23 @@ pub trait Suggester {
         let _ = tree;
         Ok(false)
     }
+    /// The method's state between two steps as JSON, for a checkpoint that
+    /// [`Suggester::restore`] continues from in another process (issue 15); `None`, the
+    /// default, when the method cannot be saved. Trees go in as text and scores are
+    /// simulated again on restore, so a snapshot holds no non-finite numbers.
+    fn snapshot(&self) -> Option<serde_json::Value> {
+        None
+    }
+    /// Continues from a [`Suggester::snapshot`] of the same method with the same settings,
+    /// after [`Suggester::init`] with the same seed. The default refuses: the method has no
+    /// snapshot.
+    fn restore(&mut self, snapshot: &serde_json::Value) -> Result<(), CoreError> {
+        let _ = snapshot;
+        Err(CoreError::Method {
+            method: "optimiser",
+            message: "this method cannot continue from a checkpoint".into(),
+        })
+    }
 }
 
 impl<S: Suggester + ?Sized> Suggester for Box<S> {
@@ -90,6 +107,12 @@ impl<S: Suggester + ?Sized> Suggester for Box<S> {
     }
     fn inject(&mut self, tree: &BehaviorTree) -> Result<bool, CoreError> {
         (**self).inject(tree)
+    }
+    fn snapshot(&self) -> Option<serde_json::Value> {
+        (**self).snapshot()
+    }
+    fn restore(&mut self, snapshot: &serde_json::Value) -> Result<(), CoreError> {
+        (**self).restore(snapshot)
     }
 }
 
@@ -408,6 +431,29 @@ impl<'o> Driver<'o> {
             start,
             iteration: 0,
             evaluations: 0,
+            best_value: suggester.best().map(|c| c.score.value),
+            reason: None,
+        })
+    }
+
+    /// [`Driver::begin`] for a run that continues from a checkpoint: `suggester` is
+    /// initialised with `seed` and restored from `snapshot`, and the run's counters go on
+    /// from `done` (steps, evaluations, wall time), so the budget counts the whole run.
+    pub fn resume<S: Suggester + ?Sized>(
+        &mut self,
+        suggester: &mut S,
+        seed: &BehaviorTree,
+        snapshot: &serde_json::Value,
+        done: (u64, u64, Duration),
+    ) -> Result<RunState, CoreError> {
+        let (iteration, evaluations, elapsed) = done;
+        suggester.init(seed)?;
+        suggester.restore(snapshot)?;
+        let now = Instant::now();
+        Ok(RunState {
+            start: now.checked_sub(elapsed).unwrap_or(now),
+            iteration,
+            evaluations,
             best_value: suggester.best().map(|c| c.score.value),
             reason: None,
         })

@@ -10,6 +10,9 @@ use rand::{Rng, RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::collections::{BTreeMap, BTreeSet};
 
+#[path = "snapshot.rs"]
+mod snapshot;
+
 /// One member of the population.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Member {
@@ -49,6 +52,8 @@ pub struct Gp<'s, S: Simulator, F> {
     injected: Vec<BehaviorTree>,
     /// Injected trees taken into a generation (and so evaluated), since `init`.
     injected_taken: u64,
+    /// Trees of a restored checkpoint, scored again by the next step before it breeds.
+    restored: Vec<BehaviorTree>,
 }
 
 impl<S: Simulator, F> std::fmt::Debug for Gp<'_, S, F> {
@@ -96,6 +101,7 @@ where
             remaining: None,
             injected: Vec::new(),
             injected_taken: 0,
+            restored: Vec::new(),
         }
     }
 
@@ -254,6 +260,23 @@ where
         });
     }
 
+    /// The population and best of a restored checkpoint, simulated again.
+    fn rescore(&mut self) -> Result<(u64, u64), CoreError> {
+        let trees = std::mem::take(&mut self.restored);
+        let (mut members, evals, hits) = self.evaluate(trees)?;
+        Self::sort(&mut members);
+        members.dedup_by(|a, b| a.key == b.key);
+        if let Some(top) = members.first() {
+            self.best = Some(Candidate {
+                tree: top.tree.clone(),
+                score: top.score.clone(),
+            });
+        }
+        members.truncate(self.params.population);
+        self.population = members;
+        Ok((evals, hits))
+    }
+
     fn first_generation(&mut self) -> Result<(u64, u64), CoreError> {
         let seed = self
             .seed
@@ -387,12 +410,17 @@ where
         self.best = None;
         self.injected.clear();
         self.injected_taken = 0;
+        self.restored.clear();
         Ok(())
     }
 
     fn step(&mut self) -> Result<StepReport, CoreError> {
         let (evaluations, hits) = if self.generation == 0 {
             self.first_generation()?
+        } else if !self.restored.is_empty() {
+            let (e1, h1) = self.rescore()?;
+            let (e2, h2) = self.next_generation()?;
+            (e1 + e2, h1 + h2)
         } else {
             self.next_generation()?
         };
@@ -465,6 +493,14 @@ where
 
     fn limit_evaluations(&mut self, remaining: Option<u64>) {
         self.remaining = remaining;
+    }
+
+    fn snapshot(&self) -> Option<serde_json::Value> {
+        self.save()
+    }
+
+    fn restore(&mut self, snapshot: &serde_json::Value) -> Result<(), CoreError> {
+        self.load(snapshot)
     }
 }
 
