@@ -90,6 +90,28 @@ struct Active<'s> {
     metrics: BTreeMap<String, f64>,
 }
 
+impl<'s> Active<'s> {
+    fn new(
+        run: RunId,
+        seed: BehaviorTree,
+        (method, optimiser): Named<'s>,
+        role: Role,
+        driver: Driver<'static>,
+        state: RunState,
+    ) -> Self {
+        Active {
+            run,
+            seed,
+            method,
+            optimiser,
+            kept: role == Role::Parameters,
+            driver,
+            state,
+            metrics: BTreeMap::new(),
+        }
+    }
+}
+
 /// The goals and what is built on them: the scorer's goals and the parameter optimiser that
 /// continues across runs while they stay.
 struct Context<'s> {
@@ -325,16 +347,14 @@ impl<D: Domain> Worker<D> {
             Ok(Err(e)) => return fail(e.to_string()),
             Err(_) => return fail(format!("{method} panicked restoring its state")),
         };
-        Some(Active {
+        Some(Active::new(
             run,
             seed,
-            method,
-            optimiser,
-            kept: role == Role::Parameters,
+            (method, optimiser),
+            role,
             driver,
             state,
-            metrics: BTreeMap::new(),
-        })
+        ))
     }
 
     /// Ends a run with its one Finished; a kept parameter optimiser goes back for the next.
@@ -431,16 +451,14 @@ impl<D: Domain> Worker<D> {
         if role == Role::Structure && self.variant.translates() {
             self.offer_written_tree(run, &seed, &mut optimiser);
         }
-        Some(Active {
+        Some(Active::new(
             run,
             seed,
-            method,
-            optimiser,
-            kept: role == Role::Parameters,
+            (method, optimiser),
+            role,
             driver,
             state,
-            metrics: BTreeMap::new(),
-        })
+        ))
     }
 
     /// The user's skills: for the planner, GP's additions, the resolvers' and the tree
