@@ -248,6 +248,7 @@ where
             }
         }
         let hits = members.len() as u64 - evaluations;
+        self.cache.record(members.len() as u64, hits);
         Ok((members, evaluations, hits))
     }
 

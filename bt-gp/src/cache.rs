@@ -33,12 +33,15 @@ impl FitnessCache {
         }
     }
 
-    /// The score of `key`, counting the lookup; a hit becomes the most recently used.
+    /// The score of `key`; a hit becomes the most recently used.
     pub(crate) fn get(&mut self, key: Key) -> Option<Score> {
-        self.lookups += 1;
-        let found = self.scores.as_mut()?.get(&key).cloned();
-        self.hits += u64::from(found.is_some());
-        found
+        self.scores.as_mut()?.get(&key).cloned()
+    }
+
+    /// Counts `trees` asked for, of which `hits` needed no episode.
+    pub(crate) fn record(&mut self, trees: u64, hits: u64) {
+        self.lookups += trees;
+        self.hits += hits;
     }
 
     /// Whether `key` is held, without counting or promoting it.
@@ -58,7 +61,7 @@ impl FitnessCache {
         self.scores.as_ref().map_or(0, LruCache::len)
     }
 
-    /// Share of lookups since the start that found their score (0 before any).
+    /// Share of the trees asked for since the start that needed no episode (0 before any).
     pub(crate) fn hit_rate(&self) -> f64 {
         match self.lookups {
             0 => 0.0,
