@@ -8,9 +8,11 @@
 //!   bt-core's [`bt_core::param_vector`], shared with every parameter optimiser.
 //! - [`kernel`]: Matern 5/2, isotropic or with a length scale per variable (ARD).
 //! - [`surrogate`]: the model and the acquisition.
+//! - [`fit`]: the surrogate's hyperparameter fit (friedrich's ADAM, on precomputed distances).
 //! - [`trust_region`]: where candidates are drawn (around the best sample).
 
 pub mod algorithm;
+pub mod fit;
 pub mod kernel;
 pub mod params;
 pub mod surrogate;

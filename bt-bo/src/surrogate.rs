@@ -70,22 +70,23 @@ impl Surrogate {
             amplitude: h.amplitude,
         };
         let builder = GaussianProcess::builder(xs.to_vec(), zs.clone())
-            .set_cholesky_epsilon(Some(1e-9))
+            .set_cholesky_epsilon(Some(crate::fit::CHOLESKY_EPSILON))
             .set_prior(ConstantPrior::new(0.0));
         // ADAM may drive the noise through zero; friedrich refuses (panics on) a negative one.
         let sane = |h: &Hyper| h.noise.abs().max(1e-9);
         let gp = match start {
             Fit::Reuse(h) => builder.set_noise(sane(&h)).set_kernel(fitted(h)).train(),
-            Fit::Fresh => builder
-                .set_noise(noise)
-                .set_kernel(if ard {
-                    Matern52::ard(xs.first().map_or(1, Vec::len))
-                } else {
-                    Matern52::isotropic()
-                })
-                .set_fit_parameters(fit_iterations, 0.05)
-                .fit_kernel()
-                .train(),
+            // friedrich's own fit (`fit_kernel()`) lands on the same hyperparameters, but
+            // slower (fit.rs); on a covariance that cannot be factorised, the start stays.
+            Fit::Fresh => {
+                let h = crate::fit::fit_hyperparameters(xs, &zs, noise, fit_iterations, ard)
+                    .unwrap_or_else(|| Hyper {
+                        length_scales: vec![1.0; if ard { xs.first().map_or(1, Vec::len) } else { 1 }],
+                        amplitude: 1.0,
+                        noise,
+                    });
+                builder.set_noise(sane(&h)).set_kernel(fitted(h)).train()
+            }
         };
         let best = zs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         Surrogate {

@@ -78,20 +78,39 @@ pub struct Executor {
     report: TickReport,
 }
 
+/// Each node's children as indices into the pre-order `order`, in one pass: a node's parent
+/// is the nearest earlier node still waiting for children. (A map from ids to indices did
+/// the same, but its random accesses made 32,000 fallbacks take 7 times 8,000's time.)
+fn child_indices(order: &[&crate::tree::Node]) -> Vec<Vec<usize>> {
+    let mut children: Vec<Vec<usize>> = order
+        .iter()
+        .map(|n| Vec::with_capacity(n.children().len()))
+        .collect();
+    let mut open: Vec<(usize, usize)> = Vec::new();
+    for (i, n) in order.iter().enumerate() {
+        while open.last().is_some_and(|&(_, left)| left == 0) {
+            open.pop();
+        }
+        if let Some((parent, left)) = open.last_mut() {
+            children[*parent].push(i);
+            *left -= 1;
+        }
+        open.push((i, n.children().len()));
+    }
+    children
+}
+
 impl Executor {
     /// Compiles `tree` after validating it against `library`; actions get their library
     /// postconditions.
     pub fn new(tree: &BehaviorTree, library: &NodeLibrary) -> Result<Self, CoreError> {
         crate::validate::validate(tree, library)?;
         let order = tree.root().preorder();
-        // Ids are unique in a validated tree, so one map makes finding each child linear.
-        let index: std::collections::HashMap<NodeId, usize> =
-            order.iter().enumerate().map(|(i, n)| (n.id(), i)).collect();
-        let index_of = |id: NodeId| index.get(&id).copied().unwrap_or(0);
+        let mut children = child_indices(&order).into_iter();
         let nodes: Vec<Flat> = order
             .iter()
             .map(|n| {
-                let children = n.children().iter().map(|c| index_of(c.id())).collect();
+                let children = children.next().unwrap_or_default();
                 let (kind, leaf, post) = match n.kind() {
                     NodeKind::Control(c) => (Kind::Control(*c), None, Vec::new()),
                     NodeKind::Decorator(d) => (Kind::Decorator(*d), None, Vec::new()),
@@ -123,9 +142,13 @@ impl Executor {
             })
             .collect();
         let n = nodes.len();
+        // Only a Parallel node remembers its children (one allocation fewer for the others).
         let completed = nodes
             .iter()
-            .map(|f| vec![false; f.children.len()])
+            .map(|f| match f.kind {
+                Kind::Control(Control::Parallel { .. }) => vec![false; f.children.len()],
+                _ => Vec::new(),
+            })
             .collect();
         Ok(Executor {
             nodes,
