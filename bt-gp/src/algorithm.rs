@@ -173,6 +173,7 @@ where
         let seed = self.seed.clone()?;
         for _ in 0..self.params.max_tries {
             if let Some(t) = make(self) {
+                let t = if self.params.trim { t.trimmed() } else { t };
                 let key = self.key(&t);
                 if self.valid(&t, &seed) && !taken.contains(&key) {
                     return Some(t);

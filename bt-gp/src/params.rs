@@ -47,6 +47,10 @@ bt_core::algorithm_params! {
         /// cache). About 2 KB each; a hit costs no episode. Not in the study, which does
         /// not bound it.
         cache_size: usize = 20_000,
+        /// Trim every child before it is checked and scored (true; the study's `trim`:
+        /// one-child Sequences and Fallbacks give way to their child, nested ones of one kind
+        /// merge; `BehaviorTree::trimmed`), so the trees GP reports hold no `f( s( x ) )`.
+        trim: bool = true,
         /// Parameter mutations only, structure fixed (false; the "allow structure changes"
         /// switch off).
         fixed_structure: bool = false,

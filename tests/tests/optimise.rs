@@ -110,6 +110,12 @@ fn gp_children_keep_locked_nodes_and_the_grammar() {
             grammar.violations(&m.tree, &seed)
         );
         assert!(m.tree.size() >= 5);
+        let lib = NodeLibrary::study();
+        assert_eq!(
+            export(&m.tree.trimmed(), &lib, Format::StringForm),
+            m.key,
+            "children are trimmed: no one-child chains, no nesting of one kind"
+        );
     }
     // Fixed structure: only the numbers change.
     let params = GpParams::study()

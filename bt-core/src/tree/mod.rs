@@ -1,6 +1,7 @@
 //! The tree model: nodes with stable ids, control nodes, decorators and leaves.
 
 mod edit;
+mod trim;
 pub(crate) mod structure;
 mod view;
 
