@@ -5,7 +5,7 @@ use crate::observation::{EpisodeEnd, Observation};
 use crate::score::{Score, Scorer};
 use crate::status::Status;
 use crate::tick::TickReport;
-use crate::tree::BehaviorTree;
+use crate::tree::{BehaviorTree, Leaf};
 
 /// One whole episode of `tree` in `sim`, every tick's observation streamed into `scorer`:
 /// what [`Simulator::episode`] does unless a simulator wraps it (bt-sim catches physics
@@ -47,6 +47,14 @@ pub trait Simulator: Sync {
 
     /// Starts an episode of `tree`.
     fn start(&self, tree: &BehaviorTree) -> Result<Self::Episode, CoreError>;
+
+    /// Whether the world can run `leaf` at all, checked without an episode: e.g. each object
+    /// parameter names an object of its domain (no `grasp "bowl"!`). Optimisers leave out
+    /// trees with a leaf it refuses rather than simulate them. Default: every leaf.
+    fn check_leaf(&self, leaf: &Leaf) -> Result<(), CoreError> {
+        let _ = leaf;
+        Ok(())
+    }
 
     /// Runs one whole episode, streaming every tick's observation into `scorer`.
     fn episode(&self, tree: &BehaviorTree, scorer: &mut dyn Scorer) -> Result<Score, CoreError> {

@@ -83,6 +83,9 @@ where
     ) -> Self {
         let rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
         let cache = FitnessCache::new(params.cache_size);
+        // Leaves the world refuses (`grasp "bowl"!`) are never added.
+        let mut leaves = leaves;
+        leaves.retain(|l| sim.check_leaf(l).is_ok());
         Gp {
             params,
             library,
@@ -124,6 +127,11 @@ where
         t.size() >= self.params.min_size
             && self.grammar.is_valid(t, seed)
             && bt_core::validate::validate(t, &self.library).is_ok()
+            && t.root()
+                .preorder()
+                .iter()
+                .filter_map(|n| n.as_leaf())
+                .all(|l| self.sim.check_leaf(l).is_ok())
     }
 
     /// One mutated child: 1 to `max_chain` chained mutations.

@@ -108,6 +108,10 @@ pub type PhysicsEpisode = WorldEpisode<PhysicsWorld>;
 impl Simulator for TaskSimulator {
     type Episode = PhysicsEpisode;
 
+    fn check_leaf(&self, leaf: &Leaf) -> Result<(), CoreError> {
+        Ok(check_leaf(&self.scene, &self.library, NodeId(0), leaf)?)
+    }
+
     fn start(&self, tree: &BehaviorTree) -> Result<PhysicsEpisode, CoreError> {
         // Executor::new validates against the library; only the objects are left to check.
         let exec = Executor::new(tree, &self.library)?;

@@ -470,3 +470,56 @@ fn issue_15_a_small_fitness_cache_changes_the_cost_not_the_run() {
     assert_eq!(none["cache_hit_rate"], 0.0);
     assert!(big["cache_size"] > 8.0);
 }
+
+/// Delegates to a task's simulator and keeps every tree it is asked to run.
+struct Watched {
+    sim: TaskSimulator,
+    started: std::sync::Mutex<Vec<BehaviorTree>>,
+}
+
+impl Simulator for Watched {
+    type Episode = <TaskSimulator as Simulator>::Episode;
+    fn start(&self, tree: &BehaviorTree) -> Result<Self::Episode, CoreError> {
+        self.started.lock().unwrap().push(tree.clone());
+        self.sim.start(tree)
+    }
+    fn check_leaf(&self, leaf: &Leaf) -> Result<(), CoreError> {
+        self.sim.check_leaf(leaf)
+    }
+}
+
+#[test]
+fn issue_13_gp_never_simulates_a_leaf_outside_its_objects_domain() {
+    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    let lib = NodeLibrary::study();
+    let grasp_bowl = Leaf::action("grasp", [("target_object", ParamValue::Object("bowl".into()))]);
+    let refused = sim.check_leaf(&grasp_bowl).unwrap_err().to_string();
+    assert!(refused.contains("bowl") && refused.contains("Movable"), "{refused}");
+    let seed = reference(&sim, "cubes_and_bowl");
+    let leaves = leaves_for(&lib, &seed);
+    assert!(leaves.contains(&grasp_bowl), "the seed's objects alone allow it");
+    let watched = Watched {
+        sim,
+        started: std::sync::Mutex::new(Vec::new()),
+    };
+    let params = GpParams::study().population(16).mutation_parents(6);
+    let mut gp = Gp::new(
+        params.check().unwrap(),
+        lib,
+        &watched,
+        || watched.sim.scorer(None),
+        leaves,
+    );
+    Driver::new(Budget::default().iterations(6))
+        .run(&mut gp, &seed)
+        .unwrap();
+    let started = watched.started.lock().unwrap();
+    assert!(started.len() > 50, "{} episodes", started.len());
+    for t in started.iter() {
+        for n in t.root().preorder() {
+            if let Some(l) = n.as_leaf() {
+                assert!(watched.sim.check_leaf(l).is_ok(), "simulated {l:?}");
+            }
+        }
+    }
+}
