@@ -19,8 +19,13 @@ pub enum Rule {
     ConditionsFirst,
     /// No Fallback directly under a Fallback, nor Sequence under a Sequence.
     NoSameControlNesting,
-    /// No two leaves of the same behaviour side by side.
+    /// No two leaves of the same behaviour side by side (stricter than the study: it forbids
+    /// a goal Sequence of two `at pos?`; off by default).
     NoSameBehaviourNeighbours,
+    /// A behaviour of [`Grammar::same_target_forbidden`] is not followed among siblings by
+    /// one of its own on the same target object (the study's: no `at pos?` of the same
+    /// object directly after an `at pos?`).
+    NoSameTargetAfter,
     /// Target and relative object of a leaf differ.
     DistinctObjects,
     /// The seed's locked nodes are present, in order, at their depth.
@@ -38,11 +43,25 @@ pub struct Violation {
     pub path: String,
 }
 
-/// The grammar: which rules apply (all, by default: the study's).
+/// The grammar: which rules apply (by default the study's: every rule but
+/// [`Rule::NoSameBehaviourNeighbours`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Grammar {
     /// Rules that are checked.
     pub rules: Vec<Rule>,
+    /// The behaviours [`Rule::NoSameTargetAfter`] applies to (the study's: `at pos`).
+    #[serde(default = "study_same_target")]
+    pub same_target_forbidden: Vec<String>,
+}
+
+fn study_same_target() -> Vec<String> {
+    vec!["at pos".to_string()]
+}
+
+/// A leaf's target object: its `target_object` parameter, else its first object parameter.
+fn target(l: &crate::tree::Leaf) -> Option<&str> {
+    l.object("target_object")
+        .or_else(|| l.params.values().find_map(|v| v.as_object()))
 }
 
 impl Default for Grammar {
@@ -55,11 +74,12 @@ impl Default for Grammar {
                 NoIdenticalNeighbours,
                 ConditionsFirst,
                 NoSameControlNesting,
-                NoSameBehaviourNeighbours,
+                NoSameTargetAfter,
                 DistinctObjects,
                 LockedKept,
                 HasAction,
             ],
+            same_target_forbidden: study_same_target(),
         }
     }
 }
@@ -159,6 +179,13 @@ impl Grammar {
                     push(Rule::NoIdenticalNeighbours, &at, b);
                 } else if on(Rule::NoSameBehaviourNeighbours) && la.behavior == lb.behavior {
                     push(Rule::NoSameBehaviourNeighbours, &at, b);
+                } else if on(Rule::NoSameTargetAfter)
+                    && la.behavior == lb.behavior
+                    && self.same_target_forbidden.contains(&la.behavior)
+                    && target(la).is_some()
+                    && target(la) == target(lb)
+                {
+                    push(Rule::NoSameTargetAfter, &at, b);
                 }
                 if on(Rule::ConditionsFirst)
                     && la.kind == LeafKind::Action

@@ -83,13 +83,17 @@ where
     ) -> Self {
         let rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
         let cache = FitnessCache::new(params.cache_size);
+        let mut grammar = Grammar::default();
+        if params.strict_neighbours {
+            grammar.rules.push(bt_core::grammar::Rule::NoSameBehaviourNeighbours);
+        }
         // Leaves the world refuses (`grasp "bowl"!`) are never added.
         let mut leaves = leaves;
         leaves.retain(|l| sim.check_leaf(l).is_ok());
         Gp {
             params,
             library,
-            grammar: Grammar::default(),
+            grammar,
             sim,
             make_scorer,
             leaves,

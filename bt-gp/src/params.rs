@@ -51,6 +51,11 @@ bt_core::algorithm_params! {
         /// one-child Sequences and Fallbacks give way to their child, nested ones of one kind
         /// merge; `BehaviorTree::trimmed`), so the trees GP reports hold no `f( s( x ) )`.
         trim: bool = true,
+        /// Also refuse two leaves of one behaviour side by side (false;
+        /// `Rule::NoSameBehaviourNeighbours`, stricter than the study's rule, which forbids
+        /// only an `at pos?` of the same object after an `at pos?`). Measured in
+        /// ARCHITECTURE.md.
+        strict_neighbours: bool = false,
         /// Parameter mutations only, structure fixed (false; the "allow structure changes"
         /// switch off).
         fixed_structure: bool = false,

@@ -119,9 +119,26 @@ fn study_grammar() {
         r#"s( grasp "red cube"! grasp "red cube"! )"#,
         &[NoIdenticalNeighbours],
     );
+    // The study's rule: no `at pos?` of the same object right after one; other repeats pass.
+    check_rules(r#"s( grasp "red cube"! grasp "bowl"! )"#, &[]);
+    let at = |object: &str, on: &str| format!(r#""{object}" at pos "{on}" (0.0, 0.0, 0.06) 0.0?"#);
     check_rules(
-        r#"s( grasp "red cube"! grasp "bowl"! )"#,
-        &[NoSameBehaviourNeighbours],
+        &format!("s( {} {} idle! )", at("red cube", "yellow cube"), at("red cube", "blue cube")),
+        &[NoSameTargetAfter],
+    );
+    check_rules(
+        &format!("s( {} {} idle! )", at("red cube", "yellow cube"), at("blue cube", "red cube")),
+        &[],
+    );
+    let strict = Grammar {
+        rules: vec![NoSameBehaviourNeighbours],
+        ..Grammar::default()
+    };
+    let t = parse(r#"s( grasp "red cube"! grasp "bowl"! )"#);
+    assert_eq!(
+        strict.violations(&t, &t).iter().map(|v| v.rule).collect::<Vec<_>>(),
+        [NoSameBehaviourNeighbours],
+        "the stricter rule stays available"
     );
     check_rules(r#"s( idle! grasped "red cube"? )"#, &[ConditionsFirst]);
     check_rules(r#"s( s( idle! ) )"#, &[NoSameControlNesting]);
