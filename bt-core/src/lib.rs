@@ -23,6 +23,7 @@ pub mod world;
 pub mod goals;
 pub mod observation;
 pub mod score;
+pub mod scenes;
 pub mod simulator;
 pub mod suggester;
 pub mod world_episode;

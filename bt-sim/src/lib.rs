@@ -32,6 +32,7 @@ pub mod preview;
 pub mod scene;
 mod skills;
 mod state;
+pub mod variation;
 pub mod worlds;
 
 pub use episode::{PhysicsEpisode, TaskSimulator};
@@ -39,6 +40,7 @@ pub use error::SimError;
 pub use scene::{ObjectSpec, RobotParams, Scene, Shape};
 pub use skills::messages;
 pub use state::SimState;
+pub use variation::Variation;
 pub use worlds::{PhysicsWorld, PlanningWorld};
 
 // Compile-time checks: one simulator is shared by the threads of a batch, and an episode

@@ -1,0 +1,199 @@
+//! One tree scored over many scenes (issue 13): a [`Simulator`] over K simulators, e.g. K
+//! seeded variations of one scene, whose score is the mean or a quantile of the K
+//! episodes' scores, so an optimiser looks for a tree that works in all of them. Batches
+//! run every (tree, scene) pair in parallel; results do not depend on the thread count.
+
+use crate::error::CoreError;
+use crate::score::{GoalStatus, Score, Scorer, Truth};
+use crate::simulator::Simulator;
+use crate::tree::{BehaviorTree, Leaf};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// How the K episodes' scores make one.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Aggregate {
+    /// The mean of every term; a goal holds when it holds in every scene.
+    Mean,
+    /// The episode at this quantile of the values (0 = the worst scene, 0.5 the median,
+    /// nearest rank), reported whole.
+    Quantile(f64),
+}
+
+/// A simulator over several scenes; see the module's documentation and
+/// `tests/tests/scenes.rs` (K noisy variations of a task's scene).
+#[derive(Debug, Clone)]
+pub struct Scenes<S> {
+    scenes: Vec<S>,
+    aggregate: Aggregate,
+}
+
+impl<S: Simulator> Scenes<S> {
+    /// Scores over `scenes` (at least one) combined by `aggregate` (a quantile in [0, 1]).
+    pub fn new(scenes: Vec<S>, aggregate: Aggregate) -> Result<Self, CoreError> {
+        let bad = |message: String| CoreError::Invalid {
+            path: "scenes".into(),
+            message,
+        };
+        if scenes.is_empty() {
+            return Err(bad("a multi-scene simulator needs at least one scene".into()));
+        }
+        if let Aggregate::Quantile(q) = aggregate
+            && !(q.is_finite() && (0.0..=1.0).contains(&q))
+        {
+            return Err(bad(format!("quantile {q} is not a number from 0 to 1")));
+        }
+        Ok(Scenes { scenes, aggregate })
+    }
+
+    /// The scenes, in order.
+    pub fn scenes(&self) -> &[S] {
+        &self.scenes
+    }
+
+    /// One score from one per scene, in scene order.
+    pub fn combine(&self, scores: Vec<Score>) -> Score {
+        let values: Vec<f64> = scores.iter().map(|s| s.value).collect();
+        let k = values.len().max(1) as f64;
+        let mean = values.iter().sum::<f64>() / k;
+        let min = values.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mut out = match self.aggregate {
+            Aggregate::Mean => mean_score(&scores),
+            Aggregate::Quantile(q) => {
+                let mut order: Vec<usize> = (0..scores.len()).collect();
+                order.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
+                let rank = ((q * k).ceil() as usize).clamp(1, scores.len().max(1)) - 1;
+                order
+                    .get(rank)
+                    .and_then(|&i| scores.get(i).cloned())
+                    .unwrap_or_default()
+            }
+        };
+        for (key, v) in [("scenes", k), ("scenes_mean", mean), ("scenes_min", min), ("scenes_max", max)] {
+            out.metrics.insert(key.to_string(), v);
+        }
+        out
+    }
+}
+
+fn mean_of(maps: &[&BTreeMap<String, f64>]) -> BTreeMap<String, f64> {
+    let mut sum: BTreeMap<String, f64> = BTreeMap::new();
+    for m in maps {
+        for (key, v) in m.iter() {
+            *sum.entry(key.clone()).or_default() += v;
+        }
+    }
+    let k = maps.len().max(1) as f64;
+    sum.values_mut().for_each(|v| *v /= k);
+    sum
+}
+
+/// Goals of the first score, each holding when it holds in every score.
+fn all_hold(lists: &[&Vec<GoalStatus>]) -> Vec<GoalStatus> {
+    let first = lists.first().map_or(&[][..], |l| l.as_slice());
+    first
+        .iter()
+        .map(|g| GoalStatus {
+            goal: g.goal.clone(),
+            holds: lists
+                .iter()
+                .all(|l| l.iter().any(|h| h.goal == g.goal && h.holds)),
+        })
+        .collect()
+}
+
+fn mean_score(scores: &[Score]) -> Score {
+    let k = scores.len().max(1) as f64;
+    let worst = scores
+        .iter()
+        .min_by(|a, b| a.value.total_cmp(&b.value));
+    let truths: Vec<&Truth> = scores.iter().filter_map(|s| s.truth.as_ref()).collect();
+    Score {
+        value: scores.iter().map(|s| s.value).sum::<f64>() / k,
+        breakdown: mean_of(&scores.iter().map(|s| &s.breakdown).collect::<Vec<_>>()),
+        metrics: mean_of(&scores.iter().map(|s| &s.metrics).collect::<Vec<_>>()),
+        ticks: (scores.iter().map(|s| s.ticks as f64).sum::<f64>() / k).round() as u64,
+        end: worst.and_then(|s| s.end),
+        goals: all_hold(&scores.iter().map(|s| &s.goals).collect::<Vec<_>>()),
+        truth: (truths.len() == scores.len() && !truths.is_empty()).then(|| Truth {
+            score: truths.iter().map(|t| t.score).sum::<f64>() / k,
+            goals: all_hold(&truths.iter().map(|t| &t.goals).collect::<Vec<_>>()),
+        }),
+    }
+}
+
+impl<S: Simulator> Simulator for Scenes<S> {
+    type Episode = S::Episode;
+
+    /// A step-by-step run in the first scene (what an editor shows).
+    fn start(&self, tree: &BehaviorTree) -> Result<Self::Episode, CoreError> {
+        self.scenes[0].start(tree)
+    }
+
+    fn check_leaf(&self, leaf: &Leaf) -> Result<(), CoreError> {
+        self.scenes.iter().try_for_each(|s| s.check_leaf(leaf))
+    }
+
+    /// The tree in every scene in turn (the scorer is ready again after each episode).
+    fn episode(&self, tree: &BehaviorTree, scorer: &mut dyn Scorer) -> Result<Score, CoreError> {
+        let scores = self
+            .scenes
+            .iter()
+            .map(|s| s.episode(tree, scorer))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(self.combine(scores))
+    }
+
+    fn run_batch<Sc, F>(
+        &self,
+        trees: &[BehaviorTree],
+        make_scorer: F,
+        threads: usize,
+    ) -> Vec<Result<Score, CoreError>>
+    where
+        Sc: Scorer,
+        F: Fn() -> Sc + Sync,
+    {
+        let k = self.scenes.len();
+        let jobs = trees.len() * k;
+        let threads = threads.clamp(1, jobs.max(1));
+        let run = |j: usize| self.scenes[j % k].episode(&trees[j / k], &mut make_scorer());
+        let mut results: Vec<Option<Result<Score, CoreError>>> = (0..jobs).map(|_| None).collect();
+        if threads == 1 {
+            results.iter_mut().enumerate().for_each(|(j, r)| *r = Some(run(j)));
+        } else {
+            std::thread::scope(|scope| {
+                let handles: Vec<_> = (0..threads)
+                    .map(|t| {
+                        let run = &run;
+                        scope.spawn(move || {
+                            (t..jobs).step_by(threads).map(|j| (j, run(j))).collect::<Vec<_>>()
+                        })
+                    })
+                    .collect();
+                for h in handles {
+                    if let Ok(done) = h.join() {
+                        done.into_iter().for_each(|(j, r)| results[j] = Some(r));
+                    }
+                }
+            });
+        }
+        let mut results = results.into_iter();
+        (0..trees.len())
+            .map(|i| {
+                let per_scene = results.by_ref().take(k).enumerate().map(|(s, r)| {
+                    r.unwrap_or_else(|| {
+                        Err(CoreError::Leaf {
+                            node: format!("tree {i} of the batch in scene {s}"),
+                            behavior: String::new(),
+                            message: "the episode panicked".into(),
+                        })
+                    })
+                });
+                per_scene.collect::<Result<Vec<_>, _>>().map(|s| self.combine(s))
+            })
+            .collect()
+    }
+}

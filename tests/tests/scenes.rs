@@ -1,0 +1,127 @@
+//! Scoring over many scenes (issue 13): seeded variations of a task's scene, and a tree's
+//! score as the mean or a quantile over K of them, in parallel batches.
+
+#![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
+
+use bt_core::prelude::*;
+use bt_core::scenes::{Aggregate, Scenes};
+use bt_sim::{Scene, TaskSimulator, Variation};
+
+fn reference(lib: &NodeLibrary, task: &str) -> BehaviorTree {
+    let path = format!(
+        "{}/../bt-sim/tasks/solutions/{task}.bt",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    import(
+        &std::fs::read_to_string(path).unwrap(),
+        lib,
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap()
+    .tree
+}
+
+fn variations(task: &str, k: u64, sigma: f64) -> Vec<TaskSimulator> {
+    let scene = Scene::task(task).unwrap();
+    let v = Variation {
+        position_sigma: sigma,
+        yaw_sigma: 0.0,
+    };
+    (0..k)
+        .map(|seed| TaskSimulator::new(scene.varied(v, seed).unwrap()))
+        .collect()
+}
+
+#[test]
+fn variations_are_seeded_checked_and_move_only_movable_objects() {
+    let scene = Scene::task("cubes_and_bowl").unwrap();
+    let v = Variation::default();
+    let (a, b, c) = (
+        scene.varied(v, 1).unwrap(),
+        scene.varied(v, 1).unwrap(),
+        scene.varied(v, 2).unwrap(),
+    );
+    assert_eq!(a, b, "same seed, same scene");
+    assert_ne!(a.objects, c.objects, "another seed, another scene");
+    for (before, after) in scene.objects.iter().zip(&a.objects) {
+        let moved = before.position != after.position;
+        assert_eq!(moved, before.movable, "{}", before.name);
+        assert_eq!(before.position[2], after.position[2], "heights stay");
+    }
+    assert!(a.check().is_ok());
+    for (sigma, what) in [(f64::NAN, "NaN"), (-0.1, "-0.1")] {
+        let bad = Variation {
+            position_sigma: sigma,
+            yaw_sigma: 0.0,
+        };
+        let e = scene.varied(bad, 0).unwrap_err().to_string();
+        assert!(e.contains("position_sigma") && e.contains(what), "{e}");
+    }
+    // Objects that overlap on every draw (two cubes in one place, no noise): an error that
+    // says so, not a broken scene.
+    let mut stacked = scene.clone();
+    let movable: Vec<usize> = (0..stacked.objects.len())
+        .filter(|&i| stacked.objects[i].movable)
+        .collect();
+    stacked.objects[movable[1]].position = stacked.objects[movable[0]].position;
+    let still = Variation {
+        position_sigma: 0.0,
+        yaw_sigma: 0.0,
+    };
+    let e = stacked.varied(still, 3).unwrap_err().to_string();
+    assert!(e.contains("seed 3") && e.contains("overlap"), "{e}");
+}
+
+#[test]
+fn the_score_is_the_mean_or_a_quantile_of_the_scenes() {
+    let sims = variations("cubes_and_bowl", 4, 0.03);
+    let tree = reference(sims[0].library(), "cubes_and_bowl");
+    let each: Vec<Score> = sims
+        .iter()
+        .map(|s| s.episode(&tree, &mut s.scorer(None)).unwrap())
+        .collect();
+    let values: Vec<f64> = each.iter().map(|s| s.value).collect();
+    assert!(
+        values.windows(2).any(|w| w[0] != w[1]),
+        "the variations differ: {values:?}"
+    );
+    let check = |aggregate: Aggregate, expected: f64| {
+        let scenes = Scenes::new(sims.clone_all(), aggregate).unwrap();
+        let got = scenes.episode(&tree, &mut sims[0].scorer(None)).unwrap();
+        assert!((got.value - expected).abs() < 1e-9, "{aggregate:?}: {} vs {expected}", got.value);
+        assert_eq!(got.metrics["scenes"], 4.0);
+        got
+    };
+    let mut sorted = values.clone();
+    sorted.sort_by(f64::total_cmp);
+    let mean = check(Aggregate::Mean, values.iter().sum::<f64>() / 4.0);
+    check(Aggregate::Quantile(0.0), sorted[0]);
+    check(Aggregate::Quantile(0.5), sorted[1]);
+    check(Aggregate::Quantile(1.0), sorted[3]);
+    let all_reach = each.iter().all(Score::reaches_goals);
+    assert_eq!(mean.reaches_goals(), all_reach, "a goal counts when it holds in every scene");
+    // A batch: every (tree, scene) pair in parallel, the same results on 1 and 2 threads.
+    let scenes = Scenes::new(sims.clone_all(), Aggregate::Mean).unwrap();
+    let trees = vec![tree.clone(), tree];
+    let one = scenes.run_batch(&trees, || sims[0].scorer(None), 1);
+    let two = scenes.run_batch(&trees, || sims[0].scorer(None), 2);
+    for (a, b) in one.iter().zip(&two) {
+        assert_eq!(a.as_ref().unwrap().value.to_bits(), b.as_ref().unwrap().value.to_bits());
+        assert_eq!(a.as_ref().unwrap().value.to_bits(), mean.value.to_bits());
+    }
+    for bad in [Aggregate::Quantile(1.5), Aggregate::Quantile(f64::NAN)] {
+        assert!(Scenes::new(sims.clone_all(), bad).is_err());
+    }
+    assert!(Scenes::<TaskSimulator>::new(vec![], Aggregate::Mean).is_err());
+}
+
+trait CloneAll {
+    fn clone_all(&self) -> Vec<TaskSimulator>;
+}
+
+impl CloneAll for Vec<TaskSimulator> {
+    fn clone_all(&self) -> Vec<TaskSimulator> {
+        self.iter().map(|s| TaskSimulator::new(s.scene().clone())).collect()
+    }
+}
