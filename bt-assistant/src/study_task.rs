@@ -8,12 +8,15 @@ use bt_score::{Normaliser, StudyScorer};
 use bt_sim::picture::scene_svg;
 use bt_sim::planning::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, Scene, TaskSimulator};
+use bt_core::scenes::{Aggregate, Scenes};
 use std::sync::Arc;
 
 /// One of the study's tasks (or any scene file bt-sim reads).
 pub struct StudyTask {
     scene: Arc<Scene>,
     sim: TaskSimulator,
+    /// What trees are scored in: the scene's sampled variations, or the scene alone.
+    scenes: Scenes<TaskSimulator>,
     info: SceneInfo,
     defaults: Box<dyn Fn(&mut Leaf) + Send + Sync>,
     normaliser: Option<Normaliser>,
@@ -38,7 +41,14 @@ impl StudyTask {
     /// The task of `scene`.
     pub fn new(scene: Scene) -> Self {
         let sim = TaskSimulator::new(scene.clone());
+        let aggregate = scene.sampling.map_or(Aggregate::Mean, |s| s.aggregate);
+        // A checked scene always has its samples (Scene::check draws them); an unchecked
+        // one whose variations cannot be drawn is scored in itself.
+        let samples = scene.samples().unwrap_or_else(|_| vec![scene.clone()]);
+        let scenes = Scenes::new(samples.into_iter().map(TaskSimulator::new).collect(), aggregate)
+            .unwrap_or_else(|_| Scenes::single(TaskSimulator::new(scene.clone())));
         StudyTask {
+            scenes,
             info: scene_info(&scene),
             defaults: Box::new(planned_defaults(&scene)),
             normaliser: sim.normaliser(),
@@ -59,7 +69,7 @@ impl StudyTask {
 }
 
 impl Domain for StudyTask {
-    type Simulator = TaskSimulator;
+    type Simulator = Scenes<TaskSimulator>;
     type Scorer = StudyScorer;
     type PlanningWorld = PlanningWorld;
 
@@ -69,8 +79,8 @@ impl Domain for StudyTask {
     fn library(&self) -> &NodeLibrary {
         self.sim.library()
     }
-    fn simulator(&self) -> &TaskSimulator {
-        &self.sim
+    fn simulator(&self) -> &Scenes<TaskSimulator> {
+        &self.scenes
     }
     fn scorer(&self, goals: Option<&BehaviorTree>) -> StudyScorer {
         self.sim.scorer(goals)

@@ -47,13 +47,25 @@ impl<S: Simulator> Scenes<S> {
         Ok(Scenes { scenes, aggregate })
     }
 
+    /// One scene: scores exactly as `sim` scores.
+    pub fn single(sim: S) -> Self {
+        Scenes {
+            scenes: vec![sim],
+            aggregate: Aggregate::Mean,
+        }
+    }
+
     /// The scenes, in order.
     pub fn scenes(&self) -> &[S] {
         &self.scenes
     }
 
-    /// One score from one per scene, in scene order.
-    pub fn combine(&self, scores: Vec<Score>) -> Score {
+    /// One score from one per scene, in scene order (one scene: that score unchanged).
+    pub fn combine(&self, mut scores: Vec<Score>) -> Score {
+        if scores.len() == 1 {
+            // One scene: its score as it is (no scene metrics).
+            return scores.pop().unwrap_or_default();
+        }
         let values: Vec<f64> = scores.iter().map(|s| s.value).collect();
         let k = values.len().max(1) as f64;
         let mean = values.iter().sum::<f64>() / k;

@@ -69,16 +69,27 @@ impl TaskSimulator {
     /// The study's normalisation for this task: "worst" recomputed here (a two-node tree
     /// failing at once), "best" the study's figure. `None` for tasks without a study figure.
     pub fn normaliser(&self) -> Option<Normaliser> {
-        let best = study_best(&self.scene.name)?;
+        let best = study_best(&self.scene.name).or(self.scene.best_score)?;
         let worst = self.worst_score()?;
         Some(Normaliser { worst, best })
     }
 
-    /// The true score of a two-node tree that fails on its first tick.
+    /// The true score of a two-node tree that fails on its first tick (over the scene's
+    /// sampled variations when it has them).
     pub fn worst_score(&self) -> Option<f64> {
         let name = self.scene.objects.iter().find(|o| o.movable)?.name.clone();
         let leaf = Leaf::condition("grasped", [("target_object", ParamValue::Object(name))]);
         let tree = BehaviorTree::new(Node::sequence(vec![Node::leaf(leaf)])).ok()?;
+        if let Some(sampling) = self.scene.sampling {
+            // Over the scenes trees are scored in, as the assistant scores them.
+            let sims = self.scene.samples().ok()?;
+            let scenes = bt_core::scenes::Scenes::new(
+                sims.into_iter().map(TaskSimulator::new).collect(),
+                sampling.aggregate,
+            )
+            .ok()?;
+            return Some(scenes.episode(&tree, &mut self.scorer(None)).ok()?.true_score());
+        }
         let mut scorer = self.scorer(None);
         self.episode(&tree, &mut scorer).ok()?;
         scorer.last_report().map(|r| r.true_score)

@@ -40,7 +40,7 @@ pub use error::SimError;
 pub use scene::{ObjectSpec, RobotParams, Scene, Shape};
 pub use skills::messages;
 pub use state::SimState;
-pub use variation::Variation;
+pub use variation::{Sampling, Variation};
 pub use worlds::{PhysicsWorld, PlanningWorld};
 
 // Compile-time checks: one simulator is shared by the threads of a batch, and an episode

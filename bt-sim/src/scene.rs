@@ -357,9 +357,18 @@ pub struct Scene {
     pub objects: Vec<ObjectSpec>,
     /// Ground-truth goals, in the study's string form, in no required order.
     pub goals: Vec<String>,
+    /// Score every tree over seeded variations of this scene (issue 13's robustness task);
+    /// none: this scene alone.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sampling: Option<crate::variation::Sampling>,
+    /// The true score normalisation calls 100 for a task not of the study (the best tree
+    /// of a long FULL run; the command in the task's description); the study's tasks use
+    /// the study's anchors.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best_score: Option<f64>,
 }
 
-const TASKS: [(&str, &str); 4] = [
+const TASKS: [(&str, &str); 5] = [
     ("demo", include_str!("../tasks/demo.json")),
     (
         "cubes_and_bowl",
@@ -367,6 +376,7 @@ const TASKS: [(&str, &str); 4] = [
     ),
     ("tableware", include_str!("../tasks/tableware.json")),
     ("trashpicking", include_str!("../tasks/trashpicking.json")),
+    ("robust_cubes", include_str!("../tasks/robust_cubes.json")),
 ];
 
 /// Names of the shipped tasks.
@@ -579,6 +589,11 @@ impl Scene {
         }
         // Every number first: finite, positive where it must be, within its range.
         self.check_ranges()?;
+        if let Some(best) = self.best_score
+            && !best.is_finite()
+        {
+            return Err(self.bad(format!("best_score {best} is not a finite number")));
+        }
         self.library().map_err(|e| self.bad(e.to_string()))?;
         for (i, o) in self.objects.iter().enumerate() {
             if o.name.trim().is_empty() || o.name.contains('"') {
@@ -623,6 +638,11 @@ impl Scene {
                     )));
                 }
             }
+        }
+        if let Some(sampling) = &self.sampling {
+            sampling.check().map_err(|m| self.bad(m))?;
+            // Every variation must exist, so a checked scene always has its samples.
+            self.samples()?;
         }
         let lib = bt_core::NodeLibrary::study();
         for g in &self.goals {

@@ -125,3 +125,55 @@ impl CloneAll for Vec<TaskSimulator> {
         self.iter().map(|s| TaskSimulator::new(s.scene().clone())).collect()
     }
 }
+
+#[test]
+fn robust_cubes_samples_eight_scenes_and_stacks_move_together() {
+    let scene = Scene::task("robust_cubes").unwrap();
+    let samples = scene.samples().unwrap();
+    assert_eq!(samples.len(), 8);
+    let pos = |s: &Scene, name: &str| s.object(name).unwrap().position;
+    for s in &samples {
+        // The green cube rests on the blue one: it moves with it.
+        let (g0, b0) = (pos(&scene, "green cube"), pos(&scene, "blue cube"));
+        let (g, b) = (pos(s, "green cube"), pos(s, "blue cube"));
+        for k in 0..2 {
+            assert!(((g[k] - g0[k]) - (b[k] - b0[k])).abs() < 1e-12, "{}", s.name);
+        }
+    }
+    let sims: Vec<TaskSimulator> = samples.into_iter().map(TaskSimulator::new).collect();
+    let tree = reference(sims[0].library(), "robust_cubes");
+    let values: Vec<f64> = sims
+        .iter()
+        .map(|s| s.episode(&tree, &mut s.scorer(None)).unwrap().value)
+        .collect();
+    assert!(values.windows(2).any(|w| w[0] != w[1]), "{values:?}");
+    println!("{values:?}");
+}
+
+#[test]
+fn robust_cubes_anchors_hold_over_its_scenes() {
+    use bt_assistant::{Domain, StudyTask};
+    let task = StudyTask::load("robust_cubes").unwrap();
+    let sim = task.simulator();
+    assert_eq!(sim.scenes().len(), 8);
+    let score = |t: &BehaviorTree| {
+        let s = sim.episode(t, &mut task.scorer(None)).unwrap();
+        (s.true_score(), s)
+    };
+    // 100: the frozen best tree, which reaches every goal in all 8 scenes.
+    let best = reference(task.library(), "robust_cubes");
+    let (value, s) = score(&best);
+    assert!(s.reaches_goals());
+    let hundred = task.normalise(value).unwrap();
+    assert!((hundred - 100.0).abs() < 0.01, "{hundred}");
+    // 0: the two-node tree that fails at once, in every scene.
+    let failing = parse_tree(task.library(), r#"s( grasped "red cube"? )"#);
+    let zero = task.normalise(score(&failing).0).unwrap();
+    assert!(zero.abs() < 0.01, "{zero}");
+}
+
+fn parse_tree(lib: &NodeLibrary, text: &str) -> BehaviorTree {
+    import(text, lib, Format::StringForm, &Origin::Code)
+        .unwrap()
+        .tree
+}
