@@ -4,11 +4,11 @@
 use crate::domain::{Domain, GoalPreview};
 use bt_core::goals::SceneInfo;
 use bt_core::prelude::*;
+use bt_core::scenes::{Aggregate, Scenes};
 use bt_score::{Normaliser, StudyScorer};
 use bt_sim::picture::scene_svg;
 use bt_sim::planning::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, Scene, TaskSimulator};
-use bt_core::scenes::{Aggregate, Scenes};
 use std::sync::Arc;
 
 /// One of the study's tasks (or any scene file bt-sim reads).
@@ -45,8 +45,11 @@ impl StudyTask {
         // A checked scene always has its samples (Scene::check draws them); an unchecked
         // one whose variations cannot be drawn is scored in itself.
         let samples = scene.samples().unwrap_or_else(|_| vec![scene.clone()]);
-        let scenes = Scenes::new(samples.into_iter().map(TaskSimulator::new).collect(), aggregate)
-            .unwrap_or_else(|_| Scenes::single(TaskSimulator::new(scene.clone())));
+        let scenes = Scenes::new(
+            samples.into_iter().map(TaskSimulator::new).collect(),
+            aggregate,
+        )
+        .unwrap_or_else(|_| Scenes::single(TaskSimulator::new(scene.clone())));
         StudyTask {
             scenes,
             info: scene_info(&scene),

@@ -11,11 +11,11 @@
 use bt_bo::BoParams;
 use bt_bo::fit::{CHOLESKY_EPSILON, fit_hyperparameters};
 use bt_bo::kernel::Matern52;
-use friedrich::gaussian_process::GaussianProcess;
-use friedrich::prior::ConstantPrior;
 use bt_bo::surrogate::{Fit, SampleLimits, Surrogate, maximise_ei};
 use bt_core::params::ParamGuard;
 use criterion::{Criterion, criterion_group, criterion_main};
+use friedrich::gaussian_process::GaussianProcess;
+use friedrich::prior::ConstantPrior;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 

@@ -82,9 +82,7 @@ struct Evaluated {
 
 fn evaluate(pairs: &Pairs, state: &State) -> Option<Evaluated> {
     let a = state.amplitude().abs();
-    let inv_l2: Vec<f64> = (0..pairs.d)
-        .map(|k| state.scale_of(k).1.powi(-2))
-        .collect();
+    let inv_l2: Vec<f64> = (0..pairs.d).map(|k| state.scale_of(k).1.powi(-2)).collect();
     let mut cov = DMatrix::zeros(pairs.n, pairs.n);
     let mut factors = Vec::with_capacity(pairs.squared.len() / pairs.d.max(1));
     for ((i, j), sq) in pairs.each() {

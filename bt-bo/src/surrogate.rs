@@ -81,7 +81,14 @@ impl Surrogate {
             Fit::Fresh => {
                 let h = crate::fit::fit_hyperparameters(xs, &zs, noise, fit_iterations, ard)
                     .unwrap_or_else(|| Hyper {
-                        length_scales: vec![1.0; if ard { xs.first().map_or(1, Vec::len) } else { 1 }],
+                        length_scales: vec![
+                            1.0;
+                            if ard {
+                                xs.first().map_or(1, Vec::len)
+                            } else {
+                                1
+                            }
+                        ],
                         amplitude: 1.0,
                         noise,
                     });

@@ -22,8 +22,8 @@ pub mod world;
 // 6. the roles around a run
 pub mod goals;
 pub mod observation;
-pub mod score;
 pub mod scenes;
+pub mod score;
 pub mod simulator;
 pub mod suggester;
 pub mod world_episode;

@@ -37,7 +37,9 @@ impl<S: Simulator> Scenes<S> {
             message,
         };
         if scenes.is_empty() {
-            return Err(bad("a multi-scene simulator needs at least one scene".into()));
+            return Err(bad(
+                "a multi-scene simulator needs at least one scene".into()
+            ));
         }
         if let Aggregate::Quantile(q) = aggregate
             && !(q.is_finite() && (0.0..=1.0).contains(&q))
@@ -83,7 +85,12 @@ impl<S: Simulator> Scenes<S> {
                     .unwrap_or_default()
             }
         };
-        for (key, v) in [("scenes", k), ("scenes_mean", mean), ("scenes_min", min), ("scenes_max", max)] {
+        for (key, v) in [
+            ("scenes", k),
+            ("scenes_mean", mean),
+            ("scenes_min", min),
+            ("scenes_max", max),
+        ] {
             out.metrics.insert(key.to_string(), v);
         }
         out
@@ -118,9 +125,7 @@ fn all_hold(lists: &[&Vec<GoalStatus>]) -> Vec<GoalStatus> {
 
 fn mean_score(scores: &[Score]) -> Score {
     let k = scores.len().max(1) as f64;
-    let worst = scores
-        .iter()
-        .min_by(|a, b| a.value.total_cmp(&b.value));
+    let worst = scores.iter().min_by(|a, b| a.value.total_cmp(&b.value));
     let truths: Vec<&Truth> = scores.iter().filter_map(|s| s.truth.as_ref()).collect();
     Score {
         value: scores.iter().map(|s| s.value).sum::<f64>() / k,
@@ -174,14 +179,20 @@ impl<S: Simulator> Simulator for Scenes<S> {
         let run = |j: usize| self.scenes[j % k].episode(&trees[j / k], &mut make_scorer());
         let mut results: Vec<Option<Result<Score, CoreError>>> = (0..jobs).map(|_| None).collect();
         if threads == 1 {
-            results.iter_mut().enumerate().for_each(|(j, r)| *r = Some(run(j)));
+            results
+                .iter_mut()
+                .enumerate()
+                .for_each(|(j, r)| *r = Some(run(j)));
         } else {
             std::thread::scope(|scope| {
                 let handles: Vec<_> = (0..threads)
                     .map(|t| {
                         let run = &run;
                         scope.spawn(move || {
-                            (t..jobs).step_by(threads).map(|j| (j, run(j))).collect::<Vec<_>>()
+                            (t..jobs)
+                                .step_by(threads)
+                                .map(|j| (j, run(j)))
+                                .collect::<Vec<_>>()
                         })
                     })
                     .collect();
@@ -204,7 +215,9 @@ impl<S: Simulator> Simulator for Scenes<S> {
                         })
                     })
                 });
-                per_scene.collect::<Result<Vec<_>, _>>().map(|s| self.combine(s))
+                per_scene
+                    .collect::<Result<Vec<_>, _>>()
+                    .map(|s| self.combine(s))
             })
             .collect()
     }

@@ -85,7 +85,9 @@ where
         let cache = FitnessCache::new(params.cache_size);
         let mut grammar = Grammar::default();
         if params.strict_neighbours {
-            grammar.rules.push(bt_core::grammar::Rule::NoSameBehaviourNeighbours);
+            grammar
+                .rules
+                .push(bt_core::grammar::Rule::NoSameBehaviourNeighbours);
         }
         // Leaves the world refuses (`grasp "bowl"!`) are never added.
         let mut leaves = leaves;

@@ -88,7 +88,12 @@ impl TaskSimulator {
                 sampling.aggregate,
             )
             .ok()?;
-            return Some(scenes.episode(&tree, &mut self.scorer(None)).ok()?.true_score());
+            return Some(
+                scenes
+                    .episode(&tree, &mut self.scorer(None))
+                    .ok()?
+                    .true_score(),
+            );
         }
         let mut scorer = self.scorer(None);
         self.episode(&tree, &mut scorer).ok()?;

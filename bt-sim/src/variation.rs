@@ -2,8 +2,8 @@
 //! Gaussian noise (an object resting on another moving with it), so a tree can be scored over many scenes ([`bt_core::scenes::Scenes`]).
 
 use crate::error::SimError;
-use bt_core::scenes::Aggregate;
 use crate::scene::Scene;
+use bt_core::scenes::Aggregate;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -53,14 +53,18 @@ impl Sampling {
         if let Aggregate::Quantile(q) = self.aggregate
             && !(q.is_finite() && (0.0..=1.0).contains(&q))
         {
-            return Err(format!("sampling quantile {q} must be a number from 0 to 1"));
+            return Err(format!(
+                "sampling quantile {q} must be a number from 0 to 1"
+            ));
         }
         for (what, v) in [
             ("position_sigma", self.variation.position_sigma),
             ("yaw_sigma", self.variation.yaw_sigma),
         ] {
             if !v.is_finite() || !(0.0..=0.5).contains(&v) {
-                return Err(format!("sampling {what} {v} must be a number from 0 to 0.5"));
+                return Err(format!(
+                    "sampling {what} {v} must be a number from 0 to 0.5"
+                ));
             }
         }
         Ok(())

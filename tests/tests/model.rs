@@ -123,11 +123,19 @@ fn study_grammar() {
     check_rules(r#"s( grasp "red cube"! grasp "bowl"! )"#, &[]);
     let at = |object: &str, on: &str| format!(r#""{object}" at pos "{on}" (0.0, 0.0, 0.06) 0.0?"#);
     check_rules(
-        &format!("s( {} {} idle! )", at("red cube", "yellow cube"), at("red cube", "blue cube")),
+        &format!(
+            "s( {} {} idle! )",
+            at("red cube", "yellow cube"),
+            at("red cube", "blue cube")
+        ),
         &[NoSameTargetAfter],
     );
     check_rules(
-        &format!("s( {} {} idle! )", at("red cube", "yellow cube"), at("blue cube", "red cube")),
+        &format!(
+            "s( {} {} idle! )",
+            at("red cube", "yellow cube"),
+            at("blue cube", "red cube")
+        ),
         &[],
     );
     let strict = Grammar {
@@ -136,7 +144,11 @@ fn study_grammar() {
     };
     let t = parse(r#"s( grasp "red cube"! grasp "bowl"! )"#);
     assert_eq!(
-        strict.violations(&t, &t).iter().map(|v| v.rule).collect::<Vec<_>>(),
+        strict
+            .violations(&t, &t)
+            .iter()
+            .map(|v| v.rule)
+            .collect::<Vec<_>>(),
         [NoSameBehaviourNeighbours],
         "the stricter rule stays available"
     );

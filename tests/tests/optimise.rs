@@ -492,12 +492,21 @@ impl Simulator for Watched {
 fn issue_13_gp_never_simulates_a_leaf_outside_its_objects_domain() {
     let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
     let lib = NodeLibrary::study();
-    let grasp_bowl = Leaf::action("grasp", [("target_object", ParamValue::Object("bowl".into()))]);
+    let grasp_bowl = Leaf::action(
+        "grasp",
+        [("target_object", ParamValue::Object("bowl".into()))],
+    );
     let refused = sim.check_leaf(&grasp_bowl).unwrap_err().to_string();
-    assert!(refused.contains("bowl") && refused.contains("Movable"), "{refused}");
+    assert!(
+        refused.contains("bowl") && refused.contains("Movable"),
+        "{refused}"
+    );
     let seed = reference(&sim, "cubes_and_bowl");
     let leaves = leaves_for(&lib, &seed);
-    assert!(leaves.contains(&grasp_bowl), "the seed's objects alone allow it");
+    assert!(
+        leaves.contains(&grasp_bowl),
+        "the seed's objects alone allow it"
+    );
     let watched = Watched {
         sim,
         started: std::sync::Mutex::new(Vec::new()),

@@ -89,7 +89,11 @@ fn the_score_is_the_mean_or_a_quantile_of_the_scenes() {
     let check = |aggregate: Aggregate, expected: f64| {
         let scenes = Scenes::new(sims.clone_all(), aggregate).unwrap();
         let got = scenes.episode(&tree, &mut sims[0].scorer(None)).unwrap();
-        assert!((got.value - expected).abs() < 1e-9, "{aggregate:?}: {} vs {expected}", got.value);
+        assert!(
+            (got.value - expected).abs() < 1e-9,
+            "{aggregate:?}: {} vs {expected}",
+            got.value
+        );
         assert_eq!(got.metrics["scenes"], 4.0);
         got
     };
@@ -100,14 +104,21 @@ fn the_score_is_the_mean_or_a_quantile_of_the_scenes() {
     check(Aggregate::Quantile(0.5), sorted[1]);
     check(Aggregate::Quantile(1.0), sorted[3]);
     let all_reach = each.iter().all(Score::reaches_goals);
-    assert_eq!(mean.reaches_goals(), all_reach, "a goal counts when it holds in every scene");
+    assert_eq!(
+        mean.reaches_goals(),
+        all_reach,
+        "a goal counts when it holds in every scene"
+    );
     // A batch: every (tree, scene) pair in parallel, the same results on 1 and 2 threads.
     let scenes = Scenes::new(sims.clone_all(), Aggregate::Mean).unwrap();
     let trees = vec![tree.clone(), tree];
     let one = scenes.run_batch(&trees, || sims[0].scorer(None), 1);
     let two = scenes.run_batch(&trees, || sims[0].scorer(None), 2);
     for (a, b) in one.iter().zip(&two) {
-        assert_eq!(a.as_ref().unwrap().value.to_bits(), b.as_ref().unwrap().value.to_bits());
+        assert_eq!(
+            a.as_ref().unwrap().value.to_bits(),
+            b.as_ref().unwrap().value.to_bits()
+        );
         assert_eq!(a.as_ref().unwrap().value.to_bits(), mean.value.to_bits());
     }
     for bad in [Aggregate::Quantile(1.5), Aggregate::Quantile(f64::NAN)] {
@@ -122,7 +133,9 @@ trait CloneAll {
 
 impl CloneAll for Vec<TaskSimulator> {
     fn clone_all(&self) -> Vec<TaskSimulator> {
-        self.iter().map(|s| TaskSimulator::new(s.scene().clone())).collect()
+        self.iter()
+            .map(|s| TaskSimulator::new(s.scene().clone()))
+            .collect()
     }
 }
 
@@ -137,7 +150,11 @@ fn robust_cubes_samples_eight_scenes_and_stacks_move_together() {
         let (g0, b0) = (pos(&scene, "green cube"), pos(&scene, "blue cube"));
         let (g, b) = (pos(s, "green cube"), pos(s, "blue cube"));
         for k in 0..2 {
-            assert!(((g[k] - g0[k]) - (b[k] - b0[k])).abs() < 1e-12, "{}", s.name);
+            assert!(
+                ((g[k] - g0[k]) - (b[k] - b0[k])).abs() < 1e-12,
+                "{}",
+                s.name
+            );
         }
     }
     let sims: Vec<TaskSimulator> = samples.into_iter().map(TaskSimulator::new).collect();
@@ -147,7 +164,6 @@ fn robust_cubes_samples_eight_scenes_and_stacks_move_together() {
         .map(|s| s.episode(&tree, &mut s.scorer(None)).unwrap().value)
         .collect();
     assert!(values.windows(2).any(|w| w[0] != w[1]), "{values:?}");
-    println!("{values:?}");
 }
 
 #[test]

@@ -21,7 +21,11 @@ fn string(t: &BehaviorTree, lib: &NodeLibrary) -> String {
 fn check(before: &str, after: &str) {
     let lib = NodeLibrary::study();
     let t = parse(before, &lib);
-    assert_eq!(string(&t.trimmed(), &lib), string(&parse(after, &lib), &lib), "{before}");
+    assert_eq!(
+        string(&t.trimmed(), &lib),
+        string(&parse(after, &lib), &lib),
+        "{before}"
+    );
 }
 
 #[test]
@@ -36,12 +40,21 @@ fn trims_as_the_study_does() {
         (format!("s( {g} )"), format!("s( {g} )")),
         (format!("s( f( {c} {g} ) )"), format!("f( {c} {g} )")),
         // The same kind under itself merges; the other kind does not.
-        (format!("s( {c} s( idle! {g} ) )"), format!("s( {c} idle! {g} )")),
-        (format!("s( {c} f( idle! {g} ) )"), format!("s( {c} f( idle! {g} ) )")),
+        (
+            format!("s( {c} s( idle! {g} ) )"),
+            format!("s( {c} idle! {g} )"),
+        ),
+        (
+            format!("s( {c} f( idle! {g} ) )"),
+            format!("s( {c} f( idle! {g} ) )"),
+        ),
         // Memory and parallel nodes are left alone.
         (format!("s( {c} sm( {g} ) )"), format!("s( {c} sm( {g} ) )")),
         // Already tidy.
-        (format!("f( {c} s( idle! {g} ) )"), format!("f( {c} s( idle! {g} ) )")),
+        (
+            format!("f( {c} s( idle! {g} ) )"),
+            format!("f( {c} s( idle! {g} ) )"),
+        ),
     ] {
         check(&before, &after);
     }
@@ -50,7 +63,10 @@ fn trims_as_the_study_does() {
 #[test]
 fn keeps_locked_and_named_nodes_and_ids() {
     let lib = NodeLibrary::study();
-    let mut t = parse(r#"f( grasped "red cube"? s( s( grasp "red cube"! ) ) )"#, &lib);
+    let mut t = parse(
+        r#"f( grasped "red cube"? s( s( grasp "red cube"! ) ) )"#,
+        &lib,
+    );
     // Ids: 0 f, 1 grasped, 2 s, 3 s, 4 grasp.
     t.set_locked(NodeId(3), true).unwrap();
     let trimmed = t.trimmed();
@@ -98,5 +114,8 @@ fn a_trimmed_tree_scores_the_same_net_score() {
     assert!(after.reaches_goals() && before.reaches_goals());
     assert_eq!(before.metrics["net_score"], after.metrics["net_score"]);
     assert_eq!(before.ticks, after.ticks);
-    assert!(after.value > before.value, "fewer nodes, a smaller length penalty");
+    assert!(
+        after.value > before.value,
+        "fewer nodes, a smaller length penalty"
+    );
 }

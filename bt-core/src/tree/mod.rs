@@ -1,8 +1,8 @@
 //! The tree model: nodes with stable ids, control nodes, decorators and leaves.
 
 mod edit;
-mod trim;
 pub(crate) mod structure;
+mod trim;
 mod view;
 
 pub use structure::{check_structure, path_label};

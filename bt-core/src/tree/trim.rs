@@ -54,7 +54,8 @@ fn trim_children(n: &mut Node) {
 
 /// Appends `c` to `n`'s children, or its children when it is a removable node of `n`'s kind.
 fn push_merged(n: &mut Node, c: Node) {
-    let same_kind = matches!((&n.kind, &c.kind), (NodeKind::Control(a), NodeKind::Control(b)) if a == b);
+    let same_kind =
+        matches!((&n.kind, &c.kind), (NodeKind::Control(a), NodeKind::Control(b)) if a == b);
     if same_kind && removable(&c) {
         n.children.extend(c.children);
     } else {
