@@ -171,7 +171,15 @@ where
                 ),
                 2 => operators::mutate_param(&t, rng, &self.library),
                 3 => operators::swap(&t, rng),
-                _ => operators::change_kind(&t, rng),
+                _ => operators::change_node(
+                    &t,
+                    rng,
+                    if self.params.change_leaves {
+                        &self.leaves
+                    } else {
+                        &[]
+                    },
+                ),
             };
             t = next?;
         }

@@ -174,26 +174,43 @@ pub fn swap(tree: &BehaviorTree, rng: &mut impl Rng) -> Option<BehaviorTree> {
     Some(t)
 }
 
-/// Changes a control node's kind (Sequence and Fallback swap).
-pub fn change_kind(tree: &BehaviorTree, rng: &mut impl Rng) -> Option<BehaviorTree> {
+/// The study's change-node: a random node other than the root changes into another of its
+/// kind: a Sequence into a Fallback and back, and (when `leaves` is not empty) a leaf into
+/// a different leaf of `leaves` of the same kind (a condition into a condition, an action
+/// into an action), in its place.
+pub fn change_node(
+    tree: &BehaviorTree,
+    rng: &mut impl Rng,
+    leaves: &[Leaf],
+) -> Option<BehaviorTree> {
     let root = tree.root().id();
-    let controls = ids(tree, |n| {
+    let nodes = ids(tree, |n| {
         n.id() != root
             && !n.is_locked()
-            && matches!(
-                n.kind(),
-                NodeKind::Control(Control::Sequence | Control::Fallback)
-            )
+            && match n.kind() {
+                NodeKind::Control(c) => matches!(c, Control::Sequence | Control::Fallback),
+                NodeKind::Leaf(_) => !leaves.is_empty(),
+                NodeKind::Decorator(_) => false,
+            }
     });
-    let id = *pick(rng, &controls)?;
+    let id = *pick(rng, &nodes)?;
     let node = tree.find(id)?;
-    let other = match node.kind() {
-        NodeKind::Control(Control::Sequence) => Control::Fallback,
-        _ => Control::Sequence,
+    let changed = match node.kind() {
+        NodeKind::Control(Control::Sequence) => {
+            Node::control(Control::Fallback, node.children().to_vec())
+        }
+        NodeKind::Control(_) => Node::control(Control::Sequence, node.children().to_vec()),
+        NodeKind::Leaf(l) => {
+            let others: Vec<&Leaf> = leaves
+                .iter()
+                .filter(|o| o.kind == l.kind && *o != l)
+                .collect();
+            Node::leaf((*pick(rng, &others)?).clone())
+        }
+        NodeKind::Decorator(_) => return None,
     };
     let mut t = tree.clone();
-    t.replace(id, Node::control(other, node.children().to_vec()))
-        .ok()?;
+    t.replace(id, changed).ok()?;
     Some(t)
 }
 

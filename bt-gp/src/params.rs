@@ -31,7 +31,7 @@ bt_core::algorithm_params! {
         p_param: f64 = 0.2,
         /// Probability of swapping siblings (0.35; 0 to 1).
         p_swap: f64 = 0.35,
-        /// Probability of changing a node's kind (0.05; 0 to 1).
+        /// Probability of changing a node (0.05; 0 to 1): see `change_leaves`.
         p_kind: f64 = 0.05,
         /// Probability that an added node is a leaf rather than a control node (0.5; 0 to 1).
         p_add_leaf: f64 = 0.5,
@@ -47,6 +47,10 @@ bt_core::algorithm_params! {
         /// cache). About 2 KB each; a hit costs no episode. Not in the study, which does
         /// not bound it.
         cache_size: usize = 20_000,
+        /// The study's change-node mutation (true): a leaf may become another leaf of its
+        /// kind, a Sequence a Fallback and back; false: control nodes only, as before
+        /// issue 13. Measured in ARCHITECTURE.md.
+        change_leaves: bool = true,
         /// Trim every child before it is checked and scored (true; the study's `trim`:
         /// one-child Sequences and Fallbacks give way to their child, nested ones of one kind
         /// merge; `BehaviorTree::trimmed`), so the trees GP reports hold no `f( s( x ) )`.

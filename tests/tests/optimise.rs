@@ -532,3 +532,54 @@ fn issue_13_gp_never_simulates_a_leaf_outside_its_objects_domain() {
         }
     }
 }
+
+#[test]
+fn issue_13_change_node_turns_one_node_into_another_of_its_kind() {
+    use rand::SeedableRng;
+    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    let lib = NodeLibrary::study();
+    let mut seed = reference(&sim, "cubes_and_bowl");
+    let locked = seed.root().children()[0].children()[0].id();
+    seed.set_locked(locked, true).unwrap();
+    let leaves = leaves_for(&lib, &seed);
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(3);
+    let (mut leaf_changes, mut control_changes) = (0, 0);
+    for _ in 0..200 {
+        let Some(t) = bt_gp::operators::change_node(&seed, &mut rng, &leaves) else {
+            continue;
+        };
+        let (a, b) = (seed.root().preorder(), t.root().preorder());
+        assert_eq!(a.len(), b.len(), "one node changes, the shape stays");
+        let changed: Vec<(&Node, &Node)> = a
+            .iter()
+            .zip(&b)
+            .filter(|(x, y)| x.kind() != y.kind())
+            .map(|(x, y)| (*x, *y))
+            .collect();
+        assert_eq!(changed.len(), 1);
+        let (before, after) = changed[0];
+        assert_ne!(before.id(), seed.root().id());
+        assert_ne!(before.id(), locked);
+        match (before.kind(), after.kind()) {
+            (NodeKind::Leaf(x), NodeKind::Leaf(y)) => {
+                assert_eq!(x.kind, y.kind, "a condition stays a condition");
+                leaf_changes += 1;
+            }
+            (NodeKind::Control(_), NodeKind::Control(_)) => control_changes += 1,
+            other => panic!("changed across kinds: {other:?}"),
+        }
+    }
+    assert!(leaf_changes > 0 && control_changes > 0);
+    // Without leaves to draw from, only control nodes change.
+    for _ in 0..50 {
+        if let Some(t) = bt_gp::operators::change_node(&seed, &mut rng, &[]) {
+            let leaves_same = seed
+                .root()
+                .preorder()
+                .iter()
+                .zip(t.root().preorder())
+                .all(|(x, y)| x.as_leaf() == y.as_leaf());
+            assert!(leaves_same);
+        }
+    }
+}
