@@ -259,8 +259,25 @@ pub fn merge(dirs: &[std::path::PathBuf]) -> anyhow::Result<(Grid, Vec<Row>)> {
     Ok((grid, rows))
 }
 
+/// The two-sided p-value of a Mann-Whitney U test (statrs) that `a` and `b` come from one
+/// distribution, over their finite values; none when either has none or the test has no
+/// answer (every value tied).
+pub fn rank_test(a: &[f64], b: &[f64]) -> Option<f64> {
+    use statrs::stats_tests::Alternative;
+    use statrs::stats_tests::mannwhitneyu::{MannWhitneyUMethod, mannwhitneyu};
+    let finite =
+        |xs: &[f64]| -> Vec<f64> { xs.iter().copied().filter(|x| x.is_finite()).collect() };
+    let (a, b) = (finite(a), finite(b));
+    // The normal approximation with continuity correction (scipy's "asymptotic"): statrs
+    // 0.19.1's exact method returns p = 1 for two fully separated samples of 5 (scipy: 2/252).
+    let method = MannWhitneyUMethod::AsymptoticInclContinuityCorrection;
+    let (_, p) = mannwhitneyu(&a, &b, method, Alternative::TwoSided).ok()?;
+    p.is_finite().then_some(p)
+}
+
 /// The Markdown table: normalised true score, mean (sample sd) per variant and task, with
-/// the count of runs where a cell lacks some.
+/// the count of runs where a cell lacks some, and for every variant after the first the p
+/// of a rank test against the first (usually FULL) on the same task.
 pub fn table(grid: &Grid, rows: &[Row], command: &str) -> String {
     let mut md = format!(
         "Normalised true score, mean (sd) over {} seeds, {} per run, `{command}`\n\n| variant |",
@@ -273,14 +290,16 @@ pub fn table(grid: &Grid, rows: &[Row], command: &str) -> String {
     md.push_str("\n|---|");
     md.push_str(&"---|".repeat(grid.tasks.len()));
     md.push('\n');
-    for &v in &grid.variants {
+    let runs = |t: &String, v| -> Vec<f64> {
+        rows.iter()
+            .filter(|r| &r.task == t && r.variant == v)
+            .map(|r| r.normalised)
+            .collect()
+    };
+    for (i, &v) in grid.variants.iter().enumerate() {
         let _ = write!(md, "| {v} |");
         for t in &grid.tasks {
-            let xs: Vec<f64> = rows
-                .iter()
-                .filter(|r| &r.task == t && r.variant == v)
-                .map(|r| r.normalised)
-                .collect();
+            let xs = runs(t, v);
             let mean = if xs.is_empty() {
                 f64::NAN
             } else {
@@ -296,9 +315,40 @@ pub fn table(grid: &Grid, rows: &[Row], command: &str) -> String {
             if (xs.len() as u64) < grid.seeds {
                 let _ = write!(md, " [{} of {} runs]", xs.len(), grid.seeds);
             }
+            if i > 0
+                && let Some(p) = rank_test(&xs, &runs(t, grid.variants[0]))
+            {
+                let _ = write!(md, " p {p:.2}");
+            }
             md.push_str(" |");
         }
         md.push('\n');
     }
+    if let Some(first) = grid.variants.first()
+        && grid.variants.len() > 1
+    {
+        let _ = write!(
+            md,
+            "\np: two-sided Mann-Whitney U test (statrs, normal approximation) of the variant's runs against {first}'s on the same task.\n"
+        );
+    }
     md
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rank_test;
+
+    #[test]
+    fn rank_test_separates_what_differs() {
+        let low = [1.0, 2.0, 3.0, 4.0, 5.0];
+        let high = [6.0, 7.0, 8.0, 9.0, 10.0];
+        // scipy.stats.mannwhitneyu(low, high, method="asymptotic"): p = 0.012186.
+        let p = rank_test(&low, &high).expect("a p");
+        assert!((p - 0.012186).abs() < 1e-5, "{p}");
+        let mixed = [1.5, 3.5, 5.5, 7.5, 9.5];
+        assert!(rank_test(&mixed, &[1.0, 4.0, 5.0, 8.0, 10.0]).expect("a p") > 0.5);
+        assert_eq!(rank_test(&[], &high), None);
+        assert_eq!(rank_test(&[f64::NAN], &high), None, "NaN runs do not count");
+    }
 }
