@@ -160,8 +160,24 @@ fn used_with(skills: Option<&[&str]>) -> Vec<String> {
 #[test]
 fn skills_limit_what_the_planner_and_gp_use_and_refuse_goals_that_need_others() {
     // Without "robot at" and "idle", no planned or improved tree uses them; without the
-    // restriction GP does add them (so the check can fail).
-    let all = used_with(None);
+    // restriction GP may add them (so the check can fail): they are in the leaves it draws
+    // from. (Its best trees used to hold them; since trim and the domain check of issue 13
+    // they no longer survive 300 evaluations, so the pool is what this checks.)
+    let lib = bt_sim::TaskSimulator::load("cubes_and_bowl")
+        .unwrap()
+        .library()
+        .clone();
+    let goals = bt_sim::Scene::task("cubes_and_bowl")
+        .unwrap()
+        .goal_tree()
+        .unwrap();
+    let pool = |lib: &NodeLibrary| -> Vec<String> {
+        bt_gp::leaves_for(lib, &goals)
+            .into_iter()
+            .map(|l| l.behavior)
+            .collect()
+    };
+    let all = pool(&lib);
     let enabled = [
         "at pos",
         "grasped",
@@ -172,6 +188,9 @@ fn skills_limit_what_the_planner_and_gp_use_and_refuse_goals_that_need_others() 
         "place in",
         "move to",
     ];
+    // The session's GP draws from the enabled skills' library (worker.rs): so does this.
+    let limited_pool = pool(&lib.subset(&enabled).unwrap());
+    assert!(limited_pool.iter().all(|b| enabled.contains(&b.as_str())));
     let limited = used_with(Some(&enabled));
     assert!(
         limited.iter().all(|b| enabled.contains(&b.as_str())),
