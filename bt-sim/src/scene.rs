@@ -368,7 +368,7 @@ pub struct Scene {
     pub best_score: Option<f64>,
 }
 
-const TASKS: [(&str, &str); 5] = [
+const TASKS: [(&str, &str); 6] = [
     ("demo", include_str!("../tasks/demo.json")),
     (
         "cubes_and_bowl",
@@ -377,6 +377,7 @@ const TASKS: [(&str, &str); 5] = [
     ("tableware", include_str!("../tasks/tableware.json")),
     ("trashpicking", include_str!("../tasks/trashpicking.json")),
     ("robust_cubes", include_str!("../tasks/robust_cubes.json")),
+    ("tower", include_str!("../tasks/tower.json")),
 ];
 
 /// Names of the shipped tasks.

@@ -193,3 +193,26 @@ fn parse_tree(lib: &NodeLibrary, text: &str) -> BehaviorTree {
         .unwrap()
         .tree
 }
+
+/// A harder task of issue 13: its reference solution reaches every goal, the planner alone
+/// does not, and the anchors normalise the frozen best tree to 100 and the failing tree to 0.
+#[test]
+fn tower_separates_the_planner_from_the_learning_methods() {
+    use bt_assistant::{Domain, StudyTask};
+    let task = StudyTask::load("tower").unwrap();
+    let sim = task.simulator();
+    let score = |t: &BehaviorTree| sim.episode(t, &mut task.scorer(None)).unwrap();
+    let reference = reference(task.library(), "tower");
+    assert!(score(&reference).reaches_goals(), "the hand-written tower");
+    let best = parse_tree(
+        task.library(),
+        include_str!("../../bt-sim/tasks/solutions/tower.best.bt"),
+    );
+    let s = score(&best);
+    assert!(s.reaches_goals());
+    let hundred = task.normalise(s.true_score()).unwrap();
+    assert!((hundred - 100.0).abs() < 0.01, "{hundred}");
+    let failing = parse_tree(task.library(), r#"s( grasped "red cube"? )"#);
+    let zero = task.normalise(score(&failing).true_score()).unwrap();
+    assert!(zero.abs() < 0.01, "{zero}");
+}
