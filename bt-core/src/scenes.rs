@@ -5,7 +5,7 @@
 
 use crate::error::CoreError;
 use crate::score::{GoalStatus, Score, Scorer, Truth};
-use crate::simulator::Simulator;
+use crate::simulator::{Simulator, run_parallel};
 use crate::tree::{BehaviorTree, Leaf};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -174,39 +174,16 @@ impl<S: Simulator> Simulator for Scenes<S> {
         F: Fn() -> Sc + Sync,
     {
         let k = self.scenes.len();
-        let jobs = trees.len() * k;
-        let threads = threads.clamp(1, jobs.max(1));
-        let run = |j: usize| self.scenes[j % k].episode(&trees[j / k], &mut make_scorer());
-        let mut results: Vec<Option<Result<Score, CoreError>>> = (0..jobs).map(|_| None).collect();
-        if threads == 1 {
-            results
-                .iter_mut()
-                .enumerate()
-                .for_each(|(j, r)| *r = Some(run(j)));
-        } else {
-            std::thread::scope(|scope| {
-                let handles: Vec<_> = (0..threads)
-                    .map(|t| {
-                        let run = &run;
-                        scope.spawn(move || {
-                            (t..jobs)
-                                .step_by(threads)
-                                .map(|j| (j, run(j)))
-                                .collect::<Vec<_>>()
-                        })
-                    })
-                    .collect();
-                for h in handles {
-                    if let Ok(done) = h.join() {
-                        done.into_iter().for_each(|(j, r)| results[j] = Some(r));
-                    }
-                }
-            });
-        }
-        let mut results = results.into_iter();
+        let mut results = run_parallel(trees.len() * k, threads, |j| {
+            self.scenes[j % k].episode(&trees[j / k], &mut make_scorer())
+        })
+        .into_iter();
         (0..trees.len())
             .map(|i| {
-                let per_scene = results.by_ref().take(k).enumerate().map(|(s, r)| {
+                // Take all k first: an error must not leave this tree's later scenes to the
+                // next tree.
+                let mine: Vec<_> = results.by_ref().take(k).collect();
+                let per_scene = mine.into_iter().enumerate().map(|(s, r)| {
                     r.unwrap_or_else(|| {
                         Err(CoreError::Leaf {
                             node: format!("tree {i} of the batch in scene {s}"),

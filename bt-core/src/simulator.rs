@@ -23,6 +23,42 @@ pub fn run_episode<S: Simulator + ?Sized>(
     Ok(scorer.finish())
 }
 
+/// `run(0)` .. `run(jobs - 1)` on `threads` threads (at least 1), job `j` on thread
+/// `j % threads`, results in job order; `None` where a job panicked. What
+/// [`Simulator::run_batch`] runs on, for simulators that batch other jobs than one episode
+/// per tree (e.g. [`crate::scenes::Scenes`]: one per tree and scene).
+pub fn run_parallel<R: Send>(
+    jobs: usize,
+    threads: usize,
+    run: impl Fn(usize) -> R + Sync,
+) -> Vec<Option<R>> {
+    let threads = threads.clamp(1, jobs.max(1));
+    if threads == 1 {
+        return (0..jobs).map(|j| Some(run(j))).collect();
+    }
+    let mut results: Vec<Option<R>> = (0..jobs).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                let run = &run;
+                scope.spawn(move || {
+                    (t..jobs)
+                        .step_by(threads)
+                        .map(|j| (j, run(j)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        for h in handles {
+            // A panicking job leaves its slots empty.
+            if let Ok(done) = h.join() {
+                done.into_iter().for_each(|(j, r)| results[j] = Some(r));
+            }
+        }
+    });
+    results
+}
+
 /// A step-by-step run of one tree, for editors that show a running tree.
 pub trait Episode {
     /// Back to the start of the episode.
@@ -72,47 +108,21 @@ pub trait Simulator: Sync {
         S: Scorer,
         F: Fn() -> S + Sync,
     {
-        let threads = threads.clamp(1, trees.len().max(1));
-        if threads == 1 {
-            return trees
-                .iter()
-                .map(|t| self.episode(t, &mut make_scorer()))
-                .collect();
-        }
-        let mut results: Vec<Option<Result<Score, CoreError>>> =
-            (0..trees.len()).map(|_| None).collect();
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = (0..threads)
-                .map(|k| {
-                    let make = &make_scorer;
-                    scope.spawn(move || {
-                        (k..trees.len())
-                            .step_by(threads)
-                            .map(|i| (i, self.episode(&trees[i], &mut make())))
-                            .collect::<Vec<_>>()
-                    })
-                })
-                .collect();
-            for h in handles {
-                // A panicking episode leaves its slots empty; reported below.
-                if let Ok(done) = h.join() {
-                    done.into_iter().for_each(|(i, r)| results[i] = Some(r));
-                }
-            }
-        });
-        results
-            .into_iter()
-            .enumerate()
-            .map(|(i, r)| {
-                r.unwrap_or_else(|| {
-                    Err(CoreError::Leaf {
-                        node: format!("tree {i} of the batch"),
-                        behavior: String::new(),
-                        message: "the episode panicked".into(),
-                    })
+        run_parallel(trees.len(), threads, |i| {
+            self.episode(&trees[i], &mut make_scorer())
+        })
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| {
+            r.unwrap_or_else(|| {
+                Err(CoreError::Leaf {
+                    node: format!("tree {i} of the batch"),
+                    behavior: String::new(),
+                    message: "the episode panicked".into(),
                 })
             })
-            .collect()
+        })
+        .collect()
     }
 }
 
