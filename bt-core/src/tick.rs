@@ -8,8 +8,11 @@ use crate::error::CoreError;
 use crate::library::NodeLibrary;
 use crate::status::Status;
 use crate::tree::LeafKind;
-use crate::tree::{BehaviorTree, Control, Decorator, Leaf, NodeId, NodeKind};
+use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId, NodeKind};
+use crate::value::ParamValue;
 use crate::world::{ActionOutcome, World};
+use std::collections::HashMap;
+use std::sync::Arc;
 
 /// An action that failed during a tick.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,7 +44,7 @@ pub struct TickReport {
     pub running_action: Option<usize>,
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 enum Kind {
     Control(Control),
     Decorator(Decorator),
@@ -49,14 +52,33 @@ enum Kind {
     Action,
 }
 
-#[derive(Debug, Clone)]
+/// One node as the executor runs it: small and `Copy`, so walking a large tree stays in
+/// cache; leaves and child lists live in [`Compiled`]'s shared vectors.
+#[derive(Debug, Clone, Copy)]
 struct Flat {
     id: NodeId,
     kind: Kind,
-    leaf: Option<Leaf>,
-    children: Vec<usize>,
-    /// Postconditions of an action, with their negation flags.
-    post: Vec<(Leaf, bool)>,
+    /// Index into [`Compiled::leaves`] (leaves only).
+    leaf: u32,
+    /// This node's children: `Compiled::children[first..first + count]`.
+    first: u32,
+    count: u32,
+}
+
+/// The part of an executor no tick changes, shared by its clones (an episode keeps a fresh
+/// copy to reset to; cloning it copies only the per-node state).
+#[derive(Debug)]
+struct Compiled {
+    nodes: Vec<Flat>,
+    children: Vec<u32>,
+    /// Distinct leaves: equal leaves of the tree share one entry.
+    leaves: Vec<Leaf>,
+    /// Per entry of `leaves`: an action's library postconditions, with their negation flags.
+    post: Vec<Vec<(Leaf, bool)>>,
+    /// Per entry of `leaves`: the id of its first node in pre-order.
+    first: Vec<NodeId>,
+    /// The tree's depth.
+    depth: usize,
 }
 
 /// Re-ticks of the root within one tick when a node asks to be woken up (`Repeat`,
@@ -67,91 +89,172 @@ pub const MAX_WAKE_UPS: u32 = 64;
 /// Runs a tree tick by tick against a [`World`], keeping every node's state.
 #[derive(Debug, Clone)]
 pub struct Executor {
-    nodes: Vec<Flat>,
+    compiled: Arc<Compiled>,
     /// BT.CPP's node status between ticks (`None` = IDLE).
     state: Vec<Option<Status>>,
     /// Per node: current child (memory controls), cycle or attempt count, ticks running.
     counter: Vec<i64>,
-    /// Per Parallel node: which children completed.
-    completed: Vec<Vec<bool>>,
+    /// Per child slot of a Parallel node (`Flat::first + k`): whether that child completed.
+    /// Empty when the tree has no Parallel node.
+    completed: Vec<bool>,
     wake_up: bool,
     report: TickReport,
 }
 
-/// Each node's children as indices into the pre-order `order`, in one pass: a node's parent
-/// is the nearest earlier node still waiting for children. (A map from ids to indices did
-/// the same, but its random accesses made 32,000 fallbacks take 7 times 8,000's time.)
-fn child_indices(order: &[&crate::tree::Node]) -> Vec<Vec<usize>> {
-    let mut children: Vec<Vec<usize>> = order
-        .iter()
-        .map(|n| Vec::with_capacity(n.children().len()))
-        .collect();
-    let mut open: Vec<(usize, usize)> = Vec::new();
-    for (i, n) in order.iter().enumerate() {
-        while open.last().is_some_and(|&(_, left)| left == 0) {
-            open.pop();
+/// A hash of a leaf's behaviour, kind and parameter values (numbers by their bits), to find
+/// equal leaves without comparing every pair.
+fn leaf_hash(leaf: &Leaf) -> u64 {
+    use std::hash::{BuildHasher, Hash, Hasher};
+    let mut h = foldhash::fast::FixedState::default().build_hasher();
+    leaf.behavior.hash(&mut h);
+    leaf.kind.hash(&mut h);
+    for (name, value) in &leaf.params {
+        name.hash(&mut h);
+        match value {
+            ParamValue::Object(o) => o.hash(&mut h),
+            ParamValue::Vec3(v) => v.iter().for_each(|x| x.to_bits().hash(&mut h)),
+            ParamValue::Vec2(v) => v.iter().for_each(|x| x.to_bits().hash(&mut h)),
+            ParamValue::Angle(x) | ParamValue::Float(x) => x.to_bits().hash(&mut h),
+            ParamValue::Int(x) => x.hash(&mut h),
+            ParamValue::Bool(b) => b.hash(&mut h),
+            ParamValue::Text(t) => t.hash(&mut h),
         }
-        if let Some((parent, left)) = open.last_mut() {
-            children[*parent].push(i);
-            *left -= 1;
-        }
-        open.push((i, n.children().len()));
     }
-    children
+    h.finish()
+}
+
+/// The distinct leaves of a tree, each stored once, with their postconditions.
+#[derive(Default)]
+struct LeafTable {
+    leaves: Vec<Leaf>,
+    post: Vec<Vec<(Leaf, bool)>>,
+    first: Vec<NodeId>,
+    by_hash: HashMap<u64, Vec<u32>, foldhash::fast::FixedState>,
+}
+
+impl LeafTable {
+    /// The entry of `leaf`, added (with an action's postconditions) when new. `None` when
+    /// a new leaf fails validation.
+    fn entry(&mut self, node: &Node, leaf: &Leaf, library: &NodeLibrary) -> Option<u32> {
+        let same = self.by_hash.entry(leaf_hash(leaf)).or_default();
+        if let Some(&k) = same.iter().find(|&&k| self.leaves[k as usize] == *leaf) {
+            return Some(k);
+        }
+        if !crate::validate::node_ok(node, library, true) {
+            return None;
+        }
+        let k = self.leaves.len() as u32;
+        same.push(k);
+        let post = match (leaf.kind, library.get(&leaf.behavior)) {
+            (LeafKind::Action, Some(b)) => b
+                .postconditions
+                .iter()
+                .filter_map(|t| t.instantiate(&leaf.params).map(|c| (c, t.negated)))
+                .collect(),
+            _ => Vec::new(),
+        };
+        self.leaves.push(leaf.clone());
+        self.post.push(post);
+        self.first.push(node.id());
+        Some(k)
+    }
+}
+
+/// Builds an executor's nodes in one pre-order walk, checking each node as
+/// [`crate::validate::validate`] does (each distinct leaf once).
+struct Builder<'a> {
+    library: &'a NodeLibrary,
+    nodes: Vec<Flat>,
+    children: Vec<u32>,
+    table: LeafTable,
+    depth: usize,
+    valid: bool,
+}
+
+impl Builder<'_> {
+    /// Adds `n` and its subtree below `controls` non-leaf ancestors; returns its index.
+    fn add(&mut self, n: &Node, controls: usize) -> u32 {
+        let i = self.nodes.len() as u32;
+        let (kind, leaf) = match n.kind() {
+            NodeKind::Control(c) => (Kind::Control(*c), None),
+            NodeKind::Decorator(d) => (Kind::Decorator(*d), None),
+            NodeKind::Leaf(l) if l.kind == LeafKind::Condition => (Kind::Condition, Some(l)),
+            NodeKind::Leaf(l) => (Kind::Action, Some(l)),
+        };
+        let leaf = match leaf {
+            Some(l) => {
+                // A repeated leaf is checked once; its children (none allowed) each time.
+                self.valid &= n.children().is_empty();
+                self.table.entry(n, l, self.library).unwrap_or_else(|| {
+                    self.valid = false;
+                    u32::MAX
+                })
+            }
+            None => {
+                self.valid &= crate::validate::node_ok(n, self.library, false);
+                self.depth = self.depth.max(controls + 1);
+                u32::MAX
+            }
+        };
+        let count = n.children().len() as u32;
+        let first = self.children.len() as u32;
+        self.children.extend(std::iter::repeat_n(0, count as usize));
+        self.nodes.push(Flat {
+            id: n.id(),
+            kind,
+            leaf,
+            first,
+            count,
+        });
+        let below = controls + usize::from(leaf == u32::MAX);
+        for (j, c) in n.children().iter().enumerate() {
+            let index = self.add(c, below);
+            self.children[first as usize + j] = index;
+        }
+        i
+    }
 }
 
 impl Executor {
     /// Compiles `tree` after validating it against `library`; actions get their library
     /// postconditions.
     pub fn new(tree: &BehaviorTree, library: &NodeLibrary) -> Result<Self, CoreError> {
-        crate::validate::validate(tree, library)?;
-        let order = tree.root().preorder();
-        let mut children = child_indices(&order).into_iter();
-        let nodes: Vec<Flat> = order
+        let mut b = Builder {
+            library,
+            nodes: Vec::new(),
+            children: Vec::new(),
+            table: LeafTable::default(),
+            depth: 0,
+            valid: true,
+        };
+        b.add(tree.root(), 0);
+        if !b.valid {
+            // The full validation names the first problem in pre-order with its path.
+            crate::validate::validate(tree, library)?;
+            return Err(CoreError::Invalid {
+                path: "root".into(),
+                message: "the tree failed validation".into(),
+            });
+        }
+        let n = b.nodes.len();
+        let parallel = b
+            .nodes
             .iter()
-            .map(|n| {
-                let children = children.next().unwrap_or_default();
-                let (kind, leaf, post) = match n.kind() {
-                    NodeKind::Control(c) => (Kind::Control(*c), None, Vec::new()),
-                    NodeKind::Decorator(d) => (Kind::Decorator(*d), None, Vec::new()),
-                    NodeKind::Leaf(l) if l.kind == LeafKind::Condition => {
-                        (Kind::Condition, Some(l.clone()), Vec::new())
-                    }
-                    NodeKind::Leaf(l) => {
-                        let post = library
-                            .get(&l.behavior)
-                            .map(|b| {
-                                b.postconditions
-                                    .iter()
-                                    .filter_map(|t| {
-                                        t.instantiate(&l.params).map(|c| (c, t.negated))
-                                    })
-                                    .collect()
-                            })
-                            .unwrap_or_default();
-                        (Kind::Action, Some(l.clone()), post)
-                    }
-                };
-                Flat {
-                    id: n.id(),
-                    kind,
-                    leaf,
-                    children,
-                    post,
-                }
-            })
-            .collect();
-        let n = nodes.len();
-        // Only a Parallel node remembers its children (one allocation fewer for the others).
-        let completed = nodes
-            .iter()
-            .map(|f| match f.kind {
-                Kind::Control(Control::Parallel { .. }) => vec![false; f.children.len()],
-                _ => Vec::new(),
-            })
-            .collect();
+            .any(|f| matches!(f.kind, Kind::Control(Control::Parallel { .. })));
+        let completed = if parallel {
+            vec![false; b.children.len()]
+        } else {
+            Vec::new()
+        };
         Ok(Executor {
-            nodes,
+            compiled: Arc::new(Compiled {
+                nodes: b.nodes,
+                children: b.children,
+                leaves: b.table.leaves,
+                post: b.table.post,
+                first: b.table.first,
+                depth: b.depth,
+            }),
             state: vec![None; n],
             counter: vec![0; n],
             completed,
@@ -163,29 +266,83 @@ impl Executor {
         })
     }
 
+    /// Back to the state before the first tick: every node IDLE, no memory, tick 0.
+    pub fn reset(&mut self) {
+        self.state.fill(None);
+        self.counter.fill(0);
+        self.completed.fill(false);
+        self.wake_up = false;
+        let n = self.state.len();
+        self.report = TickReport {
+            statuses: vec![None; n],
+            ..TickReport::default()
+        };
+    }
+
+    /// The tree's depth ([`BehaviorTree::depth`]).
+    pub fn depth(&self) -> usize {
+        self.compiled.depth
+    }
+
+    /// The tree's distinct leaves (equal leaves once), each with the id of its first node
+    /// in pre-order; what a simulator checks against its scene once per leaf.
+    pub fn distinct_leaves(&self) -> impl Iterator<Item = (NodeId, &Leaf)> {
+        self.compiled
+            .first
+            .iter()
+            .copied()
+            .zip(&self.compiled.leaves)
+    }
+
+    /// Node `i` (pre-order index).
+    fn node(&self, i: usize) -> Flat {
+        self.compiled.nodes[i]
+    }
+
+    /// Child `k` of node `i`.
+    fn child(&self, i: usize, k: usize) -> usize {
+        let f = &self.compiled.nodes[i];
+        self.compiled.children[f.first as usize + k] as usize
+    }
+
+    /// Number of children of node `i`.
+    fn child_count(&self, i: usize) -> usize {
+        self.compiled.nodes[i].count as usize
+    }
+
+    /// The leaf of node `i`, or an internal error for a control node.
+    fn leaf_of(&self, i: usize) -> Result<&Leaf, CoreError> {
+        let f = &self.compiled.nodes[i];
+        self.compiled
+            .leaves
+            .get(f.leaf as usize)
+            .ok_or_else(|| internal(i))
+    }
+
     /// Number of nodes.
     pub fn len(&self) -> usize {
-        self.nodes.len()
+        self.compiled.nodes.len()
     }
 
     /// Always false: a tree has a root.
     pub fn is_empty(&self) -> bool {
-        self.nodes.is_empty()
+        self.compiled.nodes.is_empty()
     }
 
     /// The id of the node at pre-order index `index`.
     pub fn id_at(&self, index: usize) -> Option<NodeId> {
-        self.nodes.get(index).map(|f| f.id)
+        self.compiled.nodes.get(index).map(|f| f.id)
     }
 
     /// The pre-order index of node `id`.
     pub fn index_of(&self, id: NodeId) -> Option<usize> {
-        self.nodes.iter().position(|f| f.id == id)
+        self.compiled.nodes.iter().position(|f| f.id == id)
     }
 
     /// The leaf at pre-order index `index`.
     pub fn leaf_at(&self, index: usize) -> Option<&Leaf> {
-        self.nodes.get(index).and_then(|f| f.leaf.as_ref())
+        let f = self.compiled.nodes.get(index)?;
+        self.compiled.leaves.get(f.leaf as usize)
     }
 
     /// The last tick's report.
@@ -235,7 +392,7 @@ impl Executor {
     }
 
     fn tick_node(&mut self, i: usize, w: &mut dyn World) -> Result<Status, CoreError> {
-        let s = match self.nodes[i].kind {
+        let s = match self.node(i).kind {
             Kind::Control(c) => match c {
                 Control::Sequence => self.reactive(i, w, true)?,
                 Control::Fallback => self.reactive(i, w, false)?,
@@ -250,9 +407,9 @@ impl Executor {
             Kind::Decorator(d) => self.decorator(i, w, d)?,
             Kind::Condition => {
                 self.report.ticked.push(i);
-                let f = &self.nodes[i];
-                let leaf = f.leaf.as_ref().ok_or_else(|| internal(i))?;
-                let ok = w.check(f.id, leaf).map_err(|e| leaf_error(f.id, leaf, e))?;
+                let id = self.node(i).id;
+                let leaf = self.leaf_of(i)?;
+                let ok = w.check(id, leaf).map_err(|e| leaf_error(id, leaf, e))?;
                 if ok { Status::Success } else { Status::Failure }
             }
             Kind::Action => self.action(i, w)?,
@@ -269,11 +426,16 @@ impl Executor {
             // BT.CPP's StatefulActionNode returns a completed status that nobody reset.
             return Ok(done);
         }
-        let f = &self.nodes[i];
-        let leaf = f.leaf.as_ref().ok_or_else(|| internal(i))?;
-        if !f.post.is_empty() {
+        let f = self.node(i);
+        let compiled = &self.compiled;
+        let leaf = compiled
+            .leaves
+            .get(f.leaf as usize)
+            .ok_or_else(|| internal(i))?;
+        let post = &compiled.post[f.leaf as usize];
+        if !post.is_empty() {
             let mut all = true;
-            for (cond, negated) in &f.post {
+            for (cond, negated) in post {
                 let holds = w.check(f.id, cond).map_err(|e| leaf_error(f.id, cond, e))?;
                 if holds == *negated {
                     all = false;
@@ -317,14 +479,14 @@ impl Executor {
         w: &mut dyn World,
         sequence: bool,
     ) -> Result<Status, CoreError> {
-        let n = self.nodes[i].children.len();
+        let n = self.child_count(i);
         for k in 0..n {
-            let c = self.nodes[i].children[k];
+            let c = self.child(i, k);
             match self.tick_node(c, w)? {
                 Status::Running => {
                     for j in 0..n {
                         if j != k {
-                            self.reset_child(self.nodes[i].children[j], w);
+                            self.reset_child(self.child(i, j), w);
                         }
                     }
                     return Ok(Status::Running);
@@ -354,10 +516,10 @@ impl Executor {
         w: &mut dyn World,
         keep_on_failure: bool,
     ) -> Result<Status, CoreError> {
-        let n = self.nodes[i].children.len();
+        let n = self.child_count(i);
         let mut idx = self.counter[i].max(0) as usize;
         while idx < n {
-            let c = self.nodes[i].children[idx];
+            let c = self.child(i, idx);
             let prev = self.state[c];
             match self.tick_node(c, w)? {
                 Status::Running => {
@@ -374,7 +536,7 @@ impl Executor {
                 Status::Failure => {
                     if keep_on_failure {
                         for j in idx..n {
-                            self.reset_child(self.nodes[i].children[j], w);
+                            self.reset_child(self.child(i, j), w);
                         }
                         self.counter[i] = idx as i64;
                     } else {
@@ -392,10 +554,10 @@ impl Executor {
     }
 
     fn fallback_memory(&mut self, i: usize, w: &mut dyn World) -> Result<Status, CoreError> {
-        let n = self.nodes[i].children.len();
+        let n = self.child_count(i);
         let mut idx = self.counter[i].max(0) as usize;
         while idx < n {
-            let c = self.nodes[i].children[idx];
+            let c = self.child(i, idx);
             match self.tick_node(c, w)? {
                 Status::Running => {
                     self.counter[i] = idx as i64;
@@ -421,7 +583,7 @@ impl Executor {
         st: i32,
         ft: i32,
     ) -> Result<Status, CoreError> {
-        let n = self.nodes[i].children.len();
+        let n = self.child_count(i);
         let threshold = |t: i32| {
             if t < 0 {
                 (n as i64 + t as i64 + 1).max(0) as usize
@@ -431,12 +593,13 @@ impl Executor {
         };
         let (need_success, need_failure) = (threshold(st), threshold(ft));
         for k in 0..n {
-            if !self.completed[i][k] {
-                let c = self.nodes[i].children[k];
+            let slot = self.node(i).first as usize + k;
+            if !self.completed[slot] {
+                let c = self.child(i, k);
                 match self.tick_node(c, w)? {
                     Status::Running => {}
                     s => {
-                        self.completed[i][k] = true;
+                        self.completed[slot] = true;
                         // Successes and failures are kept in `counter` as success + n * failure.
                         self.counter[i] += if s == Status::Success {
                             1
@@ -462,15 +625,16 @@ impl Executor {
     }
 
     fn parallel_counts(&self, i: usize) -> (usize, usize) {
-        let done = &self.completed[i];
-        let n = done.len() as i64;
+        let n = self.child_count(i) as i64;
         let failures = (self.counter[i] / (n + 1)) as usize;
         let successes = (self.counter[i] % (n + 1)) as usize;
         (successes, failures)
     }
 
     fn clear_parallel(&mut self, i: usize) {
-        self.completed[i].iter_mut().for_each(|c| *c = false);
+        let f = self.node(i);
+        let slots = f.first as usize..(f.first + f.count) as usize;
+        self.completed[slots].iter_mut().for_each(|c| *c = false);
         self.counter[i] = 0;
     }
 
@@ -480,7 +644,7 @@ impl Executor {
         w: &mut dyn World,
         d: Decorator,
     ) -> Result<Status, CoreError> {
-        let c = self.nodes[i].children[0];
+        let c = self.child(i, 0);
         match d {
             Decorator::Inverter => {
                 let s = self.tick_node(c, w)?;
@@ -577,19 +741,19 @@ impl Executor {
     }
 
     fn reset_children(&mut self, i: usize, w: &mut dyn World) {
-        for k in 0..self.nodes[i].children.len() {
-            self.reset_child(self.nodes[i].children[k], w);
+        for k in 0..self.child_count(i) {
+            self.reset_child(self.child(i, k), w);
         }
     }
 
     /// BT.CPP `haltNode`: resets the node's memory and halts running descendants.
     fn halt_node(&mut self, i: usize, w: &mut dyn World) {
-        match self.nodes[i].kind {
+        match self.node(i).kind {
             Kind::Action => {
                 if self.state[i] == Some(Status::Running) {
-                    let f = &self.nodes[i];
-                    if let Some(leaf) = &f.leaf {
-                        w.halt(f.id, leaf);
+                    let id = self.node(i).id;
+                    if let Ok(leaf) = self.leaf_of(i) {
+                        w.halt(id, leaf);
                     }
                     self.report.halted.push(i);
                 }

@@ -66,6 +66,17 @@ pub fn validate_all(tree: &BehaviorTree, library: &NodeLibrary) -> Vec<CoreError
     errors
 }
 
+/// Whether `n` passes [`validate`]'s checks of one node (its structure and, with
+/// `leaf_too`, its leaf against `library`), without building messages unless it fails.
+pub(crate) fn node_ok(n: &Node, library: &NodeLibrary, leaf_too: bool) -> bool {
+    let mut errors = Vec::new();
+    structure_errors(&[], n, &mut errors);
+    if leaf_too {
+        leaf_errors(&[], n, library, &mut errors);
+    }
+    errors.is_empty()
+}
+
 fn leaf_errors(path: &[usize], n: &Node, library: &NodeLibrary, out: &mut Vec<CoreError>) {
     let Some(leaf) = n.as_leaf() else { return };
     let Some(b) = library.get(&leaf.behavior) else {

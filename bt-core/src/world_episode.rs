@@ -34,7 +34,6 @@ pub trait ObservedWorld: World {
 #[derive(Debug, Clone)]
 pub struct WorldEpisode<W> {
     world: W,
-    fresh: Executor,
     exec: Executor,
     rule: EndRule,
     limit: u64,
@@ -55,22 +54,22 @@ impl<W: ObservedWorld> WorldEpisode<W> {
         tick_limit: u64,
     ) -> Result<Self, CoreError> {
         let exec = Executor::new(tree, library)?;
-        Ok(Self::from_executor(exec, tree, world, tick_limit))
+        Ok(Self::from_executor(exec, world, tick_limit))
     }
 
     /// An episode of `tree` already turned into `exec` (which checked it against its
     /// library), for simulators that check more before they build the world.
-    pub fn from_executor(exec: Executor, tree: &BehaviorTree, world: W, tick_limit: u64) -> Self {
+    pub fn from_executor(exec: Executor, world: W, tick_limit: u64) -> Self {
+        let (size, depth) = (exec.len(), exec.depth());
         WorldEpisode {
             world,
-            fresh: exec.clone(),
             exec,
             rule: EndRule::new(tick_limit),
             limit: tick_limit,
             end: None,
             travel: (0.0, 0.0),
-            size: tree.size(),
-            depth: tree.depth(),
+            size,
+            depth,
             running: None,
             previous: None,
         }
@@ -90,7 +89,7 @@ impl<W: ObservedWorld> WorldEpisode<W> {
 impl<W: ObservedWorld> Episode for WorldEpisode<W> {
     fn reset(&mut self) {
         self.world.reset();
-        self.exec = self.fresh.clone();
+        self.exec.reset();
         self.rule = EndRule::new(self.limit);
         self.end = None;
         self.travel = (0.0, 0.0);

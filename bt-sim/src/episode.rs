@@ -131,11 +131,13 @@ impl Simulator for TaskSimulator {
     fn start(&self, tree: &BehaviorTree) -> Result<PhysicsEpisode, CoreError> {
         // Executor::new validates against the library; only the objects are left to check.
         let exec = Executor::new(tree, &self.library)?;
-        self.check_objects(tree)?;
+        // Each distinct leaf once, in pre-order: the same first error as a walk of the tree.
+        for (id, leaf) in exec.distinct_leaves() {
+            check_leaf(&self.scene, &self.library, id, leaf)?;
+        }
         let world = PhysicsWorld::with_geometry(self.scene.clone(), self.geometry.clone());
         Ok(WorldEpisode::from_executor(
             exec,
-            tree,
             world,
             self.scene.tick_limit,
         ))
