@@ -78,8 +78,14 @@ pub fn plan_and_resolve<W: World>(
                 round,
                 message: e.to_string(),
             })?;
-        let (tree, inserted) =
-            insert_before(&plan.tree, failure.id, &proposal.conditions, library)?;
+        let at = insertion_point(
+            &plan.tree,
+            failure.id,
+            &question,
+            &proposal.conditions,
+            library,
+        );
+        let (tree, inserted) = insert_before(&plan.tree, at, &proposal.conditions, library)?;
         rounds.push(Round {
             round,
             action: leaf_to_string(&failure.action, library),
@@ -121,7 +127,58 @@ fn condition_text(node: &Node, library: &NodeLibrary) -> Option<String> {
     }
 }
 
-/// Inserts the new `conditions` (leaves or negated leaves) before action `id`, skipping any
+/// Where the resolver's conditions go: before the failing action (the study's rule), except
+/// when the robot holds an object at the failure and every condition is about another
+/// object and needs the hand (a grasp, or an action needing something grasped, in the
+/// library): then before the top-level subtree the action belongs to. Achieving a condition about
+/// another object needs the hand (the lid must come off the bin before the paper is picked
+/// up, not while it is held); inserted before the action, it fails with "Another object was
+/// already grasped" round after round (measured on lidded_bin: six nested copies, no goal).
+fn insertion_point(
+    tree: &BehaviorTree,
+    id: NodeId,
+    failure: &PlanFailure,
+    conditions: &[Node],
+    library: &NodeLibrary,
+) -> NodeId {
+    let Some(held) = failure.held.as_deref() else {
+        return id;
+    };
+    let leaves: Vec<&Leaf> = conditions
+        .iter()
+        .filter_map(|c| {
+            c.as_leaf()
+                .or_else(|| c.children().first().and_then(Node::as_leaf))
+        })
+        .collect();
+    let about_held = leaves
+        .iter()
+        .any(|l| l.params.values().any(|v| v.as_object() == Some(held)));
+    // Needs the hand: a grasp, or achieved by an action that needs something grasped.
+    let needs_hand = |l: &&Leaf| {
+        l.behavior == "grasped"
+            || library.achievers(&l.behavior).iter().any(|a| {
+                a.preconditions
+                    .iter()
+                    .any(|p| p.behavior == "grasped" && !p.negated)
+            })
+    };
+    if about_held || leaves.is_empty() || !leaves.iter().all(needs_hand) {
+        return id;
+    }
+    // The ancestor whose parent is the root: the goal's subtree.
+    let root = tree.root().id();
+    let mut node = id;
+    while let Some((parent, _)) = tree.parent_of(node) {
+        if parent == root {
+            return node;
+        }
+        node = parent;
+    }
+    id
+}
+
+/// Inserts the new `conditions` (leaves or negated leaves) before node `id`, skipping any
 /// its Sequence already has; returns the tree and what was inserted.
 fn insert_before(
     tree: &BehaviorTree,

@@ -321,6 +321,10 @@ pub struct Scene {
     /// The task in plain words (for goal translators).
     #[serde(default)]
     pub description: String,
+    /// Notes for people (why the task exists, how its anchors were made); never shown to a
+    /// language model, unlike the description.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub notes: Option<String>,
     /// In which frame a person's relative words are meant.
     #[serde(default)]
     pub relative_words: String,
@@ -362,13 +366,13 @@ pub struct Scene {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sampling: Option<crate::variation::Sampling>,
     /// The true score normalisation calls 100 for a task not of the study (the best tree
-    /// of a long FULL run; the command in the task's description); the study's tasks use
+    /// of a long FULL run; the command in the task's notes); the study's tasks use
     /// the study's anchors.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub best_score: Option<f64>,
 }
 
-const TASKS: [(&str, &str); 6] = [
+const TASKS: [(&str, &str); 7] = [
     ("demo", include_str!("../tasks/demo.json")),
     (
         "cubes_and_bowl",
@@ -378,6 +382,7 @@ const TASKS: [(&str, &str); 6] = [
     ("trashpicking", include_str!("../tasks/trashpicking.json")),
     ("robust_cubes", include_str!("../tasks/robust_cubes.json")),
     ("tower", include_str!("../tasks/tower.json")),
+    ("lidded_bin", include_str!("../tasks/lidded_bin.json")),
 ];
 
 /// Names of the shipped tasks.

@@ -20,6 +20,11 @@ pub mod messages {
     pub fn blocked_on_top(name: &str) -> String {
         format!("Object is blocked by {name} on top")
     }
+    /// place in! into a container with an object lying across its opening (issue 13's
+    /// lidded bin: no condition of the library names an open container).
+    pub fn covered(name: &str) -> String {
+        format!("Container is covered by {name}")
+    }
     /// move to! into a static obstacle.
     pub fn base_blocked(name: &str) -> String {
         format!("Base blocked by {name}")
@@ -107,6 +112,11 @@ impl Skill {
                     return Err(messages::NOT_GRASPED.into());
                 }
                 let b = index(&p.relative)?;
+                if leaf.behavior == "place in"
+                    && let Some(cover) = state.covering(g, b)
+                {
+                    return Err(messages::covered(&state.world.objects[cover].name));
+                }
                 let bp = state.pos(b);
                 let gap = robot.release_gap;
                 let half = g.half_height(a);

@@ -214,6 +214,28 @@ impl SimState {
         })
     }
 
+    /// A movable object (not held) lying across container `c`'s opening: at least as wide
+    /// as the opening both ways (so it cannot drop in, unlike what was just placed in), its
+    /// bottom at the container's top and its centre over the container's footprint.
+    pub(crate) fn covering(&self, g: &Geometry, c: usize) -> Option<usize> {
+        let p = self.pos(c);
+        let h = g.specs[c].shape.half_extents();
+        let top = p[2] + g.specs[c].top_offset();
+        (0..self.world.objects.len()).find(|&j| {
+            if j == c || !g.specs[j].movable || self.held == Some(j) {
+                return false;
+            }
+            let hj = g.specs[j].shape.half_extents();
+            let q = self.pos(j);
+            let bottom = q[2] - g.half_height(j);
+            hj[0] >= h[0]
+                && hj[1] >= h[1]
+                && (q[0] - p[0]).abs() < h[0]
+                && (q[1] - p[1]).abs() < h[1]
+                && (bottom - top).abs() < 0.025
+        })
+    }
+
     /// Height of the highest surface under object `a` placed at (x, y) with `yaw`: its
     /// centre and the corners of its footprint are sampled.
     pub(crate) fn support_under(&self, g: &Geometry, a: usize, x: f64, y: f64, yaw: f64) -> f64 {

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 /// `--task`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct TaskArg {
-    /// A shipped task (cubes_and_bowl, tableware, trashpicking, demo, robust_cubes, tower) or a scene file (.json
+    /// A shipped task (cubes_and_bowl, tableware, trashpicking, demo, robust_cubes, tower, lidded_bin) or a scene file (.json
     /// or .toml).
     #[arg(long, default_value = "cubes_and_bowl")]
     pub task: String,

@@ -69,6 +69,9 @@ enum Relation {
     None(String),
 }
 
+/// Words that keep a named object out of the goal that follows.
+const LEFT_ALONE: [&str; 6] = ["leave", "alone", "stay", "not", "except", "keep"];
+
 fn inside(a: &str, b: &str) -> Leaf {
     Leaf::condition(
         "in",
@@ -359,6 +362,18 @@ impl Reading<'_> {
         }
         match relation(between, tail, clause, &oa, &ob, self.scene) {
             Relation::Goal { leaf, stacking } => {
+                if leaf.behavior == "in" {
+                    // "the paper and the can in the green bin": the names before share it,
+                    // unless their words keep them out ("leave the green ball alone").
+                    let (keep, share): (Vec<_>, Vec<_>) = std::mem::take(&mut self.bare)
+                        .into_iter()
+                        .partition(|(_, c)| has_any(c, &LEFT_ALONE));
+                    self.bare = keep;
+                    for (t, _) in share {
+                        let name = self.object(t).name.clone();
+                        self.push(inside(&name, &ob.name));
+                    }
+                }
                 self.push(leaf);
                 if stacking {
                     self.stack_top = Some(a);
