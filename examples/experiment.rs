@@ -22,8 +22,8 @@
 
 use anyhow::{Context, bail};
 use bt_assistant::bt_core::prelude::Budget;
-use bt_assistant::{Event, Session, Settings, Variant};
-use bt_examples::cli::{self, BudgetArgs, OutArg, OutDir, ThreadsArg};
+use bt_assistant::{Config, Event, Session, Settings, StudyTask, Variant};
+use bt_examples::cli::{self, BudgetArgs, ModelArg, OutArg, OutDir, ThreadsArg};
 use bt_examples::grid::{Cell, Grid, Job, Row, Shard, merge, read_rows, rows_csv, table};
 use std::collections::BTreeSet;
 use std::path::PathBuf;
@@ -35,13 +35,20 @@ fn one(
     seed: u64,
     budget: &Settings,
     parameters_phase: bool,
+    model: &ModelArg,
 ) -> anyhow::Result<Row> {
     let settings = Settings {
         variant,
         seed,
         ..budget.clone()
     };
-    let session = Session::start(task, settings)?;
+    let config = Config {
+        settings,
+        ..Config::default()
+    };
+    let session = model
+        .apply(Session::builder(StudyTask::load(task)?).config(config))?
+        .start()?;
     let scene = session.domain().task_simulator().scene().clone();
     // NO_HUMAN: the goals fixed from the task's sentence; NO_LLM and MANUAL_ONLY get them as
     // conditions.
@@ -140,6 +147,9 @@ struct Args {
     /// A second phase of the same budget with structure changes off.
     #[arg(long)]
     then_parameters: bool,
+    /// Give it again with --resume and to every shard.
+    #[command(flatten)]
+    model: ModelArg,
     /// Run shard I of N (0-based): every N-th cell of the grid from the I-th.
     #[arg(long, value_name = "I/N", conflicts_with_all = ["merge", "resume"])]
     shard: Option<Shard>,
@@ -213,7 +223,14 @@ fn run() -> anyhow::Result<()> {
         eprintln!("resuming: {} runs done, {} to run", done.len(), todo.len());
     }
     for c in todo {
-        let r = one(&c.task, c.variant, c.seed, &settings, grid.then_parameters)?;
+        let r = one(
+            &c.task,
+            c.variant,
+            c.seed,
+            &settings,
+            grid.then_parameters,
+            &a.model,
+        )?;
         eprintln!(
             "{} {} seed {}: normalised {:.1} ({} evaluations, {:.1} s)",
             c.task, c.variant, c.seed, r.normalised, r.evaluations, r.seconds

@@ -19,7 +19,9 @@
 use anyhow::{Context, bail};
 use bt_assistant::{Checkpoint, Config, Event, Session, StudyTask, Variant};
 use bt_core::prelude::*;
-use bt_examples::cli::{self, BudgetArgs, JsonArg, OutArg, OutDir, SeedArg, TaskArg, ThreadsArg};
+use bt_examples::cli::{
+    self, BudgetArgs, JsonArg, ModelArg, OutArg, OutDir, SeedArg, TaskArg, ThreadsArg,
+};
 use bt_sim::picture::scene_svg;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
@@ -52,6 +54,8 @@ struct Args {
     out: OutArg,
     #[command(flatten)]
     json: JsonArg,
+    #[command(flatten)]
+    model: ModelArg,
     /// Seconds between checkpoints of the run to --out's checkpoint.json.
     #[arg(long, default_value_t = 10.0, value_name = "SECONDS")]
     checkpoint_every: f64,
@@ -65,6 +69,9 @@ struct Args {
 #[derive(Debug, serde::Serialize, serde::Deserialize)]
 struct Resumable {
     task: String,
+    /// The recording the model's answers came from, if any.
+    #[serde(default)]
+    llm_recording: Option<std::path::PathBuf>,
 }
 
 fn args() -> (Args, clap::ArgMatches) {
@@ -107,16 +114,26 @@ fn run() -> anyhow::Result<()> {
             let text = std::fs::read_to_string(dir.join("resume.json"))
                 .with_context(|| format!("cannot read {}", dir.join("resume.json").display()))?;
             let r: Resumable = serde_json::from_str(&text)?;
-            Some((checkpoint, r.task, OutDir::prepare(dir)?))
+            Some((checkpoint, r, OutDir::prepare(dir)?))
         }
         None => None,
     };
-    let (out, mut config, task) = match resumed {
-        Some((c, task, dir)) => (Some(dir), c.config.clone(), (task, Some(c))),
+    let (out, mut config, task, model) = match resumed {
+        Some((c, r, dir)) => (
+            Some(dir),
+            c.config.clone(),
+            (r.task, Some(c)),
+            ModelArg {
+                llm_recording: r.llm_recording,
+            },
+        ),
         None => (
             a.out.prepare()?,
             config(&a, &matches)?,
             (a.task.task.clone(), None),
+            ModelArg {
+                llm_recording: a.model.llm_recording.clone(),
+            },
         ),
     };
     let (task, checkpoint) = task;
@@ -126,9 +143,7 @@ fn run() -> anyhow::Result<()> {
         config.settings.threads = a.threads.threads;
     }
     let settings = config.settings.clone();
-    let mut builder = Session::builder(StudyTask::load(&task)?)
-        .config(config)
-        .language_model_from_env();
+    let mut builder = model.apply(Session::builder(StudyTask::load(&task)?).config(config))?;
     if let Some(dir) = &out {
         let log = if checkpoint.is_some() {
             "session.resumed.jsonl"
@@ -142,7 +157,10 @@ fn run() -> anyhow::Result<()> {
             .checkpoint_to(&dir.path().join("checkpoint.json"), every);
         dir.write(
             "resume.json",
-            serde_json::to_string(&Resumable { task: task.clone() })?,
+            serde_json::to_string(&Resumable {
+                task: task.clone(),
+                llm_recording: model.llm_recording.clone(),
+            })?,
         )?;
     }
     let session = builder.start()?;

@@ -54,6 +54,9 @@ pub fn plan_and_resolve<W: World>(
 ) -> Result<Resolved, PlanError> {
     let library = planner.library();
     let mut rounds = Vec::new();
+    // (failing action, condition) pairs already inserted: the planner may turn an inserted
+    // condition into its action, so the tree alone does not show it was tried.
+    let mut tried: Vec<(String, String)> = Vec::new();
     let mut plan = planner.plan(seed, make_world)?;
     for round in 1..=planner.params().rounds {
         let (Some(failure), Some(resolver)) = (plan.failure.clone(), resolver.as_deref_mut())
@@ -78,17 +81,21 @@ pub fn plan_and_resolve<W: World>(
                 round,
                 message: e.to_string(),
             })?;
-        let at = insertion_point(
-            &plan.tree,
-            failure.id,
-            &question,
-            &proposal.conditions,
-            library,
-        );
-        let (tree, inserted) = insert_before(&plan.tree, at, &proposal.conditions, library)?;
+        let action = leaf_to_string(&failure.action, library);
+        let fresh: Vec<Node> = proposal
+            .conditions
+            .iter()
+            .filter(|c| {
+                condition_text(c, library).is_none_or(|t| !tried.contains(&(action.clone(), t)))
+            })
+            .cloned()
+            .collect();
+        let at = insertion_point(&plan.tree, failure.id, &question, &fresh, library);
+        let (tree, inserted) = insert_before(&plan.tree, at, &fresh, library)?;
+        tried.extend(inserted.iter().map(|t| (action.clone(), t.clone())));
         rounds.push(Round {
             round,
-            action: leaf_to_string(&failure.action, library),
+            action,
             message: failure.message,
             inserted: inserted.clone(),
             rejected: proposal.rejected,

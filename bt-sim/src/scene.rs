@@ -372,7 +372,7 @@ pub struct Scene {
     pub best_score: Option<f64>,
 }
 
-const TASKS: [(&str, &str); 7] = [
+const TASKS: [(&str, &str); 8] = [
     ("demo", include_str!("../tasks/demo.json")),
     (
         "cubes_and_bowl",
@@ -383,6 +383,7 @@ const TASKS: [(&str, &str); 7] = [
     ("robust_cubes", include_str!("../tasks/robust_cubes.json")),
     ("tower", include_str!("../tasks/tower.json")),
     ("lidded_bin", include_str!("../tasks/lidded_bin.json")),
+    ("two_settings", include_str!("../tasks/two_settings.json")),
 ];
 
 /// Names of the shipped tasks.

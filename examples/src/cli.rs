@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 /// `--task`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct TaskArg {
-    /// A shipped task (cubes_and_bowl, tableware, trashpicking, demo, robust_cubes, tower, lidded_bin) or a scene file (.json
+    /// A shipped task (cubes_and_bowl, tableware, trashpicking, demo, robust_cubes, tower, lidded_bin, two_settings) or a scene file (.json
     /// or .toml).
     #[arg(long, default_value = "cubes_and_bowl")]
     pub task: String,
@@ -197,5 +197,30 @@ mod tests {
             );
         }
         let _ = std::fs::remove_dir_all(&root);
+    }
+}
+
+/// A language model replayed from a recording, for reproducible runs of tasks that need one.
+#[derive(Debug, clap::Args)]
+pub struct ModelArg {
+    /// Answer the language model's requests from this recording (JSON lines of request and
+    /// reply, as bt_llm::Recorder writes them) instead of a server; a request it has no
+    /// answer for is an error event and the offline method answers. E.g. lidded_bin's
+    /// tests/data/lidded_bin.exchange.jsonl.
+    #[arg(long, value_name = "FILE")]
+    pub llm_recording: Option<PathBuf>,
+}
+
+impl ModelArg {
+    /// `builder` with the recording as its language model, or with the model the
+    /// environment names (BETR_LLM_BASE_URL, BETR_LLM_MODEL) when no recording is given.
+    pub fn apply<D: bt_assistant::Domain>(
+        &self,
+        builder: bt_assistant::SessionBuilder<D>,
+    ) -> anyhow::Result<bt_assistant::SessionBuilder<D>> {
+        Ok(match &self.llm_recording {
+            Some(path) => builder.language_model(bt_llm::Replayer::from_path(path)?),
+            None => builder.language_model_from_env(),
+        })
     }
 }

@@ -119,3 +119,11 @@ pub fn until_finished<D: bt_assistant::Domain>(
     assert!(finished, "no finished event within 120 s; saw {seen:?}");
     seen
 }
+
+/// The tree of the first `planned` event among `events`.
+pub fn planned_tree(events: &[bt_assistant::Event]) -> Option<bt_core::prelude::BehaviorTree> {
+    events.iter().find_map(|e| match e {
+        bt_assistant::Event::Planned { tree, .. } => Some(tree.clone()),
+        _ => None,
+    })
+}

@@ -189,13 +189,7 @@ fn the_best_is_never_worse_than_the_planned_seed() {
     let goals = s.domain().scene().goal_tree().unwrap();
     let run = s.send(&goals).unwrap();
     let events = until_finished(&s, Some(run));
-    let planned = events
-        .iter()
-        .find_map(|e| match e {
-            Event::Planned { tree, .. } => Some(tree.clone()),
-            _ => None,
-        })
-        .unwrap();
+    let planned = bt_tests::planned_tree(&events).unwrap();
     let mut scorer = s.domain().scorer(Some(&goals));
     let planned_score = s
         .domain()
