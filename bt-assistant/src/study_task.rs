@@ -4,7 +4,7 @@
 use crate::domain::{Domain, GoalPreview};
 use bt_core::goals::SceneInfo;
 use bt_core::prelude::*;
-use bt_core::scenes::{Aggregate, Scenes};
+use bt_core::scenes::Scenes;
 use bt_score::{Normaliser, StudyScorer};
 use bt_sim::picture::scene_svg;
 use bt_sim::planning::{planned_defaults, scene_info};
@@ -41,15 +41,10 @@ impl StudyTask {
     /// The task of `scene`.
     pub fn new(scene: Scene) -> Self {
         let sim = TaskSimulator::new(scene.clone());
-        let aggregate = scene.sampling.map_or(Aggregate::Mean, |s| s.aggregate);
         // A checked scene always has its samples (Scene::check draws them); an unchecked
         // one whose variations cannot be drawn is scored in itself.
-        let samples = scene.samples().unwrap_or_else(|_| vec![scene.clone()]);
-        let scenes = Scenes::new(
-            samples.into_iter().map(TaskSimulator::new).collect(),
-            aggregate,
-        )
-        .unwrap_or_else(|_| Scenes::single(TaskSimulator::new(scene.clone())));
+        let scenes = TaskSimulator::sampled(&scene)
+            .unwrap_or_else(|_| Scenes::single(TaskSimulator::new(scene.clone())));
         StudyTask {
             scenes,
             info: scene_info(&scene),

@@ -5,7 +5,7 @@
 
 use crate::error::CoreError;
 use crate::score::{GoalStatus, Score, Scorer, Truth};
-use crate::simulator::{Simulator, run_parallel};
+use crate::simulator::{Simulator, panicked, run_parallel};
 use crate::tree::{BehaviorTree, Leaf};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -185,11 +185,7 @@ impl<S: Simulator> Simulator for Scenes<S> {
                 let mine: Vec<_> = results.by_ref().take(k).collect();
                 let per_scene = mine.into_iter().enumerate().map(|(s, r)| {
                     r.unwrap_or_else(|| {
-                        Err(CoreError::Leaf {
-                            node: format!("tree {i} of the batch in scene {s}"),
-                            behavior: String::new(),
-                            message: "the episode panicked".into(),
-                        })
+                        Err(panicked(format!("tree {i} of the batch in scene {s}")))
                     })
                 });
                 per_scene

@@ -59,6 +59,16 @@ pub fn run_parallel<R: Send>(
     results
 }
 
+/// The error of a batch job that panicked (an empty slot of [`run_parallel`]); `job` names
+/// it, e.g. "tree 3 of the batch".
+pub(crate) fn panicked(job: String) -> CoreError {
+    CoreError::Leaf {
+        node: job,
+        behavior: String::new(),
+        message: "the episode panicked".into(),
+    }
+}
+
 /// A step-by-step run of one tree, for editors that show a running tree.
 pub trait Episode {
     /// Back to the start of the episode.
@@ -113,15 +123,7 @@ pub trait Simulator: Sync {
         })
         .into_iter()
         .enumerate()
-        .map(|(i, r)| {
-            r.unwrap_or_else(|| {
-                Err(CoreError::Leaf {
-                    node: format!("tree {i} of the batch"),
-                    behavior: String::new(),
-                    message: "the episode panicked".into(),
-                })
-            })
-        })
+        .map(|(i, r)| r.unwrap_or_else(|| Err(panicked(format!("tree {i} of the batch")))))
         .collect()
     }
 }

@@ -44,6 +44,16 @@ pub struct TickReport {
     pub running_action: Option<usize>,
 }
 
+impl TickReport {
+    /// Before the first tick of a tree of `n` nodes: no node ticked.
+    fn idle(n: usize) -> Self {
+        TickReport {
+            statuses: vec![None; n],
+            ..TickReport::default()
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy)]
 enum Kind {
     Control(Control),
@@ -181,6 +191,7 @@ impl Builder<'_> {
             NodeKind::Leaf(l) if l.kind == LeafKind::Condition => (Kind::Condition, Some(l)),
             NodeKind::Leaf(l) => (Kind::Action, Some(l)),
         };
+        let control = leaf.is_none();
         let leaf = match leaf {
             Some(l) => {
                 // A repeated leaf is checked once; its children (none allowed) each time.
@@ -206,7 +217,7 @@ impl Builder<'_> {
             first,
             count,
         });
-        let below = controls + usize::from(leaf == u32::MAX);
+        let below = controls + usize::from(control);
         for (j, c) in n.children().iter().enumerate() {
             let index = self.add(c, below);
             self.children[first as usize + j] = index;
@@ -259,10 +270,7 @@ impl Executor {
             counter: vec![0; n],
             completed,
             wake_up: false,
-            report: TickReport {
-                statuses: vec![None; n],
-                ..TickReport::default()
-            },
+            report: TickReport::idle(n),
         })
     }
 
@@ -272,11 +280,7 @@ impl Executor {
         self.counter.fill(0);
         self.completed.fill(false);
         self.wake_up = false;
-        let n = self.state.len();
-        self.report = TickReport {
-            statuses: vec![None; n],
-            ..TickReport::default()
-        };
+        self.report = TickReport::idle(self.state.len());
     }
 
     /// The tree's depth ([`BehaviorTree::depth`]).

@@ -86,7 +86,8 @@ pub fn plan_and_resolve<W: World>(
             .conditions
             .iter()
             .filter(|c| {
-                condition_text(c, library).is_none_or(|t| !tried.contains(&(action.clone(), t)))
+                condition_text(c, library)
+                    .is_none_or(|t| !tried.iter().any(|(a, done)| *a == action && *done == t))
             })
             .cloned()
             .collect();
@@ -137,10 +138,10 @@ fn condition_text(node: &Node, library: &NodeLibrary) -> Option<String> {
 /// Where the resolver's conditions go: before the failing action (the study's rule), except
 /// when the robot holds an object at the failure and every condition is about another
 /// object and needs the hand (a grasp, or an action needing something grasped, in the
-/// library): then before the top-level subtree the action belongs to. Achieving a condition about
-/// another object needs the hand (the lid must come off the bin before the paper is picked
-/// up, not while it is held); inserted before the action, it fails with "Another object was
-/// already grasped" round after round (measured on lidded_bin: six nested copies, no goal).
+/// library): then before the top-level subtree the action belongs to (the lid must come off
+/// the bin before the paper is picked up, not while it is held). Inserted before the action,
+/// such a condition fails with "Another object was already grasped" round after round
+/// (measured on lidded_bin: six nested copies, no goal).
 fn insertion_point(
     tree: &BehaviorTree,
     id: NodeId,

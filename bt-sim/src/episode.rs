@@ -7,6 +7,7 @@ use crate::scene::Scene;
 use crate::state::Geometry;
 use crate::worlds::PhysicsWorld;
 use bt_core::prelude::*;
+use bt_core::scenes::{Aggregate, Scenes};
 use bt_score::{Goal, Normaliser, StudyScorer, study_best};
 use std::sync::Arc;
 
@@ -74,30 +75,27 @@ impl TaskSimulator {
         Some(Normaliser { worst, best })
     }
 
-    /// The true score of a two-node tree that fails on its first tick (over the scene's
-    /// sampled variations when it has them).
+    /// The simulator trees of `scene` are scored in: one per scene of [`Scene::samples`]
+    /// (the scene alone when it asks for no sampling), combined by the sampling's aggregate.
+    pub fn sampled(scene: &Scene) -> Result<Scenes<TaskSimulator>, SimError> {
+        let aggregate = scene.sampling.map_or(Aggregate::Mean, |s| s.aggregate);
+        let sims = scene
+            .samples()?
+            .into_iter()
+            .map(TaskSimulator::new)
+            .collect();
+        Ok(Scenes::new(sims, aggregate)?)
+    }
+
+    /// The true score of a two-node tree that fails on its first tick, over the scenes
+    /// trees are scored in (the assistant's, [`TaskSimulator::sampled`]).
     pub fn worst_score(&self) -> Option<f64> {
         let name = self.scene.objects.iter().find(|o| o.movable)?.name.clone();
         let leaf = Leaf::condition("grasped", [("target_object", ParamValue::Object(name))]);
         let tree = BehaviorTree::new(Node::sequence(vec![Node::leaf(leaf)])).ok()?;
-        if let Some(sampling) = self.scene.sampling {
-            // Over the scenes trees are scored in, as the assistant scores them.
-            let sims = self.scene.samples().ok()?;
-            let scenes = bt_core::scenes::Scenes::new(
-                sims.into_iter().map(TaskSimulator::new).collect(),
-                sampling.aggregate,
-            )
-            .ok()?;
-            return Some(
-                scenes
-                    .episode(&tree, &mut self.scorer(None))
-                    .ok()?
-                    .true_score(),
-            );
-        }
-        let mut scorer = self.scorer(None);
-        self.episode(&tree, &mut scorer).ok()?;
-        scorer.last_report().map(|r| r.true_score)
+        let scenes = Self::sampled(&self.scene).ok()?;
+        let score = scenes.episode(&tree, &mut self.scorer(None)).ok()?;
+        Some(score.true_score())
     }
 
     /// Checks `tree` against the library and this scene's objects.
