@@ -124,15 +124,16 @@ fn run() -> anyhow::Result<()> {
         &info,
         &goal_texts,
     )?;
-    // 3. Simulate the planned tree in physics.
-    let mut scorer = sim.scorer(Some(&seed));
-    sim.episode(&resolved.tree, &mut scorer)?;
-    let report = scorer.last_report().context("no score")?.clone();
-    let normalised = sim
-        .normaliser()
-        .and_then(|n| n.normalise(report.true_score));
+    // 3. Score the planned tree in physics, over the scenes the task is scored in (the
+    //    scene itself, or its sampled variations: a plan made in one must hold in all).
+    let scored =
+        TaskSimulator::sampled(&scene)?.episode(&resolved.tree, &mut sim.scorer(Some(&seed)))?;
+    let true_score = scored.true_score();
+    let true_goals = scored.truth.as_ref().map_or(&scored.goals, |t| &t.goals);
+    let normalised = sim.normaliser().and_then(|n| n.normalise(true_score));
+    let scenes = scene.sampling.map_or(1, |s| s.scenes);
     let tree_text = export(&resolved.tree, &library, Format::StringForm);
-    let reached = report.true_goals.iter().filter(|g| g.holds).count();
+    let reached = true_goals.iter().filter(|g| g.holds).count();
     if as_json {
         let rounds: Vec<_> = resolved
             .rounds
@@ -142,8 +143,8 @@ fn run() -> anyhow::Result<()> {
         let out = json!({
             "task": scene.name, "goals": goal_texts, "rounds": rounds, "tree": tree_text,
             "planned": resolved.plan.status == Some(Status::Success), "reordered": resolved.plan.reordered,
-            "true_score": report.true_score, "normalised": normalised, "goals_reached": reached,
-            "success": report.success(), "kept_seed": resolved.kept_seed,
+            "true_score": true_score, "normalised": normalised, "goals_reached": reached,
+            "success": scored.reaches_goals(), "kept_seed": resolved.kept_seed, "scenes": scenes,
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
@@ -164,11 +165,15 @@ fn run() -> anyhow::Result<()> {
             "planned tree ({} nodes):\n  {tree_text}",
             resolved.tree.size()
         );
+        let over = if scenes > 1 {
+            format!(" (over the {scenes} sampled scenes; a goal counts where it holds in all)")
+        } else {
+            String::new()
+        };
         println!(
-            "in physics: true score {:.2}, normalised {}, goals reached {reached} of {}",
-            report.true_score,
+            "in physics{over}: true score {true_score:.2}, normalised {}, goals reached {reached} of {}",
             normalised.map_or("-".into(), |n| format!("{n:.1}")),
-            report.true_goals.len()
+            true_goals.len()
         );
     }
     Ok(())

@@ -1,7 +1,7 @@
 //! Runs one episode of a tree in a task's physics world and reports the study's scores.
 //!
 //! `cargo run --release --example simulate -- [--task NAME|SCENE_FILE] --tree FILE [--json]
-//! [--svg OUT.svg] [--trace]`
+//! [--svg OUT.svg] [--trace] [--scenes]`
 
 #![allow(
     clippy::print_stdout,
@@ -34,6 +34,51 @@ struct Args {
     /// Print every tick on stderr.
     #[arg(long)]
     trace: bool,
+    /// Also run the tree in each scene the task is scored over (its `sampling`: seeded
+    /// variations of the start poses), one line each, and report their aggregate.
+    #[arg(long)]
+    scenes: bool,
+}
+
+/// One line of `--scenes`: a sampled scene's episode.
+#[derive(Debug, serde::Serialize)]
+struct SceneRow {
+    scene: String,
+    true_score: f64,
+    goals_reached: usize,
+    ticks: u64,
+    /// The first failed action's message, if one failed.
+    first_failure: Option<String>,
+}
+
+/// The tree's episode in each of the task's sampled scenes, and their aggregate true score.
+fn sampled_rows(sim: &TaskSimulator, tree: &BehaviorTree) -> anyhow::Result<(Vec<SceneRow>, f64)> {
+    let mut rows = Vec::new();
+    for scene in sim.scene().samples()? {
+        let one = TaskSimulator::new(scene);
+        let mut scorer = one.scorer(None);
+        let mut episode = one.start(tree)?;
+        let mut first_failure = None;
+        while episode.end().is_none() {
+            episode.tick()?;
+            scorer.observe(&episode.observation());
+            if first_failure.is_none() {
+                first_failure = episode.report().failures.first().map(|f| f.message.clone());
+            }
+        }
+        let report = scorer.finish_report();
+        rows.push(SceneRow {
+            scene: one.scene().name.clone(),
+            true_score: report.true_score,
+            goals_reached: report.true_goals.iter().filter(|g| g.holds).count(),
+            ticks: report.ticks,
+            first_failure,
+        });
+    }
+    // The figure the assistant optimises: the same episodes through the scored scenes.
+    let scenes = TaskSimulator::sampled(sim.scene())?;
+    let aggregate = scenes.episode(tree, &mut sim.scorer(None))?.true_score();
+    Ok((rows, aggregate))
 }
 
 fn run() -> anyhow::Result<()> {
@@ -90,8 +135,16 @@ fn run() -> anyhow::Result<()> {
     if let Some(path) = &a.svg {
         std::fs::write(path, strip_svg(sim.scene(), &frames, &sim.true_goals()))?;
     }
+    let sampled = if a.scenes {
+        Some(sampled_rows(&sim, &tree)?)
+    } else {
+        None
+    };
+    let sampled_normalised = sampled
+        .as_ref()
+        .and_then(|(_, t)| sim.normaliser().and_then(|n| n.normalise(*t)));
     if a.json.json {
-        let out = json!({
+        let mut out = json!({
             "task": sim.scene().name,
             "score": report.score,
             "true_score": report.true_score,
@@ -107,6 +160,13 @@ fn run() -> anyhow::Result<()> {
             "breakdown": report.breakdown,
             "physics_steps": physics_steps,
         });
+        if let Some((rows, true_score)) = &sampled {
+            out["scenes"] = json!({
+                "rows": rows,
+                "true_score": true_score,
+                "normalised": sampled_normalised,
+            });
+        }
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!(
@@ -132,6 +192,21 @@ fn run() -> anyhow::Result<()> {
         println!("breakdown:");
         for (k, v) in &report.breakdown {
             println!("  {k:15} {v:10.2}");
+        }
+        if let Some((rows, true_score)) = &sampled {
+            println!("sampled scenes ({}):", rows.len());
+            for r in rows {
+                println!(
+                    "  {:24} true score {:10.2}  goals {}  ticks {:3}  {}",
+                    r.scene,
+                    r.true_score,
+                    r.goals_reached,
+                    r.ticks,
+                    r.first_failure.as_deref().unwrap_or("")
+                );
+            }
+            let n = sampled_normalised.map_or(String::new(), |n| format!(", normalised {n:.1}"));
+            println!("over the sampled scenes: true score {true_score:.2}{n}");
         }
     }
     Ok(())
