@@ -186,8 +186,24 @@ fn insertion_point(
     id
 }
 
+/// The postconditions (string form) of `node` when it is an action leaf.
+fn achieved_by(node: &Node, library: &NodeLibrary) -> Vec<String> {
+    let Some(leaf) = node.as_leaf().filter(|l| l.kind == LeafKind::Action) else {
+        return Vec::new();
+    };
+    library.get(&leaf.behavior).map_or_else(Vec::new, |b| {
+        b.postconditions
+            .iter()
+            .filter(|p| !p.negated)
+            .filter_map(|p| p.instantiate(&leaf.params))
+            .map(|c| leaf_to_string(&c, library))
+            .collect()
+    })
+}
+
 /// Inserts the new `conditions` (leaves or negated leaves) before node `id`, skipping any
-/// its Sequence already has; returns the tree and what was inserted.
+/// its Sequence already has or the action right before achieves; returns the tree and what
+/// was inserted.
 fn insert_before(
     tree: &BehaviorTree,
     id: NodeId,
@@ -208,10 +224,18 @@ fn insert_before(
     let present: Vec<String> = if parent_is_sequence {
         t.find(parent)
             .map(|p| {
-                p.children()
+                let mut present: Vec<String> = p
+                    .children()
                     .iter()
                     .filter_map(|c| condition_text(c, library))
-                    .collect()
+                    .collect();
+                // What the action right before achieves holds there too: inserting it would
+                // be expanded into a second copy of that action (measured on two_settings:
+                // `move to "white plate"` twice in a row).
+                if let Some(before) = index.checked_sub(1).and_then(|i| p.children().get(i)) {
+                    present.extend(achieved_by(before, library));
+                }
+                present
             })
             .unwrap_or_default()
     } else {

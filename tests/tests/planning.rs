@@ -289,3 +289,37 @@ fn the_planner_is_a_suggester() {
     let truth = best.score.truth.as_ref().unwrap();
     assert_eq!(truth.goals.iter().filter(|g| g.holds).count(), 1);
 }
+
+/// Every shipped task's plan (its own goals, the offline resolver, as a session plans) is a
+/// tree GP may start from: no two identical leaves side by side. A resolver's condition
+/// that the action right before already achieves used to be inserted and expanded into a
+/// second copy of that action (two_settings: `move to "white plate"` twice in a row).
+#[test]
+fn planned_trees_hold_no_identical_neighbours() {
+    use bt_core::grammar::{Grammar, Rule};
+    for task in bt_sim::scene::task_names() {
+        let scene = Arc::new(Scene::task(task).unwrap());
+        let lib = scene.library().unwrap();
+        let defaults = planned_defaults(&scene);
+        let planner = Planner::new(&lib, PlannerParams::default().check().unwrap(), &defaults);
+        let seed = scene.goal_tree().unwrap();
+        let goals: Vec<String> = scene.goals.clone();
+        let held = |w: &PlanningWorld| w.sim_state().world.held.clone();
+        let resolved = plan_and_resolve(
+            &planner,
+            &seed,
+            &mut || PlanningWorld::new(scene.clone()),
+            &held,
+            Some(&mut bt_llm::OfflineResolver),
+            &scene_info(&scene),
+            &goals,
+        )
+        .unwrap();
+        let grammar = Grammar {
+            rules: vec![Rule::NoIdenticalNeighbours],
+            ..Grammar::default()
+        };
+        let bad = grammar.violations(&resolved.tree, &seed);
+        assert!(bad.is_empty(), "{task}: {bad:?}");
+    }
+}
