@@ -157,6 +157,10 @@ struct Args {
     /// runs.csv are skipped, the rest run.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["merge", "out"])]
     resume: Option<PathBuf>,
+    /// Stop after N runs; the rest stay for --resume (a session or a batch job with a
+    /// time limit: N runs of the budget fit in it).
+    #[arg(long, value_name = "N", conflicts_with = "merge")]
+    max_runs: Option<usize>,
     /// Merge the rows of these shard directories into one table (written to --out).
     #[arg(long, value_name = "DIR", num_args = 1..)]
     merge: Vec<PathBuf>,
@@ -218,6 +222,7 @@ fn run() -> anyhow::Result<()> {
         .cells()
         .into_iter()
         .filter(|c| !done.contains(c))
+        .take(a.max_runs.unwrap_or(usize::MAX))
         .collect();
     if !done.is_empty() {
         eprintln!("resuming: {} runs done, {} to run", done.len(), todo.len());
