@@ -127,3 +127,24 @@ pub fn planned_tree(events: &[bt_assistant::Event]) -> Option<bt_core::prelude::
         _ => None,
     })
 }
+
+/// The events of a session on shipped task `task` that plans the task's own sentence and
+/// stops after one evaluation: the assistant's plan, as the planner alone leaves it.
+pub fn plan_task_sentence(task: &str) -> Vec<bt_assistant::Event> {
+    let s = bt_assistant::Session::start(
+        task,
+        bt_assistant::Settings {
+            budget: Budget::default().evaluations(1),
+            ..bt_assistant::Settings::default()
+        },
+    )
+    .expect("a session on a shipped task starts");
+    let sentence = bt_sim::Scene::task(task)
+        .expect("a shipped task loads")
+        .goal_text;
+    s.set_goals_text(&sentence)
+        .expect("a shipped task's sentence translates");
+    let events = until_finished(&s, None);
+    s.close();
+    events
+}

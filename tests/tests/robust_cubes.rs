@@ -5,29 +5,15 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use bt_assistant::{Domain, Session, Settings, StudyTask};
+use bt_assistant::{Domain, StudyTask};
 use bt_core::prelude::*;
 use bt_sim::TaskSimulator;
-use bt_tests::until_finished;
 
 /// `robot near`'s radius (TASKS.md).
 const NEAR: f64 = 0.9;
 
 fn planned_tree() -> BehaviorTree {
-    let s = Session::start(
-        "robust_cubes",
-        Settings {
-            budget: Budget::default().evaluations(1),
-            ..Settings::default()
-        },
-    )
-    .unwrap();
-    let task = StudyTask::load("robust_cubes").unwrap();
-    s.set_goals_text(&task.task_simulator().scene().goal_text)
-        .unwrap();
-    let events = until_finished(&s, None);
-    s.close();
-    bt_tests::planned_tree(&events).unwrap()
+    bt_tests::planned_tree(&bt_tests::plan_task_sentence("robust_cubes")).unwrap()
 }
 
 fn goals_reached(sim: &TaskSimulator, tree: &BehaviorTree) -> usize {

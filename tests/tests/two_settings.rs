@@ -6,9 +6,8 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use bt_assistant::{Domain, Event, Session, Settings, StudyTask};
+use bt_assistant::{Domain, Event, StudyTask};
 use bt_core::prelude::*;
-use bt_tests::until_finished;
 
 fn tree(task: &StudyTask, text: &str) -> BehaviorTree {
     import(text, task.library(), Format::StringForm, &Origin::Code)
@@ -31,18 +30,7 @@ fn the_planner_sets_one_place_and_the_reference_both() {
     );
     assert!(score(&task, &reference).reaches_goals());
 
-    let s = Session::start(
-        "two_settings",
-        Settings {
-            budget: Budget::default().evaluations(1),
-            ..Settings::default()
-        },
-    )
-    .unwrap();
-    let sentence = task.task_simulator().scene().goal_text.clone();
-    s.set_goals_text(&sentence).unwrap();
-    let events = until_finished(&s, None);
-    s.close();
+    let events = bt_tests::plan_task_sentence("two_settings");
     let goals = events.iter().find_map(|e| match e {
         Event::GoalsTranslated { goals, .. } => Some(goals.len()),
         _ => None,
