@@ -7,6 +7,7 @@
 #
 #   experiments/ten_minutes/run.sh [RUNS]     RUNS per shard this call (default 1)
 #
+# BETR_SHARDS ("0 1"): the shards this call runs (one core busy elsewhere: "1" alone).
 # For a try-out: BETR_RUN_SECONDS (600), BETR_TABLES (experiments: where the tables go and
 # the shards under ten_minutes/), BETR_CORES ("0 1": the cores of shards 0 and 1).
 set -euo pipefail
@@ -16,12 +17,14 @@ seconds=${BETR_RUN_SECONDS:-600}
 tables=${BETR_TABLES:-experiments}
 here=$tables/ten_minutes
 read -r -a cores <<< "${BETR_CORES:-0 1}"
+read -r -a shards <<< "${BETR_SHARDS:-0 1}"
 tasks=(two_settings tower robust_cubes lidded_bin)
 cargo build --release --example experiment
 # A copy, so that a build while the runs go on does not replace the binary under them.
 mkdir -p target/ten_minutes
+# Another call's runs may be using it: copied only when the build differs.
 bin=target/ten_minutes/experiment
-cp target/release/examples/experiment "$bin"
+cmp -s target/release/examples/experiment "$bin" || cp target/release/examples/experiment "$bin"
 cells=25 # 5 variants x 5 seeds
 
 # The language model's part of lidded_bin is its recorded exchange (README, "Harder tasks").
@@ -49,12 +52,12 @@ shard() { # shard I: RUNS runs on core I, task after task
 }
 
 mkdir -p "$here"
-shard 0 2>> "$here/shard0.log" &
-zero=$!
-shard 1 2>> "$here/shard1.log" &
-one=$!
-wait "$zero"
-wait "$one"
+pids=()
+for i in "${shards[@]}"; do
+    shard "$i" 2>> "$here/shard$i.log" &
+    pids+=($!)
+done
+for p in "${pids[@]}"; do wait "$p"; done
 for t in "${tasks[@]}"; do
     a=$here/$t/shard0 b=$here/$t/shard1
     if [ "$(done_rows "$a")" -ge 13 ] && [ "$(done_rows "$b")" -ge 12 ]; then
@@ -64,4 +67,3 @@ for t in "${tasks[@]}"; do
         echo "$t: $(done_rows "$a") of 13 and $(done_rows "$b") of 12 runs"
     fi
 done
-rm -f "$bin"
