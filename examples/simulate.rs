@@ -54,6 +54,7 @@ struct SceneRow {
 /// The tree's episode in each of the task's sampled scenes, and their aggregate true score.
 fn sampled_rows(sim: &TaskSimulator, tree: &BehaviorTree) -> anyhow::Result<(Vec<SceneRow>, f64)> {
     let mut rows = Vec::new();
+    let mut scores = Vec::new();
     for scene in sim.scene().samples()? {
         let one = TaskSimulator::new(scene);
         let mut scorer = one.scorer(None);
@@ -67,6 +68,7 @@ fn sampled_rows(sim: &TaskSimulator, tree: &BehaviorTree) -> anyhow::Result<(Vec
             }
         }
         let report = scorer.finish_report();
+        scores.push(Score::from(report.clone()));
         rows.push(SceneRow {
             scene: one.scene().name.clone(),
             true_score: report.true_score,
@@ -75,9 +77,10 @@ fn sampled_rows(sim: &TaskSimulator, tree: &BehaviorTree) -> anyhow::Result<(Vec
             first_failure,
         });
     }
-    // The figure the assistant optimises: the same episodes through the scored scenes.
-    let scenes = TaskSimulator::sampled(sim.scene())?;
-    let aggregate = scenes.episode(tree, &mut sim.scorer(None))?.true_score();
+    // The figure the assistant optimises: these episodes combined as the scored scenes do.
+    let aggregate = TaskSimulator::sampled(sim.scene())?
+        .combine(scores)
+        .true_score();
     Ok((rows, aggregate))
 }
 

@@ -293,6 +293,16 @@ impl<'a> Planner<'a> {
     }
 }
 
+/// Whether action leaf `action` has condition leaf `condition` among its (not negated)
+/// postconditions, instantiated with its parameters.
+pub(crate) fn achieves(library: &NodeLibrary, action: &Leaf, condition: &Leaf) -> bool {
+    library.get(&action.behavior).is_some_and(|b| {
+        b.postconditions
+            .iter()
+            .any(|p| !p.negated && p.instantiate(&action.params).as_ref() == Some(condition))
+    })
+}
+
 /// Inside a Fallback, a condition immediately followed by an action whose postcondition it
 /// is can go: the action checks it itself. Fallback(c, A) becomes A.
 pub fn remove_redundant(
@@ -316,12 +326,7 @@ pub fn remove_redundant(
             {
                 return None;
             }
-            let b = library.get(&al.behavior)?;
-            let achieves = b
-                .postconditions
-                .iter()
-                .any(|p| !p.negated && p.instantiate(&al.params).as_ref() == Some(cl));
-            achieves.then(|| (n.id(), a.clone()))
+            achieves(library, al, cl).then(|| (n.id(), a.clone()))
         });
         let Some((fallback, action)) = hit else { break };
         if t.root().id() == fallback {

@@ -3,7 +3,7 @@
 //! most `rounds` rounds, or until the resolver adds nothing new.
 
 use crate::error::PlanError;
-use crate::planner::{Plan, Planner};
+use crate::planner::{Plan, Planner, achieves};
 use bt_core::format::string::leaf_to_string;
 use bt_core::grammar::locks_kept;
 use bt_core::prelude::*;
@@ -186,21 +186,6 @@ fn insertion_point(
     id
 }
 
-/// The postconditions (string form) of `node` when it is an action leaf.
-fn achieved_by(node: &Node, library: &NodeLibrary) -> Vec<String> {
-    let Some(leaf) = node.as_leaf().filter(|l| l.kind == LeafKind::Action) else {
-        return Vec::new();
-    };
-    library.get(&leaf.behavior).map_or_else(Vec::new, |b| {
-        b.postconditions
-            .iter()
-            .filter(|p| !p.negated)
-            .filter_map(|p| p.instantiate(&leaf.params))
-            .map(|c| leaf_to_string(&c, library))
-            .collect()
-    })
-}
-
 /// Inserts the new `conditions` (leaves or negated leaves) before node `id`, skipping any
 /// its Sequence already has or the action right before achieves; returns the tree and what
 /// was inserted.
@@ -224,27 +209,32 @@ fn insert_before(
     let present: Vec<String> = if parent_is_sequence {
         t.find(parent)
             .map(|p| {
-                let mut present: Vec<String> = p
-                    .children()
+                p.children()
                     .iter()
                     .filter_map(|c| condition_text(c, library))
-                    .collect();
-                // What the action right before achieves holds there too: inserting it would
-                // be expanded into a second copy of that action (measured on two_settings:
-                // `move to "white plate"` twice in a row).
-                if let Some(before) = index.checked_sub(1).and_then(|i| p.children().get(i)) {
-                    present.extend(achieved_by(before, library));
-                }
-                present
+                    .collect()
             })
             .unwrap_or_default()
     } else {
         Vec::new()
     };
+    // What the action right before achieves holds there too: inserting it would be
+    // expanded into a second copy of that action (measured on two_settings: `move to
+    // "white plate"` twice in a row).
+    let before = index
+        .checked_sub(1)
+        .and_then(|i| t.find(parent)?.children().get(i)?.as_leaf().cloned())
+        .filter(|l| parent_is_sequence && l.kind == LeafKind::Action);
     let new: Vec<(&Node, String)> = conditions
         .iter()
         .filter_map(|c| condition_text(c, library).map(|s| (c, s)))
         .filter(|(_, s)| !present.contains(s))
+        .filter(|(c, _)| {
+            !before
+                .as_ref()
+                .zip(c.as_leaf())
+                .is_some_and(|(a, cl)| achieves(library, a, cl))
+        })
         .collect();
     if new.is_empty() {
         return Ok((t, Vec::new()));
