@@ -48,12 +48,20 @@ pub struct Bo<'s, S: Simulator, F> {
     initial: usize,
     /// Steps in a row whose tree was simulated before.
     repeats: usize,
+    /// Whether the trust region was restarted since the last new sample.
+    restarted: bool,
     /// The best tree of a restored checkpoint, simulated again by the next step.
     restored_best: Option<BehaviorTree>,
 }
 
-/// After this many steps in a row that propose only trees simulated before (a small grid
-/// of coarse values, say), the run reports that it has nothing new to try.
+/// After this many steps in a row that propose only trees simulated before, the trust
+/// region restarts at its full size; after as many more with no new sample (a small grid of
+/// coarse values, say), the run reports that it has nothing new to try.
+///
+/// Why the restart: the region halves only on new samples, so once its points all round
+/// onto the best tree (a side of 0.00625 on two_settings' 28 variables, 0.025 on place
+/// offsets 0.4 m wide) it never shrinks far enough to restart itself; two_settings' NO_GP
+/// runs ended so after 150-320 s of a 600 s budget (experiments/README.md).
 pub const MAX_REPEATS: usize = 50;
 
 impl<S: Simulator, F> std::fmt::Debug for Bo<'_, S, F> {
@@ -113,6 +121,7 @@ where
             region: TrustRegion::default(),
             initial: 0,
             repeats: 0,
+            restarted: false,
             restored_best: None,
         }
     }
@@ -203,6 +212,7 @@ where
             self.region = TrustRegion::default();
             self.initial = self.params.min_initial.max(self.vars.len());
             self.repeats = 0;
+            self.restarted = false;
             self.queue.push_back(encode(seed, &self.vars));
         }
         self.seed = Some(seed.clone());
@@ -298,6 +308,11 @@ where
                 // an earlier one): not a new sample, which would only make the surrogate
                 // ill-conditioned; an exploratory point comes next.
                 self.repeats += 1;
+                if self.repeats >= MAX_REPEATS && self.params.trust_region && !self.restarted {
+                    self.region = TrustRegion::default();
+                    (self.repeats, self.restarted) = (0, true);
+                    report.metrics.insert("restart".into(), 1.0);
+                }
                 let next = self.exploratory_point();
                 self.queue.push_front(next);
                 report.finished = self.repeats >= MAX_REPEATS;
@@ -309,7 +324,7 @@ where
             false => {
                 let s = self.sim.episode(&tree, &mut (self.make_scorer)())?;
                 report.evaluations = 1;
-                self.repeats = 0;
+                (self.repeats, self.restarted) = (0, false);
                 self.cache.insert(key);
                 s
             }

@@ -27,6 +27,9 @@ pub(super) struct BoSnapshot {
     region: TrustRegion,
     initial: usize,
     repeats: usize,
+    /// Absent in checkpoints written before the trust region's restart on repeats.
+    #[serde(default)]
+    restarted: bool,
     best: Option<BehaviorTree>,
 }
 
@@ -50,6 +53,7 @@ impl<S: Simulator, F> Bo<'_, S, F> {
             region: self.region,
             initial: self.initial,
             repeats: self.repeats,
+            restarted: self.restarted,
             best: self.best.as_ref().map(|b| b.tree.clone()),
         };
         serde_json::to_value(snapshot).ok()
@@ -82,6 +86,7 @@ impl<S: Simulator, F> Bo<'_, S, F> {
         self.region = s.region;
         self.initial = s.initial;
         self.repeats = s.repeats;
+        self.restarted = s.restarted;
         self.best = None;
         self.restored_best = s.best;
         Ok(())

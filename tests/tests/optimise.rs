@@ -303,6 +303,48 @@ fn bo_keeps_coarse_grids_and_rounds_the_rest() {
     );
 }
 
+/// A scorer that gives every episode the same score: BO's trust region only fails.
+struct Flat;
+
+impl Scorer for Flat {
+    fn observe(&mut self, _: &Observation<'_>) {}
+    fn finish(&mut self) -> Score {
+        Score::default()
+    }
+}
+
+/// Issue 13: on a flat objective the trust region halves below the 2-decimal grid, where
+/// every point rounds onto the best tree; the run then restarts the region instead of
+/// ending (it used to end after 50 such repeats, 150-320 s into two_settings' 600 s runs).
+#[test]
+fn bo_restarts_its_collapsed_trust_region_and_spends_its_budget() {
+    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    let lib = NodeLibrary::study();
+    // Eight places (32 variables: offsets within 0.4 m and 0.1 m, coarse angles) behind a
+    // condition that fails at the first tick: cheap episodes, and a collapsed region whose
+    // points all round onto the best tree.
+    let places = r#"place "red cube" at "bowl" (0.0, 0.0, 0.05) 0.0! "#.repeat(8);
+    let text = format!(r#"s( "red cube" in "bowl"? s( {places}) )"#);
+    let seed = import(&text, &lib, Format::StringForm, &Origin::Code)
+        .unwrap()
+        .tree;
+    let mut bo = bt_bo::Bo::new(
+        bt_bo::BoParams::default().seed(0).check().unwrap(),
+        lib,
+        &sim,
+        || Flat,
+    );
+    let run = Driver::new(Budget::default().evaluations(300))
+        .run(&mut bo, &seed)
+        .unwrap();
+    assert_eq!(
+        (run.reason, run.evaluations),
+        (StopReason::Evaluations, 300),
+        "BO stopped after {} steps",
+        run.iterations
+    );
+}
+
 /// Issue 10, item 8: an evaluation budget is met exactly, not overshot by the last
 /// generation (400 used to make 413), through the driver and inside a session.
 #[test]
