@@ -13,6 +13,10 @@
 //! directories; `--resume DIR` continues a killed run, skipping the cells already in its
 //! `runs.csv` (every file is written to a temporary name and renamed, so a kill leaves
 //! whole rows). `experiments/slurm/grid.sbatch` runs the shards as a Slurm job array.
+//!
+//! Each run's best tree goes to `trees/<task>.<variant>.<seed>.bt` in the output directory
+//! (written before its row, so every row has its tree; a merge copies them), to be replayed
+//! with `simulate --task <task> --tree <file>` (`--scenes` where the task samples scenes).
 
 #![allow(
     clippy::print_stdout,
@@ -36,7 +40,7 @@ fn one(
     budget: &Settings,
     parameters_phase: bool,
     model: &ModelArg,
-) -> anyhow::Result<Row> {
+) -> anyhow::Result<(Row, String)> {
     let settings = Settings {
         variant,
         seed,
@@ -58,8 +62,9 @@ fn one(
         session.set_goals_text(&scene.goal_text)?.run
     };
     let start = Instant::now();
-    // best: (score the optimiser maximises, normalised, true score, success, size).
-    let (mut best, mut evaluations) = (None::<(f64, f64, f64, bool, usize)>, 0);
+    // best: (score the optimiser maximises, normalised, true score, success, size, tree).
+    type Best = (f64, f64, f64, bool, usize, String);
+    let (mut best, mut evaluations) = (None::<Best>, 0);
     for phase in 0..if parameters_phase { 2 } else { 1 } {
         if phase == 1 {
             // The user's switch: structure changes off, the optimiser restarts on the best.
@@ -75,12 +80,13 @@ fn one(
                     success,
                     size,
                     evaluations: e,
+                    text,
                     ..
                 }) => {
                     phase_evaluations = e;
-                    if best.is_none_or(|b| score > b.0) {
+                    if best.as_ref().is_none_or(|b| score > b.0) {
                         let n = normalised.unwrap_or(f64::NAN);
-                        best = Some((score, n, true_score, success, size));
+                        best = Some((score, n, true_score, success, size, text));
                     }
                 }
                 Some(Event::Finished {
@@ -105,8 +111,8 @@ fn one(
         }
     }
     session.close();
-    let (_, normalised, true_score, success, size) = best.context("no tree")?;
-    Ok(Row {
+    let (_, normalised, true_score, success, size, text) = best.context("no tree")?;
+    let row = Row {
         task: task.into(),
         variant,
         seed,
@@ -116,7 +122,8 @@ fn one(
         size,
         evaluations,
         seconds: start.elapsed().as_secs_f64(),
-    })
+    };
+    Ok((row, text))
 }
 
 /// Tasks x variants x seeds, each a fresh assistant session.
@@ -178,13 +185,21 @@ fn run() -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("experiment"));
     if !a.merge.is_empty() {
-        let (grid, rows) = merge(&a.merge)?;
+        let (grid, merged) = merge(&a.merge)?;
         let out = OutDir::prepare(&out_dir)?;
         Job {
             grid: grid.clone(),
             shard: Shard { index: 0, count: 1 },
         }
         .claim(&out)?;
+        // Rows from before trees were kept have none to copy.
+        for (row, dir) in &merged {
+            let file = row.cell().tree_file();
+            if let Ok(tree) = std::fs::read(dir.join(&file)) {
+                out.write(&file, tree)?;
+            }
+        }
+        let rows: Vec<Row> = merged.into_iter().map(|(r, _)| r).collect();
         return finish(&out, &grid, &rows, &command);
     }
     let (job, out) = match &a.resume {
@@ -228,7 +243,7 @@ fn run() -> anyhow::Result<()> {
         eprintln!("resuming: {} runs done, {} to run", done.len(), todo.len());
     }
     for c in todo {
-        let r = one(
+        let (r, tree) = one(
             &c.task,
             c.variant,
             c.seed,
@@ -236,6 +251,7 @@ fn run() -> anyhow::Result<()> {
             grid.then_parameters,
             &a.model,
         )?;
+        out.write(&c.tree_file(), tree + "\n")?;
         eprintln!(
             "{} {} seed {}: normalised {:.1} ({} evaluations, {:.1} s)",
             c.task, c.variant, c.seed, r.normalised, r.evaluations, r.seconds

@@ -123,10 +123,14 @@ impl OutDir {
         &self.0
     }
 
-    /// Writes `name` in the directory, refusing to write through a symbolic link; the error
-    /// names the file.
+    /// Writes `name` (a relative path; its folders are made) in the directory, refusing to
+    /// write through a symbolic link; the error names the file.
     pub fn write(&self, name: &str, contents: impl AsRef<[u8]>) -> anyhow::Result<()> {
         let path = self.0.join(name);
+        if let Some(folder) = path.parent() {
+            std::fs::create_dir_all(folder)
+                .with_context(|| format!("cannot create {}", folder.display()))?;
+        }
         if std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_symlink()) {
             bail!(
                 "{}: is a symbolic link; not writing through it",

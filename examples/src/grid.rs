@@ -2,7 +2,8 @@
 //! deterministic share of them per shard (`--shard I/N`), each finished run one row of
 //! `runs.csv`, and the rows of many shards merged into the table of one run. A shard's
 //! directory also holds `grid.json`, what it was asked to run, so a merge refuses shards of
-//! different grids and a resumed run refuses a changed one.
+//! different grids and a resumed run refuses a changed one. Each run's best tree is kept
+//! beside its row (`trees/`, [`Cell::tree_file`]), so a table's figures can be replayed.
 
 use crate::cli::OutDir;
 use anyhow::{Context, bail};
@@ -183,6 +184,14 @@ impl Row {
     }
 }
 
+impl Cell {
+    /// Where, inside a run's directory, the best tree of this cell is written (string
+    /// form): `trees/<task>.<variant>.<seed>.bt`.
+    pub fn tree_file(&self) -> String {
+        format!("trees/{}.{}.{}.bt", self.task, self.variant, self.seed)
+    }
+}
+
 /// The rows of `dir/runs.csv` (none when there is no such file); a row that does not parse
 /// is an error naming its line.
 pub fn read_rows(dir: &Path) -> anyhow::Result<Vec<Row>> {
@@ -215,7 +224,8 @@ pub fn rows_csv(rows: &[Row]) -> anyhow::Result<String> {
 
 /// The rows of the shard directories `dirs`, one per cell, in grid order. Every directory
 /// must hold the same grid; a cell run twice must have the same result (its seconds aside).
-pub fn merge(dirs: &[std::path::PathBuf]) -> anyhow::Result<(Grid, Vec<Row>)> {
+/// With each row, the directory it came from (where its tree is).
+pub fn merge(dirs: &[std::path::PathBuf]) -> anyhow::Result<(Grid, Vec<(Row, &Path)>)> {
     let Some(first) = dirs.first() else {
         bail!("--merge needs at least one directory");
     };
@@ -254,7 +264,7 @@ pub fn merge(dirs: &[std::path::PathBuf]) -> anyhow::Result<(Grid, Vec<Row>)> {
     let rows = grid
         .cells()
         .iter()
-        .filter_map(|c| by_cell.get(c).map(|(r, _)| r.clone()))
+        .filter_map(|c| by_cell.get(c).map(|(r, dir)| (r.clone(), *dir)))
         .collect();
     Ok((grid, rows))
 }
