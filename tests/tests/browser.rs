@@ -94,22 +94,31 @@ async fn until(c: &Client, secs: u64, what: &str, script: &str) {
     }
 }
 
+// The page redraws the tree on every event, so an element found a moment ago can be
+// replaced before it is clicked or read (WebDriver's stale element reference): find it
+// again, a bounded number of times.
 async fn click(c: &Client, css: &str) {
-    c.find(Locator::Css(css))
-        .await
-        .unwrap()
-        .click()
-        .await
-        .unwrap();
+    for _ in 0..20 {
+        match c.find(Locator::Css(css)).await.unwrap().click().await {
+            Err(e) if e.is_stale_element_reference() => {
+                tokio::time::sleep(Duration::from_millis(50)).await;
+            }
+            done => return done.unwrap(),
+        }
+    }
+    panic!("{css}: replaced on each of 20 clicks");
 }
 
 async fn text(c: &Client, css: &str) -> String {
-    c.find(Locator::Css(css))
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap()
+    for _ in 0..20 {
+        match c.find(Locator::Css(css)).await.unwrap().text().await {
+            Err(e) if e.is_stale_element_reference() => {
+                tokio::time::sleep(Duration::from_millis(50)).await;
+            }
+            read => return read.unwrap(),
+        }
+    }
+    panic!("{css}: replaced on each of 20 reads");
 }
 
 async fn sessions(shared: &Shared, want: usize) {
