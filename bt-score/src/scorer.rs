@@ -211,11 +211,27 @@ impl Scorer for StudyScorer {
             .sum();
         self.goal_sum += self.goal_last;
         self.true_sum += self.true_last;
-        self.held_goals = self.goals.iter().map(|g| g.holds(obs.world, tol)).collect();
+        // A task that scores no yaw (angle weight 0: cubes_and_bowl, robust_cubes, tower) says
+        // yaw does not matter, so a goal reached turned (a cube placed a quarter turn round)
+        // is reached; the condition nodes in a tree still check their yaw.
+        let reach = if wts.angle == 0.0 {
+            Tolerances {
+                angle: f64::INFINITY,
+                robot_angle: f64::INFINITY,
+                ..*tol
+            }
+        } else {
+            *tol
+        };
+        self.held_goals = self
+            .goals
+            .iter()
+            .map(|g| g.holds(obs.world, &reach))
+            .collect();
         self.held_true = self
             .true_goals
             .iter()
-            .map(|g| g.holds(obs.world, tol))
+            .map(|g| g.holds(obs.world, &reach))
             .collect();
         self.ticks = obs.tick;
         self.end = obs.end;

@@ -41,14 +41,9 @@ const RUN: Tick = Tick {
     base: 0.0,
 };
 
-#[track_caller]
-fn check(goals: Vec<Goal>, w: &WorldState, t: Tick, term: &str, expected: f64) {
-    let mut s = StudyScorer::new(
-        goals.clone(),
-        goals,
-        Weights::default(),
-        Tolerances::default(),
-    );
+/// One observed tick of `goals` (the user's and the true ones), scored with `weights`.
+fn episode(goals: Vec<Goal>, weights: Weights, w: &WorldState, t: Tick) -> bt_score::StudyScore {
+    let mut s = StudyScorer::new(goals.clone(), goals, weights, Tolerances::default());
     s.observe(&Observation {
         tick: t.tick,
         tick_limit: 100,
@@ -64,7 +59,12 @@ fn check(goals: Vec<Goal>, w: &WorldState, t: Tick, term: &str, expected: f64) {
         end: None,
         checks: bt_core::world::Checks::none(),
     });
-    let r = s.finish_report();
+    s.finish_report()
+}
+
+#[track_caller]
+fn check(goals: Vec<Goal>, w: &WorldState, t: Tick, term: &str, expected: f64) {
+    let r = episode(goals, Weights::default(), w, t);
     let got = r.breakdown[term];
     assert!(
         (got - expected).abs() < 1e-9,
@@ -262,5 +262,38 @@ fn yaw_errors_are_circular() {
         (0.5, 0.5, 0.0),
     ] {
         assert!((bt_score::yaw_error(a, b) - e).abs() < 1e-9, "{a} {b}");
+    }
+}
+
+#[test]
+fn a_task_that_scores_no_yaw_reaches_a_turned_goal() {
+    let turned = world(
+        [0.0; 3],
+        None,
+        &[("a", [0.0, 0.0, 0.06], 1.57), ("b", [0.0; 3], 0.0)],
+    );
+    let goal = Goal::AtPos {
+        target: "a".into(),
+        relative: "b".into(),
+        offset: [0.0, 0.0, 0.06],
+        yaw: 0.0,
+    };
+    // (angle weight, the goal's yaw error scored on each tick, reached at the end)
+    for (angle, yaw_term, reached) in [(-10.0, -10.0 * 1.57 * 200.0, false), (0.0, 0.0, true)] {
+        let weights = Weights {
+            angle,
+            ..Weights::default()
+        };
+        let done = Tick {
+            root: Status::Success,
+            ..RUN
+        };
+        let r = episode(vec![goal.clone()], weights, &turned, done);
+        assert!(
+            (r.breakdown["goals"] - yaw_term).abs() < 1e-9,
+            "angle weight {angle}"
+        );
+        assert_eq!(r.goals[0].holds, reached, "angle weight {angle}");
+        assert_eq!(r.success(), reached, "angle weight {angle}");
     }
 }
