@@ -192,11 +192,14 @@ fn run() -> anyhow::Result<()> {
             shard: Shard { index: 0, count: 1 },
         }
         .claim(&out)?;
-        // Rows from before trees were kept have none to copy.
+        // Rows from before trees were kept have none to copy; any other read error fails.
         for (row, dir) in &merged {
             let file = row.cell().tree_file();
-            if let Ok(tree) = std::fs::read(dir.join(&file)) {
-                out.write(&file, tree)?;
+            let path = dir.join(&file);
+            match std::fs::read(&path) {
+                Ok(tree) => out.write(&file, tree)?,
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(e) => return Err(e).with_context(|| format!("reading {}", path.display())),
             }
         }
         let rows: Vec<Row> = merged.into_iter().map(|(r, _)| r).collect();
