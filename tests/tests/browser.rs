@@ -98,27 +98,28 @@ async fn until(c: &Client, secs: u64, what: &str, script: &str) {
 // replaced before it is clicked or read (WebDriver's stale element reference): find it
 // again, a bounded number of times.
 async fn click(c: &Client, css: &str) {
+    on_element(c, css, "click", |e| async move { e.click().await }).await
+}
+
+async fn text(c: &Client, css: &str) -> String {
+    on_element(c, css, "read", |e| async move { e.text().await }).await
+}
+
+/// `act` on the element `css` names, found again when the page's redraw replaced it.
+async fn on_element<T, F, Act>(c: &Client, css: &str, what: &str, act: Act) -> T
+where
+    Act: Fn(fantoccini::elements::Element) -> F,
+    F: std::future::Future<Output = Result<T, fantoccini::error::CmdError>>,
+{
     for _ in 0..20 {
-        match c.find(Locator::Css(css)).await.unwrap().click().await {
+        match act(c.find(Locator::Css(css)).await.unwrap()).await {
             Err(e) if e.is_stale_element_reference() => {
                 tokio::time::sleep(Duration::from_millis(50)).await;
             }
             done => return done.unwrap(),
         }
     }
-    panic!("{css}: replaced on each of 20 clicks");
-}
-
-async fn text(c: &Client, css: &str) -> String {
-    for _ in 0..20 {
-        match c.find(Locator::Css(css)).await.unwrap().text().await {
-            Err(e) if e.is_stale_element_reference() => {
-                tokio::time::sleep(Duration::from_millis(50)).await;
-            }
-            read => return read.unwrap(),
-        }
-    }
-    panic!("{css}: replaced on each of 20 reads");
+    panic!("{css}: replaced on each of 20 tries to {what}");
 }
 
 async fn sessions(shared: &Shared, want: usize) {
