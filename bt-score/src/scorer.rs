@@ -67,11 +67,28 @@ impl From<StudyScore> for Score {
     }
 }
 
+/// A task that scores no yaw (angle weight 0: cubes_and_bowl, robust_cubes, tower) says yaw
+/// does not matter, so a goal reached turned (a cube placed a quarter turn round) is reached;
+/// the condition nodes in a tree still check their yaw.
+fn reach_tolerances(tolerances: &Tolerances, weights: &Weights) -> Tolerances {
+    if weights.angle == 0.0 {
+        Tolerances {
+            angle: f64::INFINITY,
+            robot_angle: f64::INFINITY,
+            ..*tolerances
+        }
+    } else {
+        *tolerances
+    }
+}
+
 /// Scores episodes as the study did, one tick at a time (SCORE.md).
 #[derive(Debug, Clone)]
 pub struct StudyScorer {
     weights: Weights,
     tolerances: Tolerances,
+    /// The tolerances a goal is reached within at the end (see `reach_tolerances`).
+    reach: Tolerances,
     goals: Vec<Goal>,
     true_goals: Vec<Goal>,
     sums: [f64; TERMS.len()],
@@ -96,6 +113,7 @@ impl StudyScorer {
         tolerances: Tolerances,
     ) -> Self {
         StudyScorer {
+            reach: reach_tolerances(&tolerances, &weights),
             weights,
             tolerances,
             held_goals: vec![false; goals.len()],
@@ -211,28 +229,13 @@ impl Scorer for StudyScorer {
             .sum();
         self.goal_sum += self.goal_last;
         self.true_sum += self.true_last;
-        // A task that scores no yaw (angle weight 0: cubes_and_bowl, robust_cubes, tower) says
-        // yaw does not matter, so a goal reached turned (a cube placed a quarter turn round)
-        // is reached; the condition nodes in a tree still check their yaw.
-        let reach = if wts.angle == 0.0 {
-            Tolerances {
-                angle: f64::INFINITY,
-                robot_angle: f64::INFINITY,
-                ..*tol
-            }
-        } else {
-            *tol
-        };
-        self.held_goals = self
-            .goals
-            .iter()
-            .map(|g| g.holds(obs.world, &reach))
-            .collect();
-        self.held_true = self
-            .true_goals
-            .iter()
-            .map(|g| g.holds(obs.world, &reach))
-            .collect();
+        let reach = &self.reach;
+        for (held, g) in self.held_goals.iter_mut().zip(&self.goals) {
+            *held = g.holds(obs.world, reach);
+        }
+        for (held, g) in self.held_true.iter_mut().zip(&self.true_goals) {
+            *held = g.holds(obs.world, reach);
+        }
         self.ticks = obs.tick;
         self.end = obs.end;
     }
