@@ -122,6 +122,7 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
+    sigpipe::reset();
     if let Err(e) = run() {
         eprintln!("btcpp_cases: {e:#}");
         std::process::exit(1);

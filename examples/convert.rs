@@ -48,6 +48,7 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
+    sigpipe::reset();
     if let Err(e) = run() {
         eprintln!("convert: {e:#}");
         std::process::exit(1);

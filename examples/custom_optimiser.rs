@@ -31,6 +31,7 @@ struct Args {
 }
 
 fn main() -> anyhow::Result<()> {
+    sigpipe::reset();
     let (a, _) = cli::parse::<Args>(&[]);
     let settings = Settings {
         budget: Budget::default().evaluations(a.evaluations),

@@ -27,6 +27,7 @@ struct Args {
 
 #[allow(clippy::print_stdout, reason = "an example prints its results")]
 fn main() -> anyhow::Result<()> {
+    sigpipe::reset();
     let (a, _) = cli::parse::<Args>(&[]);
     let settings = Settings {
         budget: bt_assistant::bt_core::prelude::Budget::default().evaluations(a.evaluations),

@@ -275,6 +275,7 @@ fn finish(out: &OutDir, grid: &Grid, rows: &[Row], command: &str) -> anyhow::Res
 }
 
 fn main() {
+    sigpipe::reset();
     if let Err(e) = run() {
         eprintln!("experiment: {e:#}");
         std::process::exit(1);

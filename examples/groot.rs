@@ -82,6 +82,7 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
+    sigpipe::reset();
     if let Err(e) = run() {
         eprintln!("groot: {e:#}");
         std::process::exit(1);

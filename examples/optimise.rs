@@ -225,6 +225,7 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
+    sigpipe::reset();
     if let Err(e) = run() {
         eprintln!("optimise: {e:#}");
         std::process::exit(1);

@@ -180,6 +180,7 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
+    sigpipe::reset();
     if let Err(e) = run() {
         eprintln!("plan: {e:#}");
         std::process::exit(1);

@@ -216,6 +216,7 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
+    sigpipe::reset();
     if let Err(e) = run() {
         eprintln!("simulate: {e:#}");
         std::process::exit(1);

@@ -342,6 +342,7 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
+    sigpipe::reset();
     if let Err(e) = run() {
         eprintln!("solve: {e:#}");
         std::process::exit(1);
