@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""A client of the assistant protocol (PROTOCOL.md, v1) in another language, standard
+"""A client of the assistant protocol (bt-assistant/README.md, v1) in another language, standard
 library only: it drives `serve` over stdio through a whole editor session, then through one
 with a language model (a chat server on 127.0.0.1 that this script runs, answering by what
-each prompt asks), then sends garbage and checks that every bad line gets `ok: false`
+each prompt asks; attached only with `serve --llm`), then sends garbage and checks that every bad line gets `ok: false`
 naming the field while the server keeps serving.
 
     python3 tests/protocol_client.py target/release/examples/serve
@@ -22,9 +22,9 @@ TIMEOUT = 300  # seconds any one answer may take
 class Server:
     """`serve` as a child process: requests in, replies and events out."""
 
-    def __init__(self, path, env=None):
+    def __init__(self, path, env=None, args=()):
         self.proc = subprocess.Popen(
-            [path], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1,
+            [path, *args], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1,
             env=env,
         )
         self.lines = queue.Queue()
@@ -242,8 +242,17 @@ def model_session(path):
     threading.Thread(target=chat.serve_forever, daemon=True).start()
     env = dict(os.environ, BETR_LLM_BASE_URL=f"http://127.0.0.1:{chat.server_port}/v1",
                BETR_LLM_MODEL="test-model")
-    s = Server(path, env)
-    s.ok("start", task="demo", evaluations=60, seed=1)
+    # The environment names a model, but only --llm attaches it.
+    offline = Server(path, env)
+    started = offline.ok("start", task="demo", evaluations=10)
+    assert started["session"]["language_model"] is False, started["session"]
+    said = offline.ok("goals_text", text="put the red ball in the goal area")
+    assert said["translator"] == "offline" and not ChatHandler.prompts, said
+    offline.ok("close")
+    assert offline.proc.wait(timeout=TIMEOUT) == 0
+    s = Server(path, env, ["--llm"])
+    started = s.ok("start", task="demo", evaluations=60, seed=1)
+    assert started["session"]["language_model"] is True, started["session"]
     said = s.ok("goals_text", text="the small red one should end up in the goal area")
     assert said["translator"] == "llm" and said["goals"] == ['"red ball" in "goal area"?'], said
     events = s.until_finished(said["run"])
@@ -281,6 +290,11 @@ def garbage(path):
     refused('{"id": 2, "cmd": "dance"}', "unknown_command", "dance")
     refused('{"id": 3, "cmd": "send", "tree": "s( idle! )"}', "no_session", "start")
     refused('{"id": 4, "cmd": "start", "task": 5}', "session")
+    # A task is a name, never a path: an existing file and a missing one, one message.
+    refused('{"id": 23, "cmd": "start", "task": "bt-sim/tasks/demo.json"}', "session", "unknown task")
+    refused('{"id": 24, "cmd": "start", "task": "/etc/shadow"}', "session", "unknown task")
+    refused('{"id": 25, "cmd": "start", "task": "demo", "config": {"settings": {"threads": 400}}}',
+            "invalid_argument", "threads: 400")
     refused('{"id": 5, "cmd": "start", "task": "cubes_and_bowl", "seed": "x"}', "invalid_argument", "seed")
     refused('{"id": 6, "cmd": "start", "task": "cubes_and_bowl", "colour": 1}', "invalid_argument", "colour")
     refused('{"id": 7, "cmd": "start", "task": "cubes_and_bowl", "config": {"gp": {"populaton": 3}}}',

@@ -108,10 +108,7 @@ impl Config {
 
     /// Reads a TOML config; errors name the field and its line.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, CoreError> {
-        toml::from_str(text).map_err(|e| CoreError::Parse {
-            origin: Origin::Text(origin.into()),
-            message: e.to_string().trim().replace('\n', " "),
-        })
+        bt_core::text::toml_from_str(text, &Origin::Text(origin.into()))
     }
 
     /// Reads `path`: TOML for `.toml`, JSON otherwise.

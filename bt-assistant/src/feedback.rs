@@ -6,6 +6,7 @@
 
 use bt_core::goals::SceneInfo;
 use bt_core::prelude::*;
+use bt_core::text::clip;
 use serde::{Deserialize, Serialize};
 
 /// How far "a bit" moves a goal, metres.
@@ -54,8 +55,8 @@ fn object_in(text: &str, scene: &SceneInfo) -> Option<String> {
 /// The request in `text`, or why it is not understood.
 pub fn parse(text: &str, scene: &SceneInfo) -> Result<Request, String> {
     let t = text.to_lowercase().replace(['\'', '’'], " ");
-    let object =
-        object_in(&t, scene).ok_or_else(|| format!("{text:?} names no object of the scene"))?;
+    let object = object_in(&t, scene)
+        .ok_or_else(|| format!("{:?} names no object of the scene", clip(text)))?;
     let has = |words: &[&str]| words.iter().any(|w| t.contains(w));
     if has(&[" first", "before the others", "start with"]) {
         return Ok(Request::First { object });
@@ -89,8 +90,9 @@ pub fn parse(text: &str, scene: &SceneInfo) -> Result<Request, String> {
             })
         }
         _ => Err(format!(
-            "{text:?}: understood are \"... X first\", \"don't touch X\", \"keep X's angle\" \
-             and \"put X a bit further left / right / in front / behind\""
+            "{:?}: understood are \"... X first\", \"don't touch X\", \"keep X's angle\" \
+             and \"put X a bit further left / right / in front / behind\"",
+            clip(text)
         )),
     }
 }

@@ -71,7 +71,7 @@ pub use domain::{Domain, GoalPreview};
 pub use events::{Event, PlanRound, RunId};
 pub use log::{LogEntry, LogLine, read_events};
 pub use optimisers::{Evaluator, OptimiserContext, OptimiserFactory, Role};
-pub use session::{Completion, Feedback, Session, SessionBuilder, Translation};
+pub use session::{CancelHandle, Completion, Feedback, Session, SessionBuilder, Translation};
 pub use simple::SimpleDomain;
 #[cfg(feature = "study-tasks")]
 pub use study_task::StudyTask;

@@ -32,8 +32,9 @@ pub(crate) fn translate_first(
             Ok(p) => failures.push((
                 name.clone(),
                 format!(
-                    "no goal condition in the answer to {text:?} ({} line(s) refused, {} not \
+                    "no goal condition in the answer to {:?} ({} line(s) refused, {} not \
                      understood{})",
+                    bt_core::text::clip(text),
                     p.rejected.len(),
                     p.unparsed.len(),
                     p.rejected

@@ -17,6 +17,20 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
+/// The longest goal text or feedback a session reads, in bytes (64 KiB): a sentence is
+/// never near it, and the offline parser reads this much in well under a second.
+pub const MAX_TEXT: usize = 64 * 1024;
+
+fn within_text_limit(text: &str) -> Result<(), String> {
+    if text.len() > MAX_TEXT {
+        return Err(format!(
+            "a text of {} bytes is over the limit of {MAX_TEXT}; say the goals in fewer words",
+            text.len()
+        ));
+    }
+    Ok(())
+}
+
 /// State the caller's thread and the worker share.
 pub(crate) struct Shared {
     /// The best tree of the session, against the current goals.
@@ -322,6 +336,20 @@ impl<D: Domain> SessionBuilder<D> {
     }
 }
 
+/// Stops a session's running run from another thread ([`Session::cancel_handle`]); does
+/// nothing once the session is closed. The call is not logged: log it with
+/// [`Session::cancel`] when the session is free again, as the protocol's transports do.
+#[derive(Debug, Clone)]
+pub struct CancelHandle(Sender<Command>);
+
+impl CancelHandle {
+    /// Stops the running run (its Finished says `cancelled`).
+    pub fn cancel(&self) {
+        // A worker that is gone has nothing running.
+        let _ = self.0.send(Command::Cancel);
+    }
+}
+
 /// An assistant session for one robot and world ([`Domain`]).
 pub struct Session<D: Domain> {
     commands: Sender<Command>,
@@ -470,14 +498,16 @@ impl<D: Domain> Session<D> {
 
     /// Goals in words: translated now (on the caller's thread), then planned and optimised
     /// in a new run. Errors when no translator understands the text or its goals need
-    /// what the domain's library lacks; the message says why for each translator.
+    /// what the domain's library lacks; the message says why for each translator. A text
+    /// over [`MAX_TEXT`] bytes is refused.
     pub fn set_goals_text(&self, text: &str) -> Result<Translation, CoreError> {
-        self.call("goals_text", text.into());
-        let variant = self.config.settings.variant;
         let refuse = |message: String| CoreError::Method {
             method: "goal translator",
             message,
         };
+        within_text_limit(text).map_err(refuse)?;
+        self.call("goals_text", text.into());
+        let variant = self.config.settings.variant;
         if !variant.translates() {
             return Err(refuse(format!(
                 "variant {variant} takes goals as conditions, not text"
@@ -504,7 +534,8 @@ impl<D: Domain> Session<D> {
                 .map(|(name, message)| format!("{name}: {message}"))
                 .collect();
             return Err(refuse(format!(
-                "no goals understood in {text:?} ({})",
+                "no goals understood in {:?} ({})",
+                bt_core::text::clip(text),
                 why.join("; ")
             )));
         };
@@ -621,6 +652,23 @@ impl<D: Domain> Session<D> {
     pub fn cancel(&self) {
         self.call("cancel", serde_json::Value::Null);
         self.command(Command::Cancel);
+    }
+
+    /// Whether a language model takes part (a translator named `llm`, as
+    /// [`SessionBuilder::language_model`] adds): what an editor shows its user.
+    pub fn has_language_model(&self) -> bool {
+        self.translators
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .iter()
+            .any(|(name, _)| name == "llm")
+    }
+
+    /// A handle that stops the running run from any thread, while this session is busy
+    /// with another call (a long goal text, a simulation): what a transport uses to answer
+    /// `cancel` at once.
+    pub fn cancel_handle(&self) -> CancelHandle {
+        CancelHandle(self.commands.clone())
     }
 
     /// Runs `tree` in the simulator now, on the caller's thread, scored against the
@@ -860,11 +908,12 @@ impl<D: Domain> Session<D> {
     /// [`Event::FeedbackApplied`]).
     pub fn feedback(&self, text: &str) -> Result<Feedback, CoreError> {
         use crate::feedback::{Request, first, locked, nudged, parse};
-        self.call("feedback", text.into());
         let refuse = |message: String| CoreError::Method {
             method: "feedback",
             message,
         };
+        within_text_limit(text).map_err(refuse)?;
+        self.call("feedback", text.into());
         let scene = self.domain.scene_info();
         let read = {
             let mut helper = self.helper.lock().unwrap_or_else(|p| p.into_inner());

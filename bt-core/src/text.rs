@@ -1,5 +1,5 @@
-//! Reading text, below every format: JSON into any serde type with the line, column and
-//! path of a bad field, maps whose keys must differ, the name rule of XML IDs and port
+//! Reading text, below every format: JSON and TOML into any serde type with the line,
+//! column and path of a bad field (never the bad value itself), maps whose keys must differ, the name rule of XML IDs and port
 //! names, and short quotes of bad values for messages.
 
 use crate::error::{CoreError, Origin};
@@ -20,7 +20,7 @@ pub fn json_from_str<T: DeserializeOwned>(text: &str, origin: &Origin) -> Result
         };
         // serde_json appends its own "at line L column C"; the position is in the fields.
         let text = inner.to_string();
-        let message = text.split(" at line ").next().unwrap_or(&text).to_string();
+        let message = without_values(text.split(" at line ").next().unwrap_or(&text));
         CoreError::Syntax {
             origin: origin.clone(),
             line,
@@ -36,6 +36,76 @@ pub fn json_from_str<T: DeserializeOwned>(text: &str, origin: &Origin) -> Result
         message: "unexpected text after the JSON value".into(),
     })?;
     Ok(value)
+}
+
+/// Deserialises any configuration type from TOML, reporting line, column and the path to
+/// the bad field as [`json_from_str`] does. toml's `Display` quotes the offending source
+/// line; this keeps only its message, without the values it quotes.
+pub fn toml_from_str<T: DeserializeOwned>(text: &str, origin: &Origin) -> Result<T, CoreError> {
+    let text = strip_bom(text);
+    let de = toml::de::Deserializer::parse(text).map_err(|e| toml_error(&e, text, "", origin))?;
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let at = if path == "." {
+            String::new()
+        } else {
+            format!("at {path}: ")
+        };
+        toml_error(&e.into_inner(), text, &at, origin)
+    })
+}
+
+fn toml_error(e: &toml::de::Error, text: &str, at: &str, origin: &Origin) -> CoreError {
+    let (line, column) = e.span().map_or((0, 0), |s| line_col(text, s.start));
+    let message: Vec<String> = e
+        .message()
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .map(without_values)
+        .collect();
+    CoreError::Syntax {
+        origin: origin.clone(),
+        line,
+        column,
+        message: format!("{at}{}", message.join(", ")),
+    }
+}
+
+/// A serde message without the values it quotes from the input: `invalid type: string
+/// "sk-...", expected f64` becomes `invalid type: string, expected f64`. Only serde's own
+/// forms that quote a value are cut (invalid type, invalid value, unknown variant); what
+/// follows "expected" comes from the type and stays, as do keys (`unknown field`), the
+/// grammar's tokens and this workspace's own messages. So a file that is not what it
+/// should be (a secret's file named by mistake) never has its content echoed in an error.
+pub fn without_values(message: &str) -> String {
+    let quoting = ["invalid type:", "invalid value:", "unknown variant"];
+    if !quoting.iter().any(|k| message.starts_with(k)) {
+        return message.to_string();
+    }
+    let (head, tail) = match message.find(", expected") {
+        Some(i) => message.split_at(i),
+        None => (message, ""),
+    };
+    let mut out = String::with_capacity(head.len());
+    let mut quote: Option<char> = None;
+    let mut escaped = false;
+    for c in head.chars() {
+        match quote {
+            // A quoted string is written as Rust's Debug writes it: `\"` inside it.
+            Some(_) if escaped => escaped = false,
+            Some('"') if c == '\\' => escaped = true,
+            Some(q) if c == q => quote = None,
+            Some(_) => {}
+            None if c == '"' || c == '`' => {
+                quote = Some(c);
+            }
+            None => out.push(c),
+        }
+    }
+    let out = out.split_whitespace().collect::<Vec<_>>().join(" ");
+    let out = out.trim_end_matches([' ', ':', ',']).to_string();
+    format!("{out}{tail}")
 }
 
 /// Deserialises a map refusing a key given twice (serde keeps the last one silently), for
@@ -117,4 +187,110 @@ pub fn short_number(x: f64) -> String {
 /// `text` without a leading byte-order mark, which every reader accepts alike.
 pub fn strip_bom(text: &str) -> &str {
     text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, reason = "tests fail by panicking")]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code, reason = "only its shape is read")]
+    struct Probe {
+        name: String,
+        size: f64,
+        kind: Kind,
+    }
+
+    #[derive(Debug, serde::Deserialize)]
+    #[serde(rename_all = "snake_case")]
+    enum Kind {
+        Box,
+    }
+
+    /// A file's text in each format, the message's part that must be there, and the
+    /// secret that must not.
+    fn check(json: bool, text: &str, must: &str) {
+        let origin = Origin::File("creds".into());
+        let e = if json {
+            json_from_str::<Probe>(text, &origin).unwrap_err()
+        } else {
+            toml_from_str::<Probe>(text, &origin).unwrap_err()
+        };
+        let m = e.to_string();
+        assert!(!m.contains("sk-"), "{text}: the secret in {m}");
+        assert!(m.contains(must), "{text}: {m}");
+    }
+
+    #[test]
+    fn parse_errors_name_the_field_and_position_never_the_value() {
+        let cases: [(bool, &str, &str); 10] = [
+            (
+                true,
+                r#""sk-1""#,
+                "invalid type: string, expected struct Probe",
+            ),
+            (
+                true,
+                r#"{"name": 5}"#,
+                "at name: invalid type: integer, expected a string",
+            ),
+            (
+                true,
+                r#"{"size": "sk-2"}"#,
+                "at size: invalid type: string, expected f64",
+            ),
+            (
+                true,
+                r#"{"kind": "sk-3"}"#,
+                "at kind: unknown variant, expected `box`",
+            ),
+            (
+                true,
+                r#"{"api_token": "sk-4"}"#,
+                "unknown field `api_token`",
+            ),
+            (true, r#"{"name": "sk-5""#, "creds:1:15"),
+            (false, "api_token = \"sk-6\"\n", "unknown field `api_token`"),
+            (false, "name = \"sk-7\nsize = 1\n", "creds:1:"),
+            (
+                false,
+                "size = \"sk-8\"\n",
+                "at size: invalid type: string, expected f64",
+            ),
+            (
+                false,
+                "name = 'x'\nsize = 1.0\nkind = \"sk-9\"\n",
+                "creds:3:8",
+            ),
+        ];
+        for (json, text, must) in cases {
+            check(json, text, must);
+        }
+    }
+
+    #[test]
+    fn without_values_keeps_the_grammar_and_the_keys() {
+        let cases = [
+            ("expected `,` or `}`", "expected `,` or `}`"),
+            ("missing field `size`", "missing field `size`"),
+            ("key \"a\" is given twice", "key \"a\" is given twice"),
+            (
+                "invalid value: integer `7`, expected u8",
+                "invalid value: integer, expected u8",
+            ),
+            (
+                r#"invalid type: string "a\"b", expected f64"#,
+                "invalid type: string, expected f64",
+            ),
+            (
+                "invalid length 3, expected 2 items",
+                "invalid length 3, expected 2 items",
+            ),
+        ];
+        for (message, want) in cases {
+            assert_eq!(without_values(message), want);
+        }
+    }
 }

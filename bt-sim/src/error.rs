@@ -24,7 +24,9 @@ pub enum SimError {
     },
     /// No task of that name ships with bt-sim.
     #[error(
-        "unknown task {0:?}: use demo, cubes_and_bowl, tableware or trashpicking, or a scene file"
+        "unknown task {:?}: the shipped tasks are {}, or a scene file",
+        bt_core::text::clip(.0),
+        crate::scene::task_names().join(", ")
     )]
     UnknownTask(String),
     /// A tree names an object the scene does not have, or misuses one.

@@ -414,15 +414,18 @@ impl Scene {
             },
         })?;
         if name_or_path.ends_with(".toml") {
-            let scene: Scene = toml::from_str(&text).map_err(|e| SimError::Load {
-                origin: name_or_path.into(),
-                message: e.to_string(),
-            })?;
-            scene.check()?;
-            Ok(scene)
+            Scene::from_toml_str(&text, name_or_path)
         } else {
             Scene::from_json_str(&text, name_or_path)
         }
+    }
+
+    /// Parses and checks a scene from TOML.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Scene, SimError> {
+        let scene: Scene =
+            bt_core::text::toml_from_str(text, &bt_core::Origin::Text(origin.into()))?;
+        scene.check()?;
+        Ok(scene)
     }
 
     /// Parses and checks a scene from JSON.

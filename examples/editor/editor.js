@@ -31,12 +31,17 @@ function connect() {
     fill($("task"), hello.tasks, "cubes_and_bowl");
     fill($("variant"), hello.variants, "FULL");
   };
-  state.ws.onclose = () => {
-    $("connection").textContent = "disconnected (reload to start again)";
+  state.ws.onclose = (e) => {
+    // The server says why it closed (its session limit, a frame too big).
+    const why = e.reason ? `: ${e.reason}` : "";
+    $("connection").textContent = `disconnected${why} (reload to start again)`;
+    if (e.reason) note(`the server closed the connection${why}`, true);
   };
   state.ws.onmessage = (m) => {
     const msg = JSON.parse(m.data);
     if ("event" in msg) return onEvent(msg);
+    // A refusal of no request (the server's session limit, a frame over the limit).
+    if (msg.reply === null && !msg.ok) return note(`server: ${msg.error.message}`, true);
     const p = state.pending.get(msg.reply);
     state.pending.delete(msg.reply);
     if (!p) return note(`reply nobody asked for: ${m.data.slice(0, 200)}`, true);
@@ -555,6 +560,9 @@ async function start() {
   $("suggestions").querySelector("tbody").innerHTML = "";
   renderPalette();
   renderTree();
+  $("model").textContent = r.session.language_model
+    ? "language model: on"
+    : "language model: off (offline methods)";
   note(`session on ${r.session.domain}`);
 }
 

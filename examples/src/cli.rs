@@ -60,6 +60,33 @@ pub struct ThreadsArg {
     pub threads: usize,
 }
 
+/// What a protocol server (`serve`, `editor`) opens for its clients; nothing beyond the
+/// shipped tasks and the offline methods unless its operator says so here.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ServerArgs {
+    /// A directory whose scene files (NAME.json, NAME.toml) clients may open by NAME
+    /// (repeatable). A client never names a path.
+    #[arg(long = "scenes", value_name = "DIR")]
+    pub scenes: Vec<PathBuf>,
+    /// Attach the language model named by BETR_LLM_BASE_URL and BETR_LLM_MODEL (key from
+    /// OPENAI_API_KEY) to every session; without it, sessions use the offline methods.
+    #[arg(long)]
+    pub llm: bool,
+}
+
+impl ServerArgs {
+    /// The options of the study's dispatcher; each directory must exist.
+    pub fn study_options(&self) -> anyhow::Result<bt_assistant::protocol::StudyOptions> {
+        for dir in &self.scenes {
+            anyhow::ensure!(dir.is_dir(), "--scenes {}: not a directory", dir.display());
+        }
+        Ok(bt_assistant::protocol::StudyOptions {
+            scene_dirs: self.scenes.clone(),
+            language_model: self.llm,
+        })
+    }
+}
+
 /// `--out`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct OutArg {

@@ -1,37 +1,48 @@
-//! The reference web editor's server (issue 17): the page (HTML, CSS, JavaScript embedded
-//! in the binary, no build step, nothing fetched at run time) and the assistant protocol
-//! over WebSocket at `/ws`. Each WebSocket is one session on a thread of its own (the
-//! protocol's `Dispatcher`); closing the tab closes the socket, which ends the session and
-//! its thread. `/status` reports how many sessions are open.
+//! The reference web editor's server: the page (HTML, CSS, JavaScript embedded in the
+//! binary, no build step, nothing fetched at run time) and the assistant protocol over
+//! WebSocket at `/ws`. Each WebSocket is one session on a thread of its own (the protocol's
+//! `Dispatcher`); closing the tab closes the socket, which ends the session and its thread.
+//! `/status` reports how many sessions are open.
+//!
+//! What it trusts (README.md, "What the server trusts"): requests whose `Host` is the bound
+//! address or `localhost` (no DNS rebinding), WebSockets from its own page's origin, from
+//! the origins its operator allowed, or with no `Origin` (a program, not a browser page);
+//! at most [`Limits::sessions`] sessions, [`Limits::per_origin`] from one origin. Files
+//! and the language model are opened only as
+//! [`StudyOptions`](bt_assistant::protocol::StudyOptions) say.
 
+use crate::editor_guard::{Guard, Refusal, security_headers};
 use axum::Router;
-use axum::extract::State;
-use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
-use axum::http::header;
+use axum::extract::ws::{CloseFrame, Message, WebSocket, WebSocketUpgrade};
+use axum::extract::{Request, State};
+use axum::http::{HeaderMap, header};
+use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
-use bt_assistant::protocol::{Dispatcher, ErrorKind, MAX_LINE, refusal};
+use bt_assistant::protocol::{self, Dispatcher, ErrorKind, MAX_LINE, refusal};
+use std::net::SocketAddr;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::Ordering;
 use std::sync::mpsc;
-use std::time::Duration;
+
+pub use crate::editor_guard::{Limits, Shared};
 
 const PAGE: &str = include_str!("../editor/index.html");
 const SCRIPT: &str = include_str!("../editor/editor.js");
 const STYLE: &str = include_str!("../editor/editor.css");
 
-/// What the server shares between connections.
-#[derive(Debug, Clone, Default)]
-pub struct Shared {
-    /// Sessions open now (one per WebSocket).
-    pub sessions: Arc<AtomicUsize>,
-}
+/// WebSocket close code 1009: a message too big to process (RFC 6455, 7.4.1).
+const TOO_BIG: u16 = 1009;
+/// WebSocket close code 1013: try again later (the session limit).
+const TRY_LATER: u16 = 1013;
 
-/// The editor's routes: `/`, `/editor.js`, `/editor.css`, `/ws`, `/status`.
-pub fn router(shared: Shared) -> Router {
+/// The editor's routes on a server bound to `addr`: `/`, `/editor.js`, `/editor.css`,
+/// `/ws`, `/status`, each behind the `Host` check and with the security headers.
+pub fn router(shared: Shared, addr: SocketAddr) -> Router {
     let asset = |body: &'static str, kind: &'static str| {
         move || async move { ([(header::CONTENT_TYPE, kind)], body).into_response() }
     };
+    let guard = Arc::new(Guard::new(addr, &shared.allowed_origins));
     Router::new()
         .route("/", get(asset(PAGE, "text/html; charset=utf-8")))
         .route(
@@ -41,10 +52,27 @@ pub fn router(shared: Shared) -> Router {
         .route("/editor.css", get(asset(STYLE, "text/css; charset=utf-8")))
         .route("/status", get(status))
         .route("/ws", get(upgrade))
-        .with_state(shared)
+        .layer(middleware::from_fn_with_state(guard.clone(), host_check))
+        .with_state((shared, guard))
 }
 
-async fn status(State(shared): State<Shared>) -> Response {
+type AppState = (Shared, Arc<Guard>);
+
+/// Refuses a request whose `Host` is not this server's, and adds the security headers.
+async fn host_check(State(guard): State<Arc<Guard>>, request: Request, next: Next) -> Response {
+    let host = request
+        .headers()
+        .get(header::HOST)
+        .and_then(|h| h.to_str().ok());
+    let mut response = match guard.host(host) {
+        Ok(()) => next.run(request).await,
+        Err(refusal) => refusal.into_response(),
+    };
+    security_headers(response.headers_mut(), guard.addr());
+    response
+}
+
+async fn status(State((shared, _)): State<AppState>) -> Response {
     let n = shared.sessions.load(Ordering::SeqCst);
     (
         [(header::CONTENT_TYPE, "application/json")],
@@ -53,20 +81,65 @@ async fn status(State(shared): State<Shared>) -> Response {
         .into_response()
 }
 
-async fn upgrade(ws: WebSocketUpgrade, State(shared): State<Shared>) -> Response {
-    // A frame a little over the protocol's line limit still arrives, to be refused by name.
-    ws.max_message_size(2 * MAX_LINE)
-        .on_upgrade(move |socket| connection(socket, shared))
+async fn upgrade(
+    ws: WebSocketUpgrade,
+    headers: HeaderMap,
+    State((shared, guard)): State<AppState>,
+) -> Response {
+    let origin = match guard.origin(headers.get(header::ORIGIN).map(|o| o.to_str())) {
+        Ok(origin) => origin,
+        Err(refusal) => return refusal.into_response(),
+    };
+    // A frame a little over the protocol's line limit still arrives, to be refused by name;
+    // a larger one closes the socket with 1009.
+    let ws = ws
+        .max_message_size(2 * MAX_LINE)
+        .max_frame_size(2 * MAX_LINE);
+    match shared.admit(&origin) {
+        Ok(slot) => ws.on_upgrade(move |socket| connection(socket, shared, slot)),
+        // The page sees a close frame's reason, not a refused handshake's body.
+        Err(Refusal { reason, .. }) => ws.on_upgrade(move |mut socket| async move {
+            let line = refusal(ErrorKind::Busy, reason.clone());
+            let _ = socket.send(Message::Text(line.into())).await;
+            let _ = socket.send(close(TRY_LATER, &reason)).await;
+        }),
+    }
 }
 
-/// One tab: requests go to the session's thread, replies and events come back as frames.
-async fn connection(mut socket: WebSocket, shared: Shared) {
-    shared.sessions.fetch_add(1, Ordering::SeqCst);
-    let (requests, inbox) = mpsc::channel::<String>();
+fn close(code: u16, reason: &str) -> Message {
+    // A close reason holds at most 123 bytes.
+    let mut cut = reason.len().min(123);
+    while !reason.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    Message::Close(Some(CloseFrame {
+        code,
+        reason: reason[..cut].to_string().into(),
+    }))
+}
+
+/// Whether a read error is a frame over the size limit.
+fn too_big(e: axum::Error) -> bool {
+    e.into_inner()
+        .downcast::<tungstenite::Error>()
+        .is_ok_and(|e| matches!(*e, tungstenite::Error::Capacity(_)))
+}
+
+/// One tab: requests go to the session's thread, replies and events come back as frames;
+/// `cancel` is answered here at once, whatever the session is busy with.
+async fn connection(mut socket: WebSocket, shared: Shared, slot: crate::editor_guard::Slot) {
+    let (requests, inbox) = mpsc::channel::<protocol::Request>();
     let (outbox, mut outgoing) = tokio::sync::mpsc::unbounded_channel::<String>();
+    let dispatcher = Dispatcher::study_with(shared.study.clone());
+    let canceller = dispatcher.canceller();
     let worker = std::thread::Builder::new()
         .name("bt-editor session".into())
-        .spawn(move || session(&inbox, &outbox));
+        .spawn(move || {
+            let mut dispatcher = dispatcher;
+            let mut send = |line: String| outbox.send(line).is_ok();
+            protocol::pump(&mut dispatcher, &inbox, &mut send);
+        });
+    let mut end = Message::Close(None);
     if let Ok(worker) = worker {
         loop {
             tokio::select! {
@@ -81,64 +154,55 @@ async fn connection(mut socket: WebSocket, shared: Shared) {
                 },
                 frame = socket.recv() => match frame {
                     Some(Ok(Message::Text(t))) => {
-                        if requests.send(t.to_string()).is_err() {
+                        let (request, reply) = protocol::Request::answer_early(t.to_string(), &canceller);
+                        if let Some(reply) = reply
+                            && socket.send(Message::Text(reply.into())).await.is_err()
+                        {
+                            break;
+                        }
+                        if requests.send(request).is_err() {
                             break;
                         }
                     }
                     Some(Ok(Message::Binary(_))) => {
                         let refused = refusal(ErrorKind::Parse, "frames are text (JSON), not binary".into());
-                        if socket.send(Message::Text(refused.into())).await.is_err() {
+                        if requests.send(protocol::Request::Refused(refused)).is_err() {
                             break;
                         }
                     }
                     Some(Ok(_)) => {}
-                    Some(Err(_)) | None => break,
+                    Some(Err(e)) => {
+                        if too_big(e) {
+                            let reason = format!("a frame over {} bytes is too big; the session is closed", 2 * MAX_LINE);
+                            end = close(TOO_BIG, &reason);
+                        }
+                        break;
+                    }
+                    None => break,
                 },
             }
         }
         drop(requests);
         let _ = tokio::task::spawn_blocking(move || worker.join()).await;
     }
-    let _ = socket.send(Message::Close(None)).await;
-    shared.sessions.fetch_sub(1, Ordering::SeqCst);
-}
-
-/// The session's thread: one `Dispatcher` until the socket closes or the client sends
-/// `close`; events are forwarded between replies.
-fn session(inbox: &mpsc::Receiver<String>, outbox: &tokio::sync::mpsc::UnboundedSender<String>) {
-    let mut dispatcher = Dispatcher::study();
-    loop {
-        for e in dispatcher.events() {
-            if outbox.send(e).is_err() {
-                return;
-            }
-        }
-        let line = match inbox.recv_timeout(Duration::from_millis(20)) {
-            Ok(line) => line,
-            Err(mpsc::RecvTimeoutError::Timeout) => continue,
-            Err(mpsc::RecvTimeoutError::Disconnected) => return,
-        };
-        let reply = if line.len() > MAX_LINE {
-            refusal(
-                ErrorKind::LineTooLong,
-                format!(
-                    "a frame of {} bytes is over the limit of {MAX_LINE}; it was skipped",
-                    line.len()
-                ),
-            )
-        } else {
-            dispatcher.handle(&line)
-        };
-        if outbox.send(reply).is_err() || dispatcher.is_closed() {
-            for e in dispatcher.events() {
-                let _ = outbox.send(e);
-            }
-            return;
-        }
-    }
+    let _ = socket.send(end).await;
+    drop(slot);
 }
 
 /// Serves the editor on `listener` until the process ends.
 pub async fn run(listener: tokio::net::TcpListener, shared: Shared) -> std::io::Result<()> {
-    axum::serve(listener, router(shared)).await
+    let addr = listener.local_addr()?;
+    axum::serve(listener, router(shared, addr)).await
+}
+
+/// The refusal of a request, with its status and the reason as a plain-text body.
+impl IntoResponse for Refusal {
+    fn into_response(self) -> Response {
+        (
+            self.status,
+            [(header::CONTENT_TYPE, "text/plain; charset=utf-8")],
+            format!("{}\n", self.reason),
+        )
+            .into_response()
+    }
 }

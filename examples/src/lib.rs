@@ -5,6 +5,7 @@
 pub mod cli;
 pub mod delivery;
 pub mod editor;
+pub mod editor_guard;
 pub mod grid;
 pub mod gripper;
 pub mod one_plus_one;

@@ -3,7 +3,8 @@
 //! task, type its sentence, wait for a suggestion that reaches every goal, load it, lock a
 //! node, Send again, simulate and step through the ticks, export XML (parsed by bt-core),
 //! enter a bad parameter (the server's message beside the node, undo restores), reload, and
-//! a second tab as a session of its own.
+//! a second tab as a session of its own. Chromium's console stays clean throughout: the page
+//! runs under its Content-Security-Policy with nothing refused.
 //!
 //! Needs /usr/bin/chromium and /usr/bin/chromedriver: `bash .ci/browser_check` installs them
 //! and runs this test. `BETR_SCREENSHOT=FILE` also writes the screenshot there.
@@ -53,6 +54,7 @@ async fn browser(profile: &std::path::Path) -> (Driver, Client) {
         tokio::time::sleep(Duration::from_millis(100)).await;
     }
     let mut caps = serde_json::Map::new();
+    caps.insert("goog:loggingPrefs".into(), json!({"browser": "ALL"}));
     caps.insert(
         "goog:chromeOptions".into(),
         json!({
@@ -70,6 +72,41 @@ async fn browser(profile: &std::path::Path) -> (Driver, Client) {
         .await
         .unwrap();
     (driver, client)
+}
+
+/// chromedriver's console log (`POST /session/{id}/se/log`, a vendor command W3C
+/// WebDriver lacks): the page's console messages since the last call, CSP violations
+/// among them.
+#[derive(Debug)]
+struct BrowserLog;
+
+impl fantoccini::wd::WebDriverCompatibleCommand for BrowserLog {
+    fn endpoint(
+        &self,
+        base: &url::Url,
+        session: Option<&str>,
+    ) -> Result<url::Url, url::ParseError> {
+        base.join(&format!("session/{}/se/log", session.unwrap_or_default()))
+    }
+    fn method_and_body(&self, _: &url::Url) -> (http::Method, Option<String>) {
+        (
+            http::Method::POST,
+            Some(json!({"type": "browser"}).to_string()),
+        )
+    }
+}
+
+/// Fails on any console error or warning of the page (a CSP violation, a failed load,
+/// an exception) since the last check.
+async fn no_console_errors(c: &Client, when: &str) {
+    let log = c.issue_cmd(BrowserLog).await.unwrap();
+    let bad: Vec<&Value> = log
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| matches!(e["level"].as_str(), Some("SEVERE" | "WARNING")))
+        .collect();
+    assert!(bad.is_empty(), "{when}: console errors {bad:#?}");
 }
 
 /// Waits (up to `secs`) until `script` returns true in the page.
@@ -149,6 +186,8 @@ async fn a_person_builds_a_tree_with_the_assistant_in_chromium() {
     c.goto(&url).await.unwrap();
     until(&c, 20, "the page connects", CONNECTED).await;
     sessions(&shared, 1).await;
+    // The page runs under its Content-Security-Policy with nothing refused.
+    no_console_errors(&c, "the page loaded").await;
 
     // Task and goals, as a person types them.
     click(&c, "#task option[value=cubes_and_bowl]").await;
@@ -449,6 +488,13 @@ async fn a_person_builds_a_tree_with_the_assistant_in_chromium() {
     until(&c, 20, "structure changes off", "const t = document.getElementById('run-status').textContent; \
         return t.includes('structure changes off') || t.includes('(bo)') || t.includes('finished');").await;
     click(&c, "#cancel").await;
+    // The bad parameter above is a message on the page, not a console error.
+    no_console_errors(&c, "a whole session").await;
+    let model = text(&c, "#model").await;
+    assert!(
+        model.contains("off"),
+        "no language model without --llm: {model}"
+    );
 
     // Reload: a new session, the old one closed; the page works again.
     c.refresh().await.unwrap();

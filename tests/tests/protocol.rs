@@ -47,9 +47,14 @@ fn unknown_or_bad_config_fields_are_refused_by_name() {
     );
     check(r#"{"gp": {"populaton": 8}}"#, &["gp", "populaton"]);
     check(r#"{"bo": {"xi": "small"}}"#, &["bo.xi"]);
+    // The field, its position and what it may be; never the file's value itself.
     check(
         r#"{"settings": {"variant": "MOSTLY"}}"#,
-        &["settings.variant", "MOSTLY"],
+        &[
+            "settings.variant",
+            "1:33",
+            "unknown variant, expected one of `FULL`",
+        ],
     );
     check(
         r#"{"settings": {"budget": {"seconds": -1}}}"#,

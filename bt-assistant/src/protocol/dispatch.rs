@@ -2,6 +2,7 @@
 
 use super::args::{self, Allow, Export, NoArgs, Start, Text, TreeOnly};
 use super::args::{Expand, Picture, Replay, Skills};
+use super::transport::Canceller;
 use super::{COMMANDS, ErrorKind, PROTOCOL_VERSION, ProtocolError};
 use crate::config::Config;
 use crate::domain::Domain;
@@ -18,39 +19,19 @@ pub type Opener<D> = Box<dyn Fn(&Value, Config) -> Result<Session<D>, CoreError>
 /// Serves the protocol over one session at a time: [`Dispatcher::handle`] answers a line,
 /// [`Dispatcher::events`] hands over the events raised since.
 pub struct Dispatcher<D: Domain> {
-    tasks: Vec<String>,
+    tasks: Box<dyn Fn() -> Vec<String> + Send>,
     open: Opener<D>,
+    canceller: Canceller,
+    max_threads: usize,
     session: Option<Session<D>>,
     /// Events of a closed session, still to hand over.
     leftover: Vec<Event>,
     closed: bool,
 }
 
-#[cfg(feature = "study-tasks")]
-impl Dispatcher<crate::StudyTask> {
-    /// The study's tasks: `start` takes a shipped task's name or a scene object.
-    pub fn study() -> Self {
-        let tasks = bt_sim::scene::task_names()
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-        Dispatcher::new(
-            tasks,
-            Box::new(|task: &Value, config: Config| {
-                let domain = match task {
-                    Value::String(name) => crate::StudyTask::load(name)?,
-                    scene => crate::StudyTask::new(
-                        bt_sim::Scene::from_json_str(&scene.to_string(), "start.task")
-                            .map_err(CoreError::from)?,
-                    ),
-                };
-                let builder = Session::builder(domain).config(config);
-                #[cfg(feature = "http")]
-                let builder = builder.language_model_from_env();
-                builder.start()
-            }),
-        )
-    }
+/// `{"reply": id, "ok": true}`.
+pub(crate) fn reply_ok(id: &Value) -> String {
+    reply(id, Ok(Map::new()))
 }
 
 fn reply(id: &Value, result: Result<Map<String, Value>, ProtocolError>) -> String {
@@ -83,13 +64,34 @@ fn session_error(e: CoreError) -> ProtocolError {
 impl<D: Domain> Dispatcher<D> {
     /// A dispatcher whose `start` opens sessions with `open`; `tasks` are listed by `hello`.
     pub fn new(tasks: Vec<String>, open: Opener<D>) -> Self {
+        Self::listing(Box::new(move || tasks.clone()), open)
+    }
+
+    /// As [`Dispatcher::new`], with the task list made anew for each `hello` (a directory of
+    /// scene files that changes while the server runs).
+    pub fn listing(tasks: Box<dyn Fn() -> Vec<String> + Send>, open: Opener<D>) -> Self {
         Dispatcher {
             tasks,
             open,
+            canceller: Canceller::default(),
+            max_threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
             session: None,
             leftover: Vec::new(),
             closed: false,
         }
+    }
+
+    /// Refuses a `start` whose `threads` exceed `n` (by default the machine's cores: more
+    /// only slow every session down, and a client must not choose how many the server
+    /// spawns).
+    pub fn max_threads(mut self, n: usize) -> Self {
+        self.max_threads = n.max(1);
+        self
+    }
+
+    /// Answers `cancel` on another thread while this dispatcher is busy ([`Canceller`]).
+    pub fn canceller(&self) -> Canceller {
+        self.canceller.clone()
     }
 
     /// Whether a `close` was answered (the transport then ends).
@@ -182,6 +184,7 @@ impl<D: Domain> Dispatcher<D> {
             "start" => self.start(args::parse(cmd, a)?),
             "close" => {
                 args::parse::<NoArgs>(cmd, a)?;
+                self.canceller.set(None);
                 if let Some(s) = self.session.take() {
                     self.leftover.extend(s.close());
                 }
@@ -207,7 +210,7 @@ impl<D: Domain> Dispatcher<D> {
         let variants: Vec<String> = Variant::ALL.iter().map(|v| v.to_string()).collect();
         fields(json!({
             "protocol": PROTOCOL_VERSION,
-            "tasks": self.tasks,
+            "tasks": (self.tasks)(),
             "variants": variants,
             "features": features,
             "commands": COMMANDS,
@@ -237,15 +240,28 @@ impl<D: Domain> Dispatcher<D> {
         if let Some(allow) = a.allow_structure {
             s.allow_structure = allow;
         }
+        if s.threads > self.max_threads {
+            return Err(ProtocolError::new(
+                ErrorKind::InvalidArgument,
+                format!(
+                    "start at config.settings.threads: {} is more than this server allows ({}, \
+                     its cores)",
+                    s.threads, self.max_threads
+                ),
+            ));
+        }
+        // A start that is refused (an unknown task) leaves the open session as it was.
+        let session = (self.open)(&a.task, config).map_err(session_error)?;
         if let Some(old) = self.session.take() {
             self.leftover.extend(old.close());
         }
-        let session = (self.open)(&a.task, config).map_err(session_error)?;
+        self.canceller.set(Some(session.cancel_handle()));
         let out = json!({
             "session": {
                 "domain": session.domain().name(),
                 "library": session.domain().library(),
                 "objects": session.domain().scene_info(),
+                "language_model": session.has_language_model(),
                 "config": session.config(),
             }
         });

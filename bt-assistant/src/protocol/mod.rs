@@ -17,9 +17,15 @@
 mod args;
 mod dispatch;
 mod stdio;
+#[cfg(feature = "study-tasks")]
+mod study;
+mod transport;
 
 pub use dispatch::{Dispatcher, Opener};
 pub use stdio::serve;
+#[cfg(feature = "study-tasks")]
+pub use study::{StudyOptions, scene_files};
+pub use transport::{Canceller, Request, pump};
 
 use serde::{Deserialize, Serialize};
 
@@ -75,6 +81,8 @@ pub enum ErrorKind {
     LineTooLong,
     /// The session refused the call (bad goals, a failed simulation, ...).
     Session,
+    /// The server holds as many sessions as its operator allows; try again later.
+    Busy,
 }
 
 /// An error reply's `error` object.

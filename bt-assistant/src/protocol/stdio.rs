@@ -2,11 +2,11 @@
 //! or the end of the input.
 
 use super::dispatch::Dispatcher;
+use super::transport::{Request, pump};
 use super::{ErrorKind, MAX_LINE};
 use crate::domain::Domain;
 use std::io::{BufRead, Write};
 use std::sync::mpsc;
-use std::time::Duration;
 
 /// One line of input, as read.
 enum Line {
@@ -54,62 +54,82 @@ fn read_line(input: &mut impl BufRead, limit: usize) -> std::io::Result<Option<L
 
 /// Serves `dispatcher` over `input` and `output` (JSON lines) until `close` or the end of
 /// the input; events are written as they arrive, between replies. Input is read on a
-/// thread of its own, so events flow while the client is silent.
+/// thread of its own, which answers `cancel` at once ([`Canceller`](super::Canceller)) while the dispatcher,
+/// on a thread of its own too, works through the other requests in order.
 pub fn serve<D: Domain>(
     mut dispatcher: Dispatcher<D>,
     input: impl BufRead + Send + 'static,
     mut output: impl Write,
 ) -> std::io::Result<()> {
-    let (tx, rx) = mpsc::sync_channel::<std::io::Result<Option<Line>>>(16);
+    enum Out {
+        Line(String),
+        Done,
+    }
+    let (requests, inbox) = mpsc::sync_channel::<Request>(16);
+    let (outbox, outgoing) = mpsc::channel::<Out>();
+    let canceller = dispatcher.canceller();
+    let early = outbox.clone();
     std::thread::Builder::new()
         .name("bt-assistant stdin".into())
         .spawn(move || {
             let mut input = input;
-            loop {
-                let line = read_line(&mut input, MAX_LINE);
-                let last = !matches!(line, Ok(Some(_)));
-                if tx.send(line).is_err() || last {
+            // A read error ends the input as its end does: the session closes.
+            while let Ok(Some(line)) = read_line(&mut input, MAX_LINE) {
+                let request = match line {
+                    Line::Text(t) if t.trim().is_empty() => continue,
+                    Line::Text(line) => {
+                        let (request, reply) = Request::answer_early(line, &canceller);
+                        if let Some(reply) = reply
+                            && early.send(Out::Line(reply)).is_err()
+                        {
+                            return;
+                        }
+                        request
+                    }
+                    Line::TooLong(n) => Request::Refused(super::refusal(
+                        ErrorKind::LineTooLong,
+                        format!(
+                            "a line of {n} bytes is over the limit of {MAX_LINE}; it was skipped"
+                        ),
+                    )),
+                    Line::NotUtf8 => Request::Refused(super::refusal(
+                        ErrorKind::Parse,
+                        "the line is not UTF-8".into(),
+                    )),
+                };
+                if requests.send(request).is_err() {
                     return;
                 }
             }
         })?;
-    let write = |out: &mut dyn Write, line: &str| -> std::io::Result<()> {
-        out.write_all(line.as_bytes())?;
-        out.write_all(b"\n")?;
-        out.flush()
-    };
-    loop {
-        for e in dispatcher.events() {
-            write(&mut output, &e)?;
-        }
-        let line = match rx.recv_timeout(Duration::from_millis(20)) {
-            Ok(line) => line?,
-            Err(mpsc::RecvTimeoutError::Timeout) => continue,
-            Err(mpsc::RecvTimeoutError::Disconnected) => None,
-        };
-        let Some(line) = line else {
-            // The end of the input ends the session.
-            let _ = dispatcher.handle(r#"{"cmd": "close"}"#);
-            for e in dispatcher.events() {
-                write(&mut output, &e)?;
+    std::thread::scope(|scope| {
+        let worker = scope.spawn(move || {
+            // `Done` ends the writer even if the pump unwinds (the reader keeps a sender).
+            struct Finish(mpsc::Sender<Out>);
+            impl Drop for Finish {
+                fn drop(&mut self) {
+                    let _ = self.0.send(Out::Done);
+                }
             }
-            return Ok(());
-        };
-        let reply = match line {
-            Line::Text(t) if t.trim().is_empty() => continue,
-            Line::Text(t) => dispatcher.handle(&t),
-            Line::TooLong(n) => super::refusal(
-                ErrorKind::LineTooLong,
-                format!("a line of {n} bytes is over the limit of {MAX_LINE}; it was skipped"),
-            ),
-            Line::NotUtf8 => super::refusal(ErrorKind::Parse, "the line is not UTF-8".into()),
-        };
-        write(&mut output, &reply)?;
-        if dispatcher.is_closed() {
-            for e in dispatcher.events() {
-                write(&mut output, &e)?;
+            let finish = Finish(outbox);
+            let mut send = |line: String| finish.0.send(Out::Line(line)).is_ok();
+            pump(&mut dispatcher, &inbox, &mut send);
+        });
+        let mut result = Ok(());
+        for out in outgoing.iter() {
+            let Out::Line(line) = out else { break };
+            let written = output
+                .write_all(line.as_bytes())
+                .and_then(|()| output.write_all(b"\n"))
+                .and_then(|()| output.flush());
+            if let Err(e) = written {
+                result = Err(e);
+                break;
             }
-            return Ok(());
         }
-    }
+        // A failed write drops `outgoing`: the pump sees its outbox refuse and ends.
+        drop(outgoing);
+        let _ = worker.join();
+        result
+    })
 }

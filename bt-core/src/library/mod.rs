@@ -350,10 +350,7 @@ impl NodeLibrary {
     /// Loads a library from TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self, CoreError> {
         let origin = Origin::Text("library TOML".into());
-        let lib: NodeLibrary = toml::from_str(text).map_err(|e| CoreError::Parse {
-            origin: origin.clone(),
-            message: e.to_string(),
-        })?;
+        let lib: NodeLibrary = crate::text::toml_from_str(text, &origin)?;
         let lib = lib.with_model_ids();
         lib.check(&origin)?;
         Ok(lib)

@@ -474,19 +474,50 @@ fn stacked(n: &Node) -> Option<(&str, &str)> {
 }
 
 /// Stacking goals from the bottom up ("blue on red, red on yellow" plans red first): a goal
-/// placing the object another goal stacks on moves in front of it.
+/// placing the object another goal stacks on moves in front of it, the rest keeping their
+/// order. A depth-first walk (each goal after the goals placing what it stands on), whose
+/// cursor per supporting object only moves forward: linear in the goals, and circular
+/// goals ("the fork on the glass and the glass on the fork") end it like any other.
 fn bottom_first(conditions: &mut Vec<Node>) {
-    for _ in 0..conditions.len() * conditions.len() {
-        let swap = (0..conditions.len()).find_map(|j| {
-            let (_, lower) = stacked(&conditions[j])?;
-            let k = (j + 1..conditions.len())
-                .find(|k| stacked(&conditions[*k]).is_some_and(|(u, _)| u == lower))?;
-            Some((j, k))
-        });
-        let Some((j, k)) = swap else { return };
-        let n = conditions.remove(k);
-        conditions.insert(j, n);
+    let n = conditions.len();
+    let keys: Vec<Option<(&str, &str)>> = conditions.iter().map(stacked).collect();
+    let mut by_upper: std::collections::HashMap<&str, (Vec<usize>, usize)> = Default::default();
+    for (i, k) in keys.iter().enumerate() {
+        if let Some((upper, _)) = k {
+            by_upper.entry(upper).or_default().0.push(i);
+        }
     }
+    let mut entered = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    for start in 0..n {
+        if entered[start] {
+            continue;
+        }
+        entered[start] = true;
+        let mut stack = vec![start];
+        while let Some(&i) = stack.last() {
+            let next = keys[i]
+                .and_then(|(_, lower)| by_upper.get_mut(lower))
+                .and_then(|(members, cursor)| {
+                    while members.get(*cursor).is_some_and(|m| entered[*m]) {
+                        *cursor += 1;
+                    }
+                    members.get(*cursor).copied()
+                });
+            match next {
+                Some(d) => {
+                    entered[d] = true;
+                    stack.push(d);
+                }
+                None => {
+                    order.push(i);
+                    stack.pop();
+                }
+            }
+        }
+    }
+    let mut slots: Vec<Option<Node>> = std::mem::take(conditions).into_iter().map(Some).collect();
+    conditions.extend(order.into_iter().filter_map(|i| slots[i].take()));
 }
 
 /// "set the table: ...": a heading naming no movable object (and not just an object's
@@ -540,13 +571,17 @@ impl GoalTranslator for OfflineGoalParser {
             unturned_from: 0,
         };
         let parts = clauses(body);
-        for (k, clause) in parts.iter().enumerate() {
-            // The first fixed object named later, for "the fork to the left and ... of the plate".
-            let ahead = parts[k + 1..]
-                .iter()
-                .flat_map(|c| mentions(c, &aliases))
+        // The first fixed object named after each clause, for "the fork to the left and ...
+        // of the plate": one pass from the end, so a long text stays linear.
+        let mut ahead = vec![None; parts.len()];
+        for k in (1..parts.len()).rev() {
+            let here = mentions(&parts[k], &aliases)
+                .into_iter()
                 .map(|m| m.object)
                 .find(|i| !scene.objects[*i].movable);
+            ahead[k - 1] = here.or(ahead[k]);
+        }
+        for (clause, ahead) in parts.iter().zip(ahead) {
             r.clause(clause, ahead, &aliases);
         }
         bottom_first(&mut r.p.conditions);
