@@ -8,7 +8,7 @@
 //! `--then-parameters` runs a second phase of the same budget with structure changes off
 //! (the user's switch: BO, or GP on parameters for NO_BO), from the best tree so far.
 //!
-//! Beyond one machine (issue 15): `--shard I/N` runs every N-th cell from the I-th and
+//! Beyond one machine: `--shard I/N` runs every N-th cell from the I-th and
 //! writes its own rows; `--merge DIR... --out DIR` makes the table of one run from shard
 //! directories; `--resume DIR` continues a killed run, skipping the cells already in its
 //! `runs.csv` (every file is written to a temporary name and renamed, so a kill leaves

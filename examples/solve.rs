@@ -250,7 +250,7 @@ fn run() -> anyhow::Result<()> {
                 best = Some((tree, score, true_score, normalised, success));
             }
             // Every error on stderr, one line each, whether or not a terminal shows the bar
-            // (indicatif's `println` is silent when the bar is hidden; issue 10, item 5).
+            // (indicatif's `println` is silent when the bar is hidden).
             Event::Error {
                 source, message, ..
             } => {

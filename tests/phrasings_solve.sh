@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 12, item 8: `solve --goals` with each sentence of tests/data/phrasings (offline, one
+# `solve --goals` with each sentence of tests/data/phrasings (offline, one
 # evaluation: the planned tree as it is) reaches every goal of its task. Prints the share
 # per task; fails when a sentence not marked '# miss:' falls short.
 # Usage: bash tests/phrasings_solve.sh target/release/examples/solve

@@ -1,4 +1,4 @@
-//! Checkpoints (issue 15): a session writes the state of its run to a file at a bounded
+//! Checkpoints: a session writes the state of its run to a file at a bounded
 //! interval ([`crate::SessionBuilder::checkpoint_to`]), each write to a temporary name
 //! renamed over the last, so a kill (even `kill -9`) leaves a whole checkpoint; a new
 //! session continues from it with [`crate::Session::resume`]: the optimiser's state

@@ -1,4 +1,4 @@
-//! Auto-complete (issue 12, item 5): what a proposed tree must keep of the user's to count
+//! Auto-complete: what a proposed tree must keep of the user's to count
 //! as additions to it.
 
 use bt_core::prelude::*;

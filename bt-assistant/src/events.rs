@@ -1,5 +1,5 @@
 //! What a session reports. Events are serde types: serialised, each is one protocol event
-//! (`{"event": "improved", ...}`, PROTOCOL.md) and one line of the session log.
+//! (`{"event": "improved", ...}`, docs/protocol.md) and one line of the session log.
 
 use bt_core::goals::Rejected;
 use bt_core::prelude::*;

@@ -1,4 +1,4 @@
-//! Talking to the assistant while editing (issue 12, item 7): a sentence becomes goal
+//! Talking to the assistant while editing: a sentence becomes goal
 //! reordering ("move the red cube first"), locks ("don't touch the glass"), a parameter
 //! kept ("keep the knife's angle") or a nudged goal ("put the fork a bit further left").
 //! A language model reads it when one is configured ([`feedback_request`],

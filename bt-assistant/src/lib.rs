@@ -1,12 +1,12 @@
 //! # bt-assistant
 //!
-//! An assistant session an editor can embed (ALGORITHMS.md, "Flow"): goals as text
+//! An assistant session an editor can embed (docs/algorithms.md, "Flow"): goals as text
 //! (translated by a language model or offline) or as a tree; the planner expands them; GP
 //! (structure changes allowed) or BO (parameters only) optimise on a background thread;
 //! progress arrives as [`Event`]s; the caller can send a new seed with locked nodes, switch
 //! structure changes, cancel, or run a tree on demand at any moment. Every call and event can
 //! go to a session log (JSON lines with timestamps, [`SessionBuilder::log_to`]). The
-//! [`protocol`] module speaks the same session as JSON to any language (PROTOCOL.md).
+//! [`protocol`] module speaks the same session as JSON to any language (docs/protocol.md).
 //!
 //! A session works on any [`Domain`]: a robot's node library, a [`Simulator`](bt_core::prelude::Simulator),
 //! a [`Scorer`](bt_core::prelude::Scorer) and a planning world. [`StudyTask`] is the study's

@@ -1,4 +1,4 @@
-//! A ready-made [`Domain`] for a robot of one's own (issue 14): from a node library (with
+//! A ready-made [`Domain`] for a robot of one's own: from a node library (with
 //! pre- and postconditions) and a [`Robot`], it assembles the simulator
 //! ([`RobotSimulator`]), the scorer ([`GoalScorer`], through the robot's own condition
 //! checks) and the planning world ([`SymbolicWorld`], from the library alone).

@@ -1,4 +1,4 @@
-//! Watching a tree run, for editors (issue 12, item 1): every tick's node statuses by id,
+//! Watching a tree run, for editors: every tick's node statuses by id,
 //! the running action, failures, the held object, the base and object poses, and the
 //! scene as a picture where the domain draws one. Works on any [`Domain`] through its
 //! simulator's [`Episode`]s.

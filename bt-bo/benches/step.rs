@@ -3,7 +3,7 @@
 //! (`train_samples`), a refit fitting its hyperparameters on the nearest 96
 //! (`fit_samples`). At 200, 1,000 and 5,000 samples: a step that refits (1 in 5 by default)
 //! and one that reuses the last fit. The `all_samples` rows are the exact GP on every
-//! sample, as before issue 15. `fit` compares the hyperparameter fit on 96 samples done
+//! sample, as the surrogate used to be. `fit` compares the hyperparameter fit on 96 samples done
 //! by friedrich's `fit_kernel()` and by `bt_bo::fit` (the same ADAM steps).
 //!
 //! `cargo bench -p bt-bo --bench step`

@@ -1,4 +1,4 @@
-//! The BO run (ALGORITHMS.md, "Bayesian optimisation"): the current values first, then
+//! The BO run (docs/algorithms.md, "Bayesian optimisation"): the current values first, then
 //! max(5, d) exploratory points (in the trust region around the best sample, or uniform as
 //! the study drew them), then the point of highest expected improvement, one evaluation per
 //! step. A new seed with the same structure continues the run; a new structure restarts.

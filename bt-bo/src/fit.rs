@@ -2,7 +2,7 @@
 //! likelihood (the same start, steps, rescaling and stopping rule as `fit_kernel()` with
 //! our [`Matern52`]), computed on squared distances taken once.
 //!
-//! Why our own loop (issue 15): friedrich builds one n x n gradient matrix per parameter
+//! Why our own loop: friedrich builds one n x n gradient matrix per parameter
 //! every iteration, from one allocated gradient vector per pair of samples; with 28 length
 //! scales that was most of BO's step. Here a parameter's gradient is one pass over the
 //! pairs, `Σ W_ij ∂K_ij` with `W = αα'/s - K⁻¹`. The test checks it lands where friedrich's

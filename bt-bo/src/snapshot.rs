@@ -1,4 +1,4 @@
-//! BO's checkpoint (issue 15): every sample (points and scores), the queue, the last fit,
+//! BO's checkpoint: every sample (points and scores), the queue, the last fit,
 //! the trust region, the generator's state and the best tree. The best tree's score is not
 //! saved (it may hold non-finite numbers JSON cannot carry): the first step after a restore
 //! simulates it again, counted as an evaluation; the samples go on as they were.

@@ -133,7 +133,7 @@ impl Surrogate {
     }
 }
 
-/// How many samples a surrogate sees (issue 15): the exact GP's fit is cubic in them, so
+/// How many samples a surrogate sees: the exact GP's fit is cubic in them, so
 /// past a few hundred samples a step would take seconds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SampleLimits {

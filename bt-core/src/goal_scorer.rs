@@ -1,4 +1,4 @@
-//! A scorer for any robot (issue 14): the goals are scored through the world's own
+//! A scorer for any robot: the goals are scored through the world's own
 //! condition checks ([`crate::world::Conditions`], carried by each [`Observation`]), so a
 //! robot's goal logic is written once, in its world. The terms are the study's where they
 //! apply to any robot: goals reached at the end, a failed root, the episode's length in

@@ -59,7 +59,7 @@ pub struct Proposal {
     /// object that cannot be moved, a container that is none), with the reasons.
     pub rejected: Vec<Rejected>,
     /// Parts of the text that were not understood at all, with the reasons: the user's
-    /// words to rephrase (PROTOCOL.md's `goals_translated.unparsed`).
+    /// words to rephrase (docs/protocol.md's `goals_translated.unparsed`).
     pub unparsed: Vec<Rejected>,
     /// The method's reasoning, if it gave any.
     pub reasoning: String,

@@ -1,4 +1,4 @@
-//! The study's validity rules for GP (ALGORITHMS.md) as a checkable grammar.
+//! The study's validity rules for GP (docs/algorithms.md) as a checkable grammar.
 
 use crate::tree::LeafKind;
 use crate::tree::{BehaviorTree, Control, Node, NodeKind};

@@ -27,7 +27,7 @@ pub mod score;
 pub mod simulator;
 pub mod suggester;
 pub mod world_episode;
-// 7. ready-made parts for a robot of one's own (issue 14)
+// 7. ready-made parts for a robot of one's own
 pub mod goal_scorer;
 pub mod robot;
 pub mod symbolic;

@@ -1,4 +1,4 @@
-//! What a simulator observes each tick: the vocabulary the score is defined over (SCORE.md).
+//! What a simulator observes each tick: the vocabulary the score is defined over (docs/score.md).
 
 use crate::status::Status;
 use serde::{Deserialize, Serialize};

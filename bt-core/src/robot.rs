@@ -1,4 +1,4 @@
-//! A robot of one's own in one trait (issue 14): its conditions, its actions and its state.
+//! A robot of one's own in one trait: its conditions, its actions and its state.
 //! [`RobotWorld`] makes it a [`World`] and an [`ObservedWorld`] (with its checks offered to
 //! scorers), [`RobotSimulator`] runs trees on it under the study's end rules, and
 //! [`crate::symbolic::SymbolicWorld`] over it is its planning world.

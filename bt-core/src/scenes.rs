@@ -1,4 +1,4 @@
-//! One tree scored over many scenes (issue 13): a [`Simulator`] over K simulators, e.g. K
+//! One tree scored over many scenes: a [`Simulator`] over K simulators, e.g. K
 //! seeded variations of one scene, whose score is the mean or a quantile of the K
 //! episodes' scores, so an optimiser looks for a tree that works in all of them. Batches
 //! run every (tree, scene) pair in parallel; results do not depend on the thread count.

@@ -74,7 +74,7 @@ pub trait Suggester {
         Ok(false)
     }
     /// The method's state between two steps as JSON, for a checkpoint that
-    /// [`Suggester::restore`] continues from in another process (issue 15); `None`, the
+    /// [`Suggester::restore`] continues from in another process; `None`, the
     /// default, when the method cannot be saved. Trees go in as text and scores are
     /// simulated again on restore, so a snapshot holds no non-finite numbers.
     fn snapshot(&self) -> Option<serde_json::Value> {

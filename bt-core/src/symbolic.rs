@@ -1,4 +1,4 @@
-//! A planning world derived from the node library alone (issue 14): what holds is the
+//! A planning world derived from the node library alone: what holds is the
 //! start world's answer until an action changes it. An action whose preconditions hold
 //! makes its postconditions true at once (false, for a negated postcondition) and
 //! succeeds; otherwise it fails naming the precondition. The planner can then plan for any

@@ -28,7 +28,7 @@ pub fn json_from_str<T: DeserializeOwned>(text: &str, origin: &Origin) -> Result
             message: format!("at {path}: {message}"),
         }
     })?;
-    // serde_json stops after the value; trailing garbage was accepted before (issue 10).
+    // serde_json stops after the value; trailing garbage was accepted before.
     de.end().map_err(|e| CoreError::Syntax {
         origin: origin.clone(),
         line: e.line(),

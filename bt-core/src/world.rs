@@ -10,7 +10,7 @@ pub enum ActionOutcome {
     /// Done.
     Success,
     /// Cannot be done; the message is shown to users, the planner and the LLM, so keep its
-    /// wording stable (TASKS.md lists the study's messages).
+    /// wording stable (docs/tasks.md lists the study's messages).
     Failure(String),
 }
 

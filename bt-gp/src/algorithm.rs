@@ -231,7 +231,7 @@ where
             }
         }
         // The last generation of a budget evaluates only what is left of it; children left
-        // unevaluated are dropped (issue 10: `--evaluations 400` used to make 413).
+        // unevaluated are dropped (`--evaluations 400` used to make 413).
         if let Some(left) = self.remaining {
             todo.truncate(usize::try_from(left).unwrap_or(usize::MAX));
         }

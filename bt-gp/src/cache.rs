@@ -1,4 +1,4 @@
-//! GP's fitness cache (issue 15): scores by a 128-bit hash of a tree's canonical string form,
+//! GP's fitness cache: scores by a 128-bit hash of a tree's canonical string form,
 //! at most a fixed number of them, the least recently used evicted first, so a run of any
 //! length holds a bounded amount. Before, every distinct tree's string (about 2.5 KB with
 //! its score) stayed for the whole run: 1.45 MB/s on `solve`.

@@ -1,4 +1,4 @@
-//! Mutations and crossover on trees (ALGORITHMS.md, "Genetic programming"). Each returns
+//! Mutations and crossover on trees (docs/algorithms.md, "Genetic programming"). Each returns
 //! `None` when it does not apply; the caller redraws. Locked nodes are never removed,
 //! replaced or moved (the tree's edit operations refuse).
 

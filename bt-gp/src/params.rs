@@ -48,8 +48,8 @@ bt_core::algorithm_params! {
         /// not bound it.
         cache_size: usize = 20_000,
         /// The study's change-node mutation (true): a leaf may become another leaf of its
-        /// kind, a Sequence a Fallback and back; false: control nodes only, as before
-        /// issue 13. Measured in ARCHITECTURE.md.
+        /// kind, a Sequence a Fallback and back; false: control nodes only, as our GP did
+        /// before it. Measured in ARCHITECTURE.md.
         change_leaves: bool = true,
         /// Trim every child before it is checked and scored (true; the study's `trim`:
         /// one-child Sequences and Fallbacks give way to their child, nested ones of one kind
@@ -67,7 +67,7 @@ bt_core::algorithm_params! {
 }
 
 impl GpParams {
-    /// The study's settings (ALGORITHMS.md), to adjust and check.
+    /// The study's settings (docs/algorithms.md), to adjust and check.
     pub fn study() -> Self {
         Self::default()
     }

@@ -1,4 +1,4 @@
-//! GP's checkpoint (issue 15): the generation, the generator's state, the population and
+//! GP's checkpoint: the generation, the generator's state, the population and
 //! the best tree. Scores are not saved (a score may hold non-finite numbers JSON cannot
 //! carry): the first step after a restore simulates the saved trees again, counted as
 //! evaluations, and then breeds as the run would have. The cache starts empty; its size at

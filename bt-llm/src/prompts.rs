@@ -1,4 +1,4 @@
-//! Prompts for goal translation and resolution (ALGORITHMS.md): the role, the condition
+//! Prompts for goal translation and resolution (docs/algorithms.md): the role, the condition
 //! templates with their meaning, the scene's objects and description, worked examples, and
 //! the answer format ("Reasoning:", then "Conditions:", one per line in the string form).
 

@@ -1,4 +1,4 @@
-//! A language model writing a whole behaviour tree for the goals (issue 12, item 6): the
+//! A language model writing a whole behaviour tree for the goals: the
 //! answer's tree, in the string form, is parsed, repaired where the repair is mechanical
 //! (code fences, a missing closing parenthesis) and validated against the library, or
 //! refused with the reason. The assistant puts it in GP's population beside the planned seed.

@@ -297,11 +297,11 @@ fn configuration_errors_and_the_environment() {
     assert_eq!(c.base_url, "http://127.0.0.1:9/v1");
 }
 
-/// Issue 10, item 3: a server that echoes the request (a 400 quoting the Authorization
+/// A server that echoes the request (a 400 quoting the Authorization
 /// header, a 500 excerpt, an answer) never gets the key into an error, a reply or a
 /// recording.
 #[test]
-fn issue_10_an_echoing_server_never_shows_the_key() {
+fn an_echoing_server_never_shows_the_key() {
     let (url, _seen, h) = serve(vec![
         Reply::Echo(400),
         Reply::Echo(500),

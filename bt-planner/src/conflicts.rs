@@ -1,4 +1,4 @@
-//! Conflicts between goals (ALGORITHMS.md, "Conflicts"): when achieving a later goal undoes
+//! Conflicts between goals (docs/algorithms.md, "Conflicts"): when achieving a later goal undoes
 //! an earlier one (stacking on an object that must stay put, grasping while holding), the
 //! later subtree moves in front of the earlier one, as the 2019 paper describes.
 

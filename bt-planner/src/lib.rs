@@ -1,6 +1,6 @@
 //! # bt-planner
 //!
-//! The back-chaining planner of ALGORITHMS.md over any node library with pre- and
+//! The back-chaining planner of docs/algorithms.md over any node library with pre- and
 //! postconditions, with real conflict handling, and the plan-resolve loop.
 //!
 //! - [`planner`]: [`Planner`]: tick in a planning world, expand failing conditions into

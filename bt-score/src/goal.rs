@@ -94,7 +94,7 @@ pub enum Goal {
     },
 }
 
-/// Tolerances of conditions and of the score (TASKS.md, SCORE.md).
+/// Tolerances of conditions and of the score (docs/tasks.md, docs/score.md).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Tolerances {
@@ -219,7 +219,7 @@ impl Goal {
         })
     }
 
-    /// Whether the goal holds in `w` (the condition's semantics, TASKS.md). Unknown objects
+    /// Whether the goal holds in `w` (the condition's semantics, docs/tasks.md). Unknown objects
     /// never hold.
     pub fn holds(&self, w: &WorldState, tol: &Tolerances) -> bool {
         match self.measure(w) {
@@ -232,7 +232,7 @@ impl Goal {
         }
     }
 
-    /// This tick's goal term (SCORE.md): zero or negative.
+    /// This tick's goal term (docs/score.md): zero or negative.
     pub fn penalty(&self, w: &WorldState, tol: &Tolerances, weights: &crate::Weights) -> f64 {
         let over = |x: f64, limit: f64, term: f64| if x > limit { term } else { 0.0 };
         match self.measure(w) {
@@ -243,7 +243,7 @@ impl Goal {
             }
             Some(Measure::Inside { inside: true, .. }) => 0.0,
             Some(Measure::Inside { d, .. }) => over(d, 0.02, weights.position * d.cbrt()),
-            // SCORE.md: the score measures the base yaw with 0.2 rad, the condition with 0.1.
+            // docs/score.md: the score measures the base yaw with 0.2 rad, the condition with 0.1.
             Some(Measure::Base { d, yaw }) => {
                 over(d, tol.robot_pos, weights.position * d.sqrt())
                     + over(yaw, 0.2, weights.angle * yaw)

@@ -1,6 +1,6 @@
 //! # bt-score
 //!
-//! The BETR-GUI study's score (SCORE.md), term for term: per-tick tree, world and goal
+//! The BETR-GUI study's score (docs/score.md), term for term: per-tick tree, world and goal
 //! terms streamed from a simulator's observations, the extrapolation to 200 ticks, the score
 //! against the user's goals, the true score against the task's ground truth, the net score
 //! without length and depth, a breakdown by term, and the study's normalisation.

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// The best true score any study participant reached, per task (SCORE.md): the bar to beat.
+/// The best true score any study participant reached, per task (docs/score.md): the bar to beat.
 pub fn study_best(task: &str) -> Option<f64> {
     match task {
         "cubes_and_bowl" => Some(-4394.17),

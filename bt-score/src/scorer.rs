@@ -82,7 +82,7 @@ fn reach_tolerances(tolerances: &Tolerances, weights: &Weights) -> Tolerances {
     }
 }
 
-/// Scores episodes as the study did, one tick at a time (SCORE.md).
+/// Scores episodes as the study did, one tick at a time (docs/score.md).
 #[derive(Debug, Clone)]
 pub struct StudyScorer {
     weights: Weights,

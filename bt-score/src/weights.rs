@@ -1,4 +1,4 @@
-//! Score weights (SCORE.md defaults), configurable as data.
+//! Score weights (docs/score.md defaults), configurable as data.
 
 use serde::{Deserialize, Serialize};
 

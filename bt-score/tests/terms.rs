@@ -1,4 +1,4 @@
-//! Every term of SCORE.md through one `check` helper: a single observed tick, extrapolated
+//! Every term of docs/score.md through one `check` helper: a single observed tick, extrapolated
 //! to 200 ticks, against the expected breakdown entry.
 
 #![allow(clippy::panic, reason = "tests fail by panicking")]

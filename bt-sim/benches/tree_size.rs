@@ -1,4 +1,4 @@
-//! Cost against tree size (issue 15): one cubes_and_bowl episode of `s( f( grasped "red
+//! Cost against tree size: one cubes_and_bowl episode of `s( f( grasped "red
 //! cube"? idle! ) ... )` with 1,000 to 32,000 fallbacks (3 nodes each), and building the
 //! executor of the same trees alone. Both should grow linearly.
 //!

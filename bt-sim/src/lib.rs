@@ -1,6 +1,6 @@
 //! # bt-sim
 //!
-//! The world every figure of betr is measured on (TASKS.md): the four study tasks in
+//! The world every figure of betr is measured on (docs/tasks.md): the four study tasks in
 //! rigid-body physics (rapier3d, parry3d), the robot and its skills, the kinematic planning
 //! world, episodes with the study's end rules, batch evaluation and scene pictures.
 //!

@@ -38,7 +38,7 @@ fn round2(x: f64) -> f64 {
     (x * 100.0).round() / 100.0
 }
 
-/// The approach pose (offset from X, yaw) a planned `move to X` gets (ALGORITHMS.md): toward
+/// The approach pose (offset from X, yaw) a planned `move to X` gets (docs/algorithms.md): toward
 /// the robot's start at 0.4 m plus half of X's width, facing X; if the footprint would hit a
 /// static obstacle there, the nearest collision-free pose around X (rings 5 cm apart,
 /// directions 15 degrees apart, nearest first) that the robot can also drive to in a straight

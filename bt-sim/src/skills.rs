@@ -1,4 +1,4 @@
-//! The robot's skills as tick-by-tick motions (TASKS.md "Skill motions"), and their
+//! The robot's skills as tick-by-tick motions (docs/tasks.md "Skill motions"), and their
 //! feasibility checks, shared by the physics world and the planning world.
 
 use crate::binding::params;
@@ -6,7 +6,7 @@ use crate::state::{Geometry, SimState, dist, to_base};
 use bt_core::tree::Leaf;
 use bt_score::yaw_error;
 
-/// Failure messages; tests and prompts depend on the wording (TASKS.md).
+/// Failure messages; tests and prompts depend on the wording (docs/tasks.md).
 pub mod messages {
     /// grasp! while holding something else.
     pub const ALREADY_GRASPED: &str = "Another object was already grasped";
@@ -20,8 +20,8 @@ pub mod messages {
     pub fn blocked_on_top(name: &str) -> String {
         format!("Object is blocked by {name} on top")
     }
-    /// place in! into a container with an object lying across its opening (issue 13's
-    /// lidded bin: no condition of the library names an open container).
+    /// place in! into a container with an object lying across its opening (the task
+    /// lidded_bin: no condition of the library names an open container).
     pub fn covered(name: &str) -> String {
         format!("Container is covered by {name}")
     }

@@ -1,4 +1,4 @@
-//! Seeded variations of a scene (issue 13): the movable objects' start poses moved by
+//! Seeded variations of a scene: the movable objects' start poses moved by
 //! Gaussian noise (an object resting on another moving with it), so a tree can be scored over many scenes ([`bt_core::scenes::Scenes`]).
 
 use crate::error::SimError;

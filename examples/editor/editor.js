@@ -1,5 +1,5 @@
 // The betr reference editor: a behaviour tree built with the assistant, over the assistant
-// protocol (PROTOCOL.md v1) on a WebSocket. No framework, no build step.
+// protocol (docs/protocol.md v1) on a WebSocket. No framework, no build step.
 "use strict";
 
 const $ = (id) => document.getElementById(id);

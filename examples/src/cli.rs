@@ -96,7 +96,7 @@ pub struct OutArg {
 }
 
 impl OutArg {
-    /// Checks the directory before the run (issue 10): created if missing, refused when it
+    /// Checks the directory before the run: created if missing, refused when it
     /// is a file or a symbolic link or cannot be written to, each error naming the path.
     pub fn prepare(&self) -> anyhow::Result<Option<OutDir>> {
         self.out.as_deref().map(OutDir::prepare).transpose()
@@ -104,7 +104,7 @@ impl OutArg {
 }
 
 /// Writes `contents` to a temporary file beside `path`, flushes it to disk and renames it
-/// over `path`, so a kill leaves the old file or the new one, never a torn one (issue 15).
+/// over `path`, so a kill leaves the old file or the new one, never a torn one.
 pub fn write_atomically(path: &Path, contents: &[u8]) -> anyhow::Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
@@ -195,9 +195,9 @@ mod tests {
     #![allow(clippy::unwrap_used, reason = "tests fail by panicking")]
     use super::OutDir;
 
-    /// Issue 10, item 6: `--out` problems show before the run, with the path.
+    /// `--out` problems show before the run, with the path.
     #[test]
-    fn issue_10_out_is_checked_before_the_run_and_names_the_path() {
+    fn out_is_checked_before_the_run_and_names_the_path() {
         let root = std::env::temp_dir().join(format!("betr-out-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&root);
         std::fs::create_dir_all(&root).unwrap();

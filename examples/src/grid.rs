@@ -1,4 +1,4 @@
-//! The `experiment` grid (issue 15): tasks x variants x seeds as cells in one fixed order, a
+//! The `experiment` grid: tasks x variants x seeds as cells in one fixed order, a
 //! deterministic share of them per shard (`--shard I/N`), each finished run one row of
 //! `runs.csv`, and the rows of many shards merged into the table of one run. A shard's
 //! directory also holds `grid.json`, what it was asked to run, so a merge refuses shards of

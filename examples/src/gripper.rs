@@ -1,4 +1,4 @@
-//! The gripper of the `gripper` example (issue 14): a robot of one's own on a line, in a
+//! The gripper of the `gripper` example: a robot of one's own on a line, in a
 //! TOML library and one [`Robot`]; `bt_assistant::SimpleDomain` does the rest.
 
 use bt_assistant::SimpleDomain;

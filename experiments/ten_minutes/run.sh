@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 13's 10-minute tables, made in parts: each new task's grid (5 variants x 5 seeds,
+# The 10-minute tables, made in parts: each new task's grid (5 variants x 5 seeds,
 # 600 s a run) runs as two shards, one per core (taskset, one thread a run, so a run has a
 # core to itself whatever the other core does). Each call runs at most RUNS runs per shard,
 # continuing where the last call stopped; a task whose two shards are complete gets its
@@ -27,7 +27,7 @@ bin=target/ten_minutes/experiment
 cmp -s target/release/examples/experiment "$bin" || cp target/release/examples/experiment "$bin"
 cells=25 # 5 variants x 5 seeds
 
-# The language model's part of lidded_bin is its recorded exchange (README, "Harder tasks").
+# The language model's part of lidded_bin is its recorded exchange (docs/figures.md, "Harder tasks").
 model() { [ "$1" = lidded_bin ] && echo --llm-recording tests/data/lidded_bin.exchange.jsonl || true; }
 done_rows() { [ -f "$1/runs.csv" ] && echo $(($(wc -l < "$1/runs.csv") - 1)) || echo 0; }
 

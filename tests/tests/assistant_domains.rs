@@ -376,7 +376,7 @@ fn a_language_model_resolves_a_missing_precondition_inside_a_session() {
     assert!(matches!(events.last(), Some(Event::Finished { .. })));
 }
 
-/// Issue 11: the offline parser speaks the study's behaviours; on a robot whose library
+/// The offline parser speaks the study's behaviours; on a robot whose library
 /// lacks them, the translation is refused at once with one error naming what is missing,
 /// instead of error events from every method after it.
 #[test]

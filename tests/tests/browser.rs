@@ -1,4 +1,4 @@
-//! The reference web editor in a real browser (issue 17): Debian's Chromium, headless,
+//! The reference web editor in a real browser: Debian's Chromium, headless,
 //! driven through WebDriver (chromedriver) with fantoccini. A person's session: pick the
 //! task, type its sentence, wait for a suggestion that reaches every goal, load it, lock a
 //! node, Send again, simulate and step through the ticks, export XML (parsed by bt-core),
@@ -423,7 +423,7 @@ async fn a_person_builds_a_tree_with_the_assistant_in_chromium() {
     .await;
     let _ = std::fs::remove_file(file);
 
-    // Issue 12's editor features from the page. Play steps through the replay.
+    // The editor features from the page. Play steps through the replay.
     click(&c, "#simulate").await;
     until(
         &c,

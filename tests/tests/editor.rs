@@ -1,4 +1,4 @@
-//! Editor features through the `Session` API (issue 12): watch a tree run, pictures, goal
+//! Editor features through the `Session` API: watch a tree run, pictures, goal
 //! preview, plan in place.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
@@ -161,7 +161,7 @@ fn used_with(skills: Option<&[&str]>) -> Vec<String> {
 fn skills_limit_what_the_planner_and_gp_use_and_refuse_goals_that_need_others() {
     // Without "robot at" and "idle", no planned or improved tree uses them; without the
     // restriction GP may add them (so the check can fail): they are in the leaves it draws
-    // from. (Its best trees used to hold them; since trim and the domain check of issue 13
+    // from. (Its best trees used to hold them; since trim and the leaves' domain check
     // they no longer survive 300 evaluations, so the pool is what this checks.)
     let lib = bt_sim::TaskSimulator::load("cubes_and_bowl")
         .unwrap()
@@ -188,7 +188,7 @@ fn skills_limit_what_the_planner_and_gp_use_and_refuse_goals_that_need_others() 
         "place in",
         "move to",
     ];
-    // The session's GP draws from the enabled skills' library (worker.rs): so does this.
+    // The session's GP draws from the enabled skills' library (bt-assistant/src/worker/build.rs): so does this.
     let limited_pool = pool(&lib.subset(&enabled).unwrap());
     assert!(limited_pool.iter().all(|b| enabled.contains(&b.as_str())));
     let limited = used_with(Some(&enabled));

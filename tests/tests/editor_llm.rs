@@ -1,4 +1,4 @@
-//! Editor features with a language model (issue 12, items 4, 5 and 7), over real HTTP to
+//! Editor features with a language model, over real HTTP to
 //! a chat server on 127.0.0.1 that answers by what the prompt asks: the user's skills reach
 //! every prompt, the model's completions must keep the user's tree, and the model reads
 //! feedback, with the offline rules as the fallback.

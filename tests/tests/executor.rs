@@ -1,4 +1,4 @@
-//! Compiling a tree into an executor (issue 15, item 2): equal leaves share one entry and are
+//! Compiling a tree into an executor: equal leaves share one entry and are
 //! checked once, yet the executor refuses exactly what validation refuses, with the same
 //! first error, and reports the tree's size, depth and its distinct leaves in pre-order.
 

@@ -301,7 +301,7 @@ fn groot2_files_import_to_the_same_tree() {
         "{:?}",
         imported.warnings
     );
-    // The format-agnostic import keeps them too (issue 16: it used to drop them).
+    // The format-agnostic import keeps them too (it used to drop them).
     let via_import = import(&scripted, &lib, Format::Xml, &Origin::Code).expect("loads");
     assert_eq!(via_import.warnings, imported.warnings);
     let from_string = import(
@@ -356,10 +356,10 @@ fn pictures_are_deterministic_and_escape_names() {
     );
 }
 
-/// Issue 10, item 7: the parsers refuse or warn alike and say where; messages quote at
+/// The parsers refuse or warn alike and say where; messages quote at
 /// most about 80 characters of a value.
 #[test]
-fn issue_10_parsers_refuse_trailing_text_duplicates_and_includes() {
+fn parsers_refuse_trailing_text_duplicates_and_includes() {
     let lib = NodeLibrary::study();
     let text = r#"s( f( grasped "red cube"? grasp "red cube"! ) )"#;
     let tree = import(text, &lib, Format::StringForm, &Origin::Code)

@@ -1,4 +1,4 @@
-//! Fuzzing every parser and the scene files (issue 10, item 9), as a proptest suite: the
+//! Fuzzing every parser and the scene files, as a proptest suite: the
 //! toolchain here is stable, so cargo-fuzz (nightly) is not available. Each target mutates
 //! a corpus seeded from the shipped files (the reference solutions in all three tree
 //! formats, the task scenes in JSON and TOML, the node library) with byte edits and

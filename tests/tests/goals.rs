@@ -94,7 +94,7 @@ fn each_tasks_goal_and_five_paraphrases() {
     );
 }
 
-/// Issue 12, item 8 (in part): towers described from the bottom up, pronouns, "get X to
+/// Towers described from the bottom up, pronouns, "get X to
 /// Y", "the far side". Every sentence here parses to the ground truth (share 100 %).
 #[test]
 fn towers_pronouns_and_get_x_to_y() {

@@ -1,4 +1,4 @@
-//! Issue 13's missing-precondition task: the green bin has a lid. Placing into it fails with
+//! The missing-precondition task: the green bin has a lid. Placing into it fails with
 //! "Container is covered by lid"; no condition of the library says a container is open, so
 //! the offline resolver has nothing to insert and the planned tree reaches no goal. A
 //! language model that knows lids answers with the lid moved onto the mat, and the plan

@@ -415,7 +415,7 @@ params = [ { name = "times", type = { type = "int", lower = 1, upper = 5, defaul
     );
 }
 
-/// Issue 11: a locked node keeps its kind and its children; additions beside it stay
+/// A locked node keeps its kind and its children; additions beside it stay
 /// allowed. Each refused edit leaves the tree as it was.
 #[test]
 fn a_lock_protects_what_a_node_holds() {

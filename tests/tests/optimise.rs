@@ -1,5 +1,6 @@
-//! GP and BO: determinism across runs and thread counts, parameter checks, the genome,
-//! locked nodes, and that both improve a seed.
+//! GP: determinism across runs and thread counts, parameter checks, the genome, locked
+//! nodes, and that it improves a seed; BO against random search on a perturbed tableware
+//! solution (BO's own tests are in bt-bo/tests/).
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
@@ -191,42 +192,8 @@ fn the_genome_round_trips_and_counts_like_the_study() {
 }
 
 #[test]
-fn bo_repairs_a_perturbed_parameter_deterministically() {
-    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
-    let lib = NodeLibrary::study();
-    // One subtask, its place offset pushed off the yellow cube.
-    let good = r#"s( f( "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? s( f( grasped "red cube"? grasp "red cube"! ) f( robot near "yellow cube"? move to "yellow cube" (-0.5, 0.0) 0.0! ) place "red cube" at "yellow cube" (0.0, 0.0, 0.06) 0.0! ) ) )"#;
-    let bad = good.replace(
-        "move to \"yellow cube\" (-0.5, 0.0) 0.0!",
-        "move to \"yellow cube\" (-0.9, 0.9) 3.0!",
-    );
-    let seed = import(&bad, &lib, Format::StringForm, &Origin::Code)
-        .unwrap()
-        .tree;
-    let run = |s: u64| {
-        let mut bo = bt_bo::Bo::new(
-            bt_bo::BoParams::default().seed(s).check().unwrap(),
-            lib.clone(),
-            &sim,
-            || sim.scorer(None),
-        );
-        let r = Driver::new(Budget::default().evaluations(25))
-            .run(&mut bo, &seed)
-            .unwrap();
-        (r.best.unwrap().score.value, bo.variables().len())
-    };
-    let (a, d) = run(3);
-    // The move's offset (x, y) and angle, the place's offset (x, y, z) and angle; the goal
-    // condition is not a variable.
-    assert_eq!(d, 7);
-    assert_eq!(a.to_bits(), run(3).0.to_bits(), "same seed, same result");
-    let start = sim.episode(&seed, &mut sim.scorer(None)).unwrap().value;
-    assert!(a > start, "BO improves the perturbed tree: {start} -> {a}");
-}
-
-#[test]
 fn bo_in_its_trust_region_beats_random_search_on_a_perturbed_tableware_solution() {
-    // The issue's repair benchmark at one seed (bt-bo/README.md has six): tableware's
+    // The repair benchmark at one seed (bt-bo/README.md has six): tableware's
     // reference solution, every continuous parameter moved one sigma, 150 evaluations.
     let sim = TaskSimulator::load("tableware").unwrap();
     let lib = NodeLibrary::study();
@@ -262,93 +229,10 @@ fn bo_in_its_trust_region_beats_random_search_on_a_perturbed_tableware_solution(
     );
 }
 
-#[test]
-fn bo_keeps_coarse_grids_and_rounds_the_rest() {
-    let lib = NodeLibrary::study();
-    let tree = import(
-        r#"s( f( "red cube" in "bowl"? move to "bowl" (0.33, -0.4) 1.57! ) )"#,
-        &lib,
-        Format::StringForm,
-        &Origin::Code,
-    )
-    .unwrap()
-    .tree;
-    let vars = bt_core::param_vector::variables(&tree, &lib);
-    let grids: Vec<(String, usize, f64)> = vars
-        .iter()
-        .map(|v| (v.param.clone(), v.component, v.grid))
-        .collect();
-    // Offsets: 0.1 steps over 2 m (20 steps, continuous); the angle: 1.57 over 6.28 (4 steps).
-    assert_eq!(
-        grids,
-        [
-            ("offset".to_string(), 0, 0.0),
-            ("offset".to_string(), 1, 0.0),
-            ("angle".to_string(), 0, 1.57)
-        ]
-    );
-    let out = bt_core::param_vector::decode(
-        &tree,
-        &vars,
-        &[0.123, 0.5, 0.3],
-        bt_core::param_vector::Decoding {
-            decimals: Some(2),
-            snap_coarse: true,
-        },
-        &lib,
-    );
-    assert_eq!(
-        export(&out, &lib, Format::StringForm),
-        r#"s( f( "red cube" in "bowl"? move to "bowl" (-0.75, 0.0) -1.57! ) )"#
-    );
-}
-
-/// A scorer that gives every episode the same score: BO's trust region only fails.
-struct Flat;
-
-impl Scorer for Flat {
-    fn observe(&mut self, _: &Observation<'_>) {}
-    fn finish(&mut self) -> Score {
-        Score::default()
-    }
-}
-
-/// Issue 13: on a flat objective the trust region halves below the 2-decimal grid, where
-/// every point rounds onto the best tree; the run then restarts the region instead of
-/// ending (it used to end after 50 such repeats, 150-320 s into two_settings' 600 s runs).
-#[test]
-fn bo_restarts_its_collapsed_trust_region_and_spends_its_budget() {
-    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
-    let lib = NodeLibrary::study();
-    // Eight places (32 variables: offsets within 0.4 m and 0.1 m, coarse angles) behind a
-    // condition that fails at the first tick: cheap episodes, and a collapsed region whose
-    // points all round onto the best tree.
-    let places = r#"place "red cube" at "bowl" (0.0, 0.0, 0.05) 0.0! "#.repeat(8);
-    let text = format!(r#"s( "red cube" in "bowl"? s( {places}) )"#);
-    let seed = import(&text, &lib, Format::StringForm, &Origin::Code)
-        .unwrap()
-        .tree;
-    let mut bo = bt_bo::Bo::new(
-        bt_bo::BoParams::default().seed(0).check().unwrap(),
-        lib,
-        &sim,
-        || Flat,
-    );
-    let run = Driver::new(Budget::default().evaluations(300))
-        .run(&mut bo, &seed)
-        .unwrap();
-    assert_eq!(
-        (run.reason, run.evaluations),
-        (StopReason::Evaluations, 300),
-        "BO stopped after {} steps",
-        run.iterations
-    );
-}
-
-/// Issue 10, item 8: an evaluation budget is met exactly, not overshot by the last
+/// An evaluation budget is met exactly, not overshot by the last
 /// generation (400 used to make 413), through the driver and inside a session.
 #[test]
-fn issue_10_gp_stops_at_its_evaluation_budget() {
+fn gp_stops_at_its_evaluation_budget() {
     let sim = TaskSimulator::load("trashpicking").unwrap();
     let seed = reference(&sim, "trashpicking");
     for budget in [1, 5, 37, 60] {
@@ -380,7 +264,7 @@ fn issue_10_gp_stops_at_its_evaluation_budget() {
     session.close();
 }
 
-/// Issue 11: a lock protects what a node holds. With the first subtree's Fallback locked,
+/// A lock protects what a node holds. With the first subtree's Fallback locked,
 /// 2,000 GP evaluations never swap, delete, add or change anything inside it.
 #[test]
 fn a_locked_subtree_survives_2000_gp_evaluations_unchanged() {
@@ -429,7 +313,7 @@ fn a_locked_subtree_survives_2000_gp_evaluations_unchanged() {
     }
 }
 
-/// Issue 12, item 6: a language model's whole tree (a recorded answer, repaired: its last
+/// A language model's whole tree (a recorded answer, repaired: its last
 /// parenthesis was missing) joins GP's population beside the seed and is counted.
 #[test]
 fn a_language_model_tree_joins_the_gp_population() {
@@ -474,7 +358,7 @@ fn a_language_model_tree_joins_the_gp_population() {
 }
 
 #[test]
-fn issue_15_a_small_fitness_cache_changes_the_cost_not_the_run() {
+fn a_small_fitness_cache_changes_the_cost_not_the_run() {
     let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
     let seed = reference(&sim, "cubes_and_bowl");
     let run = |cache: usize| {
@@ -531,7 +415,7 @@ impl Simulator for Watched {
 }
 
 #[test]
-fn issue_13_gp_never_simulates_a_leaf_outside_its_objects_domain() {
+fn gp_never_simulates_a_leaf_outside_its_objects_domain() {
     let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
     let lib = NodeLibrary::study();
     let grasp_bowl = Leaf::action(
@@ -576,7 +460,7 @@ fn issue_13_gp_never_simulates_a_leaf_outside_its_objects_domain() {
 }
 
 #[test]
-fn issue_13_change_node_turns_one_node_into_another_of_its_kind() {
+fn change_node_turns_one_node_into_another_of_its_kind() {
     use rand::SeedableRng;
     let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
     let lib = NodeLibrary::study();

@@ -1,4 +1,4 @@
-//! A robot of one's own (issue 14): the symbolic planning world plans from the library
+//! A robot of one's own: the symbolic planning world plans from the library
 //! alone, the goal scorer scores through the robot's own checks, and `SimpleDomain` takes a
 //! session from goals to a plan to GP's improvements, for the gripper and the delivery cart.
 

@@ -1,4 +1,4 @@
-//! Issue 12, item 8: goal sentences as people type them (tests/data/phrasings/, at least 30
+//! Goal sentences as people type them (tests/data/phrasings/, at least 30
 //! per task), translated offline, against each task's ground-truth goals; then each
 //! distinct translation planned in a session, as `solve --goals` does, and the planned
 //! tree checked to reach every goal.

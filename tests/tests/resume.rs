@@ -1,4 +1,4 @@
-//! Nothing lost in a crash (issue 15): a session in a real child process writes checkpoints,
+//! Nothing lost in a crash: a session in a real child process writes checkpoints,
 //! is killed with SIGKILL half-way, and a new session resumes its run: the evaluations go
 //! on from the checkpoint's to the budget, the best is never worse, and a checkpoint of
 //! another domain or a damaged one is refused by name.

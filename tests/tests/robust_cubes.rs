@@ -1,4 +1,4 @@
-//! Issue 13's robustness task: cubes_and_bowl scored over 8 sampled scenes, the red cube
+//! The robustness task: cubes_and_bowl scored over 8 sampled scenes, the red cube
 //! starting just within `robot near` of the robot. A plan made in the task's own scene
 //! grasps it without driving; in every sampled scene where the noise puts it out of
 //! `robot near`, that plan fails at once, and only there.
@@ -9,7 +9,7 @@ use bt_assistant::{Domain, StudyTask};
 use bt_core::prelude::*;
 use bt_sim::TaskSimulator;
 
-/// `robot near`'s radius (TASKS.md).
+/// `robot near`'s radius (docs/tasks.md).
 const NEAR: f64 = 0.9;
 
 fn planned_tree() -> BehaviorTree {

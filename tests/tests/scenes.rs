@@ -1,4 +1,4 @@
-//! Scoring over many scenes (issue 13): seeded variations of a task's scene, and a tree's
+//! Scoring over many scenes: seeded variations of a task's scene, and a tree's
 //! score as the mean or a quantile over K of them, in parallel batches.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
@@ -194,7 +194,7 @@ fn parse_tree(lib: &NodeLibrary, text: &str) -> BehaviorTree {
         .tree
 }
 
-/// A harder task of issue 13: its reference solution reaches every goal, the planner alone
+/// A harder task beyond the study's: its reference solution reaches every goal, the planner alone
 /// does not, and the anchors normalise the frozen best tree to 100 and the failing tree to 0.
 #[test]
 fn tower_separates_the_planner_from_the_learning_methods() {

@@ -1,5 +1,5 @@
 //! The simulated world and the score: reference solutions in physics, the checks of
-//! SCORE.md, failure messages, the planning world, bad scenes, determinism and pictures.
+//! docs/score.md, failure messages, the planning world, bad scenes, determinism and pictures.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
@@ -62,10 +62,10 @@ fn reference_solutions_reach_every_goal_in_physics() {
     }
 }
 
-/// SCORE.md: a two-node tree failing on its first tick scores
+/// docs/score.md: a two-node tree failing on its first tick scores
 /// (-20 - 0.2 - 0.01 + true goal terms at the start) x 200; the study's code gave about
 /// -21933, -33789 and -24978 with its own start poses. Ours lands within 1 % for two tasks
-/// and 1.5 % for tableware, whose Unity start poses differ from TASKS.md's (ours: -33279.83).
+/// and 1.5 % for tableware, whose Unity start poses differ from docs/tasks.md's (ours: -33279.83).
 #[test]
 fn two_node_failing_tree_matches_the_study() {
     for (task, study, tolerance) in [
@@ -361,7 +361,7 @@ fn bad_scenes_are_refused_with_the_reason() {
             good.replacen("\"tick_limit\"", "\"tick_limits\"", 1),
             "unknown field",
         ),
-        // Issue 10, item 4: a colour that would break out of an SVG attribute.
+        // A colour that would break out of an SVG attribute.
         (
             edit(&|s| s.objects[3].colour = r#""/><script>alert(1)</script><x a=""#.into()),
             "is not a colour",
@@ -432,11 +432,11 @@ fn scene_pictures_show_the_moment() {
     assert!(svg.contains(">plate</text>") && svg.contains(">chair</text>"));
 }
 
-/// Issue 10, item 2: extreme numbers are refused when a scene loads, naming the field and
+/// Extreme numbers are refused when a scene loads, naming the field and
 /// the range; a scene built in code that makes the physics engine panic gives that
 /// episode an error instead of ending the batch or the caller's thread.
 #[test]
-fn issue_10_extreme_scenes_are_refused_and_physics_panics_are_caught() {
+fn extreme_scenes_are_refused_and_physics_panics_are_caught() {
     let base = Scene::task("trashpicking").unwrap();
     let bin = base
         .objects

@@ -324,12 +324,12 @@ fn statuses_of_the_tick() {
     assert_eq!(r.running_action, Some(2));
 }
 
-/// Issue 10, item 1: decorators that cycle within a tick for ever (`retry:-1` over a failing
+/// Decorators that cycle within a tick for ever (`retry:-1` over a failing
 /// condition, `repeat:-1` over a succeeding one, two billion cycles) used to hang inside
 /// one tick. Now a tick re-ticks at most `MAX_WAKE_UPS` times, yields Running and the next
 /// tick goes on where it stopped.
 #[test]
-fn issue_10_endless_decorator_cycles_yield_to_the_next_tick() {
+fn endless_decorator_cycles_yield_to_the_next_tick() {
     use bt_core::tick::MAX_WAKE_UPS;
     let lib = library();
     let per_tick = MAX_WAKE_UPS as usize + 1;
@@ -377,7 +377,7 @@ fn issue_10_endless_decorator_cycles_yield_to_the_next_tick() {
 
 /// The same in physics: an episode of an endless retry ends at the tick limit.
 #[test]
-fn issue_10_an_endless_retry_times_out_in_physics() {
+fn an_endless_retry_times_out_in_physics() {
     let sim = bt_sim::TaskSimulator::load("cubes_and_bowl").unwrap();
     for text in [
         r#"retry:-1( grasped "red cube"? )"#,

@@ -1,4 +1,4 @@
-//! Issue 13's crowding task: two place settings on a narrow table, the white one boxed in
+//! The crowding task: two place settings on a narrow table, the white one boxed in
 //! by chairs. The hand-written solution sets both; the planner alone sets only the green
 //! one (its approach to the white plate lands on the bench, the free pose it takes instead
 //! is out of reach); the anchors normalise the frozen best tree to 100 and the failing

@@ -1,4 +1,4 @@
-//! The assistant protocol, version 1 (PROTOCOL.md): a session driven with JSON messages
+//! The assistant protocol, version 1 (docs/protocol.md): a session driven with JSON messages
 //! from any language. [`Dispatcher`] turns one request line into one reply line over a
 //! [`Session`](crate::Session); [`serve`] is the stdio transport (JSON lines), writing the
 //! session's events between replies.

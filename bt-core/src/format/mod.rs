@@ -1,4 +1,4 @@
-//! Interchange formats (INTEROP.md): JSON, BehaviorTree.CPP v4 XML, the study's string form,
+//! Interchange formats (docs/interop.md): JSON, BehaviorTree.CPP v4 XML, the study's string form,
 //! and Graphviz DOT / SVG pictures. Every export is deterministic.
 
 pub mod dot;

@@ -268,7 +268,7 @@ pub struct NodeLibrary {
 static STUDY: LazyLock<Result<NodeLibrary, CoreError>> =
     LazyLock::new(|| NodeLibrary::from_json_str(STUDY_LIBRARY_JSON));
 
-/// The study's library (TASKS.md), shipped as data.
+/// The study's library (docs/tasks.md), shipped as data.
 pub const STUDY_LIBRARY_JSON: &str = include_str!("study.json");
 
 impl NodeLibrary {
@@ -307,7 +307,7 @@ impl NodeLibrary {
         })
     }
 
-    /// The study's node library (TASKS.md): five conditions and five actions.
+    /// The study's node library (docs/tasks.md): five conditions and five actions.
     pub fn study() -> Self {
         match &*STUDY {
             Ok(lib) => lib.clone(),

@@ -20,7 +20,7 @@ pub const HALF_TURN: f64 = 3.14;
 /// A quarter turn, likewise.
 pub const QUARTER_TURN: f64 = 1.57;
 
-/// Default distance of "left of", "behind"... when the words give none (ALGORITHMS.md).
+/// Default distance of "left of", "behind"... when the words give none (docs/algorithms.md).
 pub const DEFAULT_DISTANCE: f64 = 0.2;
 
 fn round3(x: f64) -> f64 {

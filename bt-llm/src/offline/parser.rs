@@ -1,4 +1,4 @@
-//! The offline goal parser (ALGORITHMS.md, "Goal translator"), over the scene's object
+//! The offline goal parser (docs/algorithms.md, "Goal translator"), over the scene's object
 //! names: the text is cut into clauses, each clause's names (and pronouns, resolved to an
 //! earlier name) give a target and a relative object, and the words between them the
 //! relation. What it cannot read goes to `Proposal::unparsed`, never guessed.

@@ -1,11 +1,11 @@
 //! The offline resolver: the study's failure messages mapped to the conditions that fix
-//! them (ALGORITHMS.md, "Resolver").
+//! them (docs/algorithms.md, "Resolver").
 
 use super::obj;
 use bt_core::goals::{PlanFailure, Proposal, Rejected, Resolver, SceneInfo};
 use bt_core::prelude::*;
 
-/// Maps the study's failure messages to conditions (ALGORITHMS.md, "Resolver").
+/// Maps the study's failure messages to conditions (docs/algorithms.md, "Resolver").
 #[derive(Debug, Clone, Default)]
 pub struct OfflineResolver;
 

@@ -1,5 +1,9 @@
 //! Scenes as data: objects with shapes and poses, the robot, the tick limit, the
-//! ground-truth goals and the score settings. The four study tasks ship as files.
+//! ground-truth goals and the score settings. The four study tasks ship as files. What a
+//! scene must satisfy to be simulated (sizes, ranges, names, overlaps, goals) is
+//! `check.rs`.
+
+mod check;
 
 use crate::error::SimError;
 use bt_score::{Footprint, Tolerances, Weights};
@@ -204,7 +208,7 @@ impl ObjectSpec {
     }
 }
 
-/// The robot: footprint, speeds, reach and skill budgets (TASKS.md).
+/// The robot: footprint, speeds, reach and skill budgets (docs/tasks.md).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RobotParams {
@@ -221,7 +225,7 @@ pub struct RobotParams {
     /// Minimum horizontal distance from the shoulder, metres.
     pub min_reach: f64,
     /// Shoulder height above the floor, metres (0.30: on top of the 0.3 m base).
-    /// TASKS.md chose 0.35; with it an object on the floor at the edge of `robot near`
+    /// docs/tasks.md chose 0.35; with it an object on the floor at the edge of `robot near`
     /// (0.9 m) is 0.955 m from the shoulder, out of the arm's 0.95 m reach, so a grasp right
     /// after a `move to` that stopped on its postcondition could fail.
     pub shoulder_height: f64,
@@ -304,7 +308,7 @@ impl Default for Timing {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ScoreSettings {
-    /// Weights (SCORE.md defaults).
+    /// Weights (docs/score.md defaults).
     pub weights: Weights,
     /// Tolerances the score measures goals with.
     pub tolerances: Tolerances,
@@ -351,7 +355,7 @@ pub struct Scene {
     /// Time and physics stepping.
     #[serde(default)]
     pub timing: Timing,
-    /// Condition tolerances (TASKS.md leaf table).
+    /// Condition tolerances (docs/tasks.md leaf table).
     #[serde(default)]
     pub conditions: Tolerances,
     /// Score settings.
@@ -361,7 +365,7 @@ pub struct Scene {
     pub objects: Vec<ObjectSpec>,
     /// Ground-truth goals, in the study's string form, in no required order.
     pub goals: Vec<String>,
-    /// Score every tree over seeded variations of this scene (issue 13's robustness task);
+    /// Score every tree over seeded variations of this scene (robustness task);
     /// none: this scene alone.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sampling: Option<crate::variation::Sampling>,
@@ -373,17 +377,26 @@ pub struct Scene {
 }
 
 const TASKS: [(&str, &str); 8] = [
-    ("demo", include_str!("../tasks/demo.json")),
+    ("demo", include_str!("../../tasks/demo.json")),
     (
         "cubes_and_bowl",
-        include_str!("../tasks/cubes_and_bowl.json"),
+        include_str!("../../tasks/cubes_and_bowl.json"),
     ),
-    ("tableware", include_str!("../tasks/tableware.json")),
-    ("trashpicking", include_str!("../tasks/trashpicking.json")),
-    ("robust_cubes", include_str!("../tasks/robust_cubes.json")),
-    ("tower", include_str!("../tasks/tower.json")),
-    ("lidded_bin", include_str!("../tasks/lidded_bin.json")),
-    ("two_settings", include_str!("../tasks/two_settings.json")),
+    ("tableware", include_str!("../../tasks/tableware.json")),
+    (
+        "trashpicking",
+        include_str!("../../tasks/trashpicking.json"),
+    ),
+    (
+        "robust_cubes",
+        include_str!("../../tasks/robust_cubes.json"),
+    ),
+    ("tower", include_str!("../../tasks/tower.json")),
+    ("lidded_bin", include_str!("../../tasks/lidded_bin.json")),
+    (
+        "two_settings",
+        include_str!("../../tasks/two_settings.json"),
+    ),
 ];
 
 /// Names of the shipped tasks.
@@ -463,122 +476,6 @@ impl Scene {
         self.objects.iter().find(|o| o.name == name)
     }
 
-    fn bad(&self, message: String) -> SimError {
-        SimError::Scene {
-            scene: self.name.clone(),
-            message,
-        }
-    }
-
-    /// Every number of the scene within a physically sensible range (issue 10: a bin of
-    /// 3.4e38 m panicked inside parry3d, 1e9 substeps hung, a position of 1e300 scored
-    /// minus infinity). The error names the field, its value and the range.
-    fn check_ranges(&self) -> Result<(), SimError> {
-        let range = |what: &str, x: f64, lo: f64, hi: f64| -> Result<(), SimError> {
-            if x.is_finite() && (lo..=hi).contains(&x) {
-                return Ok(());
-            }
-            Err(self.bad(format!(
-                "{what} = {} is outside [{lo}, {hi}]",
-                bt_core::text::short_number(x)
-            )))
-        };
-        let positive = |what: &str, x: f64, hi: f64| -> Result<(), SimError> {
-            if x.is_finite() && x > 0.0 && x <= hi {
-                return Ok(());
-            }
-            Err(self.bad(format!(
-                "{what} = {} is outside (0, {hi}]",
-                bt_core::text::short_number(x)
-            )))
-        };
-        let count = |what: &str, n: u64, hi: u64| -> Result<(), SimError> {
-            if (1..=hi).contains(&n) {
-                return Ok(());
-            }
-            Err(self.bad(format!("{what} = {n} is outside [1, {hi}]")))
-        };
-        const WORLD: f64 = 50.0; // metres from the origin, any axis
-        const TURNS: f64 = 100.0; // radians
-        count("tick_limit", self.tick_limit, 100_000)?;
-        for (k, x) in self.base_start[..2].iter().enumerate() {
-            range(&format!("base_start[{k}]"), *x, -WORLD, WORLD)?;
-        }
-        range("base_start[2] (yaw)", self.base_start[2], -TURNS, TURNS)?;
-        for (k, x) in self.right.iter().chain(&self.front).enumerate() {
-            range(&format!("right/front[{k}]"), *x, -1.0, 1.0)?;
-        }
-        let r = &self.robot;
-        for (k, x) in r.footprint.iter().enumerate() {
-            positive(&format!("robot.footprint[{k}]"), *x, 5.0)?;
-        }
-        positive("robot.base_speed", r.base_speed, 10.0)?;
-        positive("robot.turn_speed", r.turn_speed, 20.0)?;
-        positive("robot.tcp_speed", r.tcp_speed, 10.0)?;
-        positive("robot.reach", r.reach, 5.0)?;
-        range("robot.min_reach", r.min_reach, 0.0, r.reach)?;
-        range("robot.shoulder_height", r.shoulder_height, 0.0, 5.0)?;
-        for (k, x) in r.tuck.iter().enumerate() {
-            range(&format!("robot.tuck[{k}]"), *x, -5.0, 5.0)?;
-        }
-        range("robot.approach_height", r.approach_height, 0.0, 2.0)?;
-        range("robot.release_gap", r.release_gap, 0.0, 0.5)?;
-        let b = &r.budgets;
-        for (what, n) in [
-            ("robot.budgets.grasp", b.grasp),
-            ("robot.budgets.place", b.place),
-            ("robot.budgets.place_in", b.place_in),
-            ("robot.budgets.move_to", b.move_to),
-        ] {
-            count(what, u64::from(n), 10_000)?;
-        }
-        positive("timing.tick", self.timing.tick, 10.0)?;
-        count("timing.substeps", u64::from(self.timing.substeps), 1000)?;
-        range(
-            "timing.time_until_sleep",
-            self.timing.time_until_sleep,
-            0.0,
-            100.0,
-        )?;
-        for (what, t) in [
-            ("conditions", &self.conditions),
-            ("score.tolerances", &self.score.tolerances),
-        ] {
-            for (field, x) in [
-                ("pos", t.pos),
-                ("angle", t.angle),
-                ("robot_pos", t.robot_pos),
-                ("robot_angle", t.robot_angle),
-                ("near", t.near),
-            ] {
-                positive(&format!("{what}.{field}"), x, 10.0)?;
-            }
-        }
-        // The weights: any finite number of a sensible size (the study's are at most 1000).
-        if let Ok(serde_json::Value::Object(weights)) = serde_json::to_value(self.score.weights) {
-            for (field, v) in weights {
-                if let Some(x) = v.as_f64() {
-                    range(&format!("score.weights.{field}"), x, -1e6, 1e6)?;
-                }
-            }
-        }
-        for o in &self.objects {
-            for (k, x) in o.position.iter().enumerate() {
-                range(
-                    &format!("object {:?} position[{k}]", o.name),
-                    *x,
-                    -WORLD,
-                    WORLD,
-                )?;
-            }
-            range(&format!("object {:?} yaw", o.name), o.yaw, -TURNS, TURNS)?;
-            for s in o.shape.sizes() {
-                positive(&format!("object {:?} size", o.name), s, 20.0)?;
-            }
-        }
-        Ok(())
-    }
-
     /// The task's node library: the study's, restricted to [`Scene::skills`].
     pub fn library(&self) -> Result<bt_core::NodeLibrary, bt_core::CoreError> {
         let study = bt_core::NodeLibrary::study();
@@ -588,93 +485,4 @@ impl Scene {
             study.subset(&self.skills)
         }
     }
-
-    /// Checks sizes, names, numbers, overlaps at start, the skills and the goals.
-    pub fn check(&self) -> Result<(), SimError> {
-        if self.version != SCENE_VERSION {
-            return Err(self.bad(format!(
-                "version {} is not supported (expected {SCENE_VERSION})",
-                self.version
-            )));
-        }
-        // Every number first: finite, positive where it must be, within its range.
-        self.check_ranges()?;
-        if let Some(best) = self.best_score
-            && !best.is_finite()
-        {
-            return Err(self.bad(format!("best_score {best} is not a finite number")));
-        }
-        self.library().map_err(|e| self.bad(e.to_string()))?;
-        for (i, o) in self.objects.iter().enumerate() {
-            if o.name.trim().is_empty() || o.name.contains('"') {
-                return Err(self.bad(format!("object {i} has an empty name or one with a '\"'")));
-            }
-            if self.objects[..i].iter().any(|p| p.name == o.name) {
-                return Err(self.bad(format!("object {:?} is defined twice", o.name)));
-            }
-            if !is_colour(&o.colour) {
-                return Err(self.bad(format!(
-                    "object {:?} colour {:?} is not a colour: use #rgb, #rrggbb (with or without alpha) or a name of letters",
-                    o.name,
-                    bt_core::text::clip(&o.colour)
-                )));
-            }
-            if o.container
-                && !matches!(
-                    o.shape,
-                    Shape::OpenCylinder { .. } | Shape::OpenBox { .. } | Shape::Area { .. }
-                )
-            {
-                return Err(self.bad(format!(
-                    "object {:?} is marked container but its shape cannot hold anything",
-                    o.name
-                )));
-            }
-            if o.movable && (o.container || o.obstacle || o.shape.placed_by_base()) {
-                return Err(self.bad(format!(
-                    "object {:?} cannot be movable and a container, obstacle or area",
-                    o.name
-                )));
-            }
-        }
-        // Movable objects may not start inside one another (resting contact is fine).
-        let movable: Vec<&ObjectSpec> = self.objects.iter().filter(|o| o.movable).collect();
-        for (i, a) in movable.iter().enumerate() {
-            for b in &movable[i + 1..] {
-                if boxes_overlap(a, b, 0.002) {
-                    return Err(self.bad(format!(
-                        "objects {:?} and {:?} overlap at the start",
-                        a.name, b.name
-                    )));
-                }
-            }
-        }
-        if let Some(sampling) = &self.sampling {
-            sampling.check().map_err(|m| self.bad(m))?;
-            // Every variation must exist, so a checked scene always has its samples.
-            self.samples()?;
-        }
-        let lib = bt_core::NodeLibrary::study();
-        for g in &self.goals {
-            let tree = bt_core::format::import(
-                g,
-                &lib,
-                bt_core::format::Format::StringForm,
-                &bt_core::Origin::Text(format!("goal of {}", self.name)),
-            )?
-            .tree;
-            for n in tree.root().preorder() {
-                if let Some(leaf) = n.as_leaf() {
-                    crate::binding::check_leaf(self, &lib, n.id(), leaf)?;
-                }
-            }
-        }
-        Ok(())
-    }
-}
-
-/// Whether the axis-aligned boxes around two objects overlap by more than `slack`.
-fn boxes_overlap(a: &ObjectSpec, b: &ObjectSpec, slack: f64) -> bool {
-    let (ha, hb) = (a.shape.half_extents(), b.shape.half_extents());
-    (0..3).all(|k| (a.position[k] - b.position[k]).abs() < ha[k] + hb[k] - slack)
 }

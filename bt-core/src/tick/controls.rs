@@ -1,0 +1,270 @@
+//! The control nodes and decorators of [`Executor`], each as BT.CPP v4 ticks it: the
+//! reactive Sequence and Fallback, the memory variants, Parallel, the decorators and
+//! Repeat.
+
+use super::*;
+
+impl Executor {
+    pub(super) fn reactive(
+        &mut self,
+        i: usize,
+        w: &mut dyn World,
+        sequence: bool,
+    ) -> Result<Status, CoreError> {
+        let n = self.child_count(i);
+        for k in 0..n {
+            let c = self.child(i, k);
+            match self.tick_node(c, w)? {
+                Status::Running => {
+                    for j in 0..n {
+                        if j != k {
+                            self.reset_child(self.child(i, j), w);
+                        }
+                    }
+                    return Ok(Status::Running);
+                }
+                Status::Failure if sequence => {
+                    self.reset_children(i, w);
+                    return Ok(Status::Failure);
+                }
+                Status::Success if !sequence => {
+                    self.reset_children(i, w);
+                    return Ok(Status::Success);
+                }
+                _ => {}
+            }
+        }
+        self.reset_children(i, w);
+        Ok(if sequence {
+            Status::Success
+        } else {
+            Status::Failure
+        })
+    }
+
+    pub(super) fn sequence_memory(
+        &mut self,
+        i: usize,
+        w: &mut dyn World,
+        keep_on_failure: bool,
+    ) -> Result<Status, CoreError> {
+        let n = self.child_count(i);
+        let mut idx = self.counter[i].max(0) as usize;
+        while idx < n {
+            let c = self.child(i, idx);
+            let prev = self.state[c];
+            match self.tick_node(c, w)? {
+                Status::Running => {
+                    self.counter[i] = idx as i64;
+                    return Ok(Status::Running);
+                }
+                Status::Success if keep_on_failure && prev.is_none() && idx + 1 < n => {
+                    // BT.CPP's SequenceWithMemory yields after a child that completed in one
+                    // tick and asks to be woken up at once (measured with behaviortreepy).
+                    self.counter[i] = idx as i64 + 1;
+                    self.wake_up = true;
+                    return Ok(Status::Running);
+                }
+                Status::Failure => {
+                    if keep_on_failure {
+                        for j in idx..n {
+                            self.reset_child(self.child(i, j), w);
+                        }
+                        self.counter[i] = idx as i64;
+                    } else {
+                        self.reset_children(i, w);
+                        self.counter[i] = 0;
+                    }
+                    return Ok(Status::Failure);
+                }
+                Status::Success => idx += 1,
+            }
+        }
+        self.reset_children(i, w);
+        self.counter[i] = 0;
+        Ok(Status::Success)
+    }
+
+    pub(super) fn fallback_memory(
+        &mut self,
+        i: usize,
+        w: &mut dyn World,
+    ) -> Result<Status, CoreError> {
+        let n = self.child_count(i);
+        let mut idx = self.counter[i].max(0) as usize;
+        while idx < n {
+            let c = self.child(i, idx);
+            match self.tick_node(c, w)? {
+                Status::Running => {
+                    self.counter[i] = idx as i64;
+                    return Ok(Status::Running);
+                }
+                Status::Success => {
+                    self.reset_children(i, w);
+                    self.counter[i] = 0;
+                    return Ok(Status::Success);
+                }
+                Status::Failure => idx += 1,
+            }
+        }
+        self.reset_children(i, w);
+        self.counter[i] = 0;
+        Ok(Status::Failure)
+    }
+
+    pub(super) fn parallel(
+        &mut self,
+        i: usize,
+        w: &mut dyn World,
+        st: i32,
+        ft: i32,
+    ) -> Result<Status, CoreError> {
+        let n = self.child_count(i);
+        let threshold = |t: i32| {
+            if t < 0 {
+                (n as i64 + t as i64 + 1).max(0) as usize
+            } else {
+                t as usize
+            }
+        };
+        let (need_success, need_failure) = (threshold(st), threshold(ft));
+        for k in 0..n {
+            let slot = self.node(i).first as usize + k;
+            if !self.completed[slot] {
+                let c = self.child(i, k);
+                match self.tick_node(c, w)? {
+                    Status::Running => {}
+                    s => {
+                        self.completed[slot] = true;
+                        // Successes and failures are kept in `counter` as success + n * failure.
+                        self.counter[i] += if s == Status::Success {
+                            1
+                        } else {
+                            n as i64 + 1
+                        };
+                    }
+                }
+            }
+            let (successes, failures) = self.parallel_counts(i);
+            if successes >= need_success {
+                self.clear_parallel(i);
+                self.reset_children(i, w);
+                return Ok(Status::Success);
+            }
+            if n - failures < need_success || failures == need_failure {
+                self.clear_parallel(i);
+                self.reset_children(i, w);
+                return Ok(Status::Failure);
+            }
+        }
+        Ok(Status::Running)
+    }
+
+    pub(super) fn parallel_counts(&self, i: usize) -> (usize, usize) {
+        let n = self.child_count(i) as i64;
+        let failures = (self.counter[i] / (n + 1)) as usize;
+        let successes = (self.counter[i] % (n + 1)) as usize;
+        (successes, failures)
+    }
+
+    pub(super) fn clear_parallel(&mut self, i: usize) {
+        let f = self.node(i);
+        let slots = f.first as usize..(f.first + f.count) as usize;
+        self.completed[slots].iter_mut().for_each(|c| *c = false);
+        self.counter[i] = 0;
+    }
+
+    pub(super) fn decorator(
+        &mut self,
+        i: usize,
+        w: &mut dyn World,
+        d: Decorator,
+    ) -> Result<Status, CoreError> {
+        let c = self.child(i, 0);
+        match d {
+            Decorator::Inverter => {
+                let s = self.tick_node(c, w)?;
+                if s.is_completed() {
+                    self.reset_child(c, w);
+                }
+                Ok(match s {
+                    Status::Success => Status::Failure,
+                    Status::Failure => Status::Success,
+                    Status::Running => Status::Running,
+                })
+            }
+            Decorator::ForceSuccess | Decorator::ForceFailure => {
+                let s = self.tick_node(c, w)?;
+                if s.is_completed() {
+                    self.reset_child(c, w);
+                    return Ok(if d == Decorator::ForceSuccess {
+                        Status::Success
+                    } else {
+                        Status::Failure
+                    });
+                }
+                Ok(s)
+            }
+            Decorator::Repeat { cycles } => self.repeat(i, c, w, cycles, Status::Success),
+            Decorator::RetryUntilSuccessful { attempts } => {
+                self.repeat(i, c, w, attempts, Status::Failure)
+            }
+            Decorator::Timeout { ticks } => {
+                if self.state[i] != Some(Status::Running) {
+                    self.counter[i] = 0;
+                }
+                self.counter[i] += 1;
+                if self.counter[i] > ticks as i64 {
+                    self.reset_child(c, w);
+                    self.counter[i] = 0;
+                    return Ok(Status::Failure);
+                }
+                let s = self.tick_node(c, w)?;
+                if s.is_completed() {
+                    self.reset_child(c, w);
+                    self.counter[i] = 0;
+                }
+                Ok(s)
+            }
+        }
+    }
+
+    /// Repeat (`again` = Success) and RetryUntilSuccessful (`again` = Failure).
+    pub(super) fn repeat(
+        &mut self,
+        i: usize,
+        c: usize,
+        w: &mut dyn World,
+        limit: i32,
+        again: Status,
+    ) -> Result<Status, CoreError> {
+        let more = |count: i64| limit == -1 || count < limit as i64;
+        let mut count = self.counter[i];
+        while more(count) {
+            let prev = self.state[c];
+            let s = self.tick_node(c, w)?;
+            if s == Status::Running {
+                self.counter[i] = count;
+                return Ok(Status::Running);
+            }
+            self.reset_child(c, w);
+            if s != again {
+                self.counter[i] = 0;
+                return Ok(s);
+            }
+            count += 1;
+            if prev.is_none() && more(count) {
+                // BT.CPP yields after each cycle and asks to be woken up at once.
+                self.counter[i] = count;
+                self.wake_up = true;
+                return Ok(Status::Running);
+            }
+        }
+        self.counter[i] = 0;
+        Ok(if again == Status::Success {
+            Status::Success
+        } else {
+            Status::Failure
+        })
+    }
+}
