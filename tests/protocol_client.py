@@ -306,12 +306,12 @@ def garbage(path):
     refused('{"id": 11, "cmd": "goals_text", "text": 7}', "invalid_argument", "text")
     refused('{"id": 12, "cmd": "allow_structure"}', "invalid_argument", "allow")
     refused('{"id": 13, "cmd": "export", "tree": "s( idle! )", "format": "pdf"}', "invalid_argument", "format")
-    refused('{"id": 14, "cmd": "goals_text", "text": "make the robot dance"}', "session", "dance")
-    refused('{"id": 15, "cmd": "feedback", "text": "no"}', "session", "names no object")
+    refused('{"id": 14, "cmd": "goals_text", "text": "make the robot dance"}', "not_understood", "dance")
+    refused('{"id": 15, "cmd": "feedback", "text": "no"}', "not_understood", "names no object")
     refused('{"id": 20, "cmd": "skills", "enabled": ["fly"]}', "session", "fly")
     refused('{"id": 17, "cmd": "replay", "tree": "s( idle! )", "every": 0}', "session", "every")
-    refused('{"id": 18, "cmd": "expand", "tree": "s( idle! )", "node": 1}', "session", "not a condition")
-    refused('{"id": 19, "cmd": "preview"}', "session", "no goals")
+    refused('{"id": 18, "cmd": "expand", "tree": "s( idle! )", "node": 1}', "not_a_condition", "not a condition")
+    refused('{"id": 19, "cmd": "preview"}', "no_goals", "no goals")
     circular = ('s( "red cube" at pos "blue cube" (0.0, 0.0, 0.06) 0.0? '
                 '"blue cube" at pos "red cube" (0.0, 0.0, 0.06) 0.0? )')
     s.ok("goals", tree=circular)
@@ -321,7 +321,7 @@ def garbage(path):
     s.ok("start", task="trashpicking", evaluations=10)
     s.ok("skills", enabled=["in", "grasped", "robot near", "grasp", "move to"])
     refused('{"id": 22, "cmd": "goals_text", "text": "put the paper in the green bin"}',
-            "session", "place in", "not enabled")
+            "skill_disabled", "place in", "not enabled")
     refused('{"id": 16, "cmd": "hello", "pad": "' + "x" * (2 << 20) + '"}', "line_too_long", "limit")
     # Still serving.
     assert s.ok("hello")["protocol"] == 1

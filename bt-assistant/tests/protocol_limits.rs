@@ -164,3 +164,77 @@ fn cancel_is_answered_while_another_command_is_still_running() {
     drop(writer);
     server.join().unwrap().unwrap();
 }
+
+#[test]
+fn each_refusal_has_its_own_type_and_protocol_kind() {
+    // The Rust API: an editor matches on the refusal, not on its words.
+    let s = Session::start("cubes_and_bowl", bt_assistant::Settings::default()).unwrap();
+    assert!(matches!(
+        s.preview(),
+        Err(bt_assistant::SessionError::NoGoals { call: "preview" })
+    ));
+    let long = "x".repeat(bt_assistant::session::MAX_TEXT + 1);
+    assert!(matches!(
+        s.set_goals_text(&long),
+        Err(bt_assistant::SessionError::TextTooLong { .. })
+    ));
+    s.close();
+    // The protocol: one kind per refusal.
+    let mut d = Dispatcher::study();
+    let r = call(
+        &mut d,
+        json!({"cmd": "start", "task": "cubes_and_bowl", "evaluations": 5}),
+    );
+    assert_eq!(r["ok"], true, "{r}");
+    let tree = r#"s( "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? idle! )"#;
+    let locked = json!({"version": 1, "root": {"id": 0, "control": "sequence", "children": [
+        {"id": 1, "locked": true, "leaf": {"behavior": "at pos", "kind": "condition", "params": {
+            "target_object": {"object": "red cube"}, "relative_object": {"object": "yellow cube"},
+            "offset": {"vec3": [0.0, 0.0, 0.06]}, "angle": {"angle": 0.0}}}},
+        {"id": 2, "leaf": {"behavior": "idle", "kind": "action", "params": {}}}]}});
+    let cases = [
+        (json!({"cmd": "preview"}), "no_goals"),
+        (
+            json!({"cmd": "feedback", "text": "move the red cube first"}),
+            "no_goals",
+        ),
+        (
+            json!({"cmd": "goals_text", "text": "make the robot dance"}),
+            "not_understood",
+        ),
+        (json!({"cmd": "goals_text", "text": long}), "text_too_long"),
+        (
+            json!({"cmd": "expand", "tree": tree, "node": 9}),
+            "no_such_node",
+        ),
+        (
+            json!({"cmd": "expand", "tree": tree, "node": 2}),
+            "not_a_condition",
+        ),
+        (
+            json!({"cmd": "expand", "tree": locked, "node": 1}),
+            "locked_node",
+        ),
+    ];
+    for (request, kind) in cases {
+        let r = call(&mut d, request.clone());
+        assert_eq!(r["error"]["kind"], kind, "{request}: {r}");
+    }
+    let enabled = [
+        "at pos",
+        "grasped",
+        "robot near",
+        "grasp",
+        "place",
+        "move to",
+    ];
+    assert_eq!(
+        call(&mut d, json!({"cmd": "skills", "enabled": enabled}))["ok"],
+        true
+    );
+    let r = call(
+        &mut d,
+        json!({"cmd": "goals_text", "text": "put the green cube in the bowl"}),
+    );
+    assert_eq!(r["error"]["kind"], "skill_disabled", "{r}");
+}

@@ -239,7 +239,7 @@ fn the_stdio_transport_serves_until_close_and_survives_garbage() {
             (json!(2), json!(false), json!("invalid_tree")),
             (json!(3), json!(true), Value::Null),
             (Value::Null, json!(false), json!("line_too_long")),
-            (json!(5), json!(false), json!("session")),
+            (json!(5), json!(false), json!("not_understood")),
             (json!(6), json!(true), Value::Null),
         ],
         "one reply per line up to close, nothing after"

@@ -6,6 +6,7 @@ use super::transport::Canceller;
 use super::{COMMANDS, ErrorKind, PROTOCOL_VERSION, ProtocolError};
 use crate::config::Config;
 use crate::domain::Domain;
+use crate::error::SessionError;
 use crate::events::Event;
 use crate::session::Session;
 use crate::variant::Variant;
@@ -59,6 +60,22 @@ fn fields(v: Value) -> Map<String, Value> {
 
 fn session_error(e: CoreError) -> ProtocolError {
     ProtocolError::new(ErrorKind::Session, e.to_string())
+}
+
+/// A session's refusal, with the kind an editor can act on.
+fn refused(e: SessionError) -> ProtocolError {
+    let kind = match &e {
+        SessionError::TextTooLong { .. } => ErrorKind::TextTooLong,
+        SessionError::NoTextGoals(_) | SessionError::NoTranslator => ErrorKind::NotImplemented,
+        SessionError::NotUnderstood { .. } => ErrorKind::NotUnderstood,
+        SessionError::NoGoals { .. } => ErrorKind::NoGoals,
+        SessionError::SkillDisabled { .. } => ErrorKind::SkillDisabled,
+        SessionError::NoSuchNode { .. } => ErrorKind::NoSuchNode,
+        SessionError::NotACondition { .. } => ErrorKind::NotACondition,
+        SessionError::Locked { .. } => ErrorKind::LockedNode,
+        _ => ErrorKind::Session,
+    };
+    ProtocolError::new(kind, e.to_string())
 }
 
 impl<D: Domain> Dispatcher<D> {
@@ -286,7 +303,7 @@ impl<D: Domain> Dispatcher<D> {
         Ok(match cmd {
             "goals_text" => {
                 let a: Text = args::parse(cmd, a)?;
-                let t = s.set_goals_text(&a.text).map_err(session_error)?;
+                let t = s.set_goals_text(&a.text).map_err(refused)?;
                 fields(json!({
                     "run": t.run, "translator": t.translator, "goals": t.goals,
                     "rejected": t.rejected, "unparsed": t.unparsed,
@@ -295,12 +312,12 @@ impl<D: Domain> Dispatcher<D> {
             "goals" => {
                 let a: TreeOnly = args::parse(cmd, a)?;
                 let tree = args::tree(a.tree, library, "goals.tree")?;
-                fields(json!({"run": s.set_goals(&tree).map_err(session_error)?}))
+                fields(json!({"run": s.set_goals(&tree).map_err(refused)?}))
             }
             "send" => {
                 let a: TreeOnly = args::parse(cmd, a)?;
                 let tree = args::tree(a.tree, library, "send.tree")?;
-                fields(json!({"run": s.send(&tree).map_err(session_error)?}))
+                fields(json!({"run": s.send(&tree).map_err(refused)?}))
             }
             "allow_structure" => {
                 let a: Allow = args::parse(cmd, a)?;
@@ -309,7 +326,7 @@ impl<D: Domain> Dispatcher<D> {
             "simulate" => {
                 let a: TreeOnly = args::parse(cmd, a)?;
                 let tree = args::tree(a.tree, library, "simulate.tree")?;
-                let score = s.simulate(&tree).map_err(session_error)?;
+                let score = s.simulate(&tree).map_err(refused)?;
                 let t = score.true_score();
                 let goals = score.truth.as_ref().map_or(&score.goals, |x| &x.goals);
                 fields(json!({
@@ -344,30 +361,30 @@ impl<D: Domain> Dispatcher<D> {
             "replay" => {
                 let a: Replay = args::parse(cmd, a)?;
                 let tree = args::tree(a.tree, library, "replay.tree")?;
-                fields(json!(s.replay(&tree, a.every).map_err(session_error)?))
+                fields(json!(s.replay(&tree, a.every).map_err(refused)?))
             }
             "picture" => {
                 let a: Picture = args::parse(cmd, a)?;
                 let tree = args::tree(a.tree, library, "picture.tree")?;
-                fields(json!({"svg": s.picture(&tree, a.tick).map_err(session_error)?}))
+                fields(json!({"svg": s.picture(&tree, a.tick).map_err(refused)?}))
             }
             "feedback" => {
                 let a: Text = args::parse(cmd, a)?;
-                fields(json!(s.feedback(&a.text).map_err(session_error)?))
+                fields(json!(s.feedback(&a.text).map_err(refused)?))
             }
             "skills" => {
                 let a: Skills = args::parse(cmd, a)?;
-                fields(json!({"enabled": s.set_skills(&a.enabled).map_err(session_error)?}))
+                fields(json!({"enabled": s.set_skills(&a.enabled).map_err(refused)?}))
             }
             "preview" => {
                 args::parse::<NoArgs>(cmd, a)?;
-                fields(json!(s.preview().map_err(session_error)?))
+                fields(json!(s.preview().map_err(refused)?))
             }
             #[cfg(feature = "planner")]
             "expand" => {
                 let a: Expand = args::parse(cmd, a)?;
                 let tree = args::tree(a.tree, library, "expand.tree")?;
-                with_tree(&s.expand(&tree, a.node).map_err(session_error)?)
+                with_tree(&s.expand(&tree, a.node).map_err(refused)?)
                     .as_object()
                     .cloned()
                     .unwrap_or_default()
@@ -375,7 +392,7 @@ impl<D: Domain> Dispatcher<D> {
             "complete" => {
                 let a: TreeOnly = args::parse(cmd, a)?;
                 let tree = args::tree(a.tree, library, "complete.tree")?;
-                fields(json!({"suggestions": s.complete(&tree).map_err(session_error)?}))
+                fields(json!({"suggestions": s.complete(&tree).map_err(refused)?}))
             }
             #[cfg(not(feature = "planner"))]
             "expand" => {

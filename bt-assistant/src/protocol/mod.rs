@@ -83,6 +83,20 @@ pub enum ErrorKind {
     Session,
     /// The server holds as many sessions as its operator allows; try again later.
     Busy,
+    /// A goal text or feedback over the session's limit (64 KiB).
+    TextTooLong,
+    /// No translator understood the goal text, or the feedback was not understood.
+    NotUnderstood,
+    /// The command needs goals: send `goals_text` or `goals` first.
+    NoGoals,
+    /// A goal needs a skill the user disabled (`skills`).
+    SkillDisabled,
+    /// The tree has no node of the id given.
+    NoSuchNode,
+    /// The node given is not a condition.
+    NotACondition,
+    /// The node given is locked, or inside a locked node.
+    LockedNode,
 }
 
 /// An error reply's `error` object.

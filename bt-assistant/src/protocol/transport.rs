@@ -5,7 +5,7 @@
 use super::dispatch::{Dispatcher, reply_ok};
 use super::{ErrorKind, MAX_LINE, refusal};
 use crate::domain::Domain;
-use crate::session::CancelHandle;
+use crate::session::{CancelHandle, lock};
 use serde_json::Value;
 use std::sync::mpsc::{Receiver, RecvTimeoutError};
 use std::sync::{Arc, Mutex};
@@ -45,7 +45,7 @@ pub struct Canceller {
 
 impl Canceller {
     pub(crate) fn set(&self, handle: Option<CancelHandle>) {
-        *self.current.lock().unwrap_or_else(|p| p.into_inner()) = handle;
+        *lock(&self.current) = handle;
     }
 
     /// When `line` is a well-formed `cancel` and a session is open: stops its run now and
@@ -65,7 +65,7 @@ impl Canceller {
         if !well_formed {
             return None;
         }
-        let current = self.current.lock().unwrap_or_else(|p| p.into_inner());
+        let current = lock(&self.current);
         current.as_ref()?.cancel();
         Some(reply_ok(&id))
     }

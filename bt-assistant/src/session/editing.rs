@@ -1,8 +1,9 @@
 //! The editor's calls on a session: the AI's skills, watching a tree run, pictures, the
 //! goal preview, planning one condition in place, auto-complete and feedback.
 
-use super::{Completion, Session, tree_json, within_text_limit};
+use super::{Completion, Session, lock, tree_json, within_text_limit};
 use crate::domain::Domain;
+use crate::error::SessionError;
 use crate::events::{Event, RunId};
 use crate::worker::Command;
 use bt_core::prelude::*;
@@ -20,8 +21,8 @@ pub struct Feedback {
 
 impl<D: Domain> Session<D> {
     /// Refuses goals that only a disabled skill achieves, naming the skill.
-    pub(super) fn achievable(&self, tree: &BehaviorTree) -> Result<(), CoreError> {
-        let Some(skills) = self.skills.lock().ok().and_then(|s| s.clone()) else {
+    pub(super) fn achievable(&self, tree: &BehaviorTree) -> Result<(), SessionError> {
+        let Some(skills) = lock(&self.skills).clone() else {
             return Ok(());
         };
         let full = self.domain.library();
@@ -31,14 +32,9 @@ impl<D: Domain> Session<D> {
             };
             let needed = full.achievers(&leaf.behavior);
             if !needed.is_empty() && skills.achievers(&leaf.behavior).is_empty() {
-                let names: Vec<&str> = needed.iter().map(|b| b.name.as_str()).collect();
-                return Err(CoreError::Method {
-                    method: "skills",
-                    message: format!(
-                        "goal {} needs {}, which is not enabled",
-                        bt_core::format::string::leaf_to_string(leaf, full),
-                        names.join(" or ")
-                    ),
+                return Err(SessionError::SkillDisabled {
+                    goal: bt_core::format::string::leaf_to_string(leaf, full),
+                    needs: needed.iter().map(|b| b.name.clone()).collect(),
                 });
             }
         }
@@ -48,28 +44,16 @@ impl<D: Domain> Session<D> {
     /// Skills for the AI: the planner plans with only these behaviours and GP adds only
     /// these; goals that need another are refused, naming it. Returns the enabled set, in
     /// library order.
-    pub fn set_skills<S: AsRef<str>>(&self, enabled: &[S]) -> Result<Vec<String>, CoreError> {
+    pub fn set_skills<S: AsRef<str>>(&self, enabled: &[S]) -> Result<Vec<String>, SessionError> {
         let names: Vec<&str> = enabled.iter().map(AsRef::as_ref).collect();
         self.call("skills", serde_json::json!(names));
         let library = self.domain.library().subset(&names)?;
         let set = library.behaviors().iter().map(|b| b.name.clone()).collect();
-        if let Ok(mut s) = self.skills.lock() {
-            *s = Some(library.clone());
-        }
-        for (_, t) in self
-            .translators
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .iter_mut()
-        {
+        *lock(&self.skills) = Some(library.clone());
+        for (_, t) in lock(&self.translators).iter_mut() {
             t.restrict_to(&library);
         }
-        if let Some(h) = self
-            .helper
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .as_mut()
-        {
+        if let Some(h) = lock(&self.helper).as_mut() {
             h.restrict_to(&library);
         }
         self.command(Command::Skills(library));
@@ -79,18 +63,18 @@ impl<D: Domain> Session<D> {
     /// Runs `tree` and records every `every`-th tick (and the last): node statuses by id,
     /// the running action, failures, held object, base and object poses, and the picture
     /// of the last frame where the domain draws one.
-    pub fn replay(&self, tree: &BehaviorTree, every: u64) -> Result<crate::Replay, CoreError> {
+    pub fn replay(&self, tree: &BehaviorTree, every: u64) -> Result<crate::Replay, SessionError> {
         self.call(
             "replay",
             serde_json::json!({"tree": tree_json(tree), "every": every}),
         );
         self.checked(tree)?;
-        crate::watch::replay(&*self.domain, tree, every)
+        Ok(crate::watch::replay(&*self.domain, tree, every)?)
     }
 
     /// The scene after `tick` ticks of `tree`, as an SVG picture; an error when the domain
     /// draws none.
-    pub fn picture(&self, tree: &BehaviorTree, tick: u64) -> Result<String, CoreError> {
+    pub fn picture(&self, tree: &BehaviorTree, tick: u64) -> Result<String, SessionError> {
         self.call(
             "picture",
             serde_json::json!({"tree": tree_json(tree), "tick": tick}),
@@ -98,28 +82,24 @@ impl<D: Domain> Session<D> {
         self.checked(tree)?;
         self.domain
             .picture(tree, tick)?
-            .ok_or_else(|| CoreError::Method {
-                method: "picture",
-                message: format!("domain {:?} draws no pictures", self.domain.name()),
+            .ok_or_else(|| SessionError::Refused {
+                call: "picture",
+                why: format!("domain {:?} draws no pictures", self.domain.name()),
             })
     }
 
     /// The goal state of the goals last set, with a picture where the domain draws one, or
     /// why the goals cannot all hold.
-    pub fn preview(&self) -> Result<crate::GoalPreview, CoreError> {
+    pub fn preview(&self) -> Result<crate::GoalPreview, SessionError> {
         self.call("preview", serde_json::Value::Null);
-        let goals = self.goals.lock().ok().and_then(|g| g.clone());
-        let refuse = |message: String| CoreError::Method {
-            method: "preview",
-            message,
-        };
-        let goals = goals.ok_or_else(|| refuse("no goals yet: set goals first".into()))?;
-        self.domain.preview(&goals)?.ok_or_else(|| {
-            refuse(format!(
-                "domain {:?} has no goal preview",
-                self.domain.name()
-            ))
-        })
+        let goals = lock(&self.goals).clone();
+        let goals = goals.ok_or(SessionError::NoGoals { call: "preview" })?;
+        self.domain
+            .preview(&goals)?
+            .ok_or_else(|| SessionError::Refused {
+                call: "preview",
+                why: format!("domain {:?} has no goal preview", self.domain.name()),
+            })
     }
 
     /// The planner's plan of `tree` in the domain's planning world, with the enabled skills
@@ -131,7 +111,7 @@ impl<D: Domain> Session<D> {
         method: &'static str,
     ) -> Result<bt_planner::Plan, CoreError> {
         let d = &self.domain;
-        let skills = self.skills.lock().ok().and_then(|s| s.clone());
+        let skills = lock(&self.skills).clone();
         let library = skills.as_ref().unwrap_or(d.library());
         let defaults = |l: &mut Leaf| d.planned_defaults(l);
         let params = self.config.planner.clone().check()?;
@@ -147,30 +127,27 @@ impl<D: Domain> Session<D> {
     /// achieves it from the start of the episode (as when a condition is dropped into an
     /// editor); the rest of the tree stays as it is.
     #[cfg(feature = "planner")]
-    pub fn expand(&self, tree: &BehaviorTree, node: NodeId) -> Result<BehaviorTree, CoreError> {
+    pub fn expand(&self, tree: &BehaviorTree, node: NodeId) -> Result<BehaviorTree, SessionError> {
         self.call(
             "expand",
             serde_json::json!({"tree": tree_json(tree), "node": node}),
         );
         self.checked(tree)?;
-        let refuse = |message: String| CoreError::Method {
-            method: "expand",
-            message,
-        };
+        let call = "expand";
+        let refuse = |why: String| SessionError::Refused { call, why };
         let leaf = match tree.find(node).map(|n| (n, n.as_leaf())) {
-            None => return Err(refuse(format!("no node {node} in the tree"))),
+            None => return Err(SessionError::NoSuchNode { call, node }),
             Some((_, Some(l))) if l.kind == LeafKind::Condition => l.clone(),
             Some((n, _)) => {
-                return Err(refuse(format!(
-                    "node {node} ({}) is not a condition",
-                    n.label()
-                )));
+                return Err(SessionError::NotACondition {
+                    call,
+                    node,
+                    label: n.label(),
+                });
             }
         };
         if tree.is_protected(node) {
-            return Err(refuse(format!(
-                "node {node} is locked or inside a locked node"
-            )));
+            return Err(SessionError::Locked { call, node });
         }
         let parent = tree.parent_of(node).and_then(|(p, _)| tree.find(p));
         if parent.is_some_and(|p| matches!(p.kind(), NodeKind::Decorator(_))) {
@@ -202,7 +179,7 @@ impl<D: Domain> Session<D> {
 
     /// The goals last set, each in the string form (empty before any).
     fn goal_texts(&self) -> Vec<String> {
-        let goals = self.goals.lock().ok().and_then(|g| g.clone());
+        let goals = lock(&self.goals).clone();
         let library = self.domain.library();
         goals
             .map(|g| bt_core::param_vector::goal_texts(&g, library))
@@ -215,14 +192,14 @@ impl<D: Domain> Session<D> {
     /// first when one is configured (a refused proposal or a failing model is an error
     /// event); then, offline, the planner expands the conditions that fail when the tree is
     /// ticked in the planning world. An empty list when nothing is missing.
-    pub fn complete(&self, tree: &BehaviorTree) -> Result<Vec<Completion>, CoreError> {
+    pub fn complete(&self, tree: &BehaviorTree) -> Result<Vec<Completion>, SessionError> {
         self.call("complete", tree_json(tree));
         self.checked(tree)?;
         let d = &self.domain;
         let library = d.library();
-        let skills = self.skills.lock().ok().and_then(|s| s.clone());
+        let skills = lock(&self.skills).clone();
         let mut out = Vec::new();
-        let mut helper = self.helper.lock().unwrap_or_else(|p| p.into_inner());
+        let mut helper = lock(&self.helper);
         if let Some(h) = helper.as_mut() {
             let text = export(tree, library, Format::StringForm);
             let error = |message: String| {
@@ -267,7 +244,7 @@ impl<D: Domain> Session<D> {
     /// The planner's expansion of the conditions of `tree` that fail in the planning world,
     /// with the enabled skills, keeping locked nodes.
     #[cfg(feature = "planner")]
-    fn planned_completion(&self, tree: &BehaviorTree) -> Result<Option<Completion>, CoreError> {
+    fn planned_completion(&self, tree: &BehaviorTree) -> Result<Option<Completion>, SessionError> {
         let library = self.domain.library();
         let plan = self.plan_here(tree, "complete")?;
         if plan.expanded.is_empty() || !bt_core::grammar::locks_kept(&plan.tree, tree) {
@@ -288,17 +265,21 @@ impl<D: Domain> Session<D> {
     /// sentence when one is configured (a failure is an error event), the offline rules
     /// ([`crate::feedback::parse`]) otherwise. Says back what changed (also as
     /// [`Event::FeedbackApplied`]).
-    pub fn feedback(&self, text: &str) -> Result<Feedback, CoreError> {
+    pub fn feedback(&self, text: &str) -> Result<Feedback, SessionError> {
         use crate::feedback::{Request, first, locked, nudged, parse};
-        let refuse = |message: String| CoreError::Method {
-            method: "feedback",
-            message,
+        let refuse = |why: String| SessionError::Refused {
+            call: "feedback",
+            why,
         };
-        within_text_limit(text).map_err(refuse)?;
+        let not_understood = |why: String| SessionError::NotUnderstood {
+            call: "feedback",
+            why,
+        };
+        within_text_limit("feedback", text)?;
         self.call("feedback", text.into());
         let scene = self.domain.scene_info();
         let read = {
-            let mut helper = self.helper.lock().unwrap_or_else(|p| p.into_inner());
+            let mut helper = lock(&self.helper);
             helper
                 .as_mut()
                 .map(|h| h.feedback(text, &self.goal_texts(), &scene))
@@ -311,17 +292,16 @@ impl<D: Domain> Session<D> {
                     source: "feedback (llm)".into(),
                     message: e.to_string(),
                 });
-                parse(text, &scene).map_err(|why| refuse(format!("{why} (the model: {e})")))?
+                parse(text, &scene)
+                    .map_err(|why| not_understood(format!("{why} (the model: {e})")))?
             }
-            None => parse(text, &scene).map_err(refuse)?,
+            None => parse(text, &scene).map_err(not_understood)?,
         };
         let library = self.domain.library();
         let goals = || {
-            self.goals
-                .lock()
-                .ok()
-                .and_then(|g| g.clone())
-                .ok_or_else(|| refuse("no goals yet: set goals first".into()))
+            lock(&self.goals)
+                .clone()
+                .ok_or(SessionError::NoGoals { call: "feedback" })
         };
         let words = |t: &BehaviorTree| export(t, library, Format::StringForm);
         let (tree, changes, replan) = match &request {
@@ -345,12 +325,9 @@ impl<D: Domain> Session<D> {
                 )
             }
             Request::Keep { object } | Request::KeepAngle { object } => {
-                let best = self
-                    .shared
-                    .best
-                    .lock()
-                    .ok()
-                    .and_then(|b| b.as_ref().map(|c| c.tree.clone()))
+                let best = lock(&self.shared.best)
+                    .as_ref()
+                    .map(|c| c.tree.clone())
                     .ok_or_else(|| refuse("no tree yet to lock nodes in".into()))?;
                 let angle = matches!(request, Request::KeepAngle { .. });
                 let (t, ids) = locked(&best, object, angle);

@@ -11,6 +11,7 @@ pub use editing::Feedback;
 
 use crate::config::{Config, Settings};
 use crate::domain::Domain;
+use crate::error::SessionError;
 use crate::events::{Event, RunId};
 use crate::log::{LogEntry, SessionLog};
 use crate::methods::{NamedTranslator, translate_first};
@@ -27,14 +28,24 @@ use std::time::Duration;
 /// never near it, and the offline parser reads this much in well under a second.
 pub const MAX_TEXT: usize = 64 * 1024;
 
-fn within_text_limit(text: &str) -> Result<(), String> {
+fn within_text_limit(call: &'static str, text: &str) -> Result<(), SessionError> {
     if text.len() > MAX_TEXT {
-        return Err(format!(
-            "a text of {} bytes is over the limit of {MAX_TEXT}; say the goals in fewer words",
-            text.len()
-        ));
+        return Err(SessionError::TextTooLong {
+            call,
+            bytes: text.len(),
+            limit: MAX_TEXT,
+        });
     }
     Ok(())
+}
+
+/// A lock's data, also after a thread panicked while holding it: the session's and the
+/// worker's locks guard plain data (the best tree, the goals, the skills, the methods) that
+/// a panic cannot leave half-written, so all of them take this one rule. The two locks
+/// around a writer or a model (the session log, the language model) report the earlier
+/// panic instead: a writer that panicked mid-line may be broken.
+pub(crate) fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|p| p.into_inner())
 }
 
 /// State the caller's thread and the worker share.
@@ -198,24 +209,16 @@ impl<D: Domain> Session<D> {
     /// in a new run. Errors when no translator understands the text or its goals need
     /// what the domain's library lacks; the message says why for each translator. A text
     /// over [`MAX_TEXT`] bytes is refused.
-    pub fn set_goals_text(&self, text: &str) -> Result<Translation, CoreError> {
-        let refuse = |message: String| CoreError::Method {
-            method: "goal translator",
-            message,
-        };
-        within_text_limit(text).map_err(refuse)?;
+    pub fn set_goals_text(&self, text: &str) -> Result<Translation, SessionError> {
+        within_text_limit("goal translator", text)?;
         self.call("goals_text", text.into());
         let variant = self.config.settings.variant;
         if !variant.translates() {
-            return Err(refuse(format!(
-                "variant {variant} takes goals as conditions, not text"
-            )));
+            return Err(SessionError::NoTextGoals(variant));
         }
-        let mut translators = self.translators.lock().unwrap_or_else(|p| p.into_inner());
+        let mut translators = lock(&self.translators);
         if translators.is_empty() {
-            return Err(refuse(
-                "no goal translator in this build (feature llm) or session".into(),
-            ));
+            return Err(SessionError::NoTranslator);
         }
         let scene = self.domain.scene_info();
         let (found, failures) = translate_first(
@@ -231,11 +234,14 @@ impl<D: Domain> Session<D> {
                 .iter()
                 .map(|(name, message)| format!("{name}: {message}"))
                 .collect();
-            return Err(refuse(format!(
-                "no goals understood in {:?} ({})",
-                bt_core::text::clip(text),
-                why.join("; ")
-            )));
+            return Err(SessionError::NotUnderstood {
+                call: "goal translator",
+                why: format!(
+                    "no goals understood in {:?} ({})",
+                    bt_core::text::clip(text),
+                    why.join("; ")
+                ),
+            });
         };
         let run = self.new_run();
         for (name, message) in failures {
@@ -274,7 +280,7 @@ impl<D: Domain> Session<D> {
 
     /// Goals as a tree of conditions (a goal Sequence), checked against the domain's
     /// library: a new run plans and optimises them, and the session's best starts afresh.
-    pub fn set_goals(&self, goals: &BehaviorTree) -> Result<RunId, CoreError> {
+    pub fn set_goals(&self, goals: &BehaviorTree) -> Result<RunId, SessionError> {
         self.call("goals", tree_json(goals));
         self.checked(goals)?;
         self.achievable(goals)?;
@@ -292,7 +298,7 @@ impl<D: Domain> Session<D> {
     /// budget counts the whole run, so the evaluations go on from the checkpoint's) and its
     /// best tree, simulated again, as the session's best. The run's events follow as for
     /// any run. Start the session with the checkpoint's `config`.
-    pub fn resume(&self, checkpoint: &crate::Checkpoint) -> Result<RunId, CoreError> {
+    pub fn resume(&self, checkpoint: &crate::Checkpoint) -> Result<RunId, SessionError> {
         let origin = Origin::Text("checkpoint".into());
         if checkpoint.domain != self.domain.name() {
             return Err(CoreError::Parse {
@@ -302,7 +308,8 @@ impl<D: Domain> Session<D> {
                     checkpoint.domain,
                     self.domain.name()
                 ),
-            });
+            }
+            .into());
         }
         self.call(
             "resume",
@@ -325,7 +332,7 @@ impl<D: Domain> Session<D> {
     /// domain's library. A new run plans and resolves it (structure changes on, as the
     /// variant allows), evaluates it as it is, then optimises it; a running run ends as
     /// superseded.
-    pub fn send(&self, tree: &BehaviorTree) -> Result<RunId, CoreError> {
+    pub fn send(&self, tree: &BehaviorTree) -> Result<RunId, SessionError> {
         self.call("send", tree_json(tree));
         self.checked(tree)?;
         self.achievable(tree)?;
@@ -355,9 +362,7 @@ impl<D: Domain> Session<D> {
     /// Whether a language model takes part (a translator named `llm`, as
     /// [`SessionBuilder::language_model`] adds): what an editor shows its user.
     pub fn has_language_model(&self) -> bool {
-        self.translators
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
+        lock(&self.translators)
             .iter()
             .any(|(name, _)| name == "llm")
     }
@@ -371,25 +376,24 @@ impl<D: Domain> Session<D> {
 
     /// Runs `tree` in the simulator now, on the caller's thread, scored against the
     /// domain's own goals.
-    pub fn simulate(&self, tree: &BehaviorTree) -> Result<Score, CoreError> {
+    pub fn simulate(&self, tree: &BehaviorTree) -> Result<Score, SessionError> {
         self.call("simulate", tree_json(tree));
         self.checked(tree)?;
-        self.domain
+        Ok(self
+            .domain
             .simulator()
-            .episode(tree, &mut self.domain.scorer(None))
+            .episode(tree, &mut self.domain.scorer(None))?)
     }
 
     /// The best tree of the session and its score against the user's goals ("load the best
     /// tree"): the best of every run and seed since the goals were set.
     pub fn best(&self) -> Option<Candidate> {
         self.call("best", serde_json::Value::Null);
-        self.shared.best.lock().ok().and_then(|b| b.clone())
+        lock(&self.shared.best).clone()
     }
 
     fn remember_goals(&self, goals: &BehaviorTree) {
-        if let Ok(mut g) = self.goals.lock() {
-            *g = Some(goals.clone());
-        }
+        *lock(&self.goals) = Some(goals.clone());
     }
 
     /// The next event, waiting at most `timeout`.

@@ -7,6 +7,7 @@ use crate::domain::Domain;
 use crate::events::Event;
 use crate::events::RunId;
 use crate::optimisers::{OptimiserContext, Role};
+use crate::session::lock;
 use crate::variant::Variant;
 use bt_core::prelude::*;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -42,7 +43,7 @@ impl<D: Domain> Worker<D> {
         seed: &BehaviorTree,
         optimiser: &mut Box<dyn Suggester + '_>,
     ) {
-        let mut guard = self.writer.lock().unwrap_or_else(|p| p.into_inner());
+        let mut guard = lock(&self.writer);
         let Some(helper) = guard.as_mut() else { return };
         let library = self.domain.library();
         let goals = bt_core::param_vector::goal_texts(seed, library);
@@ -181,7 +182,7 @@ impl<D: Domain> Worker<D> {
             .map(|l| bt_core::format::string::leaf_to_string(l, d.library()))
             .collect();
         // The worker is the only user of its resolvers; a poisoned lock still holds them.
-        let mut resolvers = self.resolvers.lock().unwrap_or_else(|p| p.into_inner());
+        let mut resolvers = lock(&self.resolvers);
         let mut chain = ResolverChain {
             resolvers: &mut resolvers[..],
             failures: Vec::new(),

@@ -10,7 +10,7 @@ use crate::domain::Domain;
 use crate::events::{Event, RunId};
 use crate::methods::NamedResolver;
 use crate::optimisers::{Evaluator, MethodParams, Registered, Role};
-use crate::session::{Emitter, Shared};
+use crate::session::{Emitter, Shared, lock};
 use crate::variant::Variant;
 use bt_core::prelude::*;
 use std::collections::BTreeMap;
@@ -203,9 +203,7 @@ impl<D: Domain> Worker<D> {
                     cx.evaluate = self.evaluator(sim, Some(goals.clone()));
                     cx.goals = Some(goals.clone());
                     cx.parameters = None;
-                    if let Ok(mut b) = self.shared.best.lock() {
-                        *b = None;
-                    }
+                    *lock(&self.shared.best) = None;
                     active = self.start(sim, run, goals, &mut cx);
                 }
                 Some(Command::Resume { run, checkpoint }) => {
@@ -215,9 +213,7 @@ impl<D: Domain> Worker<D> {
                     cx.evaluate = self.evaluator(sim, checkpoint.goals.clone());
                     cx.goals = checkpoint.goals.clone();
                     cx.parameters = None;
-                    if let Ok(mut b) = self.shared.best.lock() {
-                        *b = None;
-                    }
+                    *lock(&self.shared.best) = None;
                     active = self.resume(sim, run, *checkpoint, &mut cx);
                 }
                 Some(Command::Send { run, tree }) => {
@@ -231,12 +227,9 @@ impl<D: Domain> Worker<D> {
                         self.end(a, StopReason::Superseded, &mut cx);
                     }
                     self.allow = allow;
-                    let from = self
-                        .shared
-                        .best
-                        .lock()
-                        .ok()
-                        .and_then(|b| b.as_ref().map(|c| c.tree.clone()))
+                    let from = lock(&self.shared.best)
+                        .as_ref()
+                        .map(|c| c.tree.clone())
                         .or_else(|| cx.last_seed.clone());
                     match from {
                         Some(seed) => active = self.start(sim, run, seed, &mut cx),
@@ -267,11 +260,10 @@ impl<D: Domain> Worker<D> {
         let Some(optimiser) = a.optimiser.snapshot() else {
             return;
         };
-        let best = self.shared.best.lock().ok().and_then(|b| {
-            b.as_ref()
-                .filter(|c| c.score.value.is_finite())
-                .map(|c| (c.tree.clone(), c.score.value))
-        });
+        let best = lock(&self.shared.best)
+            .as_ref()
+            .filter(|c| c.score.value.is_finite())
+            .map(|c| (c.tree.clone(), c.score.value));
         let checkpoint = Checkpoint {
             version: CHECKPOINT_VERSION,
             domain: self.domain.name().to_string(),
@@ -506,9 +498,7 @@ impl<D: Domain> Worker<D> {
         evaluations: u64,
         cx: &Context<'_>,
     ) {
-        let Ok(mut best) = self.shared.best.lock() else {
-            return;
-        };
+        let mut best = lock(&self.shared.best);
         // A run's seed replaces an equally good best: it is the user's latest version of
         // it (with the locks they just set); an optimiser's tree has to be better.
         let replaces = |b: &Candidate| {
