@@ -2,7 +2,7 @@
 //! to the child, and one directly under a parent of its own kind is merged into it. Both keep
 //! what the tree does: a memoryless Sequence or Fallback of one child returns that child's
 //! status, and `s( a s( b c ) )` ticks as `s( a b c )`. Only the length and depth terms of
-//! the score change (docs/score.md's net score does not; `tests/tests/trim.rs`).
+//! the score change (docs/score.md's net score does not; `bt-sim/tests/trim.rs`).
 
 use super::{BehaviorTree, Control, Node, NodeKind};
 
