@@ -56,12 +56,12 @@ pub mod log;
 mod methods;
 pub mod optimisers;
 pub mod protocol;
+pub mod replay;
 pub mod session;
 pub mod simple;
 #[cfg(feature = "study-tasks")]
 pub mod study_task;
 pub mod variant;
-pub mod watch;
 mod worker;
 
 /// bt-core, the types every session call takes and returns.
@@ -73,12 +73,12 @@ pub use error::SessionError;
 pub use events::{Event, PlanRound, RunId};
 pub use log::{LogEntry, LogLine, read_events};
 pub use optimisers::{Evaluator, OptimiserContext, OptimiserFactory, Role};
+pub use replay::{Frame, FrameFailure, NodeStatus, Replay};
 pub use session::{CancelHandle, Completion, Feedback, Session, SessionBuilder, Translation};
 pub use simple::SimpleDomain;
 #[cfg(feature = "study-tasks")]
 pub use study_task::StudyTask;
 pub use variant::Variant;
-pub use watch::{Frame, FrameFailure, NodeStatus, Replay};
 
 // Compile-time checks (after rapier's `check_pipeline_send_sync`): a session can move to
 // the thread that owns an editor's connection, and a study task is shared with the worker.

@@ -10,7 +10,7 @@
 //!   `BETR_LLM_MODEL` and `OPENAI_API_KEY`; retries on 429 and 5xx with backoff (feature
 //!   `http`, on by default).
 //! - [`record`]: [`Recorder`] and [`Replayer`] (JSON lines files).
-//! - [`prompts`], [`parse`]: what is asked and how answers are read.
+//! - [`prompts`], [`answer`]: what is asked and how answers are read.
 //! - [`roles`]: [`LlmGoalTranslator`], [`LlmResolver`].
 //! - [`offline`]: [`OfflineGoalParser`], [`OfflineResolver`].
 //!
@@ -28,12 +28,12 @@
 //! # Ok::<(), bt_core::CoreError>(())
 //! ```
 
+pub mod answer;
 pub mod error;
 pub mod model;
 pub mod offline;
 #[cfg(feature = "http")]
 pub mod openai;
-pub mod parse;
 pub mod prompts;
 pub mod record;
 pub mod roles;

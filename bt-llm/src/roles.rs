@@ -1,7 +1,7 @@
 //! The goal translator and the resolver backed by a language model.
 
+use crate::answer::parse_answer;
 use crate::model::LanguageModel;
-use crate::parse::parse_answer;
 use crate::prompts::{goal_request, resolve_request};
 use bt_core::goals::{GoalTranslator, PlanFailure, Proposal, Resolver, SceneInfo};
 use bt_core::prelude::*;

@@ -5,7 +5,7 @@
 use bt_core::goals::{PlanFailure, Resolver};
 use bt_core::prelude::*;
 use bt_llm::OfflineResolver;
-use bt_llm::parse::parse_answer;
+use bt_llm::answer::parse_answer;
 use bt_sim::Scene;
 use bt_sim::planning::scene_info;
 use bt_sim::preview::goal_preview;

@@ -1,6 +1,6 @@
 //! [`SessionBuilder`]: a session's settings, methods and log, then its start.
 
-use super::{Emitter, Helper, Session, Shared};
+use super::{BestSoFar, Emitter, Helper, Session};
 use crate::config::{Config, Settings};
 use crate::domain::Domain;
 use crate::events::Event;
@@ -190,7 +190,7 @@ impl<D: Domain> SessionBuilder<D> {
             log: log.clone(),
             log_failed: Arc::new(AtomicBool::new(false)),
         };
-        let shared = Arc::new(Shared {
+        let shared = Arc::new(BestSoFar {
             best: Mutex::new(None),
         });
         emitter.log_result(log.call(

@@ -69,7 +69,7 @@ impl<D: Domain> Session<D> {
             serde_json::json!({"tree": tree_json(tree), "every": every}),
         );
         self.checked(tree)?;
-        Ok(crate::watch::replay(&*self.domain, tree, every)?)
+        Ok(crate::replay::replay(&*self.domain, tree, every)?)
     }
 
     /// The scene after `tick` ticks of `tree`, as an SVG picture; an error when the domain

@@ -48,8 +48,8 @@ pub(crate) fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|p| p.into_inner())
 }
 
-/// State the caller's thread and the worker share.
-pub(crate) struct Shared {
+/// The session's best tree so far, which the caller's thread and the worker share.
+pub(crate) struct BestSoFar {
     /// The best tree of the session, against the current goals.
     pub(crate) best: Mutex<Option<Candidate>>,
 }
@@ -122,7 +122,7 @@ pub struct Session<D: Domain> {
     events: Receiver<Event>,
     worker: Option<JoinHandle<()>>,
     domain: Arc<D>,
-    shared: Arc<Shared>,
+    shared: Arc<BestSoFar>,
     emitter: Emitter,
     log: Arc<SessionLog>,
     translators: Mutex<Vec<NamedTranslator>>,

@@ -174,13 +174,7 @@ impl<D: Domain> Worker<D> {
         let library = self.skills.as_ref().unwrap_or(d.library());
         let planner = Planner::new(library, self.params.planner.clone(), &defaults);
         let held = |w: &D::PlanningWorld| d.held(w);
-        let goals = bt_core::param_vector::goal_conditions(seed);
-        let goal_texts: Vec<String> = goals
-            .iter()
-            .filter_map(|id| seed.find(*id))
-            .filter_map(|n| n.as_leaf())
-            .map(|l| bt_core::format::string::leaf_to_string(l, d.library()))
-            .collect();
+        let goal_texts = bt_core::param_vector::goal_texts(seed, d.library());
         // The worker is the only user of its resolvers; a poisoned lock still holds them.
         let mut resolvers = lock(&self.resolvers);
         let mut chain = ResolverChain {

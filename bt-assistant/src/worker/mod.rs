@@ -10,7 +10,7 @@ use crate::domain::Domain;
 use crate::events::{Event, RunId};
 use crate::methods::NamedResolver;
 use crate::optimisers::{Evaluator, MethodParams, Registered, Role};
-use crate::session::{Emitter, Shared, lock};
+use crate::session::{BestSoFar, Emitter, lock};
 use crate::variant::Variant;
 use bt_core::prelude::*;
 use std::collections::BTreeMap;
@@ -59,7 +59,7 @@ pub(crate) struct Worker<D: Domain> {
     )]
     pub(crate) params: MethodParams,
     pub(crate) emitter: Emitter,
-    pub(crate) shared: Arc<Shared>,
+    pub(crate) shared: Arc<BestSoFar>,
     #[cfg_attr(
         not(feature = "planner"),
         allow(dead_code, reason = "used by the planner")

@@ -2,11 +2,11 @@
 //! Both say what they could not handle: `Proposal::unparsed` for words not understood,
 //! `Proposal::rejected` for what was understood but refused.
 
-mod parser;
+mod goal_parser;
 mod resolver;
 mod words;
 
-pub use parser::OfflineGoalParser;
+pub use goal_parser::OfflineGoalParser;
 pub use resolver::OfflineResolver;
 
 use bt_core::prelude::*;

@@ -13,7 +13,6 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use std::collections::{BTreeSet, VecDeque};
 use std::time::Instant;
 
-#[path = "snapshot.rs"]
 mod snapshot;
 
 /// How the next point is chosen.

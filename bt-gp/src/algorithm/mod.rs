@@ -10,7 +10,6 @@ use rand::{Rng, RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::collections::{BTreeMap, BTreeSet};
 
-#[path = "snapshot.rs"]
 mod snapshot;
 
 /// One member of the population.
