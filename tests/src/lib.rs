@@ -3,6 +3,19 @@
 
 use bt_core::prelude::*;
 
+/// The guide's examples (docs/guide.md), compiled and run as doc tests like the README's.
+#[doc = include_str!("../../docs/guide.md")]
+pub mod guide {}
+
+/// The shipped reference solution of `task` (`bt-sim/tasks/solutions/TASK.bt`).
+pub fn solution(task: &str) -> BehaviorTree {
+    let path = format!(
+        "{}/../bt-sim/tasks/solutions/{task}.bt",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    study_tree(&std::fs::read_to_string(path).expect("a shipped solution"))
+}
+
 /// A tree of the study's library from its string form: the integration tests' shorthand
 /// (it panics on text that does not import).
 pub fn study_tree(text: &str) -> BehaviorTree {

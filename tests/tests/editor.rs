@@ -5,17 +5,9 @@
 
 use bt_assistant::{Domain, Settings, StudyTask};
 use bt_core::prelude::*;
-use bt_tests::study_tree as tree;
+use bt_tests::{solution, study_tree as tree};
 
 type Session = bt_assistant::Session<StudyTask>;
-
-fn solution(task: &str) -> BehaviorTree {
-    let path = format!(
-        "{}/../bt-sim/tasks/solutions/{task}.bt",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    tree(&std::fs::read_to_string(path).unwrap())
-}
 
 #[test]
 fn replay_of_the_reference_solution_ends_in_success_at_the_goal_poses() {

@@ -1,27 +1,13 @@
-//! GP and BO with the other crates: their parameter checks, BO against random search on a perturbed tableware
-//! solution (the examples' perturbation), GP's evaluation budget inside a session, and a
-//! language model's tree in GP's population (GP's and BO's own tests are in their crates).
+//! GP and BO with the other crates: their parameter checks, BO against random search on a
+//! perturbed tableware solution (the examples' perturbation), GP's evaluation budget inside
+//! a session, and a language model's tree in GP's population (GP's and BO's own tests are
+//! in their crates).
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
 use bt_core::prelude::*;
 use bt_gp::{Gp, GpParams, leaves_for};
 use bt_sim::TaskSimulator;
-
-fn reference(sim: &TaskSimulator, task: &str) -> BehaviorTree {
-    let path = format!(
-        "{}/../bt-sim/tasks/solutions/{task}.bt",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    import(
-        &std::fs::read_to_string(path).unwrap(),
-        sim.library(),
-        Format::StringForm,
-        &Origin::Code,
-    )
-    .unwrap()
-    .tree
-}
 
 /// GP with `params` over the study library, scored against the ground truth, its "add"
 /// leaves from `seed`.
@@ -84,7 +70,7 @@ fn bo_in_its_trust_region_beats_random_search_on_a_perturbed_tableware_solution(
 #[test]
 fn gp_stops_at_its_evaluation_budget() {
     let sim = TaskSimulator::load("trashpicking").unwrap();
-    let seed = reference(&sim, "trashpicking");
+    let seed = bt_tests::solution("trashpicking");
     for budget in [1, 5, 37, 60] {
         let params = GpParams::study().seed(3).population(12).mutation_parents(5);
         let mut gp = gp_with(&sim, &seed, params);
