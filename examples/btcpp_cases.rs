@@ -122,9 +122,5 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
-    sigpipe::reset();
-    if let Err(e) = run() {
-        eprintln!("btcpp_cases: {e:#}");
-        std::process::exit(1);
-    }
+    bt_examples::cli::main("btcpp_cases", run);
 }

@@ -48,9 +48,5 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
-    sigpipe::reset();
-    if let Err(e) = run() {
-        eprintln!("convert: {e:#}");
-        std::process::exit(1);
-    }
+    bt_examples::cli::main("convert", run);
 }

@@ -275,9 +275,5 @@ fn finish(out: &OutDir, grid: &Grid, rows: &[Row], command: &str) -> anyhow::Res
 }
 
 fn main() {
-    sigpipe::reset();
-    if let Err(e) = run() {
-        eprintln!("experiment: {e:#}");
-        std::process::exit(1);
-    }
+    bt_examples::cli::main("experiment", run);
 }

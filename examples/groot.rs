@@ -82,9 +82,5 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
-    sigpipe::reset();
-    if let Err(e) = run() {
-        eprintln!("groot: {e:#}");
-        std::process::exit(1);
-    }
+    bt_examples::cli::main("groot", run);
 }

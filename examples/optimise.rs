@@ -225,9 +225,5 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
-    sigpipe::reset();
-    if let Err(e) = run() {
-        eprintln!("optimise: {e:#}");
-        std::process::exit(1);
-    }
+    bt_examples::cli::main("optimise", run);
 }

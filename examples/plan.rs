@@ -180,9 +180,5 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
-    sigpipe::reset();
-    if let Err(e) = run() {
-        eprintln!("plan: {e:#}");
-        std::process::exit(1);
-    }
+    bt_examples::cli::main("plan", run);
 }

@@ -216,9 +216,5 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() {
-    sigpipe::reset();
-    if let Err(e) = run() {
-        eprintln!("simulate: {e:#}");
-        std::process::exit(1);
-    }
+    bt_examples::cli::main("simulate", run);
 }

@@ -17,11 +17,12 @@
 )]
 
 use anyhow::{Context, bail};
-use bt_assistant::{Checkpoint, Config, Event, Session, StudyTask, Variant};
+use bt_assistant::{Checkpoint, Config, Event, RunId, Session, Settings, StudyTask, Variant};
 use bt_core::prelude::*;
 use bt_examples::cli::{
     self, BudgetArgs, JsonArg, ModelArg, OutArg, OutDir, SeedArg, TaskArg, ThreadsArg,
 };
+use bt_sim::Scene;
 use bt_sim::picture::scene_svg;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
@@ -106,8 +107,17 @@ fn config(a: &Args, matches: &clap::ArgMatches) -> anyhow::Result<Config> {
     Ok(c)
 }
 
-fn run() -> anyhow::Result<()> {
-    let (a, matches) = args();
+/// A started session, where it writes, and the checkpoint it resumes from.
+struct Opened {
+    session: Session<StudyTask>,
+    out: Option<OutDir>,
+    checkpoint: Option<Checkpoint>,
+    settings: Settings,
+}
+
+/// The session of a new run, or of the run in `--resume DIR`, with its log and checkpoints
+/// when there is a directory to write to.
+fn open(a: &Args, matches: &clap::ArgMatches) -> anyhow::Result<Opened> {
     let resumed = match &a.resume {
         Some(dir) => {
             let checkpoint = Checkpoint::load(&dir.join("checkpoint.json"))?;
@@ -129,7 +139,7 @@ fn run() -> anyhow::Result<()> {
         ),
         None => (
             a.out.prepare()?,
-            config(&a, &matches)?,
+            config(a, matches)?,
             (a.task.task.clone(), None),
             ModelArg {
                 llm_recording: a.model.llm_recording.clone(),
@@ -163,32 +173,53 @@ fn run() -> anyhow::Result<()> {
             })?,
         )?;
     }
-    let session = builder.start()?;
-    let scene = session.domain().task_simulator().scene().clone();
-    let library = NodeLibrary::study();
-    let text = a.goals.clone().unwrap_or_else(|| scene.goal_text.clone());
-    // 1. Goals: text for the variants that translate, the task's conditions otherwise. A
-    // goal nobody understands ends the job at once, with the translators' reasons. A
-    // resumed run has its goals in the checkpoint.
-    let mut goals = Vec::new();
-    let run = if let Some(c) = &checkpoint {
-        let g = c
+    Ok(Opened {
+        session: builder.start()?,
+        out,
+        checkpoint,
+        settings,
+    })
+}
+
+/// The run's goals: text for the variants that translate, the task's conditions
+/// otherwise, the checkpoint's when resuming. A goal nobody understands ends the job at
+/// once, with the translators' reasons. Returns the run and the goals known so far.
+fn set_goals(
+    o: &Opened,
+    text: &str,
+    scene: &Scene,
+    library: &NodeLibrary,
+) -> anyhow::Result<(RunId, Vec<String>)> {
+    Ok(if let Some(c) = &o.checkpoint {
+        let goals = c
             .goals
             .as_ref()
-            .map(|g| bt_core::param_vector::goal_texts(g, &library));
-        goals = g.unwrap_or_default();
+            .map(|g| bt_core::param_vector::goal_texts(g, library));
         eprintln!(
             "resuming after {} evaluations ({})",
             c.run.evaluations, c.run.method
         );
-        session.resume(c)?
-    } else if !settings.variant.translates() {
-        session.set_goals(&scene.goal_tree()?)?
+        (o.session.resume(c)?, goals.unwrap_or_default())
+    } else if !o.settings.variant.translates() {
+        (o.session.set_goals(&scene.goal_tree()?)?, Vec::new())
     } else {
-        session.set_goals_text(&text)?.run
-    };
-    // 2. Progress until the session reports the end.
-    let bar = if a.json.json {
+        (o.session.set_goals_text(text)?.run, Vec::new())
+    })
+}
+
+/// The best tree a run reported: tree, score, true score, normalised, success.
+type Best = (BehaviorTree, f64, f64, Option<f64>, bool);
+
+/// Follows `run` to its end, with a progress line (hidden with `--json`); every error
+/// event goes to stderr. Returns the best tree and the evaluations; `goals` takes the
+/// translated goals.
+fn follow(
+    session: &Session<StudyTask>,
+    run: RunId,
+    json: bool,
+    goals: &mut Vec<String>,
+) -> anyhow::Result<(Option<Best>, u64)> {
+    let bar = if json {
         ProgressBar::hidden()
     } else {
         ProgressBar::new_spinner()
@@ -221,7 +252,7 @@ fn run() -> anyhow::Result<()> {
                 for r in &rejected {
                     bar.suspend(|| eprintln!("refused {:?}: {}", r.line, r.reason));
                 }
-                goals = g;
+                *goals = g;
             }
             Event::Planned { rounds, .. } => {
                 for r in rounds {
@@ -275,36 +306,62 @@ fn run() -> anyhow::Result<()> {
         }
     }
     bar.finish_and_clear();
+    Ok((best, evaluations))
+}
+
+/// The best tree in every format and the scene at the end of its episode, into `dir`.
+fn write_tree_and_scene(
+    dir: &OutDir,
+    session: &Session<StudyTask>,
+    scene: &Scene,
+    tree: &BehaviorTree,
+    library: &NodeLibrary,
+) -> anyhow::Result<()> {
+    for (name, format) in [
+        ("tree.xml", Format::Xml),
+        ("tree.json", Format::Json),
+        ("tree.svg", Format::Svg),
+        ("tree.bt", Format::StringForm),
+    ] {
+        dir.write(name, export(tree, library, format))?;
+    }
+    let mut episode = session.domain().task_simulator().start(tree)?;
+    while episode.end().is_none() {
+        episode.tick()?;
+    }
+    let goals_now = session.domain().task_simulator().true_goals();
+    dir.write(
+        "scene_end.svg",
+        scene_svg(
+            scene,
+            episode.world().sim_state(),
+            &goals_now,
+            "end of the episode",
+        ),
+    )?;
+    Ok(())
+}
+
+fn run() -> anyhow::Result<()> {
+    let (a, matches) = args();
+    let o = open(&a, &matches)?;
+    let session = &o.session;
+    let scene = session.domain().task_simulator().scene().clone();
+    let library = NodeLibrary::study();
+    let text = a.goals.clone().unwrap_or_else(|| scene.goal_text.clone());
+    let (run, mut goals) = set_goals(&o, &text, &scene, &library)?;
+    let start = Instant::now();
+    let (best, evaluations) = follow(session, run, a.json.json, &mut goals)?;
     let (tree, score, true_score, normalised, success) =
         best.context("the assistant found no tree")?;
     let report = session.simulate(&tree)?;
     let truth = report.truth.as_ref().map_or(&report.goals, |t| &t.goals);
     let reached = truth.iter().filter(|g| g.holds).count();
-    if let Some(dir) = &out {
-        for (name, format) in [
-            ("tree.xml", Format::Xml),
-            ("tree.json", Format::Json),
-            ("tree.svg", Format::Svg),
-            ("tree.bt", Format::StringForm),
-        ] {
-            dir.write(name, export(&tree, &library, format))?;
-        }
-        let mut episode = session.domain().task_simulator().start(&tree)?;
-        while episode.end().is_none() {
-            episode.tick()?;
-        }
-        let goals_now = session.domain().task_simulator().true_goals();
-        dir.write(
-            "scene_end.svg",
-            scene_svg(
-                &scene,
-                episode.world().sim_state(),
-                &goals_now,
-                "end of the episode",
-            ),
-        )?;
+    if let Some(dir) = &o.out {
+        write_tree_and_scene(dir, session, &scene, &tree, &library)?;
     }
     let seconds = start.elapsed().as_secs_f64();
+    let settings = &o.settings;
     if a.json.json {
         let out = json!({
             "task": scene.name, "variant": settings.variant.to_string(), "seed": settings.seed,
@@ -330,21 +387,17 @@ fn run() -> anyhow::Result<()> {
             normalised.map_or("-".into(), |n| format!("{n:.1}")),
             truth.len()
         );
-        if let Some(dir) = out.as_ref().map(OutDir::path) {
+        if let Some(dir) = o.out.as_ref().map(OutDir::path) {
             println!(
                 "wrote tree.xml, tree.json, tree.svg, tree.bt, scene_end.svg and session.jsonl to {}",
                 dir.display()
             );
         }
     }
-    session.close();
+    o.session.close();
     Ok(())
 }
 
 fn main() {
-    sigpipe::reset();
-    if let Err(e) = run() {
-        eprintln!("solve: {e:#}");
-        std::process::exit(1);
-    }
+    bt_examples::cli::main("solve", run);
 }

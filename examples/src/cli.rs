@@ -176,6 +176,21 @@ pub struct JsonArg {
     pub json: bool,
 }
 
+/// An example's `main`: a reader that closes the pipe (`| head`) ends it quietly (SIGPIPE
+/// back to its default), and an error is printed once, with its causes, as `NAME: error`,
+/// exiting 1.
+#[allow(
+    clippy::print_stderr,
+    reason = "a command-line program reports its error"
+)]
+pub fn main(name: &str, run: impl FnOnce() -> anyhow::Result<()>) {
+    sigpipe::reset();
+    if let Err(e) = run() {
+        eprintln!("{name}: {e:#}");
+        std::process::exit(1);
+    }
+}
+
 /// Parses the command line into `T`, first giving the flags named in `defaults` the
 /// example's own default (shown by `--help`). Exits with clap's message on bad flags.
 pub fn parse<T: Parser>(defaults: &[(&'static str, &'static str)]) -> (T, ArgMatches) {
