@@ -91,16 +91,19 @@ impl<D: Domain> Dispatcher<D> {
             tasks,
             open,
             canceller: Canceller::default(),
-            max_threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            // The default settings' threads are always allowed, even on a 1-core machine.
+            max_threads: std::thread::available_parallelism()
+                .map_or(1, |n| n.get())
+                .max(crate::config::Settings::default().threads),
             session: None,
             leftover: Vec::new(),
             closed: false,
         }
     }
 
-    /// Refuses a `start` whose `threads` exceed `n` (by default the machine's cores: more
-    /// only slow every session down, and a client must not choose how many the server
-    /// spawns).
+    /// Refuses a `start` whose `threads` exceed `n` (by default the machine's cores, and at
+    /// least the default settings' 2: more only slow every session down, and a client must
+    /// not choose how many the server spawns).
     pub fn max_threads(mut self, n: usize) -> Self {
         self.max_threads = n.max(1);
         self
