@@ -11,7 +11,7 @@
 use bt_bo::BoParams;
 use bt_bo::fit::{CHOLESKY_EPSILON, fit_hyperparameters};
 use bt_bo::kernel::Matern52;
-use bt_bo::surrogate::{Fit, SampleLimits, Surrogate, maximise_ei};
+use bt_bo::surrogate::{EiSearch, Fit, FitSettings, SampleLimits, Surrogate, maximise_ei};
 use bt_core::params::ParamGuard;
 use criterion::{Criterion, criterion_group, criterion_main};
 use friedrich::gaussian_process::GaussianProcess;
@@ -48,26 +48,37 @@ fn step_in(c: &mut Criterion, d: usize) {
                 .map(|_| (0..d).map(|_| rng.random::<f64>()).collect())
                 .collect()
         };
-        let fit =
-            |start: Fit| Surrogate::fit_near((&xs, &ys), &centre, limits, 1e-4, (60, true), start);
+        let settings = FitSettings {
+            noise: 1e-4,
+            iterations: 60,
+            ard: true,
+        };
+        let search = EiSearch {
+            xi: 1e-4,
+            starts: 5,
+            iterations: 40,
+            lower: &lo,
+            upper: &hi,
+        };
+        let fit = |start: Fit| Surrogate::fit_near(&xs, &ys, &centre, limits, settings, start);
         c.bench_function(&format!("bo/step_{n}_samples_{d}d_refit"), |b| {
             b.iter(|| {
                 let s = fit(Fit::Fresh);
-                maximise_ei(&s, 1e-4, candidates(), (5, 40), (&lo, &hi))
+                maximise_ei(&s, candidates(), search)
             })
         });
         let hyper = fit(Fit::Fresh).hyper();
         c.bench_function(&format!("bo/step_{n}_samples_{d}d_reuse"), |b| {
             b.iter(|| {
                 let s = fit(Fit::Reuse(hyper.clone()));
-                maximise_ei(&s, 1e-4, candidates(), (5, 40), (&lo, &hi))
+                maximise_ei(&s, candidates(), search)
             })
         });
         if n == 200 && d == 10 {
             c.bench_function("bo/step_200_samples_10d_refit_all_samples", |b| {
                 b.iter(|| {
-                    let s = Surrogate::fit(&xs, &ys, 1e-4, (60, true), Fit::Fresh);
-                    maximise_ei(&s, 1e-4, candidates(), (5, 40), (&lo, &hi))
+                    let s = Surrogate::fit(&xs, &ys, settings, Fit::Fresh);
+                    maximise_ei(&s, candidates(), search)
                 })
             });
         }

@@ -48,16 +48,26 @@ pub enum Fit {
     Reuse(Hyper),
 }
 
+/// How a surrogate's hyperparameters are fitted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitSettings {
+    /// The observation noise to start from (standardised units).
+    pub noise: f64,
+    /// At most this many ADAM steps on a fresh fit.
+    pub iterations: usize,
+    /// One length scale per input (else one for all).
+    pub ard: bool,
+}
+
 impl Surrogate {
-    /// Fits kernel and prior to `xs`, `ys` (maximised), at most `fit_iterations` ADAM steps,
-    /// with one length scale per input when `ard`, starting as `start` says.
-    pub fn fit(
-        xs: &[Vec<f64>],
-        ys: &[f64],
-        noise: f64,
-        (fit_iterations, ard): (usize, bool),
-        start: Fit,
-    ) -> Surrogate {
+    /// Fits kernel and prior to `xs`, `ys` (maximised) with `settings`, starting as
+    /// `start` says.
+    pub fn fit(xs: &[Vec<f64>], ys: &[f64], settings: FitSettings, start: Fit) -> Surrogate {
+        let FitSettings {
+            noise,
+            iterations: fit_iterations,
+            ard,
+        } = settings;
         let (mean, var) = if ys.is_empty() {
             (0.0, 0.0)
         } else {
@@ -162,11 +172,11 @@ impl Surrogate {
     /// nearest `limits.train` with them; a reused fit trains on the nearest `limits.train`.
     /// A step's cost is so bounded at any sample count.
     pub fn fit_near(
-        (xs, ys): (&[Vec<f64>], &[f64]),
+        xs: &[Vec<f64>],
+        ys: &[f64],
         centre: &[f64],
         limits: SampleLimits,
-        noise: f64,
-        (fit_iterations, ard): (usize, bool),
+        settings: FitSettings,
         start: Fit,
     ) -> Surrogate {
         let near = nearest(xs, centre, limits.train.max(limits.fit));
@@ -181,26 +191,14 @@ impl Surrogate {
         let hyper = match start {
             Fit::Reuse(h) => h,
             Fit::Fresh if limits.fit >= train_x.len() => {
-                return Surrogate::fit(
-                    &train_x,
-                    &train_y,
-                    noise,
-                    (fit_iterations, ard),
-                    Fit::Fresh,
-                );
+                return Surrogate::fit(&train_x, &train_y, settings, Fit::Fresh);
             }
             Fit::Fresh => {
                 let (fit_x, fit_y) = pick(limits.fit);
-                Surrogate::fit(&fit_x, &fit_y, noise, (fit_iterations, ard), Fit::Fresh).hyper()
+                Surrogate::fit(&fit_x, &fit_y, settings, Fit::Fresh).hyper()
             }
         };
-        Surrogate::fit(
-            &train_x,
-            &train_y,
-            noise,
-            (fit_iterations, ard),
-            Fit::Reuse(hyper),
-        )
+        Surrogate::fit(&train_x, &train_y, settings, Fit::Reuse(hyper))
     }
 }
 
@@ -222,16 +220,36 @@ impl CostFunction for NegEi<'_> {
     }
 }
 
+/// How expected improvement is maximised.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EiSearch<'a> {
+    /// EI's exploration margin.
+    pub xi: f64,
+    /// The best candidates that Nelder-Mead refines.
+    pub starts: usize,
+    /// Nelder-Mead's iterations from each.
+    pub iterations: u64,
+    /// The box the point stays in, low corner.
+    pub lower: &'a [f64],
+    /// The box, high corner.
+    pub upper: &'a [f64],
+}
+
 /// The point with the highest EI among `candidates` and the results of Nelder-Mead
-/// (argmin) from the best `starts` of them, kept within the box `lower`..`upper`; returns
+/// (argmin) from the best `search.starts` of them, kept within the search's box; returns
 /// the point and its EI.
 pub fn maximise_ei(
     s: &Surrogate,
-    xi: f64,
     candidates: Vec<Vec<f64>>,
-    (starts, iterations): (usize, u64),
-    (lower, upper): (&[f64], &[f64]),
+    search: EiSearch<'_>,
 ) -> (Vec<f64>, f64) {
+    let EiSearch {
+        xi,
+        starts,
+        iterations,
+        lower,
+        upper,
+    } = search;
     let d = lower.len();
     let mut points: Vec<(f64, Vec<f64>)> = candidates
         .into_iter()

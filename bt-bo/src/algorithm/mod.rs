@@ -4,7 +4,7 @@
 //! step. A new seed with the same structure continues the run; a new structure restarts.
 
 use crate::params::BoValidParams;
-use crate::surrogate::{Fit, SampleLimits, Surrogate, maximise_ei};
+use crate::surrogate::{EiSearch, Fit, FitSettings, SampleLimits, Surrogate, maximise_ei};
 use crate::trust_region::TrustRegion;
 use bt_core::param_vector::{Decoding, Variable, decode, encode, structure_key, variables};
 use bt_core::prelude::*;
@@ -265,26 +265,25 @@ where
                     train: self.params.train_samples,
                     fit: self.params.fit_samples,
                 };
-                let s = Surrogate::fit_near(
-                    (&self.xs, &self.ys),
-                    &centre,
-                    limits,
-                    self.params.noise,
-                    (self.params.fit_iterations, self.params.ard),
-                    fit,
-                );
+                let settings = FitSettings {
+                    noise: self.params.noise,
+                    iterations: self.params.fit_iterations,
+                    ard: self.params.ard,
+                };
+                let s = Surrogate::fit_near(&self.xs, &self.ys, &centre, limits, settings, fit);
                 if refit {
                     self.hyper = Some((s.hyper(), n));
                 }
                 let fit = start.elapsed().as_secs_f64() * 1000.0;
                 let (candidates, lo, hi) = self.ei_candidates();
-                let (x, ei) = maximise_ei(
-                    &s,
-                    self.params.xi,
-                    candidates,
-                    (self.params.local_starts, self.params.local_iterations),
-                    (&lo, &hi),
-                );
+                let search = EiSearch {
+                    xi: self.params.xi,
+                    starts: self.params.local_starts,
+                    iterations: self.params.local_iterations,
+                    lower: &lo,
+                    upper: &hi,
+                };
+                let (x, ei) = maximise_ei(&s, candidates, search);
                 report.metrics.insert("fit_ms".into(), fit);
                 report.metrics.insert("ei".into(), ei);
                 report.metrics.insert("region".into(), self.region.length);
