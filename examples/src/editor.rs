@@ -22,13 +22,13 @@ use axum::routing::get;
 use bt_assistant::protocol::{self, Dispatcher, ErrorKind, MAX_LINE, refusal};
 use std::net::SocketAddr;
 use std::sync::Arc;
-use std::sync::atomic::Ordering;
 use std::sync::mpsc;
 
 pub use crate::editor_guard::{Limits, Shared};
 
 const PAGE: &str = include_str!("../editor/index.html");
 const SCRIPT: &str = include_str!("../editor/editor.js");
+const TREE_SCRIPT: &str = include_str!("../editor/tree.js");
 const STYLE: &str = include_str!("../editor/editor.css");
 
 /// WebSocket close code 1009: a message too big to process (RFC 6455, 7.4.1).
@@ -36,7 +36,7 @@ const TOO_BIG: u16 = 1009;
 /// WebSocket close code 1013: try again later (the session limit).
 const TRY_LATER: u16 = 1013;
 
-/// The editor's routes on a server bound to `addr`: `/`, `/editor.js`, `/editor.css`,
+/// The editor's routes on a server bound to `addr`: `/`, `/editor.js`, `/tree.js`, `/editor.css`,
 /// `/ws`, `/status`, each behind the `Host` check and with the security headers.
 pub fn router(shared: Shared, addr: SocketAddr) -> Router {
     let asset = |body: &'static str, kind: &'static str| {
@@ -48,6 +48,10 @@ pub fn router(shared: Shared, addr: SocketAddr) -> Router {
         .route(
             "/editor.js",
             get(asset(SCRIPT, "text/javascript; charset=utf-8")),
+        )
+        .route(
+            "/tree.js",
+            get(asset(TREE_SCRIPT, "text/javascript; charset=utf-8")),
         )
         .route("/editor.css", get(asset(STYLE, "text/css; charset=utf-8")))
         .route("/status", get(status))
@@ -73,7 +77,7 @@ async fn host_check(State(guard): State<Arc<Guard>>, request: Request, next: Nex
 }
 
 async fn status(State((shared, _)): State<AppState>) -> Response {
-    let n = shared.sessions.load(Ordering::SeqCst);
+    let n = shared.sessions();
     (
         [(header::CONTENT_TYPE, "application/json")],
         serde_json::json!({ "sessions": n }).to_string(),

@@ -11,7 +11,6 @@ use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use bt_assistant::protocol::StudyOptions;
 use std::collections::HashMap;
 use std::net::SocketAddr;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 /// How many sessions the server holds at once.
@@ -36,9 +35,7 @@ impl Default for Limits {
 /// What the server shares between connections.
 #[derive(Debug, Clone, Default)]
 pub struct Shared {
-    /// Sessions open now (one per WebSocket).
-    pub sessions: Arc<AtomicUsize>,
-    /// Open sessions by origin (`""`: no `Origin`).
+    /// Open sessions (one per WebSocket) by origin (`""`: no `Origin`).
     by_origin: Arc<Mutex<HashMap<String, usize>>>,
     /// The caps.
     pub limits: Limits,
@@ -82,7 +79,6 @@ impl Drop for Slot {
                 by.remove(&self.origin);
             }
         }
-        self.shared.sessions.fetch_sub(1, Ordering::SeqCst);
     }
 }
 
@@ -95,6 +91,12 @@ impl Shared {
             study,
             ..Shared::default()
         }
+    }
+
+    /// Sessions open now.
+    pub fn sessions(&self) -> usize {
+        let by = self.by_origin.lock().unwrap_or_else(|p| p.into_inner());
+        by.values().sum()
     }
 
     /// A place for one more session from `origin`, or why not.
@@ -125,7 +127,6 @@ impl Shared {
             ));
         }
         *by.entry(origin.to_string()).or_insert(0) += 1;
-        self.sessions.fetch_add(1, Ordering::SeqCst);
         Ok(Slot {
             shared: self.clone(),
             origin: origin.to_string(),
@@ -172,12 +173,11 @@ impl Guard {
             SocketAddr::V4(a) => a.ip().to_string(),
             SocketAddr::V6(a) => format!("[{}]", a.ip()),
         };
-        let mut names = vec!["localhost".to_string(), ip];
-        names.dedup();
-        let hosts: Vec<String> = names.iter().map(|n| format!("{n}:{port}")).collect();
+        let names = ["localhost".to_string(), ip];
+        let mut hosts: Vec<String> = names.iter().map(|n| format!("{n}:{port}")).collect();
         let mut origins: Vec<String> = hosts.iter().map(|h| format!("http://{h}")).collect();
         origins.extend(allowed.iter().cloned());
-        let mut hosts = hosts;
+        // Port 80 may be left out of a `Host`.
         if port == 80 {
             hosts.extend(names);
         }

@@ -11,7 +11,6 @@ use bt_examples::editor_guard::{Limits, Shared};
 use futures_util::{SinkExt, StreamExt};
 use serde_json::{Value, json};
 use std::io::{Read, Write};
-use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 use tokio_tungstenite::tungstenite::client::IntoClientRequest;
 use tokio_tungstenite::tungstenite::{Error as WsError, Message};
@@ -284,7 +283,7 @@ async fn the_session_cap_refuses_with_a_reason_and_frees_its_slot_on_close() {
     );
     drop(first);
     let start = Instant::now();
-    while shared.sessions.load(Ordering::SeqCst) != 1 {
+    while shared.sessions() != 1 {
         assert!(
             start.elapsed() < Duration::from_secs(20),
             "the slot was not freed"

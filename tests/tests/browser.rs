@@ -15,7 +15,6 @@ use bt_core::prelude::*;
 use bt_examples::editor::{Shared, run};
 use fantoccini::{Client, ClientBuilder, Locator};
 use serde_json::{Value, json};
-use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
 struct Driver(std::process::Child);
@@ -161,11 +160,11 @@ where
 
 async fn sessions(shared: &Shared, want: usize) {
     let start = Instant::now();
-    while shared.sessions.load(Ordering::SeqCst) != want {
+    while shared.sessions() != want {
         assert!(
             start.elapsed() < Duration::from_secs(20),
             "sessions open: {}, want {want}",
-            shared.sessions.load(Ordering::SeqCst)
+            shared.sessions()
         );
         tokio::time::sleep(Duration::from_millis(100)).await;
     }

@@ -1,6 +1,7 @@
 //! The workspace stays easy to enter: ARCHITECTURE.md lists every source file and no file
-//! it lists is gone, no source file grows past 600 lines, and nothing cites a document the
-//! repository does not hold (a path outside it, or a tracker's issue number).
+//! it lists is gone, no source file (Rust, the page's JavaScript, Python) grows past 600
+//! lines, and nothing cites a document the repository does not hold (a path outside it,
+//! or a tracker's issue number).
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
@@ -56,7 +57,7 @@ fn architecture_lists_every_source_file_and_no_missing_one() {
 #[test]
 fn no_source_file_is_over_600_lines() {
     let mut sources = Vec::new();
-    files(&root(), &[".rs"], &mut sources);
+    files(&root(), &[".rs", ".js", ".py"], &mut sources);
     let long: Vec<(String, usize)> = sources
         .iter()
         .map(|p| {
@@ -77,7 +78,11 @@ fn nothing_cites_a_document_outside_the_repository() {
         ".rs", ".md", ".toml", ".json", ".sh", ".py", ".js", ".html", "run",
     ];
     files(&root(), &kinds, &mut texts);
-    let outside = ["../shared", "shared/design"];
+    // Built from parts, so that this file is no citation itself.
+    let outside = [
+        format!("{}/{}", "..", "shared"),
+        format!("{}/{}", "shared", "design"),
+    ];
     let mut found = Vec::new();
     for path in &texts {
         let Ok(text) = std::fs::read_to_string(path) else {
@@ -85,18 +90,16 @@ fn nothing_cites_a_document_outside_the_repository() {
         };
         for (n, line) in text.lines().enumerate() {
             let lower = line.to_lowercase();
-            let cites_issue = lower.match_indices("issue ").any(|(i, m)| {
+            let cites_issue = lower.match_indices(concat!("issue", " ")).any(|(i, m)| {
                 let rest = &lower[i + m.len()..];
                 rest.trim_start_matches('#')
                     .starts_with(|c: char| c.is_ascii_digit())
             });
-            if cites_issue || outside.iter().any(|o| line.contains(o)) {
+            if cites_issue || outside.iter().any(|o| line.contains(o.as_str())) {
                 found.push(format!("{}:{}: {}", relative(path), n + 1, line.trim()));
             }
         }
     }
-    // The test's own list of what it looks for is no citation.
-    found.retain(|f| !f.starts_with("tests/tests/workspace.rs"));
     assert!(
         found.is_empty(),
         "cites what a clone does not hold: {found:#?}"

@@ -1,0 +1,311 @@
+// The betr reference editor's tree: the model the page edits (bt-core's JSON tree), its
+// drawing, edits with undo and the server's check of each, and the parameter inputs.
+// Loaded before editor.js, which holds the state, the protocol and the wiring.
+"use strict";
+
+// ---- the tree -------------------------------------------------------------------------
+
+function nodes(n, out = []) {
+  out.push(n);
+  for (const c of n.children || []) nodes(c, out);
+  return out;
+}
+
+function find(id) {
+  return state.tree ? nodes(state.tree.root).find((n) => n.id === id) || null : null;
+}
+
+function parentOf(id) {
+  return state.tree ? nodes(state.tree.root).find((n) => (n.children || []).some((c) => c.id === id)) || null : null;
+}
+
+/// The node a server message names by path ("node /0/1 (at pos)"), if any.
+function nodeNamed(message) {
+  const m = /node (\/[0-9/]*)/.exec(message);
+  if (!m || !state.tree) return null;
+  let n = state.tree.root;
+  for (const k of m[1].split("/").filter((s) => s !== "")) {
+    n = (n.children || [])[Number(k)];
+    if (!n) return null;
+  }
+  return n.id;
+}
+
+function freshId() {
+  return state.tree ? Math.max(...nodes(state.tree.root).map((n) => n.id)) + 1 : 0;
+}
+
+function behaviour(name) {
+  return state.library.find((b) => b.name === name);
+}
+
+function formatValue(v) {
+  if ("object" in v) return `"${v.object}"`;
+  if ("vec3" in v || "vec2" in v) return `(${(v.vec3 || v.vec2).join(", ")})`;
+  const k = Object.keys(v)[0];
+  return String(v[k]);
+}
+
+function label(n) {
+  if (n.control) return n.control;
+  if (n.decorator) return n.decorator;
+  const leaf = n.leaf;
+  const b = behaviour(leaf.behavior);
+  let text = b ? b.template : leaf.behavior;
+  for (const [k, v] of Object.entries(leaf.params || {})) text = text.replace(`{${k}}`, formatValue(v));
+  return text + (leaf.kind === "condition" ? "?" : "!");
+}
+
+function renderTree() {
+  const root = $("tree");
+  root.innerHTML = "";
+  if (state.tree) root.appendChild(renderNode(state.tree.root));
+  renderParams();
+}
+
+function renderNode(n) {
+  const box = document.createElement("div");
+  const row = document.createElement("div");
+  row.className = "node";
+  row.dataset.id = n.id;
+  if (n.locked) row.classList.add("locked");
+  if (n.id === state.selected) row.classList.add("selected");
+  const status = state.statuses && state.statuses.get(n.id);
+  if (status) row.classList.add(`status-${status}`);
+  const kind = document.createElement("span");
+  kind.className = "kind";
+  kind.textContent = n.leaf ? (n.leaf.kind === "condition" ? "◇ " : "▶ ") : n.control === "fallback" ? "? " : "→ ";
+  row.appendChild(kind);
+  row.appendChild(document.createTextNode(label(n)));
+  if (state.errors.has(n.id)) {
+    const err = document.createElement("span");
+    err.className = "err";
+    err.textContent = state.errors.get(n.id);
+    row.appendChild(err);
+  }
+  row.onclick = (ev) => {
+    ev.stopPropagation();
+    state.selected = n.id;
+    renderTree();
+  };
+  // Drag a node onto a control node to move it in as its last child, onto another node to
+  // move it after that one.
+  if (n.id !== state.tree.root.id) {
+    row.draggable = true;
+    row.ondragstart = (ev) => ev.dataTransfer.setData("text/plain", String(n.id));
+  }
+  row.ondragover = (ev) => ev.preventDefault();
+  row.ondrop = (ev) => {
+    ev.preventDefault();
+    moveNode(Number(ev.dataTransfer.getData("text/plain")), n.id);
+  };
+  box.appendChild(row);
+  if ((n.children || []).length) {
+    const kids = document.createElement("div");
+    kids.className = "children";
+    for (const c of n.children) kids.appendChild(renderNode(c));
+    box.appendChild(kids);
+  }
+  return box;
+}
+
+/// Records the tree for undo, applies `change`, redraws and asks the server to check it.
+function edit(change) {
+  state.undo.push(JSON.stringify(state.tree));
+  state.redo = [];
+  change();
+  changed();
+}
+
+function changed() {
+  state.statuses = null;
+  renderTree();
+  validate();
+}
+
+async function validate() {
+  if (!state.tree) return;
+  try {
+    const r = await call("export", { tree: state.tree, format: "bt" });
+    state.errors.clear();
+    $("tree-text").textContent = r.text;
+    $("tree-text").classList.remove("error");
+  } catch (e) {
+    state.errors.clear();
+    $("tree-text").textContent = e.message;
+    $("tree-text").classList.add("error");
+    const at = nodeNamed(e.message);
+    if (at !== null) state.errors.set(at, e.message);
+  }
+  renderTree();
+}
+
+function load(tree) {
+  edit(() => {
+    state.tree = JSON.parse(JSON.stringify(tree));
+    state.selected = null;
+  });
+}
+
+function newNode(item) {
+  const id = freshId();
+  if (item.control) return { id, control: item.control, children: [] };
+  const b = behaviour(item.behavior);
+  const params = {};
+  for (const p of b.params) params[p.name] = defaultValue(p.type);
+  return { id, leaf: { behavior: b.name, kind: b.kind, params } };
+}
+
+function objectsFor(domain) {
+  return state.objects.filter((o) => domain === "any" || (domain === "movable" ? o.movable : domain === "container" ? o.container : true));
+}
+
+function defaultValue(t) {
+  switch (t.type) {
+    case "object": {
+      const o = objectsFor(t.domain)[0];
+      return { object: o ? o.name : "" };
+    }
+    case "vec3": return { vec3: t.default.slice() };
+    case "vec2": return { vec2: t.default.slice() };
+    case "angle": return { angle: t.default };
+    case "float": return { float: t.default ?? 0 };
+    case "int": return { int: t.default ?? 0 };
+    case "bool": return { bool: false };
+    default: return { text: "" };
+  }
+}
+
+function add(item) {
+  edit(() => {
+    const n = newNode(item);
+    const at = find(state.selected);
+    if (at && at.control) at.children = [...(at.children || []), n];
+    else if (at && parentOf(at.id)) {
+      const p = parentOf(at.id);
+      p.children.splice(p.children.indexOf(at) + 1, 0, n);
+    } else state.tree.root.children = [...(state.tree.root.children || []), n];
+    state.selected = n.id;
+  });
+}
+
+function move(delta) {
+  const p = parentOf(state.selected);
+  if (!p) return;
+  const k = p.children.findIndex((c) => c.id === state.selected);
+  const j = k + delta;
+  if (j < 0 || j >= p.children.length) return;
+  edit(() => {
+    [p.children[k], p.children[j]] = [p.children[j], p.children[k]];
+  });
+}
+
+/// Moves node `id` into control node `target` (last child) or after node `target`; not into
+/// its own subtree.
+function moveNode(id, target) {
+  const n = find(id);
+  const from = parentOf(id);
+  const t = find(target);
+  if (!n || !from || !t || id === target || nodes(n).some((m) => m.id === target)) return;
+  edit(() => {
+    from.children = from.children.filter((c) => c.id !== id);
+    if (t.control) t.children = [...(t.children || []), n];
+    else {
+      const p = parentOf(target);
+      p.children.splice(p.children.indexOf(t) + 1, 0, n);
+    }
+    state.selected = id;
+  });
+}
+
+function remove() {
+  const p = parentOf(state.selected);
+  if (!p) return;
+  edit(() => {
+    p.children = p.children.filter((c) => c.id !== state.selected);
+    state.selected = p.id;
+  });
+}
+
+function toggleLock() {
+  const n = find(state.selected);
+  if (!n) return;
+  edit(() => {
+    if (n.locked) delete n.locked;
+    else n.locked = true;
+  });
+}
+
+function undoRedo(from, to) {
+  if (!from.length) return;
+  to.push(JSON.stringify(state.tree));
+  state.tree = JSON.parse(from.pop());
+  if (!find(state.selected)) state.selected = null;
+  changed();
+}
+
+// ---- parameters -----------------------------------------------------------------------
+
+function renderParams() {
+  const box = $("params");
+  box.innerHTML = "";
+  const n = find(state.selected);
+  if (!n || !n.leaf) return;
+  const b = behaviour(n.leaf.behavior);
+  if (!b) return;
+  for (const p of b.params) {
+    const row = document.createElement("label");
+    row.textContent = `${p.name} `;
+    row.title = p.description || "";
+    const v = n.leaf.params[p.name] || defaultValue(p.type);
+    const set = (value) => edit(() => { find(n.id).leaf.params[p.name] = value; });
+    const t = p.type;
+    if (t.type === "object") {
+      const s = document.createElement("select");
+      s.dataset.param = p.name;
+      fill(s, objectsFor(t.domain).map((o) => o.name), v.object);
+      s.onchange = () => set({ object: s.value });
+      row.appendChild(s);
+    } else if (t.type === "vec3" || t.type === "vec2") {
+      const key = t.type;
+      v[key].forEach((x, i) => {
+        const input = number(x, t.step, t.lower[i], t.upper[i]);
+        input.dataset.param = `${p.name}.${i}`;
+        input.onchange = () => {
+          const next = v[key].slice();
+          next[i] = Number(input.value);
+          set({ [key]: next });
+        };
+        row.appendChild(input);
+      });
+    } else if (t.type === "bool") {
+      const c = document.createElement("input");
+      c.type = "checkbox";
+      c.checked = v.bool;
+      c.onchange = () => set({ bool: c.checked });
+      row.appendChild(c);
+    } else if (t.type === "text") {
+      const input = document.createElement("input");
+      input.value = v.text;
+      input.onchange = () => set({ text: input.value });
+      row.appendChild(input);
+    } else {
+      const key = Object.keys(v)[0];
+      const input = number(v[key], t.step, t.lower, t.upper);
+      input.dataset.param = p.name;
+      input.onchange = () => set({ [key]: Number(input.value) });
+      row.appendChild(input);
+    }
+    box.appendChild(row);
+  }
+}
+
+function number(value, step, lower, upper) {
+  const input = document.createElement("input");
+  input.type = "number";
+  input.value = value;
+  if (step) input.step = step;
+  if (lower !== undefined) input.min = lower;
+  if (upper !== undefined) input.max = upper;
+  return input;
+}
