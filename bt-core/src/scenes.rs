@@ -22,7 +22,7 @@ pub enum Aggregate {
 }
 
 /// A simulator over several scenes; see the module's documentation and
-/// `tests/tests/scenes.rs` (K noisy variations of a task's scene).
+/// `tests/it/scenes.rs` (K noisy variations of a task's scene).
 #[derive(Debug, Clone)]
 pub struct Scenes<S> {
     scenes: Vec<S>,

@@ -147,7 +147,7 @@ pub struct Cart {
     /// Parcels still wrapped.
     wrapped: Vec<String>,
     /// Actions finish within the tick they start in: a planning copy that knows what the
-    /// library does not (wrapping; see `tests/tests/assistant_domains.rs`).
+    /// library does not (wrapping; see `tests/it/assistant_domains.rs`).
     pub instant: bool,
 }
 

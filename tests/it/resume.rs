@@ -61,7 +61,11 @@ fn the_run_of_a_killed_process_resumes() {
     let dir = tempfile::tempdir().unwrap();
     let path: PathBuf = dir.path().join("checkpoint.json");
     let mut child = std::process::Command::new(std::env::current_exe().unwrap())
-        .args(["--ignored", "--exact", "child_session_writes_checkpoints"])
+        .args([
+            "--ignored",
+            "--exact",
+            "resume::child_session_writes_checkpoints",
+        ])
         .env(CHILD, dir.path())
         .stdout(std::process::Stdio::null())
         .spawn()
