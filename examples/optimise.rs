@@ -24,7 +24,7 @@ use bt_examples::cli::{self, JsonArg, SeedArg, TaskArg, ThreadsArg};
 use bt_gp::{Gp, GpParams, leaves_for};
 use bt_llm::OfflineGoalParser;
 use bt_planner::{Planner, PlannerParams, expansion};
-use bt_sim::planning::{planned_defaults, scene_info};
+use bt_sim::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, TaskSimulator};
 use serde_json::json;
 use std::sync::Arc;

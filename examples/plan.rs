@@ -22,7 +22,7 @@ use bt_llm::{
     Recorder, Replayer,
 };
 use bt_planner::{Planner, PlannerParams, plan_and_resolve};
-use bt_sim::planning::{planned_defaults, scene_info};
+use bt_sim::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, TaskSimulator};
 use serde_json::json;
 use std::path::PathBuf;

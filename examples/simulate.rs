@@ -13,7 +13,7 @@ use bt_core::prelude::*;
 use bt_examples::cli::{self, JsonArg, TaskArg};
 use bt_examples::read_tree;
 use bt_sim::TaskSimulator;
-use bt_sim::picture::strip_svg;
+use bt_sim::strip_svg;
 use serde_json::json;
 use std::path::PathBuf;
 

@@ -23,7 +23,7 @@ use bt_examples::cli::{
     self, BudgetArgs, JsonArg, ModelArg, OutArg, OutDir, SeedArg, TaskArg, ThreadsArg,
 };
 use bt_sim::Scene;
-use bt_sim::picture::scene_svg;
+use bt_sim::scene_svg;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use std::time::{Duration, Instant};

@@ -11,13 +11,13 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// The format version of checkpoint files.
-pub const CHECKPOINT_VERSION: u32 = 1;
+pub(crate) const CHECKPOINT_VERSION: u32 = 1;
 
 /// A session's run, as a checkpoint file holds it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Checkpoint {
-    /// [`CHECKPOINT_VERSION`].
+    /// The format version: 1 (a file of another version is refused when read).
     pub version: u32,
     /// The domain's name (a task, say): a resume on another domain is refused.
     pub domain: String,

@@ -95,7 +95,7 @@ pub enum Event {
         /// The run re-planning with the change.
         run: RunId,
         /// What was understood.
-        request: crate::feedback::Request,
+        request: crate::FeedbackRequest,
         /// What changed, in words.
         changes: Vec<String>,
     },

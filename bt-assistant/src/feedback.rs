@@ -10,13 +10,13 @@ use bt_core::text::clip;
 use serde::{Deserialize, Serialize};
 
 /// How far "a bit" moves a goal, metres.
-pub const NUDGE: f64 = 0.05;
+pub(crate) const NUDGE: f64 = 0.05;
 
 /// What a sentence asks for.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 #[non_exhaustive]
-pub enum Request {
+pub enum FeedbackRequest {
     /// Achieve the goal of `object` before the others.
     First {
         /// The object.
@@ -53,20 +53,20 @@ fn object_in(text: &str, scene: &SceneInfo) -> Option<String> {
 }
 
 /// The request in `text`, or why it is not understood.
-pub fn parse(text: &str, scene: &SceneInfo) -> Result<Request, String> {
+pub fn parse_feedback(text: &str, scene: &SceneInfo) -> Result<FeedbackRequest, String> {
     let t = text.to_lowercase().replace(['\'', '’'], " ");
     let object = object_in(&t, scene)
         .ok_or_else(|| format!("{:?} names no object of the scene", clip(text)))?;
     let has = |words: &[&str]| words.iter().any(|w| t.contains(w));
     if has(&[" first", "before the others", "start with"]) {
-        return Ok(Request::First { object });
+        return Ok(FeedbackRequest::First { object });
     }
     if has(&["angle", "rotation", "orientation", "turn"]) && has(&["keep", "don t change", "leave"])
     {
-        return Ok(Request::KeepAngle { object });
+        return Ok(FeedbackRequest::KeepAngle { object });
     }
     if has(&["don t touch", "do not touch", "keep", "leave", "lock"]) {
-        return Ok(Request::Keep { object });
+        return Ok(FeedbackRequest::Keep { object });
     }
     let [rx, ry] = scene.right;
     let [fx, fy] = scene.front;
@@ -84,7 +84,7 @@ pub fn parse(text: &str, scene: &SceneInfo) -> Result<Request, String> {
     match direction {
         Some([x, y]) if x.hypot(y) > 0.0 => {
             let n = x.hypot(y);
-            Ok(Request::Nudge {
+            Ok(FeedbackRequest::Nudge {
                 object,
                 offset: [NUDGE * x / n, NUDGE * y / n],
             })
@@ -99,7 +99,7 @@ pub fn parse(text: &str, scene: &SceneInfo) -> Result<Request, String> {
 
 /// The request asking a language model what `text` wants, given the goals (string form).
 #[cfg(feature = "llm")]
-pub fn feedback_request(text: &str, goals: &[String], scene: &SceneInfo) -> bt_llm::ChatRequest {
+pub(crate) fn feedback_request(text: &str, goals: &[String], scene: &SceneInfo) -> bt_llm::ChatRequest {
     let objects: Vec<String> = scene
         .objects
         .iter()
@@ -130,31 +130,31 @@ O is an object name from the list. Answer with the JSON object only.",
             ),
             bt_llm::Message::user(user),
         ],
-        temperature: bt_llm::prompts::TEMPERATURE,
+        temperature: bt_llm::TEMPERATURE,
     }
 }
 
 /// The request in a model's answer: the first JSON object in it, of a known kind, naming an
 /// object of the scene, with a finite offset of at most 0.5 m; or why not.
-pub fn read_answer(answer: &str, scene: &SceneInfo) -> Result<Request, String> {
+pub(crate) fn read_answer(answer: &str, scene: &SceneInfo) -> Result<FeedbackRequest, String> {
     let clipped = bt_core::text::clip(answer);
     let (Some(a), Some(b)) = (answer.find('{'), answer.rfind('}')) else {
         return Err(format!("no JSON object in the answer: {clipped}"));
     };
-    let request: Request = serde_json::from_str(answer.get(a..=b).unwrap_or_default())
+    let request: FeedbackRequest = serde_json::from_str(answer.get(a..=b).unwrap_or_default())
         .map_err(|e| format!("{e} in the answer: {clipped}"))?;
     let object = match &request {
-        Request::First { object }
-        | Request::Keep { object }
-        | Request::KeepAngle { object }
-        | Request::Nudge { object, .. } => object,
+        FeedbackRequest::First { object }
+        | FeedbackRequest::Keep { object }
+        | FeedbackRequest::KeepAngle { object }
+        | FeedbackRequest::Nudge { object, .. } => object,
     };
     if !scene.objects.iter().any(|o| o.name == *object) {
         return Err(format!(
             "the answer names {object:?}, which is not in the scene"
         ));
     }
-    if let Request::Nudge { offset, .. } = &request
+    if let FeedbackRequest::Nudge { offset, .. } = &request
         && !offset.iter().all(|v| v.is_finite() && v.abs() <= 0.5)
     {
         return Err(format!(

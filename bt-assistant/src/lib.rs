@@ -45,23 +45,23 @@
 //! # Ok::<(), bt_core::CoreError>(())
 //! ```
 
-pub mod checkpoint;
+mod checkpoint;
 mod completion;
-pub mod config;
-pub mod domain;
+mod config;
+mod domain;
 mod error;
 mod events;
-pub mod feedback;
-pub mod log;
+mod feedback;
+mod log;
 mod methods;
-pub mod optimisers;
+mod optimisers;
 pub mod protocol;
-pub mod replay;
-pub mod session;
-pub mod simple;
+mod replay;
+mod session;
+mod simple;
 #[cfg(feature = "study-tasks")]
-pub mod study_task;
-pub mod variant;
+mod study_task;
+mod variant;
 mod worker;
 
 /// bt-core, the types every session call takes and returns.
@@ -70,11 +70,12 @@ pub use checkpoint::{Checkpoint, RunCheckpoint};
 pub use config::{BoPreset, Config, Settings};
 pub use domain::{Domain, GoalPreview};
 pub use error::SessionError;
+pub use feedback::{FeedbackRequest, parse_feedback};
 pub use events::{Event, PlanRound, RunId};
 pub use log::{LogEntry, LogLine, read_events};
 pub use optimisers::{Evaluator, OptimiserContext, OptimiserFactory, Role};
 pub use replay::{Frame, FrameFailure, NodeStatus, Replay};
-pub use session::{CancelHandle, Completion, Feedback, Session, SessionBuilder, Translation};
+pub use session::{MAX_TEXT, CancelHandle, Completion, Feedback, Session, SessionBuilder, Translation};
 pub use simple::SimpleDomain;
 #[cfg(feature = "study-tasks")]
 pub use study_task::StudyTask;

@@ -143,7 +143,7 @@ pub(crate) trait ModelHelper: Send {
         text: &str,
         goals: &[String],
         scene: &SceneInfo,
-    ) -> Result<crate::feedback::Request, CoreError>;
+    ) -> Result<crate::FeedbackRequest, CoreError>;
     /// Prompts offer only `skills`.
     fn restrict_to(&mut self, skills: &NodeLibrary);
 }
@@ -186,7 +186,7 @@ impl<M: bt_llm::LanguageModel + Send> ModelHelper for LlmHelper<M> {
         text: &str,
         goals: &[String],
         scene: &SceneInfo,
-    ) -> Result<crate::feedback::Request, CoreError> {
+    ) -> Result<crate::FeedbackRequest, CoreError> {
         use bt_llm::LanguageModel;
         let error = |message: String| CoreError::Method {
             method: "feedback",

@@ -63,7 +63,7 @@ pub struct Replay {
 
 /// Runs `tree` in `domain`'s simulator and records a frame every `every` ticks (and the
 /// last one).
-pub fn replay<D: Domain>(domain: &D, tree: &BehaviorTree, every: u64) -> Result<Replay, CoreError> {
+pub(crate) fn replay<D: Domain>(domain: &D, tree: &BehaviorTree, every: u64) -> Result<Replay, CoreError> {
     if every == 0 {
         return Err(ParamError::new("replay", "every", 0, "must be at least 1").into());
     }

@@ -6,8 +6,8 @@ use bt_core::goals::SceneInfo;
 use bt_core::prelude::*;
 use bt_core::scenes::Scenes;
 use bt_score::{Normaliser, StudyScorer};
-use bt_sim::picture::scene_svg;
-use bt_sim::planning::{planned_defaults, scene_info};
+use bt_sim::scene_svg;
+use bt_sim::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, Scene, TaskSimulator};
 use std::sync::Arc;
 
@@ -122,7 +122,7 @@ impl Domain for StudyTask {
             .filter(|l| l.kind == LeafKind::Condition)
             .cloned()
             .collect();
-        let p = bt_sim::preview::goal_preview(&self.scene, &leaves)?;
+        let p = bt_sim::goal_preview(&self.scene, &leaves)?;
         let pose = |(name, position, yaw): &(String, [f64; 3], f64)| ObjectState {
             name: name.clone(),
             position: *position,

@@ -173,7 +173,7 @@ fn each_refusal_has_its_own_type_and_protocol_kind() {
         s.preview(),
         Err(bt_assistant::SessionError::NoGoals { call: "preview" })
     ));
-    let long = "x".repeat(bt_assistant::session::MAX_TEXT + 1);
+    let long = "x".repeat(bt_assistant::MAX_TEXT + 1);
     assert!(matches!(
         s.set_goals_text(&long),
         Err(bt_assistant::SessionError::TextTooLong { .. })

@@ -4,14 +4,15 @@
 //! (`fit_samples`). At 200, 1,000 and 5,000 samples: a step that refits (1 in 5 by default)
 //! and one that reuses the last fit. The `all_samples` rows are the exact GP on every
 //! sample, as the surrogate used to be. `fit` compares the hyperparameter fit on 96 samples done
-//! by friedrich's `fit_kernel()` and by `bt_bo::fit` (the same ADAM steps).
+//! by friedrich's `fit_kernel()` and by bt-bo's own fit (the same ADAM steps).
 //!
 //! `cargo bench -p bt-bo --bench step`
 
 use bt_bo::BoParams;
-use bt_bo::fit::{CHOLESKY_EPSILON, fit_hyperparameters};
-use bt_bo::kernel::Matern52;
-use bt_bo::surrogate::{EiSearch, Fit, FitSettings, SampleLimits, Surrogate, maximise_ei};
+use bt_bo::internals::{
+    CHOLESKY_EPSILON, EiSearch, Fit, FitSettings, Matern52, SampleLimits, Surrogate,
+    fit_hyperparameters, maximise_ei,
+};
 use bt_core::params::ParamGuard;
 use criterion::{Criterion, criterion_group, criterion_main};
 use friedrich::gaussian_process::GaussianProcess;

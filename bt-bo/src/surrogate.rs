@@ -155,7 +155,7 @@ pub struct SampleLimits {
 
 /// The indices of the `k` samples nearest `centre` (Euclidean, in the unit cube), nearest
 /// first; ties keep sample order, so the choice is deterministic.
-pub fn nearest(xs: &[Vec<f64>], centre: &[f64], k: usize) -> Vec<usize> {
+pub(crate) fn nearest(xs: &[Vec<f64>], centre: &[f64], k: usize) -> Vec<usize> {
     let dist = |x: &[f64]| -> f64 { x.iter().zip(centre).map(|(a, b)| (a - b).powi(2)).sum() };
     let mut order: Vec<(f64, usize)> = xs.iter().enumerate().map(|(i, x)| (dist(x), i)).collect();
     if order.len() > k {

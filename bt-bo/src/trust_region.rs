@@ -10,7 +10,7 @@ use rand::{Rng, RngExt};
 
 /// The region's state.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct TrustRegion {
+pub(crate) struct TrustRegion {
     /// Side of the box, in unit-cube coordinates.
     pub length: f64,
     successes: u32,
@@ -41,7 +41,7 @@ impl Default for TrustRegion {
 impl TrustRegion {
     /// A candidate around `centre`: each coordinate moved with probability
     /// `min(1, perturbed / d)` (at least one), uniformly within the box, clamped to [0, 1].
-    pub fn candidate(&self, centre: &[f64], perturbed: f64, rng: &mut impl Rng) -> Vec<f64> {
+    pub(crate) fn candidate(&self, centre: &[f64], perturbed: f64, rng: &mut impl Rng) -> Vec<f64> {
         let d = centre.len();
         let p = (perturbed / d.max(1) as f64).min(1.0);
         let mut x = centre.to_vec();
@@ -60,7 +60,7 @@ impl TrustRegion {
     }
 
     /// The box around `centre`, per coordinate.
-    pub fn bounds(&self, centre: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    pub(crate) fn bounds(&self, centre: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let h = self.length / 2.0;
         (
             centre.iter().map(|c| (c - h).max(0.0)).collect(),
@@ -69,7 +69,7 @@ impl TrustRegion {
     }
 
     /// Records whether the last sample improved on the best.
-    pub fn update(&mut self, improved: bool) {
+    pub(crate) fn update(&mut self, improved: bool) {
         if improved {
             (self.successes, self.failures) = (self.successes + 1, 0);
         } else {

@@ -7,7 +7,7 @@ use bt_core::prelude::*;
 use rand::{Rng, RngExt};
 
 /// A leaf's planned subtree, if it has one.
-pub type Planned = dyn Fn(&Leaf) -> Option<Node>;
+pub(crate) type Planned = dyn Fn(&Leaf) -> Option<Node>;
 
 /// A standard normal sample.
 fn normal(rng: &mut impl Rng) -> f64 {
@@ -33,7 +33,7 @@ fn is_control(n: &Node) -> bool {
 
 /// Deletes a random node: its whole subtree, or (for a control node, half the time) only
 /// the node, its children taking its place.
-pub fn delete(tree: &BehaviorTree, rng: &mut impl Rng) -> Option<BehaviorTree> {
+pub(crate) fn delete(tree: &BehaviorTree, rng: &mut impl Rng) -> Option<BehaviorTree> {
     let root = tree.root().id();
     let id = *pick(rng, &ids(tree, |n| n.id() != root))?;
     let mut t = tree.clone();
@@ -51,7 +51,7 @@ pub fn delete(tree: &BehaviorTree, rng: &mut impl Rng) -> Option<BehaviorTree> {
 
 /// Adds a node: a leaf from `leaves` (with its planned subtree from `planned`, if any), or
 /// a control node of the other kind wrapping a random child.
-pub fn add(
+pub(crate) fn add(
     tree: &BehaviorTree,
     rng: &mut impl Rng,
     p_leaf: f64,
@@ -83,7 +83,7 @@ pub fn add(
 
 /// Mutates one numeric parameter of a random leaf: a Gaussian step with the parameter's
 /// sigma per component, clipped to the bounds and snapped to the step.
-pub fn mutate_param(
+pub(crate) fn mutate_param(
     tree: &BehaviorTree,
     rng: &mut impl Rng,
     library: &NodeLibrary,
@@ -163,7 +163,7 @@ pub fn mutate_value(rng: &mut impl Rng, ty: &ParamType, v: &ParamValue) -> Optio
 }
 
 /// Swaps two children of a random control node.
-pub fn swap(tree: &BehaviorTree, rng: &mut impl Rng) -> Option<BehaviorTree> {
+pub(crate) fn swap(tree: &BehaviorTree, rng: &mut impl Rng) -> Option<BehaviorTree> {
     let parents = ids(tree, |n| is_control(n) && n.children().len() >= 2);
     let parent = *pick(rng, &parents)?;
     let n = tree.find(parent)?.children().len();
@@ -216,7 +216,7 @@ pub fn change_node(
 
 /// Insert-crossover: a random subtree of `b` inserted under a random control node of `a`;
 /// nothing is removed.
-pub fn insert_crossover(
+pub(crate) fn insert_crossover(
     a: &BehaviorTree,
     b: &BehaviorTree,
     rng: &mut impl Rng,

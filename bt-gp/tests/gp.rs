@@ -309,7 +309,7 @@ fn change_node_turns_one_node_into_another_of_its_kind() {
     let mut rng = rand::rngs::SmallRng::seed_from_u64(3);
     let (mut leaf_changes, mut control_changes) = (0, 0);
     for _ in 0..200 {
-        let Some(t) = bt_gp::operators::change_node(&seed, &mut rng, &leaves) else {
+        let Some(t) = bt_gp::change_node(&seed, &mut rng, &leaves) else {
             continue;
         };
         let (a, b) = (seed.root().preorder(), t.root().preorder());
@@ -336,7 +336,7 @@ fn change_node_turns_one_node_into_another_of_its_kind() {
     assert!(leaf_changes > 0 && control_changes > 0);
     // Without leaves to draw from, only control nodes change.
     for _ in 0..50 {
-        if let Some(t) = bt_gp::operators::change_node(&seed, &mut rng, &[]) {
+        if let Some(t) = bt_gp::change_node(&seed, &mut rng, &[]) {
             let leaves_same = seed
                 .root()
                 .preorder()

@@ -5,14 +5,14 @@
 //! tolerant answer parser; and offline implementations of both roles, the defaults when no
 //! model is configured.
 //!
-//! - [`model`]: messages, requests, replies, the trait.
-//! - [`openai`]: [`OpenAiClient`], configured in code or from `BETR_LLM_BASE_URL`,
+//! - `model`: messages, requests, replies, the trait.
+//! - `openai`: [`OpenAiClient`], configured in code or from `BETR_LLM_BASE_URL`,
 //!   `BETR_LLM_MODEL` and `OPENAI_API_KEY`; retries on 429 and 5xx with backoff (feature
 //!   `http`, on by default).
-//! - [`record`]: [`Recorder`] and [`Replayer`] (JSON lines files).
-//! - [`prompts`], [`answer`]: what is asked and how answers are read.
-//! - [`roles`]: [`LlmGoalTranslator`], [`LlmResolver`].
-//! - [`offline`]: [`OfflineGoalParser`], [`OfflineResolver`].
+//! - `record`: [`Recorder`] and [`Replayer`] (JSON lines files).
+//! - `prompts`, `answer`: what is asked and how answers are read.
+//! - `roles`: [`LlmGoalTranslator`], [`LlmResolver`].
+//! - `offline`: [`OfflineGoalParser`], [`OfflineResolver`].
 //!
 //! ```
 //! use bt_core::goals::{GoalTranslator, SceneInfo, SceneObject};
@@ -28,22 +28,24 @@
 //! # Ok::<(), bt_core::CoreError>(())
 //! ```
 
-pub mod answer;
-pub mod error;
-pub mod model;
-pub mod offline;
+mod answer;
+mod error;
+mod model;
+mod offline;
 #[cfg(feature = "http")]
-pub mod openai;
-pub mod prompts;
-pub mod record;
-pub mod roles;
-pub mod tree_writer;
+mod openai;
+mod prompts;
+mod record;
+mod roles;
+mod tree_writer;
 
+pub use answer::parse_answer;
 pub use error::LlmError;
+pub use prompts::TEMPERATURE;
 pub use model::{ChatReply, ChatRequest, LanguageModel, Message, Role, Usage};
 pub use offline::{OfflineGoalParser, OfflineResolver};
 #[cfg(feature = "http")]
 pub use openai::{OpenAiClient, OpenAiConfig};
 pub use record::{Exchange, Recorder, Replayer};
 pub use roles::{LlmGoalTranslator, LlmResolver};
-pub use tree_writer::{LlmTreeWriter, WrittenTree};
+pub use tree_writer::{LlmTreeWriter, WrittenTree, parse_tree_answer};

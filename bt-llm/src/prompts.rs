@@ -64,7 +64,7 @@ fn objects(scene: &SceneInfo) -> String {
 const FORMAT: &str = "Answer in exactly this format:\nReasoning: <a few sentences>\nConditions:\n<one condition per line, in the form above, ending in ?>\n";
 
 /// The goal-translation request for `text` in `scene`.
-pub fn goal_request(text: &str, library: &NodeLibrary, scene: &SceneInfo) -> ChatRequest {
+pub(crate) fn goal_request(text: &str, library: &NodeLibrary, scene: &SceneInfo) -> ChatRequest {
     let system = "You help people program a mobile robot arm with behaviour trees. You turn a person's goal, given in words, into goal conditions the robot must make true.";
     let user = format!(
         "Conditions you can use:\n{}\nOffsets are in metres, at most 0.2 m for objects and 1.0 m for the robot base; yaw is in radians.\n\n\
@@ -100,7 +100,7 @@ fn goal_examples(library: &NodeLibrary) -> String {
 }
 
 /// The resolution request for a failed action.
-pub fn resolve_request(
+pub(crate) fn resolve_request(
     failure: &PlanFailure,
     library: &NodeLibrary,
     scene: &SceneInfo,

@@ -47,7 +47,7 @@ fn leaf_forms(library: &NodeLibrary) -> String {
 }
 
 /// The request for a tree achieving `goals` (string form) in `scene`.
-pub fn tree_request(goals: &[String], library: &NodeLibrary, scene: &SceneInfo) -> ChatRequest {
+pub(crate) fn tree_request(goals: &[String], library: &NodeLibrary, scene: &SceneInfo) -> ChatRequest {
     let system = "You write behaviour trees for a mobile robot arm, in a compact text form.";
     let objects = object_names(scene);
     let user = format!(
@@ -127,7 +127,7 @@ pub fn parse_tree_answer(answer: &str, library: &NodeLibrary) -> Result<WrittenT
 
 /// Completions an answer proposes: every tree line, parsed, repaired and validated; the
 /// refused ones with the reason.
-pub fn parse_completions(answer: &str, library: &NodeLibrary) -> (Vec<WrittenTree>, Vec<String>) {
+pub(crate) fn parse_completions(answer: &str, library: &NodeLibrary) -> (Vec<WrittenTree>, Vec<String>) {
     let fenced = answer.contains("```");
     let mut trees = Vec::new();
     let mut refused = Vec::new();
@@ -147,7 +147,7 @@ pub fn parse_completions(answer: &str, library: &NodeLibrary) -> (Vec<WrittenTre
 }
 
 /// The request for additions to the user's `tree` (string form) toward `goals`.
-pub fn completion_request(
+pub(crate) fn completion_request(
     tree: &str,
     goals: &[String],
     library: &NodeLibrary,

@@ -7,7 +7,7 @@ use bt_core::goals::GoalTranslator;
 use bt_core::prelude::*;
 use bt_llm::OfflineGoalParser;
 use bt_sim::Scene;
-use bt_sim::planning::scene_info;
+use bt_sim::scene_info;
 
 /// The ground truth as leaves, in the scene file's order.
 fn truth(scene: &Scene) -> Vec<Node> {

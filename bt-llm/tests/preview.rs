@@ -5,10 +5,10 @@
 use bt_core::goals::{PlanFailure, Resolver};
 use bt_core::prelude::*;
 use bt_llm::OfflineResolver;
-use bt_llm::answer::parse_answer;
+use bt_llm::parse_answer;
 use bt_sim::Scene;
-use bt_sim::planning::scene_info;
-use bt_sim::preview::goal_preview;
+use bt_sim::scene_info;
+use bt_sim::goal_preview;
 
 fn leaves(texts: &[&str]) -> Vec<Leaf> {
     let lib = NodeLibrary::study();

@@ -3,20 +3,20 @@
 //! The back-chaining planner of docs/algorithms.md over any node library with pre- and
 //! postconditions, with real conflict handling, and the plan-resolve loop.
 //!
-//! - [`planner`]: [`Planner`]: tick in a planning world, expand failing conditions into
+//! - `planner`: [`Planner`]: tick in a planning world, expand failing conditions into
 //!   Fallback(condition, Sequence(preconditions, action)), collapse, remove redundant
 //!   conditions.
-//! - [`conflicts`]: move a goal subtree in front of a goal it would undo.
-//! - [`resolve_loop`]: [`plan_and_resolve`] with any [`bt_core::goals::Resolver`].
-//! - [`suggester`]: [`PlanSuggester`], the planner as a [`bt_core::suggester::Suggester`].
-//! - [`params`]: [`PlannerParams`], checked once.
+//! - `conflicts`: move a goal subtree in front of a goal it would undo.
+//! - `resolve_loop`: [`plan_and_resolve`] with any [`bt_core::goals::Resolver`].
+//! - `suggester`: [`PlanSuggester`], the planner as a [`bt_core::suggester::Suggester`].
+//! - `params`: [`PlannerParams`], checked once.
 
-pub mod conflicts;
-pub mod error;
-pub mod params;
-pub mod planner;
-pub mod resolve_loop;
-pub mod suggester;
+mod conflicts;
+mod error;
+mod params;
+mod planner;
+mod resolve_loop;
+mod suggester;
 
 pub use error::PlanError;
 pub use params::{PlannerParams, PlannerValidParams};

@@ -4,7 +4,7 @@
 
 use bt_core::prelude::*;
 use bt_planner::{Planner, PlannerParams, plan_and_resolve};
-use bt_sim::planning::{planned_defaults, scene_info};
+use bt_sim::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, Scene, TaskSimulator};
 use std::sync::Arc;
 
@@ -206,7 +206,7 @@ fn planned_moves_avoid_the_table() {
     let scene = Scene::task("tableware").unwrap();
     // The naive offset toward the start at 0.4 m plus half the plate's width lands inside the table.
     let naive = [0.0, 0.4 + 0.175];
-    let (off, yaw) = bt_sim::planning::approach(&scene, "plate").unwrap();
+    let (off, yaw) = bt_sim::approach(&scene, "plate").unwrap();
     assert_ne!(off, naive);
     let sim = TaskSimulator::new(scene.clone());
     let lib = NodeLibrary::study();
@@ -297,7 +297,7 @@ fn the_planner_is_a_suggester() {
 #[test]
 fn planned_trees_hold_no_identical_neighbours() {
     use bt_core::grammar::{Grammar, Rule};
-    for task in bt_sim::scene::task_names() {
+    for task in bt_sim::task_names() {
         let scene = Arc::new(Scene::task(task).unwrap());
         let lib = scene.library().unwrap();
         let defaults = planned_defaults(&scene);

@@ -5,10 +5,10 @@
 //! against the user's goals, the true score against the task's ground truth, the net score
 //! without length and depth, a breakdown by term, and the study's normalisation.
 //!
-//! - [`goal`]: goals and the geometry that decides whether they hold.
-//! - [`weights`]: every weight, with the study's defaults.
-//! - [`scorer`]: [`StudyScorer`], a [`bt_core::score::Scorer`].
-//! - [`normalise`]: `100 x (true - worst) / (best - worst)`.
+//! - `goal`: goals and the geometry that decides whether they hold.
+//! - `weights`: every weight, with the study's defaults.
+//! - `scorer`: [`StudyScorer`], a [`bt_core::score::Scorer`].
+//! - `normalise`: `100 x (true - worst) / (best - worst)`.
 //!
 //! It depends on nothing but bt-core: it reads observations, not physics types.
 //!
@@ -34,13 +34,13 @@
 //! assert!((s.true_score - (-20.21 - 50.0) * 200.0).abs() < 1e-9);
 //! ```
 
-pub mod goal;
-pub mod normalise;
-pub mod scorer;
-pub mod weights;
+mod goal;
+mod normalise;
+mod scorer;
+mod weights;
 
 pub use goal::{Footprint, Goal, Tolerances, yaw_error};
-pub use normalise::{Normaliser, study_best};
+pub use normalise::{Normaliser, study_best, study_worst};
 pub use scorer::{StudyScore, StudyScorer, TERMS};
 pub use weights::Weights;
 

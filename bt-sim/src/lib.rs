@@ -4,10 +4,10 @@
 //! rigid-body physics (rapier3d, parry3d), the robot and its skills, the kinematic planning
 //! world, episodes with the study's end rules, batch evaluation and scene pictures.
 //!
-//! - [`scene`]: scenes as data (JSON or TOML); the four tasks ship as files.
-//! - [`worlds`]: [`PhysicsWorld`] and [`PlanningWorld`], both [`bt_core::world::World`]s.
-//! - [`episode`]: [`TaskSimulator`], a [`bt_core::simulator::Simulator`], and [`PhysicsEpisode`].
-//! - [`picture`]: top-down SVG of a moment, and key-frame strips.
+//! - `scene`: scenes as data (JSON or TOML); the four tasks ship as files.
+//! - `worlds`: [`PhysicsWorld`] and [`PlanningWorld`], both [`bt_core::world::World`]s.
+//! - `episode`: [`TaskSimulator`], a [`bt_core::simulator::Simulator`], and [`PhysicsEpisode`].
+//! - `picture`: top-down SVG of a moment, and key-frame strips.
 //! - [`messages`]: the failure messages, worded as in the study.
 //!
 //! ```
@@ -23,21 +23,24 @@
 //! ```
 
 mod binding;
-pub mod episode;
-pub mod error;
+mod episode;
+mod error;
 mod physics;
-pub mod picture;
-pub mod planning;
-pub mod preview;
-pub mod scene;
+mod picture;
+mod planning;
+mod preview;
+mod scene;
 mod skills;
 mod state;
-pub mod variation;
-pub mod worlds;
+mod variation;
+mod worlds;
 
 pub use episode::{PhysicsEpisode, TaskSimulator};
+pub use picture::{scene_svg, strip_svg};
+pub use planning::{approach, planned_defaults, scene_info};
+pub use preview::{Preview, goal_preview};
 pub use error::SimError;
-pub use scene::{ObjectSpec, RobotParams, Scene, Shape};
+pub use scene::{ObjectSpec, RobotParams, Scene, Shape, task_names};
 pub use skills::messages;
 pub use state::SimState;
 pub use variation::{Sampling, Variation};

@@ -6,7 +6,7 @@
 use bt_core::prelude::*;
 use bt_score::StudyScore;
 use bt_sim::messages;
-use bt_sim::picture::scene_svg;
+use bt_sim::scene_svg;
 use bt_sim::{PlanningWorld, Scene, TaskSimulator};
 use std::sync::Arc;
 

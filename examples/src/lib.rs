@@ -57,7 +57,7 @@ pub fn perturbed(tree: &BehaviorTree, library: &NodeLibrary, seed: u64) -> Behav
             if let Some(new) = leaf
                 .params
                 .get(&p.name)
-                .and_then(|v| bt_gp::operators::mutate_value(&mut rng, &p.ty, v))
+                .and_then(|v| bt_gp::mutate_value(&mut rng, &p.ty, v))
             {
                 let _ = t.set_param(library, n.id(), &p.name, new);
             }

@@ -302,7 +302,7 @@ fn feedback_reorders_nudges_and_locks_then_replans() {
     let f = s.feedback("No, move the green cube first").unwrap();
     assert_eq!(
         f.request,
-        bt_assistant::feedback::Request::First {
+        bt_assistant::FeedbackRequest::First {
             object: "green cube".into()
         }
     );

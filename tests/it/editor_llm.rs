@@ -5,7 +5,7 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use bt_assistant::feedback::Request;
+use bt_assistant::FeedbackRequest as Request;
 use bt_assistant::{Domain, Event, Session, Settings, StudyTask};
 use bt_core::prelude::*;
 use bt_tests::until_finished;
@@ -154,7 +154,7 @@ fn the_model_reads_feedback_and_a_failing_one_leaves_it_to_the_rules() {
     until_finished(&s, None);
     // The offline rules do not read this sentence; the model does.
     let text = "prioritise the green cube, please";
-    assert!(bt_assistant::feedback::parse(text, &s.domain().scene_info()).is_err());
+    assert!(bt_assistant::parse_feedback(text, &s.domain().scene_info()).is_err());
     let f = s.feedback(text).unwrap();
     assert_eq!(
         f.request,

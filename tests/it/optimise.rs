@@ -107,7 +107,7 @@ fn a_language_model_tree_joins_the_gp_population() {
     let sim = TaskSimulator::load("demo").unwrap();
     let lib = NodeLibrary::study();
     let answer = "Reasoning: grasp the ball, then place it in the area.\nTree:\n```\ns( f( \"red ball\" in \"goal area\"? s( grasp \"red ball\"! place \"red ball\" in \"goal area\"! ) )\n```";
-    let written = bt_llm::tree_writer::parse_tree_answer(answer, &lib).unwrap();
+    let written = bt_llm::parse_tree_answer(answer, &lib).unwrap();
     assert_eq!(written.repairs.len(), 2, "{:?}", written.repairs);
     let key = export(&written.tree, &lib, Format::StringForm);
     let seed = import(
@@ -139,7 +139,7 @@ fn a_language_model_tree_joins_the_gp_population() {
     assert_eq!(report.metrics["injected"], 1.0, "and reported as injected");
     // Garbage is refused with the reason.
     for bad in ["I cannot help with that.", "Tree:\ns( fly \"red ball\"! )"] {
-        let e = bt_llm::tree_writer::parse_tree_answer(bad, &lib).unwrap_err();
+        let e = bt_llm::parse_tree_answer(bad, &lib).unwrap_err();
         assert!(e.contains("no tree") || e.contains("refused"), "{bad}: {e}");
     }
 }

@@ -10,7 +10,7 @@ use bt_core::goals::GoalTranslator;
 use bt_core::prelude::*;
 use bt_llm::OfflineGoalParser;
 use bt_sim::Scene;
-use bt_sim::planning::scene_info;
+use bt_sim::scene_info;
 use std::time::Duration;
 
 const FILES: [(&str, &str); 4] = [

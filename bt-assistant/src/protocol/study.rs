@@ -26,7 +26,7 @@ pub struct StudyOptions {
 /// The scene files of `dirs` by name, in directory order then name order; a name the
 /// shipped tasks or an earlier directory have is skipped. Names are `[A-Za-z0-9_-]+`.
 pub fn scene_files(dirs: &[PathBuf]) -> Vec<(String, PathBuf)> {
-    let shipped = bt_sim::scene::task_names();
+    let shipped = bt_sim::task_names();
     let mut out: Vec<(String, PathBuf)> = Vec::new();
     for dir in dirs {
         let Ok(entries) = std::fs::read_dir(dir) else {
@@ -63,7 +63,7 @@ fn scene_name(path: &Path) -> Option<String> {
 }
 
 fn names(options: &StudyOptions) -> Vec<String> {
-    let mut names: Vec<String> = bt_sim::scene::task_names()
+    let mut names: Vec<String> = bt_sim::task_names()
         .iter()
         .map(|s| s.to_string())
         .collect();
@@ -89,7 +89,7 @@ fn scene(task: &Value, options: &StudyOptions) -> Result<bt_sim::Scene, CoreErro
             });
         }
     };
-    if bt_sim::scene::task_names().contains(&name.as_str()) {
+    if bt_sim::task_names().contains(&name.as_str()) {
         return bt_sim::Scene::task(name).map_err(CoreError::from);
     }
     let files = scene_files(&options.scene_dirs);

@@ -14,7 +14,7 @@ pub struct Feedback {
     /// The run re-planning or re-optimising with the change.
     pub run: RunId,
     /// What was understood.
-    pub request: crate::feedback::Request,
+    pub request: crate::FeedbackRequest,
     /// What changed, in words.
     pub changes: Vec<String>,
 }
@@ -263,10 +263,10 @@ impl<D: Domain> Session<D> {
     /// left" nudges one, and both re-plan them; "don't touch the glass" and "keep the
     /// knife's angle" lock nodes of the best tree and send it. The language model reads the
     /// sentence when one is configured (a failure is an error event), the offline rules
-    /// ([`crate::feedback::parse`]) otherwise. Says back what changed (also as
+    /// ([`crate::parse_feedback`]) otherwise. Says back what changed (also as
     /// [`Event::FeedbackApplied`]).
     pub fn feedback(&self, text: &str) -> Result<Feedback, SessionError> {
-        use crate::feedback::{Request, first, locked, nudged, parse};
+        use crate::feedback::{FeedbackRequest as Request, first, locked, nudged, parse_feedback as parse};
         let refuse = |why: String| SessionError::Refused {
             call: "feedback",
             why,

@@ -61,7 +61,7 @@ pub struct Bo<'s, S: Simulator, F> {
 /// onto the best tree (a side of 0.00625 on two_settings' 28 variables, 0.025 on place
 /// offsets 0.4 m wide) it never shrinks far enough to restart itself; two_settings' NO_GP
 /// runs ended so after 150-320 s of a 600 s budget (experiments/README.md).
-pub const MAX_REPEATS: usize = 50;
+pub(crate) const MAX_REPEATS: usize = 50;
 
 impl<S: Simulator, F> std::fmt::Debug for Bo<'_, S, F> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {

@@ -16,12 +16,12 @@ use bt_core::prelude::*;
     clippy::approx_constant,
     reason = "the study's tasks and the library's bounds use 3.14, not pi"
 )]
-pub const HALF_TURN: f64 = 3.14;
+pub(crate) const HALF_TURN: f64 = 3.14;
 /// A quarter turn, likewise.
-pub const QUARTER_TURN: f64 = 1.57;
+pub(crate) const QUARTER_TURN: f64 = 1.57;
 
 /// Default distance of "left of", "behind"... when the words give none (docs/algorithms.md).
-pub const DEFAULT_DISTANCE: f64 = 0.2;
+pub(crate) const DEFAULT_DISTANCE: f64 = 0.2;
 
 fn round3(x: f64) -> f64 {
     let r = (x * 1000.0).round() / 1000.0;

@@ -10,7 +10,7 @@ use bt_score::{Footprint, Tolerances, Weights};
 use serde::{Deserialize, Serialize};
 
 /// Version of the scene file format.
-pub const SCENE_VERSION: u32 = 1;
+pub(crate) const SCENE_VERSION: u32 = 1;
 
 /// The shape of an object. Open containers and areas are placed by the centre of their
 /// base; every other shape by its centre.
