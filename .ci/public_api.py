@@ -5,7 +5,8 @@ Usage: python3 .ci/public_api.py target/doc/CRATE.json > CRATE/public-api.txt
 Walks the crate from its root the way a user's `use` does: public modules, the items
 they hold and the names they re-export (a glob re-export lists what it brings in), plus
 the public fields, variants, methods and associated items of each type and trait. A
-line is `path kind`; a name re-exported from another crate is `path re-export SOURCE`.
+line is `path kind`; a re-export of an item listed where it is defined is `path kind = PATH`;
+a name re-exported from another crate is `path re-export SOURCE`.
 Only names are listed, not signatures: the list changes when an item appears, goes or
 moves, which is what a reviewer must see.
 """
@@ -89,7 +90,10 @@ def main(path):
                 if target is None:
                     lines.add(f"{name} re-export {use['source']}")
                     continue
-                add(target, name)
+                if target["id"] in reachable and name != reachable[target["id"]]:
+                    lines.add(f"{name} {kind(target)} = {reachable[target['id']]}")
+                else:
+                    add(target, name)
             elif k in KINDS:
                 add(it, f"{path}::{it['name']}")
 
@@ -101,7 +105,21 @@ def main(path):
         else:
             members(it, name)
 
+    # Items reachable where they are defined (through public modules): a re-export of one
+    # is listed as `name kind = path`, its members once, at the definition.
+    reachable = {}
+
+    def defined(module, path):
+        for i in module["inner"]["module"]["items"]:
+            it = item(i)
+            if it is None or it["visibility"] != "public" or kind(it) == "use":
+                continue
+            reachable[it["id"]] = f"{path}::{it['name']}"
+            if kind(it) == "module":
+                defined(it, reachable[it["id"]])
+
     root = item(doc["root"])
+    defined(root, root["name"])
     visit(root, root["name"])
     print("\n".join(sorted(lines)))
 

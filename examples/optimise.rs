@@ -20,12 +20,13 @@
 use anyhow::{Context, bail};
 use bt_core::goals::GoalTranslator;
 use bt_core::prelude::*;
+use bt_core::suggester::DriverEvent;
 use bt_examples::cli::{self, JsonArg, SeedArg, TaskArg, ThreadsArg};
 use bt_gp::{Gp, GpParams, leaves_for};
 use bt_llm::OfflineGoalParser;
 use bt_planner::{Planner, PlannerParams, expansion};
-use bt_sim::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, TaskSimulator};
+use bt_sim::{planned_defaults, scene_info};
 use serde_json::json;
 use std::sync::Arc;
 

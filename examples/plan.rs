@@ -22,8 +22,8 @@ use bt_llm::{
     Recorder, Replayer,
 };
 use bt_planner::{Planner, PlannerParams, plan_and_resolve};
-use bt_sim::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, TaskSimulator};
+use bt_sim::{planned_defaults, scene_info};
 use serde_json::json;
 use std::path::PathBuf;
 use std::sync::Arc;

@@ -194,7 +194,7 @@ fn set_goals(
         let goals = c
             .goals
             .as_ref()
-            .map(|g| bt_core::param_vector::goal_texts(g, library));
+            .map(|g| bt_core::goals::goal_texts(g, library));
         eprintln!(
             "resuming after {} evaluations ({})",
             c.run.evaluations, c.run.method

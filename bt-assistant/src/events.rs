@@ -3,6 +3,7 @@
 
 use bt_core::goals::Rejected;
 use bt_core::prelude::*;
+use bt_core::score::GoalStatus;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 

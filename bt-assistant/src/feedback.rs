@@ -99,7 +99,12 @@ pub fn parse_feedback(text: &str, scene: &SceneInfo) -> Result<FeedbackRequest, 
 
 /// The request asking a language model what `text` wants, given the goals (string form).
 #[cfg(feature = "llm")]
-pub(crate) fn feedback_request(text: &str, goals: &[String], scene: &SceneInfo) -> bt_llm::ChatRequest {
+#[cfg(feature = "llm")]
+pub(crate) fn feedback_request(
+    text: &str,
+    goals: &[String],
+    scene: &SceneInfo,
+) -> bt_llm::ChatRequest {
     let objects: Vec<String> = scene
         .objects
         .iter()
@@ -136,6 +141,7 @@ O is an object name from the list. Answer with the JSON object only.",
 
 /// The request in a model's answer: the first JSON object in it, of a known kind, naming an
 /// object of the scene, with a finite offset of at most 0.5 m; or why not.
+#[cfg(feature = "llm")]
 pub(crate) fn read_answer(answer: &str, scene: &SceneInfo) -> Result<FeedbackRequest, String> {
     let clipped = bt_core::text::clip(answer);
     let (Some(a), Some(b)) = (answer.find('{'), answer.rfind('}')) else {

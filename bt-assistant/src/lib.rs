@@ -70,12 +70,14 @@ pub use checkpoint::{Checkpoint, RunCheckpoint};
 pub use config::{BoPreset, Config, Settings};
 pub use domain::{Domain, GoalPreview};
 pub use error::SessionError;
-pub use feedback::{FeedbackRequest, parse_feedback};
 pub use events::{Event, PlanRound, RunId};
+pub use feedback::{FeedbackRequest, parse_feedback};
 pub use log::{LogEntry, LogLine, read_events};
 pub use optimisers::{Evaluator, OptimiserContext, OptimiserFactory, Role};
 pub use replay::{Frame, FrameFailure, NodeStatus, Replay};
-pub use session::{MAX_TEXT, CancelHandle, Completion, Feedback, Session, SessionBuilder, Translation};
+pub use session::{
+    CancelHandle, Completion, Feedback, MAX_TEXT, Session, SessionBuilder, Translation,
+};
 pub use simple::SimpleDomain;
 #[cfg(feature = "study-tasks")]
 pub use study_task::StudyTask;

@@ -127,7 +127,7 @@ impl<M: bt_llm::LanguageModel> bt_llm::LanguageModel for SharedModel<M> {
 
 /// What a language model does for a session beyond translating and resolving: a whole tree
 /// for GP's population, completions of the user's tree, feedback read.
-pub(crate) trait ModelHelper: Send {
+pub(crate) trait EditorModel: Send {
     /// A tree for `goals` (string form).
     fn write(&mut self, goals: &[String], scene: &SceneInfo) -> Result<BehaviorTree, CoreError>;
     /// Completed versions of `tree` (string form), and the refused ones with the reason.
@@ -148,17 +148,17 @@ pub(crate) trait ModelHelper: Send {
     fn restrict_to(&mut self, skills: &NodeLibrary);
 }
 
-/// The [`ModelHelper`] over a language model shared with the session's other methods.
+/// The [`EditorModel`] over a language model shared with the session's other methods.
 #[cfg(feature = "llm")]
-pub(crate) struct LlmHelper<M> {
+pub(crate) struct LlmEditorModel<M> {
     pub(crate) model: SharedModel<M>,
     pub(crate) writer: bt_llm::LlmTreeWriter<SharedModel<M>>,
 }
 
 #[cfg(feature = "llm")]
-impl<M: bt_llm::LanguageModel + Send> LlmHelper<M> {
+impl<M: bt_llm::LanguageModel + Send> LlmEditorModel<M> {
     pub(crate) fn new(model: &std::sync::Arc<std::sync::Mutex<M>>, library: NodeLibrary) -> Self {
-        LlmHelper {
+        LlmEditorModel {
             model: SharedModel(model.clone()),
             writer: bt_llm::LlmTreeWriter::new(SharedModel(model.clone()), library),
         }
@@ -166,7 +166,7 @@ impl<M: bt_llm::LanguageModel + Send> LlmHelper<M> {
 }
 
 #[cfg(feature = "llm")]
-impl<M: bt_llm::LanguageModel + Send> ModelHelper for LlmHelper<M> {
+impl<M: bt_llm::LanguageModel + Send> EditorModel for LlmEditorModel<M> {
     fn write(&mut self, goals: &[String], scene: &SceneInfo) -> Result<BehaviorTree, CoreError> {
         self.writer.write(goals, scene).map(|w| w.tree)
     }

@@ -1,6 +1,5 @@
 //! The optimisers a session runs: GP for structure, BO for parameters, or a researcher's
 //! own [`Suggester`] registered for either role.
-
 use bt_core::prelude::*;
 use std::sync::Arc;
 

@@ -4,6 +4,8 @@
 //! simulator's [`Episode`]s.
 
 use crate::domain::Domain;
+use bt_core::observation::BasePose;
+use bt_core::params::ParamError;
 use bt_core::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -63,7 +65,11 @@ pub struct Replay {
 
 /// Runs `tree` in `domain`'s simulator and records a frame every `every` ticks (and the
 /// last one).
-pub(crate) fn replay<D: Domain>(domain: &D, tree: &BehaviorTree, every: u64) -> Result<Replay, CoreError> {
+pub(crate) fn replay<D: Domain>(
+    domain: &D,
+    tree: &BehaviorTree,
+    every: u64,
+) -> Result<Replay, CoreError> {
     if every == 0 {
         return Err(ParamError::new("replay", "every", 0, "must be at least 1").into());
     }

@@ -4,8 +4,10 @@
 //! checks) and the planning world ([`SymbolicWorld`], from the library alone).
 
 use crate::domain::Domain;
+use bt_core::goal_scorer::{GoalScorer, GoalWeights};
 use bt_core::goals::SceneInfo;
 use bt_core::prelude::*;
+use bt_core::symbolic::SymbolicWorld;
 
 /// A robot, its library and its goals as an assistant domain.
 ///

@@ -4,11 +4,11 @@
 use crate::domain::{Domain, GoalPreview};
 use bt_core::goals::SceneInfo;
 use bt_core::prelude::*;
-use bt_core::scenes::Scenes;
+use bt_core::scenes::MultiSceneSimulator;
 use bt_score::{Normaliser, StudyScorer};
 use bt_sim::scene_svg;
-use bt_sim::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, Scene, TaskSimulator};
+use bt_sim::{planned_defaults, scene_info};
 use std::sync::Arc;
 
 /// One of the study's tasks (or any scene file bt-sim reads).
@@ -16,7 +16,7 @@ pub struct StudyTask {
     scene: Arc<Scene>,
     sim: TaskSimulator,
     /// What trees are scored in: the scene's sampled variations, or the scene alone.
-    scenes: Scenes<TaskSimulator>,
+    scenes: MultiSceneSimulator<TaskSimulator>,
     info: SceneInfo,
     defaults: Box<dyn Fn(&mut Leaf) + Send + Sync>,
     normaliser: Option<Normaliser>,
@@ -44,7 +44,7 @@ impl StudyTask {
         // A checked scene always has its samples (Scene::check draws them); an unchecked
         // one whose variations cannot be drawn is scored in itself.
         let scenes = TaskSimulator::sampled(&scene)
-            .unwrap_or_else(|_| Scenes::single(TaskSimulator::new(scene.clone())));
+            .unwrap_or_else(|_| MultiSceneSimulator::single(TaskSimulator::new(scene.clone())));
         StudyTask {
             scenes,
             info: scene_info(&scene),
@@ -67,7 +67,7 @@ impl StudyTask {
 }
 
 impl Domain for StudyTask {
-    type Simulator = Scenes<TaskSimulator>;
+    type Simulator = MultiSceneSimulator<TaskSimulator>;
     type Scorer = StudyScorer;
     type PlanningWorld = PlanningWorld;
 
@@ -77,7 +77,7 @@ impl Domain for StudyTask {
     fn library(&self) -> &NodeLibrary {
         self.sim.library()
     }
-    fn simulator(&self) -> &Scenes<TaskSimulator> {
+    fn simulator(&self) -> &MultiSceneSimulator<TaskSimulator> {
         &self.scenes
     }
     fn scorer(&self, goals: Option<&BehaviorTree>) -> StudyScorer {

@@ -2,7 +2,6 @@
 //! grids and restarts a collapsed region.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
-
 use bt_core::prelude::*;
 use bt_sim::TaskSimulator;
 

@@ -2,7 +2,8 @@
 //! bt-planner and bt-assistant.
 
 use crate::error::CoreError;
-use crate::tree::{Leaf, Node};
+use crate::library::NodeLibrary;
+use crate::tree::{BehaviorTree, Control, Leaf, Node, NodeId, NodeKind};
 use serde::{Deserialize, Serialize};
 
 /// One object of a scene as a language model or parser needs to know it.
@@ -100,4 +101,35 @@ pub trait Resolver {
     fn restrict_to(&mut self, skills: &crate::library::NodeLibrary) {
         let _ = skills;
     }
+}
+
+/// The goal conditions of a tree: the root's condition children and the first child of each
+/// root-level Fallback.
+pub fn goal_conditions(tree: &BehaviorTree) -> Vec<NodeId> {
+    let root = tree.root();
+    let tops: Vec<&Node> = if matches!(root.kind(), NodeKind::Control(_)) {
+        root.children().iter().collect()
+    } else {
+        vec![root]
+    };
+    tops.into_iter()
+        .filter_map(|n| match n.kind() {
+            NodeKind::Leaf(_) => Some(n.id()),
+            NodeKind::Control(Control::Fallback | Control::FallbackWithMemory) => n
+                .children()
+                .first()
+                .filter(|c| c.as_leaf().is_some())
+                .map(Node::id),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The goal conditions of `tree` ([`goal_conditions`]), each in the string form.
+pub fn goal_texts(tree: &BehaviorTree, library: &NodeLibrary) -> Vec<String> {
+    goal_conditions(tree)
+        .iter()
+        .filter_map(|id| tree.find(*id).and_then(Node::as_leaf))
+        .map(|l| crate::format::string::leaf_to_string(l, library))
+        .collect()
 }

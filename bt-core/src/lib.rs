@@ -5,6 +5,9 @@
 pub mod error;
 pub mod params;
 pub mod status;
+/// Helpers for the workspace's own crates (error text, strict JSON and TOML reading):
+/// not part of the API, hidden from the docs and free to change.
+#[doc(hidden)]
 pub mod text;
 pub mod value;
 // 2. the tree model
@@ -13,6 +16,7 @@ pub mod tree;
 pub mod library;
 // 4. checks and formats
 pub mod format;
+pub mod goals;
 pub mod grammar;
 pub mod param_vector;
 pub mod validate;
@@ -20,7 +24,6 @@ pub mod validate;
 pub mod tick;
 pub mod world;
 // 6. the roles around a run
-pub mod goals;
 pub mod observation;
 pub mod scenes;
 pub mod score;
@@ -38,35 +41,25 @@ pub mod testing;
 pub use error::{CoreError, Origin};
 pub use library::NodeLibrary;
 
-/// The names most users need, in one import.
+/// What a first program needs, in one import: trees and their formats, ticking one in a
+/// world, simulating and scoring an episode, a robot of one's own and running an optimiser.
+/// Everything else is in its module (`bt_core::suggester::Progress`, say).
 pub mod prelude {
     pub use crate::error::{CoreError, Origin};
-    pub use crate::format::{Format, Imported, export, import};
-    pub use crate::goal_scorer::{GoalScorer, GoalWeights};
-    pub use crate::goals::{
-        GoalTranslator, PlanFailure, Proposal, Rejected, Resolver, SceneInfo, SceneObject,
-    };
-    pub use crate::grammar::{Grammar, Rule, Violation};
-    pub use crate::library::{
-        Behavior, ConditionTemplate, NodeLibrary, ObjectDomain, ParamSpec, ParamType,
-    };
-    pub use crate::observation::{BasePose, EpisodeEnd, ObjectState, Observation, WorldState};
-    pub use crate::params::{ParamError, ParamGuard};
+    pub use crate::format::{Format, export, import};
+    pub use crate::goals::{GoalTranslator, SceneInfo};
+    pub use crate::library::{Behavior, NodeLibrary, ParamSpec, ParamType};
+    pub use crate::observation::{EpisodeEnd, ObjectState, Observation, WorldState};
+    pub use crate::params::ParamGuard;
     pub use crate::robot::{Robot, RobotSimulator, RobotWorld};
-    pub use crate::score::{GoalStatus, Score, Scorer, Truth};
-    pub use crate::simulator::{EndRule, Episode, Simulator};
+    pub use crate::score::{Score, Scorer};
+    pub use crate::simulator::{Episode, Simulator};
     pub use crate::status::Status;
-    pub use crate::suggester::{
-        Budget, CancelToken, Candidate, Driver, DriverEvent, Observer, Progress, RunState,
-        RunSummary, StepReport, StopReason, Suggester,
-    };
-    pub use crate::symbolic::SymbolicWorld;
+    pub use crate::suggester::{Budget, Candidate, Driver, StepReport, StopReason, Suggester};
     pub use crate::tick::{Executor, TickReport};
     pub use crate::tree::{
-        BehaviorTree, Control, Decorator, Leaf, LeafKind, Node, NodeId, NodeInfo, NodeKind,
-        NodeKindRef, Tree,
+        BehaviorTree, Control, Decorator, Leaf, LeafKind, Node, NodeId, NodeKind, Tree,
     };
     pub use crate::value::ParamValue;
     pub use crate::world::{ActionOutcome, Checks, Conditions, World, WorldError};
-    pub use crate::world_episode::{ObservedWorld, WorldEpisode};
 }

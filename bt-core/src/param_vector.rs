@@ -22,8 +22,9 @@
 //! ```
 
 use crate::format::{Format, export};
+use crate::goals::goal_conditions;
 use crate::library::{NodeLibrary, ParamType};
-use crate::tree::{BehaviorTree, Control, Node, NodeId, NodeKind};
+use crate::tree::{BehaviorTree, Node, NodeId};
 use crate::value::ParamValue;
 
 /// One variable: a component of a numeric parameter of a leaf.
@@ -61,37 +62,6 @@ fn grid_of(ty: &ParamType, lower: f64, upper: f64) -> f64 {
     } else {
         0.0
     }
-}
-
-/// The goal conditions of a tree: the root's condition children and the first child of each
-/// root-level Fallback.
-pub fn goal_conditions(tree: &BehaviorTree) -> Vec<NodeId> {
-    let root = tree.root();
-    let tops: Vec<&Node> = if matches!(root.kind(), NodeKind::Control(_)) {
-        root.children().iter().collect()
-    } else {
-        vec![root]
-    };
-    tops.into_iter()
-        .filter_map(|n| match n.kind() {
-            NodeKind::Leaf(_) => Some(n.id()),
-            NodeKind::Control(Control::Fallback | Control::FallbackWithMemory) => n
-                .children()
-                .first()
-                .filter(|c| c.as_leaf().is_some())
-                .map(Node::id),
-            _ => None,
-        })
-        .collect()
-}
-
-/// The goal conditions of `tree` ([`goal_conditions`]), each in the string form.
-pub fn goal_texts(tree: &BehaviorTree, library: &NodeLibrary) -> Vec<String> {
-    goal_conditions(tree)
-        .iter()
-        .filter_map(|id| tree.find(*id).and_then(Node::as_leaf))
-        .map(|l| crate::format::string::leaf_to_string(l, library))
-        .collect()
 }
 
 /// The variables of `tree`, in tree order.

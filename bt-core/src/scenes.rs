@@ -24,12 +24,12 @@ pub enum Aggregate {
 /// A simulator over several scenes; see the module's documentation and
 /// `tests/it/scenes.rs` (K noisy variations of a task's scene).
 #[derive(Debug, Clone)]
-pub struct Scenes<S> {
+pub struct MultiSceneSimulator<S> {
     scenes: Vec<S>,
     aggregate: Aggregate,
 }
 
-impl<S: Simulator> Scenes<S> {
+impl<S: Simulator> MultiSceneSimulator<S> {
     /// Scores over `scenes` (at least one) combined by `aggregate` (a quantile in [0, 1]).
     pub fn new(scenes: Vec<S>, aggregate: Aggregate) -> Result<Self, CoreError> {
         let bad = |message: String| CoreError::Invalid {
@@ -46,12 +46,12 @@ impl<S: Simulator> Scenes<S> {
         {
             return Err(bad(format!("quantile {q} is not a number from 0 to 1")));
         }
-        Ok(Scenes { scenes, aggregate })
+        Ok(MultiSceneSimulator { scenes, aggregate })
     }
 
     /// One scene: scores exactly as `sim` scores.
     pub fn single(sim: S) -> Self {
-        Scenes {
+        MultiSceneSimulator {
             scenes: vec![sim],
             aggregate: Aggregate::Mean,
         }
@@ -141,7 +141,7 @@ fn mean_score(scores: &[Score]) -> Score {
     }
 }
 
-impl<S: Simulator> Simulator for Scenes<S> {
+impl<S: Simulator> Simulator for MultiSceneSimulator<S> {
     type Episode = S::Episode;
 
     /// A step-by-step run in the first scene (what an editor shows).

@@ -26,7 +26,7 @@ pub fn run_episode<S: Simulator + ?Sized>(
 /// `run(0)` .. `run(jobs - 1)` on `threads` threads (at least 1), job `j` on thread
 /// `j % threads`, results in job order; `None` where a job panicked. What
 /// [`Simulator::run_batch`] runs on, for simulators that batch other jobs than one episode
-/// per tree (e.g. [`crate::scenes::Scenes`]: one per tree and scene).
+/// per tree (e.g. [`crate::scenes::MultiSceneSimulator`]: one per tree and scene).
 pub fn run_parallel<R: Send>(
     jobs: usize,
     threads: usize,

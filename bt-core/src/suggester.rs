@@ -402,6 +402,7 @@ impl<'o> Driver<'o> {
     ///
     /// ```
     /// use bt_core::prelude::*;
+    /// use bt_core::suggester::Progress;
     /// /// Never finishes on its own.
     /// struct Idle;
     /// impl Suggester for Idle {

@@ -5,6 +5,8 @@
 
 use bt_core::grammar::{Grammar, Rule};
 use bt_core::prelude::*;
+use bt_core::simulator::EndRule;
+use bt_core::suggester::CancelToken;
 use bt_core::testing::{
     FixedScorer, Recorded, RecordingObserver, ScriptedSimulator, ScriptedWorld, random_tree,
 };

@@ -3,7 +3,6 @@
 //! `cargo bench -p bt-gp --bench generation`
 
 #![allow(clippy::unwrap_used, reason = "benchmarks abort on setup errors")]
-
 use bt_core::prelude::*;
 use bt_gp::{Gp, GpParams, leaves_for};
 use bt_sim::TaskSimulator;

@@ -2,8 +2,8 @@
 //! it improves a seed.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
-
 use bt_core::prelude::*;
+use bt_core::suggester::DriverEvent;
 use bt_gp::{Genome, Gp, GpParams, leaves_for};
 use bt_sim::TaskSimulator;
 

@@ -41,11 +41,11 @@ mod tree_writer;
 
 pub use answer::parse_answer;
 pub use error::LlmError;
-pub use prompts::TEMPERATURE;
 pub use model::{ChatReply, ChatRequest, LanguageModel, Message, Role, Usage};
 pub use offline::{OfflineGoalParser, OfflineResolver};
 #[cfg(feature = "http")]
 pub use openai::{OpenAiClient, OpenAiConfig};
+pub use prompts::TEMPERATURE;
 pub use record::{Exchange, Recorder, Replayer};
 pub use roles::{LlmGoalTranslator, LlmResolver};
 pub use tree_writer::{LlmTreeWriter, WrittenTree, parse_tree_answer};

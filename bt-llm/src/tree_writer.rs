@@ -47,7 +47,11 @@ fn leaf_forms(library: &NodeLibrary) -> String {
 }
 
 /// The request for a tree achieving `goals` (string form) in `scene`.
-pub(crate) fn tree_request(goals: &[String], library: &NodeLibrary, scene: &SceneInfo) -> ChatRequest {
+pub(crate) fn tree_request(
+    goals: &[String],
+    library: &NodeLibrary,
+    scene: &SceneInfo,
+) -> ChatRequest {
     let system = "You write behaviour trees for a mobile robot arm, in a compact text form.";
     let objects = object_names(scene);
     let user = format!(
@@ -127,7 +131,10 @@ pub fn parse_tree_answer(answer: &str, library: &NodeLibrary) -> Result<WrittenT
 
 /// Completions an answer proposes: every tree line, parsed, repaired and validated; the
 /// refused ones with the reason.
-pub(crate) fn parse_completions(answer: &str, library: &NodeLibrary) -> (Vec<WrittenTree>, Vec<String>) {
+pub(crate) fn parse_completions(
+    answer: &str,
+    library: &NodeLibrary,
+) -> (Vec<WrittenTree>, Vec<String>) {
     let fenced = answer.contains("```");
     let mut trees = Vec::new();
     let mut refused = Vec::new();

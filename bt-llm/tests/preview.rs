@@ -7,8 +7,8 @@ use bt_core::prelude::*;
 use bt_llm::OfflineResolver;
 use bt_llm::parse_answer;
 use bt_sim::Scene;
-use bt_sim::scene_info;
 use bt_sim::goal_preview;
+use bt_sim::scene_info;
 
 fn leaves(texts: &[&str]) -> Vec<Leaf> {
     let lib = NodeLibrary::study();

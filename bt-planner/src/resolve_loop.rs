@@ -5,6 +5,7 @@
 use crate::error::PlanError;
 use crate::planner::{Plan, Planner, achieves};
 use bt_core::format::string::leaf_to_string;
+use bt_core::goals::{PlanFailure, Rejected, Resolver};
 use bt_core::grammar::locks_kept;
 use bt_core::prelude::*;
 

@@ -1,11 +1,10 @@
 //! The planner and the plan-resolve loop on the study's tasks.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
-
 use bt_core::prelude::*;
 use bt_planner::{Planner, PlannerParams, plan_and_resolve};
-use bt_sim::{planned_defaults, scene_info};
 use bt_sim::{PlanningWorld, Scene, TaskSimulator};
+use bt_sim::{planned_defaults, scene_info};
 use std::sync::Arc;
 
 fn goal_tree(lib: &NodeLibrary, goals: &[&str]) -> BehaviorTree {

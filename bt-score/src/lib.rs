@@ -14,6 +14,7 @@
 //!
 //! ```
 //! use bt_core::prelude::*;
+//! use bt_core::observation::BasePose;
 //! use bt_score::{Goal, StudyScorer, Tolerances, Weights};
 //!
 //! let goal = Goal::RobotNear { target: "bowl".into() };

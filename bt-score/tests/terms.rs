@@ -2,7 +2,6 @@
 //! to 200 ticks, against the expected breakdown entry.
 
 #![allow(clippy::panic, reason = "tests fail by panicking")]
-
 use bt_core::prelude::*;
 use bt_score::{Footprint, Goal, StudyScorer, Tolerances, Weights};
 

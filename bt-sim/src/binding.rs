@@ -3,6 +3,7 @@
 
 use crate::error::SimError;
 use crate::scene::Scene;
+use bt_core::library::ObjectDomain;
 use bt_core::prelude::*;
 use bt_score::Goal;
 

@@ -7,7 +7,8 @@ use crate::scene::Scene;
 use crate::state::Geometry;
 use crate::worlds::PhysicsWorld;
 use bt_core::prelude::*;
-use bt_core::scenes::{Aggregate, Scenes};
+use bt_core::scenes::{Aggregate, MultiSceneSimulator};
+use bt_core::world_episode::WorldEpisode;
 use bt_score::{Goal, Normaliser, StudyScorer, study_best};
 use std::sync::Arc;
 
@@ -77,14 +78,14 @@ impl TaskSimulator {
 
     /// The simulator trees of `scene` are scored in: one per scene of [`Scene::samples`]
     /// (the scene alone when it asks for no sampling), combined by the sampling's aggregate.
-    pub fn sampled(scene: &Scene) -> Result<Scenes<TaskSimulator>, SimError> {
+    pub fn sampled(scene: &Scene) -> Result<MultiSceneSimulator<TaskSimulator>, SimError> {
         let aggregate = scene.sampling.map_or(Aggregate::Mean, |s| s.aggregate);
         let sims = scene
             .samples()?
             .into_iter()
             .map(TaskSimulator::new)
             .collect();
-        Ok(Scenes::new(sims, aggregate)?)
+        Ok(MultiSceneSimulator::new(sims, aggregate)?)
     }
 
     /// The true score of a two-node tree that fails on its first tick, over the scenes

@@ -36,10 +36,10 @@ mod variation;
 mod worlds;
 
 pub use episode::{PhysicsEpisode, TaskSimulator};
+pub use error::SimError;
 pub use picture::{scene_svg, strip_svg};
 pub use planning::{approach, planned_defaults, scene_info};
 pub use preview::{Preview, goal_preview};
-pub use error::SimError;
 pub use scene::{ObjectSpec, RobotParams, Scene, Shape, task_names};
 pub use skills::messages;
 pub use state::SimState;

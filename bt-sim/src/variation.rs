@@ -1,5 +1,5 @@
 //! Seeded variations of a scene: the movable objects' start poses moved by
-//! Gaussian noise (an object resting on another moving with it), so a tree can be scored over many scenes ([`bt_core::scenes::Scenes`]).
+//! Gaussian noise (an object resting on another moving with it), so a tree can be scored over many scenes ([`bt_core::scenes::MultiSceneSimulator`]).
 
 use crate::error::SimError;
 use crate::scene::Scene;

@@ -7,6 +7,7 @@ use crate::scene::Scene;
 use crate::skills::{Progress, Skill};
 use crate::state::{Geometry, SimState};
 use bt_core::prelude::*;
+use bt_core::world_episode::ObservedWorld;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 

@@ -2,7 +2,6 @@
 //! docs/score.md, failure messages, the planning world, bad scenes, determinism and pictures.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
-
 use bt_core::prelude::*;
 use bt_score::StudyScore;
 use bt_sim::messages;

@@ -6,7 +6,6 @@
 //! `.ci/btcpp_compare.py`.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
-
 use bt_core::prelude::*;
 use bt_core::testing::{LeafCall, ScriptedWorld};
 

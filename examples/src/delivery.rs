@@ -310,7 +310,7 @@ impl Robot for Cart {
 
 /// The delivery cart on `rail` as an assistant domain: the cart, its library, its goals and
 /// what goal translators see. Scored -1 per tick, -100 per goal not reached at the end, -20
-/// for a root that failed, -0.2 per node ([`GoalWeights::default`]).
+/// for a root that failed, -0.2 per node ([`bt_core::goal_scorer::GoalWeights::default`]).
 pub fn delivery(rail: &Rail) -> Result<SimpleDomain<Cart>, CoreError> {
     let library = NodeLibrary::from_toml_str(LIBRARY_TOML)?;
     let obj = |(name, x): &(String, f64), movable| SceneObject {

@@ -43,7 +43,7 @@ pub fn write_tree(path: &Path, tree: &BehaviorTree, library: &NodeLibrary) -> an
 /// of its sigma (the BO repair benchmark; generator seeded with `seed`).
 pub fn perturbed(tree: &BehaviorTree, library: &NodeLibrary, seed: u64) -> BehaviorTree {
     let mut rng = <rand_xoshiro::Xoshiro256PlusPlus as rand::SeedableRng>::seed_from_u64(seed);
-    let goals = bt_core::param_vector::goal_conditions(tree);
+    let goals = bt_core::goals::goal_conditions(tree);
     let mut t = tree.clone();
     for n in tree.root().preorder() {
         let Some(leaf) = n.as_leaf() else { continue };

@@ -6,7 +6,10 @@
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
 use bt_assistant::{Domain, Event, Session, Settings, SimpleDomain, StudyTask};
+use bt_core::goal_scorer::GoalScorer;
 use bt_core::prelude::*;
+use bt_core::symbolic::SymbolicWorld;
+use bt_core::world_episode::WorldEpisode;
 use bt_examples::delivery::{Cart, Rail, delivery, goal_tree};
 use bt_llm::{OpenAiClient, OpenAiConfig};
 use bt_tests::until_finished;

@@ -5,6 +5,7 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
+use bt_core::params::ParamError;
 use bt_core::prelude::*;
 use bt_gp::{Gp, GpParams, leaves_for};
 use bt_sim::TaskSimulator;

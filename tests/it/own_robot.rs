@@ -5,6 +5,7 @@
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
 use bt_assistant::{Domain, Event, Session, Settings, SimpleDomain};
+use bt_core::goal_scorer::{GoalScorer, GoalWeights};
 use bt_core::prelude::*;
 use bt_examples::delivery::{Cart, Rail, delivery};
 use bt_examples::gripper::{Gripper, domain as gripper};

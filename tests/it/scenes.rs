@@ -4,7 +4,7 @@
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
 use bt_core::prelude::*;
-use bt_core::scenes::{Aggregate, Scenes};
+use bt_core::scenes::{Aggregate, MultiSceneSimulator};
 use bt_sim::{Scene, TaskSimulator, Variation};
 
 fn reference(lib: &NodeLibrary, task: &str) -> BehaviorTree {
@@ -87,7 +87,7 @@ fn the_score_is_the_mean_or_a_quantile_of_the_scenes() {
         "the variations differ: {values:?}"
     );
     let check = |aggregate: Aggregate, expected: f64| {
-        let scenes = Scenes::new(sims.clone_all(), aggregate).unwrap();
+        let scenes = MultiSceneSimulator::new(sims.clone_all(), aggregate).unwrap();
         let got = scenes.episode(&tree, &mut sims[0].scorer(None)).unwrap();
         assert!(
             (got.value - expected).abs() < 1e-9,
@@ -110,7 +110,7 @@ fn the_score_is_the_mean_or_a_quantile_of_the_scenes() {
         "a goal counts when it holds in every scene"
     );
     // A batch: every (tree, scene) pair in parallel, the same results on 1 and 2 threads.
-    let scenes = Scenes::new(sims.clone_all(), Aggregate::Mean).unwrap();
+    let scenes = MultiSceneSimulator::new(sims.clone_all(), Aggregate::Mean).unwrap();
     let trees = vec![tree.clone(), tree];
     let one = scenes.run_batch(&trees, || sims[0].scorer(None), 1);
     let two = scenes.run_batch(&trees, || sims[0].scorer(None), 2);
@@ -122,9 +122,9 @@ fn the_score_is_the_mean_or_a_quantile_of_the_scenes() {
         assert_eq!(a.as_ref().unwrap().value.to_bits(), mean.value.to_bits());
     }
     for bad in [Aggregate::Quantile(1.5), Aggregate::Quantile(f64::NAN)] {
-        assert!(Scenes::new(sims.clone_all(), bad).is_err());
+        assert!(MultiSceneSimulator::new(sims.clone_all(), bad).is_err());
     }
-    assert!(Scenes::<TaskSimulator>::new(vec![], Aggregate::Mean).is_err());
+    assert!(MultiSceneSimulator::<TaskSimulator>::new(vec![], Aggregate::Mean).is_err());
 }
 
 trait CloneAll {

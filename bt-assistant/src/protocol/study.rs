@@ -63,10 +63,7 @@ fn scene_name(path: &Path) -> Option<String> {
 }
 
 fn names(options: &StudyOptions) -> Vec<String> {
-    let mut names: Vec<String> = bt_sim::task_names()
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let mut names: Vec<String> = bt_sim::task_names().iter().map(|s| s.to_string()).collect();
     names.extend(scene_files(&options.scene_dirs).into_iter().map(|(n, _)| n));
     names
 }

@@ -1,6 +1,6 @@
 //! [`SessionBuilder`]: a session's settings, methods and log, then its start.
 
-use super::{BestSoFar, Emitter, Helper, Session};
+use super::{BestSoFar, EditorModelBox, Emitter, Session};
 use crate::config::{Config, Settings};
 use crate::domain::Domain;
 use crate::events::Event;
@@ -9,6 +9,7 @@ use crate::methods::{NamedResolver, NamedTranslator};
 use crate::optimisers::{MethodParams, OptimiserContext, Registered, Role};
 use crate::worker::Worker;
 use bt_core::goals::{GoalTranslator, Resolver};
+use bt_core::params::ParamError;
 use bt_core::prelude::*;
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, AtomicU64};
@@ -29,9 +30,9 @@ pub struct SessionBuilder<D: Domain> {
     pub(super) optimisers: Vec<Registered>,
     pub(super) log: Option<Box<dyn Write + Send>>,
     pub(super) startup_errors: Vec<(String, String)>,
-    /// A language model's helpers: the worker's (trees for GP) and the caller's (complete,
+    /// A language model's editor_models: the worker's (trees for GP) and the caller's (complete,
     /// feedback).
-    pub(super) helpers: Option<(Helper, Helper)>,
+    pub(super) editor_models: Option<(EditorModelBox, EditorModelBox)>,
     pub(super) checkpoint: Option<(std::path::PathBuf, Duration)>,
 }
 
@@ -129,7 +130,7 @@ impl<D: Domain> SessionBuilder<D> {
     /// fallback of each).
     #[cfg(feature = "llm")]
     pub fn language_model<M: bt_llm::LanguageModel + Send + 'static>(self, model: M) -> Self {
-        use crate::methods::{LlmHelper, SharedModel};
+        use crate::methods::{LlmEditorModel, SharedModel};
         let shared = Arc::new(Mutex::new(model));
         let library = self.domain.library().clone();
         let translator =
@@ -138,9 +139,9 @@ impl<D: Domain> SessionBuilder<D> {
         let mut b = self
             .translator("llm", Box::new(translator))
             .resolver("llm", Box::new(resolver));
-        b.helpers = Some((
-            Box::new(LlmHelper::new(&shared, library.clone())),
-            Box::new(LlmHelper::new(&shared, library)),
+        b.editor_models = Some((
+            Box::new(LlmEditorModel::new(&shared, library.clone())),
+            Box::new(LlmEditorModel::new(&shared, library)),
         ));
         b
     }
@@ -210,7 +211,7 @@ impl<D: Domain> SessionBuilder<D> {
                 message,
             });
         }
-        let (worker_helper, helper) = match self.helpers {
+        let (worker_model, editor_model) = match self.editor_models {
             Some((w, h)) => (Some(w), Some(h)),
             None => (None, None),
         };
@@ -227,7 +228,7 @@ impl<D: Domain> SessionBuilder<D> {
             resolvers: Mutex::new(self.resolvers),
             optimisers: self.optimisers,
             skills: None,
-            writer: Mutex::new(worker_helper),
+            writer: Mutex::new(worker_model),
             checkpoint: self.checkpoint,
             config: self.config.clone(),
         };
@@ -251,7 +252,7 @@ impl<D: Domain> SessionBuilder<D> {
             config: self.config,
             goals: Mutex::new(None),
             skills: Mutex::new(None),
-            helper: Mutex::new(helper),
+            editor_model: Mutex::new(editor_model),
         })
     }
 }

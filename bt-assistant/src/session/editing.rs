@@ -26,7 +26,7 @@ impl<D: Domain> Session<D> {
             return Ok(());
         };
         let full = self.domain.library();
-        for id in bt_core::param_vector::goal_conditions(tree) {
+        for id in bt_core::goals::goal_conditions(tree) {
             let Some(leaf) = tree.find(id).and_then(Node::as_leaf) else {
                 continue;
             };
@@ -53,7 +53,7 @@ impl<D: Domain> Session<D> {
         for (_, t) in lock(&self.translators).iter_mut() {
             t.restrict_to(&library);
         }
-        if let Some(h) = lock(&self.helper).as_mut() {
+        if let Some(h) = lock(&self.editor_model).as_mut() {
             h.restrict_to(&library);
         }
         self.command(Command::Skills(library));
@@ -182,7 +182,7 @@ impl<D: Domain> Session<D> {
         let goals = lock(&self.goals).clone();
         let library = self.domain.library();
         goals
-            .map(|g| bt_core::param_vector::goal_texts(&g, library))
+            .map(|g| bt_core::goals::goal_texts(&g, library))
             .unwrap_or_default()
     }
 
@@ -199,8 +199,8 @@ impl<D: Domain> Session<D> {
         let library = d.library();
         let skills = lock(&self.skills).clone();
         let mut out = Vec::new();
-        let mut helper = lock(&self.helper);
-        if let Some(h) = helper.as_mut() {
+        let mut editor_model = lock(&self.editor_model);
+        if let Some(h) = editor_model.as_mut() {
             let text = export(tree, library, Format::StringForm);
             let error = |message: String| {
                 self.emitter.emit(Event::Error {
@@ -227,7 +227,7 @@ impl<D: Domain> Session<D> {
                 Err(e) => error(e.to_string()),
             }
         }
-        drop(helper);
+        drop(editor_model);
         #[cfg(feature = "planner")]
         match self.planned_completion(tree) {
             Ok(c) => out.extend(c),
@@ -266,7 +266,9 @@ impl<D: Domain> Session<D> {
     /// ([`crate::parse_feedback`]) otherwise. Says back what changed (also as
     /// [`Event::FeedbackApplied`]).
     pub fn feedback(&self, text: &str) -> Result<Feedback, SessionError> {
-        use crate::feedback::{FeedbackRequest as Request, first, locked, nudged, parse_feedback as parse};
+        use crate::feedback::{
+            FeedbackRequest as Request, first, locked, nudged, parse_feedback as parse,
+        };
         let refuse = |why: String| SessionError::Refused {
             call: "feedback",
             why,
@@ -279,8 +281,8 @@ impl<D: Domain> Session<D> {
         self.call("feedback", text.into());
         let scene = self.domain.scene_info();
         let read = {
-            let mut helper = lock(&self.helper);
-            helper
+            let mut editor_model = lock(&self.editor_model);
+            editor_model
                 .as_mut()
                 .map(|h| h.feedback(text, &self.goal_texts(), &scene))
         };

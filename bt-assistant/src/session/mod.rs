@@ -85,7 +85,7 @@ impl Emitter {
 
 pub use crate::completion::Completion;
 
-type Helper = Box<dyn crate::methods::ModelHelper>;
+type EditorModelBox = Box<dyn crate::methods::EditorModel>;
 
 /// What [`Session::set_goals_text`] understood.
 #[derive(Debug, Clone, PartialEq)]
@@ -133,7 +133,7 @@ pub struct Session<D: Domain> {
     /// The enabled skills, when the user restricted them.
     skills: Mutex<Option<NodeLibrary>>,
     /// The language model's completions and feedback reading, when one is configured.
-    helper: Mutex<Option<Helper>>,
+    editor_model: Mutex<Option<EditorModelBox>>,
 }
 
 impl<D: Domain> std::fmt::Debug for Session<D> {
@@ -178,7 +178,7 @@ impl<D: Domain> Session<D> {
             optimisers: Vec::new(),
             log: None,
             startup_errors: Vec::new(),
-            helpers: None,
+            editor_models: None,
             checkpoint: None,
         }
     }

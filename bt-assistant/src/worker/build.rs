@@ -44,11 +44,13 @@ impl<D: Domain> Worker<D> {
         optimiser: &mut Box<dyn Suggester + '_>,
     ) {
         let mut guard = lock(&self.writer);
-        let Some(helper) = guard.as_mut() else { return };
+        let Some(editor_model) = guard.as_mut() else {
+            return;
+        };
         let library = self.domain.library();
-        let goals = bt_core::param_vector::goal_texts(seed, library);
+        let goals = bt_core::goals::goal_texts(seed, library);
         let written = catch_unwind(AssertUnwindSafe(|| {
-            helper.write(&goals, &self.domain.scene_info())
+            editor_model.write(&goals, &self.domain.scene_info())
         }));
         drop(guard);
         let outcome = match written {
@@ -174,7 +176,7 @@ impl<D: Domain> Worker<D> {
         let library = self.skills.as_ref().unwrap_or(d.library());
         let planner = Planner::new(library, self.params.planner.clone(), &defaults);
         let held = |w: &D::PlanningWorld| d.held(w);
-        let goal_texts = bt_core::param_vector::goal_texts(seed, d.library());
+        let goal_texts = bt_core::goals::goal_texts(seed, d.library());
         // The worker is the only user of its resolvers; a poisoned lock still holds them.
         let mut resolvers = lock(&self.resolvers);
         let mut chain = ResolverChain {

@@ -13,6 +13,7 @@ use crate::optimisers::{Evaluator, MethodParams, Registered, Role};
 use crate::session::{BestSoFar, Emitter, lock};
 use crate::variant::Variant;
 use bt_core::prelude::*;
+use bt_core::suggester::{Progress, RunState};
 use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::mpsc::{Receiver, RecvTimeoutError};
@@ -70,7 +71,7 @@ pub(crate) struct Worker<D: Domain> {
     /// GP adds only them.
     pub(crate) skills: Option<NodeLibrary>,
     /// A language model writing a whole tree for the goals, offered to GP's population.
-    pub(crate) writer: Mutex<Option<Box<dyn crate::methods::ModelHelper>>>,
+    pub(crate) writer: Mutex<Option<Box<dyn crate::methods::EditorModel>>>,
     /// Where and how often the running run's state is written.
     pub(crate) checkpoint: Option<(std::path::PathBuf, Duration)>,
     /// The session's configuration, for checkpoints.

@@ -32,6 +32,7 @@ pub struct NodeInfo<'a> {
 ///
 /// ```
 /// use bt_core::prelude::*;
+/// use bt_core::tree::{NodeInfo, NodeKindRef};
 /// /// An editor's document: nodes in a flat list, children by index.
 /// struct Doc { kinds: Vec<NodeKind>, children: Vec<Vec<usize>> }
 /// impl Tree for Doc {
