@@ -1,5 +1,6 @@
-//! GP on the study's tasks: determinism across runs and thread counts, the genome, locked nodes, the fitness cache, the leaves' domains, change-node, and that
-//! it improves a seed.
+//! GP on the study's tasks: determinism across runs and thread counts, the genome, locked
+//! nodes, the fitness cache, the leaves' domains, change-node, an exact evaluation budget,
+//! a language model's tree in the population, and that it improves a seed.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 use bt_core::prelude::*;
@@ -345,5 +346,67 @@ fn change_node_turns_one_node_into_another_of_its_kind() {
                 .all(|(x, y)| x.as_leaf() == y.as_leaf());
             assert!(leaves_same);
         }
+    }
+}
+
+/// An evaluation budget is met exactly, not overshot by the last
+/// generation (400 used to make 413), through the driver.
+#[test]
+fn gp_stops_at_its_evaluation_budget() {
+    let sim = TaskSimulator::load("trashpicking").unwrap();
+    let seed = reference(&sim, "trashpicking");
+    for budget in [1, 5, 37, 60] {
+        let params = GpParams::study().seed(3).population(12).mutation_parents(5);
+        let mut gp = gp_with(&sim, &seed, params);
+        let run = Driver::new(Budget::default().evaluations(budget))
+            .run(&mut gp, &seed)
+            .unwrap();
+        assert_eq!(run.evaluations, budget, "budget {budget}");
+        assert_eq!(run.reason, StopReason::Evaluations);
+        assert!(run.best.is_some());
+    }
+}
+
+/// A language model's whole tree (a recorded answer, repaired: its last
+/// parenthesis was missing) joins GP's population beside the seed and is counted.
+#[test]
+fn a_language_model_tree_joins_the_gp_population() {
+    let sim = TaskSimulator::load("demo").unwrap();
+    let lib = NodeLibrary::study();
+    let answer = "Reasoning: grasp the ball, then place it in the area.\nTree:\n```\ns( f( \"red ball\" in \"goal area\"? s( grasp \"red ball\"! place \"red ball\" in \"goal area\"! ) )\n```";
+    let written = bt_llm::parse_tree_answer(answer, &lib).unwrap();
+    assert_eq!(written.repairs.len(), 2, "{:?}", written.repairs);
+    let key = export(&written.tree, &lib, Format::StringForm);
+    let seed = import(
+        r#"s( "red ball" in "goal area"? )"#,
+        &lib,
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap()
+    .tree;
+    let params = GpParams::study().population(6).mutation_parents(2);
+    let mut gp = gp_with(&sim, &seed, params);
+    assert!(
+        gp.inject(&written.tree).is_err(),
+        "before init there is no seed"
+    );
+    gp.init(&seed).unwrap();
+    assert!(gp.inject(&written.tree).unwrap());
+    let report = gp.step().unwrap();
+    assert!(
+        gp.population().iter().any(|m| m.key == key),
+        "in the population"
+    );
+    assert_eq!(
+        report.evaluations as usize,
+        gp.population().len(),
+        "every member was evaluated once"
+    );
+    assert_eq!(report.metrics["injected"], 1.0, "and reported as injected");
+    // Garbage is refused with the reason.
+    for bad in ["I cannot help with that.", "Tree:\ns( fly \"red ball\"! )"] {
+        let e = bt_llm::parse_tree_answer(bad, &lib).unwrap_err();
+        assert!(e.contains("no tree") || e.contains("refused"), "{bad}: {e}");
     }
 }

@@ -1,32 +1,13 @@
 //! GP and BO with the other crates: their parameter checks, BO against random search on a
-//! perturbed tableware solution (the examples' perturbation), GP's evaluation budget inside
-//! a session, and a language model's tree in GP's population (GP's and BO's own tests are
-//! in their crates).
+//! perturbed tableware solution (the examples' perturbation) and GP's evaluation budget
+//! inside a session (GP's and BO's own tests are in their crates).
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
 use bt_core::params::ParamError;
 use bt_core::prelude::*;
-use bt_gp::{Gp, GpParams, leaves_for};
+use bt_gp::GpParams;
 use bt_sim::TaskSimulator;
-
-/// GP with `params` over the study library, scored against the ground truth, its "add"
-/// leaves from `seed`.
-fn gp_with<'s>(
-    sim: &'s TaskSimulator,
-    seed: &BehaviorTree,
-    params: GpParams,
-) -> Gp<'s, TaskSimulator, impl Fn() -> bt_score::StudyScorer + Sync + 's> {
-    let lib = NodeLibrary::study();
-    let leaves = leaves_for(&lib, seed);
-    Gp::new(
-        params.check().unwrap(),
-        lib,
-        sim,
-        || sim.scorer(None),
-        leaves,
-    )
-}
 
 #[test]
 fn bo_in_its_trust_region_beats_random_search_on_a_perturbed_tableware_solution() {
@@ -66,22 +47,11 @@ fn bo_in_its_trust_region_beats_random_search_on_a_perturbed_tableware_solution(
     );
 }
 
-/// An evaluation budget is met exactly, not overshot by the last
-/// generation (400 used to make 413), through the driver and inside a session.
+/// An evaluation budget is met exactly inside a session (GP's own tests check it through
+/// the driver).
 #[test]
-fn gp_stops_at_its_evaluation_budget() {
+fn a_sessions_evaluation_budget_is_met_exactly() {
     let sim = TaskSimulator::load("trashpicking").unwrap();
-    let seed = bt_tests::solution("trashpicking");
-    for budget in [1, 5, 37, 60] {
-        let params = GpParams::study().seed(3).population(12).mutation_parents(5);
-        let mut gp = gp_with(&sim, &seed, params);
-        let run = Driver::new(Budget::default().evaluations(budget))
-            .run(&mut gp, &seed)
-            .unwrap();
-        assert_eq!(run.evaluations, budget, "budget {budget}");
-        assert_eq!(run.reason, StopReason::Evaluations);
-        assert!(run.best.is_some());
-    }
     let settings = bt_assistant::Settings {
         budget: Budget::default().evaluations(45),
         ..bt_assistant::Settings::default()
@@ -99,50 +69,6 @@ fn gp_stops_at_its_evaluation_budget() {
     };
     assert_eq!(finished, 45);
     session.close();
-}
-
-/// A language model's whole tree (a recorded answer, repaired: its last
-/// parenthesis was missing) joins GP's population beside the seed and is counted.
-#[test]
-fn a_language_model_tree_joins_the_gp_population() {
-    let sim = TaskSimulator::load("demo").unwrap();
-    let lib = NodeLibrary::study();
-    let answer = "Reasoning: grasp the ball, then place it in the area.\nTree:\n```\ns( f( \"red ball\" in \"goal area\"? s( grasp \"red ball\"! place \"red ball\" in \"goal area\"! ) )\n```";
-    let written = bt_llm::parse_tree_answer(answer, &lib).unwrap();
-    assert_eq!(written.repairs.len(), 2, "{:?}", written.repairs);
-    let key = export(&written.tree, &lib, Format::StringForm);
-    let seed = import(
-        r#"s( "red ball" in "goal area"? )"#,
-        &lib,
-        Format::StringForm,
-        &Origin::Code,
-    )
-    .unwrap()
-    .tree;
-    let params = GpParams::study().population(6).mutation_parents(2);
-    let mut gp = gp_with(&sim, &seed, params);
-    assert!(
-        gp.inject(&written.tree).is_err(),
-        "before init there is no seed"
-    );
-    gp.init(&seed).unwrap();
-    assert!(gp.inject(&written.tree).unwrap());
-    let report = gp.step().unwrap();
-    assert!(
-        gp.population().iter().any(|m| m.key == key),
-        "in the population"
-    );
-    assert_eq!(
-        report.evaluations as usize,
-        gp.population().len(),
-        "every member was evaluated once"
-    );
-    assert_eq!(report.metrics["injected"], 1.0, "and reported as injected");
-    // Garbage is refused with the reason.
-    for bad in ["I cannot help with that.", "Tree:\ns( fly \"red ball\"! )"] {
-        let e = bt_llm::parse_tree_answer(bad, &lib).unwrap_err();
-        assert!(e.contains("no tree") || e.contains("refused"), "{bad}: {e}");
-    }
 }
 
 #[test]
