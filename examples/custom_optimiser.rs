@@ -52,10 +52,11 @@ fn main() -> anyhow::Result<()> {
             Some(Event::Improved {
                 method,
                 score,
-                normalised,
+                benchmark,
                 evaluations,
                 ..
             }) => {
+                let normalised = benchmark.and_then(|b| b.normalised);
                 println!(
                     "{method}: score {score:.2} (normalised {}) after {evaluations} evaluations",
                     normalised.map_or("-".into(), |n| format!("{n:.1}"))

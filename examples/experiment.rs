@@ -75,17 +75,17 @@ fn one(
             match session.next_event(Duration::from_millis(200)) {
                 Some(Event::Improved {
                     score,
-                    normalised,
-                    true_score,
-                    success,
+                    benchmark: Some(b),
                     size,
                     evaluations: e,
                     text,
                     ..
                 }) => {
                     phase_evaluations = e;
+                    // The study's figures: the tree on the task's benchmark goals.
+                    let (true_score, success) = (b.score, b.success);
                     if best.as_ref().is_none_or(|b| score > b.0) {
-                        let n = normalised.unwrap_or(f64::NAN);
+                        let n = b.normalised.unwrap_or(f64::NAN);
                         best = Some((score, n, true_score, success, size, text));
                     }
                 }

@@ -207,8 +207,9 @@ fn set_goals(
     })
 }
 
-/// The best tree a run reported: tree, score, true score, normalised, success.
-type Best = (BehaviorTree, f64, f64, Option<f64>, bool);
+/// The best tree a run reported: tree, score and success on the user's goals, and the
+/// task's benchmark.
+type Best = (BehaviorTree, f64, bool, Option<bt_assistant::Benchmark>);
 
 /// Follows `run` to its end, with a progress line (hidden with `--json`); every error
 /// event goes to stderr. Returns the best tree and the evaluations; `goals` takes the
@@ -265,20 +266,20 @@ fn follow(
             Event::Improved {
                 tree,
                 score,
-                true_score,
-                normalised,
+                benchmark,
                 size,
                 success,
                 evaluations: e,
                 ..
             } => {
                 evaluations = e;
+                let normalised = benchmark.as_ref().and_then(|b| b.normalised);
                 bar.set_message(format!(
                     "best score {score:.1}, normalised {}, {size} nodes, {} evaluations",
                     normalised.map_or("-".into(), |n| format!("{n:.1}")),
                     e
                 ));
-                best = Some((tree, score, true_score, normalised, success));
+                best = Some((tree, score, success, benchmark));
             }
             // Every error on stderr, one line each, whether or not a terminal shows the bar
             // (indicatif's `println` is silent when the bar is hidden).
@@ -352,11 +353,9 @@ fn run() -> anyhow::Result<()> {
     let (run, mut goals) = set_goals(&o, &text, &scene, &library)?;
     let start = Instant::now();
     let (best, evaluations) = follow(session, run, a.json.json, &mut goals)?;
-    let (tree, score, true_score, normalised, success) =
-        best.context("the assistant found no tree")?;
+    let (tree, score, success, benchmark) = best.context("the assistant found no tree")?;
     let report = session.simulate(&tree)?;
-    let truth = report.truth.as_ref().map_or(&report.goals, |t| &t.goals);
-    let reached = truth.iter().filter(|g| g.holds).count();
+    let reached = report.goals.iter().filter(|g| g.holds).count();
     if let Some(dir) = &o.out {
         write_tree_and_scene(dir, session, &scene, &tree, &library)?;
     }
@@ -365,8 +364,8 @@ fn run() -> anyhow::Result<()> {
     if a.json.json {
         let out = json!({
             "task": scene.name, "variant": settings.variant.to_string(), "seed": settings.seed,
-            "goals": goals, "score": score, "true_score": true_score, "normalised": normalised,
-            "success": success, "goals_reached": reached, "size": tree.size(), "evaluations": evaluations,
+            "goals": goals, "score": score, "success": success, "goals_reached": reached,
+            "benchmark": benchmark, "size": tree.size(), "evaluations": evaluations,
             "seconds": seconds, "tree": export(&tree, &library, Format::StringForm),
             "config": session.config(),
         });
@@ -383,10 +382,18 @@ fn run() -> anyhow::Result<()> {
             export(&tree, &library, Format::StringForm)
         );
         println!(
-            "score {score:.2}, true score {true_score:.2}, normalised {}, goals reached {reached} of {}",
-            normalised.map_or("-".into(), |n| format!("{n:.1}")),
-            truth.len()
+            "your goals: score {score:.2}, goals reached {reached} of {}",
+            report.goals.len()
         );
+        if let Some(b) = &benchmark {
+            println!(
+                "the task's benchmark: true score {:.2}, normalised {}, goals reached {} of {}",
+                b.score,
+                b.normalised.map_or("-".into(), |n| format!("{n:.1}")),
+                b.goals_reached,
+                b.goals.len()
+            );
+        }
         if let Some(dir) = o.out.as_ref().map(OutDir::path) {
             println!(
                 "wrote tree.xml, tree.json, tree.svg, tree.bt, scene_end.svg and session.jsonl to {}",

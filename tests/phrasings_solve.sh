@@ -16,7 +16,7 @@ for file in "$dir"/*.txt; do
     total=$((total + 1))
     text=${line%% # miss: *}
     got=$(env -u BETR_LLM_BASE_URL "$solve" --task "$task" --goals "$text" --evaluations 1 --json 2>/dev/null \
-      | python3 -c 'import json,sys; print(json.load(sys.stdin)["goals_reached"])' 2>/dev/null || echo 0)
+      | python3 -c 'import json,sys; print(json.load(sys.stdin)["benchmark"]["goals_reached"])' 2>/dev/null || echo 0)
     if [ "$got" = "$want" ]; then
       reached=$((reached + 1))
     elif [ "$text" = "$line" ]; then

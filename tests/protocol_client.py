@@ -331,8 +331,44 @@ def garbage(path):
     print("garbage: every bad line refused, naming the field; the server kept serving")
 
 
+SWAPPED = ("throw the banana into the green bin, the can in the yellow one "
+           "and the paper into the blue bin")
+
+
+def swapped_bins_session(path):
+    """Goals of the user's own, not the task's: every report is about the user's goals, and
+    the task's benchmark is reported apart, under its own name."""
+    s = Server(path)
+    s.ok("start", task="trashpicking", evaluations=40, seed=2)
+    said = s.ok("goals_text", text=SWAPPED)
+    assert sorted(said["goals"]) == sorted([
+        '"banana" in "green bin"?', '"can" in "yellow bin"?', '"paper" in "blue bin"?']), said
+    improved = [e for e in s.until_finished(said["run"]) if e["event"] == "improved"]
+    assert improved, "nothing improved"
+    last = improved[-1]
+    assert last["success"] and last["goals_reached"] == 3, last
+    assert {g["goal"] for g in last["goals"]} == set(said["goals"]), last["goals"]
+    bench = last["benchmark"]
+    assert not bench["success"] and bench["goals_reached"] < 3, bench
+    assert {g["goal"] for g in bench["goals"]} != set(said["goals"]), bench
+    sim = s.ok("simulate", tree=last["tree"])
+    assert sim["success"] and sim["goals_reached"] == 3, sim
+    assert not sim["benchmark"]["success"], sim["benchmark"]
+    best = s.ok("best")
+    assert best["score"] == last["score"] and not best["benchmark"]["success"], best
+    # A domain's own goals, when the user set none, are the user's: the same figures twice.
+    s.ok("start", task="demo", evaluations=20)
+    run = s.ok("send", tree=DEMO_TREE)["run"]
+    improved = [e for e in s.until_finished(run) if e["event"] == "improved"]
+    assert improved[-1]["success"] == improved[-1]["benchmark"]["success"], improved[-1]
+    s.ok("close")
+    assert s.proc.wait(timeout=TIMEOUT) == 0
+    print("swapped bins: success on the user's goals, the benchmark apart")
+
+
 if __name__ == "__main__":
     serve = sys.argv[1] if len(sys.argv) > 1 else "target/release/examples/serve"
     editor_session(serve)
+    swapped_bins_session(serve)
     model_session(serve)
     garbage(serve)

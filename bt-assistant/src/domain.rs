@@ -57,6 +57,12 @@ pub trait Domain: Send + Sync + 'static {
     fn planned_defaults(&self, action: &mut Leaf) {
         let _ = action;
     }
+    /// Whether the domain ships ground-truth goals of its own (a benchmark, as the study's
+    /// tasks do): reports then carry a [`crate::Benchmark`] against them beside the user's
+    /// goals, scored by `scorer(None)`. False by default.
+    fn has_benchmark(&self) -> bool {
+        false
+    }
     /// The normalised score (the study's 0-100 scale) of a true score, where one exists.
     fn normalise(&self, true_score: f64) -> Option<f64> {
         let _ = true_score;

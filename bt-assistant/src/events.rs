@@ -76,18 +76,18 @@ pub enum Event {
         method: String,
         /// Its score against the user's goals.
         score: f64,
-        /// Its score against the task's ground-truth goals.
-        true_score: f64,
-        /// Its normalised true score (the study's 0-100 scale), for the study's tasks.
-        normalised: Option<f64>,
         /// Its size (nodes).
         size: usize,
-        /// Whether it reaches every ground-truth goal.
+        /// Whether it reaches every goal the user set.
         success: bool,
-        /// How many ground-truth goals it reaches.
+        /// How many of the user's goals it reaches.
         goals_reached: usize,
-        /// Per ground-truth goal (string form), whether it holds at the end.
+        /// Per goal the user set (string form), whether it holds at the end.
         goals: Vec<GoalStatus>,
+        /// The same tree on the task's own ground-truth goals, for a task that ships them
+        /// (the study's benchmark); absent otherwise.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        benchmark: Option<crate::Benchmark>,
         /// Evaluations of this run so far (the seed's included).
         evaluations: u64,
     },

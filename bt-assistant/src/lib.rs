@@ -45,6 +45,7 @@
 //! # Ok::<(), bt_core::CoreError>(())
 //! ```
 
+mod benchmark;
 mod checkpoint;
 mod completion;
 mod config;
@@ -64,6 +65,7 @@ mod study_task;
 mod variant;
 mod worker;
 
+pub use benchmark::Benchmark;
 /// bt-core, the types every session call takes and returns.
 pub use bt_core;
 pub use checkpoint::{Checkpoint, RunCheckpoint};

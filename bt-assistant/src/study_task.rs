@@ -95,6 +95,9 @@ impl Domain for StudyTask {
     fn planned_defaults(&self, action: &mut Leaf) {
         (self.defaults)(action)
     }
+    fn has_benchmark(&self) -> bool {
+        true
+    }
     fn normalise(&self, true_score: f64) -> Option<f64> {
         self.normaliser.and_then(|n| n.normalise(true_score))
     }

@@ -127,7 +127,9 @@ function addSuggestion(e) {
   state.suggestions.unshift(e);
   const row = document.createElement("tr");
   if (e.success) row.className = "reaches";
-  const norm = e.normalised === null || e.normalised === undefined ? "-" : e.normalised.toFixed(1);
+  // Goals and the green row are the user's goals; the study's 0-100 figure is the task's benchmark.
+  const normalised = e.benchmark ? e.benchmark.normalised : null;
+  const norm = normalised === null || normalised === undefined ? "-" : normalised.toFixed(1);
   const goals = `${e.goals_reached}/${(e.goals || []).length}`;
   for (const v of [e.score.toFixed(2), norm, e.size, goals, e.method]) {
     const td = document.createElement("td");

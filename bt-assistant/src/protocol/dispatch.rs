@@ -330,14 +330,17 @@ impl<D: Domain> Dispatcher<D> {
                 let a: TreeOnly = args::parse(cmd, a)?;
                 let tree = args::tree(a.tree, library, "simulate.tree")?;
                 let score = s.simulate(&tree).map_err(refused)?;
-                let t = score.true_score();
-                let goals = score.truth.as_ref().map_or(&score.goals, |x| &x.goals);
-                fields(json!({
-                    "score": score.value, "true_score": t, "normalised": s.domain().normalise(t),
-                    "success": score.reaches_goals(), "goals": goals,
-                    "goals_reached": goals.iter().filter(|g| g.holds).count(),
+                let benchmark = s.benchmark(&tree, &score).map_err(refused)?;
+                let reached = score.goals.iter().filter(|g| g.holds).count();
+                let mut m = fields(json!({
+                    "score": score.value, "goals": score.goals, "goals_reached": reached,
+                    "success": reached == score.goals.len() && reached > 0,
                     "ticks": score.ticks, "end": score.end, "breakdown": score.breakdown,
-                }))
+                }));
+                if let Some(b) = benchmark {
+                    m.insert("benchmark".into(), json!(b));
+                }
+                m
             }
             "best" => {
                 args::parse::<NoArgs>(cmd, a)?;
@@ -345,7 +348,9 @@ impl<D: Domain> Dispatcher<D> {
                     Some(c) => {
                         let mut m = fields(with_tree(&c.tree));
                         m.insert("score".into(), json!(c.score.value));
-                        m.insert("true_score".into(), json!(c.score.true_score()));
+                        if let Some(b) = s.benchmark(&c.tree, &c.score).map_err(refused)? {
+                            m.insert("benchmark".into(), json!(b));
+                        }
                         m
                     }
                     None => fields(json!({"tree": null})),

@@ -374,15 +374,34 @@ impl<D: Domain> Session<D> {
         CancelHandle(self.commands.clone())
     }
 
-    /// Runs `tree` in the simulator now, on the caller's thread, scored against the
-    /// domain's own goals.
+    /// Runs `tree` in the simulator now, on the caller's thread, scored against the goals
+    /// the user set (the domain's own before any are set). [`Session::benchmark`] gives the
+    /// same episode on the task's ground-truth goals.
     pub fn simulate(&self, tree: &BehaviorTree) -> Result<Score, SessionError> {
         self.call("simulate", tree_json(tree));
         self.checked(tree)?;
+        let goals = lock(&self.goals).clone();
         Ok(self
             .domain
             .simulator()
-            .episode(tree, &mut self.domain.scorer(None))?)
+            .episode(tree, &mut self.domain.scorer(goals.as_ref()))?)
+    }
+
+    /// `tree` on the task's own ground-truth goals (the study's benchmark), given `score`,
+    /// its episode as [`Session::simulate`] or an event reported it; `None` when the domain
+    /// ships no such goals ([`Domain::has_benchmark`]).
+    pub fn benchmark(
+        &self,
+        tree: &BehaviorTree,
+        score: &Score,
+    ) -> Result<Option<crate::Benchmark>, SessionError> {
+        let user_goals = lock(&self.goals).is_some();
+        Ok(crate::benchmark::benchmark_of(
+            &*self.domain,
+            tree,
+            score,
+            user_goals,
+        )?)
     }
 
     /// The best tree of the session and its score against the user's goals ("load the best

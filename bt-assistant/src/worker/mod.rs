@@ -513,39 +513,26 @@ impl<D: Domain> Worker<D> {
             score: score.clone(),
         });
         drop(best);
-        // A scorer that does not report the truth gets one more episode against the
-        // domain's own goals (bt-score's reports it).
-        let truth = if score.truth.is_some() || cx.goals.is_none() {
-            Ok(score.clone())
-        } else {
-            self.domain
-                .simulator()
-                .episode(tree, &mut self.domain.scorer(None))
-        };
-        let truth = match truth {
-            Ok(t) => t,
-            Err(e) => {
-                self.error(Some(run), "simulator", e.to_string());
-                return;
-            }
-        };
-        let goals = truth
-            .truth
-            .as_ref()
-            .map_or_else(|| truth.goals.clone(), |t| t.goals.clone());
-        let t = truth.true_score();
+        let benchmark =
+            match crate::benchmark::benchmark_of(&*self.domain, tree, score, cx.goals.is_some()) {
+                Ok(b) => b,
+                Err(e) => {
+                    self.error(Some(run), "simulator", e.to_string());
+                    return;
+                }
+            };
+        let (success, goals_reached) = crate::benchmark::reached(&score.goals);
         self.emitter.emit(Event::Improved {
             run,
             tree: tree.clone(),
             text: self.text(tree),
             method: method.into(),
             score: score.value,
-            true_score: t,
-            normalised: self.domain.normalise(t),
             size: tree.size(),
-            success: truth.reaches_goals(),
-            goals_reached: goals.iter().filter(|g| g.holds).count(),
-            goals,
+            success,
+            goals_reached,
+            goals: score.goals.clone(),
+            benchmark,
             evaluations,
         });
     }
