@@ -66,6 +66,9 @@ fn main() -> anyhow::Result<()> {
                 }
                 last = Some(score);
             }
+            Some(Event::Warning {
+                source, message, ..
+            }) => println!("warning: {source}: {message}"),
             Some(Event::Error {
                 source, message, ..
             }) => println!("error: {source}: {message}"),

@@ -60,9 +60,12 @@ fn main() -> anyhow::Result<()> {
                     "{phase}: score {score:.1} after {evaluations} evaluations{}",
                     if success { ", goals reached" } else { "" }
                 ),
+                Event::Warning {
+                    source, message, ..
+                } => println!("warning: {source}: {message}"),
                 Event::Error {
                     source, message, ..
-                } => println!("{source}: {message}"),
+                } => println!("error: {source}: {message}"),
                 Event::Finished { run: r, reason, .. } if r == run => {
                     println!("{phase} finished ({reason:?})");
                     break;

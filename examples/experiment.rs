@@ -97,10 +97,15 @@ fn one(
                     evaluations += phase_evaluations.max(e);
                     break;
                 }
+                Some(Event::Warning {
+                    source, message, ..
+                }) => {
+                    eprintln!("{task} {variant} {seed}: warning: {source}: {message}")
+                }
                 Some(Event::Error {
                     source, message, ..
                 }) => {
-                    eprintln!("{task} {variant} {seed}: {source}: {message}")
+                    eprintln!("{task} {variant} {seed}: error: {source}: {message}")
                 }
                 Some(_) => {}
                 None if start.elapsed() > Duration::from_secs(7200) => {

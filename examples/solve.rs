@@ -281,8 +281,14 @@ fn follow(
                 ));
                 best = Some((tree, score, success, benchmark));
             }
-            // Every error on stderr, one line each, whether or not a terminal shows the bar
-            // (indicatif's `println` is silent when the bar is hidden).
+            // Every warning and error on stderr, one line each, whether or not a terminal
+            // shows the bar (indicatif's `println` is silent when the bar is hidden).
+            Event::Warning {
+                source, message, ..
+            } => {
+                let line = format!("warning: {source}: {}", message.replace('\n', " "));
+                bar.suspend(|| eprintln!("{line}"));
+            }
             Event::Error {
                 source, message, ..
             } => {

@@ -100,7 +100,19 @@ pub enum Event {
         /// What changed, in words.
         changes: Vec<String>,
     },
-    /// A method failed; the session carries on with what works.
+    /// Something did not work as asked but the session carried on with a fallback or a
+    /// partial result: a language model that failed (the offline method answered), a
+    /// resolver with nothing to add, a plan kept as the sent tree, a checkpoint not written.
+    Warning {
+        /// The run it happened in, if any.
+        run: Option<RunId>,
+        /// Which method or role (`goal translator (llm)`, `resolver (offline)`, ...).
+        source: String,
+        /// What happened.
+        message: String,
+    },
+    /// What fails a run: the seed, the simulator or the optimiser failed; the run ends
+    /// with `finished` and reason `failed`.
     Error {
         /// The run it happened in, if any.
         run: Option<RunId>,
@@ -132,7 +144,7 @@ impl Event {
             | Event::Improved { run, .. }
             | Event::FeedbackApplied { run, .. }
             | Event::Finished { run, .. } => Some(*run),
-            Event::Error { run, .. } => *run,
+            Event::Warning { run, .. } | Event::Error { run, .. } => *run,
         }
     }
 }

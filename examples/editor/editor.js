@@ -115,6 +115,9 @@ function onEvent(e) {
     case "finished":
       $("run-status").textContent = `run ${e.run} finished (${e.reason}, ${e.evaluations} evaluations)`;
       break;
+    case "warning":
+      note(`warning: ${e.source}: ${e.message}`, false);
+      break;
     case "error":
       note(`${e.source}: ${e.message}`, true);
       break;

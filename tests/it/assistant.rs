@@ -146,6 +146,34 @@ fn a_failing_run_ends_with_finished() {
     s.close();
 }
 
+/// A run that works around something raises no `error` event: offline, the resolver has
+/// nothing to add for the lidded bin's lid, which is a `warning` (the run goes on with the
+/// plan it has); `error` is kept for what fails a run.
+#[test]
+fn a_run_that_works_around_a_resolver_warns_and_raises_no_error() {
+    let s = Session::start("lidded_bin", settings(30, 0)).unwrap();
+    let text = bt_assistant::StudyTask::load("lidded_bin")
+        .unwrap()
+        .scene()
+        .goal_text
+        .clone();
+    let run = s.set_goals_text(&text).unwrap().run;
+    let events = until_finished(&s, Some(run));
+    let errors: Vec<&Event> = events
+        .iter()
+        .filter(|e| matches!(e, Event::Error { .. }))
+        .collect();
+    assert!(errors.is_empty(), "{errors:?}");
+    assert!(
+        events
+            .iter()
+            .any(|e| matches!(e, Event::Warning { source, .. } if source.starts_with("resolver"))),
+        "{events:?}"
+    );
+    assert_eq!(finished(&events), [(run, StopReason::Evaluations)]);
+    s.close();
+}
+
 #[test]
 fn send_plans_bare_goal_conditions_and_no_planner_does_not() {
     let check = |variant: Variant, plans: bool| {

@@ -123,7 +123,7 @@ fn translated_by(reply: &'static str, delay: Duration) -> (Vec<(String, String)>
     let errors = events
         .iter()
         .filter_map(|e| match e {
-            Event::Error {
+            Event::Warning {
                 source, message, ..
             } if source.starts_with("goal translator") => Some((source.clone(), message.clone())),
             _ => None,
@@ -370,7 +370,7 @@ fn a_language_model_resolves_a_missing_precondition_inside_a_session() {
     let errors: Vec<&str> = events
         .iter()
         .filter_map(|e| match e {
-            Event::Error { source, .. } => Some(source.as_str()),
+            Event::Warning { source, .. } => Some(source.as_str()),
             _ => None,
         })
         .collect();

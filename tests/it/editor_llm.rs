@@ -37,11 +37,11 @@ fn session(server: &ChatServer) -> Session<StudyTask> {
         .unwrap()
 }
 
-fn errors_from(events: &[Event], source: &str) -> Vec<String> {
+fn warnings_from(events: &[Event], source: &str) -> Vec<String> {
     events
         .iter()
         .filter_map(|e| match e {
-            Event::Error {
+            Event::Warning {
                 source: s, message, ..
             } if s == source => Some(message.clone()),
             _ => None,
@@ -130,7 +130,7 @@ fn the_models_completions_keep_the_users_tree_or_are_refused() {
         asked.contains("s( \"green cube\" in \"bowl\"? )"),
         "the user's tree is in the prompt"
     );
-    let refused = errors_from(&s.events(), "complete (llm)");
+    let refused = warnings_from(&s.events(), "complete (llm)");
     assert_eq!(refused.len(), 2, "{refused:?}");
     assert!(refused[0].contains("fly"), "{refused:?}");
     assert!(refused[1].contains("drops or reorders"), "{refused:?}");
@@ -182,7 +182,7 @@ fn the_model_reads_feedback_and_a_failing_one_leaves_it_to_the_rules() {
         }
     );
     let events = until_finished(&s, None);
-    let errors = errors_from(&events, "feedback (llm)");
+    let errors = warnings_from(&events, "feedback (llm)");
     assert!(
         errors.len() == 1 && errors[0].contains("no JSON object"),
         "{errors:?}"

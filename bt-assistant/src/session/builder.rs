@@ -205,7 +205,7 @@ impl<D: Domain> SessionBuilder<D> {
             }),
         ));
         for (method, message) in self.startup_errors {
-            emitter.emit(Event::Error {
+            emitter.emit(Event::Warning {
                 run: None,
                 source: method,
                 message,

@@ -203,7 +203,7 @@ impl<D: Domain> Session<D> {
         if let Some(h) = editor_model.as_mut() {
             let text = export(tree, library, Format::StringForm);
             let error = |message: String| {
-                self.emitter.emit(Event::Error {
+                self.emitter.emit(Event::Warning {
                     run: None,
                     source: "complete (llm)".into(),
                     message,
@@ -232,7 +232,7 @@ impl<D: Domain> Session<D> {
         match self.planned_completion(tree) {
             Ok(c) => out.extend(c),
             Err(e) if out.is_empty() => return Err(e),
-            Err(e) => self.emitter.emit(Event::Error {
+            Err(e) => self.emitter.emit(Event::Warning {
                 run: None,
                 source: "complete (planner)".into(),
                 message: e.to_string(),
@@ -289,7 +289,7 @@ impl<D: Domain> Session<D> {
         let request = match read {
             Some(Ok(r)) => r,
             Some(Err(e)) => {
-                self.emitter.emit(Event::Error {
+                self.emitter.emit(Event::Warning {
                     run: None,
                     source: "feedback (llm)".into(),
                     message: e.to_string(),

@@ -74,7 +74,7 @@ impl Emitter {
         if let Err(message) = r
             && !self.log_failed.swap(true, Ordering::SeqCst)
         {
-            let _ = self.tx.send(Event::Error {
+            let _ = self.tx.send(Event::Warning {
                 run: None,
                 source: "session log".into(),
                 message: format!("{message}; later lines are lost"),
@@ -245,7 +245,7 @@ impl<D: Domain> Session<D> {
         };
         let run = self.new_run();
         for (name, message) in failures {
-            self.emitter.emit(Event::Error {
+            self.emitter.emit(Event::Warning {
                 run: Some(run),
                 source: format!("goal translator ({name})"),
                 message,

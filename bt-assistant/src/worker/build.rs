@@ -63,7 +63,7 @@ impl<D: Domain> Worker<D> {
         };
         // An optimiser without a population takes nothing; that is not an error.
         if let Err(e) = outcome {
-            self.error(Some(run), "tree writer (llm)", e.to_string());
+            self.warning(Some(run), "tree writer (llm)", e.to_string());
         }
     }
 
@@ -199,12 +199,12 @@ impl<D: Domain> Worker<D> {
         let failures = std::mem::take(&mut chain.failures);
         drop(resolvers);
         for (name, message) in failures {
-            self.error(Some(run), &format!("resolver ({name})"), message);
+            self.warning(Some(run), &format!("resolver ({name})"), message);
         }
         match outcome {
             Ok(Ok(r)) => {
                 if let Some(why) = &r.kept_seed {
-                    self.error(
+                    self.warning(
                         Some(run),
                         "planner",
                         format!("{why}; the sent tree is the seed"),
@@ -228,7 +228,7 @@ impl<D: Domain> Worker<D> {
                 r.tree
             }
             Ok(Err(e)) => {
-                self.error(
+                self.warning(
                     Some(run),
                     "planner",
                     format!("{e}; the sent tree is the seed"),
@@ -236,7 +236,7 @@ impl<D: Domain> Worker<D> {
                 seed.clone()
             }
             Err(_) => {
-                self.error(
+                self.warning(
                     Some(run),
                     "planner",
                     "the planner panicked (a custom world?); the sent tree is the seed".into(),
@@ -248,7 +248,7 @@ impl<D: Domain> Worker<D> {
 
     #[cfg(not(feature = "planner"))]
     pub(super) fn plan(&self, run: RunId, seed: &BehaviorTree) -> BehaviorTree {
-        self.error(
+        self.warning(
             Some(run),
             "planner",
             "not in this build (feature planner); the sent tree is the seed".into(),

@@ -136,6 +136,15 @@ impl<D: Domain> Worker<D> {
         });
     }
 
+    /// A [`Event::Warning`]: the run goes on.
+    fn warning(&self, run: Option<RunId>, source: &str, message: String) {
+        self.emitter.emit(Event::Warning {
+            run,
+            source: source.into(),
+            message,
+        });
+    }
+
     fn finished(
         &self,
         run: RunId,
@@ -282,7 +291,7 @@ impl<D: Domain> Worker<D> {
             best,
         };
         if let Err(e) = checkpoint.save(path) {
-            self.error(Some(a.run), "checkpoint", e.to_string());
+            self.warning(Some(a.run), "checkpoint", e.to_string());
         }
     }
 
@@ -517,7 +526,11 @@ impl<D: Domain> Worker<D> {
             match crate::benchmark::benchmark_of(&*self.domain, tree, score, cx.goals.is_some()) {
                 Ok(b) => b,
                 Err(e) => {
-                    self.error(Some(run), "simulator", e.to_string());
+                    self.warning(
+                        Some(run),
+                        "simulator",
+                        format!("{e} (the benchmark episode; this tree is not reported)"),
+                    );
                     return;
                 }
             };
