@@ -356,6 +356,12 @@ def swapped_bins_session(path):
     assert not sim["benchmark"]["success"], sim["benchmark"]
     best = s.ok("best")
     assert best["score"] == last["score"] and not best["benchmark"]["success"], best
+    # A worse tree of the user's own: no improvement, but its evaluation is reported.
+    run = s.ok("send", tree='s( grasp "banana"! )')["run"]
+    events = s.until_finished(run)
+    evaluated = [e for e in events if e["event"] == "evaluated"]
+    assert len(evaluated) == 1 and evaluated[0]["score"] < best["score"], events
+    assert not evaluated[0]["success"] and "benchmark" in evaluated[0], evaluated
     # A domain's own goals, when the user set none, are the user's: the same figures twice.
     s.ok("start", task="demo", evaluations=20)
     run = s.ok("send", tree=DEMO_TREE)["run"]

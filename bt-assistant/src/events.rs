@@ -91,6 +91,31 @@ pub enum Event {
         /// Evaluations of this run so far (the seed's included).
         evaluations: u64,
     },
+    /// A run's seed (the sent or planned tree) as evaluated, whether or not it beats the
+    /// session's best: how the user's own tree did.
+    Evaluated {
+        /// The run it seeds.
+        run: RunId,
+        /// The tree.
+        tree: BehaviorTree,
+        /// The same in the string form.
+        text: String,
+        /// Its score against the user's goals.
+        score: f64,
+        /// Whether it reaches every goal the user set.
+        success: bool,
+        /// How many of the user's goals it reaches.
+        goals_reached: usize,
+        /// Per goal the user set (string form), whether it holds at the end.
+        goals: Vec<GoalStatus>,
+        /// How the episode ended (`success`, `failure`, `timeout`).
+        end: Option<EpisodeEnd>,
+        /// Ticks the episode ran.
+        ticks: u64,
+        /// The same tree on the task's ground-truth goals, where the task ships them.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        benchmark: Option<crate::Benchmark>,
+    },
     /// A sentence of feedback was applied; the run it started follows.
     FeedbackApplied {
         /// The run re-planning with the change.
@@ -142,6 +167,7 @@ impl Event {
             Event::GoalsTranslated { run, .. }
             | Event::Planned { run, .. }
             | Event::Improved { run, .. }
+            | Event::Evaluated { run, .. }
             | Event::FeedbackApplied { run, .. }
             | Event::Finished { run, .. } => Some(*run),
             Event::Warning { run, .. } | Event::Error { run, .. } => *run,

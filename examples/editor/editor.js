@@ -115,6 +115,9 @@ function onEvent(e) {
     case "finished":
       $("run-status").textContent = `run ${e.run} finished (${e.reason}, ${e.evaluations} evaluations)`;
       break;
+    case "evaluated":
+      $("run-status").textContent = `run ${e.run}: the sent tree scores ${e.score.toFixed(2)}, goals ${e.goals_reached}/${e.goals.length} (${e.end || "still running"})`;
+      break;
     case "warning":
       note(`warning: ${e.source}: ${e.message}`, false);
       break;

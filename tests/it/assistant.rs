@@ -146,6 +146,40 @@ fn a_failing_run_ends_with_finished() {
     s.close();
 }
 
+/// A sent tree worse than the session's best raises no `improved` but is still reported,
+/// as `evaluated` with its own score, goals and how its episode ended.
+#[test]
+fn a_sent_tree_worse_than_the_best_is_evaluated_all_the_same() {
+    let s = Session::start("cubes_and_bowl", settings(20, 0)).unwrap();
+    let run = s.set_goals_text(CUBES).unwrap().run;
+    until_finished(&s, Some(run));
+    let best = s.best().unwrap().score.value;
+    let worse = string_form(r#"s( grasp "red cube"! )"#);
+    let run = s.send(&worse).unwrap();
+    let events = until_finished(&s, Some(run));
+    let evaluated: Vec<(f64, bool, usize)> = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Evaluated {
+                run: r,
+                score,
+                success,
+                goals_reached,
+                goals,
+                ..
+            } if *r == run => {
+                assert_eq!(goals.len(), 3, "{goals:?}");
+                Some((*score, *success, *goals_reached))
+            }
+            _ => None,
+        })
+        .collect();
+    assert_eq!(evaluated.len(), 1, "{events:?}");
+    let (score, success, _) = evaluated[0];
+    assert!(score < best && !success, "{score} vs the best {best}");
+    s.close();
+}
+
 /// A run that works around something raises no `error` event: offline, the resolver has
 /// nothing to add for the lidded bin's lid, which is a `warning` (the run goes on with the
 /// plan it has); `error` is kept for what fails a run.

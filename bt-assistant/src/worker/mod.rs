@@ -397,7 +397,10 @@ impl<D: Domain> Worker<D> {
         };
         cx.last_seed = Some(seed.clone());
         match catch_unwind(AssertUnwindSafe(|| (cx.evaluate)(&seed))) {
-            Ok(Ok(score)) => self.consider(run, &seed, &score, "seed", 1, cx),
+            Ok(Ok(score)) => {
+                self.evaluated(run, &seed, &score, cx);
+                self.consider(run, &seed, &score, "seed", 1, cx);
+            }
             Ok(Err(e)) => {
                 self.error(Some(run), "simulator", e.to_string());
                 self.finished(run, StopReason::Failed, 1, BTreeMap::new());
@@ -499,6 +502,33 @@ impl<D: Domain> Worker<D> {
     }
 
     /// Reports `tree` when it beats the session's best (against the user's goals).
+    /// The seed's [`Event::Evaluated`], better than the best or not.
+    fn evaluated(&self, run: RunId, tree: &BehaviorTree, score: &Score, cx: &Context<'_>) {
+        let benchmark =
+            crate::benchmark::benchmark_of(&*self.domain, tree, score, cx.goals.is_some())
+                .unwrap_or_else(|e| {
+                    self.warning(
+                        Some(run),
+                        "simulator",
+                        format!("{e} (the benchmark episode)"),
+                    );
+                    None
+                });
+        let (success, goals_reached) = crate::benchmark::reached(&score.goals);
+        self.emitter.emit(Event::Evaluated {
+            run,
+            tree: tree.clone(),
+            text: self.text(tree),
+            score: score.value,
+            success,
+            goals_reached,
+            goals: score.goals.clone(),
+            end: score.end,
+            ticks: score.ticks,
+            benchmark,
+        });
+    }
+
     fn consider(
         &self,
         run: RunId,
