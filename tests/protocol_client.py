@@ -309,14 +309,19 @@ def garbage(path):
     refused('{"id": 14, "cmd": "goals_text", "text": "make the robot dance"}', "not_understood", "dance")
     refused('{"id": 15, "cmd": "feedback", "text": "no"}', "not_understood", "names no object")
     refused('{"id": 20, "cmd": "skills", "enabled": ["fly"]}', "session", "fly")
-    refused('{"id": 17, "cmd": "replay", "tree": "s( idle! )", "every": 0}', "session", "every")
+    refused('{"id": 17, "cmd": "replay", "tree": "s( idle! )", "every": 0}', "invalid_argument", "every")
+    refused('{"id": 23, "cmd": "skills", "enabled": []}', "invalid_argument", "enabled")
+    refused('{"id": 24, "cmd": "send", "tree": "s( grasp \\"purple cube\\"! )"}',
+            "unknown_object", "node #1", "target_object", "purple cube")
+    refused('{"id": 25, "cmd": "goals", "tree": "s( grasp \\"red cube\\"! )"}',
+            "not_a_condition", "an action")
     refused('{"id": 18, "cmd": "expand", "tree": "s( idle! )", "node": 1}', "not_a_condition", "not a condition")
     refused('{"id": 19, "cmd": "preview"}', "no_goals", "no goals")
     circular = ('s( "red cube" at pos "blue cube" (0.0, 0.0, 0.06) 0.0? '
                 '"blue cube" at pos "red cube" (0.0, 0.0, 0.06) 0.0? )')
-    s.ok("goals", tree=circular)
-    refused('{"id": 21, "cmd": "preview"}', "session", "circular")
-    s.ok("cancel")
+    refused(json.dumps({"id": 21, "cmd": "goals", "tree": circular}), "goals_conflict", "circular")
+    refused('{"id": 26, "cmd": "start", "task": "demo", "evaluations": 0}', "invalid_argument", "evaluations")
+    assert s.ok("best")["tree"] is None, "the refused start kept the session"
     # Trashpicking with place in disabled: its goals are refused, naming the skill.
     s.ok("start", task="trashpicking", evaluations=10)
     s.ok("skills", enabled=["in", "grasped", "robot near", "grasp", "move to"])

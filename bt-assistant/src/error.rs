@@ -77,6 +77,31 @@ pub enum SessionError {
         /// The node.
         node: NodeId,
     },
+    /// A leaf names an object the domain's scene does not have.
+    #[error("{call}: node {node} ({behavior}): {param} = {object:?} is no object of the scene; the objects are {}", known.join(", "))]
+    UnknownObject {
+        /// The call.
+        call: &'static str,
+        /// The leaf.
+        node: NodeId,
+        /// Its behaviour.
+        behavior: String,
+        /// The parameter.
+        param: String,
+        /// The name given.
+        object: String,
+        /// The scene's objects.
+        known: Vec<String>,
+    },
+    /// The goals cannot all hold at once (two places for one object, a circular
+    /// reference, colliding poses).
+    #[error("{call}: the goals cannot all hold: {why}")]
+    GoalsConflict {
+        /// The call.
+        call: &'static str,
+        /// Why, from the domain's goal preview.
+        why: String,
+    },
     /// The call has nothing to do, or cannot do it here (a condition that holds already,
     /// a domain without pictures, a feedback that concerns no goal).
     #[error("{call}: {why}")]

@@ -25,9 +25,9 @@ pub(crate) fn translate_first(
     let mut failures = Vec::new();
     for (name, t) in translators.iter_mut() {
         match t.translate(text, scene) {
-            Ok(p) if !p.conditions.is_empty() => match unknown_to(&p.conditions, library, domain) {
-                None => return (Some((name.clone(), p)), failures),
-                Some(why) => failures.push((name.clone(), why)),
+            Ok(p) if !p.conditions.is_empty() => match fitting(p, library, domain) {
+                Ok(p) => return (Some((name.clone(), p)), failures),
+                Err(why) => failures.push((name.clone(), why)),
             },
             Ok(p) => failures.push((
                 name.clone(),
@@ -50,18 +50,44 @@ pub(crate) fn translate_first(
     (None, failures)
 }
 
-/// Why `conditions` do not fit the domain's library, if they do not.
-fn unknown_to(conditions: &[Node], library: &NodeLibrary, domain: &str) -> Option<String> {
-    conditions.iter().find_map(|c| {
-        let tree = BehaviorTree::new(Node::sequence(vec![c.clone()])).ok()?;
-        bt_core::validate::validate(&tree, library).err().map(|e| {
-            let behaviours: Vec<&str> = c
-                .preorder()
-                .iter()
-                .filter_map(|n| n.as_leaf().map(|l| l.behavior.as_str()))
-                .collect();
-            format!("goal {behaviours:?} does not fit the node library of {domain:?}: {e}")
-        })
+/// `p` with each condition that does not fit the domain's library (an unknown behaviour, a
+/// value out of its range) moved to `rejected` with the reason, so one bad clause does not
+/// lose the goals beside it; an error naming the first reason when none fits.
+fn fitting(mut p: Proposal, library: &NodeLibrary, domain: &str) -> Result<Proposal, String> {
+    let mut kept = Vec::new();
+    let mut first = None;
+    for c in std::mem::take(&mut p.conditions) {
+        match why_unfit(&c, library, domain) {
+            None => kept.push(c),
+            Some(why) => {
+                let line = BehaviorTree::new(c.clone())
+                    .map(|t| export(&t, library, Format::StringForm))
+                    .unwrap_or_else(|_| format!("{:?}", c.kind()));
+                first.get_or_insert_with(|| why.clone());
+                p.rejected
+                    .push(bt_core::goals::Rejected { line, reason: why });
+            }
+        }
+    }
+    match first {
+        Some(why) if kept.is_empty() => Err(why),
+        _ => {
+            p.conditions = kept;
+            Ok(p)
+        }
+    }
+}
+
+/// Why the goal condition `c` does not fit the domain's library, if it does not.
+fn why_unfit(c: &Node, library: &NodeLibrary, domain: &str) -> Option<String> {
+    let tree = BehaviorTree::new(Node::sequence(vec![c.clone()])).ok()?;
+    bt_core::validate::validate(&tree, library).err().map(|e| {
+        let behaviours: Vec<&str> = c
+            .preorder()
+            .iter()
+            .filter_map(|n| n.as_leaf().map(|l| l.behavior.as_str()))
+            .collect();
+        format!("goal {behaviours:?} does not fit the node library of {domain:?}: {e}")
     })
 }
 

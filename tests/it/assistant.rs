@@ -4,7 +4,7 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use bt_assistant::{Domain, Event, RunId, Settings, StudyTask, Variant};
+use bt_assistant::{Domain, Event, RunId, SessionError, Settings, StudyTask, Variant};
 use bt_core::prelude::*;
 use bt_tests::study_tree as string_form;
 use bt_tests::until_finished;
@@ -127,22 +127,59 @@ fn two_quick_sends_give_two_finished_events_with_their_run_ids() {
     s.close();
 }
 
+/// A tree naming an object the scene lacks is refused at once, naming node and field
+/// (it used to start a run that then failed); a run that does fail is in
+/// assistant_domains (a panicking skill).
 #[test]
-fn a_failing_run_ends_with_finished() {
+fn a_tree_naming_no_object_of_the_scene_is_refused_at_once() {
     let s = Session::start("cubes_and_bowl", settings(50, 0)).unwrap();
     let seed = string_form(r#"s( f( grasped "purple cube"? grasp "purple cube"! ) )"#);
-    let run = s.send(&seed).unwrap();
-    let events = until_finished(&s, Some(run));
+    match s.send(&seed).unwrap_err() {
+        SessionError::UnknownObject {
+            node,
+            param,
+            object,
+            known,
+            ..
+        } => {
+            assert_eq!(
+                (node, param.as_str(), object.as_str()),
+                (NodeId(2), "target_object", "purple cube")
+            );
+            assert!(known.contains(&"red cube".to_string()), "{known:?}");
+        }
+        e => panic!("{e:?}"),
+    }
     assert!(
-        events
-            .iter()
-            .any(|e| matches!(e, Event::Error { run: Some(r), .. } if *r == run)),
-        "{events:?}"
+        s.next_event(std::time::Duration::from_millis(200))
+            .is_none(),
+        "no run started"
     );
-    assert_eq!(finished(&events), [(run, StopReason::Failed)]);
     // Goal text nobody understands is refused at once, naming why.
     let e = s.set_goals_text("make the robot dance").unwrap_err();
     assert!(e.to_string().contains("no goals understood"), "{e}");
+    s.close();
+}
+
+/// Goal text is checked at reply time: circular goals are refused (as `preview` refuses
+/// them), and one clause out of range goes to `rejected` with its reason while the goals
+/// beside it stand.
+#[test]
+fn goal_text_refuses_circular_goals_and_rejects_only_the_bad_clause() {
+    let s = Session::start("tableware", settings(5, 0)).unwrap();
+    let e = s
+        .set_goals_text("the fork on the glass and the glass on the fork")
+        .unwrap_err();
+    assert!(matches!(e, SessionError::GoalsConflict { .. }), "{e:?}");
+    let t = s
+        .set_goals_text("put the fork 30 cm left of the plate and the knife right of the plate")
+        .unwrap();
+    assert_eq!(t.goals.len(), 1, "{t:?}");
+    assert!(t.goals[0].contains("knife"), "{t:?}");
+    assert_eq!(t.rejected.len(), 1, "{t:?}");
+    assert!(t.rejected[0].line.contains("fork"), "{t:?}");
+    assert!(t.rejected[0].reason.contains("-0.3 lies outside [-0.2, 0.2]"), "{t:?}");
+    s.cancel();
     s.close();
 }
 

@@ -3,7 +3,7 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use bt_assistant::{Domain, Settings, StudyTask};
+use bt_assistant::{Domain, SessionError, Settings, StudyTask};
 use bt_core::prelude::*;
 use bt_tests::{solution, study_tree as tree};
 
@@ -66,9 +66,16 @@ fn preview_shows_the_goal_state_or_refuses_goals_that_cannot_all_hold() {
     let circular = tree(
         r#"s( "red cube" at pos "blue cube" (0.0, 0.0, 0.06) 0.0? "blue cube" at pos "red cube" (0.0, 0.0, 0.06) 0.0? )"#,
     );
-    s.set_goals(&circular).unwrap();
-    let e = s.preview().unwrap_err().to_string();
-    assert!(e.contains("circular"), "{e}");
+    // Refused when set, and the goals before stand.
+    let e = s.set_goals(&circular).unwrap_err();
+    assert!(matches!(e, SessionError::GoalsConflict { .. }), "{e:?}");
+    assert!(e.to_string().contains("circular"), "{e}");
+    assert_eq!(s.preview().unwrap().moved.len(), 3);
+    // An action is no goal.
+    let action = tree(r#"s( grasp "red cube"! )"#);
+    let e = s.set_goals(&action).unwrap_err();
+    assert!(matches!(e, SessionError::NotACondition { .. }), "{e:?}");
+    assert!(e.to_string().contains("an action"), "{e}");
     s.cancel();
     s.close();
 }

@@ -73,6 +73,8 @@ fn refused(e: SessionError) -> ProtocolError {
         SessionError::NoSuchNode { .. } => ErrorKind::NoSuchNode,
         SessionError::NotACondition { .. } => ErrorKind::NotACondition,
         SessionError::Locked { .. } => ErrorKind::LockedNode,
+        SessionError::UnknownObject { .. } => ErrorKind::UnknownObject,
+        SessionError::GoalsConflict { .. } => ErrorKind::GoalsConflict,
         _ => ErrorKind::Session,
     };
     ProtocolError::new(kind, e.to_string())
@@ -247,6 +249,12 @@ impl<D: Domain> Dispatcher<D> {
             s.seed = seed;
         }
         if let Some(n) = a.evaluations {
+            if n == 0 {
+                return Err(ProtocolError::new(
+                    ErrorKind::InvalidArgument,
+                    "start at evaluations: 0; a run needs at least 1 (its seed)",
+                ));
+            }
             s.budget.evaluations = Some(n);
         }
         if let Some(x) = a.seconds {
@@ -368,6 +376,12 @@ impl<D: Domain> Dispatcher<D> {
             }
             "replay" => {
                 let a: Replay = args::parse(cmd, a)?;
+                if a.every == 0 {
+                    return Err(ProtocolError::new(
+                        ErrorKind::InvalidArgument,
+                        "replay at every: 0; a frame every 1 tick or more",
+                    ));
+                }
                 let tree = args::tree(a.tree, library, "replay.tree")?;
                 fields(json!(s.replay(&tree, a.every).map_err(refused)?))
             }
@@ -382,6 +396,12 @@ impl<D: Domain> Dispatcher<D> {
             }
             "skills" => {
                 let a: Skills = args::parse(cmd, a)?;
+                if a.enabled.is_empty() {
+                    return Err(ProtocolError::new(
+                        ErrorKind::InvalidArgument,
+                        "skills at enabled: []; enable at least one skill",
+                    ));
+                }
                 fields(json!({"enabled": s.set_skills(&a.enabled).map_err(refused)?}))
             }
             "preview" => {

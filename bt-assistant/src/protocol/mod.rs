@@ -97,6 +97,11 @@ pub enum ErrorKind {
     NotACondition,
     /// The node given is locked, or inside a locked node.
     LockedNode,
+    /// A tree names an object the scene does not have (the message names node, field and
+    /// the scene's objects).
+    UnknownObject,
+    /// The goals cannot all hold at once (two places for one object, a circular reference).
+    GoalsConflict,
 }
 
 /// An error reply's `error` object.

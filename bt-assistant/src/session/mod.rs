@@ -201,8 +201,61 @@ impl<D: Domain> Session<D> {
         RunId(self.next_run.fetch_add(1, Ordering::SeqCst))
     }
 
-    fn checked(&self, tree: &BehaviorTree) -> Result<(), CoreError> {
-        bt_core::validate::validate(tree, self.domain.library())
+    /// `tree` validates in the library and names only the scene's objects (when the domain
+    /// lists its objects), so a bad tree is refused now rather than failing its run later.
+    fn checked(&self, tree: &BehaviorTree) -> Result<(), SessionError> {
+        bt_core::validate::validate(tree, self.domain.library())?;
+        let known: Vec<String> = self
+            .domain
+            .scene_info()
+            .objects
+            .into_iter()
+            .map(|o| o.name)
+            .collect();
+        if known.is_empty() {
+            return Ok(());
+        }
+        for node in tree.root().preorder() {
+            let Some(leaf) = node.as_leaf() else { continue };
+            for (param, value) in &leaf.params {
+                if let ParamValue::Object(object) = value
+                    && !known.contains(object)
+                {
+                    return Err(SessionError::UnknownObject {
+                        call: "tree",
+                        node: node.id(),
+                        behavior: leaf.behavior.clone(),
+                        param: param.clone(),
+                        object: object.clone(),
+                        known,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Goals are conditions only, and can all hold at once (the domain's goal preview,
+    /// where it has one).
+    fn goals_checked(&self, call: &'static str, goals: &BehaviorTree) -> Result<(), SessionError> {
+        for node in goals.root().preorder() {
+            if let Some(leaf) = node.as_leaf()
+                && leaf.kind == LeafKind::Action
+            {
+                return Err(SessionError::NotACondition {
+                    call,
+                    node: node.id(),
+                    label: format!("{}, an action; goals are conditions", leaf.behavior),
+                });
+            }
+        }
+        if let Err(e) = self.domain.preview(goals) {
+            return Err(SessionError::GoalsConflict {
+                call,
+                why: e.to_string(),
+            });
+        }
+        Ok(())
     }
 
     /// Goals in words: translated now (on the caller's thread), then planned and optimised
@@ -259,6 +312,7 @@ impl<D: Domain> Session<D> {
             .map(|t| export(&t, library, Format::StringForm))
             .collect();
         let tree = BehaviorTree::new(Node::sequence(p.conditions))?;
+        self.goals_checked("goals_text", &tree)?;
         self.achievable(&tree)?;
         self.remember_goals(&tree);
         self.emitter.emit(Event::GoalsTranslated {
@@ -283,6 +337,7 @@ impl<D: Domain> Session<D> {
     pub fn set_goals(&self, goals: &BehaviorTree) -> Result<RunId, SessionError> {
         self.call("goals", tree_json(goals));
         self.checked(goals)?;
+        self.goals_checked("goals", goals)?;
         self.achievable(goals)?;
         self.remember_goals(goals);
         let run = self.new_run();
