@@ -367,9 +367,16 @@ def swapped_bins_session(path):
     evaluated = [e for e in events if e["event"] == "evaluated"]
     assert len(evaluated) == 1 and evaluated[0]["score"] < best["score"], events
     assert not evaluated[0]["success"] and "benchmark" in evaluated[0], evaluated
-    # A domain's own goals, when the user set none, are the user's: the same figures twice.
+    # A start replacing a session with a running run: that run ends `superseded` before the
+    # reply, and the new session's runs get new ids.
+    old = s.ok("goals_text", text=SWAPPED)["run"]
+    s.events.clear()
     s.ok("start", task="demo", evaluations=20)
+    ends = [e for e in s.events if e["event"] == "finished" and e["run"] == old]
+    assert [e["reason"] for e in ends] == ["superseded"], s.events
+    s.events.clear()
     run = s.ok("send", tree=DEMO_TREE)["run"]
+    assert run > old, (run, old)
     improved = [e for e in s.until_finished(run) if e["event"] == "improved"]
     assert improved[-1]["success"] == improved[-1]["benchmark"]["success"], improved[-1]
     s.ok("close")

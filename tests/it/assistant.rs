@@ -178,7 +178,12 @@ fn goal_text_refuses_circular_goals_and_rejects_only_the_bad_clause() {
     assert!(t.goals[0].contains("knife"), "{t:?}");
     assert_eq!(t.rejected.len(), 1, "{t:?}");
     assert!(t.rejected[0].line.contains("fork"), "{t:?}");
-    assert!(t.rejected[0].reason.contains("-0.3 lies outside [-0.2, 0.2]"), "{t:?}");
+    assert!(
+        t.rejected[0]
+            .reason
+            .contains("-0.3 lies outside [-0.2, 0.2]"),
+        "{t:?}"
+    );
     s.cancel();
     s.close();
 }

@@ -133,10 +133,19 @@ impl<D: Domain> Dispatcher<D> {
             .collect()
     }
 
+    /// The events of a session the last command ended (`start` replacing it, `close`), as
+    /// protocol lines: a transport sends them before that command's reply.
+    pub fn ended_events(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.leftover)
+            .iter()
+            .filter_map(|e| serde_json::to_string(e).ok())
+            .collect()
+    }
+
     /// Waits up to `timeout` for the next event of the session.
     pub fn wait_event(&mut self, timeout: Duration) -> Option<String> {
-        if let Some(e) = self.leftover.pop() {
-            return serde_json::to_string(&e).ok();
+        if !self.leftover.is_empty() {
+            return serde_json::to_string(&self.leftover.remove(0)).ok();
         }
         let e = self.session.as_ref()?.next_event(timeout)?;
         serde_json::to_string(&e).ok()
@@ -281,7 +290,10 @@ impl<D: Domain> Dispatcher<D> {
         // A start that is refused (an unknown task) leaves the open session as it was.
         let session = (self.open)(&a.task, config).map_err(session_error)?;
         if let Some(old) = self.session.take() {
-            self.leftover.extend(old.close());
+            // Run ids stay unique for the server's life; the old run ends `superseded`,
+            // and the transport sends its last events before this reply.
+            session.number_runs_from(old.next_run_id());
+            self.leftover.extend(old.close_superseded());
         }
         self.canceller.set(Some(session.cancel_handle()));
         let out = json!({

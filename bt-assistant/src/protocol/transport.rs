@@ -105,7 +105,14 @@ pub fn pump<D: Domain>(
                     line.len()
                 ),
             )),
-            Request::Line(line) => Some(dispatcher.handle(&line)),
+            Request::Line(line) => {
+                let reply = dispatcher.handle(&line);
+                // A replaced session's last events (its run's `finished`) come first.
+                if !dispatcher.ended_events().into_iter().all(&mut *outbox) {
+                    return;
+                }
+                Some(reply)
+            }
             Request::Answered(line) => {
                 let _ = dispatcher.handle(&line);
                 None

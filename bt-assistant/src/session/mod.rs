@@ -507,12 +507,30 @@ impl<D: Domain> Session<D> {
     /// Ends the session and waits for its thread (a running run ends as cancelled); returns
     /// the events not yet taken.
     pub fn close(mut self) -> Vec<Event> {
-        self.shutdown();
+        self.shutdown(StopReason::Cancelled);
         self.events.try_iter().collect()
     }
 
-    fn shutdown(&mut self) {
-        let _ = self.commands.send(Command::Shutdown);
+    /// Ends the session because another replaces it: a running run finishes with
+    /// `superseded`. Returns the events not yet taken.
+    pub fn close_superseded(mut self) -> Vec<Event> {
+        self.shutdown(StopReason::Superseded);
+        self.events.try_iter().collect()
+    }
+
+    /// Numbers this session's runs from `first` on (a server keeping run ids unique over
+    /// all its sessions); call before the first run.
+    pub fn number_runs_from(&self, first: RunId) {
+        self.next_run.fetch_max(first.0, Ordering::SeqCst);
+    }
+
+    /// The id the next run will get.
+    pub fn next_run_id(&self) -> RunId {
+        RunId(self.next_run.load(Ordering::SeqCst))
+    }
+
+    fn shutdown(&mut self, reason: StopReason) {
+        let _ = self.commands.send(Command::Shutdown(reason));
         if let Some(w) = self.worker.take() {
             let _ = w.join();
         }
@@ -525,6 +543,6 @@ fn tree_json(tree: &BehaviorTree) -> serde_json::Value {
 
 impl<D: Domain> Drop for Session<D> {
     fn drop(&mut self) {
-        self.shutdown();
+        self.shutdown(StopReason::Cancelled);
     }
 }

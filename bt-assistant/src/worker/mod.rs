@@ -44,7 +44,9 @@ pub(crate) enum Command {
         checkpoint: Box<Checkpoint>,
     },
     Cancel,
-    Shutdown,
+    /// End the session; a running run ends with this reason (`cancelled` on close,
+    /// `superseded` when a new session replaces this one).
+    Shutdown(StopReason),
 }
 
 pub(crate) struct Worker<D: Domain> {
@@ -193,9 +195,9 @@ impl<D: Domain> Worker<D> {
                 }
             };
             match command {
-                Some(Command::Shutdown) => {
+                Some(Command::Shutdown(reason)) => {
                     if let Some(a) = active.take() {
-                        self.end(a, StopReason::Cancelled, &mut cx);
+                        self.end(a, reason, &mut cx);
                     }
                     return;
                 }
