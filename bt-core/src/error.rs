@@ -88,7 +88,7 @@ pub enum CoreError {
     /// A tree breaks a rule of the tree model or of its node library.
     #[error("node {path}: {message}")]
     Invalid {
-        /// Path of the bad node from the root, e.g. `/0/2 (grasp)`.
+        /// The bad node: its id and label, e.g. `#4 (grasp)`.
         path: String,
         /// What is wrong, with the bad value.
         message: String,

@@ -2,7 +2,7 @@
 
 use crate::tree::LeafKind;
 use crate::tree::{BehaviorTree, Control, Node, NodeKind};
-use crate::validate::path_label;
+use crate::validate::node_label;
 use serde::{Deserialize, Serialize};
 
 /// One rule of the grammar.
@@ -101,7 +101,7 @@ impl Grammar {
         if on(Rule::ControlRoot) && !matches!(root.kind(), NodeKind::Control(_)) {
             out.push(Violation {
                 rule: Rule::ControlRoot,
-                path: path_label(&[], root),
+                path: node_label(root),
             });
         }
         let mut path = Vec::new();
@@ -114,13 +114,13 @@ impl Grammar {
         {
             out.push(Violation {
                 rule: Rule::HasAction,
-                path: path_label(&[], root),
+                path: node_label(root),
             });
         }
         if on(Rule::LockedKept) && !locks_kept(tree, seed) {
             out.push(Violation {
                 rule: Rule::LockedKept,
-                path: path_label(&[], root),
+                path: node_label(root),
             });
         }
         out
@@ -139,10 +139,10 @@ impl Grammar {
         out: &mut Vec<Violation>,
     ) {
         let on = |r: Rule| self.rules.contains(&r);
-        let mut push = |rule, path: &[usize], node: &Node| {
+        let mut push = |rule, _path: &[usize], node: &Node| {
             out.push(Violation {
                 rule,
-                path: path_label(path, node),
+                path: node_label(node),
             })
         };
         match n.kind() {

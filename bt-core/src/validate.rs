@@ -1,14 +1,14 @@
 //! Validation of trees against the tree model's rules and a node library. Every error names
-//! the node's path from the root and the bad value.
+//! the node (its id and label) and the bad value.
 
 use crate::error::CoreError;
 use crate::library::{NodeLibrary, ParamType};
 use crate::text::{clip, short_number};
-use crate::tree::structure::{invalid, structure_errors, walk};
+use crate::tree::structure::{invalid, structure_errors};
 use crate::tree::{BehaviorTree, Node, NodeId, NodeKind};
 use crate::value::ParamValue;
 
-pub use crate::tree::{check_structure, path_label};
+pub use crate::tree::{check_structure, node_label};
 
 // The one edit that needs the library lives here, above it, so that the tree layer does not
 // depend on the library layer.
@@ -57,12 +57,12 @@ pub fn validate(tree: &BehaviorTree, library: &NodeLibrary) -> Result<(), CoreEr
 /// Every problem of `tree` against `library`, in pre-order.
 pub fn validate_all(tree: &BehaviorTree, library: &NodeLibrary) -> Vec<CoreError> {
     let mut errors = Vec::new();
-    walk(tree.root(), &mut Vec::new(), &mut |path, n| {
-        structure_errors(path, n, &mut errors);
+    for n in tree.root().preorder() {
+        structure_errors(n, &mut errors);
         if let NodeKind::Leaf(_) = n.kind() {
-            leaf_errors(path, n, library, &mut errors);
+            leaf_errors(n, library, &mut errors);
         }
-    });
+    }
     errors
 }
 
@@ -70,26 +70,21 @@ pub fn validate_all(tree: &BehaviorTree, library: &NodeLibrary) -> Vec<CoreError
 /// `leaf_too`, its leaf against `library`), without building messages unless it fails.
 pub(crate) fn node_ok(n: &Node, library: &NodeLibrary, leaf_too: bool) -> bool {
     let mut errors = Vec::new();
-    structure_errors(&[], n, &mut errors);
+    structure_errors(n, &mut errors);
     if leaf_too {
-        leaf_errors(&[], n, library, &mut errors);
+        leaf_errors(n, library, &mut errors);
     }
     errors.is_empty()
 }
 
-fn leaf_errors(path: &[usize], n: &Node, library: &NodeLibrary, out: &mut Vec<CoreError>) {
+fn leaf_errors(n: &Node, library: &NodeLibrary, out: &mut Vec<CoreError>) {
     let Some(leaf) = n.as_leaf() else { return };
     let Some(b) = library.get(&leaf.behavior) else {
-        out.push(invalid(
-            path,
-            n,
-            format!("unknown behaviour {:?}", leaf.behavior),
-        ));
+        out.push(invalid(n, format!("unknown behaviour {:?}", leaf.behavior)));
         return;
     };
     if b.kind != leaf.kind {
         out.push(invalid(
-            path,
             n,
             format!(
                 "{:?} is a {:?} in the library, not a {:?}",
@@ -99,16 +94,11 @@ fn leaf_errors(path: &[usize], n: &Node, library: &NodeLibrary, out: &mut Vec<Co
     }
     for spec in &b.params {
         let Some(v) = leaf.params.get(&spec.name) else {
-            out.push(invalid(
-                path,
-                n,
-                format!("parameter {:?} is missing", spec.name),
-            ));
+            out.push(invalid(n, format!("parameter {:?} is missing", spec.name)));
             continue;
         };
         if !spec.ty.accepts(v) {
             out.push(invalid(
-                path,
                 n,
                 format!(
                     "parameter {:?} = {} should be a {}",
@@ -121,7 +111,6 @@ fn leaf_errors(path: &[usize], n: &Node, library: &NodeLibrary, out: &mut Vec<Co
         }
         if let Some(m) = value_problem(&spec.ty, v) {
             out.push(invalid(
-                path,
                 n,
                 format!("parameter {:?} = {}: {m}", spec.name, clip(&v.to_string())),
             ));
@@ -130,7 +119,6 @@ fn leaf_errors(path: &[usize], n: &Node, library: &NodeLibrary, out: &mut Vec<Co
     for name in leaf.params.keys() {
         if b.param(name).is_none() {
             out.push(invalid(
-                path,
                 n,
                 format!("{:?} has no parameter {name:?}", b.name),
             ));
@@ -143,16 +131,11 @@ fn leaf_errors(path: &[usize], n: &Node, library: &NodeLibrary, out: &mut Vec<Co
         .collect();
     for (i, (ka, a)) in objects.iter().enumerate() {
         if a.trim().is_empty() {
-            out.push(invalid(
-                path,
-                n,
-                format!("parameter {ka:?} names no object"),
-            ));
+            out.push(invalid(n, format!("parameter {ka:?} names no object")));
         }
         for (kb, bb) in &objects[i + 1..] {
             if a == bb {
                 out.push(invalid(
-                    path,
                     n,
                     format!("{ka} and {kb} are both {a:?}; they must differ"),
                 ));

@@ -177,22 +177,22 @@ fn malformed_input_names_line_and_column() {
 }
 
 #[test]
-fn invalid_trees_are_refused_with_node_path_and_value() {
+fn invalid_trees_are_refused_with_node_id_and_value() {
     let lib = NodeLibrary::study();
     let cases = [
         (
             r#"s( place "red cube" at "yellow cube" (0.0, 0.0, 0.5) 0.0! )"#,
-            "/0 (place)",
+            "#1 (place)",
             "0.5 lies outside [0, 0.1]",
         ),
         (
             r#"s( grasp "red cube"! s( "red cube" at pos "red cube" (0.0, 0.0, 0.0) 0.0? ) )"#,
-            "/1/0 (at pos)",
+            "#3 (at pos)",
             "must differ",
         ),
         (
             r#"s( move to "bowl" (2.0, 0.0) 0.0! )"#,
-            "/0 (move to)",
+            "#1 (move to)",
             "2 lies outside [-1, 1]",
         ),
     ];
@@ -243,14 +243,14 @@ fn invalid_trees_are_refused_with_node_path_and_value() {
     assert_eq!(
         text,
         [
-            "node /0 (fly): unknown behaviour \"fly\"",
-            "node /1 (grasp): parameter \"target_object\" = 1.0 should be a object"
+            "node #1 (fly): unknown behaviour \"fly\"",
+            "node #2 (grasp): parameter \"target_object\" = 1.0 should be a object"
         ]
     );
     let empty = BehaviorTree::new(Node::sequence(vec![]));
     assert_eq!(
         empty.map_err(|e| e.to_string()),
-        Err("node / (s): control node has no children".to_string())
+        Err("node #0 (s): control node has no children".to_string())
     );
     let mut two = Node::decorator(Decorator::Inverter, Node::leaf(Leaf::action("idle", [])));
     two = Node::sequence(vec![two]);

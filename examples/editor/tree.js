@@ -19,16 +19,12 @@ function parentOf(id) {
   return state.tree ? nodes(state.tree.root).find((n) => (n.children || []).some((c) => c.id === id)) || null : null;
 }
 
-/// The node a server message names by path ("node /0/1 (at pos)"), if any.
+/// The node a server message names by id ("node #4 (at pos)"), if the tree has it.
 function nodeNamed(message) {
-  const m = /node (\/[0-9/]*)/.exec(message);
+  const m = /node #([0-9]+)/.exec(message);
   if (!m || !state.tree) return null;
-  let n = state.tree.root;
-  for (const k of m[1].split("/").filter((s) => s !== "")) {
-    n = (n.children || [])[Number(k)];
-    if (!n) return null;
-  }
-  return n.id;
+  const id = Number(m[1]);
+  return nodes(state.tree.root).some((n) => n.id === id) ? id : null;
 }
 
 function freshId() {

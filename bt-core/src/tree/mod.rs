@@ -5,7 +5,7 @@ pub(crate) mod structure;
 mod trim;
 mod view;
 
-pub use structure::{check_structure, path_label};
+pub use structure::{check_structure, node_label};
 pub use view::{NodeInfo, NodeKindRef, Tree};
 
 use crate::value::ParamValue;

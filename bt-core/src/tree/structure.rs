@@ -4,49 +4,35 @@
 use super::{Control, Decorator, Node, NodeKind};
 use crate::error::CoreError;
 
-/// Path of a node for messages: child indices from the root and the node's label,
-/// e.g. `/0/2 (grasp)`; the root is `/`.
-pub fn path_label(path: &[usize], node: &Node) -> String {
-    let p: String = path.iter().map(|i| format!("/{i}")).collect();
-    format!(
-        "{} ({})",
-        if p.is_empty() { "/".to_string() } else { p },
-        node.label()
-    )
+/// How messages name a node: its id and label, e.g. `#4 (grasp)`, as the protocol's
+/// node arguments and every other message do.
+pub fn node_label(node: &Node) -> String {
+    format!("{} ({})", node.id(), node.label())
 }
 
 /// Checks the shape rules that hold for every tree, with or without a library: control
 /// nodes have children, decorators exactly one, leaves none, thresholds and counts in range.
 pub fn check_structure(root: &Node) -> Result<(), CoreError> {
     let mut errors = Vec::new();
-    walk(root, &mut Vec::new(), &mut |path, n| {
-        structure_errors(path, n, &mut errors)
-    });
+    for n in root.preorder() {
+        structure_errors(n, &mut errors);
+    }
     errors.into_iter().next().map_or(Ok(()), Err)
 }
 
-pub(crate) fn walk(n: &Node, path: &mut Vec<usize>, f: &mut dyn FnMut(&[usize], &Node)) {
-    f(path, n);
-    for (i, c) in n.children().iter().enumerate() {
-        path.push(i);
-        walk(c, path, f);
-        path.pop();
-    }
-}
-
-pub(crate) fn invalid(path: &[usize], n: &Node, message: String) -> CoreError {
+pub(crate) fn invalid(n: &Node, message: String) -> CoreError {
     CoreError::Invalid {
-        path: path_label(path, n),
+        path: node_label(n),
         message,
     }
 }
 
-pub(crate) fn structure_errors(path: &[usize], n: &Node, out: &mut Vec<CoreError>) {
+pub(crate) fn structure_errors(n: &Node, out: &mut Vec<CoreError>) {
     let count = n.children().len();
     match n.kind() {
         NodeKind::Control(c) => {
             if count == 0 {
-                out.push(invalid(path, n, "control node has no children".into()));
+                out.push(invalid(n, "control node has no children".into()));
             }
             if let Control::Parallel {
                 success_threshold,
@@ -64,7 +50,6 @@ pub(crate) fn structure_errors(path: &[usize], n: &Node, out: &mut Vec<CoreError
                     };
                     if *t == 0 || needed < 1 || needed > count as i64 {
                         out.push(invalid(
-                            path,
                             n,
                             format!("{what} {t} does not fit {count} children"),
                         ));
@@ -75,7 +60,6 @@ pub(crate) fn structure_errors(path: &[usize], n: &Node, out: &mut Vec<CoreError
         NodeKind::Decorator(d) => {
             if count != 1 {
                 out.push(invalid(
-                    path,
                     n,
                     format!("decorator has {count} children, needs exactly 1"),
                 ));
@@ -88,7 +72,6 @@ pub(crate) fn structure_errors(path: &[usize], n: &Node, out: &mut Vec<CoreError
             };
             if bad {
                 out.push(invalid(
-                    path,
                     n,
                     format!("{d:?}: the count must be at least 1 (or -1 for forever)"),
                 ));
@@ -96,7 +79,7 @@ pub(crate) fn structure_errors(path: &[usize], n: &Node, out: &mut Vec<CoreError
         }
         NodeKind::Leaf(_) => {
             if count != 0 {
-                out.push(invalid(path, n, format!("leaf has {count} children")));
+                out.push(invalid(n, format!("leaf has {count} children")));
             }
         }
     }
