@@ -3,6 +3,7 @@
 //! task, type its sentence, wait for a suggestion that reaches every goal, load it, lock a
 //! node, Send again, simulate and step through the ticks, export XML (parsed by bt-core),
 //! enter a bad parameter (the server's message beside the node, undo restores), reload, and
+//! goals of the user's own (trashpicking with the bins swapped) turning a suggestion green,
 //! a second tab as a session of its own. Chromium's console stays clean throughout: the page
 //! runs under its Content-Security-Policy with nothing refused.
 //!
@@ -499,6 +500,33 @@ async fn a_person_builds_a_tree_with_the_assistant_in_chromium() {
     c.refresh().await.unwrap();
     until(&c, 20, "the page after a reload", CONNECTED).await;
     sessions(&shared, 1).await;
+    // Goals of the user's own (the bins swapped from the task's): the suggestions that
+    // reach them turn green, their goals column counts the user's goals.
+    click(&c, "#task option[value=trashpicking]").await;
+    click(&c, "#start").await;
+    until(
+        &c,
+        20,
+        "the trashpicking palette",
+        "return document.querySelectorAll('#palette li').length > 5",
+    )
+    .await;
+    c.find(Locator::Css("#goals-text"))
+        .await
+        .unwrap()
+        .send_keys("throw the banana into the green bin, the can in the yellow one and the paper into the blue bin")
+        .await
+        .unwrap();
+    click(&c, "#set-goals").await;
+    until(
+        &c,
+        120,
+        "a green suggestion for the swapped bins",
+        "const r = document.querySelector('#suggestions tr.reaches'); \
+         return r !== null && r.children[3].textContent === '3/3';",
+    )
+    .await;
+    click(&c, "#cancel").await;
     // A second tab is a session of its own; closing it ends that session.
     let first = c.window().await.unwrap();
     let tab = c.new_window(true).await.unwrap();
