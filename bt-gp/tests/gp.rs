@@ -404,6 +404,13 @@ fn a_language_model_tree_joins_the_gp_population() {
         "every member was evaluated once"
     );
     assert_eq!(report.metrics["injected"], 1.0, "and reported as injected");
+    // One name per meaning: the run's evaluations are the driver's; GP reports its
+    // generation's own under another name.
+    assert!(!report.metrics.contains_key("evaluations"), "{report:?}");
+    assert_eq!(
+        report.metrics["generation_evaluations"],
+        report.evaluations as f64
+    );
     // Garbage is refused with the reason.
     for bad in ["I cannot help with that.", "Tree:\ns( fly \"red ball\"! )"] {
         let e = bt_llm::parse_tree_answer(bad, &lib).unwrap_err();

@@ -489,7 +489,8 @@ where
         m.insert("cache_hits".into(), hits as f64);
         m.insert("cache_size".into(), self.cache.len() as f64);
         m.insert("cache_hit_rate".into(), self.cache.hit_rate());
-        m.insert("evaluations".into(), evaluations as f64);
+        // This generation's episodes; `finished.evaluations` is the whole run's.
+        m.insert("generation_evaluations".into(), evaluations as f64);
         m.insert("population".into(), self.population.len() as f64);
         m.insert("injected".into(), self.injected_taken as f64);
         Ok(report)
