@@ -351,10 +351,10 @@ impl<D: Domain> Dispatcher<D> {
                 let tree = args::tree(a.tree, library, "simulate.tree")?;
                 let score = s.simulate(&tree).map_err(refused)?;
                 let benchmark = s.benchmark(&tree, &score).map_err(refused)?;
-                let reached = score.goals.iter().filter(|g| g.holds).count();
+                let (success, reached) = crate::benchmark::reached(&score.goals);
                 let mut m = fields(json!({
                     "score": score.value, "goals": score.goals, "goals_reached": reached,
-                    "success": reached == score.goals.len() && reached > 0,
+                    "success": success,
                     "ticks": score.ticks, "end": score.end, "breakdown": score.breakdown,
                 }));
                 if let Some(b) = benchmark {

@@ -4,6 +4,7 @@
 //! `build.rs`.
 
 mod build;
+mod report;
 
 use crate::checkpoint::{CHECKPOINT_VERSION, Checkpoint, RunCheckpoint};
 use crate::domain::Domain;
@@ -400,8 +401,7 @@ impl<D: Domain> Worker<D> {
         cx.last_seed = Some(seed.clone());
         match catch_unwind(AssertUnwindSafe(|| (cx.evaluate)(&seed))) {
             Ok(Ok(score)) => {
-                self.evaluated(run, &seed, &score, cx);
-                self.consider(run, &seed, &score, "seed", 1, cx);
+                self.seed_evaluated(run, &seed, &score, cx);
             }
             Ok(Err(e)) => {
                 self.error(Some(run), "simulator", e.to_string());
@@ -501,84 +501,5 @@ impl<D: Domain> Worker<D> {
                 Some(StopReason::Failed)
             }
         }
-    }
-
-    /// Reports `tree` when it beats the session's best (against the user's goals).
-    /// The seed's [`Event::Evaluated`], better than the best or not.
-    fn evaluated(&self, run: RunId, tree: &BehaviorTree, score: &Score, cx: &Context<'_>) {
-        let benchmark =
-            crate::benchmark::benchmark_of(&*self.domain, tree, score, cx.goals.is_some())
-                .unwrap_or_else(|e| {
-                    self.warning(
-                        Some(run),
-                        "simulator",
-                        format!("{e} (the benchmark episode)"),
-                    );
-                    None
-                });
-        let (success, goals_reached) = crate::benchmark::reached(&score.goals);
-        self.emitter.emit(Event::Evaluated {
-            run,
-            tree: tree.clone(),
-            text: self.text(tree),
-            score: score.value,
-            success,
-            goals_reached,
-            goals: score.goals.clone(),
-            end: score.end,
-            ticks: score.ticks,
-            benchmark,
-        });
-    }
-
-    fn consider(
-        &self,
-        run: RunId,
-        tree: &BehaviorTree,
-        score: &Score,
-        method: &str,
-        evaluations: u64,
-        cx: &Context<'_>,
-    ) {
-        let mut best = lock(&self.shared.best);
-        // A run's seed replaces an equally good best: it is the user's latest version of
-        // it (with the locks they just set); an optimiser's tree has to be better.
-        let replaces = |b: &Candidate| {
-            score.value > b.score.value || (method == "seed" && score.value == b.score.value)
-        };
-        if best.as_ref().is_some_and(|b| !replaces(b)) {
-            return;
-        }
-        *best = Some(Candidate {
-            tree: tree.clone(),
-            score: score.clone(),
-        });
-        drop(best);
-        let benchmark =
-            match crate::benchmark::benchmark_of(&*self.domain, tree, score, cx.goals.is_some()) {
-                Ok(b) => b,
-                Err(e) => {
-                    self.warning(
-                        Some(run),
-                        "simulator",
-                        format!("{e} (the benchmark episode; this tree is not reported)"),
-                    );
-                    return;
-                }
-            };
-        let (success, goals_reached) = crate::benchmark::reached(&score.goals);
-        self.emitter.emit(Event::Improved {
-            run,
-            tree: tree.clone(),
-            text: self.text(tree),
-            method: method.into(),
-            score: score.value,
-            size: tree.size(),
-            success,
-            goals_reached,
-            goals: score.goals.clone(),
-            benchmark,
-            evaluations,
-        });
     }
 }
