@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
-"""A client of the assistant protocol (bt-assistant/README.md, v1) in another language, standard
-library only: it drives `serve` over stdio through a whole editor session, then through one
-with a language model (a chat server on 127.0.0.1 that this script runs, answering by what
-each prompt asks; attached only with `serve --llm`), then sends garbage and checks that every bad line gets `ok: false`
-naming the field while the server keeps serving.
+"""A client of the assistant protocol (bt-assistant/README.md, v1) in another language: it
+drives `serve` over stdio through a whole editor session, then through one with a language
+model (a chat server on 127.0.0.1 that this script runs, answering by what each prompt asks;
+attached only with `serve --llm`), then sends garbage and checks that every bad line gets
+`ok: false` naming the field while the server keeps serving. Every line the server writes,
+and every request sent, is validated against the published schema
+(bt-assistant/protocol.schema.json) with `jsonschema` (Debian's python3-jsonschema); replies
+and events may carry no field the schema does not name.
 
     python3 tests/protocol_client.py target/release/examples/serve
 """
@@ -16,7 +19,59 @@ import subprocess
 import sys
 import threading
 
+try:
+    import jsonschema
+except ImportError:
+    sys.exit("protocol_client.py needs jsonschema: apt-get install python3-jsonschema "
+             "(or pip install jsonschema)")
+
 TIMEOUT = 300  # seconds any one answer may take
+SCHEMA_FILE = os.path.join(os.path.dirname(__file__), "..", "bt-assistant", "protocol.schema.json")
+
+
+def strict(schema):
+    """`schema` with no unnamed fields allowed in any object it describes by its properties."""
+    if isinstance(schema, list):
+        return [strict(s) for s in schema]
+    if not isinstance(schema, dict):
+        return schema
+    out = {k: strict(v) for k, v in schema.items()}
+    if "properties" in out and "additionalProperties" not in out:
+        out["unevaluatedProperties"] = False
+    return out
+
+
+class Schema:
+    """The published schema: a validator per entry point, and how many lines each checked."""
+
+    def __init__(self, path):
+        with open(path) as f:
+            doc = json.load(f)
+        jsonschema.Draft202012Validator.check_schema(doc)
+        defs = doc["$defs"]
+        # Requests as written (the input contract allows defaults left out); everything the
+        # server writes held to the letter.
+        out_defs = dict(defs, output=strict(defs["output"]))
+        self.validators = {}
+        for name in defs:
+            if name in ("input", "output"):
+                continue
+            table = defs if name == "request" else out_defs
+            root = {"$ref": f"#/$defs/{name}", "$defs": table}
+            self.validators[name] = jsonschema.Draft202012Validator(root)
+        self.checked = {}
+
+    def check(self, name, msg):
+        errors = sorted(self.validators[name].iter_errors(msg), key=lambda e: list(e.path))
+        if errors:
+            e = errors[0]
+            where = "/".join(str(p) for p in e.absolute_path)
+            raise AssertionError(f"{name} does not fit the schema at /{where}: {e.message}\n"
+                                 f"{json.dumps(msg)[:2000]}")
+        self.checked[name] = self.checked.get(name, 0) + 1
+
+
+SCHEMA = Schema(SCHEMA_FILE)
 
 
 class Server:
@@ -30,6 +85,7 @@ class Server:
         self.lines = queue.Queue()
         self.events = []
         self.next_id = 0
+        self.pending = []  # the commands sent and not answered yet, in order
         threading.Thread(target=self._read, daemon=True).start()
 
     def _read(self):
@@ -41,9 +97,38 @@ class Server:
         msg = self.lines.get(timeout=TIMEOUT)
         if msg is None:
             raise AssertionError("the server closed its output")
+        if "event" in msg:
+            SCHEMA.check("event", msg)
+        else:
+            cmd = self._answered(msg.get("reply"))
+            if msg.get("ok") is False:
+                SCHEMA.check("error_reply", msg)
+            else:
+                assert cmd is not None, f"ok: true to a line that is no request: {msg}"
+                SCHEMA.check(f"reply_{cmd}", msg)
         return msg
 
+    def _answered(self, id):
+        """The command of the request a reply with `id` answers (a cancel is answered at once,
+        ahead of earlier requests; a line that is no request gets `null`)."""
+        for i, (sent, cmd) in enumerate(self.pending):
+            if sent == id and type(sent) is type(id):
+                return self.pending.pop(i)[1]
+        if id is None and self.pending:
+            return self.pending.pop(0)[1]
+        raise AssertionError(f"a reply to no request: {id}")
+
     def send_raw(self, text):
+        """Sends one line, remembering its id and command to check the reply by."""
+        try:
+            request = json.loads(text)
+        except ValueError:
+            request = None
+        if not isinstance(request, dict):
+            request = {}
+        cmd = request.get("cmd")
+        known = isinstance(cmd, str) and f"reply_{cmd}" in SCHEMA.validators
+        self.pending.append((request.get("id"), cmd if known else None))
         self.proc.stdin.write(text + "\n")
         self.proc.stdin.flush()
 
@@ -58,7 +143,9 @@ class Server:
 
     def call(self, cmd, **args):
         self.next_id += 1
-        self.send_raw(json.dumps({"id": self.next_id, "cmd": cmd, **args}))
+        request = {"id": self.next_id, "cmd": cmd, **args}
+        SCHEMA.check("request", request)
+        self.send_raw(json.dumps(request))
         r = self.reply()
         assert r["reply"] == self.next_id, r
         return r
@@ -390,3 +477,6 @@ if __name__ == "__main__":
     swapped_bins_session(serve)
     model_session(serve)
     garbage(serve)
+    counts = ", ".join(f"{n} {name}" for name, n in sorted(SCHEMA.checked.items()))
+    assert SCHEMA.checked.get("event", 0) > 0 and SCHEMA.checked.get("request", 0) > 0
+    print(f"schema: every line fits bt-assistant/protocol.schema.json ({counts})")

@@ -12,7 +12,7 @@ use bt_core::score::GoalStatus;
 use serde::{Deserialize, Serialize};
 
 /// A tree on the task's own ground-truth goals (the study's benchmark), beside the user's.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Benchmark {
     /// The score against the ground-truth goals (the study's "true score").
     pub score: f64,

@@ -4,7 +4,7 @@
 use bt_core::prelude::*;
 
 /// An addition to the user's tree proposed by [`crate::Session::complete`].
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
 pub struct Completion {
     /// The user's tree with the additions.
     pub tree: BehaviorTree,

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Session settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Settings {
     /// Which methods may run (FULL).
@@ -52,7 +52,9 @@ impl Settings {
 /// A named BO setting: ours (trust region, a length scale per variable) or the study's
 /// (uniform draws, one shared length scale). The preset sets `trust_region` and `ard`,
 /// overriding those two fields of [`Config::bo`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum BoPreset {
     /// [`bt_bo::BoParams::default`]'s `trust_region` and `ard` as given in `bo`.
@@ -72,7 +74,7 @@ pub enum BoPreset {
 /// assert!(bad.to_string().contains("populaton"));
 /// # Ok::<(), bt_core::CoreError>(())
 /// ```
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
     /// The session's settings.

@@ -6,7 +6,7 @@ use bt_core::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The goal state of a set of goals ([`Domain::preview`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct GoalPreview {
     /// The objects the goals move, at their goal poses.
     pub moved: Vec<ObjectState>,

@@ -9,7 +9,19 @@ use std::fmt;
 
 /// The identity of one run: what a goals, send or structure-switch command started. Its
 /// events carry it; each run ends with exactly one [`Event::Finished`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    Serialize,
+    Deserialize,
+    schemars::JsonSchema,
+)]
 #[serde(transparent)]
 pub struct RunId(pub u64);
 
@@ -21,7 +33,7 @@ impl fmt::Display for RunId {
 
 /// One round of the plan-resolve loop: an action failed in the planning world, the
 /// resolver added conditions before it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct PlanRound {
     /// The failing action, in the string form.
     pub action: String,
@@ -32,7 +44,7 @@ pub struct PlanRound {
 }
 
 /// What the session reports. New variants may come (match with a `_` arm).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "event", rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum Event {

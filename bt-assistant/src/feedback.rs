@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 pub(crate) const NUDGE: f64 = 0.05;
 
 /// What a sentence asks for.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum FeedbackRequest {

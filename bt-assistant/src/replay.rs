@@ -10,7 +10,7 @@ use bt_core::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// One node's status in a tick.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct NodeStatus {
     /// The node.
     pub node: NodeId,
@@ -19,7 +19,7 @@ pub struct NodeStatus {
 }
 
 /// An action that failed in a tick, with the world's message.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct FrameFailure {
     /// The action's node.
     pub node: NodeId,
@@ -30,7 +30,7 @@ pub struct FrameFailure {
 }
 
 /// The state after one tick.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Frame {
     /// The tick, from 1.
     pub tick: u64,
@@ -53,7 +53,7 @@ pub struct Frame {
 }
 
 /// A whole episode, tick by tick.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Replay {
     /// Every `every`-th tick, and always the last.
     pub frames: Vec<Frame>,

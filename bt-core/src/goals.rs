@@ -7,7 +7,7 @@ use crate::tree::{BehaviorTree, Control, Leaf, Node, NodeId, NodeKind};
 use serde::{Deserialize, Serialize};
 
 /// One object of a scene as a language model or parser needs to know it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SceneObject {
     /// Name as used in leaves.
     pub name: String,
@@ -24,7 +24,7 @@ pub struct SceneObject {
 }
 
 /// What translators and resolvers know of a scene.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SceneInfo {
     /// The objects.
     pub objects: Vec<SceneObject>,
@@ -42,7 +42,7 @@ pub struct SceneInfo {
 }
 
 /// A line of an answer that did not become a condition, with the reason.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Rejected {
     /// The line as given.
     pub line: String,

@@ -4,7 +4,7 @@ use crate::status::Status;
 use serde::{Deserialize, Serialize};
 
 /// One object's state.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ObjectState {
     /// Object name as used in leaves.
     pub name: String,
@@ -26,7 +26,7 @@ impl ObjectState {
 }
 
 /// Where the robot's base stands on the floor: a position in the plane and a heading.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct BasePose {
     /// Metres, world frame.
     pub x: f64,
@@ -77,7 +77,7 @@ impl WorldState {
 }
 
 /// How an episode ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum EpisodeEnd {
     /// The root succeeded on two ticks in a row.

@@ -118,10 +118,13 @@ macro_rules! algorithm_params {
         fields { $( $(#[$doc:meta])* $name:ident : $ty:ty = $default:expr ),* $(,)? }
     ) => {
         $(#[$valid_doc])*
-        #[derive(Debug, Clone, PartialEq, ::serde::Serialize, ::serde::Deserialize)]
+        #[derive(
+            Debug, Clone, PartialEq, ::serde::Serialize, ::serde::Deserialize,
+            ::schemars::JsonSchema,
+        )]
         #[serde(deny_unknown_fields, default)]
         pub struct $valid {
-            $( pub(crate) $name: $ty, )*
+            $( $(#[$doc])* pub(crate) $name: $ty, )*
         }
 
         impl Default for $valid {
@@ -135,7 +138,10 @@ macro_rules! algorithm_params {
         }
 
         $(#[$params_doc])*
-        #[derive(Debug, Clone, PartialEq, Default, ::serde::Serialize, ::serde::Deserialize)]
+        #[derive(
+            Debug, Clone, PartialEq, Default, ::serde::Serialize, ::serde::Deserialize,
+            ::schemars::JsonSchema,
+        )]
         #[serde(transparent)]
         pub struct $params($valid);
 

@@ -118,7 +118,7 @@ impl<S: Suggester + ?Sized> Suggester for Box<S> {
 
 /// Limits of a run; unset limits do not apply. Build with the setters. As serde, a map of
 /// `iterations`, `evaluations`, `seconds` (the wall time, a number >= 0) and `target_score`.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Budget {
     /// Maximum steps.
@@ -133,6 +133,7 @@ pub struct Budget {
         with = "seconds",
         skip_serializing_if = "Option::is_none"
     )]
+    #[schemars(with = "Option<f64>", range(min = 0.0))]
     pub wall_time: Option<Duration>,
     /// Stop as soon as the best score reaches this.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -188,7 +189,7 @@ impl Budget {
 
 /// Why a run stopped (as serde, the protocol's names: `"iterations"`, `"evaluations"`,
 /// `"time"`, `"target"`, `"cancelled"`, `"done"`, `"superseded"`, `"failed"`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum StopReason {

@@ -5,7 +5,7 @@ use std::fmt;
 
 /// The value of one leaf parameter. The node library's schema says which variant a parameter
 /// takes; validation checks it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum ParamValue {
     /// The name of an object in the scene.

@@ -7,7 +7,7 @@ use bt_core::value::ParamValue;
 use serde::{Deserialize, Serialize};
 
 /// A container's footprint, around its position (the centre of its base).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Footprint {
     /// A rectangle with half widths in x and y, up to `height` above the base.
@@ -48,7 +48,7 @@ impl Footprint {
 }
 
 /// One goal condition, with what is needed to measure it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Goal {
     /// `target` at `relative` + `offset` with `yaw`.
@@ -95,7 +95,7 @@ pub enum Goal {
 }
 
 /// Tolerances of conditions and of the score (docs/tasks.md, docs/score.md).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Tolerances {
     /// `at pos`: position, metres (0.02).

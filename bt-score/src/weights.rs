@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 /// Every weight of the score; all terms are penalties (negative weights).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Weights {
     /// Per node, every tick (-0.1).

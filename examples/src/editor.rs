@@ -132,7 +132,7 @@ fn too_big(e: axum::Error) -> bool {
 /// One tab: requests go to the session's thread, replies and events come back as frames;
 /// `cancel` is answered here at once, whatever the session is busy with.
 async fn connection(mut socket: WebSocket, shared: Shared, slot: crate::editor_guard::Slot) {
-    let (requests, inbox) = mpsc::channel::<protocol::Request>();
+    let (requests, inbox) = mpsc::channel::<protocol::Incoming>();
     let (outbox, mut outgoing) = tokio::sync::mpsc::unbounded_channel::<String>();
     let dispatcher = Dispatcher::study_with(shared.study.clone());
     let canceller = dispatcher.canceller();
@@ -158,7 +158,7 @@ async fn connection(mut socket: WebSocket, shared: Shared, slot: crate::editor_g
                 },
                 frame = socket.recv() => match frame {
                     Some(Ok(Message::Text(t))) => {
-                        let (request, reply) = protocol::Request::answer_early(t.to_string(), &canceller);
+                        let (request, reply) = protocol::Incoming::answer_early(t.to_string(), &canceller);
                         if let Some(reply) = reply
                             && socket.send(Message::Text(reply.into())).await.is_err()
                         {
@@ -170,7 +170,7 @@ async fn connection(mut socket: WebSocket, shared: Shared, slot: crate::editor_g
                     }
                     Some(Ok(Message::Binary(_))) => {
                         let refused = refusal(ErrorKind::Parse, "frames are text (JSON), not binary".into());
-                        if requests.send(protocol::Request::Refused(refused)).is_err() {
+                        if requests.send(protocol::Incoming::Refused(refused)).is_err() {
                             break;
                         }
                     }

@@ -1,116 +1,47 @@
-//! The arguments of each command, as serde types (unknown fields refused by name), and the
-//! parsing of trees given as JSON, the string form or BT.CPP XML.
+//! A request's arguments parsed into its [`Request`] with the path of a wrong field, and
+//! the parsing of trees given as JSON, the string form or BT.CPP XML.
 
-use super::{ErrorKind, ProtocolError};
-use crate::config::Config;
-use crate::variant::Variant;
+use super::request::Request;
+use super::{COMMANDS, ErrorKind, ProtocolError};
 use bt_core::prelude::*;
-use serde::Deserialize;
 use serde::de::DeserializeOwned;
 
-/// No arguments.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct NoArgs {}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct Start {
-    /// A shipped task's name, or a scene object.
-    pub(crate) task: serde_json::Value,
-    pub(crate) variant: Option<Variant>,
-    pub(crate) seed: Option<u64>,
-    pub(crate) seconds: Option<f64>,
-    pub(crate) evaluations: Option<u64>,
-    pub(crate) allow_structure: Option<bool>,
-    pub(crate) config: Option<Config>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct Text {
-    pub(crate) text: String,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct TreeOnly {
-    pub(crate) tree: serde_json::Value,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct Replay {
-    pub(crate) tree: serde_json::Value,
-    /// Every how many ticks a frame is kept (1).
-    #[serde(default = "one")]
-    pub(crate) every: u64,
-}
-
-fn one() -> u64 {
-    1
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct Picture {
-    pub(crate) tree: serde_json::Value,
-    pub(crate) tick: u64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-#[cfg_attr(
-    not(feature = "planner"),
-    allow(dead_code, reason = "checked, then refused without the planner")
-)]
-pub(crate) struct Expand {
-    pub(crate) tree: serde_json::Value,
-    /// The id of the condition to expand.
-    pub(crate) node: NodeId,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct Skills {
-    /// Behaviour names.
-    pub(crate) enabled: Vec<String>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct Allow {
-    pub(crate) allow: bool,
-}
-
-/// Export formats by their protocol names.
-#[derive(Deserialize, Clone, Copy)]
-#[serde(rename_all = "snake_case")]
-pub(crate) enum ExportFormat {
-    Xml,
-    Json,
-    Bt,
-    Dot,
-    Svg,
-}
-
-impl From<ExportFormat> for Format {
-    fn from(f: ExportFormat) -> Format {
-        match f {
-            ExportFormat::Xml => Format::Xml,
-            ExportFormat::Json => Format::Json,
-            ExportFormat::Bt => Format::StringForm,
-            ExportFormat::Dot => Format::Dot,
-            ExportFormat::Svg => Format::Svg,
+/// The request of command `cmd` with arguments `a`. Routed by name rather than through
+/// [`Request`]'s own `Deserialize`, so that an error names the field's path.
+pub(crate) fn request(
+    cmd: &str,
+    a: serde_json::Map<String, serde_json::Value>,
+) -> Result<Request, ProtocolError> {
+    Ok(match cmd {
+        "hello" => Request::Hello(parse(cmd, a)?),
+        "start" => Request::Start(Box::new(parse(cmd, a)?)),
+        "goals_text" => Request::GoalsText(parse(cmd, a)?),
+        "goals" => Request::Goals(parse(cmd, a)?),
+        "send" => Request::Send(parse(cmd, a)?),
+        "allow_structure" => Request::AllowStructure(parse(cmd, a)?),
+        "simulate" => Request::Simulate(parse(cmd, a)?),
+        "replay" => Request::Replay(parse(cmd, a)?),
+        "picture" => Request::Picture(parse(cmd, a)?),
+        "preview" => Request::Preview(parse(cmd, a)?),
+        "expand" => Request::Expand(parse(cmd, a)?),
+        "complete" => Request::Complete(parse(cmd, a)?),
+        "skills" => Request::Skills(parse(cmd, a)?),
+        "feedback" => Request::Feedback(parse(cmd, a)?),
+        "best" => Request::Best(parse(cmd, a)?),
+        "export" => Request::Export(parse(cmd, a)?),
+        "cancel" => Request::Cancel(parse(cmd, a)?),
+        "close" => Request::Close(parse(cmd, a)?),
+        _ => {
+            return Err(ProtocolError::new(
+                ErrorKind::UnknownCommand,
+                format!(
+                    "unknown command {:?}; the commands are {}",
+                    bt_core::text::clip(cmd),
+                    COMMANDS.join(", ")
+                ),
+            ));
         }
-    }
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct Export {
-    pub(crate) tree: serde_json::Value,
-    pub(crate) format: ExportFormat,
+    })
 }
 
 /// The arguments of command `cmd`, naming the field that is wrong.

@@ -1,7 +1,9 @@
 //! One request line in, one reply line out, over a [`Session`].
 
-use super::args::{self, Allow, Export, NoArgs, Start, Text, TreeOnly};
-use super::args::{Expand, Picture, Replay, Skills};
+use super::args;
+use super::reply::{self, Best, Completions, Done, Exported, GoalsUnderstood, Hello};
+use super::reply::{Id, Pictured, Reply, RunStarted, SessionInfo, Simulated, SkillsEnabled};
+use super::request::{Request, Start};
 use super::transport::Canceller;
 use super::{COMMANDS, ErrorKind, PROTOCOL_VERSION, ProtocolError};
 use crate::config::Config;
@@ -11,7 +13,7 @@ use crate::events::Event;
 use crate::session::Session;
 use crate::variant::Variant;
 use bt_core::prelude::*;
-use serde_json::{Map, Value, json};
+use serde_json::{Map, Value};
 use std::time::Duration;
 
 /// Opens the session of a `start` command: its `task` argument and the configuration.
@@ -31,31 +33,8 @@ pub struct Dispatcher<D: Domain> {
 }
 
 /// `{"reply": id, "ok": true}`.
-pub(crate) fn reply_ok(id: &Value) -> String {
-    reply(id, Ok(Map::new()))
-}
-
-fn reply(id: &Value, result: Result<Map<String, Value>, ProtocolError>) -> String {
-    let mut out = Map::new();
-    out.insert("reply".into(), id.clone());
-    match result {
-        Ok(fields) => {
-            out.insert("ok".into(), true.into());
-            out.extend(fields);
-        }
-        Err(e) => {
-            out.insert("ok".into(), false.into());
-            out.insert("error".into(), json!(e));
-        }
-    }
-    Value::Object(out).to_string()
-}
-
-fn fields(v: Value) -> Map<String, Value> {
-    match v {
-        Value::Object(m) => m,
-        _ => Map::new(),
-    }
+pub(crate) fn reply_ok(id: &Id) -> String {
+    reply::line(id, Ok(Reply::Done(Done {})))
 }
 
 fn session_error(e: CoreError) -> ProtocolError {
@@ -153,81 +132,62 @@ impl<D: Domain> Dispatcher<D> {
 
     /// The reply to one request line.
     pub fn handle(&mut self, line: &str) -> String {
-        let value: Value = match serde_json::from_str(line) {
-            Ok(v) => v,
-            Err(e) => {
-                let m = format!("the line is not JSON ({e}): {}", bt_core::text::clip(line));
-                return reply(&Value::Null, Err(ProtocolError::new(ErrorKind::Parse, m)));
-            }
+        let (id, mut fields) = match reply::split_line(line) {
+            Ok(split) => split,
+            Err((id, e)) => return reply::line(&id, Err(e)),
         };
-        let Value::Object(mut request) = value else {
-            let m = format!(
-                "a request is a JSON object, not {}",
-                bt_core::text::clip(&value.to_string())
-            );
-            return reply(
-                &Value::Null,
-                Err(ProtocolError::new(ErrorKind::InvalidRequest, m)),
-            );
-        };
-        let id = request.remove("id").unwrap_or(Value::Null);
-        if !(id.is_null() || id.is_number() || id.is_string()) {
-            let m = format!("id must be a number or a string, not {id}");
-            return reply(
-                &Value::Null,
-                Err(ProtocolError::new(ErrorKind::InvalidRequest, m)),
-            );
-        }
-        let cmd = match request.remove("cmd") {
-            Some(Value::String(c)) => c,
+        let cmd = match fields
+            .remove("cmd")
+            .map(|raw| serde_json::from_str(raw.get()))
+        {
+            Some(Ok(Value::String(c))) => c,
             Some(other) => {
-                let m = format!("cmd must be a string, not {other}");
-                return reply(&id, Err(ProtocolError::new(ErrorKind::InvalidRequest, m)));
+                let shown = other.map_or_else(|e| e.to_string(), |v: Value| v.to_string());
+                let m = format!("cmd must be a string, not {}", bt_core::text::clip(&shown));
+                let e = ProtocolError::new(ErrorKind::InvalidRequest, m);
+                return reply::line(&id, Err(e));
             }
             None => {
                 let m = "the request has no \"cmd\"";
-                return reply(&id, Err(ProtocolError::new(ErrorKind::InvalidRequest, m)));
+                let e = ProtocolError::new(ErrorKind::InvalidRequest, m);
+                return reply::line(&id, Err(e));
             }
         };
-        reply(&id, self.command(&cmd, request))
+        let mut args = Map::new();
+        for (key, raw) in fields {
+            match serde_json::from_str(raw.get()) {
+                Ok(v) => {
+                    args.insert(key, v);
+                }
+                Err(e) => {
+                    let m = format!("{cmd} at {key}: {e}");
+                    let e = ProtocolError::new(ErrorKind::InvalidArgument, m);
+                    return reply::line(&id, Err(e));
+                }
+            }
+        }
+        let result = args::request(&cmd, args).and_then(|r| self.command(r));
+        reply::line(&id, result)
     }
 
-    fn command(
-        &mut self,
-        cmd: &str,
-        a: Map<String, Value>,
-    ) -> Result<Map<String, Value>, ProtocolError> {
-        if !COMMANDS.contains(&cmd) {
-            return Err(ProtocolError::new(
-                ErrorKind::UnknownCommand,
-                format!(
-                    "unknown command {:?}; the commands are {}",
-                    bt_core::text::clip(cmd),
-                    COMMANDS.join(", ")
-                ),
-            ));
-        }
-        match cmd {
-            "hello" => {
-                args::parse::<NoArgs>(cmd, a)?;
-                Ok(self.hello())
-            }
-            "start" => self.start(args::parse(cmd, a)?),
-            "close" => {
-                args::parse::<NoArgs>(cmd, a)?;
+    fn command(&mut self, request: Request) -> Result<Reply, ProtocolError> {
+        match request {
+            Request::Hello(_) => Ok(Reply::Hello(self.hello())),
+            Request::Start(a) => self.start(*a),
+            Request::Close(_) => {
                 self.canceller.set(None);
                 if let Some(s) = self.session.take() {
                     self.leftover.extend(s.close());
                 }
                 self.closed = true;
-                Ok(Map::new())
+                Ok(Reply::Done(Done {}))
             }
-            _ => self.session_command(cmd, a),
+            other => self.session_command(other),
         }
     }
 
-    fn hello(&self) -> Map<String, Value> {
-        let features: Vec<&str> = [
+    fn hello(&self) -> Hello {
+        let features = [
             ("study-tasks", cfg!(feature = "study-tasks")),
             ("planner", cfg!(feature = "planner")),
             ("llm", cfg!(feature = "llm")),
@@ -236,19 +196,19 @@ impl<D: Domain> Dispatcher<D> {
             ("bo", cfg!(feature = "bo")),
         ]
         .into_iter()
-        .filter_map(|(name, on)| on.then_some(name))
+        .filter(|(_, on)| *on)
+        .map(|(name, _)| name.to_string())
         .collect();
-        let variants: Vec<String> = Variant::ALL.iter().map(|v| v.to_string()).collect();
-        fields(json!({
-            "protocol": PROTOCOL_VERSION,
-            "tasks": (self.tasks)(),
-            "variants": variants,
-            "features": features,
-            "commands": COMMANDS,
-        }))
+        Hello {
+            protocol: PROTOCOL_VERSION,
+            tasks: (self.tasks)(),
+            variants: Variant::ALL.to_vec(),
+            features,
+            commands: COMMANDS.iter().map(|c| c.to_string()).collect(),
+        }
     }
 
-    fn start(&mut self, a: Start) -> Result<Map<String, Value>, ProtocolError> {
+    fn start(&mut self, a: Start) -> Result<Reply, ProtocolError> {
         let mut config = a.config.unwrap_or_default();
         let s = &mut config.settings;
         if let Some(v) = a.variant {
@@ -296,24 +256,19 @@ impl<D: Domain> Dispatcher<D> {
             self.leftover.extend(old.close_superseded());
         }
         self.canceller.set(Some(session.cancel_handle()));
-        let out = json!({
-            "session": {
-                "domain": session.domain().name(),
-                "library": session.domain().library(),
-                "objects": session.domain().scene_info(),
-                "language_model": session.has_language_model(),
-                "config": session.config(),
-            }
-        });
+        let info = SessionInfo {
+            domain: session.domain().name().to_string(),
+            library: session.domain().library().clone(),
+            objects: session.domain().scene_info(),
+            language_model: session.has_language_model(),
+            config: session.config().clone(),
+        };
         self.session = Some(session);
-        Ok(fields(out))
+        Ok(Reply::Started(Box::new(reply::Started { session: info })))
     }
 
-    fn session_command(
-        &mut self,
-        cmd: &str,
-        a: Map<String, Value>,
-    ) -> Result<Map<String, Value>, ProtocolError> {
+    fn session_command(&mut self, request: Request) -> Result<Reply, ProtocolError> {
+        let cmd = request.command();
         let Some(s) = &self.session else {
             return Err(ProtocolError::new(
                 ErrorKind::NoSession,
@@ -321,131 +276,114 @@ impl<D: Domain> Dispatcher<D> {
             ));
         };
         let library = s.domain().library();
-        let with_tree =
-            |t: &BehaviorTree| json!({"tree": t, "text": export(t, library, Format::StringForm)});
-        Ok(match cmd {
-            "goals_text" => {
-                let a: Text = args::parse(cmd, a)?;
+        let tree = |value: Value| args::tree(value, library, &format!("{cmd}.tree"));
+        let text = |t: &BehaviorTree| export(t, library, Format::StringForm);
+        Ok(match request {
+            Request::GoalsText(a) => {
                 let t = s.set_goals_text(&a.text).map_err(refused)?;
-                fields(json!({
-                    "run": t.run, "translator": t.translator, "goals": t.goals,
-                    "rejected": t.rejected, "unparsed": t.unparsed,
-                }))
+                Reply::Goals(GoalsUnderstood {
+                    run: t.run,
+                    translator: t.translator,
+                    goals: t.goals,
+                    rejected: t.rejected,
+                    unparsed: t.unparsed,
+                })
             }
-            "goals" => {
-                let a: TreeOnly = args::parse(cmd, a)?;
-                let tree = args::tree(a.tree, library, "goals.tree")?;
-                fields(json!({"run": s.set_goals(&tree).map_err(refused)?}))
+            Request::Goals(a) => {
+                let run = s.set_goals(&tree(a.tree)?).map_err(refused)?;
+                Reply::Run(RunStarted { run })
             }
-            "send" => {
-                let a: TreeOnly = args::parse(cmd, a)?;
-                let tree = args::tree(a.tree, library, "send.tree")?;
-                fields(json!({"run": s.send(&tree).map_err(refused)?}))
+            Request::Send(a) => {
+                let run = s.send(&tree(a.tree)?).map_err(refused)?;
+                Reply::Run(RunStarted { run })
             }
-            "allow_structure" => {
-                let a: Allow = args::parse(cmd, a)?;
-                fields(json!({"run": s.allow_structure_changes(a.allow)}))
-            }
-            "simulate" => {
-                let a: TreeOnly = args::parse(cmd, a)?;
-                let tree = args::tree(a.tree, library, "simulate.tree")?;
+            Request::AllowStructure(a) => Reply::Run(RunStarted {
+                run: s.allow_structure_changes(a.allow),
+            }),
+            Request::Simulate(a) => {
+                let tree = tree(a.tree)?;
                 let score = s.simulate(&tree).map_err(refused)?;
                 let benchmark = s.benchmark(&tree, &score).map_err(refused)?;
-                let (success, reached) = crate::benchmark::reached(&score.goals);
-                let mut m = fields(json!({
-                    "score": score.value, "goals": score.goals, "goals_reached": reached,
-                    "success": success,
-                    "ticks": score.ticks, "end": score.end, "breakdown": score.breakdown,
-                }));
-                if let Some(b) = benchmark {
-                    m.insert("benchmark".into(), json!(b));
-                }
-                m
+                let (success, goals_reached) = crate::benchmark::reached(&score.goals);
+                Reply::Simulated(Box::new(Simulated {
+                    score: score.value,
+                    goals: score.goals,
+                    goals_reached,
+                    success,
+                    ticks: score.ticks,
+                    end: score.end,
+                    breakdown: score.breakdown,
+                    benchmark,
+                }))
             }
-            "best" => {
-                args::parse::<NoArgs>(cmd, a)?;
-                match s.best() {
-                    Some(c) => {
-                        let mut m = fields(with_tree(&c.tree));
-                        m.insert("score".into(), json!(c.score.value));
-                        if let Some(b) = s.benchmark(&c.tree, &c.score).map_err(refused)? {
-                            m.insert("benchmark".into(), json!(b));
-                        }
-                        m
-                    }
-                    None => fields(json!({"tree": null})),
-                }
-            }
-            "export" => {
-                let a: Export = args::parse(cmd, a)?;
-                let tree = args::tree(a.tree, library, "export.tree")?;
-                fields(json!({"text": export(&tree, library, a.format.into())}))
-            }
-            "cancel" => {
-                args::parse::<NoArgs>(cmd, a)?;
+            Request::Best(_) => Reply::Best(Box::new(match s.best() {
+                Some(c) => Best {
+                    text: Some(text(&c.tree)),
+                    score: Some(c.score.value),
+                    benchmark: s.benchmark(&c.tree, &c.score).map_err(refused)?,
+                    tree: Some(c.tree),
+                },
+                None => Best {
+                    tree: None,
+                    text: None,
+                    score: None,
+                    benchmark: None,
+                },
+            })),
+            Request::Export(a) => Reply::Text(Exported {
+                text: export(&tree(a.tree)?, library, a.format.into()),
+            }),
+            Request::Cancel(_) => {
                 s.cancel();
-                Map::new()
+                Reply::Done(Done {})
             }
-            "replay" => {
-                let a: Replay = args::parse(cmd, a)?;
+            Request::Replay(a) => {
                 if a.every == 0 {
                     return Err(ProtocolError::new(
                         ErrorKind::InvalidArgument,
                         "replay at every: 0; a frame every 1 tick or more",
                     ));
                 }
-                let tree = args::tree(a.tree, library, "replay.tree")?;
-                fields(json!(s.replay(&tree, a.every).map_err(refused)?))
+                Reply::Replay(s.replay(&tree(a.tree)?, a.every).map_err(refused)?)
             }
-            "picture" => {
-                let a: Picture = args::parse(cmd, a)?;
-                let tree = args::tree(a.tree, library, "picture.tree")?;
-                fields(json!({"svg": s.picture(&tree, a.tick).map_err(refused)?}))
-            }
-            "feedback" => {
-                let a: Text = args::parse(cmd, a)?;
-                fields(json!(s.feedback(&a.text).map_err(refused)?))
-            }
-            "skills" => {
-                let a: Skills = args::parse(cmd, a)?;
+            Request::Picture(a) => Reply::Picture(Pictured {
+                svg: s.picture(&tree(a.tree)?, a.tick).map_err(refused)?,
+            }),
+            Request::Feedback(a) => Reply::Feedback(s.feedback(&a.text).map_err(refused)?),
+            Request::Skills(a) => {
                 if a.enabled.is_empty() {
                     return Err(ProtocolError::new(
                         ErrorKind::InvalidArgument,
                         "skills at enabled: []; enable at least one skill",
                     ));
                 }
-                fields(json!({"enabled": s.set_skills(&a.enabled).map_err(refused)?}))
+                Reply::Skills(SkillsEnabled {
+                    enabled: s.set_skills(&a.enabled).map_err(refused)?,
+                })
             }
-            "preview" => {
-                args::parse::<NoArgs>(cmd, a)?;
-                fields(json!(s.preview().map_err(refused)?))
-            }
+            Request::Preview(_) => Reply::Preview(s.preview().map_err(refused)?),
             #[cfg(feature = "planner")]
-            "expand" => {
-                let a: Expand = args::parse(cmd, a)?;
-                let tree = args::tree(a.tree, library, "expand.tree")?;
-                with_tree(&s.expand(&tree, a.node).map_err(refused)?)
-                    .as_object()
-                    .cloned()
-                    .unwrap_or_default()
-            }
-            "complete" => {
-                let a: TreeOnly = args::parse(cmd, a)?;
-                let tree = args::tree(a.tree, library, "complete.tree")?;
-                fields(json!({"suggestions": s.complete(&tree).map_err(refused)?}))
+            Request::Expand(a) => {
+                let expanded = s.expand(&tree(a.tree)?, a.node).map_err(refused)?;
+                Reply::Tree(reply::Expanded {
+                    text: text(&expanded),
+                    tree: expanded,
+                })
             }
             #[cfg(not(feature = "planner"))]
-            "expand" => {
-                let _: Expand = args::parse(cmd, a)?;
+            Request::Expand(_) => {
                 return Err(ProtocolError::new(
                     ErrorKind::NotImplemented,
                     "expand needs the planner (bt-assistant's feature planner)",
                 ));
             }
-            other => {
+            Request::Complete(a) => Reply::Completions(Completions {
+                suggestions: s.complete(&tree(a.tree)?).map_err(refused)?,
+            }),
+            Request::Hello(_) | Request::Start(_) | Request::Close(_) => {
                 return Err(ProtocolError::new(
-                    ErrorKind::UnknownCommand,
-                    format!("unknown command {other:?}"),
+                    ErrorKind::InvalidRequest,
+                    format!("{cmd} is not a session command"),
                 ));
             }
         })

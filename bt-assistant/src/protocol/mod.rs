@@ -16,17 +16,23 @@
 
 mod args;
 mod dispatch;
+pub mod reply;
+pub mod request;
+mod schema;
 mod stdio;
 #[cfg(feature = "study-tasks")]
 mod study;
 mod transport;
 
 pub use dispatch::{Dispatcher, Opener};
+pub use request::Request;
+pub use schema::schema;
 pub use stdio::serve;
 #[cfg(feature = "study-tasks")]
 pub use study::{StudyOptions, scene_files};
-pub use transport::{Canceller, Request, pump};
+pub use transport::{Canceller, Incoming, pump};
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// The protocol version in the `hello` reply; a later incompatible change raises it.
@@ -58,7 +64,7 @@ pub const COMMANDS: [&str; 18] = [
 ];
 
 /// What kind of error a reply reports.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum ErrorKind {
@@ -105,7 +111,7 @@ pub enum ErrorKind {
 }
 
 /// An error reply's `error` object.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct ProtocolError {
     /// What kind of error.
     pub kind: ErrorKind,
@@ -125,6 +131,5 @@ impl ProtocolError {
 /// The reply to a line that never reached the dispatcher (too long, not UTF-8, binary):
 /// `{"reply": null, "ok": false, "error": ...}`, for transports.
 pub fn refusal(kind: ErrorKind, message: String) -> String {
-    serde_json::json!({"reply": null, "ok": false, "error": ProtocolError::new(kind, message)})
-        .to_string()
+    reply::line(&reply::Id::null(), Err(ProtocolError::new(kind, message)))
 }

@@ -2,7 +2,7 @@
 //! or the end of the input.
 
 use super::dispatch::Dispatcher;
-use super::transport::{Request, pump};
+use super::transport::{Incoming, pump};
 use super::{ErrorKind, MAX_LINE};
 use crate::domain::Domain;
 use std::io::{BufRead, Write};
@@ -65,7 +65,7 @@ pub fn serve<D: Domain>(
         Line(String),
         Done,
     }
-    let (requests, inbox) = mpsc::sync_channel::<Request>(16);
+    let (requests, inbox) = mpsc::sync_channel::<Incoming>(16);
     let (outbox, outgoing) = mpsc::channel::<Out>();
     let canceller = dispatcher.canceller();
     let early = outbox.clone();
@@ -78,7 +78,7 @@ pub fn serve<D: Domain>(
                 let request = match line {
                     Line::Text(t) if t.trim().is_empty() => continue,
                     Line::Text(line) => {
-                        let (request, reply) = Request::answer_early(line, &canceller);
+                        let (request, reply) = Incoming::answer_early(line, &canceller);
                         if let Some(reply) = reply
                             && early.send(Out::Line(reply)).is_err()
                         {
@@ -86,13 +86,13 @@ pub fn serve<D: Domain>(
                         }
                         request
                     }
-                    Line::TooLong(n) => Request::Refused(super::refusal(
+                    Line::TooLong(n) => Incoming::Refused(super::refusal(
                         ErrorKind::LineTooLong,
                         format!(
                             "a line of {n} bytes is over the limit of {MAX_LINE}; it was skipped"
                         ),
                     )),
-                    Line::NotUtf8 => Request::Refused(super::refusal(
+                    Line::NotUtf8 => Incoming::Refused(super::refusal(
                         ErrorKind::Parse,
                         "the line is not UTF-8".into(),
                     )),

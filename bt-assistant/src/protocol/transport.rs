@@ -3,17 +3,17 @@
 //! that a long command (a 60 KB goal text, a simulation) never holds up a stop.
 
 use super::dispatch::{Dispatcher, reply_ok};
+use super::reply::split_line;
 use super::{ErrorKind, MAX_LINE, refusal};
 use crate::domain::Domain;
 use crate::session::{CancelHandle, lock};
-use serde_json::Value;
 use std::sync::mpsc::{Receiver, RecvTimeoutError};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 /// What a transport hands to [`pump`], in the order it arrived.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Request {
+pub enum Incoming {
     /// A request line: the dispatcher answers it.
     Line(String),
     /// A request the transport has answered already ([`Canceller::answer`]): the
@@ -25,13 +25,13 @@ pub enum Request {
     Refused(String),
 }
 
-impl Request {
-    /// `line` as it goes to the pump: [`Request::Answered`] when `canceller` answered it
-    /// (the reply is returned beside it), else [`Request::Line`].
-    pub fn answer_early(line: String, canceller: &Canceller) -> (Request, Option<String>) {
+impl Incoming {
+    /// `line` as it goes to the pump: [`Incoming::Answered`] when `canceller` answered it
+    /// (the reply is returned beside it), else [`Incoming::Line`].
+    pub fn answer_early(line: String, canceller: &Canceller) -> (Incoming, Option<String>) {
         match canceller.answer(&line) {
-            Some(reply) => (Request::Answered(line), Some(reply)),
-            None => (Request::Line(line), None),
+            Some(reply) => (Incoming::Answered(line), Some(reply)),
+            None => (Incoming::Line(line), None),
         }
     }
 }
@@ -55,13 +55,11 @@ impl Canceller {
         if line.len() > MAX_LINE || !line.contains("cancel") {
             return None;
         }
-        let Ok(Value::Object(request)) = serde_json::from_str::<Value>(line) else {
+        let Ok((id, request)) = split_line(line) else {
             return None;
         };
-        let id = request.get("id").cloned().unwrap_or(Value::Null);
-        let well_formed = request.get("cmd") == Some(&Value::String("cancel".into()))
-            && request.keys().all(|k| k == "id" || k == "cmd")
-            && (id.is_null() || id.is_number() || id.is_string());
+        let well_formed =
+            request.len() == 1 && request.get("cmd").is_some_and(|c| c.get() == r#""cancel""#);
         if !well_formed {
             return None;
         }
@@ -77,7 +75,7 @@ impl Canceller {
 /// [`MAX_LINE`] is refused by name and skipped.
 pub fn pump<D: Domain>(
     dispatcher: &mut Dispatcher<D>,
-    inbox: &Receiver<Request>,
+    inbox: &Receiver<Incoming>,
     outbox: &mut dyn FnMut(String) -> bool,
 ) {
     fn events<D: Domain>(d: &mut Dispatcher<D>, out: &mut dyn FnMut(String) -> bool) -> bool {
@@ -98,14 +96,14 @@ pub fn pump<D: Domain>(
             }
         };
         let reply = match request {
-            Request::Line(line) if line.len() > MAX_LINE => Some(refusal(
+            Incoming::Line(line) if line.len() > MAX_LINE => Some(refusal(
                 ErrorKind::LineTooLong,
                 format!(
                     "a request of {} bytes is over the limit of {MAX_LINE}; it was skipped",
                     line.len()
                 ),
             )),
-            Request::Line(line) => {
+            Incoming::Line(line) => {
                 let reply = dispatcher.handle(&line);
                 // A replaced session's last events (its run's `finished`) come first.
                 if !dispatcher.ended_events().into_iter().all(&mut *outbox) {
@@ -113,11 +111,11 @@ pub fn pump<D: Domain>(
                 }
                 Some(reply)
             }
-            Request::Answered(line) => {
+            Incoming::Answered(line) => {
                 let _ = dispatcher.handle(&line);
                 None
             }
-            Request::Refused(reply) => Some(reply),
+            Incoming::Refused(reply) => Some(reply),
         };
         if let Some(reply) = reply
             && !outbox(reply)

@@ -9,7 +9,7 @@ use crate::worker::Command;
 use bt_core::prelude::*;
 
 /// What [`Session::feedback`] did.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
 pub struct Feedback {
     /// The run re-planning or re-optimising with the change.
     pub run: RunId,

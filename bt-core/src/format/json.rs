@@ -8,15 +8,18 @@ use serde::{Deserialize, Serialize};
 /// Version of the tree JSON format.
 pub const TREE_VERSION: u32 = 1;
 
-#[derive(Serialize, Deserialize)]
+/// A behaviour tree in the JSON tree format.
+#[derive(Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 struct TreeJson {
     version: u32,
     root: NodeJson,
 }
 
-#[derive(Serialize, Deserialize)]
+/// One node of a tree; exactly one of `control`, `decorator` or `leaf` is given.
+#[derive(Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Node")]
 struct NodeJson {
     id: u32,
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
@@ -113,6 +116,18 @@ impl Serialize for BehaviorTree {
             root: to_json(self.root()),
         }
         .serialize(s)
+    }
+}
+
+/// The JSON tree format's schema: `version` and the `root` node, each node with `id`, exactly
+/// one of `control`, `decorator` or `leaf`, and its `children`.
+impl schemars::JsonSchema for BehaviorTree {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "BehaviorTree".into()
+    }
+
+    fn json_schema(g: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        TreeJson::json_schema(g)
     }
 }
 

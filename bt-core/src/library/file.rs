@@ -12,7 +12,7 @@ use serde::Deserialize;
 
 /// The top level of a library file; behaviours keep the order `behaviors`, `conditions`,
 /// `actions`.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct LibraryFile {
     version: u32,
@@ -25,7 +25,7 @@ pub(crate) struct LibraryFile {
 }
 
 /// One behaviour as written; see [`Behavior`] for the fields' meaning.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 struct BehaviorEntry {
     #[serde(default)]
@@ -47,7 +47,7 @@ struct BehaviorEntry {
 }
 
 /// A pre- or postcondition: the string form or the library's own table.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, schemars::JsonSchema)]
 #[serde(untagged)]
 enum ConditionEntry {
     Text(String),

@@ -17,7 +17,7 @@ use std::sync::LazyLock;
 pub const LIBRARY_VERSION: u32 = 1;
 
 /// Which objects of a scene an object parameter accepts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ObjectDomain {
     /// Any object of the scene.
@@ -29,7 +29,7 @@ pub enum ObjectDomain {
 }
 
 /// The type of a parameter, with its domain for editors, GP and BO.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ParamType {
     /// An object name from a domain.
@@ -181,7 +181,7 @@ impl ParamType {
 }
 
 /// One parameter of a behaviour.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ParamSpec {
     /// Parameter (and XML port) name, e.g. `target_object`.
@@ -195,7 +195,7 @@ pub struct ParamSpec {
 }
 
 /// One behaviour of the library: a condition or an action.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Behavior {
     /// Name as used in the string form and in trees, e.g. `at pos`.
@@ -257,7 +257,7 @@ impl Behavior {
 /// assert!(lib.get("drop").unwrap().postconditions[0].negated);
 /// # Ok::<(), CoreError>(())
 /// ```
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(try_from = "file::LibraryFile")]
 pub struct NodeLibrary {
     version: u32,

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// Where a condition template takes one argument from.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Arg {
     /// The value of the owning behaviour's parameter of this name.
@@ -19,7 +19,7 @@ pub enum Arg {
 
 /// A condition written over the parameters of the behaviour that owns it, e.g. the
 /// precondition `robot near {target_object}` of `grasp`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ConditionTemplate {
     /// The condition behaviour.

@@ -14,7 +14,19 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 /// A node's id: stable across edits, unique within its tree.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    Serialize,
+    Deserialize,
+    schemars::JsonSchema,
+)]
 #[serde(transparent)]
 pub struct NodeId(pub u32);
 
@@ -25,7 +37,7 @@ impl fmt::Display for NodeId {
 }
 
 /// Whether a leaf checks or acts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum LeafKind {
     /// Returns Success or Failure within the tick; written with a trailing `?`.
@@ -35,7 +47,7 @@ pub enum LeafKind {
 }
 
 /// Control nodes. The first two are the study's memoryless (reactive) nodes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Control {
     /// Memoryless sequence: every tick restarts at child 0 (BT.CPP `ReactiveSequence`, `s(`).
@@ -83,7 +95,7 @@ impl Control {
 }
 
 /// Decorators: exactly one child.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Decorator {
     /// Swaps Success and Failure.
@@ -125,7 +137,7 @@ impl Decorator {
 }
 
 /// A leaf: a condition or action of a behaviour of the node library, with its parameters.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Leaf {
     /// The behaviour's name in the node library, e.g. `grasp`.

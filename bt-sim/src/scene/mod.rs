@@ -14,7 +14,7 @@ pub(crate) const SCENE_VERSION: u32 = 1;
 
 /// The shape of an object. Open containers and areas are placed by the centre of their
 /// base; every other shape by its centre.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Shape {
     /// A box with edge lengths (x, y, z) in the object's frame.
@@ -117,7 +117,7 @@ impl Shape {
 }
 
 /// One object of a scene.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ObjectSpec {
     /// Name used in leaves, e.g. `red cube`.
@@ -209,7 +209,7 @@ impl ObjectSpec {
 }
 
 /// The robot: footprint, speeds, reach and skill budgets (docs/tasks.md).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RobotParams {
     /// Base footprint (x, y, z), metres.
@@ -240,7 +240,7 @@ pub struct RobotParams {
 }
 
 /// Tick budgets of the actions.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Budgets {
     /// grasp! (20).
@@ -283,7 +283,7 @@ impl Default for RobotParams {
 }
 
 /// Time and physics stepping.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Timing {
     /// Seconds per tick (0.2).
@@ -305,7 +305,7 @@ impl Default for Timing {
 }
 
 /// Score settings of a task.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ScoreSettings {
     /// Weights (docs/score.md defaults).
@@ -315,7 +315,7 @@ pub struct ScoreSettings {
 }
 
 /// A scene: the world a task runs in.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
     /// File format version.
