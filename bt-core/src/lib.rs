@@ -2,6 +2,7 @@
 
 // The modules in layers: each uses only those above it (ARCHITECTURE.md, "bt-core in layers").
 // 1. values
+pub mod blackboard;
 pub mod error;
 pub mod params;
 pub mod status;
@@ -19,6 +20,7 @@ pub mod format;
 pub mod goals;
 pub mod grammar;
 pub mod param_vector;
+pub mod script;
 pub mod validate;
 // 5. running trees
 pub mod tick;

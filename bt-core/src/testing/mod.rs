@@ -1,5 +1,9 @@
 //! Test doubles for the shared traits (feature `testing`): a world whose leaves follow a
-//! script, a simulator over it, a fixed scorer, a recording observer, and random trees.
+//! script, a simulator over it, a fixed scorer, a recording observer, random trees and
+//! random scripts.
+
+mod scripts;
+pub use scripts::{SCRIPT_KEYS, random_script};
 
 use crate::error::CoreError;
 use crate::library::{NodeLibrary, ParamType};
