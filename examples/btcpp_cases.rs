@@ -107,7 +107,7 @@ fn run() -> anyhow::Result<()> {
     // Trees of the study's library, with ports and node model, to check BT.CPP parses them.
     let study = NodeLibrary::study();
     let objects = ["red cube", "blue cube", "bowl"];
-    let model_files: Vec<String> = (0..20)
+    let mut model_files: Vec<String> = (0..20)
         .map(|_| {
             export(
                 &random_tree(&mut rng, &study, &objects, 10),
@@ -116,6 +116,11 @@ fn run() -> anyhow::Result<()> {
             )
         })
         .collect();
+    // A BT.CPP 3 file, read with its v3 names and written as v4: BT.CPP 4 must load that.
+    let v3 = include_str!("trees/v3_retry.xml");
+    let origin = Origin::Text("examples/trees/v3_retry.xml".into());
+    let converted = import(v3, &study, Format::Xml, &origin)?.tree;
+    model_files.push(export(&converted, &study, Format::Xml));
     let doc = json!({ "cases": cases, "study_xml": model_files });
     std::fs::write(out, serde_json::to_string_pretty(&doc)?)?;
     Ok(())

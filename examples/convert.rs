@@ -35,7 +35,10 @@ fn run() -> anyhow::Result<()> {
         Some(path) => NodeLibrary::from_path(&path)?,
         None => NodeLibrary::study(),
     };
-    let tree = read_tree(input, &library)?;
+    let (tree, warnings) = read_tree(input, &library)?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
     write_tree(output, &tree, &library)?;
     println!(
         "{} -> {} ({} nodes, depth {})",

@@ -87,7 +87,10 @@ fn sampled_rows(sim: &TaskSimulator, tree: &BehaviorTree) -> anyhow::Result<(Vec
 fn run() -> anyhow::Result<()> {
     let (a, _) = cli::parse::<Args>(&[]);
     let sim = TaskSimulator::load(&a.task.task)?;
-    let tree = read_tree(&a.tree, sim.library())?;
+    let (tree, warnings) = read_tree(&a.tree, sim.library())?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
     let mut scorer = sim.scorer(None);
     let mut episode = sim.start(&tree)?;
     let mut frames = vec![("start".to_string(), episode.world().sim_state().clone())];

@@ -155,10 +155,10 @@ fn malformed_input_names_line_and_column() {
     );
     check_error(
         Xml,
-        "<root BTCPP_format=\"3\"/>",
+        "<root BTCPP_format=\"5\"/>",
         1,
         1,
-        "BTCPP_format=\"3\"",
+        "BTCPP_format=\"5\" is not supported (expected \"4\" or \"3\")",
     );
     check_error(
         Json,
@@ -443,4 +443,66 @@ fn parsers_refuse_trailing_text_duplicates_and_includes() {
     };
     let m = bt_core::validate::value_problem(&ty, &ParamValue::Float(1e308)).unwrap();
     assert_eq!(m, "1e308 lies outside [0, 1]");
+}
+
+/// BT.CPP 3 / Groot1 files read as their v4 equivalents, each conversion named; v4's own
+/// files keep refusing v3's misspelt node.
+#[test]
+fn v3_files_read_as_v4_with_each_conversion_named() {
+    let lib = NodeLibrary::study();
+    let v3 = r#"<root main_tree_to_execute="Main">
+  <BehaviorTree ID="Main">
+    <SequenceStar>
+      <RetryUntilSuccesful num_attempts="3">
+        <Action ID="Grasp" target_object="red cube"/>
+      </RetryUntilSuccesful>
+      <Parallel success_threshold="1" failure_threshold="2">
+        <Action ID="Grasp" target_object="blue cube"/>
+        <Action ID="Grasp" target_object="red cube"/>
+      </Parallel>
+    </SequenceStar>
+  </BehaviorTree>
+</root>"#;
+    let v4 = r#"<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    <SequenceWithMemory>
+      <RetryUntilSuccessful num_attempts="3">
+        <Grasp target_object="red cube"/>
+      </RetryUntilSuccessful>
+      <Parallel success_count="1" failure_count="2">
+        <Grasp target_object="blue cube"/>
+        <Grasp target_object="red cube"/>
+      </Parallel>
+    </SequenceWithMemory>
+  </BehaviorTree>
+</root>"#;
+    let old = xml::from_str(v3, &lib, &Origin::Text("v3.xml".into())).expect("a v3 file loads");
+    let new = xml::from_str(v4, &lib, &Origin::Code).expect("its v4 form loads");
+    assert_eq!(old.tree, new.tree);
+    assert!(new.warnings.is_empty(), "{:?}", new.warnings);
+    assert_eq!(
+        old.warnings,
+        [
+            "line 3: BT.CPP 3's <SequenceStar> was read as v4's <SequenceWithMemory>",
+            "line 4: BT.CPP 3's <RetryUntilSuccesful> was read as v4's <RetryUntilSuccessful>",
+            "line 7: BT.CPP 3's Parallel success_threshold was read as v4's success_count",
+            "line 7: BT.CPP 3's Parallel failure_threshold was read as v4's failure_count",
+        ]
+    );
+    // Written back, it is v4 (what BT.CPP 4 and Groot2 load), and reads back unchanged.
+    let written = export(&old.tree, &lib, Format::Xml);
+    assert!(written.contains("BTCPP_format=\"4\"") && written.contains("<SequenceWithMemory"));
+    assert!(
+        !written.contains("Succesful") && !written.contains("threshold"),
+        "{written}"
+    );
+    let back = xml::from_str(&written, &lib, &Origin::Code).expect("the v4 export loads");
+    assert_eq!((back.tree, back.warnings.len()), (old.tree, 0));
+    // The v3 spellings are v3's: a file that says it is v4 is held to v4's names.
+    let misspelt = v4.replace("RetryUntilSuccessful", "RetryUntilSuccesful");
+    let e = xml::from_str(&misspelt, &lib, &Origin::Code).unwrap_err();
+    assert!(
+        e.to_string().contains("unknown node <RetryUntilSuccesful>"),
+        "{e}"
+    );
 }

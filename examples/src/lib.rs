@@ -14,8 +14,13 @@ use anyhow::Context;
 use bt_core::prelude::*;
 use std::path::Path;
 
-/// Reads a tree from `path`, the format chosen by its extension.
-pub fn read_tree(path: &Path, library: &NodeLibrary) -> anyhow::Result<BehaviorTree> {
+/// Reads a tree from `path`, the format chosen by its extension, with the import's
+/// warnings (what a BT.CPP file had that betr does not keep, what a BT.CPP 3 file had
+/// converted), each prefixed with the path.
+pub fn read_tree(
+    path: &Path,
+    library: &NodeLibrary,
+) -> anyhow::Result<(BehaviorTree, Vec<String>)> {
     let format = Format::from_path(path)?;
     anyhow::ensure!(
         format.can_import(),
@@ -24,13 +29,18 @@ pub fn read_tree(path: &Path, library: &NodeLibrary) -> anyhow::Result<BehaviorT
     );
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    Ok(import(
+    let imported = import(
         &text,
         library,
         format,
         &Origin::File(path.display().to_string()),
-    )?
-    .tree)
+    )?;
+    let warnings = imported
+        .warnings
+        .into_iter()
+        .map(|w| format!("{}: {w}", path.display()))
+        .collect();
+    Ok((imported.tree, warnings))
 }
 
 /// Writes `tree` to `path`, the format chosen by its extension.

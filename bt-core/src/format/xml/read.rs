@@ -32,9 +32,19 @@ struct Ctx<'a> {
     origin: &'a Origin,
     library: &'a NodeLibrary,
     warnings: Vec<String>,
+    /// The file may be BT.CPP 3's (`BTCPP_format="3"` or none): its names are read too.
+    v3: bool,
 }
 
 impl Ctx<'_> {
+    /// Notes that BT.CPP 3's `old` was read as v4's `new`.
+    fn converted(&mut self, pos: usize, old: &str, new: &str) {
+        let (line, _) = line_col(self.text, pos);
+        self.warnings.push(format!(
+            "line {line}: BT.CPP 3's {old} was read as v4's {new}"
+        ));
+    }
+
     fn err(&self, pos: usize, message: String) -> CoreError {
         let (line, column) = line_col(self.text, pos);
         CoreError::Syntax {
@@ -141,7 +151,10 @@ fn parse_dom(ctx: &Ctx<'_>) -> Result<Element, CoreError> {
 }
 
 /// Reads BT.CPP v4 XML as BT.CPP or Groot2 write it (`main_tree_to_execute` optional, `name`
-/// on every node, attributes in any order).
+/// on every node, attributes in any order), and BT.CPP 3 / Groot1 files (`BTCPP_format="3"`
+/// or none): their `RetryUntilSuccesful`, `SequenceStar` and Parallel's
+/// `success_threshold`/`failure_threshold` are read as v4's, each conversion named in the
+/// warnings.
 pub fn from_str(
     text: &str,
     library: &NodeLibrary,
@@ -152,6 +165,7 @@ pub fn from_str(
         origin,
         library,
         warnings: Vec::new(),
+        v3: true,
     };
     let root = parse_dom(&ctx)?;
     if root.name != "root" {
@@ -161,16 +175,18 @@ pub fn from_str(
         ));
     }
     let attr = |e: &Element, k: &str| e.attrs.iter().find(|(a, _)| a == k).map(|(_, v)| v.clone());
-    if let Some(v) = attr(&root, "BTCPP_format")
-        && v != "4"
-    {
-        return Err(ctx.err(
-            root.pos,
-            format!(
-                "BTCPP_format=\"{}\" is not supported (expected \"4\")",
-                clip(&v)
-            ),
-        ));
+    match attr(&root, "BTCPP_format").as_deref() {
+        None | Some("3") => {}
+        Some("4") => ctx.v3 = false,
+        Some(v) => {
+            return Err(ctx.err(
+                root.pos,
+                format!(
+                    "BTCPP_format=\"{}\" is not supported (expected \"4\" or \"3\")",
+                    clip(v)
+                ),
+            ));
+        }
     }
     let main = attr(&root, "main_tree_to_execute");
     let trees: Vec<&Element> = root
@@ -265,6 +281,30 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
         other => (other.to_string(), false),
     };
     let _ = explicit;
+    let tag = match tag.as_str() {
+        "RetryUntilSuccesful" if ctx.v3 => {
+            ctx.converted(e.pos, "<RetryUntilSuccesful>", "<RetryUntilSuccessful>");
+            "RetryUntilSuccessful".to_string()
+        }
+        "SequenceStar" => {
+            ctx.converted(e.pos, "<SequenceStar>", "<SequenceWithMemory>");
+            "SequenceWithMemory".to_string()
+        }
+        _ => tag,
+    };
+    if tag == "Parallel" && ctx.v3 {
+        for (old, new) in [
+            ("success_threshold", "success_count"),
+            ("failure_threshold", "failure_count"),
+        ] {
+            if !attrs.contains_key(new)
+                && let Some(v) = attrs.remove(old)
+            {
+                attrs.insert(new, v);
+                ctx.converted(e.pos, &format!("Parallel {old}"), new);
+            }
+        }
+    }
     let int = |ctx: &Ctx<'_>,
                attrs: &mut BTreeMap<&str, &str>,
                key: &str,
@@ -291,7 +331,7 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
         "ReactiveFallback" => NodeKind::Control(Control::Fallback),
         "Sequence" => NodeKind::Control(Control::SequenceWithMemory),
         "Fallback" => NodeKind::Control(Control::FallbackWithMemory),
-        "SequenceWithMemory" | "SequenceStar" => NodeKind::Control(Control::SequenceStar),
+        "SequenceWithMemory" => NodeKind::Control(Control::SequenceStar),
         "Parallel" => {
             let s = int(ctx, &mut attrs, "success_count", Some(-1))?;
             let f = int(ctx, &mut attrs, "failure_count", Some(1))?;
