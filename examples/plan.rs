@@ -141,7 +141,8 @@ fn run() -> anyhow::Result<()> {
             .map(|r| json!({"round": r.round, "action": r.action, "message": r.message, "inserted": r.inserted, "rejected": r.rejected.iter().map(|x| json!({"line": x.line, "reason": x.reason})).collect::<Vec<_>>()}))
             .collect();
         let out = json!({
-            "task": scene.name, "goals": goal_texts, "rounds": rounds, "tree": tree_text,
+            "task": scene.name, "goals": goal_texts, "unparsed": proposal.unparsed,
+            "rejected": proposal.rejected, "rounds": rounds, "tree": tree_text,
             "planned": resolved.plan.status == Some(Status::Success), "reordered": resolved.plan.reordered,
             "true_score": true_score, "normalised": normalised, "goals_reached": reached,
             "success": scored.reaches_goals(), "kept_seed": resolved.kept_seed, "scenes": scenes,

@@ -211,14 +211,23 @@ fn set_goals(
 /// task's benchmark.
 type Best = (BehaviorTree, f64, bool, Option<bt_assistant::Benchmark>);
 
+/// What the goal translator made of the text: the goals, and the parts it did not
+/// understand or refused (for `--json`, as on stderr).
+#[derive(Default)]
+struct Translated {
+    goals: Vec<String>,
+    unparsed: Vec<bt_core::goals::Rejected>,
+    rejected: Vec<bt_core::goals::Rejected>,
+}
+
 /// Follows `run` to its end, with a progress line (hidden with `--json`); every error
-/// event goes to stderr. Returns the best tree and the evaluations; `goals` takes the
-/// translated goals.
+/// event goes to stderr. Returns the best tree and the evaluations; `translated` takes the
+/// translated goals and what was not understood.
 fn follow(
     session: &Session<StudyTask>,
     run: RunId,
     json: bool,
-    goals: &mut Vec<String>,
+    translated: &mut Translated,
 ) -> anyhow::Result<(Option<Best>, u64)> {
     let bar = if json {
         ProgressBar::hidden()
@@ -253,7 +262,11 @@ fn follow(
                 for r in &rejected {
                     bar.suspend(|| eprintln!("refused {:?}: {}", r.line, r.reason));
                 }
-                *goals = g;
+                *translated = Translated {
+                    goals: g,
+                    unparsed,
+                    rejected,
+                };
             }
             Event::Planned { rounds, .. } => {
                 for r in rounds {
@@ -356,9 +369,13 @@ fn run() -> anyhow::Result<()> {
     let scene = session.domain().task_simulator().scene().clone();
     let library = NodeLibrary::study();
     let text = a.goals.clone().unwrap_or_else(|| scene.goal_text.clone());
-    let (run, mut goals) = set_goals(&o, &text, &scene, &library)?;
+    let (run, goals) = set_goals(&o, &text, &scene, &library)?;
+    let mut translated = Translated {
+        goals,
+        ..Translated::default()
+    };
     let start = Instant::now();
-    let (best, evaluations) = follow(session, run, a.json.json, &mut goals)?;
+    let (best, evaluations) = follow(session, run, a.json.json, &mut translated)?;
     let (tree, score, success, benchmark) = best.context("the assistant found no tree")?;
     let report = session.simulate(&tree)?;
     let reached = report.goals.iter().filter(|g| g.holds).count();
@@ -370,7 +387,8 @@ fn run() -> anyhow::Result<()> {
     if a.json.json {
         let out = json!({
             "task": scene.name, "variant": settings.variant.to_string(), "seed": settings.seed,
-            "goals": goals, "score": score, "success": success, "goals_reached": reached,
+            "goals": translated.goals, "unparsed": translated.unparsed,
+            "rejected": translated.rejected, "score": score, "success": success, "goals_reached": reached,
             "benchmark": benchmark, "size": tree.size(), "evaluations": evaluations,
             "seconds": seconds, "tree": export(&tree, &library, Format::StringForm),
             "config": session.config(),
@@ -381,7 +399,7 @@ fn run() -> anyhow::Result<()> {
             "{} ({}), {evaluations} evaluations in {seconds:.1} s",
             scene.name, settings.variant
         );
-        println!("goals: {}", goals.join(" "));
+        println!("goals: {}", translated.goals.join(" "));
         println!(
             "best tree ({} nodes):\n  {}",
             tree.size(),
