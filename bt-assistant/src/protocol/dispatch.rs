@@ -1,7 +1,7 @@
 //! One request line in, one reply line out, over a [`Session`].
 
 use super::args;
-use super::reply::{self, Best, Completions, Done, Exported, GoalsUnderstood, Hello};
+use super::reply::{self, Best, Completions, Done, Exported, Hello};
 use super::reply::{Id, Pictured, Reply, RunStarted, SessionInfo, Simulated, SkillsEnabled};
 use super::request::{Request, Start};
 use super::transport::Canceller;
@@ -279,16 +279,7 @@ impl<D: Domain> Dispatcher<D> {
         let tree = |value: Value| args::tree(value, library, &format!("{cmd}.tree"));
         let text = |t: &BehaviorTree| export(t, library, Format::StringForm);
         Ok(match request {
-            Request::GoalsText(a) => {
-                let t = s.set_goals_text(&a.text).map_err(refused)?;
-                Reply::Goals(GoalsUnderstood {
-                    run: t.run,
-                    translator: t.translator,
-                    goals: t.goals,
-                    rejected: t.rejected,
-                    unparsed: t.unparsed,
-                })
-            }
+            Request::GoalsText(a) => Reply::Goals(s.set_goals_text(&a.text).map_err(refused)?),
             Request::Goals(a) => {
                 let run = s.set_goals(&tree(a.tree)?).map_err(refused)?;
                 Reply::Run(RunStarted { run })

@@ -5,8 +5,8 @@ use super::{ErrorKind, ProtocolError};
 use crate::config::Config;
 use crate::events::RunId;
 use crate::variant::Variant;
-use crate::{Benchmark, Completion, Feedback, GoalPreview, Replay};
-use bt_core::goals::{Rejected, SceneInfo};
+use crate::{Benchmark, Completion, Feedback, GoalPreview, Replay, Translation};
+use bt_core::goals::SceneInfo;
 use bt_core::prelude::*;
 use bt_core::score::GoalStatus;
 use schemars::{JsonSchema, Schema, SchemaGenerator, json_schema};
@@ -168,7 +168,7 @@ pub(crate) fn line(id: &Id, result: Result<Reply, ProtocolError>) -> String {
 pub(crate) enum Reply {
     Hello(Hello),
     Started(Box<Started>),
-    Goals(GoalsUnderstood),
+    Goals(Translation),
     Run(RunStarted),
     Simulated(Box<Simulated>),
     Best(Box<Best>),
@@ -219,21 +219,6 @@ pub struct SessionInfo {
     pub language_model: bool,
     /// The configuration in force.
     pub config: Config,
-}
-
-/// `goals_text`: what the text became; the run planning it has started.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-pub struct GoalsUnderstood {
-    /// The run planning and optimising the goals.
-    pub run: RunId,
-    /// Which translator understood the text.
-    pub translator: String,
-    /// The goal conditions, each in the string form.
-    pub goals: Vec<String>,
-    /// Lines of the answer that were refused, with the reasons.
-    pub rejected: Vec<Rejected>,
-    /// Parts of the text not understood, with the reasons.
-    pub unparsed: Vec<Rejected>,
 }
 
 /// `goals`, `send`, `allow_structure`: the run that command started.

@@ -69,7 +69,7 @@ fn reply_entry(cmd: &str, g: &mut SchemaGenerator) -> Value {
     match cmd {
         "hello" => entry::<OkReply<reply::Hello>>(g),
         "start" => entry::<OkReply<reply::Started>>(g),
-        "goals_text" => entry::<OkReply<reply::GoalsUnderstood>>(g),
+        "goals_text" => entry::<OkReply<crate::Translation>>(g),
         "goals" | "send" | "allow_structure" => entry::<OkReply<reply::RunStarted>>(g),
         "simulate" => entry::<OkReply<reply::Simulated>>(g),
         "replay" => entry::<OkReply<crate::Replay>>(g),

@@ -87,8 +87,8 @@ pub use crate::completion::Completion;
 
 type EditorModelBox = Box<dyn crate::methods::EditorModel>;
 
-/// What [`Session::set_goals_text`] understood.
-#[derive(Debug, Clone, PartialEq)]
+/// What [`Session::set_goals_text`] understood (also the protocol's `goals_text` reply).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
 pub struct Translation {
     /// The run planning and optimising the goals.
     pub run: RunId,

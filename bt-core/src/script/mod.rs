@@ -24,6 +24,21 @@ mod parser;
 use crate::blackboard::{Blackboard, Value};
 use std::collections::BTreeMap;
 
+/// The binary operators by level, loosest first (a comparison chain sits between `&&` and
+/// `|`).
+pub(crate) const LEVELS: [&[&str]; 6] = [
+    &["||"],
+    &["&&"],
+    &["|", "^"],
+    &["&"],
+    &["+", "-", ".."],
+    &["*", "/"],
+];
+/// The comparisons.
+pub(crate) const COMPARISON: [&str; 6] = ["==", "!=", "<=", ">=", "<", ">"];
+/// The assignments.
+pub(crate) const ASSIGNMENT: [&str; 6] = [":=", "=", "+=", "-=", "*=", "/="];
+
 /// Enum names a script may use as numbers (BT.CPP's `registerScriptingEnum`).
 pub type ScriptEnums = BTreeMap<String, i64>;
 

@@ -29,17 +29,7 @@ pub(super) enum ExprKind {
     Assign(String, &'static str, Box<Expr>),
 }
 
-/// The binary levels, loosest first (a comparison chain sits between `&&` and `|`).
-const LEVELS: [&[&str]; 6] = [
-    &["||"],
-    &["&&"],
-    &["|", "^"],
-    &["&"],
-    &["+", "-", ".."],
-    &["*", "/"],
-];
-const COMPARISON: [&str; 6] = ["==", "!=", "<=", ">=", "<", ">"];
-const ASSIGNMENT: [&str; 6] = [":=", "=", "+=", "-=", "*=", "/="];
+use super::{ASSIGNMENT, COMPARISON, LEVELS};
 
 pub(super) struct Parser<'a> {
     code: &'a str,

@@ -3,6 +3,7 @@
 //! 4.9 groups and mixes operators differently from 4.9 and ours (docs/scripts.md), and the
 //! comparison is about what each operator does to each type, which both agree on.
 
+use crate::script::{COMPARISON, LEVELS};
 use rand::{Rng, RngExt};
 
 /// Keys the scripts read and write.
@@ -12,15 +13,7 @@ const ATOMS: [&str; 24] = [
     "0", "1", "1", "2", "3", "7", "12", "0x1F", "1.5", "0.25", "2.0", "1e2", "'x'", "'12'",
     "\"q\"", "true", "false", "a", "a", "a", "b", "b", "b", "s",
 ];
-const LEVELS: [&[&str]; 6] = [
-    &["||"],
-    &["&&"],
-    &["|", "^"],
-    &["&"],
-    &["+", "-", ".."],
-    &["*", "/"],
-];
-const COMPARISONS: [&str; 6] = ["==", "!=", "<", ">", "<=", ">="];
+/// `:=` three times as often as each other assignment, so that most scripts run far.
 const ASSIGNMENTS: [&str; 8] = [":=", ":=", ":=", "=", "+=", "-=", "*=", "/="];
 /// Mostly the keys set first; `c` (created only by `:=`) now and then.
 const TARGETS: [&str; 7] = ["a", "a", "b", "b", "s", "c", "d"];
@@ -67,7 +60,7 @@ fn expression(rng: &mut impl Rng, depth: u32) -> (String, u32) {
             let links = rng.random_range(1..=2);
             let mut text = operand(rng);
             for _ in 0..links {
-                text = format!("{text} {} {}", pick(rng, &COMPARISONS), operand(rng));
+                text = format!("{text} {} {}", pick(rng, &COMPARISON), operand(rng));
             }
             (text, 3)
         }
