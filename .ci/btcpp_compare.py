@@ -1,6 +1,7 @@
 """Ticks the cases written by `cargo run --example btcpp_cases` in BehaviorTree.CPP itself
-(the behaviortreepy bindings) and compares, tick by tick, the root status and the order of
-leaf calls (check / start / resume / halt) with ours. Also loads every study-library XML file
+(the behaviortreepy bindings) and compares, tick by tick, the root status, the order of
+leaf calls (check / start / resume / halt) and the blackboard its Script and
+ScriptCondition leaves write, with ours. Also loads every study-library XML file
 with its node model through BT.CPP's parser. Exits non-zero on any difference."""
 import json
 import sys
@@ -41,11 +42,15 @@ def run_case(case):
     factory.register_simple_condition("C", cond)
     factory.register_simple_stateful_action("A", start, running, halted)
     tree = factory.create_tree_from_text(case["xml"])
+    bb = tree.root_blackboard()
+    bb.set_int("x", 0)
+    bb.set_string("y", "")
     got = []
     for _ in case["ticks"]:
         calls.clear()
         root = tree.tick_once()
-        got.append({"root": root.name, "calls": list(calls)})
+        entries = {k: bb.get_string(k) for k in bb.get_keys()}
+        got.append({"root": root.name, "calls": list(calls), "blackboard": entries})
     return got
 
 

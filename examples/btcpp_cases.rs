@@ -10,6 +10,7 @@
     reason = "a command-line example reports on the terminal"
 )]
 
+use bt_core::blackboard::Value;
 use bt_core::format::xml::{XmlOptions, to_string as to_xml};
 use bt_core::prelude::*;
 use bt_core::testing::{LeafCall, ScriptedWorld, random_tree, scripted_library};
@@ -18,6 +19,12 @@ use rand::{RngExt, SeedableRng};
 use serde_json::json;
 
 const TICKS: usize = 8;
+
+/// Statements of the `Script` leaves (over `x`, an integer, and `y`, a string, both set
+/// before the first tick).
+const SCRIPT_ACTIONS: [&str; 5] = ["x := x + 1", "x -= 2", "y := y .. 'a'", "x := 0", "y = 'b'"];
+/// Expressions of the `ScriptCondition` leaves.
+const SCRIPT_CONDITIONS: [&str; 4] = ["x > 2", "x < 1", "x == 3 || y == 'b'", "y == 'aa'"];
 
 fn has_timeout(n: &Node) -> bool {
     matches!(n.kind(), NodeKind::Decorator(Decorator::Timeout { .. }))
@@ -55,6 +62,25 @@ fn run() -> anyhow::Result<()> {
         let mut world = ScriptedWorld::new();
         for n in tree.clone().root().preorder() {
             if let Some(leaf) = n.as_leaf() {
+                // A quarter of the leaves become BT.CPP's Script / ScriptCondition, which run
+                // over the blackboard (compared after every tick) instead of a script of
+                // statuses.
+                if rng.random_bool(0.25) {
+                    let condition = leaf.kind == LeafKind::Condition;
+                    let pool = if condition {
+                        &SCRIPT_CONDITIONS[..]
+                    } else {
+                        &SCRIPT_ACTIONS[..]
+                    };
+                    let code = pool[rng.random_range(0..pool.len())];
+                    let script = if condition {
+                        Leaf::script_condition(code)
+                    } else {
+                        Leaf::script(code)
+                    };
+                    tree.replace(n.id(), Node::leaf(script))?;
+                    continue;
+                }
                 let name = format!("L{}", n.id().0);
                 tree.set_name(n.id(), Some(&name))?;
                 let choices: &[Status] = if leaf.kind == LeafKind::Condition {
@@ -78,6 +104,8 @@ fn run() -> anyhow::Result<()> {
             }
         }
         let mut exec = Executor::new(&tree, &library)?;
+        exec.blackboard_mut().set("x", Value::Int(0));
+        exec.blackboard_mut().set("y", Value::Str(String::new()));
         let mut ticks = Vec::new();
         for _ in 0..TICKS {
             let before = world.calls.len();
@@ -91,7 +119,12 @@ fn run() -> anyhow::Result<()> {
                     LeafCall::Halt(id) => format!("halt L{}", id.0),
                 })
                 .collect();
-            ticks.push(json!({ "root": root, "calls": calls }));
+            let blackboard: serde_json::Map<String, serde_json::Value> = exec
+                .blackboard()
+                .entries()
+                .map(|(k, v)| (k.to_string(), v.to_string().into()))
+                .collect();
+            ticks.push(json!({ "root": root, "calls": calls, "blackboard": blackboard }));
         }
         let opts = XmlOptions {
             ports: false,

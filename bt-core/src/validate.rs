@@ -116,6 +116,12 @@ fn leaf_errors(n: &Node, library: &NodeLibrary, out: &mut Vec<CoreError>) {
             ));
         }
     }
+    if crate::library::builtin::is_script(&b.name)
+        && let Some(ParamValue::Text(code)) = leaf.params.get("code")
+        && let Err(e) = crate::script::Script::parse(code)
+    {
+        out.push(invalid(n, e.to_string()));
+    }
     for name in leaf.params.keys() {
         if b.param(name).is_none() {
             out.push(invalid(

@@ -254,6 +254,7 @@ pub fn match_leaf(body: &str, kind: LeafKind, library: &NodeLibrary) -> Option<L
     library
         .behaviors()
         .iter()
+        .chain(crate::library::builtin::builtins())
         .filter(|b| b.kind == kind)
         .find_map(|b| {
             let mut cursor = body;

@@ -1,6 +1,7 @@
 //! The node library: which behaviours exist, their parameters, string templates, pre- and
 //! postconditions and costs. It is data: it loads from JSON or TOML and builds in code.
 
+pub mod builtin;
 mod file;
 pub(crate) mod template;
 
@@ -391,14 +392,22 @@ impl NodeLibrary {
         serde_json::to_string_pretty(self).unwrap_or_default()
     }
 
-    /// The behaviour called `name`.
+    /// The behaviour called `name` (the built-in `script` and `script condition` when the
+    /// library has none of that name, [`builtin`]).
     pub fn get(&self, name: &str) -> Option<&Behavior> {
-        self.behaviors.iter().find(|b| b.name == name)
+        self.behaviors
+            .iter()
+            .find(|b| b.name == name)
+            .or_else(|| builtin::builtins().iter().find(|b| b.name == name))
     }
 
-    /// The behaviour with XML model ID `model_id`.
+    /// The behaviour with XML model ID `model_id` (also the built-in `Script` and
+    /// `ScriptCondition`).
     pub fn by_model_id(&self, model_id: &str) -> Option<&Behavior> {
-        self.behaviors.iter().find(|b| b.model_id == model_id)
+        self.behaviors
+            .iter()
+            .find(|b| b.model_id == model_id)
+            .or_else(|| builtin::builtins().iter().find(|b| b.model_id == model_id))
     }
 
     /// The actions whose postconditions include a condition of behaviour `condition`, cheapest

@@ -219,7 +219,7 @@ impl Run<'_> {
 
 /// A number as a truth value, as BT.CPP casts: an integer only as 0 or 1, a double when it
 /// is not negative (`!= 0`, so NaN is true).
-fn boolean(v: &Value) -> Option<bool> {
+pub(crate) fn boolean(v: &Value) -> Option<bool> {
     match v {
         Value::Int(0) => Some(false),
         Value::Int(1) => Some(true),

@@ -39,6 +39,20 @@ pub(crate) const COMPARISON: [&str; 6] = ["==", "!=", "<=", ">=", "<", ">"];
 /// The assignments.
 pub(crate) const ASSIGNMENT: [&str; 6] = [":=", "=", "+=", "-=", "*=", "/="];
 
+/// A script's value as a `ScriptCondition` reads it (BT.CPP casts it to `bool`): an integer
+/// 0 or 1, a double not negative (true when not 0), or the strings `true`/`false`/`1`/`0`;
+/// `None` for anything else.
+pub fn truth(value: &Value) -> Option<bool> {
+    match value {
+        Value::Str(s) => match s.as_str() {
+            "true" | "1" => Some(true),
+            "false" | "0" => Some(false),
+            _ => None,
+        },
+        number => eval::boolean(number),
+    }
+}
+
 /// Enum names a script may use as numbers (BT.CPP's `registerScriptingEnum`).
 pub type ScriptEnums = BTreeMap<String, i64>;
 

@@ -1,21 +1,23 @@
 //! Tick semantics: BehaviorTree.CPP v4's, node for node (docs/interop.md has the mapping).
-//! This file compiles a tree into an [`Executor`] and ticks leaves; `controls.rs` holds the
-//! control nodes and decorators.
+//! This file holds the [`Executor`] and ticks leaves; `build.rs` compiles a tree into its
+//! flat nodes, `controls.rs` holds the control nodes and decorators.
 //!
 //! One [`Executor::tick`] is one call of BT.CPP's `Tree::tickOnce()`: the root is ticked, and
 //! ticked again at once while it is Running and a node asked to be woken up (BT.CPP's
 //! `Repeat` and `RetryUntilSuccessful` do after each completed cycle).
 
+mod build;
 mod controls;
 
+use build::{Builder, LeafTable};
+
+use crate::blackboard::Blackboard;
 use crate::error::CoreError;
 use crate::library::NodeLibrary;
+use crate::script::Script;
 use crate::status::Status;
-use crate::tree::LeafKind;
-use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId, NodeKind};
-use crate::value::ParamValue;
+use crate::tree::{BehaviorTree, Control, Decorator, Leaf, NodeId};
 use crate::world::{ActionOutcome, World};
-use std::collections::HashMap;
 use std::sync::Arc;
 
 /// An action that failed during a tick.
@@ -64,6 +66,9 @@ enum Kind {
     Decorator(Decorator),
     Condition,
     Action,
+    /// BT.CPP's `Script` and `ScriptCondition`, run by the executor over its blackboard.
+    Script,
+    ScriptCondition,
 }
 
 /// One node as the executor runs it: small and `Copy`, so walking a large tree stays in
@@ -91,6 +96,8 @@ struct Compiled {
     post: Vec<Vec<(Leaf, bool)>>,
     /// Per entry of `leaves`: the id of its first node in pre-order.
     first: Vec<NodeId>,
+    /// Per entry of `leaves`: its script, parsed, for the built-in script leaves.
+    scripts: Vec<Option<Script>>,
     /// The tree's depth.
     depth: usize,
 }
@@ -113,121 +120,8 @@ pub struct Executor {
     completed: Vec<bool>,
     wake_up: bool,
     report: TickReport,
-}
-
-/// A hash of a leaf's behaviour, kind and parameter values (numbers by their bits), to find
-/// equal leaves without comparing every pair.
-fn leaf_hash(leaf: &Leaf) -> u64 {
-    use std::hash::{BuildHasher, Hash, Hasher};
-    let mut h = foldhash::fast::FixedState::default().build_hasher();
-    leaf.behavior.hash(&mut h);
-    leaf.kind.hash(&mut h);
-    for (name, value) in &leaf.params {
-        name.hash(&mut h);
-        match value {
-            ParamValue::Object(o) => o.hash(&mut h),
-            ParamValue::Vec3(v) => v.iter().for_each(|x| x.to_bits().hash(&mut h)),
-            ParamValue::Vec2(v) => v.iter().for_each(|x| x.to_bits().hash(&mut h)),
-            ParamValue::Angle(x) | ParamValue::Float(x) => x.to_bits().hash(&mut h),
-            ParamValue::Int(x) => x.hash(&mut h),
-            ParamValue::Bool(b) => b.hash(&mut h),
-            ParamValue::Text(t) => t.hash(&mut h),
-        }
-    }
-    h.finish()
-}
-
-/// The distinct leaves of a tree, each stored once, with their postconditions.
-#[derive(Default)]
-struct LeafTable {
-    leaves: Vec<Leaf>,
-    post: Vec<Vec<(Leaf, bool)>>,
-    first: Vec<NodeId>,
-    by_hash: HashMap<u64, Vec<u32>, foldhash::fast::FixedState>,
-}
-
-impl LeafTable {
-    /// The entry of `leaf`, added (with an action's postconditions) when new. `None` when
-    /// a new leaf fails validation.
-    fn entry(&mut self, node: &Node, leaf: &Leaf, library: &NodeLibrary) -> Option<u32> {
-        let same = self.by_hash.entry(leaf_hash(leaf)).or_default();
-        if let Some(&k) = same.iter().find(|&&k| self.leaves[k as usize] == *leaf) {
-            return Some(k);
-        }
-        if !crate::validate::node_ok(node, library, true) {
-            return None;
-        }
-        let k = self.leaves.len() as u32;
-        same.push(k);
-        let post = match (leaf.kind, library.get(&leaf.behavior)) {
-            (LeafKind::Action, Some(b)) => b
-                .postconditions
-                .iter()
-                .filter_map(|t| t.instantiate(&leaf.params).map(|c| (c, t.negated)))
-                .collect(),
-            _ => Vec::new(),
-        };
-        self.leaves.push(leaf.clone());
-        self.post.push(post);
-        self.first.push(node.id());
-        Some(k)
-    }
-}
-
-/// Builds an executor's nodes in one pre-order walk, checking each node as
-/// [`crate::validate::validate`] does (each distinct leaf once).
-struct Builder<'a> {
-    library: &'a NodeLibrary,
-    nodes: Vec<Flat>,
-    children: Vec<u32>,
-    table: LeafTable,
-    depth: usize,
-    valid: bool,
-}
-
-impl Builder<'_> {
-    /// Adds `n` and its subtree below `controls` non-leaf ancestors; returns its index.
-    fn add(&mut self, n: &Node, controls: usize) -> u32 {
-        let i = self.nodes.len() as u32;
-        let (kind, leaf) = match n.kind() {
-            NodeKind::Control(c) => (Kind::Control(*c), None),
-            NodeKind::Decorator(d) => (Kind::Decorator(*d), None),
-            NodeKind::Leaf(l) if l.kind == LeafKind::Condition => (Kind::Condition, Some(l)),
-            NodeKind::Leaf(l) => (Kind::Action, Some(l)),
-        };
-        let control = leaf.is_none();
-        let leaf = match leaf {
-            Some(l) => {
-                // A repeated leaf is checked once; its children (none allowed) each time.
-                self.valid &= n.children().is_empty();
-                self.table.entry(n, l, self.library).unwrap_or_else(|| {
-                    self.valid = false;
-                    u32::MAX
-                })
-            }
-            None => {
-                self.valid &= crate::validate::node_ok(n, self.library, false);
-                self.depth = self.depth.max(controls + 1);
-                u32::MAX
-            }
-        };
-        let count = n.children().len() as u32;
-        let first = self.children.len() as u32;
-        self.children.extend(std::iter::repeat_n(0, count as usize));
-        self.nodes.push(Flat {
-            id: n.id(),
-            kind,
-            leaf,
-            first,
-            count,
-        });
-        let below = controls + usize::from(control);
-        for (j, c) in n.children().iter().enumerate() {
-            let index = self.add(c, below);
-            self.children[first as usize + j] = index;
-        }
-        i
-    }
+    /// What the tree's scripts read and write; empty at the start and after a reset.
+    blackboard: Blackboard,
 }
 
 impl Executor {
@@ -268,6 +162,7 @@ impl Executor {
                 leaves: b.table.leaves,
                 post: b.table.post,
                 first: b.table.first,
+                scripts: b.table.scripts,
                 depth: b.depth,
             }),
             state: vec![None; n],
@@ -275,6 +170,7 @@ impl Executor {
             completed,
             wake_up: false,
             report: TickReport::idle(n),
+            blackboard: Blackboard::new(),
         })
     }
 
@@ -285,6 +181,17 @@ impl Executor {
         self.completed.fill(false);
         self.wake_up = false;
         self.report = TickReport::idle(self.state.len());
+        self.blackboard = Blackboard::new();
+    }
+
+    /// The blackboard the tree's scripts read and write.
+    pub fn blackboard(&self) -> &Blackboard {
+        &self.blackboard
+    }
+
+    /// The blackboard, to set entries before a tick (a reset empties it).
+    pub fn blackboard_mut(&mut self) -> &mut Blackboard {
+        &mut self.blackboard
     }
 
     /// The tree's depth ([`BehaviorTree::depth`]).
@@ -421,6 +328,7 @@ impl Executor {
                 if ok { Status::Success } else { Status::Failure }
             }
             Kind::Action => self.action(i, w)?,
+            Kind::Script | Kind::ScriptCondition => self.script(i)?,
         };
         self.state[i] = Some(s);
         self.report.statuses[i] = Some(s);
@@ -481,6 +389,39 @@ impl Executor {
         })
     }
 
+    /// A `Script` succeeds once its statements ran; a `ScriptCondition` holds when its value
+    /// is true. A script that fails while it runs fails the tick, as BT.CPP throws.
+    fn script(&mut self, i: usize) -> Result<Status, CoreError> {
+        self.report.ticked.push(i);
+        let f = self.node(i);
+        let compiled = Arc::clone(&self.compiled);
+        let leaf = compiled
+            .leaves
+            .get(f.leaf as usize)
+            .ok_or_else(|| internal(i))?;
+        let script = compiled.scripts[f.leaf as usize]
+            .as_ref()
+            .ok_or_else(|| internal(i))?;
+        let fail = |message: String| CoreError::Leaf {
+            node: f.id.to_string(),
+            behavior: leaf.behavior.clone(),
+            message,
+        };
+        let value = script
+            .run(&mut self.blackboard)
+            .map_err(|e| fail(e.to_string()))?;
+        if matches!(f.kind, Kind::Script) {
+            return Ok(Status::Success);
+        }
+        let holds = crate::script::truth(&value)
+            .ok_or_else(|| fail(format!("the value {value} is not true or false")))?;
+        Ok(if holds {
+            Status::Success
+        } else {
+            Status::Failure
+        })
+    }
+
     /// BT.CPP `haltChild`/`resetChild`: halt if running, then back to IDLE.
     fn reset_child(&mut self, c: usize, w: &mut dyn World) {
         if self.state[c] == Some(Status::Running) {
@@ -507,7 +448,7 @@ impl Executor {
                     self.report.halted.push(i);
                 }
             }
-            Kind::Condition => {}
+            Kind::Condition | Kind::Script | Kind::ScriptCondition => {}
             Kind::Control(c) => {
                 self.reset_children(i, w);
                 if matches!(c, Control::Parallel { .. }) {

@@ -166,6 +166,22 @@ impl Leaf {
         Leaf::new(behavior, LeafKind::Action, params)
     }
 
+    /// BT.CPP's `Script`: an action running `code` over the blackboard (docs/scripts.md).
+    pub fn script(code: &str) -> Self {
+        let code = [("code", ParamValue::Text(code.to_string()))];
+        Leaf::new(crate::library::builtin::SCRIPT, LeafKind::Action, code)
+    }
+
+    /// BT.CPP's `ScriptCondition`: a condition holding when `code`'s value is true.
+    pub fn script_condition(code: &str) -> Self {
+        let code = [("code", ParamValue::Text(code.to_string()))];
+        Leaf::new(
+            crate::library::builtin::SCRIPT_CONDITION,
+            LeafKind::Condition,
+            code,
+        )
+    }
+
     fn new(
         behavior: &str,
         kind: LeafKind,

@@ -39,7 +39,8 @@ pub(crate) const RESERVED: &[&str] = &[
 pub struct XmlOptions {
     /// The `ID` of the tree (default `MainTree`).
     pub tree_id: String,
-    /// Write leaf ports (set to false for BT.CPP's port-less simple nodes).
+    /// Write leaf ports (set to false for BT.CPP's port-less simple nodes; the built-in
+    /// `Script` and `ScriptCondition` keep their `code`).
     pub ports: bool,
     /// Write the `<TreeNodesModel>`.
     pub model: bool,

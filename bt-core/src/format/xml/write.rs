@@ -56,7 +56,8 @@ fn attributes(n: &Node, library: &NodeLibrary, opts: &XmlOptions) -> Vec<(String
             "msec".into(),
             (u64::from(*ticks) * u64::from(MSEC_PER_TICK)).to_string(),
         )),
-        NodeKind::Leaf(l) if opts.ports => {
+        // BT.CPP's own script leaves keep their code even without ports: it is their node.
+        NodeKind::Leaf(l) if opts.ports || crate::library::builtin::is_script(&l.behavior) => {
             // Library order, so that the output does not depend on map order.
             if let Some(b) = library.get(&l.behavior) {
                 for p in &b.params {
