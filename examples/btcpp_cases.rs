@@ -1,6 +1,6 @@
 //! Writes tick-semantics cases for the check against BehaviorTree.CPP itself
-//! (`.ci/btcpp_compare.py`): random trees with scripted leaves, as XML, with our per-tick
-//! root status and leaf calls.
+//! (`.ci/btcpp_compare.py`): random trees with scripted leaves, script leaves and pre- and
+//! post-conditions, as XML, with our per-tick root status, leaf calls and blackboard.
 //!
 //! `cargo run --example btcpp_cases -- OUT.json [--trees N] [--seed S]`
 
@@ -14,6 +14,7 @@ use bt_core::blackboard::Value;
 use bt_core::format::xml::{XmlOptions, to_string as to_xml};
 use bt_core::prelude::*;
 use bt_core::testing::{LeafCall, ScriptedWorld, random_tree, scripted_library};
+use bt_core::tree::Hook;
 use bt_examples::cli::{self, SeedArg};
 use rand::{RngExt, SeedableRng};
 use serde_json::json;
@@ -101,6 +102,21 @@ fn run() -> anyhow::Result<()> {
                     json!(script.iter().map(|s| s.as_btcpp()).collect::<Vec<_>>()),
                 );
                 world = world.script(n.id(), &script);
+            }
+        }
+        // A third of the nodes get one or two pre- or post-condition scripts.
+        for n in tree.clone().root().preorder() {
+            if rng.random_bool(0.35) {
+                for _ in 0..rng.random_range(1..3) {
+                    let hook = Hook::ALL[rng.random_range(0..Hook::ALL.len())];
+                    let pool = if hook.is_pre() {
+                        &SCRIPT_CONDITIONS[..]
+                    } else {
+                        &SCRIPT_ACTIONS[..]
+                    };
+                    let code = pool[rng.random_range(0..pool.len())];
+                    tree.set_hook(n.id(), hook, Some(code))?;
+                }
             }
         }
         let mut exec = Executor::new(&tree, &library)?;

@@ -146,6 +146,7 @@ impl EndRule {
     }
 
     /// Feeds the root status of tick `tick` (from 1); returns the end if this tick ends it.
+    /// A skipped root (its pre-conditions or all its children skipped) ends nothing.
     pub fn update(&mut self, tick: u64, root: Status) -> Option<EpisodeEnd> {
         self.successes = if root == Status::Success {
             self.successes + 1

@@ -13,20 +13,26 @@ pub enum Status {
     Failure,
     /// The node needs more ticks.
     Running,
+    /// The node was not run: a pre-condition (`_skipIf`, `_while`) skipped it, or every
+    /// child of a control was skipped. BT.CPP's `SKIPPED`: the node itself stays idle and
+    /// its parent goes on as if it were not there. Study trees never produce it.
+    Skipped,
 }
 
 impl Status {
     /// `true` for [`Status::Success`] and [`Status::Failure`].
     pub fn is_completed(self) -> bool {
-        !matches!(self, Status::Running)
+        matches!(self, Status::Success | Status::Failure)
     }
 
-    /// Upper-case name as BehaviorTree.CPP prints it (`SUCCESS`, `FAILURE`, `RUNNING`).
+    /// Upper-case name as BehaviorTree.CPP prints it (`SUCCESS`, `FAILURE`, `RUNNING`,
+    /// `SKIPPED`).
     pub fn as_btcpp(self) -> &'static str {
         match self {
             Status::Success => "SUCCESS",
             Status::Failure => "FAILURE",
             Status::Running => "RUNNING",
+            Status::Skipped => "SKIPPED",
         }
     }
 }
@@ -37,6 +43,7 @@ impl fmt::Display for Status {
             Status::Success => "success",
             Status::Failure => "failure",
             Status::Running => "running",
+            Status::Skipped => "skipped",
         })
     }
 }

@@ -6,6 +6,7 @@
 use bt_core::format::xml;
 use bt_core::prelude::*;
 use bt_core::testing::random_tree;
+use bt_core::tree::Hook;
 use proptest::prelude::*;
 use rand::SeedableRng;
 
@@ -292,12 +293,24 @@ fn groot2_files_import_to_the_same_tree() {
         xml::from_str(groot, &lib, &Origin::Text("groot".into())).expect("Groot2 file loads");
     assert_eq!(strip_names(&imported.tree), tree);
     assert!(imported.warnings.is_empty());
-    // Reserved attributes are reported, never silently dropped.
-    let scripted = groot.replace("name=\"Grasp\"", "name=\"Grasp\" _skipIf=\"done\"");
+    // Pre- and post-conditions are kept on their node; other reserved attributes are
+    // reported, never silently dropped.
+    let scripted = groot.replace(
+        "name=\"Grasp\"",
+        "name=\"Grasp\" _skipIf=\"done\" _uid=\"7\"",
+    );
     let imported = xml::from_str(&scripted, &lib, &Origin::Code).expect("loads");
+    let grasp = imported
+        .tree
+        .root()
+        .preorder()
+        .into_iter()
+        .find(|n| n.name() == Some("Grasp"));
+    let hooks: Vec<_> = grasp.expect("grasp").hooks().iter().collect();
+    assert_eq!(hooks, [(&Hook::SkipIf, &"done".to_string())]);
     assert_eq!(imported.warnings.len(), 1);
     assert!(
-        imported.warnings[0].contains("_skipIf=\"done\""),
+        imported.warnings[0].contains("_uid=\"7\""),
         "{:?}",
         imported.warnings
     );

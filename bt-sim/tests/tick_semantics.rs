@@ -56,6 +56,7 @@ fn check(tree: &str, scripts: &[(u32, &str)], expected: &[&str]) {
             Status::Success => "S",
             Status::Failure => "F",
             Status::Running => "R",
+            Status::Skipped => "K",
         };
         got.push(
             format!("{root}: {}", calls.join(" "))

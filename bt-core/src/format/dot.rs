@@ -32,12 +32,13 @@ pub fn symbol(kind: &NodeKind) -> String {
     }
 }
 
-/// Border colour for a node's last status (`None` = not ticked).
+/// Border colour for a node's last status (`None` = not ticked; skipped nodes blue-grey).
 pub fn status_colour(s: Option<Status>) -> &'static str {
     match s {
         Some(Status::Success) => "#2e9d3a",
         Some(Status::Failure) => "#d02c2c",
         Some(Status::Running) => "#e0b000",
+        Some(Status::Skipped) => "#7b8fb8",
         None => "#9a9a9a",
     }
 }

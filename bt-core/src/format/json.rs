@@ -2,8 +2,9 @@
 //! path to the field.
 
 use crate::error::{CoreError, Origin};
-use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId, NodeKind};
+use crate::tree::{BehaviorTree, Control, Decorator, Hook, Leaf, Node, NodeId, NodeKind};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// Version of the tree JSON format.
 pub const TREE_VERSION: u32 = 1;
@@ -32,6 +33,9 @@ struct NodeJson {
     decorator: Option<Decorator>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     leaf: Option<Leaf>,
+    /// Pre- and post-condition scripts by BT.CPP attribute (`"_skipIf": "x > 2"`).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    conditions: BTreeMap<Hook, String>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     children: Vec<NodeJson>,
 }
@@ -49,6 +53,7 @@ fn to_json(n: &Node) -> NodeJson {
         control,
         decorator,
         leaf,
+        conditions: n.hooks().clone(),
         children: n.children().iter().map(to_json).collect(),
     }
 }
@@ -79,6 +84,7 @@ fn from_json(j: NodeJson, path: &str) -> Result<Node, CoreError> {
         kind,
         locked: j.locked,
         name: j.name,
+        hooks: j.conditions,
         children,
     })
 }

@@ -6,14 +6,16 @@
 //! Our extensions, for nodes the study did not have: `ss(` (BT.CPP `SequenceWithMemory`),
 //! `p:S:F(` for a Parallel with thresholds other than (-1, 1), and the decorators
 //! `inverter(`, `force_success(`, `force_failure(`, `repeat:N(`, `retry:N(`, `timeout:N(`.
-//! `~cond?` is an Inverter over a condition. Ids, locks and names are not kept.
+//! `~cond?` is an Inverter over a condition. A node's pre- and post-condition scripts come
+//! before it, each as its BT.CPP attribute and the code in double quotes:
+//! `_skipIf "x > 2" grasp "cup"!`. Ids, locks and names are not kept.
 
 use crate::error::{CoreError, Origin};
 use crate::library::template::{Piece, pieces, render};
 use crate::library::{NodeLibrary, ParamType};
 use crate::text::{clip, line_col};
 use crate::tree::LeafKind;
-use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeKind, Tree};
+use crate::tree::{BehaviorTree, Control, Decorator, Hook, Leaf, Node, NodeKind, Tree};
 use crate::value::ParamValue;
 use std::collections::BTreeMap;
 
@@ -100,10 +102,14 @@ pub fn to_string(tree: &BehaviorTree, library: &NodeLibrary) -> String {
 }
 
 fn write_node(n: &Node, library: &NodeLibrary, out: &mut Vec<String>) {
+    for (hook, code) in n.hooks() {
+        out.push(format!("{hook} \"{}\"", escape(code)));
+    }
     let opener = match n.kind() {
         NodeKind::Leaf(l) => return out.push(leaf_to_string(l, library)),
         NodeKind::Decorator(Decorator::Inverter)
             if n.children().len() == 1
+                && n.children()[0].hooks().is_empty()
                 && n.children()[0]
                     .as_leaf()
                     .is_some_and(|l| l.kind == LeafKind::Condition) =>
@@ -150,6 +156,39 @@ impl<'a> Parser<'a> {
         if depth > 200 {
             return Err(self.err(self.pos, "nesting deeper than 200 levels".into()));
         }
+        let hooks = self.hooks()?;
+        let mut node = self.bare_node(depth)?;
+        node.hooks = hooks;
+        Ok(node)
+    }
+
+    /// The `_skipIf "code"` prefixes of a node, if any.
+    fn hooks(&mut self) -> Result<BTreeMap<Hook, String>, CoreError> {
+        let mut hooks = BTreeMap::new();
+        loop {
+            self.skip_ws();
+            let start = self.pos;
+            let rest = &self.text[start..];
+            let word = rest.split(char::is_whitespace).next().unwrap_or("");
+            let Some(hook) = Hook::from_attribute(word) else {
+                return Ok(hooks);
+            };
+            self.pos += word.len();
+            self.skip_ws();
+            let (code, after) = parse_quoted(&self.text[self.pos..]).ok_or_else(|| {
+                self.err(
+                    self.pos,
+                    format!("{word} needs its script in double quotes"),
+                )
+            })?;
+            if hooks.insert(hook, code).is_some() {
+                return Err(self.err(start, format!("{word} given twice for one node")));
+            }
+            self.pos = self.text.len() - after.len();
+        }
+    }
+
+    fn bare_node(&mut self, depth: usize) -> Result<Node, CoreError> {
         self.skip_ws();
         let start = self.pos;
         let rest = &self.text[start..];
@@ -183,6 +222,7 @@ impl<'a> Parser<'a> {
                 kind,
                 locked: false,
                 name: None,
+                hooks: Default::default(),
                 children,
             };
             return Ok(node);

@@ -121,6 +121,7 @@ fn outcome(s: Status) -> ActionOutcome {
         Status::Success => ActionOutcome::Success,
         Status::Running => ActionOutcome::Running,
         Status::Failure => ActionOutcome::Failure("scripted failure".into()),
+        Status::Skipped => ActionOutcome::Failure("an action cannot be skipped".into()),
     }
 }
 

@@ -1,7 +1,8 @@
 //! Compiling a tree into an executor's flat nodes: one pre-order walk that validates each
 //! node and stores equal leaves once.
 
-use super::{Flat, Kind};
+use super::hooks::HookScripts;
+use super::{Flat, Kind, NO_HOOKS};
 use crate::library::NodeLibrary;
 use crate::library::builtin::is_script;
 use crate::script::Script;
@@ -81,6 +82,7 @@ pub(super) struct Builder<'a> {
     pub(super) nodes: Vec<Flat>,
     pub(super) children: Vec<u32>,
     pub(super) table: LeafTable,
+    pub(super) hooks: Vec<HookScripts>,
     pub(super) depth: usize,
     pub(super) valid: bool,
 }
@@ -118,12 +120,27 @@ impl Builder<'_> {
         let count = n.children().len() as u32;
         let first = self.children.len() as u32;
         self.children.extend(std::iter::repeat_n(0, count as usize));
+        let hooks = if n.hooks().is_empty() {
+            NO_HOOKS
+        } else {
+            match HookScripts::parse(n) {
+                Some(h) => {
+                    self.hooks.push(h);
+                    self.hooks.len() as u32 - 1
+                }
+                None => {
+                    self.valid = false;
+                    NO_HOOKS
+                }
+            }
+        };
         self.nodes.push(Flat {
             id: n.id(),
             kind,
             leaf,
             first,
             count,
+            hooks,
         });
         let below = controls + usize::from(control);
         for (j, c) in n.children().iter().enumerate() {

@@ -12,34 +12,56 @@ impl Executor {
         sequence: bool,
     ) -> Result<Status, CoreError> {
         let n = self.child_count(i);
+        let mut all_skipped = true;
         for k in 0..n {
             let c = self.child(i, k);
-            match self.tick_node(c, w)? {
+            let s = self.tick_node(c, w)?;
+            all_skipped &= s == Status::Skipped;
+            match s {
                 Status::Running => {
                     for j in 0..n {
                         if j != k {
-                            self.reset_child(self.child(i, j), w);
+                            self.reset_child(self.child(i, j), w)?;
                         }
                     }
                     return Ok(Status::Running);
                 }
                 Status::Failure if sequence => {
-                    self.reset_children(i, w);
+                    self.reset_children(i, w)?;
                     return Ok(Status::Failure);
                 }
                 Status::Success if !sequence => {
-                    self.reset_children(i, w);
+                    self.reset_children(i, w)?;
                     return Ok(Status::Success);
                 }
+                // So that it can be skipped again next time.
+                Status::Skipped => self.reset_child(c, w)?,
                 _ => {}
             }
         }
-        self.reset_children(i, w);
-        Ok(if sequence {
+        self.reset_children(i, w)?;
+        Ok(if all_skipped {
+            Status::Skipped
+        } else if sequence {
             Status::Success
         } else {
             Status::Failure
         })
+    }
+
+    /// A memory control's place: the current child and how many children it skipped
+    /// (BT.CPP forgets the skipped count when the node starts from IDLE).
+    fn place(&mut self, i: usize) -> (usize, i64) {
+        let base = self.child_count(i) as i64 + 1;
+        if self.state[i].is_none() {
+            self.counter[i] %= base;
+        }
+        let c = self.counter[i].max(0);
+        ((c % base) as usize, c / base)
+    }
+
+    fn set_place(&mut self, i: usize, idx: usize, skipped: i64) {
+        self.counter[i] = idx as i64 + (self.child_count(i) as i64 + 1) * skipped;
     }
 
     pub(super) fn sequence_memory(
@@ -49,40 +71,48 @@ impl Executor {
         keep_on_failure: bool,
     ) -> Result<Status, CoreError> {
         let n = self.child_count(i);
-        let mut idx = self.counter[i].max(0) as usize;
+        let (mut idx, mut skipped) = self.place(i);
         while idx < n {
             let c = self.child(i, idx);
             let prev = self.state[c];
             match self.tick_node(c, w)? {
                 Status::Running => {
-                    self.counter[i] = idx as i64;
+                    self.set_place(i, idx, skipped);
                     return Ok(Status::Running);
                 }
                 Status::Success if keep_on_failure && prev.is_none() && idx + 1 < n => {
                     // BT.CPP's SequenceWithMemory yields after a child that completed in one
                     // tick and asks to be woken up at once (measured with behaviortreepy).
-                    self.counter[i] = idx as i64 + 1;
+                    self.set_place(i, idx + 1, skipped);
                     self.wake_up = true;
                     return Ok(Status::Running);
                 }
                 Status::Failure => {
                     if keep_on_failure {
                         for j in idx..n {
-                            self.reset_child(self.child(i, j), w);
+                            self.reset_child(self.child(i, j), w)?;
                         }
-                        self.counter[i] = idx as i64;
+                        self.set_place(i, idx, skipped);
                     } else {
-                        self.reset_children(i, w);
-                        self.counter[i] = 0;
+                        self.reset_children(i, w)?;
+                        self.set_place(i, 0, skipped);
                     }
                     return Ok(Status::Failure);
                 }
                 Status::Success => idx += 1,
+                Status::Skipped => {
+                    idx += 1;
+                    skipped += 1;
+                }
             }
         }
-        self.reset_children(i, w);
+        self.reset_children(i, w)?;
         self.counter[i] = 0;
-        Ok(Status::Success)
+        Ok(if skipped == n as i64 {
+            Status::Skipped
+        } else {
+            Status::Success
+        })
     }
 
     pub(super) fn fallback_memory(
@@ -91,25 +121,33 @@ impl Executor {
         w: &mut dyn World,
     ) -> Result<Status, CoreError> {
         let n = self.child_count(i);
-        let mut idx = self.counter[i].max(0) as usize;
+        let (mut idx, mut skipped) = self.place(i);
         while idx < n {
             let c = self.child(i, idx);
             match self.tick_node(c, w)? {
                 Status::Running => {
-                    self.counter[i] = idx as i64;
+                    self.set_place(i, idx, skipped);
                     return Ok(Status::Running);
                 }
                 Status::Success => {
-                    self.reset_children(i, w);
-                    self.counter[i] = 0;
+                    self.reset_children(i, w)?;
+                    self.set_place(i, 0, skipped);
                     return Ok(Status::Success);
                 }
                 Status::Failure => idx += 1,
+                Status::Skipped => {
+                    idx += 1;
+                    skipped += 1;
+                }
             }
         }
-        self.reset_children(i, w);
+        self.reset_children(i, w)?;
         self.counter[i] = 0;
-        Ok(Status::Failure)
+        Ok(if skipped == n as i64 {
+            Status::Skipped
+        } else {
+            Status::Failure
+        })
     }
 
     pub(super) fn parallel(
@@ -128,12 +166,14 @@ impl Executor {
             }
         };
         let (need_success, need_failure) = (threshold(st), threshold(ft));
+        let mut skipped = 0;
         for k in 0..n {
             let slot = self.node(i).first as usize + k;
             if !self.completed[slot] {
                 let c = self.child(i, k);
                 match self.tick_node(c, w)? {
                     Status::Running => {}
+                    Status::Skipped => skipped += 1,
                     s => {
                         self.completed[slot] = true;
                         // Successes and failures are kept in `counter` as success + n * failure.
@@ -146,18 +186,23 @@ impl Executor {
                 }
             }
             let (successes, failures) = self.parallel_counts(i);
-            if successes >= need_success {
+            // With a negative threshold BT.CPP counts skipped children as successes.
+            if successes >= need_success || (st < 0 && successes + skipped >= need_success) {
                 self.clear_parallel(i);
-                self.reset_children(i, w);
+                self.reset_children(i, w)?;
                 return Ok(Status::Success);
             }
             if n - failures < need_success || failures == need_failure {
                 self.clear_parallel(i);
-                self.reset_children(i, w);
+                self.reset_children(i, w)?;
                 return Ok(Status::Failure);
             }
         }
-        Ok(Status::Running)
+        Ok(if skipped == n {
+            Status::Skipped
+        } else {
+            Status::Running
+        })
     }
 
     pub(super) fn parallel_counts(&self, i: usize) -> (usize, usize) {
@@ -185,18 +230,18 @@ impl Executor {
             Decorator::Inverter => {
                 let s = self.tick_node(c, w)?;
                 if s.is_completed() {
-                    self.reset_child(c, w);
+                    self.reset_child(c, w)?;
                 }
                 Ok(match s {
                     Status::Success => Status::Failure,
                     Status::Failure => Status::Success,
-                    Status::Running => Status::Running,
+                    other => other,
                 })
             }
             Decorator::ForceSuccess | Decorator::ForceFailure => {
                 let s = self.tick_node(c, w)?;
                 if s.is_completed() {
-                    self.reset_child(c, w);
+                    self.reset_child(c, w)?;
                     return Ok(if d == Decorator::ForceSuccess {
                         Status::Success
                     } else {
@@ -215,13 +260,13 @@ impl Executor {
                 }
                 self.counter[i] += 1;
                 if self.counter[i] > ticks as i64 {
-                    self.reset_child(c, w);
+                    self.reset_child(c, w)?;
                     self.counter[i] = 0;
                     return Ok(Status::Failure);
                 }
                 let s = self.tick_node(c, w)?;
                 if s.is_completed() {
-                    self.reset_child(c, w);
+                    self.reset_child(c, w)?;
                     self.counter[i] = 0;
                 }
                 Ok(s)
@@ -247,7 +292,12 @@ impl Executor {
                 self.counter[i] = count;
                 return Ok(Status::Running);
             }
-            self.reset_child(c, w);
+            self.reset_child(c, w)?;
+            if s == Status::Skipped {
+                // BT.CPP skips the decorator too and keeps its count.
+                self.counter[i] = count;
+                return Ok(Status::Skipped);
+            }
             if s != again {
                 self.counter[i] = 0;
                 return Ok(s);

@@ -8,8 +8,10 @@
 
 mod build;
 mod controls;
+mod hooks;
 
 use build::{Builder, LeafTable};
+use hooks::HookScripts;
 
 use crate::blackboard::Blackboard;
 use crate::error::CoreError;
@@ -82,7 +84,12 @@ struct Flat {
     /// This node's children: `Compiled::children[first..first + count]`.
     first: u32,
     count: u32,
+    /// Index into [`Compiled::hooks`], or [`NO_HOOKS`].
+    hooks: u32,
 }
+
+/// [`Flat::hooks`] of a node without pre- or post-conditions.
+const NO_HOOKS: u32 = u32::MAX;
 
 /// The part of an executor no tick changes, shared by its clones (an episode keeps a fresh
 /// copy to reset to; cloning it copies only the per-node state).
@@ -98,6 +105,8 @@ struct Compiled {
     first: Vec<NodeId>,
     /// Per entry of `leaves`: its script, parsed, for the built-in script leaves.
     scripts: Vec<Option<Script>>,
+    /// Per node with pre- or post-conditions: its scripts, parsed, by [`Hook::index`].
+    hooks: Vec<HookScripts>,
     /// The tree's depth.
     depth: usize,
 }
@@ -133,6 +142,7 @@ impl Executor {
             nodes: Vec::new(),
             children: Vec::new(),
             table: LeafTable::default(),
+            hooks: Vec::new(),
             depth: 0,
             valid: true,
         };
@@ -163,6 +173,7 @@ impl Executor {
                 post: b.table.post,
                 first: b.table.first,
                 scripts: b.table.scripts,
+                hooks: b.hooks,
                 depth: b.depth,
             }),
             state: vec![None; n],
@@ -300,14 +311,50 @@ impl Executor {
         Ok(&self.report)
     }
 
-    /// Halts the whole tree (running actions are told), as BT.CPP's `haltTree`.
-    pub fn halt(&mut self, world: &mut dyn World) {
+    /// Halts the whole tree (running actions are told), as BT.CPP's `haltTree`: the root,
+    /// then every node once more, so every `_onHalted` script runs. The error of a failing
+    /// `_onHalted` script is returned after the halt completed.
+    pub fn halt(&mut self, world: &mut dyn World) -> Result<(), CoreError> {
         self.report.halted.clear();
-        self.halt_node(0, world);
+        let mut first = self.halt_node(0, world).err();
+        for i in 0..self.len() {
+            if let Err(e) = self.halt_node(i, world) {
+                first.get_or_insert(e);
+            }
+        }
+        first.map_or(Ok(()), Err)
     }
 
+    /// BT.CPP's `executeTick`: the pre-conditions, else the node's own tick; then the
+    /// post-conditions of a completed node. A skipped node keeps its state.
     fn tick_node(&mut self, i: usize, w: &mut dyn World) -> Result<Status, CoreError> {
-        let s = match self.node(i).kind {
+        let hooked = self.node(i).hooks != NO_HOOKS;
+        let pre = if hooked {
+            self.pre_conditions(i, w)?
+        } else {
+            None
+        };
+        let s = match pre {
+            Some(s) => s,
+            None => self.tick_body(i, w)?,
+        };
+        if hooked && s.is_completed() {
+            self.post_conditions(i, s)?;
+        }
+        match s {
+            // Every control and decorator sets itself Running before it ticks its children,
+            // and a skipped node's status is not stored: a control whose children were all
+            // skipped stays Running, as in BT.CPP.
+            Status::Skipped if pre.is_none() => self.state[i] = Some(Status::Running),
+            Status::Skipped => {}
+            s => self.state[i] = Some(s),
+        }
+        self.report.statuses[i] = Some(s);
+        Ok(s)
+    }
+
+    fn tick_body(&mut self, i: usize, w: &mut dyn World) -> Result<Status, CoreError> {
+        Ok(match self.node(i).kind {
             Kind::Control(c) => match c {
                 Control::Sequence => self.reactive(i, w, true)?,
                 Control::Fallback => self.reactive(i, w, false)?,
@@ -329,10 +376,7 @@ impl Executor {
             }
             Kind::Action => self.action(i, w)?,
             Kind::Script | Kind::ScriptCondition => self.script(i)?,
-        };
-        self.state[i] = Some(s);
-        self.report.statuses[i] = Some(s);
-        Ok(s)
+        })
     }
 
     fn action(&mut self, i: usize, w: &mut dyn World) -> Result<Status, CoreError> {
@@ -423,21 +467,24 @@ impl Executor {
     }
 
     /// BT.CPP `haltChild`/`resetChild`: halt if running, then back to IDLE.
-    fn reset_child(&mut self, c: usize, w: &mut dyn World) {
+    fn reset_child(&mut self, c: usize, w: &mut dyn World) -> Result<(), CoreError> {
         if self.state[c] == Some(Status::Running) {
-            self.halt_node(c, w);
+            self.halt_node(c, w)?;
         }
         self.state[c] = None;
+        Ok(())
     }
 
-    fn reset_children(&mut self, i: usize, w: &mut dyn World) {
+    fn reset_children(&mut self, i: usize, w: &mut dyn World) -> Result<(), CoreError> {
         for k in 0..self.child_count(i) {
-            self.reset_child(self.child(i, k), w);
+            self.reset_child(self.child(i, k), w)?;
         }
+        Ok(())
     }
 
-    /// BT.CPP `haltNode`: resets the node's memory and halts running descendants.
-    fn halt_node(&mut self, i: usize, w: &mut dyn World) {
+    /// BT.CPP `haltNode`: resets the node's memory, halts running descendants, then runs
+    /// the node's `_onHalted` script.
+    fn halt_node(&mut self, i: usize, w: &mut dyn World) -> Result<(), CoreError> {
         match self.node(i).kind {
             Kind::Action => {
                 if self.state[i] == Some(Status::Running) {
@@ -450,7 +497,7 @@ impl Executor {
             }
             Kind::Condition | Kind::Script | Kind::ScriptCondition => {}
             Kind::Control(c) => {
-                self.reset_children(i, w);
+                self.reset_children(i, w)?;
                 if matches!(c, Control::Parallel { .. }) {
                     self.clear_parallel(i);
                 } else if c != Control::SequenceStar {
@@ -459,11 +506,12 @@ impl Executor {
                 }
             }
             Kind::Decorator(_) => {
-                self.reset_children(i, w);
+                self.reset_children(i, w)?;
                 self.counter[i] = 0;
             }
         }
         self.state[i] = None;
+        self.on_halted(i)
     }
 }
 

@@ -3,7 +3,7 @@
 //! re-parameterised, and nothing inside it can be added, removed, reordered or changed.
 //! Additions beside it (to its parent) stay allowed.
 
-use super::{BehaviorTree, Node, NodeId, NodeKind};
+use super::{BehaviorTree, Hook, Node, NodeId, NodeKind};
 use crate::error::CoreError;
 
 impl BehaviorTree {
@@ -201,6 +201,21 @@ impl BehaviorTree {
     /// Sets or clears the display name of node `id`.
     pub fn set_name(&mut self, id: NodeId, name: Option<&str>) -> Result<(), CoreError> {
         self.node_mut(id)?.name = name.map(str::to_string);
+        Ok(())
+    }
+
+    /// Sets (`Some(code)`) or removes (`None`) a pre- or post-condition script of node `id`.
+    pub fn set_hook(
+        &mut self,
+        id: NodeId,
+        hook: Hook,
+        code: Option<&str>,
+    ) -> Result<(), CoreError> {
+        let hooks = &mut self.node_mut(id)?.hooks;
+        match code {
+            Some(c) => hooks.insert(hook, c.to_string()),
+            None => hooks.remove(&hook),
+        };
         Ok(())
     }
 

@@ -1,10 +1,12 @@
 //! The tree model: nodes with stable ids, control nodes, decorators and leaves.
 
 mod edit;
+mod hooks;
 pub(crate) mod structure;
 mod trim;
 mod view;
 
+pub use hooks::Hook;
 pub use structure::{check_structure, node_label};
 pub use view::{NodeInfo, NodeKindRef, Tree};
 
@@ -230,6 +232,8 @@ pub struct Node {
     pub(crate) kind: NodeKind,
     pub(crate) locked: bool,
     pub(crate) name: Option<String>,
+    /// Pre- and post-condition scripts, in BT.CPP's order of evaluation.
+    pub(crate) hooks: BTreeMap<Hook, String>,
     pub(crate) children: Vec<Node>,
 }
 
@@ -241,6 +245,7 @@ impl Node {
             kind: NodeKind::Control(control),
             locked: false,
             name: None,
+            hooks: BTreeMap::new(),
             children,
         }
     }
@@ -262,6 +267,7 @@ impl Node {
             kind: NodeKind::Decorator(decorator),
             locked: false,
             name: None,
+            hooks: BTreeMap::new(),
             children: vec![child],
         }
     }
@@ -273,6 +279,7 @@ impl Node {
             kind: NodeKind::Leaf(leaf),
             locked: false,
             name: None,
+            hooks: BTreeMap::new(),
             children: Vec::new(),
         }
     }
@@ -287,6 +294,18 @@ impl Node {
     pub fn named(mut self, name: &str) -> Self {
         self.name = Some(name.to_string());
         self
+    }
+
+    /// Attaches a pre- or post-condition script (BT.CPP's `_skipIf="..."` and the like),
+    /// builder style; the code is checked when the tree is validated.
+    pub fn with_hook(mut self, hook: Hook, code: &str) -> Self {
+        self.hooks.insert(hook, code.to_string());
+        self
+    }
+
+    /// The node's pre- and post-condition scripts, in BT.CPP's order of evaluation.
+    pub fn hooks(&self) -> &BTreeMap<Hook, String> {
+        &self.hooks
     }
 
     /// The node's id.

@@ -28,6 +28,11 @@ pub(crate) fn invalid(n: &Node, message: String) -> CoreError {
 }
 
 pub(crate) fn structure_errors(n: &Node, out: &mut Vec<CoreError>) {
+    for (hook, code) in n.hooks() {
+        if let Err(e) = crate::script::Script::parse(code) {
+            out.push(invalid(n, format!("{hook}: {e}")));
+        }
+    }
     let count = n.children().len();
     match n.kind() {
         NodeKind::Control(c) => {

@@ -121,6 +121,7 @@ pub trait Tree {
                 kind,
                 locked: info.locked,
                 name: None,
+                hooks: Default::default(),
                 children,
             }
         }

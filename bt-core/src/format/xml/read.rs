@@ -5,7 +5,7 @@ use super::{MSEC_PER_TICK, RESERVED};
 use crate::error::{CoreError, Origin};
 use crate::library::{NodeLibrary, ParamType};
 use crate::text::{clip, line_col};
-use crate::tree::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId, NodeKind};
+use crate::tree::{BehaviorTree, Control, Decorator, Hook, Leaf, Node, NodeId, NodeKind};
 use crate::value::ParamValue;
 use quick_xml::XmlVersion;
 use quick_xml::events::{BytesStart, Event};
@@ -258,9 +258,12 @@ pub fn from_str(
 fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
     let mut attrs: BTreeMap<&str, &str> = BTreeMap::new();
     let mut name = None;
+    let mut hooks = BTreeMap::new();
     for (k, v) in &e.attrs {
         if k == "name" {
             name = Some(v.clone());
+        } else if let Some(hook) = Hook::from_attribute(k) {
+            hooks.insert(hook, v.clone());
         } else if RESERVED.contains(&k.as_str()) {
             let (line, _) = line_col(ctx.text, e.pos);
             ctx.warnings.push(format!(
@@ -413,6 +416,7 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
         kind,
         locked: false,
         name,
+        hooks,
         children,
     })
 }

@@ -69,6 +69,9 @@ fn attributes(n: &Node, library: &NodeLibrary, opts: &XmlOptions) -> Vec<(String
         }
         _ => {}
     }
+    for (hook, code) in n.hooks() {
+        a.push((hook.attribute().to_string(), code.clone()));
+    }
     a
 }
 
