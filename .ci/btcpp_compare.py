@@ -48,7 +48,11 @@ def run_case(case):
     got = []
     for _ in case["ticks"]:
         calls.clear()
-        root = tree.tick_once()
+        try:
+            root = tree.tick_once()
+        except Exception:  # ours refuses the same tick (it ends the case)
+            got.append({"error": True})
+            break
         entries = {k: bb.get_string(k) for k in bb.get_keys()}
         got.append({"root": root.name, "calls": list(calls), "blackboard": entries})
     return got

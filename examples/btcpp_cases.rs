@@ -66,6 +66,15 @@ fn run() -> anyhow::Result<()> {
                 // A quarter of the leaves become BT.CPP's Script / ScriptCondition, which run
                 // over the blackboard (compared after every tick) instead of a script of
                 // statuses.
+                if leaf.kind == LeafKind::Action && rng.random_bool(0.08) {
+                    let fixed = if rng.random_bool(0.5) {
+                        "always success"
+                    } else {
+                        "always failure"
+                    };
+                    tree.replace(n.id(), Node::leaf(Leaf::action(fixed, [])))?;
+                    continue;
+                }
                 if rng.random_bool(0.25) {
                     let condition = leaf.kind == LeafKind::Condition;
                     let pool = if condition {
@@ -125,7 +134,13 @@ fn run() -> anyhow::Result<()> {
         let mut ticks = Vec::new();
         for _ in 0..TICKS {
             let before = world.calls.len();
-            let root = exec.tick(&mut world)?.root.map(Status::as_btcpp);
+            // A tick BT.CPP refuses too (an IfThenElse whose condition was skipped) ends
+            // the case; the comparison expects BT.CPP to throw at the same tick.
+            let Ok(report) = exec.tick(&mut world) else {
+                ticks.push(json!({ "error": true }));
+                break;
+            };
+            let root = report.root.map(Status::as_btcpp);
             let calls: Vec<String> = world.calls[before..]
                 .iter()
                 .map(|c| match c {
@@ -170,6 +185,11 @@ fn run() -> anyhow::Result<()> {
     let origin = Origin::Text("examples/trees/v3_retry.xml".into());
     let converted = import(v3, &study, Format::Xml, &origin)?.tree;
     model_files.push(export(&converted, &study, Format::Xml));
+    // The study's skills inside BT.CPP's own nodes (Script, RunOnce, IfThenElse, a hook).
+    let scripted = include_str!("trees/cubes_scripted.xml");
+    let origin = Origin::Text("examples/trees/cubes_scripted.xml".into());
+    let scripted = import(scripted, &study, Format::Xml, &origin)?.tree;
+    model_files.push(export(&scripted, &study, Format::Xml));
     let doc = json!({ "cases": cases, "study_xml": model_files });
     std::fs::write(out, serde_json::to_string_pretty(&doc)?)?;
     Ok(())

@@ -41,7 +41,9 @@ proptest! {
     #[test]
     fn json_keeps_ids_locks_and_names_after_edits(seed in any::<u64>()) {
         let lib = NodeLibrary::study();
-        let mut tree = tree_from_seed(seed, 12);
+        // Under a Sequence, which takes any number of children (an IfThenElse root would not).
+        let mut tree = BehaviorTree::new(Node::sequence(vec![tree_from_seed(seed, 12).root().clone()]))
+            .expect("valid");
         let root = tree.root().id();
         let leaf = Node::leaf(Leaf::action("grasp", [("target_object", ParamValue::Object("bowl".into()))]));
         let id = tree.insert(root, 0, leaf.named("first")).expect("insert into root");

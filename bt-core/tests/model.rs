@@ -285,7 +285,7 @@ fn driver_stops_for_each_reason() {
 #[test]
 fn batches_are_identical_on_any_thread_count() {
     let lib = NodeLibrary::study();
-    let mut rng = rand::rngs::SmallRng::seed_from_u64(11);
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(17);
     let trees: Vec<BehaviorTree> = (0..40)
         .map(|_| random_tree(&mut rng, &lib, &["red cube", "bowl"], 12))
         .collect();

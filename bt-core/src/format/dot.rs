@@ -19,6 +19,9 @@ pub fn symbol(kind: &NodeKind) -> String {
                 success_threshold,
                 failure_threshold,
             } => format!("=> {success_threshold}/{failure_threshold}"),
+            Control::IfThenElse => "if then else".into(),
+            Control::WhileDoElse => "while do else".into(),
+            Control::ParallelAll { max_failures } => format!("=> all, fail at {max_failures}"),
         },
         NodeKind::Decorator(d) => match d {
             Decorator::Inverter => "not".into(),
@@ -27,6 +30,9 @@ pub fn symbol(kind: &NodeKind) -> String {
             Decorator::Repeat { cycles } => format!("repeat {cycles}"),
             Decorator::RetryUntilSuccessful { attempts } => format!("retry {attempts}"),
             Decorator::Timeout { ticks } => format!("timeout {ticks}"),
+            Decorator::KeepRunningUntilFailure => "until failure".into(),
+            Decorator::RunOnce { then_skip: true } => "run once".into(),
+            Decorator::RunOnce { then_skip: false } => "run once, keep".into(),
         },
         NodeKind::Leaf(_) => String::new(),
     }

@@ -5,7 +5,9 @@
 //! (conditions) or `!` (actions), object names in double quotes, `~` negating a condition.
 //! Our extensions, for nodes the study did not have: `ss(` (BT.CPP `SequenceWithMemory`),
 //! `p:S:F(` for a Parallel with thresholds other than (-1, 1), and the decorators
-//! `inverter(`, `force_success(`, `force_failure(`, `repeat:N(`, `retry:N(`, `timeout:N(`.
+//! `inverter(`, `force_success(`, `force_failure(`, `repeat:N(`, `retry:N(`, `timeout:N(`;
+//! BT.CPP's `if_then_else(`, `while_do_else(`, `parallel_all(` / `parallel_all:N(`,
+//! `keep_running_until_failure(`, `run_once(` / `run_once:keep(` (then_skip false).
 //! `~cond?` is an Inverter over a condition. A node's pre- and post-condition scripts come
 //! before it, each as its BT.CPP attribute and the code in double quotes:
 //! `_skipIf "x > 2" grasp "cup"!`. Ids, locks and names are not kept.
@@ -43,6 +45,17 @@ fn parse_opener(word: &str) -> Option<NodeKind> {
                 failure_threshold: int(f)?,
             })
         }
+        ("if_then_else", None) => NodeKind::Control(Control::IfThenElse),
+        ("while_do_else", None) => NodeKind::Control(Control::WhileDoElse),
+        ("parallel_all", None) => NodeKind::Control(Control::ParallelAll { max_failures: 1 }),
+        ("parallel_all", Some(n)) => NodeKind::Control(Control::ParallelAll {
+            max_failures: int(n)?,
+        }),
+        ("keep_running_until_failure", None) => {
+            NodeKind::Decorator(Decorator::KeepRunningUntilFailure)
+        }
+        ("run_once", None) => NodeKind::Decorator(Decorator::RunOnce { then_skip: true }),
+        ("run_once", Some("keep")) => NodeKind::Decorator(Decorator::RunOnce { then_skip: false }),
         ("inverter", None) => NodeKind::Decorator(Decorator::Inverter),
         ("force_success", None) => NodeKind::Decorator(Decorator::ForceSuccess),
         ("force_failure", None) => NodeKind::Decorator(Decorator::ForceFailure),

@@ -1,11 +1,14 @@
 //! The BehaviorTree.CPP leaves every library has without listing them: `Script` (an action
-//! that runs a script over the tree's blackboard) and `ScriptCondition` (a condition that
-//! holds when its script's value is true). In the string form they are `script "code"!`
-//! and `script "code"?`; in XML `<Script code="..."/>` and `<ScriptCondition code="..."/>`,
-//! left out of the node model because BT.CPP knows them. A library's own behaviour of the
-//! same name comes first.
+//! that runs a script over the tree's blackboard), `ScriptCondition` (a condition that
+//! holds when its script's value is true), `AlwaysSuccess` and `AlwaysFailure`. In the
+//! string form they are `script "code"!`, `script "code"?`, `always success!` and
+//! `always failure!`; in XML `<Script code="..."/>`, `<ScriptCondition code="..."/>`,
+//! `<AlwaysSuccess/>` and `<AlwaysFailure/>`, left out of the node model because BT.CPP
+//! knows them. The executor runs them itself; the world never sees them. A library's own
+//! behaviour of the same name comes first.
 
 use super::{Behavior, ParamSpec, ParamType};
+use crate::status::Status;
 use crate::tree::LeafKind;
 use std::sync::LazyLock;
 
@@ -13,8 +16,12 @@ use std::sync::LazyLock;
 pub const SCRIPT: &str = "script";
 /// The `ScriptCondition` behaviour's name.
 pub const SCRIPT_CONDITION: &str = "script condition";
+/// The `AlwaysSuccess` behaviour's name.
+pub const ALWAYS_SUCCESS: &str = "always success";
+/// The `AlwaysFailure` behaviour's name.
+pub const ALWAYS_FAILURE: &str = "always failure";
 
-static BUILTINS: LazyLock<[Behavior; 2]> = LazyLock::new(|| {
+static BUILTINS: LazyLock<[Behavior; 4]> = LazyLock::new(|| {
     let code = |what: &str| ParamSpec {
         name: "code".into(),
         description: format!("{what}, in BT.CPP's scripting language (docs/scripts.md)"),
@@ -48,8 +55,24 @@ static BUILTINS: LazyLock<[Behavior; 2]> = LazyLock::new(|| {
             "Holds when the script's value is true.",
             "an expression",
         ),
+        fixed(ALWAYS_SUCCESS, "AlwaysSuccess", "Succeeds at once."),
+        fixed(ALWAYS_FAILURE, "AlwaysFailure", "Fails at once."),
     ]
 });
+
+fn fixed(name: &str, model_id: &str, description: &str) -> Behavior {
+    Behavior {
+        name: name.into(),
+        model_id: model_id.into(),
+        kind: LeafKind::Action,
+        description: description.into(),
+        params: Vec::new(),
+        template: name.into(),
+        preconditions: Vec::new(),
+        postconditions: Vec::new(),
+        cost: 1.0,
+    }
+}
 
 /// The built-in behaviours.
 pub fn builtins() -> &'static [Behavior] {
@@ -59,4 +82,14 @@ pub fn builtins() -> &'static [Behavior] {
 /// Whether `behavior` names a built-in behaviour that the tick engine runs itself.
 pub fn is_script(behavior: &str) -> bool {
     behavior == SCRIPT || behavior == SCRIPT_CONDITION
+}
+
+/// The status a built-in `AlwaysSuccess` / `AlwaysFailure` leaf returns, if `behavior` is
+/// one.
+pub fn fixed_status(behavior: &str) -> Option<Status> {
+    match behavior {
+        ALWAYS_SUCCESS => Some(Status::Success),
+        ALWAYS_FAILURE => Some(Status::Failure),
+        _ => None,
+    }
 }

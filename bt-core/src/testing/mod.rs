@@ -338,7 +338,11 @@ pub fn random_tree(
             return Node::leaf(random_leaf(&mut r, lib, objects));
         }
         if r.random_bool(0.2) {
-            let d = match r.random_range(0..6) {
+            let d = match r.random_range(0..8) {
+                6 => Decorator::KeepRunningUntilFailure,
+                7 => Decorator::RunOnce {
+                    then_skip: r.random_bool(0.5),
+                },
                 0 => Decorator::Inverter,
                 1 => Decorator::ForceSuccess,
                 2 => Decorator::ForceFailure,
@@ -358,19 +362,26 @@ pub fn random_tree(
         let children: Vec<Node> = (0..n)
             .map(|_| node(&mut r, lib, objects, (budget - 1) / n, depth + 1))
             .collect();
-        let c = match r.random_range(0..6) {
+        let k = children.len() as i32;
+        let c = match r.random_range(0..9) {
+            6 if (2..=3).contains(&k) => Control::IfThenElse,
+            7 if (2..=3).contains(&k) => Control::WhileDoElse,
+            6..=8 => Control::ParallelAll {
+                max_failures: if r.random_bool(0.2) {
+                    -1
+                } else {
+                    r.random_range(1..=k)
+                },
+            },
             0 => Control::Sequence,
             1 => Control::Fallback,
             2 => Control::SequenceWithMemory,
             3 => Control::FallbackWithMemory,
             4 => Control::SequenceStar,
-            _ => {
-                let k = children.len() as i32;
-                Control::Parallel {
-                    success_threshold: r.random_range(1..=k),
-                    failure_threshold: r.random_range(1..=k),
-                }
-            }
+            _ => Control::Parallel {
+                success_threshold: r.random_range(1..=k),
+                failure_threshold: r.random_range(1..=k),
+            },
         };
         Node::control(c, children)
     }

@@ -4,7 +4,7 @@
 use super::hooks::HookScripts;
 use super::{Flat, Kind, NO_HOOKS};
 use crate::library::NodeLibrary;
-use crate::library::builtin::is_script;
+use crate::library::builtin::{fixed_status, is_script};
 use crate::script::Script;
 use crate::tree::{Leaf, LeafKind, Node, NodeId, NodeKind};
 use crate::value::ParamValue;
@@ -98,8 +98,11 @@ impl Builder<'_> {
                 (Kind::ScriptCondition, Some(l))
             }
             NodeKind::Leaf(l) if is_script(&l.behavior) => (Kind::Script, Some(l)),
-            NodeKind::Leaf(l) if l.kind == LeafKind::Condition => (Kind::Condition, Some(l)),
-            NodeKind::Leaf(l) => (Kind::Action, Some(l)),
+            NodeKind::Leaf(l) => match (l.kind, fixed_status(&l.behavior)) {
+                (LeafKind::Condition, _) => (Kind::Condition, Some(l)),
+                (LeafKind::Action, Some(s)) => (Kind::Fixed(s), Some(l)),
+                (LeafKind::Action, None) => (Kind::Action, Some(l)),
+            },
         };
         let control = leaf.is_none();
         let leaf = match leaf {

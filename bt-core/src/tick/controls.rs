@@ -254,6 +254,8 @@ impl Executor {
             Decorator::RetryUntilSuccessful { attempts } => {
                 self.repeat(i, c, w, attempts, Status::Failure)
             }
+            Decorator::KeepRunningUntilFailure => self.keep_running(i, w),
+            Decorator::RunOnce { then_skip } => self.run_once(i, w, then_skip),
             Decorator::Timeout { ticks } => {
                 if self.state[i] != Some(Status::Running) {
                     self.counter[i] = 0;

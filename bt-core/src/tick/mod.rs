@@ -7,6 +7,7 @@
 //! `Repeat` and `RetryUntilSuccessful` do after each completed cycle).
 
 mod build;
+mod builtins;
 mod controls;
 mod hooks;
 
@@ -71,6 +72,8 @@ enum Kind {
     /// BT.CPP's `Script` and `ScriptCondition`, run by the executor over its blackboard.
     Script,
     ScriptCondition,
+    /// BT.CPP's `AlwaysSuccess` and `AlwaysFailure`.
+    Fixed(Status),
 }
 
 /// One node as the executor runs it: small and `Copy`, so walking a large tree stays in
@@ -124,8 +127,8 @@ pub struct Executor {
     state: Vec<Option<Status>>,
     /// Per node: current child (memory controls), cycle or attempt count, ticks running.
     counter: Vec<i64>,
-    /// Per child slot of a Parallel node (`Flat::first + k`): whether that child completed.
-    /// Empty when the tree has no Parallel node.
+    /// Per child slot of a Parallel or ParallelAll node (`Flat::first + k`): whether that
+    /// child completed. Empty when the tree has neither.
     completed: Vec<bool>,
     wake_up: bool,
     report: TickReport,
@@ -156,10 +159,12 @@ impl Executor {
             });
         }
         let n = b.nodes.len();
-        let parallel = b
-            .nodes
-            .iter()
-            .any(|f| matches!(f.kind, Kind::Control(Control::Parallel { .. })));
+        let parallel = b.nodes.iter().any(|f| {
+            matches!(
+                f.kind,
+                Kind::Control(Control::Parallel { .. } | Control::ParallelAll { .. })
+            )
+        });
         let completed = if parallel {
             vec![false; b.children.len()]
         } else {
@@ -334,6 +339,7 @@ impl Executor {
         } else {
             None
         };
+        let counter_before = self.counter[i];
         let s = match pre {
             Some(s) => s,
             None => self.tick_body(i, w)?,
@@ -345,7 +351,9 @@ impl Executor {
             // Every control and decorator sets itself Running before it ticks its children,
             // and a skipped node's status is not stored: a control whose children were all
             // skipped stays Running, as in BT.CPP.
-            Status::Skipped if pre.is_none() => self.state[i] = Some(Status::Running),
+            Status::Skipped if pre.is_none() && self.set_running_before(i, counter_before) => {
+                self.state[i] = Some(Status::Running)
+            }
             Status::Skipped => {}
             s => self.state[i] = Some(s),
         }
@@ -365,6 +373,9 @@ impl Executor {
                     success_threshold,
                     failure_threshold,
                 } => self.parallel(i, w, success_threshold, failure_threshold)?,
+                Control::IfThenElse => self.if_then_else(i, w)?,
+                Control::WhileDoElse => self.while_do_else(i, w)?,
+                Control::ParallelAll { max_failures } => self.parallel_all(i, w, max_failures)?,
             },
             Kind::Decorator(d) => self.decorator(i, w, d)?,
             Kind::Condition => {
@@ -376,6 +387,10 @@ impl Executor {
             }
             Kind::Action => self.action(i, w)?,
             Kind::Script | Kind::ScriptCondition => self.script(i)?,
+            Kind::Fixed(s) => {
+                self.report.ticked.push(i);
+                s
+            }
         })
     }
 
@@ -495,19 +510,22 @@ impl Executor {
                     self.report.halted.push(i);
                 }
             }
-            Kind::Condition | Kind::Script | Kind::ScriptCondition => {}
+            Kind::Condition | Kind::Script | Kind::ScriptCondition | Kind::Fixed(_) => {}
             Kind::Control(c) => {
                 self.reset_children(i, w)?;
-                if matches!(c, Control::Parallel { .. }) {
+                if matches!(c, Control::Parallel { .. } | Control::ParallelAll { .. }) {
                     self.clear_parallel(i);
                 } else if c != Control::SequenceStar {
                     // BT.CPP's SequenceWithMemory keeps its place when halted; all others reset.
                     self.counter[i] = 0;
                 }
             }
-            Kind::Decorator(_) => {
+            Kind::Decorator(d) => {
                 self.reset_children(i, w)?;
-                self.counter[i] = 0;
+                // BT.CPP's RunOnce remembers its run over a halt.
+                if !matches!(d, Decorator::RunOnce { .. }) {
+                    self.counter[i] = 0;
+                }
             }
         }
         self.state[i] = None;

@@ -72,6 +72,20 @@ pub enum Control {
         /// Failures that fail the node (default 1).
         failure_threshold: i32,
     },
+    /// BT.CPP `IfThenElse` (`if_then_else(`), 2 or 3 children: ticks the first until it
+    /// completes, then the second on success, the third (or Failure without one) on
+    /// failure, and returns what that branch returns.
+    IfThenElse,
+    /// BT.CPP `WhileDoElse` (`while_do_else(`), 2 or 3 children: like `IfThenElse` but
+    /// re-checks the first child every tick, halting the branch that no longer applies.
+    WhileDoElse,
+    /// BT.CPP `ParallelAll` (`parallel_all:N(`): ticks every child until all completed,
+    /// then fails when at least `max_failures` failed (negative counts from the number of
+    /// children), else succeeds.
+    ParallelAll {
+        /// Failures that fail the node (default 1).
+        max_failures: i32,
+    },
 }
 
 impl Control {
@@ -92,6 +106,10 @@ impl Control {
                 success_threshold,
                 failure_threshold,
             } => format!("p:{success_threshold}:{failure_threshold}("),
+            Control::IfThenElse => "if_then_else(".into(),
+            Control::WhileDoElse => "while_do_else(".into(),
+            Control::ParallelAll { max_failures: 1 } => "parallel_all(".into(),
+            Control::ParallelAll { max_failures } => format!("parallel_all:{max_failures}("),
         }
     }
 }
@@ -122,6 +140,15 @@ pub enum Decorator {
         /// 0.2 s in the study's world).
         ticks: u32,
     },
+    /// BT.CPP `KeepRunningUntilFailure` (`keep_running_until_failure(`): Running while the
+    /// child succeeds (it is restarted), Failure when it fails.
+    KeepRunningUntilFailure,
+    /// BT.CPP `RunOnce` (`run_once(`, `run_once:keep(`): runs the child to completion once;
+    /// afterwards it is skipped (`then_skip`) or returns the child's status again.
+    RunOnce {
+        /// Skip after the first run (BT.CPP's default) instead of repeating its status.
+        then_skip: bool,
+    },
 }
 
 impl Decorator {
@@ -134,6 +161,9 @@ impl Decorator {
             Decorator::Repeat { cycles } => format!("repeat:{cycles}("),
             Decorator::RetryUntilSuccessful { attempts } => format!("retry:{attempts}("),
             Decorator::Timeout { ticks } => format!("timeout:{ticks}("),
+            Decorator::KeepRunningUntilFailure => "keep_running_until_failure(".into(),
+            Decorator::RunOnce { then_skip: true } => "run_once(".into(),
+            Decorator::RunOnce { then_skip: false } => "run_once:keep(".into(),
         }
     }
 }

@@ -61,6 +61,26 @@ pub(crate) fn structure_errors(n: &Node, out: &mut Vec<CoreError>) {
                     }
                 }
             }
+            if matches!(c, Control::IfThenElse | Control::WhileDoElse) && !(2..=3).contains(&count)
+            {
+                out.push(invalid(
+                    n,
+                    format!("{c:?} has {count} children, needs 2 or 3"),
+                ));
+            }
+            if let Control::ParallelAll { max_failures } = c {
+                let needed = if *max_failures < 0 {
+                    (count as i64 + *max_failures as i64 + 1).max(0)
+                } else {
+                    *max_failures as i64
+                };
+                if needed > count as i64 {
+                    out.push(invalid(
+                        n,
+                        format!("max_failures {max_failures} does not fit {count} children"),
+                    ));
+                }
+            }
         }
         NodeKind::Decorator(d) => {
             if count != 1 {

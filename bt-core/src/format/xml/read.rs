@@ -343,6 +343,32 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
                 failure_threshold: to_i32(ctx, f, "failure_count")?,
             })
         }
+        "IfThenElse" => NodeKind::Control(Control::IfThenElse),
+        "WhileDoElse" => NodeKind::Control(Control::WhileDoElse),
+        "ParallelAll" => {
+            let n = int(ctx, &mut attrs, "max_failures", Some(1))?;
+            NodeKind::Control(Control::ParallelAll {
+                max_failures: to_i32(ctx, n, "max_failures")?,
+            })
+        }
+        "KeepRunningUntilFailure" => NodeKind::Decorator(Decorator::KeepRunningUntilFailure),
+        "RunOnce" => {
+            // BT.CPP's convertFromString<bool>.
+            let then_skip = match attrs.remove("then_skip").map(str::trim) {
+                None | Some("true" | "TRUE" | "True" | "1") => true,
+                Some("false" | "FALSE" | "False" | "0") => false,
+                Some(v) => {
+                    return Err(ctx.err(
+                        e.pos,
+                        format!(
+                            "then_skip=\"{}\" on <RunOnce> is not true or false",
+                            clip(v)
+                        ),
+                    ));
+                }
+            };
+            NodeKind::Decorator(Decorator::RunOnce { then_skip })
+        }
         "Inverter" => NodeKind::Decorator(Decorator::Inverter),
         "ForceSuccess" => NodeKind::Decorator(Decorator::ForceSuccess),
         "ForceFailure" => NodeKind::Decorator(Decorator::ForceFailure),

@@ -16,6 +16,9 @@ fn element_name(kind: &NodeKind, library: &NodeLibrary) -> String {
             Control::FallbackWithMemory => "Fallback",
             Control::SequenceStar => "SequenceWithMemory",
             Control::Parallel { .. } => "Parallel",
+            Control::IfThenElse => "IfThenElse",
+            Control::WhileDoElse => "WhileDoElse",
+            Control::ParallelAll { .. } => "ParallelAll",
         }
         .to_string(),
         NodeKind::Decorator(d) => match d {
@@ -25,6 +28,8 @@ fn element_name(kind: &NodeKind, library: &NodeLibrary) -> String {
             Decorator::Repeat { .. } => "Repeat",
             Decorator::RetryUntilSuccessful { .. } => "RetryUntilSuccessful",
             Decorator::Timeout { .. } => "Timeout",
+            Decorator::KeepRunningUntilFailure => "KeepRunningUntilFailure",
+            Decorator::RunOnce { .. } => "RunOnce",
         }
         .to_string(),
         NodeKind::Leaf(l) => library
@@ -45,6 +50,12 @@ fn attributes(n: &Node, library: &NodeLibrary, opts: &XmlOptions) -> Vec<(String
         }) => {
             a.push(("success_count".into(), success_threshold.to_string()));
             a.push(("failure_count".into(), failure_threshold.to_string()));
+        }
+        NodeKind::Control(Control::ParallelAll { max_failures }) => {
+            a.push(("max_failures".into(), max_failures.to_string()))
+        }
+        NodeKind::Decorator(Decorator::RunOnce { then_skip }) => {
+            a.push(("then_skip".into(), then_skip.to_string()))
         }
         NodeKind::Decorator(Decorator::Repeat { cycles }) => {
             a.push(("num_cycles".into(), cycles.to_string()))

@@ -1,10 +1,13 @@
-//! Pre- and post-conditions (`_skipIf`, `_while`, `_onHalted`, ...): read and written in
-//! every format, run in BT.CPP's order. The expected ticks of `ticks_as_btcpp_does` were
-//! measured by ticking each tree's XML export in BT.CPP 4.8 (behaviortreepy 0.1.4).
+//! BT.CPP's pre- and post-conditions (`_skipIf`, `_while`, `_onHalted`, ...) and its other
+//! built-in nodes (`IfThenElse`, `WhileDoElse`, `ParallelAll`, `KeepRunningUntilFailure`,
+//! `RunOnce`, `AlwaysSuccess`, `AlwaysFailure`): read and written in every format, ticked
+//! as BT.CPP ticks them. The expected ticks of the `check` tables were measured by ticking
+//! each tree's XML export in BT.CPP 4.8 (behaviortreepy 0.1.4).
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
 use bt_core::blackboard::Value;
+use bt_core::format::xml;
 use bt_core::prelude::*;
 use bt_core::testing::{LeafCall, ScriptedWorld, scripted_library};
 use bt_core::tick::Executor;
@@ -52,7 +55,7 @@ fn check(text: &str, running: Option<u32>, expected: &[&str]) {
 }
 
 #[test]
-fn ticks_as_btcpp_does() {
+fn hooks_tick_as_btcpp_does() {
     // A control whose children were all skipped stays RUNNING, so the memory Sequence above
     // it halts it when it finishes, which runs its _onHalted.
     check(
@@ -105,6 +108,116 @@ fn ticks_as_btcpp_does() {
             "RUNNING x=2 y= [resume 3]",
             "RUNNING x=3 y= [resume 3]",
         ],
+    );
+}
+
+#[test]
+fn builtin_nodes_tick_as_btcpp_does() {
+    check(
+        r#"if_then_else( script "x == 0"? script "x := 1"! script "x := 2"! )"#,
+        None,
+        &["SUCCESS x=1 y= []", "SUCCESS x=2 y= []"],
+    );
+    // WhileDoElse re-checks its condition every tick and halts the branch it leaves.
+    check(
+        r#"while_do_else( _post "x += 1" script "x < 2"? a! script "y := 'e'"! )"#,
+        Some(2),
+        &[
+            "RUNNING x=1 y= [start 2]",
+            "RUNNING x=2 y= [resume 2]",
+            "SUCCESS x=3 y=e [halt 2]",
+        ],
+    );
+    check(
+        r#"parallel_all:2( always failure! script "x := 1"! )"#,
+        None,
+        &["SUCCESS x=1 y= []"],
+    );
+    check(
+        "parallel_all( always failure! always success! )",
+        None,
+        &["FAILURE x=0 y= []"],
+    );
+    check(
+        r#"keep_running_until_failure( script "x += 1"! )"#,
+        None,
+        &["RUNNING x=1 y= []", "RUNNING x=2 y= []"],
+    );
+    // A skipped child leaves KeepRunningUntilFailure at its own status: Running.
+    check(
+        r#"keep_running_until_failure( _skipIf "x == 0" always success! )"#,
+        None,
+        &["RUNNING x=0 y= []"],
+    );
+    check(
+        r#"s( run_once( script "x += 1"! ) script "x < 5"? )"#,
+        None,
+        &["SUCCESS x=1 y= []", "SUCCESS x=1 y= []"],
+    );
+    check(
+        "run_once:keep( always failure! )",
+        None,
+        &["FAILURE x=0 y= []", "FAILURE x=0 y= []"],
+    );
+    // BT.CPP throws "Something unexpected happened in IfThenElseNode"; we refuse the tick.
+    let t = tree(r#"if_then_else( _skipIf "x == 0" always success! always success! )"#);
+    let mut exec = Executor::new(&t, &scripted_library()).unwrap();
+    exec.blackboard_mut().set("x", Value::Int(0));
+    let e = exec
+        .tick(&mut ScriptedWorld::new())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("node #0") && e.contains("condition was skipped"),
+        "{e}"
+    );
+}
+
+#[test]
+fn builtin_nodes_round_trip_and_are_checked() {
+    let lib = scripted_library();
+    let text = "parallel_all:-1( if_then_else( c? a! ) while_do_else( c? a! always failure! ) keep_running_until_failure( a! ) run_once( a! ) run_once:keep( always success! ) )";
+    let t = tree(text);
+    assert_eq!(export(&t, &lib, Format::StringForm), text);
+    let xml = export(&t, &lib, Format::Xml);
+    for element in [
+        r#"<ParallelAll max_failures="-1">"#,
+        "<IfThenElse>",
+        "<WhileDoElse>",
+        "<KeepRunningUntilFailure>",
+        r#"<RunOnce then_skip="true">"#,
+        r#"<RunOnce then_skip="false">"#,
+        "<AlwaysSuccess/>",
+        "<AlwaysFailure/>",
+    ] {
+        assert!(xml.contains(element), "{element} in {xml}");
+    }
+    // BT.CPP knows its built-ins: the node model lists only the library's own leaves.
+    assert!(!xml.contains(r#"ID="AlwaysSuccess""#), "{xml}");
+    for format in [Format::Xml, Format::Json] {
+        let back = import(&export(&t, &lib, format), &lib, format, &Origin::Code).unwrap();
+        assert_eq!(back.tree, t, "{format:?}");
+    }
+    let refused = |text: &str| {
+        import(text, &lib, Format::StringForm, &Origin::Code)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default()
+    };
+    let e = refused("if_then_else( c? )");
+    assert!(e.contains("IfThenElse has 1 children, needs 2 or 3"), "{e}");
+    let e = refused("parallel_all:3( a! a! )");
+    assert!(e.contains("max_failures 3 does not fit 2 children"), "{e}");
+    let e = xml::from_str(
+        r#"<root BTCPP_format="4"><BehaviorTree ID="M"><RunOnce then_skip="maybe"><A/></RunOnce></BehaviorTree></root>"#,
+        &lib,
+        &Origin::Code,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains(r#"then_skip="maybe" on <RunOnce> is not true or false"#),
+        "{e}"
     );
 }
 
