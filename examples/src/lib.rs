@@ -4,6 +4,7 @@
 
 pub mod cli;
 pub mod delivery;
+pub mod dry_run;
 pub mod editor;
 pub mod editor_guard;
 pub mod grid;

@@ -93,3 +93,8 @@ pub fn fixed_status(behavior: &str) -> Option<Status> {
         _ => None,
     }
 }
+
+/// Whether `behavior` names one of the built-in behaviours (run by the executor itself).
+pub fn is_builtin(behavior: &str) -> bool {
+    builtins().iter().any(|b| b.name == behavior)
+}

@@ -1,0 +1,183 @@
+//! The dry run behind `cargo run --example tick`: a tree ticked with scripted leaf outcomes
+//! instead of a robot, each tick recorded as the root status, the leaf calls in order and
+//! the blackboard entries that changed.
+
+use anyhow::Context;
+use bt_core::blackboard::Value;
+use bt_core::prelude::*;
+use bt_core::testing::{LeafCall, ScriptedWorld};
+use bt_core::tick::Executor;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// One leaf call of a tick.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Call {
+    /// `check`, `start`, `resume` or `halt`.
+    pub call: &'static str,
+    /// The leaf's id.
+    pub node: u32,
+    /// `#id "name" leaf-in-the-string-form`.
+    pub label: String,
+}
+
+/// What one tick did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TickLine {
+    /// The tick, from 1.
+    pub tick: u64,
+    /// The root's status, as BT.CPP prints it.
+    pub root: &'static str,
+    /// The leaf calls, in order.
+    pub calls: Vec<Call>,
+    /// Entries set or changed by the tick, as BT.CPP prints them.
+    pub changed: BTreeMap<String, String>,
+    /// Entries the tick removed.
+    pub removed: Vec<String>,
+}
+
+/// `text` as a status of a leaves file (`SUCCESS`, `FAILURE`, `RUNNING`, any case).
+pub fn parse_status(text: &str, key: &str) -> anyhow::Result<Status> {
+    match text.to_ascii_uppercase().as_str() {
+        "SUCCESS" => Ok(Status::Success),
+        "FAILURE" => Ok(Status::Failure),
+        "RUNNING" => Ok(Status::Running),
+        _ => anyhow::bail!("leaf {key:?}: {text:?} is not SUCCESS, FAILURE or RUNNING"),
+    }
+}
+
+/// The world of the dry run: each scripted leaf of the file found in the tree.
+pub fn scripted_world(
+    tree: &BehaviorTree,
+    library: &NodeLibrary,
+    leaves: &BTreeMap<String, Vec<String>>,
+    conditions: Status,
+) -> anyhow::Result<ScriptedWorld> {
+    let mut world = ScriptedWorld::for_tree(tree);
+    for n in tree.root().preorder() {
+        if n.as_leaf().is_some_and(|l| l.kind == LeafKind::Condition) {
+            world = world.script(n.id(), &[conditions]);
+        }
+    }
+    for (key, statuses) in leaves {
+        let statuses: Vec<Status> = statuses
+            .iter()
+            .map(|s| parse_status(s, key))
+            .collect::<Result<_, _>>()?;
+        let mut found = false;
+        for n in tree.root().preorder() {
+            let Some(leaf) = n
+                .as_leaf()
+                .filter(|l| !bt_core::library::builtin::is_builtin(&l.behavior))
+            else {
+                continue;
+            };
+            let model = library.get(&leaf.behavior).map(|b| b.model_id.as_str());
+            let by_id = key.strip_prefix('#') == Some(n.id().0.to_string().as_str());
+            if n.name() == Some(key.as_str()) || by_id || model == Some(key.as_str()) {
+                if leaf.kind == LeafKind::Condition && statuses.contains(&Status::Running) {
+                    anyhow::bail!("leaf {key:?}: a condition cannot return RUNNING");
+                }
+                world = world.script(n.id(), &statuses);
+                found = true;
+            }
+        }
+        anyhow::ensure!(
+            found,
+            "{key:?} of the leaves file names no leaf of the tree that the world runs (BT.CPP's \
+             own leaves, Script or AlwaysSuccess say, run without it)"
+        );
+    }
+    Ok(world)
+}
+
+/// `KEY=VALUE` as a blackboard entry: an integer, a double, else a string.
+pub fn entry(text: &str) -> anyhow::Result<(String, Value)> {
+    let (key, value) = text
+        .split_once('=')
+        .with_context(|| format!("--set {text:?}: expected KEY=VALUE"))?;
+    let value = match (value.parse::<i64>(), value.parse::<f64>()) {
+        (Ok(i), _) => Value::Int(i),
+        (_, Ok(x)) => Value::Double(x),
+        _ => Value::Str(value.to_string()),
+    };
+    Ok((key.to_string(), value))
+}
+
+/// Ticks `tree` in `world` until the root succeeds or fails, or `ticks` ticks ran, with the
+/// blackboard holding `entries` at the start.
+pub fn dry_run(
+    tree: &BehaviorTree,
+    library: &NodeLibrary,
+    world: &mut ScriptedWorld,
+    entries: &[(String, Value)],
+    ticks: u64,
+) -> anyhow::Result<Vec<TickLine>> {
+    let mut exec = Executor::new(tree, library)?;
+    for (key, value) in entries {
+        exec.blackboard_mut().set(key, value.clone());
+    }
+    let label = |id: NodeId| -> String {
+        let node = tree.find(id);
+        let name = node.and_then(Node::name).map(|n| format!(" {n:?}"));
+        let leaf = node
+            .and_then(Node::as_leaf)
+            .map(|l| bt_core::format::string::leaf_to_string(l, library));
+        format!(
+            "#{}{} {}",
+            id.0,
+            name.unwrap_or_default(),
+            leaf.unwrap_or_default()
+        )
+    };
+    let mut before: BTreeMap<String, Value> = BTreeMap::new();
+    let mut lines = Vec::new();
+    for _ in 0..ticks {
+        let first_call = world.calls.len();
+        let report = exec.tick(world)?;
+        let (tick, root) = (report.tick, report.root.unwrap_or(Status::Failure));
+        let calls = world.calls[first_call..]
+            .iter()
+            .map(|c| {
+                let (call, id) = match c {
+                    LeafCall::Check(id) => ("check", *id),
+                    LeafCall::Start(id) => ("start", *id),
+                    LeafCall::Resume(id) => ("resume", *id),
+                    LeafCall::Halt(id) => ("halt", *id),
+                };
+                Call {
+                    call,
+                    node: id.0,
+                    label: label(id),
+                }
+            })
+            .collect();
+        let now: BTreeMap<String, Value> = exec
+            .blackboard()
+            .entries()
+            .map(|(k, v)| (k.to_string(), v.clone()))
+            .collect();
+        let changed = now
+            .iter()
+            .filter(|(k, v)| before.get(*k) != Some(v))
+            .map(|(k, v)| (k.clone(), v.to_string()))
+            .collect();
+        let removed = before
+            .keys()
+            .filter(|k| !now.contains_key(*k))
+            .cloned()
+            .collect();
+        lines.push(TickLine {
+            tick,
+            root: root.as_btcpp(),
+            calls,
+            changed,
+            removed,
+        });
+        before = now;
+        if root.is_completed() {
+            break;
+        }
+    }
+    Ok(lines)
+}

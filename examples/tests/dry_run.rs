@@ -1,0 +1,123 @@
+//! The dry run of `cargo run --example tick`: scripted leaves by name, id or model ID, the
+//! blackboard's changes per tick, and refusals that name the bad entry.
+
+#![allow(clippy::unwrap_used, clippy::panic, reason = "tests fail by panicking")]
+
+use bt_core::blackboard::Value;
+use bt_core::prelude::*;
+use bt_examples::dry_run::{TickLine, dry_run, entry, parse_status, scripted_world};
+use std::collections::BTreeMap;
+
+fn leaves(pairs: &[(&str, &[&str])]) -> BTreeMap<String, Vec<String>> {
+    pairs
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.iter().map(|s| s.to_string()).collect()))
+        .collect()
+}
+
+fn run(
+    tree: &BehaviorTree,
+    pairs: &[(&str, &[&str])],
+    entries: &[(String, Value)],
+) -> Vec<TickLine> {
+    let lib = NodeLibrary::study();
+    let mut world = scripted_world(tree, &lib, &leaves(pairs), Status::Failure).unwrap();
+    dry_run(tree, &lib, &mut world, entries, 10).unwrap()
+}
+
+fn calls(line: &TickLine) -> Vec<String> {
+    line.calls
+        .iter()
+        .map(|c| format!("{} #{}", c.call, c.node))
+        .collect()
+}
+
+#[test]
+fn the_scripted_cubes_tree_runs_dry() {
+    let lib = NodeLibrary::study();
+    let text = include_str!("../trees/cubes_scripted.xml");
+    let tree = import(text, &lib, Format::Xml, &Origin::Code).unwrap().tree;
+    let lines = run(
+        &tree,
+        &[
+            ("Grasp", &["RUNNING", "SUCCESS"]),
+            ("#7", &["FAILURE", "FAILURE", "SUCCESS"]),
+        ],
+        &[],
+    );
+    // Every grasp runs one tick, then succeeds; the green cube is "in the bowl" at tick 3.
+    let roots: Vec<&str> = lines.iter().map(|l| l.root).collect();
+    assert_eq!(roots, ["RUNNING", "RUNNING", "RUNNING", "SUCCESS"]);
+    assert_eq!(
+        calls(&lines[0]),
+        [
+            "check #7",
+            "check #10",
+            "check #13",
+            "start #14",
+            "start #15"
+        ]
+    );
+    assert_eq!(lines[0].calls[4].label, r#"#15 grasp "green cube"!"#);
+    assert_eq!(
+        lines[0].changed,
+        BTreeMap::from([("attempts".to_string(), "0".to_string())])
+    );
+    // Nothing changes the blackboard afterwards: the Script ran once.
+    assert!(
+        lines[1..]
+            .iter()
+            .all(|l| l.changed.is_empty() && l.removed.is_empty())
+    );
+}
+
+#[test]
+fn hooks_and_entries_show_in_the_changes() {
+    let lib = NodeLibrary::study();
+    let text = r#"_onFailure "fails += 1" s( grasp "red cube"! )"#;
+    let tree = import(text, &lib, Format::StringForm, &Origin::Code)
+        .unwrap()
+        .tree;
+    let entries = vec![entry("fails=0").unwrap(), entry("mode=fast").unwrap()];
+    let lines = run(&tree, &[("#1", &["FAILURE"])], &entries);
+    assert_eq!(lines.len(), 1, "the root failed at once");
+    assert_eq!(lines[0].root, "FAILURE");
+    assert_eq!(lines[0].changed["fails"], "1");
+    assert_eq!(lines[0].changed["mode"], "fast");
+    assert_eq!(entry("x=2.5").unwrap().1, Value::Double(2.5));
+}
+
+#[test]
+fn bad_leaves_files_are_refused_by_name() {
+    let lib = NodeLibrary::study();
+    let tree = import(
+        r#"s( grasped "red cube"? grasp "red cube"! script "x := 1"! )"#,
+        &lib,
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap()
+    .tree;
+    let refused = |pairs: &[(&str, &[&str])]| {
+        scripted_world(&tree, &lib, &leaves(pairs), Status::Failure)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default()
+    };
+    assert!(
+        refused(&[("Lid", &["SUCCESS"])]).contains(r#""Lid" of the leaves file names no leaf"#)
+    );
+    // BT.CPP's own leaves run without the world.
+    assert!(refused(&[("#3", &["SUCCESS"])]).contains("names no leaf"));
+    assert!(refused(&[("Grasped", &["RUNNING"])]).contains("a condition cannot return RUNNING"));
+    assert!(
+        refused(&[("Grasp", &["DONE"])]).contains(r#""DONE" is not SUCCESS, FAILURE or RUNNING"#)
+    );
+    assert!(parse_status("running", "k").is_ok());
+    assert!(
+        entry("novalue")
+            .unwrap_err()
+            .to_string()
+            .contains("expected KEY=VALUE")
+    );
+}

@@ -1,0 +1,105 @@
+//! A dry run of any tree betr reads: ticks it with scripted leaf outcomes instead of a
+//! robot and prints, per tick, the root status, the leaf calls in order and the blackboard
+//! entries that changed (BT.CPP's scripts and pre- and post-conditions run for real).
+//!
+//! `cargo run --example tick -- TREE [--leaves LEAVES.json] [--set KEY=VALUE]... [--ticks N]
+//! [--conditions SUCCESS|FAILURE] [--json] [--library FILE]`
+//!
+//! `LEAVES.json` maps a leaf, by its `name`, its id (`#3`) or its model ID (`Grasp`), to the
+//! statuses its calls return in turn, the last repeating: `{"Grasp": ["RUNNING",
+//! "SUCCESS"], "#5": ["FAILURE"]}`. Unscripted actions succeed; unscripted conditions
+//! return `--conditions` (default FAILURE). The run stops when the root succeeds or fails,
+//! or after `--ticks` ticks.
+
+#![allow(
+    clippy::print_stdout,
+    clippy::print_stderr,
+    reason = "a command-line example reports on the terminal"
+)]
+
+use anyhow::Context;
+use bt_core::prelude::*;
+use bt_examples::dry_run::{dry_run, entry, parse_status, scripted_world};
+use bt_examples::{cli, read_tree};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+/// Ticks a tree with scripted leaf outcomes and prints what happened at each tick.
+#[derive(Debug, clap::Parser)]
+#[command(name = "tick")]
+struct Args {
+    /// The tree (.xml, .json or .bt).
+    tree: PathBuf,
+    /// Leaf outcomes: a JSON object from a leaf's name, `#id` or model ID to its statuses.
+    #[arg(long)]
+    leaves: Option<PathBuf>,
+    /// A blackboard entry before the first tick, e.g. `--set tries=0 --set mode=fast`
+    /// (an integer, a double or else a string).
+    #[arg(long, value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// What a condition the leaves file does not script returns (actions succeed).
+    #[arg(long, default_value = "FAILURE")]
+    conditions: String,
+    /// The most ticks to run.
+    #[arg(long, default_value_t = 20)]
+    ticks: u64,
+    /// One JSON object per tick instead of text.
+    #[arg(long)]
+    json: bool,
+    /// A node library of one's own (.json or .toml; default: the study's).
+    #[arg(long)]
+    library: Option<PathBuf>,
+}
+
+fn run() -> anyhow::Result<()> {
+    let (a, _) = cli::parse::<Args>(&[]);
+    let library = match &a.library {
+        Some(path) => NodeLibrary::from_path(path)?,
+        None => NodeLibrary::study(),
+    };
+    let (tree, warnings) = read_tree(&a.tree, &library)?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    let leaves: BTreeMap<String, Vec<String>> = match &a.leaves {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            let origin = Origin::File(path.display().to_string());
+            bt_core::text::json_from_str(&text, &origin)?
+        }
+        None => BTreeMap::new(),
+    };
+    let conditions = parse_status(&a.conditions, "--conditions")?;
+    anyhow::ensure!(
+        conditions != Status::Running,
+        "--conditions: a condition cannot return RUNNING"
+    );
+    let mut world = scripted_world(&tree, &library, &leaves, conditions)?;
+    let entries = a
+        .set
+        .iter()
+        .map(|t| entry(t))
+        .collect::<Result<Vec<_>, _>>()?;
+    for line in dry_run(&tree, &library, &mut world, &entries, a.ticks)? {
+        if a.json {
+            println!("{}", serde_json::to_string(&line)?);
+            continue;
+        }
+        println!("tick {}: {}", line.tick, line.root);
+        for c in &line.calls {
+            println!("  {:<6} {}", c.call, c.label);
+        }
+        for (k, v) in &line.changed {
+            println!("  {k} = {v}");
+        }
+        for k in &line.removed {
+            println!("  {k} removed");
+        }
+    }
+    Ok(())
+}
+
+fn main() {
+    bt_examples::cli::main("tick", run);
+}
