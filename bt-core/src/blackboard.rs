@@ -146,3 +146,15 @@ impl Blackboard {
         self.entries.is_empty()
     }
 }
+
+/// Whether `key` can name a blackboard entry in a port (`{key}`): letters, digits, `_`,
+/// `.`, `/`, `-`, not starting with a digit; a leading `@` names the root blackboard.
+pub fn is_key(key: &str) -> bool {
+    let body = key.strip_prefix('@').unwrap_or(key);
+    body.chars()
+        .next()
+        .is_some_and(|c| c.is_alphabetic() || c == '_')
+        && body
+            .chars()
+            .all(|c| c.is_alphanumeric() || matches!(c, '_' | '.' | '/' | '-'))
+}

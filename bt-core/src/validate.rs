@@ -92,7 +92,31 @@ fn leaf_errors(n: &Node, library: &NodeLibrary, out: &mut Vec<CoreError>) {
             ),
         ));
     }
+    for (name, key) in &leaf.bindings {
+        if b.param(name).is_none() {
+            out.push(invalid(
+                n,
+                format!("{:?} has no parameter {name:?} to bind", b.name),
+            ));
+        } else if leaf.params.contains_key(name) {
+            out.push(invalid(
+                n,
+                format!("parameter {name:?} has a value and is bound to {{{key}}}"),
+            ));
+        } else if !crate::blackboard::is_key(key) {
+            out.push(invalid(
+                n,
+                format!(
+                    "parameter {name:?}: {:?} is not a blackboard key",
+                    clip(key)
+                ),
+            ));
+        }
+    }
     for spec in &b.params {
+        if leaf.bindings.contains_key(&spec.name) {
+            continue;
+        }
         let Some(v) = leaf.params.get(&spec.name) else {
             out.push(invalid(n, format!("parameter {:?} is missing", spec.name)));
             continue;

@@ -95,7 +95,9 @@ pub(crate) fn mutate_param(
                 .any(|p| p.ty.bounds().is_some() && !matches!(p.ty, ParamType::Int { .. }))
         })
     };
-    let leaf_ids = ids(tree, |n| !n.is_locked() && n.as_leaf().is_some_and(numeric));
+    // A leaf bound to the blackboard is kept as it is, like a locked one.
+    let free = |l: &Leaf| l.bindings.is_empty() && numeric(l);
+    let leaf_ids = ids(tree, |n| !n.is_locked() && n.as_leaf().is_some_and(free));
     let id = *pick(rng, &leaf_ids)?;
     let leaf = tree.find(id)?.as_leaf()?.clone();
     let b = library.get(&leaf.behavior)?;

@@ -80,6 +80,7 @@ pub fn achiever(
         behavior: b.name.clone(),
         kind: LeafKind::Action,
         params,
+        bindings: Default::default(),
     };
     defaults(&mut leaf);
     Some(leaf)

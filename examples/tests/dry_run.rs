@@ -58,10 +58,12 @@ fn the_scripted_cubes_tree_runs_dry() {
             "start #15"
         ]
     );
-    assert_eq!(lines[0].calls[4].label, r#"#15 grasp "green cube"!"#);
+    // The Grasp bound to {first} is shown with its port.
+    assert_eq!(lines[0].calls[4].label, "#15 grasp {first}!");
+    let set = [("attempts", "0"), ("first", "green cube")];
     assert_eq!(
         lines[0].changed,
-        BTreeMap::from([("attempts".to_string(), "0".to_string())])
+        BTreeMap::from(set.map(|(k, v)| (k.to_string(), v.to_string())))
     );
     // Nothing changes the blackboard afterwards: the Script ran once.
     assert!(

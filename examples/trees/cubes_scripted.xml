@@ -1,12 +1,13 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- cubes_and_bowl's reference solution inside BT.CPP's own nodes: a Script run once
-     (RunOnce), an IfThenElse over a ScriptCondition and an _onFailure counter on the
-     blackboard. The README shows it simulated in the task's physics world. -->
+     (RunOnce) that names the first cube on the blackboard, a Grasp whose target_object port
+     reads it, an IfThenElse over a ScriptCondition and an _onFailure counter.
+     The README shows it simulated in the task's physics world. -->
 <root BTCPP_format="4" main_tree_to_execute="MainTree">
   <BehaviorTree ID="MainTree">
     <Sequence>
       <RunOnce then_skip="true">
-        <Script code="attempts := 0"/>
+        <Script code="attempts := 0; first := &apos;green cube&apos;"/>
       </RunOnce>
       <IfThenElse>
         <ScriptCondition code="attempts &lt; 3"/>
@@ -21,7 +22,7 @@
                     <RobotNear target_object="green cube"/>
                     <MoveTo target_object="green cube" offset="-0.5;0.0" angle="0.0"/>
                   </ReactiveFallback>
-                  <Grasp target_object="green cube"/>
+                  <Grasp target_object="{first}"/>
                 </ReactiveSequence>
               </ReactiveFallback>
               <ReactiveFallback>

@@ -10,7 +10,8 @@
 //! `keep_running_until_failure(`, `run_once(` / `run_once:keep(` (then_skip false).
 //! `~cond?` is an Inverter over a condition. A node's pre- and post-condition scripts come
 //! before it, each as its BT.CPP attribute and the code in double quotes:
-//! `_skipIf "x > 2" grasp "cup"!`. Ids, locks and names are not kept.
+//! `_skipIf "x > 2" grasp "cup"!`. A parameter bound to a blackboard entry is the key in
+//! braces: `grasp {target}!`. Ids, locks and names are not kept.
 
 use crate::error::{CoreError, Origin};
 use crate::library::template::{Piece, pieces, render};
@@ -85,7 +86,7 @@ pub fn leaf_to_string(leaf: &Leaf, library: &NodeLibrary) -> String {
         })
         .collect();
     let body = match library.get(&leaf.behavior) {
-        Some(b) => render(&b.template, &quoted),
+        Some(b) => render(&b.template, &quoted, &leaf.bindings),
         None => leaf.behavior.clone(),
     };
     format!(
@@ -312,6 +313,7 @@ pub fn match_leaf(body: &str, kind: LeafKind, library: &NodeLibrary) -> Option<L
         .find_map(|b| {
             let mut cursor = body;
             let mut params = BTreeMap::new();
+            let mut bindings = BTreeMap::new();
             for piece in pieces(&b.template).ok()? {
                 match piece {
                     Piece::Text(t) => {
@@ -321,7 +323,13 @@ pub fn match_leaf(body: &str, kind: LeafKind, library: &NodeLibrary) -> Option<L
                     }
                     Piece::Param(name) => {
                         let spec = b.param(name)?;
-                        let (v, rest) = parse_value(cursor.trim_start(), &spec.ty)?;
+                        let here = cursor.trim_start();
+                        if let Some((key, rest)) = parse_binding(here) {
+                            bindings.insert(name.to_string(), key.to_string());
+                            cursor = rest;
+                            continue;
+                        }
+                        let (v, rest) = parse_value(here, &spec.ty)?;
                         params.insert(name.to_string(), v);
                         cursor = rest;
                     }
@@ -331,8 +339,17 @@ pub fn match_leaf(body: &str, kind: LeafKind, library: &NodeLibrary) -> Option<L
                 behavior: b.name.clone(),
                 kind,
                 params,
+                bindings,
             })
         })
+}
+
+/// `{key}` at the start of `s`: a parameter bound to a blackboard entry.
+fn parse_binding(s: &str) -> Option<(&str, &str)> {
+    let body = s.strip_prefix('{')?;
+    let end = body.find('}')?;
+    let key = &body[..end];
+    crate::blackboard::is_key(key).then(|| (key, &body[end + 1..]))
 }
 
 fn parse_quoted(s: &str) -> Option<(String, &str)> {

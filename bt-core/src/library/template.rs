@@ -59,6 +59,7 @@ impl ConditionTemplate {
             behavior: self.behavior.clone(),
             kind: LeafKind::Condition,
             params,
+            bindings: Default::default(),
         })
     }
 
@@ -175,14 +176,20 @@ pub(crate) fn check_template(template: &str, b: &Behavior) -> Result<(), String>
 }
 
 /// Renders a leaf's text without its trailing `?`/`!`.
-pub(crate) fn render(template: &str, params: &BTreeMap<String, ParamValue>) -> String {
+pub(crate) fn render(
+    template: &str,
+    params: &BTreeMap<String, ParamValue>,
+    bindings: &BTreeMap<String, String>,
+) -> String {
     let mut out = String::new();
     for p in pieces(template).unwrap_or_default() {
         match p {
             Piece::Text(t) => out.push_str(t),
-            Piece::Param(name) => match params.get(name) {
-                Some(v) => out.push_str(&v.to_string()),
-                None => out.push_str(&format!("{{{name}}}")),
+            // A bound parameter is its blackboard key in braces, as in BT.CPP's XML.
+            Piece::Param(name) => match (bindings.get(name), params.get(name)) {
+                (Some(key), _) => out.push_str(&format!("{{{key}}}")),
+                (None, Some(v)) => out.push_str(&v.to_string()),
+                (None, None) => out.push_str(&format!("{{{name}}}")),
             },
         }
     }

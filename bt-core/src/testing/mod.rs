@@ -316,6 +316,7 @@ pub fn random_leaf(rng: &mut impl Rng, library: &NodeLibrary, objects: &[&str]) 
         behavior: b.name.clone(),
         kind: b.kind,
         params,
+        bindings: Default::default(),
     }
 }
 
@@ -399,6 +400,7 @@ pub fn random_tree(
             behavior: library.behaviors()[0].name.clone(),
             kind: LeafKind::Condition,
             params: BTreeMap::new(),
+            bindings: Default::default(),
         };
         BehaviorTree::new(Node::sequence(vec![Node::leaf(leaf)]))
             .unwrap_or_else(|_| unreachable_tree())

@@ -2,6 +2,7 @@
 //! node and stores equal leaves once.
 
 use super::hooks::HookScripts;
+use super::ports::Bound;
 use super::{Flat, Kind, NO_HOOKS};
 use crate::library::NodeLibrary;
 use crate::library::builtin::{fixed_status, is_script};
@@ -17,6 +18,7 @@ fn leaf_hash(leaf: &Leaf) -> u64 {
     let mut h = foldhash::fast::FixedState::default().build_hasher();
     leaf.behavior.hash(&mut h);
     leaf.kind.hash(&mut h);
+    leaf.bindings.hash(&mut h);
     for (name, value) in &leaf.params {
         name.hash(&mut h);
         match value {
@@ -39,6 +41,7 @@ pub(super) struct LeafTable {
     pub(super) post: Vec<Vec<(Leaf, bool)>>,
     pub(super) first: Vec<NodeId>,
     pub(super) scripts: Vec<Option<Script>>,
+    pub(super) bound: Vec<Option<Bound>>,
     by_hash: HashMap<u64, Vec<u32>, foldhash::fast::FixedState>,
 }
 
@@ -71,6 +74,8 @@ impl LeafTable {
         self.post.push(post);
         self.first.push(node.id());
         self.scripts.push(script);
+        self.bound
+            .push(Bound::of(leaf, library.get(&leaf.behavior)));
         Some(k)
     }
 }

@@ -10,6 +10,7 @@ mod build;
 mod builtins;
 mod controls;
 mod hooks;
+mod ports;
 
 use build::{Builder, LeafTable};
 use hooks::HookScripts;
@@ -21,6 +22,7 @@ use crate::script::Script;
 use crate::status::Status;
 use crate::tree::{BehaviorTree, Control, Decorator, Leaf, NodeId};
 use crate::world::{ActionOutcome, World};
+use std::borrow::Cow;
 use std::sync::Arc;
 
 /// An action that failed during a tick.
@@ -108,6 +110,8 @@ struct Compiled {
     first: Vec<NodeId>,
     /// Per entry of `leaves`: its script, parsed, for the built-in script leaves.
     scripts: Vec<Option<Script>>,
+    /// Per entry of `leaves`: its blackboard-bound parameters, if any.
+    bound: Vec<Option<ports::Bound>>,
     /// Per node with pre- or post-conditions: its scripts, parsed, by [`Hook::index`].
     hooks: Vec<HookScripts>,
     /// The tree's depth.
@@ -178,6 +182,7 @@ impl Executor {
                 post: b.table.post,
                 first: b.table.first,
                 scripts: b.table.scripts,
+                bound: b.table.bound,
                 hooks: b.hooks,
                 depth: b.depth,
             }),
@@ -242,6 +247,16 @@ impl Executor {
     }
 
     /// The leaf of node `i`, or an internal error for a control node.
+    /// The leaf at index `i` with its blackboard-bound parameters read for this tick.
+    fn resolved(&self, i: usize) -> Result<Cow<'_, Leaf>, CoreError> {
+        let f = &self.compiled.nodes[i];
+        let leaf = self.leaf_of(i)?;
+        match self.compiled.bound.get(f.leaf as usize) {
+            Some(Some(bound)) => Ok(Cow::Owned(bound.resolve(f.id, leaf, &self.blackboard)?)),
+            _ => Ok(Cow::Borrowed(leaf)),
+        }
+    }
+
     fn leaf_of(&self, i: usize) -> Result<&Leaf, CoreError> {
         let f = &self.compiled.nodes[i];
         self.compiled
@@ -381,8 +396,8 @@ impl Executor {
             Kind::Condition => {
                 self.report.ticked.push(i);
                 let id = self.node(i).id;
-                let leaf = self.leaf_of(i)?;
-                let ok = w.check(id, leaf).map_err(|e| leaf_error(id, leaf, e))?;
+                let leaf = self.resolved(i)?;
+                let ok = w.check(id, &leaf).map_err(|e| leaf_error(id, &leaf, e))?;
                 if ok { Status::Success } else { Status::Failure }
             }
             Kind::Action => self.action(i, w)?,
@@ -402,15 +417,16 @@ impl Executor {
             return Ok(done);
         }
         let f = self.node(i);
-        let compiled = &self.compiled;
-        let leaf = compiled
-            .leaves
-            .get(f.leaf as usize)
-            .ok_or_else(|| internal(i))?;
-        let post = &compiled.post[f.leaf as usize];
+        let compiled = Arc::clone(&self.compiled);
+        let leaf = self.resolved(i)?;
+        let post = match &compiled.bound[f.leaf as usize] {
+            Some(bound) => Cow::Owned(bound.postconditions(&leaf)),
+            None => Cow::Borrowed(&compiled.post[f.leaf as usize]),
+        };
+        let leaf = &*leaf;
         if !post.is_empty() {
             let mut all = true;
-            for (cond, negated) in post {
+            for (cond, negated) in post.iter() {
                 let holds = w.check(f.id, cond).map_err(|e| leaf_error(f.id, cond, e))?;
                 if holds == *negated {
                     all = false;
@@ -504,8 +520,12 @@ impl Executor {
             Kind::Action => {
                 if self.state[i] == Some(Status::Running) {
                     let id = self.node(i).id;
-                    if let Ok(leaf) = self.leaf_of(i) {
-                        w.halt(id, leaf);
+                    // A bound leaf whose entry went away is halted with what it was given.
+                    if let Ok(leaf) = self
+                        .resolved(i)
+                        .or_else(|_| self.leaf_of(i).map(Cow::Borrowed))
+                    {
+                        w.halt(id, &leaf);
                     }
                     self.report.halted.push(i);
                 }

@@ -175,8 +175,17 @@ impl BehaviorTree {
         })
     }
 
-    /// Whether node `id` is locked or lies inside a locked node: then no edit may change it.
+    /// Whether node `id` is locked, lies inside a locked node or is a leaf bound to the
+    /// blackboard: then no edit may change it.
     pub fn is_protected(&self, id: NodeId) -> bool {
+        // A leaf bound to the blackboard is kept as it is, like a locked one.
+        if self
+            .find(id)
+            .and_then(Node::as_leaf)
+            .is_some_and(|l| !l.bindings.is_empty())
+        {
+            return true;
+        }
         self.path_of(id).is_some_and(|path| {
             let mut n = &self.root;
             if n.locked {

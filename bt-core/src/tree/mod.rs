@@ -179,6 +179,11 @@ pub struct Leaf {
     /// Parameter values by name (a name given twice in a file is refused).
     #[serde(default, deserialize_with = "crate::text::unique_keys")]
     pub params: BTreeMap<String, ParamValue>,
+    /// Parameters bound to blackboard entries instead of a value (BT.CPP's
+    /// `target_object="{target}"`): parameter name to the entry's key, read when the leaf
+    /// is ticked. The assistant never changes a bound leaf (it is protected like a lock).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub bindings: BTreeMap<String, String>,
 }
 
 impl Leaf {
@@ -226,7 +231,16 @@ impl Leaf {
                 .into_iter()
                 .map(|(k, v)| (k.to_string(), v))
                 .collect(),
+            bindings: BTreeMap::new(),
         }
+    }
+
+    /// Binds parameter `param` to blackboard entry `key`, builder style (the entry is read
+    /// when the leaf is ticked; a value of the same parameter is then ignored).
+    pub fn bound(mut self, param: &str, key: &str) -> Self {
+        self.params.remove(param);
+        self.bindings.insert(param.to_string(), key.to_string());
+        self
     }
 
     /// The object parameter `name`, if set.

@@ -584,6 +584,7 @@ pub fn leaves_for(library: &NodeLibrary, seed: &BehaviorTree) -> Vec<Leaf> {
                 behavior: b.name.clone(),
                 kind: b.kind,
                 params,
+                bindings: Default::default(),
             });
         }
     }

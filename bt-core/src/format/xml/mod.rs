@@ -10,6 +10,7 @@
 mod read;
 mod write;
 
+pub(crate) use read::parse_port;
 pub use read::{XmlImport, from_str};
 pub use write::to_string;
 

@@ -402,7 +402,16 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
                 .by_model_id(model)
                 .ok_or_else(|| ctx.err(e.pos, format!("unknown node <{model}>: not a BT.CPP node we support nor in the node library")))?;
             let mut params = BTreeMap::new();
+            let mut bindings = BTreeMap::new();
             for p in &b.params {
+                if let Some(key) = attrs
+                    .get(p.name.as_str())
+                    .and_then(|v| port_key(v, &p.name))
+                {
+                    attrs.remove(p.name.as_str());
+                    bindings.insert(p.name.clone(), key);
+                    continue;
+                }
                 let value = match attrs.remove(p.name.as_str()) {
                     Some(v) => parse_port(v, &p.ty).map_err(|m| {
                         ctx.err(
@@ -423,6 +432,7 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
                 behavior: b.name.clone(),
                 kind: b.kind,
                 params,
+                bindings,
             })
         }
     };
@@ -447,9 +457,21 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
     })
 }
 
-fn parse_port(v: &str, ty: &ParamType) -> Result<ParamValue, String> {
+/// The blackboard key of a port written `{key}`, `{=}` (the port's own name) or `{@key}`
+/// (the root blackboard: the same one until SubTrees exist).
+fn port_key(v: &str, port: &str) -> Option<String> {
+    let key = v.trim().strip_prefix('{')?.strip_suffix('}')?;
+    match key {
+        "=" => Some(port.to_string()),
+        k if crate::blackboard::is_key(k) => Some(k.to_string()),
+        _ => None,
+    }
+}
+
+/// `v` as a value of type `ty`, as BT.CPP's `convertFromString` reads it.
+pub(crate) fn parse_port(v: &str, ty: &ParamType) -> Result<ParamValue, String> {
     if v.trim_start().starts_with('{') {
-        return Err("blackboard references are not supported; give the value".into());
+        return Err("is not a blackboard entry ({key}, {=} or {@key}) nor a value".into());
     }
     let num = |s: &str| {
         s.trim()

@@ -72,7 +72,9 @@ fn attributes(n: &Node, library: &NodeLibrary, opts: &XmlOptions) -> Vec<(String
             // Library order, so that the output does not depend on map order.
             if let Some(b) = library.get(&l.behavior) {
                 for p in &b.params {
-                    if let Some(v) = l.params.get(&p.name) {
+                    if let Some(key) = l.bindings.get(&p.name) {
+                        a.push((p.name.clone(), format!("{{{key}}}")));
+                    } else if let Some(v) = l.params.get(&p.name) {
                         a.push((p.name.clone(), value_text(v)));
                     }
                 }

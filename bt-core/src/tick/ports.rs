@@ -1,0 +1,98 @@
+//! Leaves whose parameters are bound to blackboard entries (`target_object="{target}"`):
+//! each tick their values are read from the executor's blackboard and converted to the
+//! parameter's type, as BT.CPP's `getInput` converts an entry for a port.
+
+use crate::blackboard::{Blackboard, Value, exact_int};
+use crate::error::CoreError;
+use crate::library::{Behavior, ConditionTemplate, ParamType};
+use crate::tree::{Leaf, NodeId};
+use crate::value::ParamValue;
+
+/// What an executor keeps of a bound leaf: its bound parameters' types and, for an action,
+/// its postcondition templates (instantiated once the values are known).
+#[derive(Debug)]
+pub(super) struct Bound {
+    ports: Vec<(String, String, ParamType)>,
+    post: Vec<ConditionTemplate>,
+}
+
+impl Bound {
+    /// `None` for a leaf without bindings.
+    pub(super) fn of(leaf: &Leaf, behavior: Option<&Behavior>) -> Option<Bound> {
+        if leaf.bindings.is_empty() {
+            return None;
+        }
+        let b = behavior?;
+        let ports = leaf
+            .bindings
+            .iter()
+            .filter_map(|(param, key)| {
+                let spec = b.param(param)?;
+                Some((param.clone(), key.clone(), spec.ty.clone()))
+            })
+            .collect();
+        Some(Bound {
+            ports,
+            post: b.postconditions.clone(),
+        })
+    }
+
+    /// `leaf` with its bound parameters read from `bb`; an entry that is missing or does
+    /// not convert is an error naming the node, the port and the entry.
+    pub(super) fn resolve(
+        &self,
+        id: NodeId,
+        leaf: &Leaf,
+        bb: &Blackboard,
+    ) -> Result<Leaf, CoreError> {
+        let mut out = leaf.clone();
+        for (param, key, ty) in &self.ports {
+            let fail = |message: String| CoreError::Leaf {
+                node: id.to_string(),
+                behavior: leaf.behavior.clone(),
+                message: format!("port {param}=\"{{{key}}}\": {message}"),
+            };
+            let entry = key.strip_prefix('@').unwrap_or(key);
+            let value = bb
+                .get(entry)
+                .ok_or_else(|| fail(format!("the blackboard has no entry {entry:?}")))?;
+            let v = convert(value, ty).map_err(&fail)?;
+            if let Some(problem) = crate::validate::value_problem(ty, &v) {
+                return Err(fail(format!("{v}: {problem}")));
+            }
+            out.params.insert(param.clone(), v);
+        }
+        Ok(out)
+    }
+
+    /// An action's postconditions for its values of this tick.
+    pub(super) fn postconditions(&self, resolved: &Leaf) -> Vec<(Leaf, bool)> {
+        self.post
+            .iter()
+            .filter_map(|t| t.instantiate(&resolved.params).map(|c| (c, t.negated)))
+            .collect()
+    }
+}
+
+/// An entry as a parameter value: strings as BT.CPP's `convertFromString` reads them,
+/// numbers where the type is a number (or an object named by it).
+fn convert(value: &Value, ty: &ParamType) -> Result<ParamValue, String> {
+    let text = value.to_string();
+    match (value, ty) {
+        (Value::Str(s), _) => crate::format::xml::parse_port(s, ty),
+        (_, ParamType::Object { .. }) => Ok(ParamValue::Object(text)),
+        (_, ParamType::Text { .. }) => Ok(ParamValue::Text(text)),
+        (v, ParamType::Float { .. }) => Ok(ParamValue::Float(v.number().unwrap_or(f64::NAN))),
+        (v, ParamType::Angle { .. }) => Ok(ParamValue::Angle(v.number().unwrap_or(f64::NAN))),
+        (Value::Int(i), ParamType::Int { .. }) => Ok(ParamValue::Int(*i)),
+        (Value::Double(x), ParamType::Int { .. }) => exact_int(*x)
+            .map(ParamValue::Int)
+            .ok_or_else(|| format!("the double {text} is not an integer")),
+        (Value::Int(i @ (0 | 1)), ParamType::Bool { .. }) => Ok(ParamValue::Bool(*i == 1)),
+        (v, _) => Err(format!(
+            "the {} {text} is not a {}",
+            v.type_name(),
+            ty.name()
+        )),
+    }
+}
