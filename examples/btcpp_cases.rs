@@ -13,7 +13,7 @@
 use bt_core::blackboard::Value;
 use bt_core::format::xml::{XmlOptions, to_string as to_xml};
 use bt_core::prelude::*;
-use bt_core::testing::{LeafCall, ScriptedWorld, random_tree, scripted_library};
+use bt_core::testing::{ScriptedWorld, random_tree, scripted_library};
 use bt_core::tree::Hook;
 use bt_examples::cli::{self, SeedArg};
 use rand::{RngExt, SeedableRng};
@@ -143,11 +143,9 @@ fn run() -> anyhow::Result<()> {
             let root = report.root.map(Status::as_btcpp);
             let calls: Vec<String> = world.calls[before..]
                 .iter()
-                .map(|c| match c {
-                    LeafCall::Check(id) => format!("check L{}", id.0),
-                    LeafCall::Start(id) => format!("start L{}", id.0),
-                    LeafCall::Resume(id) => format!("resume L{}", id.0),
-                    LeafCall::Halt(id) => format!("halt L{}", id.0),
+                .map(|c| {
+                    let (verb, id) = c.parts();
+                    format!("{verb} L{}", id.0)
                 })
                 .collect();
             let blackboard: serde_json::Map<String, serde_json::Value> = exec

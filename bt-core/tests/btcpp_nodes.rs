@@ -9,7 +9,7 @@
 use bt_core::blackboard::Value;
 use bt_core::format::xml;
 use bt_core::prelude::*;
-use bt_core::testing::{LeafCall, ScriptedWorld, scripted_library};
+use bt_core::testing::{ScriptedWorld, scripted_library};
 use bt_core::tick::Executor;
 use bt_core::tree::Hook;
 
@@ -36,11 +36,9 @@ fn check(text: &str, running: Option<u32>, expected: &[&str]) {
         let root = exec.tick(&mut world).unwrap().root.unwrap();
         let calls: Vec<String> = world.calls[before..]
             .iter()
-            .map(|c| match c {
-                LeafCall::Check(i) => format!("check {}", i.0),
-                LeafCall::Start(i) => format!("start {}", i.0),
-                LeafCall::Resume(i) => format!("resume {}", i.0),
-                LeafCall::Halt(i) => format!("halt {}", i.0),
+            .map(|c| {
+                let (verb, id) = c.parts();
+                format!("{verb} {}", id.0)
             })
             .collect();
         let bb = exec.blackboard();

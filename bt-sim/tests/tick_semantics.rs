@@ -45,11 +45,10 @@ fn check(tree: &str, scripts: &[(u32, &str)], expected: &[&str]) {
             .expect("root ticked");
         let calls: Vec<String> = world.calls[before..]
             .iter()
-            .map(|c| match c {
-                LeafCall::Check(i) => format!("c{}", i.0),
-                LeafCall::Start(i) => format!("s{}", i.0),
-                LeafCall::Resume(i) => format!("r{}", i.0),
-                LeafCall::Halt(i) => format!("h{}", i.0),
+            .map(|c| {
+                // c12, s3, r3, h3: the verb's first letter and the leaf.
+                let (verb, id) = c.parts();
+                format!("{}{}", &verb[..1], id.0)
             })
             .collect();
         let root = match root {

@@ -5,7 +5,7 @@
 use anyhow::Context;
 use bt_core::blackboard::Value;
 use bt_core::prelude::*;
-use bt_core::testing::{LeafCall, ScriptedWorld};
+use bt_core::testing::ScriptedWorld;
 use bt_core::tick::Executor;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -139,12 +139,7 @@ pub fn dry_run(
         let calls = world.calls[first_call..]
             .iter()
             .map(|c| {
-                let (call, id) = match c {
-                    LeafCall::Check(id) => ("check", *id),
-                    LeafCall::Start(id) => ("start", *id),
-                    LeafCall::Resume(id) => ("resume", *id),
-                    LeafCall::Halt(id) => ("halt", *id),
-                };
+                let (call, id) = c.parts();
                 Call {
                     call,
                     node: id.0,

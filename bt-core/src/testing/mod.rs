@@ -53,6 +53,18 @@ pub enum LeafCall {
     Halt(NodeId),
 }
 
+impl LeafCall {
+    /// The call's verb (`check`, `start`, `resume`, `halt`) and its leaf.
+    pub fn parts(&self) -> (&'static str, NodeId) {
+        match *self {
+            LeafCall::Check(id) => ("check", id),
+            LeafCall::Start(id) => ("start", id),
+            LeafCall::Resume(id) => ("resume", id),
+            LeafCall::Halt(id) => ("halt", id),
+        }
+    }
+}
+
 /// A world whose leaves return scripted results: each call of a leaf takes the next entry
 /// of its script, and the last entry repeats. A leaf is called once per tick, except when a
 /// wake-up re-ticks the tree within one tick (`Repeat`, `RetryUntilSuccessful`,
