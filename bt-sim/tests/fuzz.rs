@@ -7,7 +7,9 @@
 //! in physics and scenes that load run one, so the input reaches the tick loop and rapier.
 //!
 //! `BETR_FUZZ_CASES` sets the inputs per target (default 200); CI runs more in release.
-//! Each target prints the inputs it tried and how many loaded.
+//! `BETR_FUZZ_SEED` (default 1) seeds every target's inputs, so a finding can be replayed
+//! with the same seed and count. Each target prints its seed, the inputs it tried and how
+//! many loaded.
 
 #![allow(
     clippy::panic,
@@ -19,7 +21,7 @@
 use bt_core::prelude::*;
 use bt_sim::{Scene, TaskSimulator};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::cell::Cell;
 
 const EXTREMES: &[&str] = &[
@@ -111,6 +113,13 @@ fn apply(mut text: String, edits: &[Edit]) -> String {
     text
 }
 
+fn seed() -> u64 {
+    std::env::var("BETR_FUZZ_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1)
+}
+
 fn cases() -> u32 {
     std::env::var("BETR_FUZZ_CASES")
         .ok()
@@ -125,12 +134,16 @@ fn shipped(path: &str) -> String {
 /// Runs `target` on `cases()` mutated inputs of `corpus`; it returns whether the input
 /// loaded. Failures (a panic, an error message over 4 KB) are findings proptest shrinks.
 fn fuzz(name: &str, corpus: Vec<String>, target: impl Fn(&str) -> Result<bool, String>) {
-    let mut runner = TestRunner::new(Config {
+    let mut bytes = [0u8; 32];
+    bytes[..8].copy_from_slice(&seed().to_le_bytes());
+    let config = Config {
         cases: cases(),
         failure_persistence: None,
-        rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha,
+        rng_algorithm: RngAlgorithm::ChaCha,
         ..Config::default()
-    });
+    };
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &bytes);
+    let mut runner = TestRunner::new_with_rng(config, rng);
     let (tried, loaded) = (Cell::new(0u32), Cell::new(0u32));
     let strategy = (0..corpus.len(), proptest::collection::vec(edit(), 1..4));
     let result = runner.run(&strategy, |(k, edits)| {
@@ -144,13 +157,18 @@ fn fuzz(name: &str, corpus: Vec<String>, target: impl Fn(&str) -> Result<bool, S
         Ok(())
     });
     eprintln!(
-        "fuzz {name}: {} inputs, {} loaded, findings: {}",
+        "fuzz {name}: seed {}, {} inputs, {} loaded, findings: {}",
+        seed(),
         tried.get(),
         loaded.get(),
         if result.is_ok() { "none" } else { "1" }
     );
     if let Err(e) = result {
-        panic!("fuzz {name}: {e}");
+        panic!(
+            "fuzz {name} (BETR_FUZZ_SEED={} BETR_FUZZ_CASES={}): {e}",
+            seed(),
+            cases()
+        );
     }
 }
 
