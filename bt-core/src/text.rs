@@ -166,11 +166,16 @@ pub const QUOTE_LIMIT: usize = 80;
 /// `value` cut to [`QUOTE_LIMIT`] characters for an error message, saying how long it was
 /// (a 10 MB attribute must not become 10 MB of message).
 pub fn clip(value: &str) -> String {
+    clip_to(value, QUOTE_LIMIT)
+}
+
+/// `value` cut to `limit` characters the way [`clip`] cuts it.
+pub fn clip_to(value: &str, limit: usize) -> String {
     let n = value.chars().count();
-    if n <= QUOTE_LIMIT {
+    if n <= limit {
         return value.to_string();
     }
-    let head: String = value.chars().take(QUOTE_LIMIT).collect();
+    let head: String = value.chars().take(limit).collect();
     format!("{head}... ({n} characters)")
 }
 

@@ -111,6 +111,20 @@ fn check_error(format: Format, text: &str, line: usize, column: usize, needle: &
 #[test]
 fn malformed_input_names_line_and_column() {
     use Format::*;
+    // A mismatched end tag of 5,000 characters: the message quotes it, cut short (found by
+    // the fuzz suite, seed 1).
+    let long = format!(
+        "<root BTCPP_format=\"4\"><BehaviorTree ID=\"t\"><Sequence></{}></BehaviorTree></root>",
+        "x".repeat(5000)
+    );
+    let e = import(&long, &NodeLibrary::study(), Xml, &Origin::Code)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("malformed XML") && e.len() < 500,
+        "{} bytes: {e:.200}",
+        e.len()
+    );
     check_error(StringForm, "s( grasp \"red cube\"! ", 1, 1, "never closed");
     check_error(
         StringForm,

@@ -4,7 +4,7 @@
 use super::{MSEC_PER_TICK, RESERVED};
 use crate::error::{CoreError, Origin};
 use crate::library::{NodeLibrary, ParamType};
-use crate::text::{clip, line_col};
+use crate::text::{clip, clip_to, line_col};
 use crate::tree::{BehaviorTree, Control, Decorator, Hook, Leaf, Node, NodeId, NodeKind};
 use crate::value::ParamValue;
 use quick_xml::XmlVersion;
@@ -89,7 +89,8 @@ fn parse_dom(ctx: &Ctx<'_>) -> Result<Element, CoreError> {
         let event = reader.read_event().map_err(|e| {
             ctx.err(
                 reader.buffer_position() as usize,
-                format!("malformed XML: {e}"),
+                // The parser's message quotes names from the text, which may be long.
+                format!("malformed XML: {}", clip_to(&e.to_string(), 300)),
             )
         })?;
         match event {
