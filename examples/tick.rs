@@ -20,7 +20,7 @@
 use anyhow::Context;
 use bt_core::prelude::*;
 use bt_examples::dry_run::{dry_run, entry, parse_status, scripted_world};
-use bt_examples::{cli, read_tree};
+use bt_examples::{cli, read_tree_inferring};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -49,6 +49,9 @@ struct Args {
     /// A node library of one's own (.json or .toml; default: the study's).
     #[arg(long)]
     library: Option<PathBuf>,
+    /// Refuse nodes the library lacks instead of inferring them from the file.
+    #[arg(long)]
+    strict: bool,
 }
 
 fn run() -> anyhow::Result<()> {
@@ -57,7 +60,7 @@ fn run() -> anyhow::Result<()> {
         Some(path) => NodeLibrary::from_path(path)?,
         None => NodeLibrary::study(),
     };
-    let (tree, warnings) = read_tree(&a.tree, &library)?;
+    let (tree, library, _, warnings) = read_tree_inferring(&a.tree, &library, a.strict)?;
     for w in warnings {
         eprintln!("warning: {w}");
     }

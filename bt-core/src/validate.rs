@@ -78,6 +78,20 @@ pub(crate) fn node_ok(n: &Node, library: &NodeLibrary, leaf_too: bool) -> bool {
 }
 
 fn leaf_errors(n: &Node, library: &NodeLibrary, out: &mut Vec<CoreError>) {
+    if let crate::tree::NodeKind::Custom(c) = n.kind() {
+        match library.custom_node(&c.model_id) {
+            None => out.push(invalid(
+                n,
+                format!("custom node <{}> is not in the node library", c.model_id),
+            )),
+            Some(spec) if spec.category != c.category => out.push(invalid(
+                n,
+                format!("<{}> is a {:?} in the library", c.model_id, spec.category),
+            )),
+            Some(_) => {}
+        }
+        return;
+    }
     let Some(leaf) = n.as_leaf() else { return };
     let Some(b) = library.get(&leaf.behavior) else {
         out.push(invalid(n, format!("unknown behaviour {:?}", leaf.behavior)));
@@ -118,6 +132,10 @@ fn leaf_errors(n: &Node, library: &NodeLibrary, out: &mut Vec<CoreError>) {
             continue;
         }
         let Some(v) = leaf.params.get(&spec.name) else {
+            // A foreign node's port left out takes the robot's default.
+            if b.foreign {
+                continue;
+            }
             out.push(invalid(n, format!("parameter {:?} is missing", spec.name)));
             continue;
         };

@@ -68,6 +68,7 @@ impl Genome {
                                 .ok_or_else(|| bad("a decorator without a child"))?;
                             Node::decorator(d, child)
                         }
+                        NodeKind::Custom(c) => Node::custom(c, children),
                         NodeKind::Leaf(_) => return Err(bad("a leaf cannot open")),
                     })
                 }

@@ -192,7 +192,7 @@ pub fn change_node(
             && match n.kind() {
                 NodeKind::Control(c) => matches!(c, Control::Sequence | Control::Fallback),
                 NodeKind::Leaf(_) => !leaves.is_empty(),
-                NodeKind::Decorator(_) => false,
+                NodeKind::Decorator(_) | NodeKind::Custom(_) => false,
             }
     });
     let id = *pick(rng, &nodes)?;
@@ -209,7 +209,7 @@ pub fn change_node(
                 .collect();
             Node::leaf((*pick(rng, &others)?).clone())
         }
-        NodeKind::Decorator(_) => return None,
+        NodeKind::Decorator(_) | NodeKind::Custom(_) => return None,
     };
     let mut t = tree.clone();
     t.replace(id, changed).ok()?;

@@ -44,6 +44,41 @@ pub fn read_tree(
     Ok((imported.tree, warnings))
 }
 
+/// Like [`read_tree`], but a BT.CPP file's own nodes that `library` lacks are inferred
+/// (each named in the warnings) unless `strict`: the tree, `library` with those nodes, and
+/// the inferred nodes alone (empty when nothing was inferred).
+pub fn read_tree_inferring(
+    path: &Path,
+    library: &NodeLibrary,
+    strict: bool,
+) -> anyhow::Result<(BehaviorTree, NodeLibrary, NodeLibrary, Vec<String>)> {
+    if strict {
+        let (tree, warnings) = read_tree(path, library)?;
+        return Ok((
+            tree,
+            library.clone(),
+            NodeLibrary::new(Vec::new())?,
+            warnings,
+        ));
+    }
+    let format = Format::from_path(path)?;
+    anyhow::ensure!(
+        format.can_import(),
+        "{}: pictures cannot be read back",
+        path.display()
+    );
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let origin = Origin::File(path.display().to_string());
+    let (read, libs) = bt_core::format::import_inferring(&text, library, format, &origin)?;
+    let warnings = read
+        .warnings
+        .into_iter()
+        .map(|w| format!("{}: {w}", path.display()))
+        .collect();
+    Ok((read.tree, libs.extended, libs.inferred, warnings))
+}
+
 /// Writes `tree` to `path`, the format chosen by its extension.
 pub fn write_tree(path: &Path, tree: &BehaviorTree, library: &NodeLibrary) -> anyhow::Result<()> {
     let format = Format::from_path(path)?;

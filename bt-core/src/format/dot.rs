@@ -35,6 +35,7 @@ pub fn symbol(kind: &NodeKind) -> String {
             Decorator::RunOnce { then_skip: false } => "run once, keep".into(),
         },
         NodeKind::Leaf(_) => String::new(),
+        NodeKind::Custom(c) => c.model_id.clone(),
     }
 }
 
@@ -54,7 +55,7 @@ pub fn fill_colour(kind: &NodeKind) -> &'static str {
     match kind {
         NodeKind::Leaf(l) if l.kind == LeafKind::Condition => "#fff6c8",
         NodeKind::Leaf(_) => "#d6e8ff",
-        NodeKind::Control(_) => "#e8e8e8",
+        NodeKind::Control(_) | NodeKind::Custom(_) => "#e8e8e8",
         NodeKind::Decorator(_) => "#eadcf5",
     }
 }
@@ -87,6 +88,10 @@ pub fn to_string(
             NodeKind::Leaf(_) => "box",
             NodeKind::Control(_) => "square",
             NodeKind::Decorator(_) => "hexagon",
+            NodeKind::Custom(c) => match c.category {
+                crate::tree::CustomCategory::Control => "square",
+                crate::tree::CustomCategory::Decorator => "hexagon",
+            },
         };
         let border = statuses.map_or("#555555", |s| status_colour(s.get(i).copied().flatten()));
         out.push_str(&format!(

@@ -2,7 +2,7 @@
 //! path to the field.
 
 use crate::error::{CoreError, Origin};
-use crate::tree::{BehaviorTree, Control, Decorator, Hook, Leaf, Node, NodeId, NodeKind};
+use crate::tree::{BehaviorTree, Control, Custom, Decorator, Hook, Leaf, Node, NodeId, NodeKind};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -17,7 +17,7 @@ struct TreeJson {
     root: NodeJson,
 }
 
-/// One node of a tree; exactly one of `control`, `decorator` or `leaf` is given.
+/// One node of a tree; exactly one of `control`, `decorator`, `leaf` or `custom` is given.
 #[derive(Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 #[schemars(rename = "Node")]
@@ -33,6 +33,9 @@ struct NodeJson {
     decorator: Option<Decorator>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     leaf: Option<Leaf>,
+    /// A control or decorator of the robot's own, by its BT.CPP model ID.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    custom: Option<Custom>,
     /// Pre- and post-condition scripts by BT.CPP attribute (`"_skipIf": "x > 2"`).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     conditions: BTreeMap<Hook, String>,
@@ -41,11 +44,13 @@ struct NodeJson {
 }
 
 fn to_json(n: &Node) -> NodeJson {
-    let (control, decorator, leaf) = match n.kind() {
-        NodeKind::Control(c) => (Some(*c), None, None),
-        NodeKind::Decorator(d) => (None, Some(*d), None),
-        NodeKind::Leaf(l) => (None, None, Some(l.clone())),
-    };
+    let (mut control, mut decorator, mut leaf, mut custom) = (None, None, None, None);
+    match n.kind() {
+        NodeKind::Control(c) => control = Some(*c),
+        NodeKind::Decorator(d) => decorator = Some(*d),
+        NodeKind::Leaf(l) => leaf = Some(l.clone()),
+        NodeKind::Custom(c) => custom = Some(c.clone()),
+    }
     NodeJson {
         id: n.id().0,
         locked: n.is_locked(),
@@ -53,21 +58,23 @@ fn to_json(n: &Node) -> NodeJson {
         control,
         decorator,
         leaf,
+        custom,
         conditions: n.hooks().clone(),
         children: n.children().iter().map(to_json).collect(),
     }
 }
 
 fn from_json(j: NodeJson, path: &str) -> Result<Node, CoreError> {
-    let kind = match (j.control, j.decorator, j.leaf) {
-        (Some(c), None, None) => NodeKind::Control(c),
-        (None, Some(d), None) => NodeKind::Decorator(d),
-        (None, None, Some(l)) => NodeKind::Leaf(l),
+    let kind = match (j.control, j.decorator, j.leaf, j.custom) {
+        (Some(c), None, None, None) => NodeKind::Control(c),
+        (None, Some(d), None, None) => NodeKind::Decorator(d),
+        (None, None, Some(l), None) => NodeKind::Leaf(l),
+        (None, None, None, Some(c)) => NodeKind::Custom(c),
         _ => {
             return Err(CoreError::Invalid {
                 path: path.to_string(),
                 message: format!(
-                    "node {} needs exactly one of \"control\", \"decorator\", \"leaf\"",
+                    "node {} needs exactly one of \"control\", \"decorator\", \"leaf\", \"custom\"",
                     j.id
                 ),
             });

@@ -3,6 +3,7 @@
 
 pub mod dot;
 pub mod json;
+mod port_list;
 pub mod string;
 pub mod svg;
 pub mod xml;
@@ -98,4 +99,63 @@ pub fn import(
     };
     crate::validate::validate(&tree, library)?;
     Ok(Imported { tree, warnings })
+}
+
+/// Like [`import`], but a BT.CPP file's own nodes that `library` lacks are inferred first
+/// ([`NodeLibrary::infer`]) instead of refused: the tree comes with `library` extended by
+/// them and with the inferred library alone (to save and edit); each inferred node is
+/// named in the warnings. Other formats have nothing to infer from and read as [`import`].
+///
+/// ```
+/// # use bt_core::prelude::*;
+/// use bt_core::format::{Format, import_inferring};
+/// let xml = r#"<root BTCPP_format="4"><BehaviorTree ID="Main">
+///   <RecoveryNode number_of_retries="2"><FollowPath path="{path}"/><Spin/></RecoveryNode>
+/// </BehaviorTree></root>"#;
+/// let (read, lib) = import_inferring(xml, &NodeLibrary::study(), Format::Xml, &Origin::Code)?;
+/// assert_eq!(read.tree.size(), 3);
+/// assert!(read.warnings[0].contains("<RecoveryNode> is not in the node library"));
+/// assert_eq!(lib.inferred.custom().len(), 1);
+/// assert!(lib.extended.get("FollowPath").unwrap().foreign);
+/// # Ok::<(), CoreError>(())
+/// ```
+pub fn import_inferring(
+    text: &str,
+    library: &NodeLibrary,
+    format: Format,
+    origin: &Origin,
+) -> Result<(Imported, Libraries), CoreError> {
+    if format != Format::Xml {
+        let read = import(text, library, format, origin)?;
+        let none = NodeLibrary::new(Vec::new())?;
+        return Ok((
+            read,
+            Libraries {
+                extended: library.clone(),
+                inferred: none,
+            },
+        ));
+    }
+    let found = library.infer(text, origin)?;
+    let extended = library.extended(&found.library)?;
+    let mut read = import(text, &extended, format, origin)?;
+    let mut warnings = found.warnings;
+    warnings.append(&mut read.warnings);
+    read.warnings = warnings;
+    Ok((
+        read,
+        Libraries {
+            extended,
+            inferred: found.library,
+        },
+    ))
+}
+
+/// The libraries of [`import_inferring`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Libraries {
+    /// The given library with the inferred nodes: what the tree validates against.
+    pub extended: NodeLibrary,
+    /// The inferred nodes alone.
+    pub inferred: NodeLibrary,
 }

@@ -11,7 +11,9 @@
 //! `~cond?` is an Inverter over a condition. A node's pre- and post-condition scripts come
 //! before it, each as its BT.CPP attribute and the code in double quotes:
 //! `_skipIf "x > 2" grasp "cup"!`. A parameter bound to a blackboard entry is the key in
-//! braces: `grasp {target}!`. Ids, locks and names are not kept.
+//! braces: `grasp {target}!`. Nodes without a template (a robot's own) list their ports:
+//! `@RecoveryNode[number_of_retries="6"](` for a custom control or decorator,
+//! `ComputePathToPose[goal={goal}]!` for a foreign leaf. Ids, locks and names are not kept.
 
 use crate::error::{CoreError, Origin};
 use crate::library::template::{Piece, pieces, render};
@@ -86,6 +88,7 @@ pub fn leaf_to_string(leaf: &Leaf, library: &NodeLibrary) -> String {
         })
         .collect();
     let body = match library.get(&leaf.behavior) {
+        Some(b) if b.foreign => super::port_list::foreign_leaf(leaf, b),
         Some(b) => render(&b.template, &quoted, &leaf.bindings),
         None => leaf.behavior.clone(),
     };
@@ -99,7 +102,7 @@ pub fn leaf_to_string(leaf: &Leaf, library: &NodeLibrary) -> String {
     )
 }
 
-fn escape(s: &str) -> String {
+pub(super) fn escape(s: &str) -> String {
     s.replace('\\', "\\\\").replace('"', "\\\"")
 }
 
@@ -135,6 +138,7 @@ fn write_node(n: &Node, library: &NodeLibrary, out: &mut Vec<String>) {
         }
         NodeKind::Control(c) => c.token(),
         NodeKind::Decorator(d) => d.token(),
+        NodeKind::Custom(c) => super::port_list::custom_opener(c),
     };
     out.push(opener);
     for c in n.children() {
@@ -213,10 +217,17 @@ impl<'a> Parser<'a> {
             return Err(self.err(start, "unexpected ')'".into()));
         }
         let word = rest.split(char::is_whitespace).next().unwrap_or("");
-        if word.ends_with('(') && !word.starts_with('"') {
-            let kind = parse_opener(word)
-                .ok_or_else(|| self.err(start, format!("unknown node {:?}", clip(word))))?;
-            self.pos += word.len();
+        let opener = match rest.starts_with('@') {
+            true => Some(self.custom_opener(start)?),
+            false if word.ends_with('(') && !word.starts_with('"') => {
+                let kind = parse_opener(word)
+                    .ok_or_else(|| self.err(start, format!("unknown node {:?}", clip(word))))?;
+                Some((kind, word.len()))
+            }
+            false => None,
+        };
+        if let Some((kind, len)) = opener {
+            self.pos += len;
             let mut children = Vec::new();
             loop {
                 self.skip_ws();
@@ -242,6 +253,32 @@ impl<'a> Parser<'a> {
             return Ok(node);
         }
         self.leaf(start)
+    }
+
+    /// A custom node's `@Id[ports](`: its kind and the opener's length.
+    fn custom_opener(&self, start: usize) -> Result<(NodeKind, usize), CoreError> {
+        let rest = &self.text[start..];
+        let (id, ports, after) = super::port_list::read_custom_opener(rest).ok_or_else(|| {
+            self.err(
+                start,
+                format!(
+                    "{:?} is not a custom node @Id[port=\"value\" ...](",
+                    clip(rest.split(char::is_whitespace).next().unwrap_or(""))
+                ),
+            )
+        })?;
+        let spec = self.library.custom_node(id).ok_or_else(|| {
+            self.err(
+                start,
+                format!("unknown custom node @{id}: the node library does not declare it"),
+            )
+        })?;
+        let kind = NodeKind::Custom(crate::tree::Custom {
+            model_id: id.to_string(),
+            category: spec.category,
+            ports,
+        });
+        Ok((kind, rest.len() - after.len()))
     }
 
     fn leaf(&mut self, start: usize) -> Result<Node, CoreError> {
@@ -311,6 +348,9 @@ pub fn match_leaf(body: &str, kind: LeafKind, library: &NodeLibrary) -> Option<L
         .chain(crate::library::builtin::builtins())
         .filter(|b| b.kind == kind)
         .find_map(|b| {
+            if b.foreign {
+                return super::port_list::read_foreign_leaf(body, kind, b);
+            }
             let mut cursor = body;
             let mut params = BTreeMap::new();
             let mut bindings = BTreeMap::new();
@@ -345,14 +385,14 @@ pub fn match_leaf(body: &str, kind: LeafKind, library: &NodeLibrary) -> Option<L
 }
 
 /// `{key}` at the start of `s`: a parameter bound to a blackboard entry.
-fn parse_binding(s: &str) -> Option<(&str, &str)> {
+pub(super) fn parse_binding(s: &str) -> Option<(&str, &str)> {
     let body = s.strip_prefix('{')?;
     let end = body.find('}')?;
     let key = &body[..end];
     crate::blackboard::is_key(key).then(|| (key, &body[end + 1..]))
 }
 
-fn parse_quoted(s: &str) -> Option<(String, &str)> {
+pub(super) fn parse_quoted(s: &str) -> Option<(String, &str)> {
     let mut chars = s.strip_prefix('"')?.char_indices();
     let mut out = String::new();
     while let Some((i, ch)) = chars.next() {
@@ -389,7 +429,7 @@ fn parse_tuple<const N: usize>(s: &str) -> Option<([f64; N], &str)> {
     Some((out, rest))
 }
 
-fn parse_value<'s>(s: &'s str, ty: &ParamType) -> Option<(ParamValue, &'s str)> {
+pub(super) fn parse_value<'s>(s: &'s str, ty: &ParamType) -> Option<(ParamValue, &'s str)> {
     Some(match ty {
         ParamType::Object { .. } => {
             let (v, r) = parse_quoted(s)?;

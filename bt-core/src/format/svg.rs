@@ -123,10 +123,14 @@ pub fn to_string(
             NodeKind::Leaf(_) => format!(
                 "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{BOX_H}\" rx=\"3\""
             ),
-            NodeKind::Control(_) => {
+            NodeKind::Control(_)
+            | NodeKind::Custom(crate::tree::Custom {
+                category: crate::tree::CustomCategory::Control,
+                ..
+            }) => {
                 format!("<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{BOX_H}\"")
             }
-            NodeKind::Decorator(_) => format!(
+            NodeKind::Decorator(_) | NodeKind::Custom(_) => format!(
                 "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{BOX_H}\" rx=\"12\""
             ),
         };

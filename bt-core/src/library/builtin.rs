@@ -28,6 +28,7 @@ static BUILTINS: LazyLock<[Behavior; 4]> = LazyLock::new(|| {
         ty: ParamType::Text {
             default: String::new(),
         },
+        direction: Default::default(),
     };
     let behavior = |name: &str, model_id: &str, kind, description: &str, what: &str| Behavior {
         name: name.into(),
@@ -39,6 +40,7 @@ static BUILTINS: LazyLock<[Behavior; 4]> = LazyLock::new(|| {
         preconditions: Vec::new(),
         postconditions: Vec::new(),
         cost: 1.0,
+        foreign: false,
     };
     [
         behavior(
@@ -71,6 +73,7 @@ fn fixed(name: &str, model_id: &str, description: &str) -> Behavior {
         preconditions: Vec::new(),
         postconditions: Vec::new(),
         cost: 1.0,
+        foreign: false,
     }
 }
 

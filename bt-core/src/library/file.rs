@@ -22,6 +22,8 @@ pub(crate) struct LibraryFile {
     conditions: Vec<BehaviorEntry>,
     #[serde(default)]
     actions: Vec<BehaviorEntry>,
+    #[serde(default)]
+    custom: Vec<super::CustomSpec>,
 }
 
 /// One behaviour as written; see [`Behavior`] for the fields' meaning.
@@ -44,6 +46,8 @@ struct BehaviorEntry {
     postconditions: Vec<ConditionEntry>,
     #[serde(default = "super::default_cost")]
     cost: f64,
+    #[serde(default)]
+    foreign: bool,
 }
 
 /// A pre- or postcondition: the string form or the library's own table.
@@ -92,6 +96,7 @@ impl TryFrom<LibraryFile> for NodeLibrary {
                 preconditions: Vec::new(),
                 postconditions: Vec::new(),
                 cost: e.cost,
+                foreign: e.foreign,
             })
             .collect();
         // Conditions written as text are read against every condition's template, so they
@@ -118,6 +123,7 @@ impl TryFrom<LibraryFile> for NodeLibrary {
         Ok(NodeLibrary {
             version: file.version,
             behaviors,
+            custom: file.custom,
         })
     }
 }

@@ -2,9 +2,12 @@
 //! postconditions and costs. It is data: it loads from JSON or TOML and builds in code.
 
 pub mod builtin;
+mod custom;
 mod file;
 pub(crate) mod template;
 
+pub use crate::format::xml::Inferred;
+pub use custom::{CustomSpec, PortDirection};
 pub use template::{Arg, ConditionTemplate};
 
 use crate::error::{CoreError, Origin};
@@ -193,6 +196,9 @@ pub struct ParamSpec {
     /// Type and domain.
     #[serde(rename = "type")]
     pub ty: ParamType,
+    /// Which way the port passes data (BT.CPP's input, output or in/out port).
+    #[serde(default, skip_serializing_if = "PortDirection::is_input")]
+    pub direction: PortDirection,
 }
 
 /// One behaviour of the library: a condition or an action.
@@ -224,6 +230,10 @@ pub struct Behavior {
     /// Planning cost; the planner picks the cheapest achieving action.
     #[serde(default = "default_cost")]
     pub cost: f64,
+    /// A node of the user's robot that betr cannot run (inferred from a file): the
+    /// assistant never adds it to a tree, and only the world that knows it runs it.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub foreign: bool,
 }
 
 fn default_cost() -> f64 {
@@ -263,6 +273,8 @@ impl Behavior {
 pub struct NodeLibrary {
     version: u32,
     behaviors: Vec<Behavior>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub(crate) custom: Vec<CustomSpec>,
 }
 
 /// The study's library, parsed once; a unit test fails loudly if the shipped file breaks.
@@ -278,6 +290,7 @@ impl NodeLibrary {
         let lib = NodeLibrary {
             version: LIBRARY_VERSION,
             behaviors,
+            custom: Vec::new(),
         };
         lib.check(&Origin::Code)?;
         Ok(lib)
@@ -299,6 +312,7 @@ impl NodeLibrary {
         }
         Ok(NodeLibrary {
             version: self.version,
+            custom: self.custom.clone(),
             behaviors: self
                 .behaviors
                 .iter()
@@ -316,6 +330,7 @@ impl NodeLibrary {
             Err(_) => NodeLibrary {
                 version: LIBRARY_VERSION,
                 behaviors: Vec::new(),
+                custom: Vec::new(),
             },
         }
     }
@@ -326,6 +341,7 @@ impl NodeLibrary {
         NodeLibrary {
             version: LIBRARY_VERSION,
             behaviors,
+            custom: Vec::new(),
         }
     }
 
@@ -337,6 +353,26 @@ impl NodeLibrary {
     /// The behaviours, in library order.
     pub fn behaviors(&self) -> &[Behavior] {
         &self.behaviors
+    }
+
+    /// The custom controls and decorators, in library order.
+    pub fn custom(&self) -> &[CustomSpec] {
+        &self.custom
+    }
+
+    /// The custom control or decorator with model ID `model_id`.
+    pub fn custom_node(&self, model_id: &str) -> Option<&CustomSpec> {
+        self.custom.iter().find(|c| c.model_id == model_id)
+    }
+
+    /// This library with `other`'s behaviours and custom nodes after its own (one
+    /// [`NodeLibrary::infer`]red from a file); a name both define is an error.
+    pub fn extended(&self, other: &NodeLibrary) -> Result<NodeLibrary, CoreError> {
+        let mut lib = self.clone();
+        lib.behaviors.extend(other.behaviors.iter().cloned());
+        lib.custom.extend(other.custom.iter().cloned());
+        lib.check(&Origin::Code)?;
+        Ok(lib)
     }
 
     /// Loads a library from JSON text.
@@ -485,7 +521,8 @@ impl NodeLibrary {
                 }
                 check_param_type(&p.ty)
                     .map_err(|m| bad(format!("parameter {:?} of {:?}: {m}", p.name, b.name)))?;
-                if !b.template.contains(&format!("{{{}}}", p.name)) {
+                // A foreign node's string form lists its ports itself (docs/interop.md).
+                if !b.foreign && !b.template.contains(&format!("{{{}}}", p.name)) {
                     return Err(bad(format!(
                         "template {:?} of {:?} does not mention {{{}}}",
                         b.template, b.name, p.name

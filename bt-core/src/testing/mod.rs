@@ -33,6 +33,7 @@ pub fn scripted_library() -> NodeLibrary {
         preconditions: vec![],
         postconditions: vec![],
         cost: 1.0,
+        foreign: false,
     };
     NodeLibrary::unchecked(vec![
         b("c", "C", LeafKind::Condition),

@@ -4,6 +4,7 @@
 use super::hooks::HookScripts;
 use super::ports::Bound;
 use super::{Flat, Kind, NO_HOOKS};
+use crate::error::CoreError;
 use crate::library::NodeLibrary;
 use crate::library::builtin::{fixed_status, is_script};
 use crate::script::Script;
@@ -90,6 +91,8 @@ pub(super) struct Builder<'a> {
     pub(super) hooks: Vec<HookScripts>,
     pub(super) depth: usize,
     pub(super) valid: bool,
+    /// The first node the executor cannot tick (a custom node of unknown semantics).
+    pub(super) refused: Option<CoreError>,
 }
 
 impl Builder<'_> {
@@ -99,6 +102,16 @@ impl Builder<'_> {
         let (kind, leaf) = match n.kind() {
             NodeKind::Control(c) => (Kind::Control(*c), None),
             NodeKind::Decorator(d) => (Kind::Decorator(*d), None),
+            NodeKind::Custom(c) => match super::nav2::Nav2::of(c) {
+                Ok(nav2) => (Kind::Nav2(nav2), None),
+                Err(message) => {
+                    self.refused.get_or_insert(CoreError::Invalid {
+                        path: crate::tree::node_label(n),
+                        message,
+                    });
+                    (Kind::Fixed(crate::status::Status::Failure), None)
+                }
+            },
             NodeKind::Leaf(l) if is_script(&l.behavior) && l.kind == LeafKind::Condition => {
                 (Kind::ScriptCondition, Some(l))
             }

@@ -10,6 +10,7 @@ mod build;
 mod builtins;
 mod controls;
 mod hooks;
+mod nav2;
 mod ports;
 
 use build::{Builder, LeafTable};
@@ -76,6 +77,8 @@ enum Kind {
     ScriptCondition,
     /// BT.CPP's `AlwaysSuccess` and `AlwaysFailure`.
     Fixed(Status),
+    /// One of Nav2's controls or its rate decorator.
+    Nav2(nav2::Nav2),
 }
 
 /// One node as the executor runs it: small and `Copy`, so walking a large tree stays in
@@ -152,6 +155,7 @@ impl Executor {
             hooks: Vec::new(),
             depth: 0,
             valid: true,
+            refused: None,
         };
         b.add(tree.root(), 0);
         if !b.valid {
@@ -161,6 +165,9 @@ impl Executor {
                 path: "root".into(),
                 message: "the tree failed validation".into(),
             });
+        }
+        if let Some(e) = b.refused {
+            return Err(e);
         }
         let n = b.nodes.len();
         let parallel = b.nodes.iter().any(|f| {
@@ -401,6 +408,7 @@ impl Executor {
                 if ok { Status::Success } else { Status::Failure }
             }
             Kind::Action => self.action(i, w)?,
+            Kind::Nav2(n) => self.nav2(i, w, n)?,
             Kind::Script | Kind::ScriptCondition => self.script(i)?,
             Kind::Fixed(s) => {
                 self.report.ticked.push(i);
@@ -539,6 +547,10 @@ impl Executor {
                     // BT.CPP's SequenceWithMemory keeps its place when halted; all others reset.
                     self.counter[i] = 0;
                 }
+            }
+            Kind::Nav2(_) => {
+                self.reset_children(i, w)?;
+                self.counter[i] = 0;
             }
             Kind::Decorator(d) => {
                 self.reset_children(i, w)?;

@@ -4,7 +4,7 @@
 
 use crate::blackboard::{Blackboard, Value, exact_int};
 use crate::error::CoreError;
-use crate::library::{Behavior, ConditionTemplate, ParamType};
+use crate::library::{Behavior, ConditionTemplate, ParamType, PortDirection};
 use crate::tree::{Leaf, NodeId};
 use crate::value::ParamValue;
 
@@ -12,7 +12,8 @@ use crate::value::ParamValue;
 /// its postcondition templates (instantiated once the values are known).
 #[derive(Debug)]
 pub(super) struct Bound {
-    ports: Vec<(String, String, ParamType)>,
+    /// Parameter, entry, type and whether a missing entry is fine (an in/out port).
+    ports: Vec<(String, String, ParamType, bool)>,
     post: Vec<ConditionTemplate>,
 }
 
@@ -28,7 +29,13 @@ impl Bound {
             .iter()
             .filter_map(|(param, key)| {
                 let spec = b.param(param)?;
-                Some((param.clone(), key.clone(), spec.ty.clone()))
+                // The node writes an output port's entry; nothing is read for it.
+                let optional = match spec.direction {
+                    PortDirection::Output => return None,
+                    PortDirection::InOut => true,
+                    PortDirection::Input => false,
+                };
+                Some((param.clone(), key.clone(), spec.ty.clone(), optional))
             })
             .collect();
         Some(Bound {
@@ -46,16 +53,18 @@ impl Bound {
         bb: &Blackboard,
     ) -> Result<Leaf, CoreError> {
         let mut out = leaf.clone();
-        for (param, key, ty) in &self.ports {
+        for (param, key, ty, optional) in &self.ports {
             let fail = |message: String| CoreError::Leaf {
                 node: id.to_string(),
                 behavior: leaf.behavior.clone(),
                 message: format!("port {param}=\"{{{key}}}\": {message}"),
             };
             let entry = key.strip_prefix('@').unwrap_or(key);
-            let value = bb
-                .get(entry)
-                .ok_or_else(|| fail(format!("the blackboard has no entry {entry:?}")))?;
+            let value = match bb.get(entry) {
+                Some(v) => v,
+                None if *optional => continue,
+                None => return Err(fail(format!("the blackboard has no entry {entry:?}"))),
+            };
             let v = convert(value, ty).map_err(&fail)?;
             if let Some(problem) = crate::validate::value_problem(ty, &v) {
                 return Err(fail(format!("{v}: {problem}")));

@@ -175,15 +175,17 @@ impl BehaviorTree {
         })
     }
 
-    /// Whether node `id` is locked, lies inside a locked node or is a leaf bound to the
-    /// blackboard: then no edit may change it.
+    /// Whether node `id` is locked, lies inside a locked node, is a leaf bound to the
+    /// blackboard or a custom node: then no edit may change it.
     pub fn is_protected(&self, id: NodeId) -> bool {
-        // A leaf bound to the blackboard is kept as it is, like a locked one.
-        if self
-            .find(id)
-            .and_then(Node::as_leaf)
-            .is_some_and(|l| !l.bindings.is_empty())
-        {
+        // A leaf bound to the blackboard is kept as it is, like a locked one; so is a
+        // custom node of the user's robot.
+        let fixed = self.find(id).is_some_and(|n| match n.kind() {
+            NodeKind::Leaf(l) => !l.bindings.is_empty(),
+            NodeKind::Custom(_) => true,
+            _ => false,
+        });
+        if fixed {
             return true;
         }
         self.path_of(id).is_some_and(|path| {

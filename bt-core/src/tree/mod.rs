@@ -1,11 +1,13 @@
 //! The tree model: nodes with stable ids, control nodes, decorators and leaves.
 
+mod custom;
 mod edit;
 mod hooks;
 pub(crate) mod structure;
 mod trim;
 mod view;
 
+pub use custom::{Custom, CustomCategory, CustomPort};
 pub use hooks::Hook;
 pub use structure::{check_structure, node_label};
 pub use view::{NodeInfo, NodeKindRef, Tree};
@@ -267,6 +269,8 @@ pub enum NodeKind {
     Decorator(Decorator),
     /// A condition or action.
     Leaf(Leaf),
+    /// A control or decorator the library declares by its model ID only ([`Custom`]).
+    Custom(Custom),
 }
 
 /// One node with its subtree.
@@ -313,6 +317,18 @@ impl Node {
             name: None,
             hooks: BTreeMap::new(),
             children: vec![child],
+        }
+    }
+
+    /// A custom control or decorator over its children.
+    pub fn custom(custom: Custom, children: Vec<Node>) -> Self {
+        Node {
+            id: NodeId(0),
+            kind: NodeKind::Custom(custom),
+            locked: false,
+            name: None,
+            hooks: BTreeMap::new(),
+            children,
         }
     }
 
@@ -417,6 +433,7 @@ impl Node {
             NodeKind::Control(c) => c.token().trim_end_matches('(').to_string(),
             NodeKind::Decorator(d) => d.token().trim_end_matches('(').to_string(),
             NodeKind::Leaf(l) => l.behavior.clone(),
+            NodeKind::Custom(c) => c.model_id.clone(),
         }
     }
 

@@ -102,6 +102,22 @@ pub(crate) fn structure_errors(n: &Node, out: &mut Vec<CoreError>) {
                 ));
             }
         }
+        NodeKind::Custom(c) => {
+            let fits = match c.category {
+                super::CustomCategory::Control => count > 0,
+                super::CustomCategory::Decorator => count == 1,
+            };
+            if !fits {
+                out.push(invalid(
+                    n,
+                    format!(
+                        "custom {} <{}> has {count} children",
+                        c.category.element().to_lowercase(),
+                        c.model_id
+                    ),
+                ));
+            }
+        }
         NodeKind::Leaf(_) => {
             if count != 0 {
                 out.push(invalid(n, format!("leaf has {count} children")));

@@ -1,6 +1,6 @@
 //! The `Tree` trait: how every algorithm reads a behaviour tree.
 
-use super::{BehaviorTree, Control, Decorator, Leaf, Node, NodeId, NodeKind};
+use super::{BehaviorTree, Control, Custom, Decorator, Leaf, Node, NodeId, NodeKind};
 
 /// What a node is, borrowed from whatever model stores it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -11,6 +11,8 @@ pub enum NodeKindRef<'a> {
     Decorator(Decorator),
     /// A condition or action.
     Leaf(&'a Leaf),
+    /// A custom control or decorator.
+    Custom(&'a Custom),
 }
 
 /// One node as seen through [`Tree`].
@@ -44,6 +46,7 @@ pub struct NodeInfo<'a> {
 ///             NodeKind::Control(c) => NodeKindRef::Control(*c),
 ///             NodeKind::Decorator(d) => NodeKindRef::Decorator(*d),
 ///             NodeKind::Leaf(l) => NodeKindRef::Leaf(l),
+///             NodeKind::Custom(c) => NodeKindRef::Custom(c),
 ///         };
 ///         NodeInfo { id: NodeId(n as u32), kind, locked: false }
 ///     }
@@ -114,6 +117,7 @@ pub trait Tree {
                 NodeKindRef::Control(c) => NodeKind::Control(c),
                 NodeKindRef::Decorator(d) => NodeKind::Decorator(d),
                 NodeKindRef::Leaf(l) => NodeKind::Leaf(l.clone()),
+                NodeKindRef::Custom(c) => NodeKind::Custom(c.clone()),
             };
             let children = t.children(n).into_iter().map(|c| build(t, c)).collect();
             Node {
@@ -145,6 +149,7 @@ impl Tree for BehaviorTree {
             NodeKind::Control(c) => NodeKindRef::Control(*c),
             NodeKind::Decorator(d) => NodeKindRef::Decorator(*d),
             NodeKind::Leaf(l) => NodeKindRef::Leaf(l),
+            NodeKind::Custom(c) => NodeKindRef::Custom(c),
         };
         NodeInfo {
             id: node.id,

@@ -544,7 +544,8 @@ pub fn leaves_for(library: &NodeLibrary, seed: &BehaviorTree) -> Vec<Leaf> {
         }
     }
     let mut out = Vec::new();
-    for b in library.behaviors() {
+    // A foreign node runs only on the robot that has it: GP never adds one.
+    for b in library.behaviors().iter().filter(|b| !b.foreign) {
         let object_params: Vec<&str> = b
             .params
             .iter()

@@ -7,9 +7,11 @@
 //! 200 ms). Leaves in compact form with ports as attributes: objects as names, vectors as
 //! `;`-separated numbers.
 
+mod infer;
 mod read;
 mod write;
 
+pub use infer::Inferred;
 pub(crate) use read::parse_port;
 pub use read::{XmlImport, from_str};
 pub use write::to_string;

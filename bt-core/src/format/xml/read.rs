@@ -5,7 +5,9 @@ use super::{MSEC_PER_TICK, RESERVED};
 use crate::error::{CoreError, Origin};
 use crate::library::{NodeLibrary, ParamType};
 use crate::text::{clip, clip_to, line_col};
-use crate::tree::{BehaviorTree, Control, Decorator, Hook, Leaf, Node, NodeId, NodeKind};
+use crate::tree::{
+    BehaviorTree, Control, Custom, CustomPort, Decorator, Hook, Leaf, Node, NodeId, NodeKind,
+};
 use crate::value::ParamValue;
 use quick_xml::XmlVersion;
 use quick_xml::events::{BytesStart, Event};
@@ -20,20 +22,61 @@ pub struct XmlImport {
     pub warnings: Vec<String>,
 }
 
-struct Element {
-    name: String,
-    attrs: Vec<(String, String)>,
-    children: Vec<Element>,
-    pos: usize,
+pub(super) struct Element {
+    pub(super) name: String,
+    pub(super) attrs: Vec<(String, String)>,
+    pub(super) children: Vec<Element>,
+    pub(super) pos: usize,
+    /// Text inside a `<TreeNodesModel>` port element: the port's description.
+    pub(super) text: String,
 }
 
-struct Ctx<'a> {
-    text: &'a str,
-    origin: &'a Origin,
-    library: &'a NodeLibrary,
-    warnings: Vec<String>,
+impl Element {
+    pub(super) fn attr(&self, key: &str) -> Option<&str> {
+        self.attrs
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    }
+}
+
+/// The elements BT.CPP itself knows, read by [`to_node`] without the node library (v3's
+/// names included).
+pub(super) const BUILT_IN: &[&str] = &[
+    "ReactiveSequence",
+    "ReactiveFallback",
+    "Sequence",
+    "Fallback",
+    "SequenceWithMemory",
+    "SequenceStar",
+    "Parallel",
+    "IfThenElse",
+    "WhileDoElse",
+    "ParallelAll",
+    "KeepRunningUntilFailure",
+    "RunOnce",
+    "Inverter",
+    "ForceSuccess",
+    "ForceFailure",
+    "Repeat",
+    "RetryUntilSuccessful",
+    "RetryUntilSuccesful",
+    "Timeout",
+    "Script",
+    "ScriptCondition",
+    "AlwaysSuccess",
+    "AlwaysFailure",
+    "SubTree",
+    "SubTreePlus",
+];
+
+pub(super) struct Ctx<'a> {
+    pub(super) text: &'a str,
+    pub(super) origin: &'a Origin,
+    pub(super) library: &'a NodeLibrary,
+    pub(super) warnings: Vec<String>,
     /// The file may be BT.CPP 3's (`BTCPP_format="3"` or none): its names are read too.
-    v3: bool,
+    pub(super) v3: bool,
 }
 
 impl Ctx<'_> {
@@ -45,7 +88,7 @@ impl Ctx<'_> {
         ));
     }
 
-    fn err(&self, pos: usize, message: String) -> CoreError {
+    pub(super) fn err(&self, pos: usize, message: String) -> CoreError {
         let (line, column) = line_col(self.text, pos);
         CoreError::Syntax {
             origin: self.origin.clone(),
@@ -74,7 +117,7 @@ fn read_attrs(
     Ok(out)
 }
 
-fn parse_dom(ctx: &Ctx<'_>) -> Result<Element, CoreError> {
+pub(super) fn parse_dom(ctx: &Ctx<'_>) -> Result<Element, CoreError> {
     let mut reader = quick_xml::Reader::from_str(ctx.text);
     reader.config_mut().trim_text(true);
     let mut stack: Vec<Element> = Vec::new();
@@ -109,6 +152,7 @@ fn parse_dom(ctx: &Ctx<'_>) -> Result<Element, CoreError> {
                     attrs,
                     children: Vec::new(),
                     pos,
+                    text: String::new(),
                 });
             }
             Event::Empty(e) => {
@@ -119,6 +163,7 @@ fn parse_dom(ctx: &Ctx<'_>) -> Result<Element, CoreError> {
                     attrs,
                     children: Vec::new(),
                     pos,
+                    text: String::new(),
                 };
                 match stack.last_mut() {
                     Some(p) => p.children.push(el),
@@ -136,9 +181,11 @@ fn parse_dom(ctx: &Ctx<'_>) -> Result<Element, CoreError> {
             }
             Event::Text(t) => {
                 // Text is allowed only as a port description inside the node model.
-                let inside_port = stack.last().is_some_and(|e| e.name.ends_with("_port"));
-                if !inside_port && !t.xml_content(XmlVersion::Implicit1_0).trim().is_empty() {
-                    return Err(ctx.err(pos, "unexpected text".into()));
+                let content = t.xml_content(XmlVersion::Implicit1_0);
+                match stack.last_mut() {
+                    Some(port) if port.name.ends_with("_port") => port.text.push_str(&content),
+                    _ if content.trim().is_empty() => {}
+                    _ => return Err(ctx.err(pos, "unexpected text".into())),
                 }
             }
             Event::Eof => break,
@@ -397,11 +444,36 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
                 ticks: (ms / i64::from(MSEC_PER_TICK)) as u32,
             })
         }
+        model if ctx.library.by_model_id(model).is_none() => {
+            let spec = ctx.library.custom_node(model).ok_or_else(|| {
+                ctx.err(
+                    e.pos,
+                    format!(
+                        "unknown node <{model}>: not a BT.CPP node we support nor in the node \
+                         library (convert --infer adds the file's own nodes)"
+                    ),
+                )
+            })?;
+            let ports = e
+                .attrs
+                .iter()
+                .filter(|(k, _)| attrs.contains_key(k.as_str()))
+                .map(|(k, v)| CustomPort {
+                    name: k.clone(),
+                    value: v.clone(),
+                })
+                .collect();
+            attrs.clear();
+            NodeKind::Custom(Custom {
+                model_id: model.to_string(),
+                category: spec.category,
+                ports,
+            })
+        }
         model => {
-            let b = ctx
-                .library
-                .by_model_id(model)
-                .ok_or_else(|| ctx.err(e.pos, format!("unknown node <{model}>: not a BT.CPP node we support nor in the node library")))?;
+            let Some(b) = ctx.library.by_model_id(model) else {
+                return Err(internal_error(ctx, e));
+            };
             let mut params = BTreeMap::new();
             let mut bindings = BTreeMap::new();
             for p in &b.params {
@@ -414,6 +486,8 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
                     continue;
                 }
                 let value = match attrs.remove(p.name.as_str()) {
+                    // A foreign node's port left out stays out (BT.CPP fills its default).
+                    None if b.foreign => continue,
                     Some(v) => parse_port(v, &p.ty).map_err(|m| {
                         ctx.err(
                             e.pos,
@@ -456,6 +530,10 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
         hooks,
         children,
     })
+}
+
+fn internal_error(ctx: &Ctx<'_>, e: &Element) -> CoreError {
+    ctx.err(e.pos, format!("<{}> was lost while being read", e.name))
 }
 
 /// The blackboard key of a port written `{key}`, `{=}` (the port's own name) or `{@key}`

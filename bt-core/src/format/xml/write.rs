@@ -35,6 +35,7 @@ fn element_name(kind: &NodeKind, library: &NodeLibrary) -> String {
         NodeKind::Leaf(l) => library
             .get(&l.behavior)
             .map_or_else(|| l.behavior.clone(), |b| b.model_id.clone()),
+        NodeKind::Custom(c) => c.model_id.clone(),
     }
 }
 
@@ -79,6 +80,9 @@ fn attributes(n: &Node, library: &NodeLibrary, opts: &XmlOptions) -> Vec<(String
                     }
                 }
             }
+        }
+        NodeKind::Custom(c) if opts.ports => {
+            a.extend(c.ports.iter().map(|p| (p.name.clone(), p.value.clone())))
         }
         _ => {}
     }
@@ -162,18 +166,36 @@ fn write_model(w: &mut Xml, library: &NodeLibrary, opts: &XmlOptions) -> io::Res
             continue;
         }
         w.write_event(Event::Start(el))?;
-        for p in &b.params {
-            let mut port = BytesStart::new("input_port");
-            port.push_attribute(("name", p.name.as_str()));
-            port.push_attribute(("type", port_type(&p.ty)));
-            if let Some(v) = p.ty.default_value() {
-                port.push_attribute(("default", value_text(&v).as_str()));
-            }
-            w.write_event(Event::Start(port))?;
-            w.write_event(Event::Text(BytesText::new(&p.description)))?;
-            w.write_event(Event::End(BytesEnd::new("input_port")))?;
+        write_ports(w, &b.params)?;
+        w.write_event(Event::End(BytesEnd::new(tag)))?;
+    }
+    for c in library.custom() {
+        let tag = c.category.element();
+        let mut el = BytesStart::new(tag);
+        el.push_attribute(("ID", c.model_id.as_str()));
+        if !opts.ports || c.ports.is_empty() {
+            w.write_event(Event::Empty(el))?;
+            continue;
         }
+        w.write_event(Event::Start(el))?;
+        write_ports(w, &c.ports)?;
         w.write_event(Event::End(BytesEnd::new(tag)))?;
     }
     w.write_event(Event::End(BytesEnd::new("TreeNodesModel")))
+}
+
+fn write_ports(w: &mut Xml, ports: &[crate::library::ParamSpec]) -> io::Result<()> {
+    for p in ports {
+        let tag = p.direction.element();
+        let mut port = BytesStart::new(tag);
+        port.push_attribute(("name", p.name.as_str()));
+        port.push_attribute(("type", port_type(&p.ty)));
+        if let Some(v) = p.ty.default_value() {
+            port.push_attribute(("default", value_text(&v).as_str()));
+        }
+        w.write_event(Event::Start(port))?;
+        w.write_event(Event::Text(BytesText::new(&p.description)))?;
+        w.write_event(Event::End(BytesEnd::new(tag)))?;
+    }
+    Ok(())
 }
