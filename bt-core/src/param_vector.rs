@@ -73,7 +73,8 @@ pub fn variables(tree: &BehaviorTree, library: &NodeLibrary) -> Vec<Variable> {
         if tree.is_protected(n.id()) || goals.contains(&n.id()) {
             continue;
         }
-        let Some(b) = library.get(&leaf.behavior) else {
+        // A foreign node's parameters belong to the user's robot: BO leaves them alone.
+        let Some(b) = library.get(&leaf.behavior).filter(|b| !b.foreign) else {
             continue;
         };
         for p in &b.params {

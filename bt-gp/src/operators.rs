@@ -90,9 +90,10 @@ pub(crate) fn mutate_param(
 ) -> Option<BehaviorTree> {
     let numeric = |l: &Leaf| {
         library.get(&l.behavior).is_some_and(|b| {
-            b.params
-                .iter()
-                .any(|p| p.ty.bounds().is_some() && !matches!(p.ty, ParamType::Int { .. }))
+            !b.foreign
+                && b.params
+                    .iter()
+                    .any(|p| p.ty.bounds().is_some() && !matches!(p.ty, ParamType::Int { .. }))
         })
     };
     // A leaf bound to the blackboard is kept as it is, like a locked one.

@@ -417,3 +417,47 @@ fn a_language_model_tree_joins_the_gp_population() {
         assert!(e.contains("no tree") || e.contains("refused"), "{bad}: {e}");
     }
 }
+
+/// The nodes of a user's robot (a foreign action and Nav2's RecoveryNode, inferred from
+/// a BT.CPP file) are never changed: every child GP makes keeps them as they were, GP never
+/// adds one, and BO gets none of their parameters.
+#[test]
+fn gp_and_bo_keep_the_nodes_of_the_users_robot() {
+    use bt_core::format::import_inferring;
+    use bt_core::testing::{FixedScorer, ScriptedSimulator, ScriptedWorld, scripted_library};
+    let xml = r#"<root BTCPP_format="4"><BehaviorTree ID="T"><ReactiveSequence>
+        <C/><RecoveryNode number_of_retries="2"><Beep volume="0.5"/><A/></RecoveryNode><A/>
+      </ReactiveSequence></BehaviorTree><TreeNodesModel>
+        <Action ID="Beep"><input_port name="volume" type="double"/></Action>
+      </TreeNodesModel></root>"#;
+    let (read, libs) =
+        import_inferring(xml, &scripted_library(), Format::Xml, &Origin::Code).unwrap();
+    let (lib, seed) = (libs.extended, read.tree);
+    let sim = ScriptedSimulator {
+        library: lib.clone(),
+        world: ScriptedWorld::new(),
+        tick_limit: 20,
+    };
+    let leaves = leaves_for(&lib, &seed);
+    assert!(leaves.iter().all(|l| l.behavior != "Beep"));
+    let params = GpParams::study().seed(3).population(12).mutation_parents(5);
+    let mut gp = Gp::new(
+        params.check().unwrap(),
+        lib.clone(),
+        &sim,
+        || FixedScorer::new(1.0),
+        leaves,
+    );
+    Driver::new(Budget::default().evaluations(600))
+        .run(&mut gp, &seed)
+        .unwrap();
+    let want = seed.foreign_nodes(&lib);
+    assert_eq!(want.len(), 2);
+    let mut changed = 0;
+    for m in gp.population() {
+        assert_eq!(m.tree.foreign_nodes(&lib), want, "{}", m.key);
+        changed += usize::from(m.tree != seed);
+    }
+    assert!(changed > 0, "GP changed the rest of the tree");
+    assert!(bt_core::param_vector::variables(&seed, &lib).is_empty());
+}

@@ -175,6 +175,23 @@ impl BehaviorTree {
         })
     }
 
+    /// The nodes of the user's own robot in pre-order: custom controls and decorators and
+    /// leaves of `foreign` behaviours. The assistant keeps them: a GP child whose list
+    /// differs from its seed's is refused.
+    pub fn foreign_nodes(&self, library: &crate::library::NodeLibrary) -> Vec<&NodeKind> {
+        let foreign = |n: &&Node| match n.kind() {
+            NodeKind::Custom(_) => true,
+            NodeKind::Leaf(l) => library.get(&l.behavior).is_some_and(|b| b.foreign),
+            _ => false,
+        };
+        self.root
+            .preorder()
+            .into_iter()
+            .filter(foreign)
+            .map(Node::kind)
+            .collect()
+    }
+
     /// Whether node `id` is locked, lies inside a locked node, is a leaf bound to the
     /// blackboard or a custom node: then no edit may change it.
     pub fn is_protected(&self, id: NodeId) -> bool {

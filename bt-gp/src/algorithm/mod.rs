@@ -132,6 +132,7 @@ where
         t.size() >= self.params.min_size
             && self.grammar.is_valid(t, seed)
             && bt_core::validate::validate(t, &self.library).is_ok()
+            && t.foreign_nodes(&self.library) == seed.foreign_nodes(&self.library)
             && t.root()
                 .preorder()
                 .iter()
