@@ -55,7 +55,18 @@ def run_case(case):
             break
         entries = {k: bb.get_string(k) for k in bb.get_keys()}
         got.append({"root": root.name, "calls": list(calls), "blackboard": entries})
+    # BT.CPP's destructor halts the tree, and an _onHalted script that fails there (a
+    # SubTree's literal x is a string) terminates the process: halt it here, where the
+    # error is an exception, and keep the tree alive.
+    try:
+        tree.halt_tree()
+    except Exception:
+        pass
+    KEPT.append(tree)
     return got
+
+
+KEPT = []
 
 
 def main():

@@ -14,7 +14,7 @@ use bt_core::blackboard::Value;
 use bt_core::format::xml::{XmlOptions, to_string as to_xml};
 use bt_core::prelude::*;
 use bt_core::testing::{ScriptedWorld, random_tree, scripted_library};
-use bt_core::tree::Hook;
+use bt_core::tree::{CustomPort, Hook, SubTree};
 use bt_examples::cli::{self, SeedArg};
 use rand::{RngExt, SeedableRng};
 use serde_json::json;
@@ -23,9 +23,40 @@ const TICKS: usize = 8;
 
 /// Statements of the `Script` leaves (over `x`, an integer, and `y`, a string, both set
 /// before the first tick).
-const SCRIPT_ACTIONS: [&str; 5] = ["x := x + 1", "x -= 2", "y := y .. 'a'", "x := 0", "y = 'b'"];
+const SCRIPT_ACTIONS: [&str; 6] = [
+    "x := x + 1",
+    "x -= 2",
+    "y := y .. 'a'",
+    "x := 0",
+    "y = 'b'",
+    "z := x + 3",
+];
 /// Expressions of the `ScriptCondition` leaves.
 const SCRIPT_CONDITIONS: [&str; 4] = ["x > 2", "x < 1", "x == 3 || y == 'b'", "y == 'aa'"];
+
+/// A SubTree over `x` and `y`: each mapped to the parent's entry, the root's, left out or
+/// set to a literal; autoremapped or not.
+fn random_scope(rng: &mut impl rand::Rng) -> SubTree {
+    let mut ports = Vec::new();
+    for (key, literal) in [("x", "1"), ("y", "s")] {
+        let value = match rng.random_range(0..6) {
+            0 => format!("{{{key}}}"),
+            1 => "{=}".to_string(),
+            2 => format!("{{@{key}}}"),
+            3 => literal.to_string(),
+            _ => continue,
+        };
+        ports.push(CustomPort {
+            name: key.to_string(),
+            value,
+        });
+    }
+    SubTree {
+        id: "S".into(),
+        ports,
+        autoremap: rng.random_bool(0.5),
+    }
+}
 
 fn has_timeout(n: &Node) -> bool {
     matches!(n.kind(), NodeKind::Decorator(Decorator::Timeout { .. }))
@@ -59,6 +90,23 @@ fn run() -> anyhow::Result<()> {
             continue;
         }
         let mut tree = tree;
+        // Up to two nodes become SubTrees of their own, in random scopes.
+        for _ in 0..2 {
+            let ids: Vec<NodeId> = tree
+                .root()
+                .preorder()
+                .iter()
+                .skip(1)
+                .map(|n| n.id())
+                .collect();
+            if ids.is_empty() || !rng.random_bool(0.4) {
+                continue;
+            }
+            let id = ids[rng.random_range(0..ids.len())];
+            if let Some(inner) = tree.find(id).cloned() {
+                tree.replace(id, Node::subtree(random_scope(&mut rng), inner))?;
+            }
+        }
         let mut scripts = serde_json::Map::new();
         let mut world = ScriptedWorld::new();
         for n in tree.clone().root().preorder() {
@@ -148,9 +196,11 @@ fn run() -> anyhow::Result<()> {
                     format!("{verb} L{}", id.0)
                 })
                 .collect();
+            // The root's entries: a SubTree's own ones (`S#4/z`) live in its blackboard.
             let blackboard: serde_json::Map<String, serde_json::Value> = exec
                 .blackboard()
                 .entries()
+                .filter(|(k, _)| !k.contains('#'))
                 .map(|(k, v)| (k.to_string(), v.to_string().into()))
                 .collect();
             ticks.push(json!({ "root": root, "calls": calls, "blackboard": blackboard }));

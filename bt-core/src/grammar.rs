@@ -169,7 +169,7 @@ impl Grammar {
                     }
                 }
             }
-            NodeKind::Decorator(_) | NodeKind::Custom(_) => {}
+            NodeKind::Decorator(_) | NodeKind::Custom(_) | NodeKind::SubTree(_) => {}
         }
         for (i, pair) in n.children().windows(2).enumerate() {
             let (a, b) = (&pair[0], &pair[1]);

@@ -69,6 +69,12 @@ impl Genome {
                             Node::decorator(d, child)
                         }
                         NodeKind::Custom(c) => Node::custom(c, children),
+                        NodeKind::SubTree(t) => {
+                            let mut it = children.into_iter();
+                            let root =
+                                it.next().ok_or_else(|| bad("a subtree without its tree"))?;
+                            Node::subtree(t, root)
+                        }
                         NodeKind::Leaf(_) => return Err(bad("a leaf cannot open")),
                     })
                 }

@@ -193,7 +193,7 @@ pub fn change_node(
             && match n.kind() {
                 NodeKind::Control(c) => matches!(c, Control::Sequence | Control::Fallback),
                 NodeKind::Leaf(_) => !leaves.is_empty(),
-                NodeKind::Decorator(_) | NodeKind::Custom(_) => false,
+                NodeKind::Decorator(_) | NodeKind::Custom(_) | NodeKind::SubTree(_) => false,
             }
     });
     let id = *pick(rng, &nodes)?;
@@ -210,7 +210,7 @@ pub fn change_node(
                 .collect();
             Node::leaf((*pick(rng, &others)?).clone())
         }
-        NodeKind::Decorator(_) | NodeKind::Custom(_) => return None,
+        NodeKind::Decorator(_) | NodeKind::Custom(_) | NodeKind::SubTree(_) => return None,
     };
     let mut t = tree.clone();
     t.replace(id, changed).ok()?;

@@ -36,6 +36,7 @@ pub fn symbol(kind: &NodeKind) -> String {
         },
         NodeKind::Leaf(_) => String::new(),
         NodeKind::Custom(c) => c.model_id.clone(),
+        NodeKind::SubTree(t) => format!("subtree {}", t.id),
     }
 }
 
@@ -57,6 +58,7 @@ pub fn fill_colour(kind: &NodeKind) -> &'static str {
         NodeKind::Leaf(_) => "#d6e8ff",
         NodeKind::Control(_) | NodeKind::Custom(_) => "#e8e8e8",
         NodeKind::Decorator(_) => "#eadcf5",
+        NodeKind::SubTree(_) => "#d9f0e3",
     }
 }
 
@@ -88,6 +90,7 @@ pub fn to_string(
             NodeKind::Leaf(_) => "box",
             NodeKind::Control(_) => "square",
             NodeKind::Decorator(_) => "hexagon",
+            NodeKind::SubTree(_) => "folder",
             NodeKind::Custom(c) => match c.category {
                 crate::tree::CustomCategory::Control => "square",
                 crate::tree::CustomCategory::Decorator => "hexagon",

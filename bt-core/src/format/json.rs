@@ -2,7 +2,9 @@
 //! path to the field.
 
 use crate::error::{CoreError, Origin};
-use crate::tree::{BehaviorTree, Control, Custom, Decorator, Hook, Leaf, Node, NodeId, NodeKind};
+use crate::tree::{
+    BehaviorTree, Control, Custom, Decorator, Hook, Leaf, Node, NodeId, NodeKind, SubTree,
+};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -17,7 +19,8 @@ struct TreeJson {
     root: NodeJson,
 }
 
-/// One node of a tree; exactly one of `control`, `decorator`, `leaf` or `custom` is given.
+/// One node of a tree; exactly one of `control`, `decorator`, `leaf`, `custom` or
+/// `subtree` is given.
 #[derive(Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 #[schemars(rename = "Node")]
@@ -36,6 +39,9 @@ struct NodeJson {
     /// A control or decorator of the robot's own, by its BT.CPP model ID.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     custom: Option<Custom>,
+    /// A SubTree instance; its one child is the tree it names.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    subtree: Option<SubTree>,
     /// Pre- and post-condition scripts by BT.CPP attribute (`"_skipIf": "x > 2"`).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     conditions: BTreeMap<Hook, String>,
@@ -44,12 +50,14 @@ struct NodeJson {
 }
 
 fn to_json(n: &Node) -> NodeJson {
-    let (mut control, mut decorator, mut leaf, mut custom) = (None, None, None, None);
+    let (mut control, mut decorator, mut leaf, mut custom, mut subtree) =
+        (None, None, None, None, None);
     match n.kind() {
         NodeKind::Control(c) => control = Some(*c),
         NodeKind::Decorator(d) => decorator = Some(*d),
         NodeKind::Leaf(l) => leaf = Some(l.clone()),
         NodeKind::Custom(c) => custom = Some(c.clone()),
+        NodeKind::SubTree(t) => subtree = Some(t.clone()),
     }
     NodeJson {
         id: n.id().0,
@@ -59,22 +67,24 @@ fn to_json(n: &Node) -> NodeJson {
         decorator,
         leaf,
         custom,
+        subtree,
         conditions: n.hooks().clone(),
         children: n.children().iter().map(to_json).collect(),
     }
 }
 
 fn from_json(j: NodeJson, path: &str) -> Result<Node, CoreError> {
-    let kind = match (j.control, j.decorator, j.leaf, j.custom) {
-        (Some(c), None, None, None) => NodeKind::Control(c),
-        (None, Some(d), None, None) => NodeKind::Decorator(d),
-        (None, None, Some(l), None) => NodeKind::Leaf(l),
-        (None, None, None, Some(c)) => NodeKind::Custom(c),
+    let kind = match (j.control, j.decorator, j.leaf, j.custom, j.subtree) {
+        (Some(c), None, None, None, None) => NodeKind::Control(c),
+        (None, Some(d), None, None, None) => NodeKind::Decorator(d),
+        (None, None, Some(l), None, None) => NodeKind::Leaf(l),
+        (None, None, None, Some(c), None) => NodeKind::Custom(c),
+        (None, None, None, None, Some(t)) => NodeKind::SubTree(t),
         _ => {
             return Err(CoreError::Invalid {
                 path: path.to_string(),
                 message: format!(
-                    "node {} needs exactly one of \"control\", \"decorator\", \"leaf\", \"custom\"",
+                    "node {} needs exactly one of \"control\", \"decorator\", \"leaf\", \"custom\", \"subtree\"",
                     j.id
                 ),
             });

@@ -7,7 +7,7 @@
 
 use super::string::{escape, parse_binding, parse_quoted, parse_value};
 use crate::library::Behavior;
-use crate::tree::{Custom, CustomPort, Leaf, LeafKind};
+use crate::tree::{Custom, CustomPort, Leaf, LeafKind, SubTree};
 use crate::value::ParamValue;
 use std::collections::BTreeMap;
 
@@ -27,6 +27,39 @@ pub(super) fn custom_opener(c: &Custom) -> String {
         .map(|p| format!("{}=\"{}\"", p.name, escape(&p.value)))
         .collect();
     format!("@{}{}(", c.model_id, bracket(pairs))
+}
+
+/// A SubTree's opener, e.g. `subtree:Talk[message="{msg}" _autoremap="true"](`.
+pub(super) fn subtree_opener(t: &SubTree) -> String {
+    let mut pairs: Vec<String> = t
+        .ports
+        .iter()
+        .map(|p| format!("{}=\"{}\"", p.name, escape(&p.value)))
+        .collect();
+    if t.autoremap {
+        pairs.push("_autoremap=\"true\"".into());
+    }
+    format!("subtree:{}{}(", t.id, bracket(pairs))
+}
+
+/// Reads `subtree:Id[...](` at the start of `s`: the SubTree and the text after `(`.
+pub(super) fn read_subtree_opener(s: &str) -> Option<(SubTree, &str)> {
+    let (id, ports, rest) = read_custom_opener(&format!("@{}", s.strip_prefix("subtree:")?))
+        .map(|(id, ports, rest)| (id.to_string(), ports, rest.len()))?;
+    let mut t = SubTree {
+        id,
+        ports: Vec::new(),
+        autoremap: false,
+    };
+    for p in ports {
+        match (p.name.as_str(), p.value.as_str()) {
+            ("_autoremap", "true") => t.autoremap = true,
+            ("_autoremap", "false") => {}
+            ("_autoremap", _) => return None,
+            _ => t.ports.push(p),
+        }
+    }
+    Some((t, &s[s.len() - rest..]))
 }
 
 /// A foreign leaf without its `?` / `!`, ports in the behaviour's order.

@@ -13,7 +13,9 @@
 //! `_skipIf "x > 2" grasp "cup"!`. A parameter bound to a blackboard entry is the key in
 //! braces: `grasp {target}!`. Nodes without a template (a robot's own) list their ports:
 //! `@RecoveryNode[number_of_retries="6"](` for a custom control or decorator,
-//! `ComputePathToPose[goal={goal}]!` for a foreign leaf. Ids, locks and names are not kept.
+//! `ComputePathToPose[goal={goal}]!` for a foreign leaf; a SubTree is
+//! `subtree:Talk[message="{msg}" _autoremap="true"]( ... )` over its tree's root. Ids,
+//! locks and names are not kept.
 
 use crate::error::{CoreError, Origin};
 use crate::library::template::{Piece, pieces, render};
@@ -139,6 +141,7 @@ fn write_node(n: &Node, library: &NodeLibrary, out: &mut Vec<String>) {
         NodeKind::Control(c) => c.token(),
         NodeKind::Decorator(d) => d.token(),
         NodeKind::Custom(c) => super::port_list::custom_opener(c),
+        NodeKind::SubTree(t) => super::port_list::subtree_opener(t),
     };
     out.push(opener);
     for c in n.children() {
@@ -218,6 +221,15 @@ impl<'a> Parser<'a> {
         }
         let word = rest.split(char::is_whitespace).next().unwrap_or("");
         let opener = match rest.starts_with('@') {
+            _ if rest.starts_with("subtree:") => {
+                let (t, after) = super::port_list::read_subtree_opener(rest).ok_or_else(|| {
+                    self.err(
+                        start,
+                        format!("{:?} is not a subtree:Id[port=\"value\" ...](", clip(word)),
+                    )
+                })?;
+                Some((NodeKind::SubTree(t), rest.len() - after.len()))
+            }
             true => Some(self.custom_opener(start)?),
             false if word.ends_with('(') && !word.starts_with('"') => {
                 let kind = parse_opener(word)

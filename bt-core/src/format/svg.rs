@@ -130,7 +130,7 @@ pub fn to_string(
             }) => {
                 format!("<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{BOX_H}\"")
             }
-            NodeKind::Decorator(_) | NodeKind::Custom(_) => format!(
+            NodeKind::Decorator(_) | NodeKind::Custom(_) | NodeKind::SubTree(_) => format!(
                 "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{BOX_H}\" rx=\"12\""
             ),
         };

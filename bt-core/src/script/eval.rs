@@ -10,6 +10,8 @@ pub(super) struct Run<'a> {
     pub(super) code: &'a str,
     pub(super) blackboard: &'a mut Blackboard,
     pub(super) enums: &'a ScriptEnums,
+    /// Where the entry a script names is stored (the identity outside SubTrees).
+    pub(super) key: &'a dyn Fn(&str) -> String,
 }
 
 fn truth(b: bool) -> Value {
@@ -29,7 +31,7 @@ impl Run<'_> {
                     return Ok(Value::Double(*v as f64));
                 }
                 self.blackboard
-                    .get(name)
+                    .get(&(self.key)(name))
                     .cloned()
                     .ok_or_else(|| self.error(e, format!("the blackboard has no entry {name:?}")))
             }
@@ -173,7 +175,8 @@ impl Run<'_> {
         op: &str,
         value: &Expr,
     ) -> Result<Value, ScriptError> {
-        let Some(old) = self.blackboard.get(key).cloned() else {
+        let stored = (self.key)(key);
+        let Some(old) = self.blackboard.get(&stored).cloned() else {
             if op != ":=" {
                 return Err(self.error(
                     e,
@@ -181,7 +184,7 @@ impl Run<'_> {
                 ));
             }
             let v = self.eval(value)?;
-            self.blackboard.set(key, v.clone());
+            self.blackboard.set(&stored, v.clone());
             return Ok(v);
         };
         let v = self.eval(value)?;
@@ -212,7 +215,7 @@ impl Run<'_> {
                     .map_err(|m| self.error(e, m))?
             }
         };
-        self.blackboard.set(key, new.clone());
+        self.blackboard.set(&stored, new.clone());
         Ok(new)
     }
 }

@@ -115,10 +115,24 @@ impl Script {
         blackboard: &mut Blackboard,
         enums: &ScriptEnums,
     ) -> Result<Value, ScriptError> {
+        self.run_scoped(blackboard, enums, &|k| {
+            k.trim_start_matches('@').to_string()
+        })
+    }
+
+    /// As [`Script::run_with`], each entry the script names stored under `key(name)`
+    /// (a SubTree's scope: its remapped, autoremapped and own entries).
+    pub fn run_scoped(
+        &self,
+        blackboard: &mut Blackboard,
+        enums: &ScriptEnums,
+        key: &dyn Fn(&str) -> String,
+    ) -> Result<Value, ScriptError> {
         let mut run = eval::Run {
             code: &self.code,
             blackboard,
             enums,
+            key,
         };
         let mut last = Value::Int(0);
         for statement in &self.statements {

@@ -113,7 +113,8 @@ impl<'a> Parser<'a> {
             let op = *op;
             self.next += 2;
             let value = self.expression()?;
-            let key = name.trim_start_matches('@').to_string();
+            // `@key` (the root blackboard's) keeps its `@` for the executor's scopes.
+            let key = name.to_string();
             return Ok(Expr {
                 at,
                 kind: ExprKind::Assign(key, op, Box::new(value)),
@@ -202,7 +203,7 @@ impl<'a> Parser<'a> {
             Token::Int(i) => ExprKind::Literal(Value::Int(i)),
             Token::Real(x) => ExprKind::Literal(Value::Double(x)),
             Token::Str(s) => ExprKind::Literal(Value::Str(s)),
-            Token::Name(n) => ExprKind::Name(n.trim_start_matches('@').to_string()),
+            Token::Name(n) => ExprKind::Name(n.to_string()),
             Token::Op("(") => {
                 self.next += 1;
                 let inner = self.expression()?;

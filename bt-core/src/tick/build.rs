@@ -3,6 +3,7 @@
 
 use super::hooks::HookScripts;
 use super::ports::Bound;
+use super::scope::Scope;
 use super::{Flat, Kind, NO_HOOKS};
 use crate::error::CoreError;
 use crate::library::NodeLibrary;
@@ -93,13 +94,21 @@ pub(super) struct Builder<'a> {
     pub(super) valid: bool,
     /// The first node the executor cannot tick (a custom node of unknown semantics).
     pub(super) refused: Option<CoreError>,
+    /// The SubTree scopes so far (the root's first), and the one nodes are added in.
+    pub(super) scopes: Vec<Scope>,
+    pub(super) scope: u32,
 }
 
 impl Builder<'_> {
     /// Adds `n` and its subtree below `controls` non-leaf ancestors; returns its index.
     pub(super) fn add(&mut self, n: &Node, controls: usize) -> u32 {
         let i = self.nodes.len() as u32;
+        let scope = self.scope;
         let (kind, leaf) = match n.kind() {
+            NodeKind::SubTree(t) => {
+                self.scopes.push(Scope::of(n, t, scope));
+                (Kind::SubTree, None)
+            }
             NodeKind::Control(c) => (Kind::Control(*c), None),
             NodeKind::Decorator(d) => (Kind::Decorator(*d), None),
             NodeKind::Custom(c) => match super::nav2::Nav2::of(c) {
@@ -155,7 +164,11 @@ impl Builder<'_> {
                 }
             }
         };
+        if matches!(kind, Kind::SubTree) {
+            self.scope = self.scopes.len() as u32 - 1;
+        }
         self.nodes.push(Flat {
+            scope,
             id: n.id(),
             kind,
             leaf,
@@ -168,6 +181,7 @@ impl Builder<'_> {
             let index = self.add(c, below);
             self.children[first as usize + j] = index;
         }
+        self.scope = scope;
         i
     }
 }

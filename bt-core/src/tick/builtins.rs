@@ -1,5 +1,6 @@
 //! BT.CPP v4's other built-in controls and decorators, each as BT.CPP 4.8 ticks it:
-//! `IfThenElse`, `WhileDoElse`, `ParallelAll`, `KeepRunningUntilFailure` and `RunOnce`.
+//! `IfThenElse`, `WhileDoElse`, `ParallelAll`, `KeepRunningUntilFailure` and `RunOnce`,
+//! and the `Script` / `ScriptCondition` leaves.
 
 use super::*;
 
@@ -9,6 +10,40 @@ const RAN_SUCCESS: i64 = 1;
 const RAN_FAILURE: i64 = 2;
 
 impl Executor {
+    /// A `Script` succeeds once its statements ran; a `ScriptCondition` holds when its value
+    /// is true. A script that fails while it runs fails the tick, as BT.CPP throws.
+    pub(super) fn script(&mut self, i: usize) -> Result<Status, CoreError> {
+        self.report.ticked.push(i);
+        let f = self.node(i);
+        let compiled = Arc::clone(&self.compiled);
+        let leaf = compiled
+            .leaves
+            .get(f.leaf as usize)
+            .ok_or_else(|| internal(i))?;
+        let script = compiled.scripts[f.leaf as usize]
+            .as_ref()
+            .ok_or_else(|| internal(i))?;
+        let fail = |message: String| CoreError::Leaf {
+            node: f.id.to_string(),
+            behavior: leaf.behavior.clone(),
+            message,
+        };
+        let key = |k: &str| scope::stored_key(&compiled.scopes, f.scope, k);
+        let value = script
+            .run_scoped(&mut self.blackboard, &Default::default(), &key)
+            .map_err(|e| fail(e.to_string()))?;
+        if matches!(f.kind, Kind::Script) {
+            return Ok(Status::Success);
+        }
+        let holds = crate::script::truth(&value)
+            .ok_or_else(|| fail(format!("the value {value} is not true or false")))?;
+        Ok(if holds {
+            Status::Success
+        } else {
+            Status::Failure
+        })
+    }
+
     /// `IfThenElse`: `counter` holds the branch being run (0 = still at the condition).
     pub(super) fn if_then_else(
         &mut self,

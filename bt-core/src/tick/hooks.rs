@@ -39,8 +39,10 @@ impl Executor {
             behavior: hook.attribute().to_string(),
             message,
         };
+        let compiled = &self.compiled;
+        let key = |k: &str| super::scope::stored_key(&compiled.scopes, f.scope, k);
         let value = script
-            .run(&mut self.blackboard)
+            .run_scoped(&mut self.blackboard, &Default::default(), &key)
             .map_err(|e| fail(e.to_string()))?;
         Ok(Some(value))
     }

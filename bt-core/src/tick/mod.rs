@@ -12,6 +12,7 @@ mod controls;
 mod hooks;
 mod nav2;
 mod ports;
+mod scope;
 
 use build::{Builder, LeafTable};
 use hooks::HookScripts;
@@ -79,6 +80,8 @@ enum Kind {
     Fixed(Status),
     /// One of Nav2's controls or its rate decorator.
     Nav2(nav2::Nav2),
+    /// A SubTree instance: ticks its tree in its own blackboard scope.
+    SubTree,
 }
 
 /// One node as the executor runs it: small and `Copy`, so walking a large tree stays in
@@ -86,6 +89,8 @@ enum Kind {
 #[derive(Debug, Clone, Copy)]
 struct Flat {
     id: NodeId,
+    /// The blackboard scope the node's scripts and ports use (`Compiled::scopes`).
+    scope: u32,
     kind: Kind,
     /// Index into [`Compiled::leaves`] (leaves only).
     leaf: u32,
@@ -119,6 +124,8 @@ struct Compiled {
     hooks: Vec<HookScripts>,
     /// The tree's depth.
     depth: usize,
+    /// The SubTree scopes, the root tree's first.
+    scopes: Vec<scope::Scope>,
 }
 
 /// Re-ticks of the root within one tick when a node asks to be woken up (`Repeat`,
@@ -156,6 +163,8 @@ impl Executor {
             depth: 0,
             valid: true,
             refused: None,
+            scopes: vec![scope::Scope::root()],
+            scope: 0,
         };
         b.add(tree.root(), 0);
         if !b.valid {
@@ -192,6 +201,7 @@ impl Executor {
                 bound: b.table.bound,
                 hooks: b.hooks,
                 depth: b.depth,
+                scopes: b.scopes,
             }),
             state: vec![None; n],
             counter: vec![0; n],
@@ -199,6 +209,10 @@ impl Executor {
             wake_up: false,
             report: TickReport::idle(n),
             blackboard: Blackboard::new(),
+        })
+        .map(|mut e| {
+            scope::set_literals(&e.compiled.scopes, &mut e.blackboard);
+            e
         })
     }
 
@@ -210,6 +224,7 @@ impl Executor {
         self.wake_up = false;
         self.report = TickReport::idle(self.state.len());
         self.blackboard = Blackboard::new();
+        scope::set_literals(&self.compiled.scopes, &mut self.blackboard);
     }
 
     /// The blackboard the tree's scripts read and write.
@@ -259,7 +274,15 @@ impl Executor {
         let f = &self.compiled.nodes[i];
         let leaf = self.leaf_of(i)?;
         match self.compiled.bound.get(f.leaf as usize) {
-            Some(Some(bound)) => Ok(Cow::Owned(bound.resolve(f.id, leaf, &self.blackboard)?)),
+            Some(Some(bound)) => {
+                let key = |k: &str| scope::stored_key(&self.compiled.scopes, f.scope, k);
+                Ok(Cow::Owned(bound.resolve(
+                    f.id,
+                    leaf,
+                    &self.blackboard,
+                    &key,
+                )?))
+            }
             _ => Ok(Cow::Borrowed(leaf)),
         }
     }
@@ -409,6 +432,15 @@ impl Executor {
             }
             Kind::Action => self.action(i, w)?,
             Kind::Nav2(n) => self.nav2(i, w, n)?,
+            Kind::SubTree => {
+                // BT.CPP's SubTreeNode resets its tree once it completed.
+                let c = self.child(i, 0);
+                let s = self.tick_node(c, w)?;
+                if s.is_completed() {
+                    self.reset_child(c, w)?;
+                }
+                s
+            }
             Kind::Script | Kind::ScriptCondition => self.script(i)?,
             Kind::Fixed(s) => {
                 self.report.ticked.push(i);
@@ -472,39 +504,6 @@ impl Executor {
         })
     }
 
-    /// A `Script` succeeds once its statements ran; a `ScriptCondition` holds when its value
-    /// is true. A script that fails while it runs fails the tick, as BT.CPP throws.
-    fn script(&mut self, i: usize) -> Result<Status, CoreError> {
-        self.report.ticked.push(i);
-        let f = self.node(i);
-        let compiled = Arc::clone(&self.compiled);
-        let leaf = compiled
-            .leaves
-            .get(f.leaf as usize)
-            .ok_or_else(|| internal(i))?;
-        let script = compiled.scripts[f.leaf as usize]
-            .as_ref()
-            .ok_or_else(|| internal(i))?;
-        let fail = |message: String| CoreError::Leaf {
-            node: f.id.to_string(),
-            behavior: leaf.behavior.clone(),
-            message,
-        };
-        let value = script
-            .run(&mut self.blackboard)
-            .map_err(|e| fail(e.to_string()))?;
-        if matches!(f.kind, Kind::Script) {
-            return Ok(Status::Success);
-        }
-        let holds = crate::script::truth(&value)
-            .ok_or_else(|| fail(format!("the value {value} is not true or false")))?;
-        Ok(if holds {
-            Status::Success
-        } else {
-            Status::Failure
-        })
-    }
-
     /// BT.CPP `haltChild`/`resetChild`: halt if running, then back to IDLE.
     fn reset_child(&mut self, c: usize, w: &mut dyn World) -> Result<(), CoreError> {
         if self.state[c] == Some(Status::Running) {
@@ -548,7 +547,7 @@ impl Executor {
                     self.counter[i] = 0;
                 }
             }
-            Kind::Nav2(_) => {
+            Kind::Nav2(_) | Kind::SubTree => {
                 self.reset_children(i, w)?;
                 self.counter[i] = 0;
             }

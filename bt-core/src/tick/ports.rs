@@ -51,6 +51,7 @@ impl Bound {
         id: NodeId,
         leaf: &Leaf,
         bb: &Blackboard,
+        stored: &dyn Fn(&str) -> String,
     ) -> Result<Leaf, CoreError> {
         let mut out = leaf.clone();
         for (param, key, ty, optional) in &self.ports {
@@ -59,8 +60,8 @@ impl Bound {
                 behavior: leaf.behavior.clone(),
                 message: format!("port {param}=\"{{{key}}}\": {message}"),
             };
-            let entry = key.strip_prefix('@').unwrap_or(key);
-            let value = match bb.get(entry) {
+            let entry = stored(key);
+            let value = match bb.get(&entry) {
                 Some(v) => v,
                 None if *optional => continue,
                 None => return Err(fail(format!("the blackboard has no entry {entry:?}"))),

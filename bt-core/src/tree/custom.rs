@@ -79,3 +79,21 @@ impl Custom {
             .map(|p| p.value.as_str())
     }
 }
+
+/// BT.CPP's `<SubTree ID="...">`: a tree of the same file, inlined as this node's one
+/// child and ticked in a blackboard scope of its own. Each port maps an entry of the
+/// subtree to one of the parent's (`{key}`, `{=}`, `{@key}` for the root) or sets it to a
+/// literal text; with `autoremap` every entry it does not map (and whose name does not
+/// start with `_`) is the parent's entry of the same name. docs/interop.md, "SubTrees".
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SubTree {
+    /// The `<BehaviorTree ID>` it instantiates.
+    pub id: String,
+    /// The port remappings and literal values, in the author's order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub ports: Vec<CustomPort>,
+    /// BT.CPP's `_autoremap`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub autoremap: bool,
+}

@@ -7,7 +7,7 @@ pub(crate) mod structure;
 mod trim;
 mod view;
 
-pub use custom::{Custom, CustomCategory, CustomPort};
+pub use custom::{Custom, CustomCategory, CustomPort, SubTree};
 pub use hooks::Hook;
 pub use structure::{check_structure, node_label};
 pub use view::{NodeInfo, NodeKindRef, Tree};
@@ -271,6 +271,8 @@ pub enum NodeKind {
     Leaf(Leaf),
     /// A control or decorator the library declares by its model ID only ([`Custom`]).
     Custom(Custom),
+    /// A SubTree: another tree of the file, its root this node's one child.
+    SubTree(SubTree),
 }
 
 /// One node with its subtree.
@@ -329,6 +331,18 @@ impl Node {
             name: None,
             hooks: BTreeMap::new(),
             children,
+        }
+    }
+
+    /// A SubTree instance over the tree it names (its root).
+    pub fn subtree(subtree: SubTree, root: Node) -> Self {
+        Node {
+            id: NodeId(0),
+            kind: NodeKind::SubTree(subtree),
+            locked: false,
+            name: None,
+            hooks: BTreeMap::new(),
+            children: vec![root],
         }
     }
 
@@ -434,6 +448,7 @@ impl Node {
             NodeKind::Decorator(d) => d.token().trim_end_matches('(').to_string(),
             NodeKind::Leaf(l) => l.behavior.clone(),
             NodeKind::Custom(c) => c.model_id.clone(),
+            NodeKind::SubTree(t) => format!("subtree {}", t.id),
         }
     }
 

@@ -118,6 +118,20 @@ pub(crate) fn structure_errors(n: &Node, out: &mut Vec<CoreError>) {
                 ));
             }
         }
+        NodeKind::SubTree(t) => {
+            if count != 1 {
+                out.push(invalid(
+                    n,
+                    format!("subtree {} has {count} children, needs its tree", t.id),
+                ));
+            }
+            if !crate::text::is_valid_xml_name(&t.id) {
+                out.push(invalid(
+                    n,
+                    format!("subtree ID {:?} breaks BT.CPP's name rules", t.id),
+                ));
+            }
+        }
         NodeKind::Leaf(_) => {
             if count != 0 {
                 out.push(invalid(n, format!("leaf has {count} children")));

@@ -1,6 +1,6 @@
 //! The `Tree` trait: how every algorithm reads a behaviour tree.
 
-use super::{BehaviorTree, Control, Custom, Decorator, Leaf, Node, NodeId, NodeKind};
+use super::{BehaviorTree, Control, Custom, Decorator, Leaf, Node, NodeId, NodeKind, SubTree};
 
 /// What a node is, borrowed from whatever model stores it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -13,6 +13,8 @@ pub enum NodeKindRef<'a> {
     Leaf(&'a Leaf),
     /// A custom control or decorator.
     Custom(&'a Custom),
+    /// A SubTree instance.
+    SubTree(&'a SubTree),
 }
 
 /// One node as seen through [`Tree`].
@@ -47,6 +49,7 @@ pub struct NodeInfo<'a> {
 ///             NodeKind::Decorator(d) => NodeKindRef::Decorator(*d),
 ///             NodeKind::Leaf(l) => NodeKindRef::Leaf(l),
 ///             NodeKind::Custom(c) => NodeKindRef::Custom(c),
+///             NodeKind::SubTree(t) => NodeKindRef::SubTree(t),
 ///         };
 ///         NodeInfo { id: NodeId(n as u32), kind, locked: false }
 ///     }
@@ -118,6 +121,7 @@ pub trait Tree {
                 NodeKindRef::Decorator(d) => NodeKind::Decorator(d),
                 NodeKindRef::Leaf(l) => NodeKind::Leaf(l.clone()),
                 NodeKindRef::Custom(c) => NodeKind::Custom(c.clone()),
+                NodeKindRef::SubTree(t) => NodeKind::SubTree(t.clone()),
             };
             let children = t.children(n).into_iter().map(|c| build(t, c)).collect();
             Node {
@@ -150,6 +154,7 @@ impl Tree for BehaviorTree {
             NodeKind::Decorator(d) => NodeKindRef::Decorator(*d),
             NodeKind::Leaf(l) => NodeKindRef::Leaf(l),
             NodeKind::Custom(c) => NodeKindRef::Custom(c),
+            NodeKind::SubTree(t) => NodeKindRef::SubTree(t),
         };
         NodeInfo {
             id: node.id,

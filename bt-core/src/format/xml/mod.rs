@@ -8,11 +8,13 @@
 //! `;`-separated numbers.
 
 mod infer;
+mod ports;
 mod read;
+mod subtree;
 mod write;
 
 pub use infer::Inferred;
-pub(crate) use read::parse_port;
+pub(crate) use ports::parse_port;
 pub use read::{XmlImport, from_str};
 pub use write::to_string;
 

@@ -1,14 +1,15 @@
 //! Reading BT.CPP v4 XML into a tree: quick_xml's reader into a small element tree, then
 //! nodes by the mapping of the module doc.
 
+use super::ports::{parse_port, port_key};
+use super::subtree::{Defs, subtree_node};
 use super::{MSEC_PER_TICK, RESERVED};
 use crate::error::{CoreError, Origin};
-use crate::library::{NodeLibrary, ParamType};
+use crate::library::NodeLibrary;
 use crate::text::{clip, clip_to, line_col};
 use crate::tree::{
     BehaviorTree, Control, Custom, CustomPort, Decorator, Hook, Leaf, Node, NodeId, NodeKind,
 };
-use crate::value::ParamValue;
 use quick_xml::XmlVersion;
 use quick_xml::events::{BytesStart, Event};
 use std::collections::BTreeMap;
@@ -81,7 +82,7 @@ pub(super) struct Ctx<'a> {
 
 impl Ctx<'_> {
     /// Notes that BT.CPP 3's `old` was read as v4's `new`.
-    fn converted(&mut self, pos: usize, old: &str, new: &str) {
+    pub(super) fn converted(&mut self, pos: usize, old: &str, new: &str) {
         let (line, _) = line_col(self.text, pos);
         self.warnings.push(format!(
             "line {line}: BT.CPP 3's {old} was read as v4's {new}"
@@ -292,7 +293,14 @@ pub fn from_str(
             ),
         ));
     }
-    let node = to_node(&tree_el.children[0], &mut ctx)?;
+    let mut defs = Defs {
+        trees: trees
+            .iter()
+            .map(|t| (attr(t, "ID").unwrap_or_default(), *t))
+            .collect(),
+        stack: vec![attr(tree_el, "ID").unwrap_or_default()],
+    };
+    let node = to_node(&tree_el.children[0], &mut ctx, &mut defs)?;
     let tree = BehaviorTree::new(node).map_err(|e| CoreError::Parse {
         origin: origin.clone(),
         message: e.to_string(),
@@ -303,7 +311,14 @@ pub fn from_str(
     })
 }
 
-fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
+pub(super) fn to_node(
+    e: &Element,
+    ctx: &mut Ctx<'_>,
+    defs: &mut Defs<'_>,
+) -> Result<Node, CoreError> {
+    if matches!(e.name.as_str(), "SubTree" | "SubTreePlus") {
+        return subtree_node(e, ctx, defs);
+    }
     let mut attrs: BTreeMap<&str, &str> = BTreeMap::new();
     let mut name = None;
     let mut hooks = BTreeMap::new();
@@ -520,7 +535,7 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
     let children = e
         .children
         .iter()
-        .map(|c| to_node(c, ctx))
+        .map(|c| to_node(c, ctx, defs))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Node {
         id: NodeId(0),
@@ -534,58 +549,4 @@ fn to_node(e: &Element, ctx: &mut Ctx<'_>) -> Result<Node, CoreError> {
 
 fn internal_error(ctx: &Ctx<'_>, e: &Element) -> CoreError {
     ctx.err(e.pos, format!("<{}> was lost while being read", e.name))
-}
-
-/// The blackboard key of a port written `{key}`, `{=}` (the port's own name) or `{@key}`
-/// (the root blackboard: the same one until SubTrees exist).
-fn port_key(v: &str, port: &str) -> Option<String> {
-    let key = v.trim().strip_prefix('{')?.strip_suffix('}')?;
-    match key {
-        "=" => Some(port.to_string()),
-        k if crate::blackboard::is_key(k) => Some(k.to_string()),
-        _ => None,
-    }
-}
-
-/// `v` as a value of type `ty`, as BT.CPP's `convertFromString` reads it.
-pub(crate) fn parse_port(v: &str, ty: &ParamType) -> Result<ParamValue, String> {
-    if v.trim_start().starts_with('{') {
-        return Err("is not a blackboard entry ({key}, {=} or {@key}) nor a value".into());
-    }
-    let num = |s: &str| {
-        s.trim()
-            .parse::<f64>()
-            .map_err(|_| format!("{:?} is not a number", clip(s)))
-    };
-    let nums = |n: usize| -> Result<Vec<f64>, String> {
-        let parts: Vec<&str> = v.split(';').collect();
-        if parts.len() != n {
-            return Err(format!("expected {n} numbers separated by ';'"));
-        }
-        parts.into_iter().map(num).collect()
-    };
-    Ok(match ty {
-        ParamType::Object { .. } => ParamValue::Object(v.to_string()),
-        ParamType::Text { .. } => ParamValue::Text(v.to_string()),
-        ParamType::Vec3 { .. } => {
-            let x = nums(3)?;
-            ParamValue::Vec3([x[0], x[1], x[2]])
-        }
-        ParamType::Vec2 { .. } => {
-            let x = nums(2)?;
-            ParamValue::Vec2([x[0], x[1]])
-        }
-        ParamType::Angle { .. } => ParamValue::Angle(num(v)?),
-        ParamType::Float { .. } => ParamValue::Float(num(v)?),
-        ParamType::Int { .. } => ParamValue::Int(
-            v.trim()
-                .parse()
-                .map_err(|_| format!("{:?} is not an integer", clip(v)))?,
-        ),
-        ParamType::Bool { .. } => match v.trim() {
-            "true" | "1" => ParamValue::Bool(true),
-            "false" | "0" => ParamValue::Bool(false),
-            _ => return Err(format!("{:?} is not true or false", clip(v))),
-        },
-    })
 }

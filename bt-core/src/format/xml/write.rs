@@ -2,9 +2,10 @@
 
 use super::{MSEC_PER_TICK, XmlOptions, value_text};
 use crate::library::{NodeLibrary, ParamType};
-use crate::tree::{BehaviorTree, Control, Decorator, LeafKind, Node, NodeKind};
+use crate::tree::{BehaviorTree, Control, Decorator, LeafKind, Node, NodeId, NodeKind};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
+use std::collections::BTreeMap;
 use std::io;
 
 fn element_name(kind: &NodeKind, library: &NodeLibrary) -> String {
@@ -36,6 +37,7 @@ fn element_name(kind: &NodeKind, library: &NodeLibrary) -> String {
             .get(&l.behavior)
             .map_or_else(|| l.behavior.clone(), |b| b.model_id.clone()),
         NodeKind::Custom(c) => c.model_id.clone(),
+        NodeKind::SubTree(_) => "SubTree".into(),
     }
 }
 
@@ -124,20 +126,88 @@ fn write_document(
     root.push_attribute(("BTCPP_format", "4"));
     root.push_attribute(("main_tree_to_execute", opts.tree_id.as_str()));
     w.write_event(Event::Start(root))?;
-    let mut bt = BytesStart::new("BehaviorTree");
-    bt.push_attribute(("ID", opts.tree_id.as_str()));
-    w.write_event(Event::Start(bt))?;
-    write_node(w, tree.root(), library, opts)?;
-    w.write_event(Event::End(BytesEnd::new("BehaviorTree")))?;
+    let (ids, trees) = subtree_ids(tree.root(), &opts.tree_id);
+    for (id, root) in std::iter::once((opts.tree_id.clone(), tree.root())).chain(trees) {
+        let mut bt = BytesStart::new("BehaviorTree");
+        bt.push_attribute(("ID", id.as_str()));
+        w.write_event(Event::Start(bt))?;
+        write_node(w, root, library, opts, &ids)?;
+        w.write_event(Event::End(BytesEnd::new("BehaviorTree")))?;
+    }
     if opts.model {
         write_model(w, library, opts)?;
     }
     w.write_event(Event::End(BytesEnd::new("root")))
 }
 
-fn write_node(w: &mut Xml, n: &Node, library: &NodeLibrary, opts: &XmlOptions) -> io::Result<()> {
+/// The ID each SubTree node is written with, and the trees they name in order of first
+/// use (the main tree's ID excluded). Instances of one ID whose trees differ (one was
+/// edited) are written as separate trees, `ID_2`, `ID_3`, ...
+fn subtree_ids<'a>(
+    root: &'a Node,
+    main: &str,
+) -> (BTreeMap<NodeId, String>, Vec<(String, &'a Node)>) {
+    let mut ids = BTreeMap::new();
+    let mut trees: Vec<(String, &Node)> = Vec::new();
+    for n in root.preorder() {
+        let (NodeKind::SubTree(t), [child]) = (n.kind(), n.children()) else {
+            continue;
+        };
+        let id = match trees
+            .iter()
+            .find(|(id, r)| renamed_from(id, &t.id) && r.same_structure(child))
+        {
+            Some((id, _)) => id.clone(),
+            None => {
+                let mut id = t.id.clone();
+                let mut k = 1;
+                while id == main || trees.iter().any(|(u, _)| *u == id) {
+                    k += 1;
+                    id = format!("{}_{k}", t.id);
+                }
+                trees.push((id.clone(), child));
+                id
+            }
+        };
+        ids.insert(n.id(), id);
+    }
+    (ids, trees)
+}
+
+/// Whether `id` is `base` or one of its renamings `base_2`, `base_3`, ...
+fn renamed_from(id: &str, base: &str) -> bool {
+    id == base
+        || id
+            .strip_prefix(base)
+            .and_then(|r| r.strip_prefix('_'))
+            .is_some_and(|k| k.parse::<u32>().is_ok())
+}
+
+fn write_node(
+    w: &mut Xml,
+    n: &Node,
+    library: &NodeLibrary,
+    opts: &XmlOptions,
+    ids: &BTreeMap<NodeId, String>,
+) -> io::Result<()> {
     let name = element_name(n.kind(), library);
     let mut start = BytesStart::new(name.as_str());
+    if let NodeKind::SubTree(t) = n.kind() {
+        start.push_attribute(("ID", ids.get(&n.id()).map_or(t.id.as_str(), String::as_str)));
+        if let Some(name) = n.name() {
+            start.push_attribute(("name", name));
+        }
+        for p in &t.ports {
+            start.push_attribute((p.name.as_str(), p.value.as_str()));
+        }
+        if t.autoremap {
+            start.push_attribute(("_autoremap", "true"));
+        }
+        for (hook, code) in n.hooks() {
+            start.push_attribute((hook.attribute(), code.as_str()));
+        }
+        return w.write_event(Event::Empty(start));
+    }
     for (k, v) in attributes(n, library, opts) {
         start.push_attribute((k.as_str(), v.as_str()));
     }
@@ -146,7 +216,7 @@ fn write_node(w: &mut Xml, n: &Node, library: &NodeLibrary, opts: &XmlOptions) -
     }
     w.write_event(Event::Start(start))?;
     for c in n.children() {
-        write_node(w, c, library, opts)?;
+        write_node(w, c, library, opts, ids)?;
     }
     w.write_event(Event::End(BytesEnd::new(name.as_str())))
 }
