@@ -41,10 +41,13 @@ def run_case(case):
     factory = bt.BehaviorTreeFactory()
     factory.register_simple_condition("C", cond)
     factory.register_simple_stateful_action("A", start, running, halted)
-    tree = factory.create_tree_from_text(case["xml"])
-    bb = tree.root_blackboard()
+    # The entries exist before the tree is created, as ours exist before the first tick:
+    # BT.CPP declares the entries that ports name ({x}) when it creates the tree.
+    bb = bt.Blackboard.create()
     bb.set_int("x", 0)
     bb.set_string("y", "")
+    tree = factory.create_tree_from_text(case["xml"], bb)
+    bb = tree.root_blackboard()
     got = []
     for _ in case["ticks"]:
         calls.clear()
@@ -53,7 +56,14 @@ def run_case(case):
         except Exception:  # ours refuses the same tick (it ends the case)
             got.append({"error": True})
             break
-        entries = {k: bb.get_string(k) for k in bb.get_keys()}
+        entries = {}
+        for k in bb.get_keys():
+            # BT.CPP declares an output port's entry (SetBlackboard's output_key) when it
+            # creates the tree; until written it has no value to compare.
+            try:
+                entries[k] = bb.get_string(k)
+            except Exception:
+                pass
         got.append({"root": root.name, "calls": list(calls), "blackboard": entries})
     # BT.CPP's destructor halts the tree, and an _onHalted script that fails there (a
     # SubTree's literal x is a string) terminates the process: halt it here, where the

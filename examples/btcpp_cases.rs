@@ -14,7 +14,7 @@ use bt_core::blackboard::Value;
 use bt_core::format::xml::{XmlOptions, to_string as to_xml};
 use bt_core::prelude::*;
 use bt_core::testing::{ScriptedWorld, random_tree, scripted_library};
-use bt_core::tree::{CustomPort, Hook, SubTree};
+use bt_core::tree::{Custom, CustomCategory, CustomPort, Hook, NodeKind, SubTree};
 use bt_examples::cli::{self, SeedArg};
 use rand::{RngExt, SeedableRng};
 use serde_json::json;
@@ -33,6 +33,64 @@ const SCRIPT_ACTIONS: [&str; 6] = [
 ];
 /// Expressions of the `ScriptCondition` leaves.
 const SCRIPT_CONDITIONS: [&str; 4] = ["x > 2", "x < 1", "x == 3 || y == 'b'", "y == 'aa'"];
+
+/// BT.CPP's blackboard built-ins: a `Precondition` over a random node, a `SwitchN` in
+/// place of a control node of 3 to 7 children (over `y`).
+fn blackboard_builtins(rng: &mut impl rand::Rng, tree: &mut BehaviorTree) -> anyhow::Result<()> {
+    let ids: Vec<NodeId> = tree
+        .root()
+        .preorder()
+        .iter()
+        .skip(1)
+        .map(|n| n.id())
+        .collect();
+    if !ids.is_empty() && rng.random_bool(0.3) {
+        let id = ids[rng.random_range(0..ids.len())];
+        if let Some(inner) = tree.find(id).cloned() {
+            let code = SCRIPT_CONDITIONS[rng.random_range(0..SCRIPT_CONDITIONS.len())];
+            let otherwise = ["FAILURE", "SUCCESS", "SKIPPED"][rng.random_range(0..3)];
+            let c = Custom::new(
+                "Precondition",
+                CustomCategory::Decorator,
+                [("if", code), ("else", otherwise)],
+            );
+            tree.replace(id, Node::custom(c, vec![inner]))?;
+        }
+    }
+    let controls: Vec<NodeId> = tree
+        .root()
+        .preorder()
+        .iter()
+        .filter(|n| {
+            matches!(n.kind(), NodeKind::Control(_)) && (3..=7).contains(&n.children().len())
+        })
+        .map(|n| n.id())
+        .collect();
+    if !controls.is_empty() && rng.random_bool(0.4) {
+        let id = controls[rng.random_range(0..controls.len())];
+        if let Some(n) = tree.find(id).cloned() {
+            let cases = n.children().len() - 1;
+            // Over the string y: BT.CPP refuses a Switch's string port on the integer x.
+            let values = ["a", "aa", "b", "", "1"];
+            let texts: Vec<(String, String)> =
+                std::iter::once(("variable".to_string(), "{y}".to_string()))
+                    .chain((1..=cases).map(|k| {
+                        (
+                            format!("case_{k}"),
+                            values[rng.random_range(0..values.len())].to_string(),
+                        )
+                    }))
+                    .collect();
+            let c = Custom::new(
+                &format!("Switch{cases}"),
+                CustomCategory::Control,
+                texts.iter().map(|(a, b)| (a.as_str(), b.as_str())),
+            );
+            tree.replace(id, Node::custom(c, n.children().to_vec()))?;
+        }
+    }
+    Ok(())
+}
 
 /// A SubTree over `x` and `y`: each mapped to the parent's entry, the root's, left out or
 /// set to a literal; autoremapped or not.
@@ -107,6 +165,7 @@ fn run() -> anyhow::Result<()> {
                 tree.replace(id, Node::subtree(random_scope(&mut rng), inner))?;
             }
         }
+        blackboard_builtins(&mut rng, &mut tree)?;
         let mut scripts = serde_json::Map::new();
         let mut world = ScriptedWorld::new();
         for n in tree.clone().root().preorder() {
@@ -114,6 +173,15 @@ fn run() -> anyhow::Result<()> {
                 // A quarter of the leaves become BT.CPP's Script / ScriptCondition, which run
                 // over the blackboard (compared after every tick) instead of a script of
                 // statuses.
+                if leaf.kind == LeafKind::Action && rng.random_bool(0.08) {
+                    // Literals only: BT.CPP 4.8 stores a copied entry ({y}) as an Any
+                    // inside an Any, which its own getters then refuse.
+                    let set = Leaf::set_blackboard("z", ["1", "b"][rng.random_range(0..2)]);
+                    let unset = Leaf::unset_blackboard(["z", "y"][rng.random_range(0..2)]);
+                    let leaf = if rng.random_bool(0.7) { set } else { unset };
+                    tree.replace(n.id(), Node::leaf(leaf))?;
+                    continue;
+                }
                 if leaf.kind == LeafKind::Action && rng.random_bool(0.08) {
                     let fixed = if rng.random_bool(0.5) {
                         "always success"

@@ -5,10 +5,13 @@
 //! `always failure!`; in XML `<Script code="..."/>`, `<ScriptCondition code="..."/>`,
 //! `<AlwaysSuccess/>` and `<AlwaysFailure/>`, left out of the node model because BT.CPP
 //! knows them. The executor runs them itself; the world never sees them. A library's own
-//! behaviour of the same name comes first.
+//! behaviour of the same name comes first. `SetBlackboard` and `UnsetBlackboard` are
+//! leaves of the same kind (`set blackboard "x" "5"!`); `Switch2`..`Switch6` and
+//! `Precondition` are [`builtin_custom`] nodes.
 
-use super::{Behavior, ParamSpec, ParamType};
+use super::{Behavior, CustomSpec, ParamSpec, ParamType};
 use crate::status::Status;
+use crate::tree::CustomCategory;
 use crate::tree::LeafKind;
 use std::sync::LazyLock;
 
@@ -20,8 +23,56 @@ pub const SCRIPT_CONDITION: &str = "script condition";
 pub const ALWAYS_SUCCESS: &str = "always success";
 /// The `AlwaysFailure` behaviour's name.
 pub const ALWAYS_FAILURE: &str = "always failure";
+/// The `SetBlackboard` behaviour's name.
+pub const SET_BLACKBOARD: &str = "set blackboard";
+/// The `UnsetBlackboard` behaviour's name.
+pub const UNSET_BLACKBOARD: &str = "unset blackboard";
 
-static BUILTINS: LazyLock<[Behavior; 4]> = LazyLock::new(|| {
+fn text_port(name: &str, description: &str) -> ParamSpec {
+    ParamSpec {
+        name: name.into(),
+        description: description.into(),
+        ty: ParamType::Text {
+            default: String::new(),
+        },
+        direction: Default::default(),
+    }
+}
+
+static CUSTOM: LazyLock<Vec<CustomSpec>> = LazyLock::new(|| {
+    let mut out: Vec<CustomSpec> = (2..=6)
+        .map(|n| CustomSpec {
+            model_id: format!("Switch{n}"),
+            category: CustomCategory::Control,
+            description: format!(
+                "Ticks the child of the first case_i equal to variable, else the last of its {} children.",
+                n + 1
+            ),
+            ports: std::iter::once(text_port("variable", "The value compared"))
+                .chain((1..=n).map(|i| text_port(&format!("case_{i}"), "A value to match")))
+                .collect(),
+        })
+        .collect();
+    out.push(CustomSpec {
+        model_id: "Precondition".into(),
+        category: CustomCategory::Decorator,
+        description: "Ticks its child while the script `if` holds (checked when it starts), else returns `else`.".into(),
+        ports: vec![
+            text_port("if", "A script's condition (docs/scripts.md)"),
+            text_port("else", "The status returned when it does not hold (default FAILURE)"),
+        ],
+    });
+    out
+});
+
+/// BT.CPP's built-in controls and decorators with text ports, read as custom nodes the
+/// executor knows: `Switch2` to `Switch6` and `Precondition`. Never written into a
+/// `<TreeNodesModel>`.
+pub fn builtin_custom() -> &'static [CustomSpec] {
+    &CUSTOM
+}
+
+static BUILTINS: LazyLock<[Behavior; 6]> = LazyLock::new(|| {
     let code = |what: &str| ParamSpec {
         name: "code".into(),
         description: format!("{what}, in BT.CPP's scripting language (docs/scripts.md)"),
@@ -59,6 +110,30 @@ static BUILTINS: LazyLock<[Behavior; 4]> = LazyLock::new(|| {
         ),
         fixed(ALWAYS_SUCCESS, "AlwaysSuccess", "Succeeds at once."),
         fixed(ALWAYS_FAILURE, "AlwaysFailure", "Fails at once."),
+        Behavior {
+            params: vec![
+                text_port(
+                    "output_key",
+                    "The entry written (a name, or {key} naming it)",
+                ),
+                text_port("value", "A literal, or {key} to copy that entry"),
+            ],
+            template: "set blackboard {output_key} {value}".into(),
+            ..fixed(
+                SET_BLACKBOARD,
+                "SetBlackboard",
+                "Writes value into the entry output_key.",
+            )
+        },
+        Behavior {
+            params: vec![text_port("key", "The entry removed")],
+            template: "unset blackboard {key}".into(),
+            ..fixed(
+                UNSET_BLACKBOARD,
+                "UnsetBlackboard",
+                "Removes the entry key of its own scope.",
+            )
+        },
     ]
 });
 

@@ -192,3 +192,21 @@ fn tokens(template: &str) -> Result<Vec<Token<'_>>, String> {
     }
     Ok(out)
 }
+
+impl NodeLibrary {
+    /// Fills each model ID left out with the behaviour's name in camel case.
+    pub(super) fn with_model_ids(mut self) -> Self {
+        for b in self.behaviors.iter_mut().filter(|b| b.model_id.is_empty()) {
+            b.model_id = b
+                .name
+                .split(|c: char| !c.is_alphanumeric())
+                .flat_map(|w| {
+                    let mut cs = w.chars();
+                    cs.next()
+                        .map(|f| f.to_uppercase().chain(cs).collect::<String>())
+                })
+                .collect();
+        }
+        self
+    }
+}

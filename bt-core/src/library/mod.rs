@@ -362,7 +362,10 @@ impl NodeLibrary {
 
     /// The custom control or decorator with model ID `model_id`.
     pub fn custom_node(&self, model_id: &str) -> Option<&CustomSpec> {
-        self.custom.iter().find(|c| c.model_id == model_id)
+        self.custom
+            .iter()
+            .chain(builtin::builtin_custom())
+            .find(|c| c.model_id == model_id)
     }
 
     /// This library with `other`'s behaviours and custom nodes after its own (one
@@ -391,22 +394,6 @@ impl NodeLibrary {
         let lib = lib.with_model_ids();
         lib.check(&origin)?;
         Ok(lib)
-    }
-
-    /// Fills each model ID left out with the behaviour's name in camel case.
-    fn with_model_ids(mut self) -> Self {
-        for b in self.behaviors.iter_mut().filter(|b| b.model_id.is_empty()) {
-            b.model_id = b
-                .name
-                .split(|c: char| !c.is_alphanumeric())
-                .flat_map(|w| {
-                    let mut cs = w.chars();
-                    cs.next()
-                        .map(|f| f.to_uppercase().chain(cs).collect::<String>())
-                })
-                .collect();
-        }
-        self
     }
 
     /// Loads a library from a `.json` or `.toml` file.

@@ -7,7 +7,7 @@ use super::scope::Scope;
 use super::{Flat, Kind, NO_HOOKS};
 use crate::error::CoreError;
 use crate::library::NodeLibrary;
-use crate::library::builtin::{fixed_status, is_script};
+use crate::library::builtin::{SET_BLACKBOARD, UNSET_BLACKBOARD, fixed_status, is_script};
 use crate::script::Script;
 use crate::tree::{Leaf, LeafKind, Node, NodeId, NodeKind};
 use crate::value::ParamValue;
@@ -97,6 +97,9 @@ pub(super) struct Builder<'a> {
     /// The SubTree scopes so far (the root's first), and the one nodes are added in.
     pub(super) scopes: Vec<Scope>,
     pub(super) scope: u32,
+    /// `Compiled::texts` and `Compiled::custom_scripts` so far.
+    pub(super) texts: Vec<Vec<String>>,
+    pub(super) custom_scripts: Vec<Script>,
 }
 
 impl Builder<'_> {
@@ -111,8 +114,15 @@ impl Builder<'_> {
             }
             NodeKind::Control(c) => (Kind::Control(*c), None),
             NodeKind::Decorator(d) => (Kind::Decorator(*d), None),
-            NodeKind::Custom(c) => match super::nav2::Nav2::of(c) {
-                Ok(nav2) => (Kind::Nav2(nav2), None),
+            NodeKind::Custom(c) => match super::blackboard_nodes::builtin_kind(
+                c,
+                n.children().len(),
+                &mut self.texts,
+                &mut self.custom_scripts,
+            )
+            .unwrap_or_else(|| super::nav2::Nav2::of(c).map(Kind::Nav2))
+            {
+                Ok(kind) => (kind, None),
                 Err(message) => {
                     self.refused.get_or_insert(CoreError::Invalid {
                         path: crate::tree::node_label(n),
@@ -125,6 +135,8 @@ impl Builder<'_> {
                 (Kind::ScriptCondition, Some(l))
             }
             NodeKind::Leaf(l) if is_script(&l.behavior) => (Kind::Script, Some(l)),
+            NodeKind::Leaf(l) if l.behavior == SET_BLACKBOARD => (Kind::SetBlackboard, Some(l)),
+            NodeKind::Leaf(l) if l.behavior == UNSET_BLACKBOARD => (Kind::UnsetBlackboard, Some(l)),
             NodeKind::Leaf(l) => match (l.kind, fixed_status(&l.behavior)) {
                 (LeafKind::Condition, _) => (Kind::Condition, Some(l)),
                 (LeafKind::Action, Some(s)) => (Kind::Fixed(s), Some(l)),

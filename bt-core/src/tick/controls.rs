@@ -5,6 +5,22 @@
 use super::*;
 
 impl Executor {
+    /// BT.CPP `haltChild`/`resetChild`: halt if running, then back to IDLE.
+    pub(super) fn reset_child(&mut self, c: usize, w: &mut dyn World) -> Result<(), CoreError> {
+        if self.state[c] == Some(Status::Running) {
+            self.halt_node(c, w)?;
+        }
+        self.state[c] = None;
+        Ok(())
+    }
+
+    pub(super) fn reset_children(&mut self, i: usize, w: &mut dyn World) -> Result<(), CoreError> {
+        for k in 0..self.child_count(i) {
+            self.reset_child(self.child(i, k), w)?;
+        }
+        Ok(())
+    }
+
     pub(super) fn reactive(
         &mut self,
         i: usize,

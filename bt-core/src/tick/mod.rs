@@ -6,6 +6,7 @@
 //! ticked again at once while it is Running and a node asked to be woken up (BT.CPP's
 //! `Repeat` and `RetryUntilSuccessful` do after each completed cycle).
 
+mod blackboard_nodes;
 mod build;
 mod builtins;
 mod controls;
@@ -82,6 +83,13 @@ enum Kind {
     Nav2(nav2::Nav2),
     /// A SubTree instance: ticks its tree in its own blackboard scope.
     SubTree,
+    /// BT.CPP's `SetBlackboard` and `UnsetBlackboard` leaves.
+    SetBlackboard,
+    UnsetBlackboard,
+    /// `SwitchN`, its ports' texts in `Compiled::texts`.
+    Switch(u32),
+    /// `Precondition`: its script in `Compiled::custom_scripts` and its `else` status.
+    Precondition(u32, Status),
 }
 
 /// One node as the executor runs it: small and `Copy`, so walking a large tree stays in
@@ -126,6 +134,10 @@ struct Compiled {
     depth: usize,
     /// The SubTree scopes, the root tree's first.
     scopes: Vec<scope::Scope>,
+    /// The port texts of the `Switch` nodes.
+    texts: Vec<Vec<String>>,
+    /// The scripts of the `Precondition` nodes.
+    custom_scripts: Vec<Script>,
 }
 
 /// Re-ticks of the root within one tick when a node asks to be woken up (`Repeat`,
@@ -165,6 +177,8 @@ impl Executor {
             refused: None,
             scopes: vec![scope::Scope::root()],
             scope: 0,
+            texts: Vec::new(),
+            custom_scripts: Vec::new(),
         };
         b.add(tree.root(), 0);
         if !b.valid {
@@ -202,6 +216,8 @@ impl Executor {
                 hooks: b.hooks,
                 depth: b.depth,
                 scopes: b.scopes,
+                texts: b.texts,
+                custom_scripts: b.custom_scripts,
             }),
             state: vec![None; n],
             counter: vec![0; n],
@@ -432,6 +448,10 @@ impl Executor {
             }
             Kind::Action => self.action(i, w)?,
             Kind::Nav2(n) => self.nav2(i, w, n)?,
+            Kind::SetBlackboard => self.set_blackboard(i)?,
+            Kind::UnsetBlackboard => self.unset_blackboard(i)?,
+            Kind::Switch(ports) => self.switch(i, w, ports)?,
+            Kind::Precondition(script, otherwise) => self.precondition(i, w, script, otherwise)?,
             Kind::SubTree => {
                 // BT.CPP's SubTreeNode resets its tree once it completed.
                 let c = self.child(i, 0);
@@ -504,22 +524,6 @@ impl Executor {
         })
     }
 
-    /// BT.CPP `haltChild`/`resetChild`: halt if running, then back to IDLE.
-    fn reset_child(&mut self, c: usize, w: &mut dyn World) -> Result<(), CoreError> {
-        if self.state[c] == Some(Status::Running) {
-            self.halt_node(c, w)?;
-        }
-        self.state[c] = None;
-        Ok(())
-    }
-
-    fn reset_children(&mut self, i: usize, w: &mut dyn World) -> Result<(), CoreError> {
-        for k in 0..self.child_count(i) {
-            self.reset_child(self.child(i, k), w)?;
-        }
-        Ok(())
-    }
-
     /// BT.CPP `haltNode`: resets the node's memory, halts running descendants, then runs
     /// the node's `_onHalted` script.
     fn halt_node(&mut self, i: usize, w: &mut dyn World) -> Result<(), CoreError> {
@@ -537,7 +541,12 @@ impl Executor {
                     self.report.halted.push(i);
                 }
             }
-            Kind::Condition | Kind::Script | Kind::ScriptCondition | Kind::Fixed(_) => {}
+            Kind::Condition
+            | Kind::Script
+            | Kind::ScriptCondition
+            | Kind::Fixed(_)
+            | Kind::SetBlackboard
+            | Kind::UnsetBlackboard => {}
             Kind::Control(c) => {
                 self.reset_children(i, w)?;
                 if matches!(c, Control::Parallel { .. } | Control::ParallelAll { .. }) {
@@ -547,7 +556,7 @@ impl Executor {
                     self.counter[i] = 0;
                 }
             }
-            Kind::Nav2(_) | Kind::SubTree => {
+            Kind::Nav2(_) | Kind::SubTree | Kind::Switch(_) | Kind::Precondition(..) => {
                 self.reset_children(i, w)?;
                 self.counter[i] = 0;
             }

@@ -82,6 +82,20 @@ pub(super) fn stored_key(scopes: &[Scope], mut scope: u32, key: &str) -> String 
     }
 }
 
+/// Where entry `key` of scope `scope` is stored if it is the scope's own (BT.CPP's
+/// `unset` touches only its own storage): `None` for a remapped or autoremapped one.
+pub(super) fn own_key(scopes: &[Scope], scope: u32, key: &str) -> Option<String> {
+    if key.starts_with('@') {
+        return None;
+    }
+    let Some(s) = scopes.get(scope as usize).filter(|_| scope != 0) else {
+        return Some(key.to_string());
+    };
+    let literal = s.literals.iter().any(|(name, _)| name == key);
+    let mapped = s.remap.contains_key(key) || (s.autoremap && !key.starts_with('_'));
+    (literal || !mapped).then(|| format!("{}{key}", s.prefix))
+}
+
 /// Sets every scope's literal ports, as BT.CPP does when it creates the tree.
 pub(super) fn set_literals(scopes: &[Scope], bb: &mut Blackboard) {
     for s in scopes {

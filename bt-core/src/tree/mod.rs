@@ -221,6 +221,28 @@ impl Leaf {
         )
     }
 
+    /// BT.CPP's `SetBlackboard`: writes `value` (a literal, or `{key}` to copy an entry)
+    /// into the entry `output_key`.
+    pub fn set_blackboard(output_key: &str, value: &str) -> Self {
+        let text = |s: &str| ParamValue::Text(s.to_string());
+        let params = [("output_key", text(output_key)), ("value", text(value))];
+        Leaf::new(
+            crate::library::builtin::SET_BLACKBOARD,
+            LeafKind::Action,
+            params,
+        )
+    }
+
+    /// BT.CPP's `UnsetBlackboard`: removes the entry `key` of its scope.
+    pub fn unset_blackboard(key: &str) -> Self {
+        let params = [("key", ParamValue::Text(key.to_string()))];
+        Leaf::new(
+            crate::library::builtin::UNSET_BLACKBOARD,
+            LeafKind::Action,
+            params,
+        )
+    }
+
     fn new(
         behavior: &str,
         kind: LeafKind,

@@ -69,6 +69,7 @@ pub(super) const BUILT_IN: &[&str] = &[
     "AlwaysFailure",
     "SubTree",
     "SubTreePlus",
+    "ManualSelector",
 ];
 
 pub(super) struct Ctx<'a> {
@@ -398,6 +399,14 @@ pub(super) fn to_node(
         "Sequence" => NodeKind::Control(Control::SequenceWithMemory),
         "Fallback" => NodeKind::Control(Control::FallbackWithMemory),
         "SequenceWithMemory" => NodeKind::Control(Control::SequenceStar),
+        "ManualSelector" => {
+            return Err(ctx.err(
+                e.pos,
+                "<ManualSelector> waits for a person to choose a child in a terminal; betr \
+                 cannot run it: use a Switch over a blackboard entry instead"
+                    .into(),
+            ));
+        }
         "Parallel" => {
             let s = int(ctx, &mut attrs, "success_count", Some(-1))?;
             let f = int(ctx, &mut attrs, "failure_count", Some(1))?;

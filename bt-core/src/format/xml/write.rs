@@ -71,7 +71,7 @@ fn attributes(n: &Node, library: &NodeLibrary, opts: &XmlOptions) -> Vec<(String
             (u64::from(*ticks) * u64::from(MSEC_PER_TICK)).to_string(),
         )),
         // BT.CPP's own script leaves keep their code even without ports: it is their node.
-        NodeKind::Leaf(l) if opts.ports || crate::library::builtin::is_script(&l.behavior) => {
+        NodeKind::Leaf(l) if opts.ports || crate::library::builtin::is_builtin(&l.behavior) => {
             // Library order, so that the output does not depend on map order.
             if let Some(b) = library.get(&l.behavior) {
                 for p in &b.params {
@@ -83,7 +83,13 @@ fn attributes(n: &Node, library: &NodeLibrary, opts: &XmlOptions) -> Vec<(String
                 }
             }
         }
-        NodeKind::Custom(c) if opts.ports => {
+        // BT.CPP's own Switch and Precondition keep their ports too.
+        NodeKind::Custom(c)
+            if opts.ports
+                || crate::library::builtin::builtin_custom()
+                    .iter()
+                    .any(|b| b.model_id == c.model_id) =>
+        {
             a.extend(c.ports.iter().map(|p| (p.name.clone(), p.value.clone())))
         }
         _ => {}
