@@ -19,7 +19,7 @@
 
 use anyhow::Context;
 use bt_core::prelude::*;
-use bt_examples::dry_run::{dry_run, entry, parse_status, scripted_world};
+use bt_examples::dry_run::{LeafScript, dry_run, entry, parse_status, scripted_world};
 use bt_examples::{cli, read_tree_inferring};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -30,7 +30,8 @@ use std::path::PathBuf;
 struct Args {
     /// The tree (.xml, .json or .bt).
     tree: PathBuf,
-    /// Leaf outcomes: a JSON object from a leaf's name, `#id` or model ID to its statuses.
+    /// Leaf outcomes: a JSON object from a leaf's name, `#id` or model ID to its statuses,
+    /// or to `{"status": [...], "outputs": {"port": value}}` (what it writes to its ports).
     #[arg(long)]
     leaves: Option<PathBuf>,
     /// A blackboard entry before the first tick, e.g. `--set tries=0 --set mode=fast`
@@ -64,7 +65,7 @@ fn run() -> anyhow::Result<()> {
     for w in warnings {
         eprintln!("warning: {w}");
     }
-    let leaves: BTreeMap<String, Vec<String>> = match &a.leaves {
+    let leaves: BTreeMap<String, LeafScript> = match &a.leaves {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("cannot read {}", path.display()))?;

@@ -1,5 +1,6 @@
 //! The leaf-execution interface a simulated world or a real robot implements.
 
+use crate::blackboard::Value;
 use crate::tree::{Leaf, NodeId};
 
 /// What an action reports when started or continued.
@@ -76,6 +77,16 @@ pub trait World {
     /// Tells a running action that it was halted.
     fn halt(&mut self, node: NodeId, action: &Leaf) {
         let _ = (node, action);
+    }
+
+    /// What the leaf just checked, started or resumed writes to its output (and in/out)
+    /// ports, by port name: the executor stores each value in the blackboard entry the
+    /// port is bound to (`path="{path}"`), converted to that entry's type if it has one.
+    /// Asked only of leaves with bound ports; a port that is not bound is ignored. None by
+    /// default.
+    fn outputs(&mut self, node: NodeId, leaf: &Leaf) -> Vec<(String, Value)> {
+        let _ = (node, leaf);
+        Vec::new()
     }
 }
 

@@ -6,6 +6,7 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
+use bt_core::blackboard::Value;
 use bt_core::format::{Format, import_inferring, json, string, xml};
 use bt_core::library::PortDirection;
 use bt_core::prelude::*;
@@ -216,6 +217,17 @@ fn a_model_types_the_inferred_nodes() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("goal") && !err.contains("\"path\""), "{err}");
+    // The world writes the output port; the next leaf reads it.
+    exec.reset();
+    exec.blackboard_mut()
+        .set("goal", Value::Str("kitchen".into()));
+    let plan = vec![("path".to_string(), Value::Str("p1".into()))];
+    let mut world = ScriptedWorld::new().outputs(NodeId(1), plan);
+    exec.tick(&mut world).unwrap();
+    assert_eq!(
+        exec.blackboard().get("path"),
+        Some(&Value::Str("p1".into()))
+    );
     // A value of the wrong type is refused naming the port.
     let bad = xml.replace("speed=\"0.5\"", "speed=\"fast\"");
     let err = import_inferring(&bad, &NodeLibrary::study(), Format::Xml, &Origin::Code)
@@ -251,6 +263,12 @@ fn the_corpus_round_trips() {
             .filter(|w| w.contains("is not in the node library"));
         assert_eq!(named.count(), inferred, "{}", path.display());
         let out = xml::to_string(&read.tree, lib, &xml::XmlOptions::default());
+        let id = read.tree.id().unwrap();
+        assert!(
+            out.contains(&format!("<BehaviorTree ID=\"{id}\">")),
+            "{out}"
+        );
+        assert!(text.contains(&format!("ID=\"{id}\"")), "{}", path.display());
         let again = import(&out, lib, Format::Xml, &origin).unwrap().tree;
         assert_eq!(again, read.tree, "{}", path.display());
         assert_eq!(xml::to_string(&again, lib, &Default::default()), out);

@@ -107,6 +107,11 @@ fn every_format_keeps_subtrees() {
     let tree = read(SCOPES);
     let out = xml::to_string(&tree, &lib, &Default::default());
     assert_eq!(out.matches("<BehaviorTree ID=").count(), 3, "{out}");
+    // The main tree keeps its ID, in XML and JSON.
+    assert_eq!(tree.id(), Some("Main"));
+    assert!(out.contains(r#"main_tree_to_execute="Main""#), "{out}");
+    let j = json::from_str(&json::to_string(&tree), &Origin::Code).unwrap();
+    assert_eq!(j.id(), Some("Main"));
     assert!(
         out.contains(r#"<SubTree ID="Sub" name="second" inner="{=}" lit="7"/>"#),
         "{out}"

@@ -46,11 +46,47 @@ pub fn parse_status(text: &str, key: &str) -> anyhow::Result<Status> {
     }
 }
 
+/// One leaf of a leaves file: the statuses its calls return in turn, or those and what it
+/// writes to its output ports after each call (`{"status": [...], "outputs": {"path":
+/// "p1"}}`: integers, numbers and strings).
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[serde(untagged)]
+pub enum LeafScript {
+    /// The statuses alone.
+    Statuses(Vec<String>),
+    /// Statuses and port values.
+    Full {
+        /// The statuses its calls return in turn.
+        status: Vec<String>,
+        /// Port name to the value written after each call.
+        #[serde(default)]
+        outputs: BTreeMap<String, serde_json::Value>,
+    },
+}
+
+impl From<Vec<String>> for LeafScript {
+    fn from(statuses: Vec<String>) -> Self {
+        LeafScript::Statuses(statuses)
+    }
+}
+
+/// A JSON value of a leaves file as a blackboard value.
+fn json_value(key: &str, port: &str, v: &serde_json::Value) -> anyhow::Result<Value> {
+    Ok(match v {
+        serde_json::Value::Number(n) if n.is_i64() => Value::Int(n.as_i64().unwrap_or_default()),
+        serde_json::Value::Number(n) => Value::Double(n.as_f64().unwrap_or_default()),
+        serde_json::Value::String(s) => Value::Str(s.clone()),
+        other => anyhow::bail!(
+            "leaf {key:?}: output {port:?} is {other}, not an integer, a number or a string"
+        ),
+    })
+}
+
 /// The world of the dry run: each scripted leaf of the file found in the tree.
 pub fn scripted_world(
     tree: &BehaviorTree,
     library: &NodeLibrary,
-    leaves: &BTreeMap<String, Vec<String>>,
+    leaves: &BTreeMap<String, LeafScript>,
     conditions: Status,
 ) -> anyhow::Result<ScriptedWorld> {
     let mut world = ScriptedWorld::for_tree(tree);
@@ -59,7 +95,15 @@ pub fn scripted_world(
             world = world.script(n.id(), &[conditions]);
         }
     }
-    for (key, statuses) in leaves {
+    for (key, script) in leaves {
+        let (statuses, outputs) = match script {
+            LeafScript::Statuses(s) => (s, &BTreeMap::new()),
+            LeafScript::Full { status, outputs } => (status, outputs),
+        };
+        let outputs: Vec<(String, Value)> = outputs
+            .iter()
+            .map(|(port, v)| Ok((port.clone(), json_value(key, port, v)?)))
+            .collect::<anyhow::Result<_>>()?;
         let statuses: Vec<Status> = statuses
             .iter()
             .map(|s| parse_status(s, key))
@@ -79,6 +123,9 @@ pub fn scripted_world(
                     anyhow::bail!("leaf {key:?}: a condition cannot return RUNNING");
                 }
                 world = world.script(n.id(), &statuses);
+                if !outputs.is_empty() {
+                    world = world.outputs(n.id(), outputs.clone());
+                }
                 found = true;
             }
         }

@@ -5,13 +5,16 @@
 
 use bt_core::blackboard::Value;
 use bt_core::prelude::*;
-use bt_examples::dry_run::{TickLine, dry_run, entry, parse_status, scripted_world};
+use bt_examples::dry_run::{LeafScript, TickLine, dry_run, entry, parse_status, scripted_world};
 use std::collections::BTreeMap;
 
-fn leaves(pairs: &[(&str, &[&str])]) -> BTreeMap<String, Vec<String>> {
+fn leaves(pairs: &[(&str, &[&str])]) -> BTreeMap<String, LeafScript> {
     pairs
         .iter()
-        .map(|(k, v)| (k.to_string(), v.iter().map(|s| s.to_string()).collect()))
+        .map(|(k, v)| {
+            let statuses: Vec<String> = v.iter().map(|s| s.to_string()).collect();
+            (k.to_string(), statuses.into())
+        })
         .collect()
 }
 
@@ -121,5 +124,32 @@ fn bad_leaves_files_are_refused_by_name() {
             .unwrap_err()
             .to_string()
             .contains("expected KEY=VALUE")
+    );
+}
+
+/// The README's Nav2 navigator: its nodes inferred, ComputePathToPose writing its output
+/// ports from the leaves file, one recovery, SUCCESS at tick 4.
+#[test]
+fn the_nav2_navigator_runs_dry_with_output_ports() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let path = format!(
+        "{root}/bt-core/tests/corpus/nav2/nav2_HEAD_navigate_to_pose_w_replanning_and_recovery_ed2c2b5a.xml"
+    );
+    let (tree, lib, _, _) =
+        bt_examples::read_tree_inferring(std::path::Path::new(&path), &NodeLibrary::study(), false)
+            .unwrap();
+    let text = include_str!("../trees/nav2_leaves.json");
+    let leaves: BTreeMap<String, LeafScript> = serde_json::from_str(text).unwrap();
+    let mut world = scripted_world(&tree, &lib, &leaves, Status::Failure).unwrap();
+    let lines = dry_run(&tree, &lib, &mut world, &[], 6).unwrap();
+    let roots: Vec<&str> = lines.iter().map(|l| l.root).collect();
+    assert_eq!(roots, ["RUNNING", "RUNNING", "RUNNING", "SUCCESS"]);
+    assert_eq!(
+        lines[0].changed.get("path").map(String::as_str),
+        Some("path-1")
+    );
+    assert!(
+        calls(&lines[2]).contains(&"start #24".to_string()),
+        "the recovery ran"
     );
 }

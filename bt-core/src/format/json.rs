@@ -16,6 +16,9 @@ pub const TREE_VERSION: u32 = 1;
 #[serde(deny_unknown_fields)]
 struct TreeJson {
     version: u32,
+    /// The tree's own ID (a BT.CPP file's `<BehaviorTree ID>`), if it has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    id: Option<String>,
     root: NodeJson,
 }
 
@@ -110,6 +113,7 @@ fn from_json(j: NodeJson, path: &str) -> Result<Node, CoreError> {
 pub fn to_string(tree: &BehaviorTree) -> String {
     let j = TreeJson {
         version: TREE_VERSION,
+        id: tree.id().map(str::to_string),
         root: to_json(tree.root()),
     };
     serde_json::to_string_pretty(&j).unwrap_or_default() + "\n"
@@ -127,7 +131,9 @@ pub fn from_str(text: &str, origin: &Origin) -> Result<BehaviorTree, CoreError> 
             ),
         });
     }
-    BehaviorTree::with_ids(from_json(j.root, "root")?)
+    let mut tree = BehaviorTree::with_ids(from_json(j.root, "root")?)?;
+    tree.set_id(j.id.as_deref());
+    Ok(tree)
 }
 
 /// A tree is a serde type in the JSON tree format (`version`, `root`, node ids and locks),
@@ -136,6 +142,7 @@ impl Serialize for BehaviorTree {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         TreeJson {
             version: TREE_VERSION,
+            id: self.id().map(str::to_string),
             root: to_json(self.root()),
         }
         .serialize(s)
@@ -164,8 +171,10 @@ impl<'de> Deserialize<'de> for BehaviorTree {
                 j.version
             )));
         }
-        from_json(j.root, "root")
+        let mut tree = from_json(j.root, "root")
             .and_then(BehaviorTree::with_ids)
-            .map_err(D::Error::custom)
+            .map_err(D::Error::custom)?;
+        tree.set_id(j.id.as_deref());
+        Ok(tree)
     }
 }

@@ -76,6 +76,7 @@ impl LeafCall {
 pub struct ScriptedWorld {
     scripts: BTreeMap<NodeId, (Vec<Status>, usize)>,
     post: BTreeMap<NodeId, bool>,
+    outputs: BTreeMap<NodeId, Vec<(String, crate::blackboard::Value)>>,
     actions: std::collections::BTreeSet<NodeId>,
     /// Every call, in order.
     pub calls: Vec<LeafCall>,
@@ -108,6 +109,12 @@ impl ScriptedWorld {
     /// Sets the script of leaf `id`, builder style.
     pub fn script(mut self, id: NodeId, results: &[Status]) -> Self {
         self.scripts.insert(id, (results.to_vec(), 0));
+        self
+    }
+
+    /// What leaf `id` writes to its ports after each call, builder style.
+    pub fn outputs(mut self, id: NodeId, values: Vec<(String, crate::blackboard::Value)>) -> Self {
+        self.outputs.insert(id, values);
         self
     }
 
@@ -165,6 +172,9 @@ impl World for ScriptedWorld {
     }
     fn halt(&mut self, node: NodeId, _: &Leaf) {
         self.calls.push(LeafCall::Halt(node));
+    }
+    fn outputs(&mut self, node: NodeId, _: &Leaf) -> Vec<(String, crate::blackboard::Value)> {
+        self.outputs.get(&node).cloned().unwrap_or_default()
     }
 }
 

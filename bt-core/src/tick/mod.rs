@@ -444,6 +444,8 @@ impl Executor {
                 let id = self.node(i).id;
                 let leaf = self.resolved(i)?;
                 let ok = w.check(id, &leaf).map_err(|e| leaf_error(id, &leaf, e))?;
+                let values = self.outputs_of(i, w, &leaf);
+                self.write_outputs(i, values)?;
                 if ok { Status::Success } else { Status::Failure }
             }
             Kind::Action => self.action(i, w)?,
@@ -507,6 +509,8 @@ impl Executor {
             w.start(f.id, leaf)
         };
         let out = out.map_err(|e| leaf_error(f.id, leaf, e))?;
+        let values = self.outputs_of(i, w, leaf);
+        self.write_outputs(i, values)?;
         Ok(match out {
             ActionOutcome::Running => {
                 self.report.running_action = Some(i);

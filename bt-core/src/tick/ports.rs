@@ -84,6 +84,52 @@ impl Bound {
     }
 }
 
+impl super::Executor {
+    /// What the world writes to the ports of leaf `i` (asked only of bound leaves).
+    pub(super) fn outputs_of(
+        &self,
+        i: usize,
+        w: &mut dyn crate::world::World,
+        leaf: &Leaf,
+    ) -> Vec<(String, Value)> {
+        let f = self.node(i);
+        match self.compiled.bound.get(f.leaf as usize) {
+            Some(Some(_)) => w.outputs(f.id, leaf),
+            _ => Vec::new(),
+        }
+    }
+
+    /// Stores `values` in the entries the leaf's ports are bound to.
+    pub(super) fn write_outputs(
+        &mut self,
+        i: usize,
+        values: Vec<(String, Value)>,
+    ) -> Result<(), CoreError> {
+        let f = self.node(i);
+        let leaf = self.leaf_of(i)?;
+        let mut writes = Vec::new();
+        for (port, value) in values {
+            let Some(key) = leaf.bindings.get(&port) else {
+                continue;
+            };
+            let stored = super::scope::stored_key(&self.compiled.scopes, f.scope, key);
+            let value = match self.blackboard.get(&stored) {
+                Some(old) => value.converted_like(old).map_err(|m| CoreError::Leaf {
+                    node: f.id.to_string(),
+                    behavior: leaf.behavior.clone(),
+                    message: format!("output port {port}=\"{{{key}}}\": {m}"),
+                })?,
+                None => value,
+            };
+            writes.push((stored, value));
+        }
+        for (key, value) in writes {
+            self.blackboard.set(&key, value);
+        }
+        Ok(())
+    }
+}
+
 /// An entry as a parameter value: strings as BT.CPP's `convertFromString` reads them,
 /// numbers where the type is a number (or an object named by it).
 fn convert(value: &Value, ty: &ParamType) -> Result<ParamValue, String> {

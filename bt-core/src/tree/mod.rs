@@ -500,11 +500,20 @@ impl Node {
     }
 }
 
-/// An owned behaviour tree: a root and the id counter that keeps ids unique across edits.
-#[derive(Debug, Clone, PartialEq)]
+/// An owned behaviour tree: a root, the id counter that keeps ids unique across edits,
+/// and the tree's own ID if it has one (a BT.CPP file's `<BehaviorTree ID>`, kept on
+/// export; trees that differ only in it are equal).
+#[derive(Debug, Clone)]
 pub struct BehaviorTree {
     root: Node,
     next_id: u32,
+    id: Option<String>,
+}
+
+impl PartialEq for BehaviorTree {
+    fn eq(&self, other: &Self) -> bool {
+        self.root == other.root && self.next_id == other.next_id
+    }
 }
 
 impl BehaviorTree {
@@ -516,6 +525,7 @@ impl BehaviorTree {
         let tree = BehaviorTree {
             root,
             next_id: next,
+            id: None,
         };
         check_structure(&tree.root)?;
         Ok(tree)
@@ -534,7 +544,11 @@ impl BehaviorTree {
         }
         let next_id = seen.last().map_or(0, |i| i.0.saturating_add(1));
         check_structure(&root)?;
-        Ok(BehaviorTree { root, next_id })
+        Ok(BehaviorTree {
+            root,
+            next_id,
+            id: None,
+        })
     }
 
     /// The root node.
@@ -560,7 +574,18 @@ impl BehaviorTree {
         BehaviorTree {
             root,
             next_id: next,
+            id: self.id.clone(),
         }
+    }
+
+    /// The tree's own ID (a BT.CPP file's main `<BehaviorTree ID>`), if it has one.
+    pub fn id(&self) -> Option<&str> {
+        self.id.as_deref()
+    }
+
+    /// Names the tree (`None`: no ID of its own; export then uses its default).
+    pub fn set_id(&mut self, id: Option<&str>) {
+        self.id = id.map(str::to_string);
     }
 }
 

@@ -22,6 +22,7 @@ impl BehaviorTree {
         BehaviorTree {
             root,
             next_id: self.next_id,
+            id: self.id.clone(),
         }
     }
 }

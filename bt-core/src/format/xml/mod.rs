@@ -42,7 +42,8 @@ pub(crate) const RESERVED: &[&str] = &[
 /// Export options.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct XmlOptions {
-    /// The `ID` of the tree (default `MainTree`).
+    /// The `ID` of a tree that has none of its own ([`crate::tree::BehaviorTree::id`];
+    /// default `MainTree`).
     pub tree_id: String,
     /// Write leaf ports (set to false for BT.CPP's port-less simple nodes; the built-in
     /// `Script` and `ScriptCondition` keep their `code`).

@@ -302,10 +302,11 @@ pub fn from_str(
         stack: vec![attr(tree_el, "ID").unwrap_or_default()],
     };
     let node = to_node(&tree_el.children[0], &mut ctx, &mut defs)?;
-    let tree = BehaviorTree::new(node).map_err(|e| CoreError::Parse {
+    let mut tree = BehaviorTree::new(node).map_err(|e| CoreError::Parse {
         origin: origin.clone(),
         message: e.to_string(),
     })?;
+    tree.set_id(attr(tree_el, "ID").as_deref().filter(|id| !id.is_empty()));
     Ok(XmlImport {
         tree,
         warnings: ctx.warnings,

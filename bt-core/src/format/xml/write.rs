@@ -130,10 +130,11 @@ fn write_document(
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     let mut root = BytesStart::new("root");
     root.push_attribute(("BTCPP_format", "4"));
-    root.push_attribute(("main_tree_to_execute", opts.tree_id.as_str()));
+    let main = tree.id().unwrap_or(&opts.tree_id);
+    root.push_attribute(("main_tree_to_execute", main));
     w.write_event(Event::Start(root))?;
-    let (ids, trees) = subtree_ids(tree.root(), &opts.tree_id);
-    for (id, root) in std::iter::once((opts.tree_id.clone(), tree.root())).chain(trees) {
+    let (ids, trees) = subtree_ids(tree.root(), main);
+    for (id, root) in std::iter::once((main.to_string(), tree.root())).chain(trees) {
         let mut bt = BytesStart::new("BehaviorTree");
         bt.push_attribute(("ID", id.as_str()));
         w.write_event(Event::Start(bt))?;
