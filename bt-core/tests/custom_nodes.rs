@@ -272,6 +272,10 @@ fn the_corpus_round_trips() {
         let again = import(&out, lib, Format::Xml, &origin).unwrap().tree;
         assert_eq!(again, read.tree, "{}", path.display());
         assert_eq!(xml::to_string(&again, lib, &Default::default()), out);
+        // A v4 file's elements come out as written: names, attributes, their order.
+        if text.contains("BTCPP_format=\"4\"") {
+            assert_eq!(tree_tags(&out), tree_tags(&text), "{}", path.display());
+        }
         // The export's own model is enough to read it back without the library.
         let (alone, _) =
             import_inferring(&out, &NodeLibrary::study(), Format::Xml, &origin).unwrap();
@@ -290,6 +294,33 @@ fn the_corpus_round_trips() {
             .count();
     }
     assert!(customs > 100, "Nav2 trees use Nav2's controls: {customs}");
+}
+
+/// The start tags of a file's `<BehaviorTree>`s, without comments, `/>` and spacing.
+fn tree_tags(xml: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut inside = false;
+    let mut rest = xml;
+    while let Some(at) = rest.find('<') {
+        rest = &rest[at..];
+        if rest.starts_with("<!--") {
+            rest = rest.find("-->").map_or("", |e| &rest[e + 3..]);
+            continue;
+        }
+        let end = rest.find('>').unwrap_or(rest.len() - 1);
+        let tag = rest[1..end].trim_end_matches('/').trim();
+        let word = tag.split_whitespace().next().unwrap_or("");
+        match word {
+            "BehaviorTree" => inside = true,
+            "/BehaviorTree" => inside = false,
+            _ if inside && !word.starts_with('/') => {
+                out.push(tag.split_whitespace().collect::<Vec<_>>().join(" "))
+            }
+            _ => {}
+        }
+        rest = &rest[end + 1..];
+    }
+    out
 }
 
 #[test]

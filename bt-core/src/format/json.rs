@@ -105,6 +105,7 @@ fn from_json(j: NodeJson, path: &str) -> Result<Node, CoreError> {
         locked: j.locked,
         name: j.name,
         hooks: j.conditions,
+        layout: None,
         children,
     })
 }

@@ -260,6 +260,7 @@ impl<'a> Parser<'a> {
                 locked: false,
                 name: None,
                 hooks: Default::default(),
+                layout: None,
                 children,
             };
             return Ok(node);

@@ -4,6 +4,7 @@ mod custom;
 mod edit;
 mod hooks;
 pub(crate) mod structure;
+mod tokens;
 mod trim;
 mod view;
 
@@ -90,32 +91,6 @@ pub enum Control {
     },
 }
 
-impl Control {
-    /// The node's opening token in the study's string form, e.g. `s(` or `p:2:1(`; also
-    /// its label in messages and pictures (without the parenthesis).
-    pub fn token(&self) -> String {
-        match self {
-            Control::Sequence => "s(".into(),
-            Control::Fallback => "f(".into(),
-            Control::SequenceWithMemory => "sm(".into(),
-            Control::FallbackWithMemory => "fm(".into(),
-            Control::SequenceStar => "ss(".into(),
-            Control::Parallel {
-                success_threshold: -1,
-                failure_threshold: 1,
-            } => "p(".into(),
-            Control::Parallel {
-                success_threshold,
-                failure_threshold,
-            } => format!("p:{success_threshold}:{failure_threshold}("),
-            Control::IfThenElse => "if_then_else(".into(),
-            Control::WhileDoElse => "while_do_else(".into(),
-            Control::ParallelAll { max_failures: 1 } => "parallel_all(".into(),
-            Control::ParallelAll { max_failures } => format!("parallel_all:{max_failures}("),
-        }
-    }
-}
-
 /// Decorators: exactly one child.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
@@ -151,23 +126,6 @@ pub enum Decorator {
         /// Skip after the first run (BT.CPP's default) instead of repeating its status.
         then_skip: bool,
     },
-}
-
-impl Decorator {
-    /// The node's opening token in the study's string form, e.g. `repeat:3(`.
-    pub fn token(&self) -> String {
-        match self {
-            Decorator::Inverter => "inverter(".into(),
-            Decorator::ForceSuccess => "force_success(".into(),
-            Decorator::ForceFailure => "force_failure(".into(),
-            Decorator::Repeat { cycles } => format!("repeat:{cycles}("),
-            Decorator::RetryUntilSuccessful { attempts } => format!("retry:{attempts}("),
-            Decorator::Timeout { ticks } => format!("timeout:{ticks}("),
-            Decorator::KeepRunningUntilFailure => "keep_running_until_failure(".into(),
-            Decorator::RunOnce { then_skip: true } => "run_once(".into(),
-            Decorator::RunOnce { then_skip: false } => "run_once:keep(".into(),
-        }
-    }
 }
 
 /// A leaf: a condition or action of a behaviour of the node library, with its parameters.
@@ -298,7 +256,7 @@ pub enum NodeKind {
 }
 
 /// One node with its subtree.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Node {
     pub(crate) id: NodeId,
     pub(crate) kind: NodeKind,
@@ -306,7 +264,21 @@ pub struct Node {
     pub(crate) name: Option<String>,
     /// Pre- and post-condition scripts, in BT.CPP's order of evaluation.
     pub(crate) hooks: BTreeMap<Hook, String>,
+    /// The attribute names of the XML element it was read from, in the author's order,
+    /// which the XML export keeps (not compared: it is layout, not behaviour).
+    pub(crate) layout: Option<std::sync::Arc<[String]>>,
     pub(crate) children: Vec<Node>,
+}
+
+impl PartialEq for Node {
+    fn eq(&self, other: &Self) -> bool {
+        self.id == other.id
+            && self.kind == other.kind
+            && self.locked == other.locked
+            && self.name == other.name
+            && self.hooks == other.hooks
+            && self.children == other.children
+    }
 }
 
 impl Node {
@@ -318,6 +290,7 @@ impl Node {
             locked: false,
             name: None,
             hooks: BTreeMap::new(),
+            layout: None,
             children,
         }
     }
@@ -340,6 +313,7 @@ impl Node {
             locked: false,
             name: None,
             hooks: BTreeMap::new(),
+            layout: None,
             children: vec![child],
         }
     }
@@ -352,6 +326,7 @@ impl Node {
             locked: false,
             name: None,
             hooks: BTreeMap::new(),
+            layout: None,
             children,
         }
     }
@@ -364,6 +339,7 @@ impl Node {
             locked: false,
             name: None,
             hooks: BTreeMap::new(),
+            layout: None,
             children: vec![root],
         }
     }
@@ -376,6 +352,7 @@ impl Node {
             locked: false,
             name: None,
             hooks: BTreeMap::new(),
+            layout: None,
             children: Vec::new(),
         }
     }

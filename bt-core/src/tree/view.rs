@@ -130,6 +130,7 @@ pub trait Tree {
                 locked: info.locked,
                 name: None,
                 hooks: Default::default(),
+                layout: None,
                 children,
             }
         }

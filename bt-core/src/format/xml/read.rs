@@ -553,6 +553,7 @@ pub(super) fn to_node(
         locked: false,
         name,
         hooks,
+        layout: Some(e.attrs.iter().map(|(k, _)| k.clone()).collect()),
         children,
     })
 }

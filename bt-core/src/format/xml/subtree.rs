@@ -110,5 +110,6 @@ pub(super) fn subtree_node(
     let mut node = Node::subtree(t, child?);
     node.name = name;
     node.hooks = hooks;
+    node.layout = Some(e.attrs.iter().map(|(k, _)| k.clone()).collect());
     Ok(node)
 }

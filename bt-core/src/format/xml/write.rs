@@ -181,6 +181,15 @@ fn subtree_ids<'a>(
     (ids, trees)
 }
 
+/// `attrs` in the order of the element the node was read from (attributes it did not
+/// have after those, in their own order), so a file's author's order survives.
+fn in_layout(n: &Node, mut attrs: Vec<(String, String)>) -> Vec<(String, String)> {
+    if let Some(order) = &n.layout {
+        attrs.sort_by_key(|(k, _)| order.iter().position(|o| o == k).unwrap_or(usize::MAX));
+    }
+    attrs
+}
+
 /// Whether `id` is `base` or one of its renamings `base_2`, `base_3`, ...
 fn renamed_from(id: &str, base: &str) -> bool {
     id == base
@@ -200,22 +209,24 @@ fn write_node(
     let name = element_name(n.kind(), library);
     let mut start = BytesStart::new(name.as_str());
     if let NodeKind::SubTree(t) = n.kind() {
-        start.push_attribute(("ID", ids.get(&n.id()).map_or(t.id.as_str(), String::as_str)));
-        if let Some(name) = n.name() {
-            start.push_attribute(("name", name));
-        }
-        for p in &t.ports {
-            start.push_attribute((p.name.as_str(), p.value.as_str()));
-        }
+        let id = ids.get(&n.id()).map_or(t.id.as_str(), String::as_str);
+        let mut a = vec![("ID".to_string(), id.to_string())];
+        a.extend(n.name().map(|name| ("name".to_string(), name.to_string())));
+        a.extend(t.ports.iter().map(|p| (p.name.clone(), p.value.clone())));
         if t.autoremap {
-            start.push_attribute(("_autoremap", "true"));
+            a.push(("_autoremap".into(), "true".into()));
         }
-        for (hook, code) in n.hooks() {
-            start.push_attribute((hook.attribute(), code.as_str()));
+        a.extend(
+            n.hooks()
+                .iter()
+                .map(|(h, c)| (h.attribute().to_string(), c.clone())),
+        );
+        for (k, v) in in_layout(n, a) {
+            start.push_attribute((k.as_str(), v.as_str()));
         }
         return w.write_event(Event::Empty(start));
     }
-    for (k, v) in attributes(n, library, opts) {
+    for (k, v) in in_layout(n, attributes(n, library, opts)) {
         start.push_attribute((k.as_str(), v.as_str()));
     }
     if n.children().is_empty() {
