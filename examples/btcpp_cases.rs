@@ -34,16 +34,20 @@ const SCRIPT_ACTIONS: [&str; 6] = [
 /// Expressions of the `ScriptCondition` leaves.
 const SCRIPT_CONDITIONS: [&str; 4] = ["x > 2", "x < 1", "x == 3 || y == 'b'", "y == 'aa'"];
 
-/// BT.CPP's blackboard built-ins: a `Precondition` over a random node, a `SwitchN` in
-/// place of a control node of 3 to 7 children (over `y`).
-fn blackboard_builtins(rng: &mut impl rand::Rng, tree: &mut BehaviorTree) -> anyhow::Result<()> {
-    let ids: Vec<NodeId> = tree
-        .root()
+/// Every node but the root, in pre-order.
+fn below_root(tree: &BehaviorTree) -> Vec<NodeId> {
+    tree.root()
         .preorder()
         .iter()
         .skip(1)
         .map(|n| n.id())
-        .collect();
+        .collect()
+}
+
+/// BT.CPP's blackboard built-ins: a `Precondition` over a random node, a `SwitchN` in
+/// place of a control node of 3 to 7 children (over `y`).
+fn blackboard_builtins(rng: &mut impl rand::Rng, tree: &mut BehaviorTree) -> anyhow::Result<()> {
+    let ids = below_root(tree);
     if !ids.is_empty() && rng.random_bool(0.3) {
         let id = ids[rng.random_range(0..ids.len())];
         if let Some(inner) = tree.find(id).cloned() {
@@ -150,13 +154,7 @@ fn run() -> anyhow::Result<()> {
         let mut tree = tree;
         // Up to two nodes become SubTrees of their own, in random scopes.
         for _ in 0..2 {
-            let ids: Vec<NodeId> = tree
-                .root()
-                .preorder()
-                .iter()
-                .skip(1)
-                .map(|n| n.id())
-                .collect();
+            let ids = below_root(&tree);
             if ids.is_empty() || !rng.random_bool(0.4) {
                 continue;
             }

@@ -34,13 +34,7 @@ fn check(text: &str, running: Option<u32>, expected: &[&str]) {
     for _ in expected {
         let before = world.calls.len();
         let root = exec.tick(&mut world).unwrap().root.unwrap();
-        let calls: Vec<String> = world.calls[before..]
-            .iter()
-            .map(|c| {
-                let (verb, id) = c.parts();
-                format!("{verb} {}", id.0)
-            })
-            .collect();
+        let calls = world.calls_since(before);
         let bb = exec.blackboard();
         let (x, y) = (bb.get("x").unwrap(), bb.get("y").unwrap());
         got.push(format!(

@@ -44,13 +44,7 @@ fn check(text: &str, scripts: &[(u32, &[Status])], expected: &[&str]) {
     for _ in expected {
         let before = world.calls.len();
         let root = exec.tick(&mut world).unwrap().root.unwrap();
-        let calls: Vec<String> = world.calls[before..]
-            .iter()
-            .map(|c| {
-                let (verb, id) = c.parts();
-                format!("{verb} {}", id.0)
-            })
-            .collect();
+        let calls = world.calls_since(before);
         got.push(format!("{} [{}]", root.as_btcpp(), calls.join(", ")));
     }
     assert_eq!(got, expected, "{text}");

@@ -15,13 +15,8 @@ use anyhow::Context;
 use bt_core::prelude::*;
 use std::path::Path;
 
-/// Reads a tree from `path`, the format chosen by its extension, with the import's
-/// warnings (what a BT.CPP file had that betr does not keep, what a BT.CPP 3 file had
-/// converted), each prefixed with the path.
-pub fn read_tree(
-    path: &Path,
-    library: &NodeLibrary,
-) -> anyhow::Result<(BehaviorTree, Vec<String>)> {
+/// The format of `path` (one trees are read from) and its text.
+fn read_text(path: &Path) -> anyhow::Result<(Format, String)> {
     let format = Format::from_path(path)?;
     anyhow::ensure!(
         format.can_import(),
@@ -30,6 +25,17 @@ pub fn read_tree(
     );
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    Ok((format, text))
+}
+
+/// Reads a tree from `path`, the format chosen by its extension, with the import's
+/// warnings (what a BT.CPP file had that betr does not keep, what a BT.CPP 3 file had
+/// converted), each prefixed with the path.
+pub fn read_tree(
+    path: &Path,
+    library: &NodeLibrary,
+) -> anyhow::Result<(BehaviorTree, Vec<String>)> {
+    let (format, text) = read_text(path)?;
     let imported = import(
         &text,
         library,
@@ -61,14 +67,7 @@ pub fn read_tree_inferring(
             warnings,
         ));
     }
-    let format = Format::from_path(path)?;
-    anyhow::ensure!(
-        format.can_import(),
-        "{}: pictures cannot be read back",
-        path.display()
-    );
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let (format, text) = read_text(path)?;
     let origin = Origin::File(path.display().to_string());
     let (read, libs) = bt_core::format::import_inferring(&text, library, format, &origin)?;
     let warnings = read

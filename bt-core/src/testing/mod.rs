@@ -112,6 +112,17 @@ impl ScriptedWorld {
         self
     }
 
+    /// The calls from the `from`-th on as `verb id` (`start 3`), for tick-by-tick tables.
+    pub fn calls_since(&self, from: usize) -> Vec<String> {
+        self.calls[from.min(self.calls.len())..]
+            .iter()
+            .map(|c| {
+                let (verb, id) = c.parts();
+                format!("{verb} {}", id.0)
+            })
+            .collect()
+    }
+
     /// What leaf `id` writes to its ports after each call, builder style.
     pub fn outputs(mut self, id: NodeId, values: Vec<(String, crate::blackboard::Value)>) -> Self {
         self.outputs.insert(id, values);
