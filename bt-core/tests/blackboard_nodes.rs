@@ -136,3 +136,24 @@ fn every_format_keeps_the_builtins() {
     let back = string::from_str(&s, &lib, &Origin::Code).unwrap();
     assert!(back.root().same_content(tree.root()));
 }
+
+/// `Delay` and `Sleep` run on the executor's clock: one tick is 200 ms of the world.
+#[test]
+fn delay_and_sleep_count_the_worlds_time() {
+    let xml = r#"<root BTCPP_format="4"><BehaviorTree ID="M"><Sequence>
+      <Sleep msec="400"/><Delay delay_msec="200"><Script code="x := 7"/></Delay>
+    </Sequence></BehaviorTree></root>"#;
+    let (roots, entries) = run(xml, 5);
+    use Status::{Running as R, Success as S};
+    // Sleep: ticks 1-3 (0, 200, 400 ms); Delay: ticks 3-4; then the Sequence starts over.
+    assert_eq!(roots, [R, R, R, S, R]);
+    assert_eq!(entries, ["x=7"]);
+    let lib = scripted_library();
+    let bad = r#"<root BTCPP_format="4"><BehaviorTree ID="M"><Delay delay_msec="{d}"><C/></Delay></BehaviorTree></root>"#;
+    let tree = import(bad, &lib, Format::Xml, &Origin::Code).unwrap().tree;
+    let err = Executor::new(&tree, &lib).unwrap_err().to_string();
+    assert!(
+        err.contains("delay_msec=\"{d}\" of <Delay> is not a literal"),
+        "{err}"
+    );
+}

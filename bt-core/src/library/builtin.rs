@@ -27,6 +27,8 @@ pub const ALWAYS_FAILURE: &str = "always failure";
 pub const SET_BLACKBOARD: &str = "set blackboard";
 /// The `UnsetBlackboard` behaviour's name.
 pub const UNSET_BLACKBOARD: &str = "unset blackboard";
+/// The `Sleep` behaviour's name.
+pub const SLEEP: &str = "sleep";
 
 fn text_port(name: &str, description: &str) -> ParamSpec {
     ParamSpec {
@@ -54,6 +56,12 @@ static CUSTOM: LazyLock<Vec<CustomSpec>> = LazyLock::new(|| {
         })
         .collect();
     out.push(CustomSpec {
+        model_id: "Delay".into(),
+        category: CustomCategory::Decorator,
+        description: "Running for delay_msec of the world's clock, then ticks its child.".into(),
+        ports: vec![text_port("delay_msec", "The delay, in milliseconds")],
+    });
+    out.push(CustomSpec {
         model_id: "Precondition".into(),
         category: CustomCategory::Decorator,
         description: "Ticks its child while the script `if` holds (checked when it starts), else returns `else`.".into(),
@@ -72,7 +80,7 @@ pub fn builtin_custom() -> &'static [CustomSpec] {
     &CUSTOM
 }
 
-static BUILTINS: LazyLock<[Behavior; 6]> = LazyLock::new(|| {
+static BUILTINS: LazyLock<[Behavior; 7]> = LazyLock::new(|| {
     let code = |what: &str| ParamSpec {
         name: "code".into(),
         description: format!("{what}, in BT.CPP's scripting language (docs/scripts.md)"),
@@ -124,6 +132,14 @@ static BUILTINS: LazyLock<[Behavior; 6]> = LazyLock::new(|| {
                 "SetBlackboard",
                 "Writes value into the entry output_key.",
             )
+        },
+        Behavior {
+            params: vec![text_port(
+                "msec",
+                "How long, in milliseconds of the world's clock",
+            )],
+            template: "sleep {msec}".into(),
+            ..fixed(SLEEP, "Sleep", "Running until msec passed, then succeeds.")
         },
         Behavior {
             params: vec![text_port("key", "The entry removed")],

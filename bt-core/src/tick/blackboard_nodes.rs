@@ -34,6 +34,15 @@ pub(super) fn builtin_kind(
         texts.push(ports);
         return Some(Ok(Kind::Switch(texts.len() as u32 - 1)));
     }
+    if c.model_id == "Delay" {
+        let text = port("delay_msec").unwrap_or_default();
+        return Some(match text.trim().parse::<u32>() {
+            Ok(ms) => Ok(Kind::Delay(ms)),
+            Err(_) => Err(format!(
+                "delay_msec=\"{text}\" of <Delay> is not a literal number of milliseconds"
+            )),
+        });
+    }
     if c.model_id != "Precondition" {
         return None;
     }
@@ -219,6 +228,59 @@ impl Executor {
             }
         }
         Ok(s)
+    }
+
+    /// Milliseconds of the executor's clock (a tick is `format::xml::MSEC_PER_TICK` ms) since the
+    /// tick `counter[i] - 1`.
+    fn elapsed_ms(&self, i: usize) -> u64 {
+        let start = (self.counter[i] - 1).max(0) as u64;
+        self.report.tick.saturating_sub(start) * u64::from(crate::format::xml::MSEC_PER_TICK)
+    }
+
+    /// `Delay`: Running from its start until `ms` passed, then its child's status until
+    /// that completes. `counter` holds the start tick plus one.
+    pub(super) fn delay(
+        &mut self,
+        i: usize,
+        w: &mut dyn World,
+        ms: u32,
+    ) -> Result<Status, CoreError> {
+        if self.counter[i] == 0 {
+            self.counter[i] = self.report.tick as i64 + 1;
+        }
+        if self.elapsed_ms(i) < u64::from(ms) {
+            return Ok(Status::Running);
+        }
+        let c = self.child(i, 0);
+        let s = self.tick_node(c, w)?;
+        if s.is_completed() {
+            self.counter[i] = 0;
+            self.reset_child(c, w)?;
+        }
+        Ok(s)
+    }
+
+    /// `Sleep`: Running until `msec` passed since it started, then Success.
+    pub(super) fn sleep(&mut self, i: usize) -> Result<Status, CoreError> {
+        self.report.ticked.push(i);
+        let text = self.text_param(i, "msec")?;
+        let ms: u64 = self
+            .port_text(i, &text)
+            .and_then(|t| t.trim().parse().ok())
+            .ok_or_else(|| {
+                self.refused_at(i, &format!("msec={text:?} is not a number of milliseconds"))
+            })?;
+        if self.state[i] != Some(Status::Running) {
+            if ms == 0 {
+                return Ok(Status::Success);
+            }
+            self.counter[i] = self.report.tick as i64 + 1;
+        }
+        if self.elapsed_ms(i) >= ms {
+            self.counter[i] = 0;
+            return Ok(Status::Success);
+        }
+        Ok(Status::Running)
     }
 
     /// Ticks its child while it runs if the script held when it started; else returns

@@ -7,7 +7,7 @@ use super::scope::Scope;
 use super::{Flat, Kind, NO_HOOKS};
 use crate::error::CoreError;
 use crate::library::NodeLibrary;
-use crate::library::builtin::{SET_BLACKBOARD, UNSET_BLACKBOARD, fixed_status, is_script};
+use crate::library::builtin::{SET_BLACKBOARD, SLEEP, UNSET_BLACKBOARD, fixed_status, is_script};
 use crate::script::Script;
 use crate::tree::{Leaf, LeafKind, Node, NodeId, NodeKind};
 use crate::value::ParamValue;
@@ -137,6 +137,7 @@ impl Builder<'_> {
             NodeKind::Leaf(l) if is_script(&l.behavior) => (Kind::Script, Some(l)),
             NodeKind::Leaf(l) if l.behavior == SET_BLACKBOARD => (Kind::SetBlackboard, Some(l)),
             NodeKind::Leaf(l) if l.behavior == UNSET_BLACKBOARD => (Kind::UnsetBlackboard, Some(l)),
+            NodeKind::Leaf(l) if l.behavior == SLEEP => (Kind::Sleep, Some(l)),
             NodeKind::Leaf(l) => match (l.kind, fixed_status(&l.behavior)) {
                 (LeafKind::Condition, _) => (Kind::Condition, Some(l)),
                 (LeafKind::Action, Some(s)) => (Kind::Fixed(s), Some(l)),

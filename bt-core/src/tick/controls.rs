@@ -1,10 +1,63 @@
 //! The control nodes and decorators of [`Executor`], each as BT.CPP v4 ticks it: the
 //! reactive Sequence and Fallback, the memory variants, Parallel, the decorators and
-//! Repeat.
+//! Repeat; and halting and resetting nodes (BT.CPP's `haltNode`, `resetChild`).
 
 use super::*;
 
 impl Executor {
+    /// BT.CPP `haltNode`: resets the node's memory, halts running descendants, then runs
+    /// the node's `_onHalted` script.
+    pub(super) fn halt_node(&mut self, i: usize, w: &mut dyn World) -> Result<(), CoreError> {
+        match self.node(i).kind {
+            Kind::Action => {
+                if self.state[i] == Some(Status::Running) {
+                    let id = self.node(i).id;
+                    // A bound leaf whose entry went away is halted with what it was given.
+                    if let Ok(leaf) = self
+                        .resolved(i)
+                        .or_else(|_| self.leaf_of(i).map(Cow::Borrowed))
+                    {
+                        w.halt(id, &leaf);
+                    }
+                    self.report.halted.push(i);
+                }
+            }
+            Kind::Condition
+            | Kind::Script
+            | Kind::ScriptCondition
+            | Kind::Fixed(_)
+            | Kind::SetBlackboard
+            | Kind::UnsetBlackboard => {}
+            Kind::Sleep => self.counter[i] = 0,
+            Kind::Control(c) => {
+                self.reset_children(i, w)?;
+                if matches!(c, Control::Parallel { .. } | Control::ParallelAll { .. }) {
+                    self.clear_parallel(i);
+                } else if c != Control::SequenceStar {
+                    // BT.CPP's SequenceWithMemory keeps its place when halted; all others reset.
+                    self.counter[i] = 0;
+                }
+            }
+            Kind::Nav2(_)
+            | Kind::SubTree
+            | Kind::Switch(_)
+            | Kind::Precondition(..)
+            | Kind::Delay(_) => {
+                self.reset_children(i, w)?;
+                self.counter[i] = 0;
+            }
+            Kind::Decorator(d) => {
+                self.reset_children(i, w)?;
+                // BT.CPP's RunOnce remembers its run over a halt.
+                if !matches!(d, Decorator::RunOnce { .. }) {
+                    self.counter[i] = 0;
+                }
+            }
+        }
+        self.state[i] = None;
+        self.on_halted(i)
+    }
+
     /// BT.CPP `haltChild`/`resetChild`: halt if running, then back to IDLE.
     pub(super) fn reset_child(&mut self, c: usize, w: &mut dyn World) -> Result<(), CoreError> {
         if self.state[c] == Some(Status::Running) {

@@ -90,6 +90,9 @@ enum Kind {
     Switch(u32),
     /// `Precondition`: its script in `Compiled::custom_scripts` and its `else` status.
     Precondition(u32, Status),
+    /// `Delay` by these milliseconds, and the `Sleep` leaf, on the executor's clock.
+    Delay(u32),
+    Sleep,
 }
 
 /// One node as the executor runs it: small and `Copy`, so walking a large tree stays in
@@ -453,6 +456,8 @@ impl Executor {
             Kind::SetBlackboard => self.set_blackboard(i)?,
             Kind::UnsetBlackboard => self.unset_blackboard(i)?,
             Kind::Switch(ports) => self.switch(i, w, ports)?,
+            Kind::Delay(ms) => self.delay(i, w, ms)?,
+            Kind::Sleep => self.sleep(i)?,
             Kind::Precondition(script, otherwise) => self.precondition(i, w, script, otherwise)?,
             Kind::SubTree => {
                 // BT.CPP's SubTreeNode resets its tree once it completed.
@@ -526,54 +531,6 @@ impl Executor {
                 Status::Failure
             }
         })
-    }
-
-    /// BT.CPP `haltNode`: resets the node's memory, halts running descendants, then runs
-    /// the node's `_onHalted` script.
-    fn halt_node(&mut self, i: usize, w: &mut dyn World) -> Result<(), CoreError> {
-        match self.node(i).kind {
-            Kind::Action => {
-                if self.state[i] == Some(Status::Running) {
-                    let id = self.node(i).id;
-                    // A bound leaf whose entry went away is halted with what it was given.
-                    if let Ok(leaf) = self
-                        .resolved(i)
-                        .or_else(|_| self.leaf_of(i).map(Cow::Borrowed))
-                    {
-                        w.halt(id, &leaf);
-                    }
-                    self.report.halted.push(i);
-                }
-            }
-            Kind::Condition
-            | Kind::Script
-            | Kind::ScriptCondition
-            | Kind::Fixed(_)
-            | Kind::SetBlackboard
-            | Kind::UnsetBlackboard => {}
-            Kind::Control(c) => {
-                self.reset_children(i, w)?;
-                if matches!(c, Control::Parallel { .. } | Control::ParallelAll { .. }) {
-                    self.clear_parallel(i);
-                } else if c != Control::SequenceStar {
-                    // BT.CPP's SequenceWithMemory keeps its place when halted; all others reset.
-                    self.counter[i] = 0;
-                }
-            }
-            Kind::Nav2(_) | Kind::SubTree | Kind::Switch(_) | Kind::Precondition(..) => {
-                self.reset_children(i, w)?;
-                self.counter[i] = 0;
-            }
-            Kind::Decorator(d) => {
-                self.reset_children(i, w)?;
-                // BT.CPP's RunOnce remembers its run over a halt.
-                if !matches!(d, Decorator::RunOnce { .. }) {
-                    self.counter[i] = 0;
-                }
-            }
-        }
-        self.state[i] = None;
-        self.on_halted(i)
     }
 }
 
