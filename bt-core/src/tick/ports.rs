@@ -105,6 +105,10 @@ impl super::Executor {
         i: usize,
         values: Vec<(String, Value)>,
     ) -> Result<(), CoreError> {
+        // Every leaf tick passes here; most leaves write nothing.
+        if values.is_empty() {
+            return Ok(());
+        }
         let f = self.node(i);
         let leaf = self.leaf_of(i)?;
         let mut writes = Vec::new();

@@ -469,72 +469,46 @@ pub(super) fn to_node(
                 ticks: (ms / i64::from(MSEC_PER_TICK)) as u32,
             })
         }
-        model if ctx.library.by_model_id(model).is_none() => {
-            let spec = ctx.library.custom_node(model).ok_or_else(|| {
-                ctx.err(
-                    e.pos,
-                    format!(
-                        "unknown node <{model}>: not a BT.CPP node we support nor in the node \
-                         library (convert --infer adds the file's own nodes)"
-                    ),
-                )
-            })?;
-            let ports = e
-                .attrs
-                .iter()
-                .filter(|(k, _)| attrs.contains_key(k.as_str()))
-                .map(|(k, v)| CustomPort {
-                    name: k.clone(),
-                    value: v.clone(),
-                })
-                .collect();
-            attrs.clear();
-            NodeKind::Custom(Custom {
-                model_id: model.to_string(),
-                category: spec.category,
-                ports,
-            })
-        }
-        model => {
-            let Some(b) = ctx.library.by_model_id(model) else {
-                return Err(internal_error(ctx, e));
-            };
-            let mut params = BTreeMap::new();
-            let mut bindings = BTreeMap::new();
-            for p in &b.params {
-                if let Some(key) = attrs
-                    .get(p.name.as_str())
-                    .and_then(|v| port_key(v, &p.name))
-                {
-                    attrs.remove(p.name.as_str());
-                    bindings.insert(p.name.clone(), key);
-                    continue;
+        model => match ctx.library.by_model_id(model) {
+            None => custom_kind(e, model, &mut attrs, ctx)?,
+            Some(b) => {
+                let mut params = BTreeMap::new();
+                let mut bindings = BTreeMap::new();
+                for p in &b.params {
+                    if let Some(key) = attrs
+                        .get(p.name.as_str())
+                        .and_then(|v| port_key(v, &p.name))
+                    {
+                        attrs.remove(p.name.as_str());
+                        bindings.insert(p.name.clone(), key);
+                        continue;
+                    }
+                    let value = match attrs.remove(p.name.as_str()) {
+                        // A foreign node's port left out stays out (BT.CPP fills its default).
+                        None if b.foreign => continue,
+                        Some(v) => parse_port(v, &p.ty).map_err(|m| {
+                            ctx.err(
+                                e.pos,
+                                format!("port {}=\"{}\" of <{model}>: {m}", p.name, clip(v)),
+                            )
+                        })?,
+                        None => p.ty.default_value().ok_or_else(|| {
+                            ctx.err(e.pos, format!("<{model}> needs the port {}", p.name))
+                        })?,
+                    };
+                    params.insert(p.name.clone(), value);
                 }
-                let value = match attrs.remove(p.name.as_str()) {
-                    // A foreign node's port left out stays out (BT.CPP fills its default).
-                    None if b.foreign => continue,
-                    Some(v) => parse_port(v, &p.ty).map_err(|m| {
-                        ctx.err(
-                            e.pos,
-                            format!("port {}=\"{}\" of <{model}>: {m}", p.name, clip(v)),
-                        )
-                    })?,
-                    None => p.ty.default_value().ok_or_else(|| {
-                        ctx.err(e.pos, format!("<{model}> needs the port {}", p.name))
-                    })?,
-                };
-                params.insert(p.name.clone(), value);
+                if !e.children.is_empty() {
+                    return Err(ctx.err(e.pos, format!("leaf <{model}> has child elements")));
+                }
+                NodeKind::Leaf(Leaf {
+                    behavior: b.name.clone(),
+                    kind: b.kind,
+                    params,
+                    bindings,
+                })
             }
-            if !e.children.is_empty() {
-                return Err(ctx.err(e.pos, format!("leaf <{model}> has child elements")));
-            }
-            NodeKind::Leaf(Leaf {
-                behavior: b.name.clone(),
-                kind: b.kind,
-                params,
-                bindings,
-            })
-        }
+        },
     };
     if let Some((k, v)) = attrs.iter().next() {
         return Err(ctx.err(
@@ -558,6 +532,36 @@ pub(super) fn to_node(
     })
 }
 
-fn internal_error(ctx: &Ctx<'_>, e: &Element) -> CoreError {
-    ctx.err(e.pos, format!("<{}> was lost while being read", e.name))
+/// A control or decorator the library declares only by its model ID ([`Custom`]), its
+/// attributes kept in the author's order; `attrs` is left empty.
+fn custom_kind(
+    e: &Element,
+    model: &str,
+    attrs: &mut BTreeMap<&str, &str>,
+    ctx: &Ctx<'_>,
+) -> Result<NodeKind, CoreError> {
+    let spec = ctx.library.custom_node(model).ok_or_else(|| {
+        ctx.err(
+            e.pos,
+            format!(
+                "unknown node <{model}>: not a BT.CPP node we support nor in the node \
+                         library (convert --infer adds the file's own nodes)"
+            ),
+        )
+    })?;
+    let ports = e
+        .attrs
+        .iter()
+        .filter(|(k, _)| attrs.contains_key(k.as_str()))
+        .map(|(k, v)| CustomPort {
+            name: k.clone(),
+            value: v.clone(),
+        })
+        .collect();
+    attrs.clear();
+    Ok(NodeKind::Custom(Custom {
+        model_id: model.to_string(),
+        category: spec.category,
+        ports,
+    }))
 }
