@@ -58,6 +58,8 @@ def run_case(case):
             break
         entries = {}
         for k in bb.get_keys():
+            if k == "q":  # a loop's queue: BT.CPP cannot print it
+                continue
             # BT.CPP declares an output port's entry (SetBlackboard's output_key) when it
             # creates the tree; until written it has no value to compare.
             try:

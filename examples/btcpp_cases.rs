@@ -23,23 +23,26 @@ const TICKS: usize = 8;
 
 /// Statements of the `Script` leaves (over `x`, an integer, and `y`, a string, both set
 /// before the first tick).
-const SCRIPT_ACTIONS: [&str; 6] = [
+const SCRIPT_ACTIONS: [&str; 7] = [
     "x := x + 1",
     "x -= 2",
     "y := y .. 'a'",
     "x := 0",
     "y = 'b'",
     "z := x + 3",
+    "q := '1;2;3'",
 ];
 /// Expressions of the `ScriptCondition` leaves.
 const SCRIPT_CONDITIONS: [&str; 4] = ["x > 2", "x < 1", "x == 3 || y == 'b'", "y == 'aa'"];
 
-/// Every node but the root, in pre-order.
+/// Every node but the root, in pre-order, that an edit may replace (not a custom node,
+/// which trees keep as they are).
 fn below_root(tree: &BehaviorTree) -> Vec<NodeId> {
     tree.root()
         .preorder()
         .iter()
         .skip(1)
+        .filter(|n| !matches!(n.kind(), NodeKind::Custom(_)))
         .map(|n| n.id())
         .collect()
 }
@@ -59,6 +62,13 @@ fn blackboard_builtins(rng: &mut impl rand::Rng, tree: &mut BehaviorTree) -> any
                 [("if", code), ("else", otherwise)],
             );
             tree.replace(id, Node::custom(c, vec![inner]))?;
+        }
+    }
+    let ids = below_root(tree);
+    if !ids.is_empty() && rng.random_bool(0.35) {
+        let id = ids[rng.random_range(0..ids.len())];
+        if let Some(inner) = tree.find(id).cloned() {
+            tree.replace(id, Node::custom(loop_or_update(rng), vec![inner]))?;
         }
     }
     let controls: Vec<NodeId> = tree
@@ -94,6 +104,46 @@ fn blackboard_builtins(rng: &mut impl rand::Rng, tree: &mut BehaviorTree) -> any
         }
     }
     Ok(())
+}
+
+/// A loop over a literal queue of one of the four item types (each writing its own entry,
+/// as BT.CPP types an entry by the first port that names it), or an integer loop over the
+/// entry `q` that scripts fill; or a decorator that ticks its child only after `x`, `y` or
+/// `z` was written.
+fn loop_or_update(rng: &mut impl rand::Rng) -> Custom {
+    let empty = ["SUCCESS", "FAILURE", "SKIPPED"][rng.random_range(0..3)];
+    let literal = |rng: &mut dyn rand::Rng, pool: &[&str]| {
+        let n = rng.random_range(0..4);
+        (0..n)
+            .map(|_| pool[rng.random_range(0..pool.len())])
+            .collect::<Vec<_>>()
+            .join(";")
+    };
+    let (id, queue, value) = match rng.random_range(0..7) {
+        0 => ("LoopInt", literal(rng, &["1", "-2", "30"]), "{vi}"),
+        1 => ("LoopDouble", literal(rng, &["0.5", "2", "-1.25"]), "{vd}"),
+        2 => ("LoopString", literal(rng, &["a", "", "b c"]), "{vs}"),
+        3 => ("LoopBool", literal(rng, &["1", "false", "True"]), "{vb}"),
+        4 => ("LoopInt", "{q}".to_string(), "{vi}"),
+        k => {
+            let entry = ["{x}", "{y}", "{z}", "y"][rng.random_range(0..4)];
+            let id = if k == 5 {
+                "SkipUnlessUpdated"
+            } else {
+                "WaitValueUpdate"
+            };
+            return Custom::new(id, CustomCategory::Decorator, [("entry", entry)]);
+        }
+    };
+    Custom::new(
+        id,
+        CustomCategory::Decorator,
+        [
+            ("queue", queue.as_str()),
+            ("if_empty", empty),
+            ("value", value),
+        ],
+    )
 }
 
 /// A SubTree over `x` and `y`: each mapped to the parent's entry, the root's, left out or
@@ -176,7 +226,13 @@ fn run() -> anyhow::Result<()> {
                     // inside an Any, which its own getters then refuse.
                     let set = Leaf::set_blackboard("z", ["1", "b"][rng.random_range(0..2)]);
                     let unset = Leaf::unset_blackboard(["z", "y"][rng.random_range(0..2)]);
-                    let leaf = if rng.random_bool(0.7) { set } else { unset };
+                    let updated =
+                        Leaf::was_entry_updated(["x", "{y}", "{z}"][rng.random_range(0..3)]);
+                    let leaf = match rng.random_range(0..10) {
+                        0..6 => set,
+                        6..8 => unset,
+                        _ => updated,
+                    };
                     tree.replace(n.id(), Node::leaf(leaf))?;
                     continue;
                 }
@@ -262,11 +318,12 @@ fn run() -> anyhow::Result<()> {
                     format!("{verb} L{}", id.0)
                 })
                 .collect();
-            // The root's entries: a SubTree's own ones (`S#4/z`) live in its blackboard.
+            // The root's entries: a SubTree's own ones (`S#4/z`) live in its blackboard. BT.CPP
+            // turns the queue `q` of a loop into a deque it cannot print: not compared.
             let blackboard: serde_json::Map<String, serde_json::Value> = exec
                 .blackboard()
                 .entries()
-                .filter(|(k, _)| !k.contains('#'))
+                .filter(|(k, _)| !k.contains('#') && *k != "q")
                 .map(|(k, v)| (k.to_string(), v.to_string().into()))
                 .collect();
             ticks.push(json!({ "root": root, "calls": calls, "blackboard": blackboard }));

@@ -94,10 +94,20 @@ impl fmt::Display for Value {
     }
 }
 
-/// Entries by key.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+/// Entries by key. Each entry also counts its writes (BT.CPP's `sequence_id`, what
+/// `WasEntryUpdated` and `SkipUnlessUpdated` look at); two blackboards are equal when their
+/// entries are, whatever their counts.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Blackboard {
     entries: BTreeMap<String, Value>,
+    #[serde(skip)]
+    writes: BTreeMap<String, u64>,
+}
+
+impl PartialEq for Blackboard {
+    fn eq(&self, other: &Self) -> bool {
+        self.entries == other.entries
+    }
 }
 
 impl Blackboard {
@@ -114,6 +124,27 @@ impl Blackboard {
     /// Sets `key` to `value` whatever it held (a new entry takes the value's type).
     pub fn set(&mut self, key: &str, value: Value) {
         self.entries.insert(key.to_string(), value);
+        *self.writes.entry(key.to_string()).or_default() += 1;
+    }
+
+    /// How many times entry `key` was written since it was created (a new entry's first
+    /// value is write 1, as in BT.CPP); `None` when there is no such entry.
+    pub fn writes(&self, key: &str) -> Option<u64> {
+        self.entries
+            .contains_key(key)
+            .then(|| self.writes.get(key).copied().unwrap_or(0))
+    }
+
+    /// Replaces the value of an existing entry without counting a write: what BT.CPP's
+    /// loops do when they pop the front of a queue in place. `false` when there is none.
+    pub fn replace_in_place(&mut self, key: &str, value: Value) -> bool {
+        match self.entries.get_mut(key) {
+            Some(slot) => {
+                *slot = value;
+                true
+            }
+            None => false,
+        }
     }
 
     /// Assigns `value` to the existing entry `key`, converted to its type
@@ -123,11 +154,13 @@ impl Blackboard {
             return Err(format!("the blackboard has no entry {key:?}"));
         };
         *slot = value.converted_like(slot)?;
+        *self.writes.entry(key.to_string()).or_default() += 1;
         Ok(slot)
     }
 
     /// Removes `key`, returning its value.
     pub fn remove(&mut self, key: &str) -> Option<Value> {
+        self.writes.remove(key);
         self.entries.remove(key)
     }
 

@@ -146,13 +146,13 @@ fn rate_controller_ticks_its_child_once_a_period() {
     check(
         r#"@RateController[hz="0.1"]( a! )"#,
         &[(1, &[R, R, S])],
-        // After the root completed it starts again and ticks its child at once; a finished
-        // action that nobody reset answers with its last status (BT.CPP's StatefulAction).
+        // After the root completed it starts again and ticks its child at once, which
+        // starts anew: BT.CPP's DecoratorNode resets a child that completed.
         &[
             "RUNNING [start 1]",
             "RUNNING [resume 1]",
             "SUCCESS [resume 1]",
-            "SUCCESS []",
+            "SUCCESS [start 1]",
         ],
     );
 }

@@ -6,10 +6,11 @@
 //! `<AlwaysSuccess/>` and `<AlwaysFailure/>`, left out of the node model because BT.CPP
 //! knows them. The executor runs them itself; the world never sees them. A library's own
 //! behaviour of the same name comes first. `SetBlackboard` and `UnsetBlackboard` are
-//! leaves of the same kind (`set blackboard "x" "5"!`); `Switch2`..`Switch6` and
-//! `Precondition` are [`builtin_custom`] nodes.
+//! leaves of the same kind (`set blackboard "x" "5"!`), and so are `Sleep` and
+//! `WasEntryUpdated`; `Switch2`..`Switch6`, `Delay`, the loops (`LoopInt`, ...),
+//! `SkipUnlessUpdated`, `WaitValueUpdate` and `Precondition` are [`builtin_custom`] nodes.
 
-use super::{Behavior, CustomSpec, ParamSpec, ParamType};
+use super::{Behavior, CustomSpec, ParamSpec, ParamType, PortDirection};
 use crate::status::Status;
 use crate::tree::CustomCategory;
 use crate::tree::LeafKind;
@@ -29,6 +30,8 @@ pub const SET_BLACKBOARD: &str = "set blackboard";
 pub const UNSET_BLACKBOARD: &str = "unset blackboard";
 /// The `Sleep` behaviour's name.
 pub const SLEEP: &str = "sleep";
+/// The `WasEntryUpdated` behaviour's name.
+pub const WAS_ENTRY_UPDATED: &str = "was entry updated";
 
 fn text_port(name: &str, description: &str) -> ParamSpec {
     ParamSpec {
@@ -61,6 +64,44 @@ static CUSTOM: LazyLock<Vec<CustomSpec>> = LazyLock::new(|| {
         description: "Running for delay_msec of the world's clock, then ticks its child.".into(),
         ports: vec![text_port("delay_msec", "The delay, in milliseconds")],
     });
+    for (id, item) in [
+        ("LoopInt", "integer"),
+        ("LoopDouble", "number"),
+        ("LoopString", "string"),
+        ("LoopBool", "boolean"),
+    ] {
+        out.push(CustomSpec {
+            model_id: id.into(),
+            category: CustomCategory::Decorator,
+            description: format!(
+                "Pops one {item} of queue into value a tick and ticks its child with it; if_empty once none is left."
+            ),
+            ports: vec![
+                ParamSpec {
+                    direction: PortDirection::InOut,
+                    ..text_port("queue", "Items separated by ';', or {key} of an entry holding them")
+                },
+                text_port("if_empty", "The status returned when the queue is empty (default SUCCESS)"),
+                ParamSpec {
+                    direction: PortDirection::Output,
+                    ..text_port("value", "The entry the item is written to")
+                },
+            ],
+        });
+    }
+    for (id, otherwise) in [
+        ("SkipUnlessUpdated", "Skipped"),
+        ("WaitValueUpdate", "Running"),
+    ] {
+        out.push(CustomSpec {
+            model_id: id.into(),
+            category: CustomCategory::Decorator,
+            description: format!(
+                "Ticks its child if the entry was written since it last looked, else {otherwise}."
+            ),
+            ports: vec![text_port("entry", "The entry watched ({key} or key)")],
+        });
+    }
     out.push(CustomSpec {
         model_id: "Precondition".into(),
         category: CustomCategory::Decorator,
@@ -80,7 +121,7 @@ pub fn builtin_custom() -> &'static [CustomSpec] {
     &CUSTOM
 }
 
-static BUILTINS: LazyLock<[Behavior; 7]> = LazyLock::new(|| {
+static BUILTINS: LazyLock<[Behavior; 8]> = LazyLock::new(|| {
     let code = |what: &str| ParamSpec {
         name: "code".into(),
         description: format!("{what}, in BT.CPP's scripting language (docs/scripts.md)"),
@@ -140,6 +181,15 @@ static BUILTINS: LazyLock<[Behavior; 7]> = LazyLock::new(|| {
             )],
             template: "sleep {msec}".into(),
             ..fixed(SLEEP, "Sleep", "Running until msec passed, then succeeds.")
+        },
+        Behavior {
+            params: vec![text_port("entry", "The entry watched ({key} or key)")],
+            template: "was entry updated {entry}".into(),
+            ..fixed(
+                WAS_ENTRY_UPDATED,
+                "WasEntryUpdated",
+                "Succeeds if the entry was written since it last looked, else fails.",
+            )
         },
         Behavior {
             params: vec![text_port("key", "The entry removed")],

@@ -70,7 +70,7 @@ pub(super) fn builtin_kind(
 }
 
 /// The first integer of `s` (`-` allowed, as `std::from_chars`), and the first number.
-fn int_prefix(s: &str) -> Option<i64> {
+pub(super) fn int_prefix(s: &str) -> Option<i64> {
     let digits = s.strip_prefix('-').unwrap_or(s);
     let n = digits.len()
         - digits
@@ -115,7 +115,7 @@ impl Executor {
         }
     }
 
-    fn text_param(&self, i: usize, name: &str) -> Result<String, CoreError> {
+    pub(super) fn text_param(&self, i: usize, name: &str) -> Result<String, CoreError> {
         let leaf = self.leaf_of(i)?;
         // A port written `{key}` was read as a binding: its text is the key in braces.
         if let Some(key) = leaf.bindings.get(name) {

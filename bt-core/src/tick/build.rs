@@ -7,7 +7,9 @@ use super::scope::Scope;
 use super::{Flat, Kind, NO_HOOKS};
 use crate::error::CoreError;
 use crate::library::NodeLibrary;
-use crate::library::builtin::{SET_BLACKBOARD, SLEEP, UNSET_BLACKBOARD, fixed_status, is_script};
+use crate::library::builtin::{
+    SET_BLACKBOARD, SLEEP, UNSET_BLACKBOARD, WAS_ENTRY_UPDATED, fixed_status, is_script,
+};
 use crate::script::Script;
 use crate::tree::{Leaf, LeafKind, Node, NodeId, NodeKind};
 use crate::value::ParamValue;
@@ -100,6 +102,7 @@ pub(super) struct Builder<'a> {
     /// `Compiled::texts` and `Compiled::custom_scripts` so far.
     pub(super) texts: Vec<Vec<String>>,
     pub(super) custom_scripts: Vec<Script>,
+    pub(super) loops: Vec<super::loops::LoopSpec>,
 }
 
 impl Builder<'_> {
@@ -120,6 +123,7 @@ impl Builder<'_> {
                 &mut self.texts,
                 &mut self.custom_scripts,
             )
+            .or_else(|| super::loops::loop_kind(c, &mut self.loops, &mut self.texts))
             .unwrap_or_else(|| super::nav2::Nav2::of(c).map(Kind::Nav2))
             {
                 Ok(kind) => (kind, None),
@@ -138,6 +142,7 @@ impl Builder<'_> {
             NodeKind::Leaf(l) if l.behavior == SET_BLACKBOARD => (Kind::SetBlackboard, Some(l)),
             NodeKind::Leaf(l) if l.behavior == UNSET_BLACKBOARD => (Kind::UnsetBlackboard, Some(l)),
             NodeKind::Leaf(l) if l.behavior == SLEEP => (Kind::Sleep, Some(l)),
+            NodeKind::Leaf(l) if l.behavior == WAS_ENTRY_UPDATED => (Kind::WasUpdated, Some(l)),
             NodeKind::Leaf(l) => match (l.kind, fixed_status(&l.behavior)) {
                 (LeafKind::Condition, _) => (Kind::Condition, Some(l)),
                 (LeafKind::Action, Some(s)) => (Kind::Fixed(s), Some(l)),

@@ -198,14 +198,18 @@ impl Executor {
     /// Whether a node that returned Skipped from its own tick had set itself Running first,
     /// as every BT.CPP control and decorator does, except `RunOnce` skipping after its run.
     pub(super) fn set_running_before(&self, i: usize, counter_before: i64) -> bool {
-        // BT.CPP's Precondition and Switch do not set themselves Running first.
+        // BT.CPP's Precondition, Switch, loops and update decorators do not set themselves
+        // Running before they return Skipped.
         !matches!(
             self.node(i).kind,
             Kind::Decorator(Decorator::RunOnce { .. }) if counter_before != NOT_RUN
-        ) && !matches!(self.node(i).kind, Kind::Precondition(..) | Kind::Switch(_))
+        ) && !matches!(
+            self.node(i).kind,
+            Kind::Precondition(..) | Kind::Switch(_) | Kind::Loop(_) | Kind::Updated(..)
+        )
     }
 
-    fn refused(&self, i: usize, message: &str) -> CoreError {
+    pub(super) fn refused(&self, i: usize, message: &str) -> CoreError {
         CoreError::Invalid {
             path: format!("node {}", self.node(i).id),
             message: message.to_string(),

@@ -27,7 +27,11 @@ impl Executor {
             | Kind::ScriptCondition
             | Kind::Fixed(_)
             | Kind::SetBlackboard
-            | Kind::UnsetBlackboard => {}
+            | Kind::UnsetBlackboard
+            | Kind::WasUpdated => {}
+            // BT.CPP's update decorators remember the write count they saw over a halt, and
+            // do not halt their child.
+            Kind::Updated(..) => self.counter[i] &= !1,
             Kind::Sleep => self.counter[i] = 0,
             Kind::Control(c) => {
                 self.reset_children(i, w)?;
@@ -42,6 +46,7 @@ impl Executor {
             | Kind::SubTree
             | Kind::Switch(_)
             | Kind::Precondition(..)
+            | Kind::Loop(_)
             | Kind::Delay(_) => {
                 self.reset_children(i, w)?;
                 self.counter[i] = 0;

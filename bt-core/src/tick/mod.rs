@@ -11,6 +11,7 @@ mod build;
 mod builtins;
 mod controls;
 mod hooks;
+mod loops;
 mod nav2;
 mod ports;
 mod scope;
@@ -93,6 +94,28 @@ enum Kind {
     /// `Delay` by these milliseconds, and the `Sleep` leaf, on the executor's clock.
     Delay(u32),
     Sleep,
+    /// `LoopInt` and its kin: their queue and ports in `Compiled::loops`.
+    Loop(u32),
+    /// `SkipUnlessUpdated` / `WaitValueUpdate` (what they return when the entry, its text
+    /// in `Compiled::texts`, was not written) and the `WasEntryUpdated` leaf.
+    Updated(Status, u32),
+    WasUpdated,
+}
+
+impl Kind {
+    /// Whether BT.CPP derives the node from its `DecoratorNode` (one child).
+    fn is_decorator(self) -> bool {
+        matches!(
+            self,
+            Kind::Decorator(_)
+                | Kind::Precondition(..)
+                | Kind::Delay(_)
+                | Kind::Loop(_)
+                | Kind::Updated(..)
+                | Kind::SubTree
+                | Kind::Nav2(nav2::Nav2::Rate { .. })
+        )
+    }
 }
 
 /// One node as the executor runs it: small and `Copy`, so walking a large tree stays in
@@ -141,6 +164,8 @@ struct Compiled {
     texts: Vec<Vec<String>>,
     /// The scripts of the `Precondition` nodes.
     custom_scripts: Vec<Script>,
+    /// The loops' queues and ports.
+    loops: Vec<loops::LoopSpec>,
 }
 
 /// Re-ticks of the root within one tick when a node asks to be woken up (`Repeat`,
@@ -163,6 +188,8 @@ pub struct Executor {
     report: TickReport,
     /// What the tree's scripts read and write; empty at the start and after a reset.
     blackboard: Blackboard,
+    /// Per loop: what is left of its literal queue.
+    queues: Vec<Vec<crate::blackboard::Value>>,
 }
 
 impl Executor {
@@ -182,6 +209,7 @@ impl Executor {
             scope: 0,
             texts: Vec::new(),
             custom_scripts: Vec::new(),
+            loops: Vec::new(),
         };
         b.add(tree.root(), 0);
         if !b.valid {
@@ -196,6 +224,7 @@ impl Executor {
             return Err(e);
         }
         let n = b.nodes.len();
+        let loops = b.loops.len();
         let parallel = b.nodes.iter().any(|f| {
             matches!(
                 f.kind,
@@ -221,6 +250,7 @@ impl Executor {
                 scopes: b.scopes,
                 texts: b.texts,
                 custom_scripts: b.custom_scripts,
+                loops: b.loops,
             }),
             state: vec![None; n],
             counter: vec![0; n],
@@ -228,6 +258,7 @@ impl Executor {
             wake_up: false,
             report: TickReport::idle(n),
             blackboard: Blackboard::new(),
+            queues: vec![Vec::new(); loops],
         })
         .map(|mut e| {
             scope::set_literals(&e.compiled.scopes, &mut e.blackboard);
@@ -243,6 +274,7 @@ impl Executor {
         self.wake_up = false;
         self.report = TickReport::idle(self.state.len());
         self.blackboard = Blackboard::new();
+        self.queues.iter_mut().for_each(Vec::clear);
         scope::set_literals(&self.compiled.scopes, &mut self.blackboard);
     }
 
@@ -411,6 +443,13 @@ impl Executor {
         if hooked && s.is_completed() {
             self.post_conditions(i, s)?;
         }
+        // BT.CPP's DecoratorNode::executeTick resets a child that completed.
+        if self.node(i).kind.is_decorator() {
+            let c = self.child(i, 0);
+            if self.state[c].is_some_and(Status::is_completed) {
+                self.state[c] = None;
+            }
+        }
         match s {
             // Every control and decorator sets itself Running before it ticks its children,
             // and a skipped node's status is not stored: a control whose children were all
@@ -458,6 +497,9 @@ impl Executor {
             Kind::Switch(ports) => self.switch(i, w, ports)?,
             Kind::Delay(ms) => self.delay(i, w, ms)?,
             Kind::Sleep => self.sleep(i)?,
+            Kind::Loop(spec) => self.queue_loop(i, w, spec)?,
+            Kind::Updated(otherwise, entry) => self.updated(i, w, otherwise, entry)?,
+            Kind::WasUpdated => self.was_entry_updated(i)?,
             Kind::Precondition(script, otherwise) => self.precondition(i, w, script, otherwise)?,
             Kind::SubTree => {
                 // BT.CPP's SubTreeNode resets its tree once it completed.

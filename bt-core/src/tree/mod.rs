@@ -201,6 +201,14 @@ impl Leaf {
         )
     }
 
+    /// BT.CPP's `WasEntryUpdated`: succeeds if the entry (`key` or `{key}`) was written
+    /// since the node last looked.
+    pub fn was_entry_updated(entry: &str) -> Self {
+        let params = [("entry", ParamValue::Text(entry.to_string()))];
+        let name = crate::library::builtin::WAS_ENTRY_UPDATED;
+        Leaf::new(name, LeafKind::Action, params)
+    }
+
     fn new(
         behavior: &str,
         kind: LeafKind,
