@@ -7,7 +7,9 @@
 //!
 //! `LEAVES.json` maps a leaf, by its `name`, its id (`#3`) or its model ID (`Grasp`), to the
 //! statuses its calls return in turn, the last repeating: `{"Grasp": ["RUNNING",
-//! "SUCCESS"], "#5": ["FAILURE"]}`. Unscripted actions succeed; unscripted conditions
+//! "SUCCESS"], "#5": ["FAILURE"]}`, or to a script over the blackboard that answers each
+//! call (`{"GoTo": {"script": "tries += 1; tries < 3 ? 'RUNNING' : 'SUCCESS'"}}`; its value
+//! `true` / `false` or a status's name). Unscripted actions succeed; unscripted conditions
 //! return `--conditions` (default FAILURE). The run stops when the root succeeds or fails,
 //! or after `--ticks` ticks.
 
@@ -31,7 +33,8 @@ struct Args {
     /// The tree (.xml, .json or .bt).
     tree: PathBuf,
     /// Leaf outcomes: a JSON object from a leaf's name, `#id` or model ID to its statuses,
-    /// or to `{"status": [...], "outputs": {"port": value}}` (what it writes to its ports).
+    /// or to `{"status": [...], "outputs": {"port": value}}` (what it writes to its ports),
+    /// or to `{"script": "..."}` (a script over the blackboard that answers each call).
     #[arg(long)]
     leaves: Option<PathBuf>,
     /// A blackboard entry before the first tick, e.g. `--set tries=0 --set mode=fast`

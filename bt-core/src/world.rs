@@ -1,6 +1,7 @@
 //! The leaf-execution interface a simulated world or a real robot implements.
 
 use crate::blackboard::Value;
+use crate::script::Script;
 use crate::tree::{Leaf, NodeId};
 
 /// What an action reports when started or continued.
@@ -88,6 +89,28 @@ pub trait World {
         let _ = (node, leaf);
         Vec::new()
     }
+
+    /// A script over the blackboard that answers this call instead of the world (a dry
+    /// run's leaf scripted by its effect on the entries, `docs/scripts.md`): the executor
+    /// runs it in the leaf's scope, and its value is the answer, `true` / `false` or a
+    /// status as text (`'RUNNING'`, `'SUCCESS'`, `'FAILURE'`). Asked before each check,
+    /// start and resume of a leaf of the tree (not of an action's postconditions). None by
+    /// default: the world answers.
+    fn answer_script(&mut self, node: NodeId, leaf: &Leaf, call: Call) -> Option<Script> {
+        let _ = (node, leaf, call);
+        None
+    }
+}
+
+/// Which call of a leaf [`World::answer_script`] is asked about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Call {
+    /// A condition is checked.
+    Check,
+    /// An action is started.
+    Start,
+    /// A running action is continued.
+    Resume,
 }
 
 /// Condition checks that leave the world as it is: what a scorer may ask after a tick, so
@@ -147,6 +170,12 @@ impl<W: World + ?Sized> World for &mut W {
     fn halt(&mut self, node: NodeId, action: &Leaf) {
         (**self).halt(node, action)
     }
+    fn outputs(&mut self, node: NodeId, leaf: &Leaf) -> Vec<(String, Value)> {
+        (**self).outputs(node, leaf)
+    }
+    fn answer_script(&mut self, node: NodeId, leaf: &Leaf, call: Call) -> Option<Script> {
+        (**self).answer_script(node, leaf, call)
+    }
 }
 
 impl<W: World + ?Sized> World for Box<W> {
@@ -161,5 +190,11 @@ impl<W: World + ?Sized> World for Box<W> {
     }
     fn halt(&mut self, node: NodeId, action: &Leaf) {
         (**self).halt(node, action)
+    }
+    fn outputs(&mut self, node: NodeId, leaf: &Leaf) -> Vec<(String, Value)> {
+        (**self).outputs(node, leaf)
+    }
+    fn answer_script(&mut self, node: NodeId, leaf: &Leaf, call: Call) -> Option<Script> {
+        (**self).answer_script(node, leaf, call)
     }
 }

@@ -48,16 +48,22 @@ pub fn parse_status(text: &str, key: &str) -> anyhow::Result<Status> {
 
 /// One leaf of a leaves file: the statuses its calls return in turn, or those and what it
 /// writes to its output ports after each call (`{"status": [...], "outputs": {"path":
-/// "p1"}}`: integers, numbers and strings).
+/// "p1"}}`: integers, numbers and strings), or a script over the blackboard that answers
+/// each call (`{"script": "tries += 1; tries >= 3 ? 'SUCCESS' : 'RUNNING'"}`).
 #[derive(Debug, Clone, PartialEq, serde::Deserialize)]
 #[serde(untagged)]
 pub enum LeafScript {
     /// The statuses alone.
     Statuses(Vec<String>),
-    /// Statuses and port values.
+    /// Statuses or a script, and port values.
     Full {
         /// The statuses its calls return in turn.
+        #[serde(default)]
         status: Vec<String>,
+        /// Instead of statuses: a script over the blackboard that answers each call (its
+        /// value `true` / `false`, or `'RUNNING'` / `'SUCCESS'` / `'FAILURE'`).
+        #[serde(default)]
+        script: Option<String>,
         /// Port name to the value written after each call.
         #[serde(default)]
         outputs: BTreeMap<String, serde_json::Value>,
@@ -96,10 +102,24 @@ pub fn scripted_world(
         }
     }
     for (key, script) in leaves {
-        let (statuses, outputs) = match script {
-            LeafScript::Statuses(s) => (s, &BTreeMap::new()),
-            LeafScript::Full { status, outputs } => (status, outputs),
+        let (statuses, answer, outputs) = match script {
+            LeafScript::Statuses(s) => (s, None, &BTreeMap::new()),
+            LeafScript::Full {
+                status,
+                script,
+                outputs,
+            } => (status, script.as_deref(), outputs),
         };
+        anyhow::ensure!(
+            statuses.is_empty() != answer.is_none(),
+            "leaf {key:?}: give either \"status\" (a list) or \"script\", not both or neither"
+        );
+        let answer = answer
+            .map(|code| {
+                bt_core::script::Script::parse(code)
+                    .map_err(|e| anyhow::anyhow!("leaf {key:?}: script {code:?}: {e}"))
+            })
+            .transpose()?;
         let outputs: Vec<(String, Value)> = outputs
             .iter()
             .map(|(port, v)| Ok((port.clone(), json_value(key, port, v)?)))
@@ -122,7 +142,10 @@ pub fn scripted_world(
                 if leaf.kind == LeafKind::Condition && statuses.contains(&Status::Running) {
                     anyhow::bail!("leaf {key:?}: a condition cannot return RUNNING");
                 }
-                world = world.script(n.id(), &statuses);
+                world = match &answer {
+                    Some(script) => world.answer(n.id(), script.clone()),
+                    None => world.script(n.id(), &statuses),
+                };
                 if !outputs.is_empty() {
                     world = world.outputs(n.id(), outputs.clone());
                 }

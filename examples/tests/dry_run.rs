@@ -153,3 +153,64 @@ fn the_nav2_navigator_runs_dry_with_output_ports() {
         "the recovery ran"
     );
 }
+
+/// The README's patrol: LoopString feeds `{waypoint}` to GoTo, which a script over the
+/// blackboard answers (the kitchen fails once and is retried in the same tick).
+#[test]
+fn the_patrol_runs_dry_with_a_script_answering_its_leaf() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/trees/patrol.xml");
+    let (tree, lib, _, warnings) =
+        bt_examples::read_tree_inferring(std::path::Path::new(root), &NodeLibrary::study(), false)
+            .unwrap();
+    assert!(
+        warnings.iter().any(|w| w.contains("<GoTo>")),
+        "{warnings:?}"
+    );
+    let leaves: BTreeMap<String, LeafScript> =
+        serde_json::from_str(include_str!("../trees/patrol_leaves.json")).unwrap();
+    let mut world = scripted_world(&tree, &lib, &leaves, Status::Failure).unwrap();
+    let lines = dry_run(&tree, &lib, &mut world, &[], 10).unwrap();
+    let rows: Vec<String> = lines
+        .iter()
+        .map(|l| {
+            let changed: Vec<String> = l.changed.iter().map(|(k, v)| format!("{k}={v}")).collect();
+            format!("{} {:?} {}", l.root, calls(l), changed.join(" "))
+        })
+        .collect();
+    assert_eq!(
+        rows,
+        [
+            r#"RUNNING ["start #4"] tries=1 waypoint=dock"#,
+            r#"RUNNING ["start #4", "start #4"] tries=3 waypoint=kitchen"#,
+            r#"RUNNING ["start #4"] tries=4 waypoint=door"#,
+            r#"SUCCESS [] report=visited 3 waypoints in 4 tries"#,
+        ]
+    );
+}
+
+#[test]
+fn a_leaf_takes_statuses_or_a_script_but_not_both() {
+    let lib = NodeLibrary::study();
+    let tree = import(
+        r#"grasp "red cube"!"#,
+        &lib,
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap()
+    .tree;
+    let refused = |json: &str| {
+        let leaves: BTreeMap<String, LeafScript> = serde_json::from_str(json).unwrap();
+        scripted_world(&tree, &lib, &leaves, Status::Failure)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default()
+    };
+    assert!(
+        refused(r#"{"Grasp": {"status": ["SUCCESS"], "script": "true"}}"#)
+            .contains("either \"status\" (a list) or \"script\"")
+    );
+    assert!(refused(r#"{"Grasp": {"outputs": {}}}"#).contains("not both or neither"));
+    assert!(refused(r#"{"Grasp": {"script": "x :="}}"#).contains(r#"leaf "Grasp": script "x :=""#));
+    assert_eq!(refused(r#"{"Grasp": {"script": "true"}}"#), "");
+}

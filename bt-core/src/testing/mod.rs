@@ -77,6 +77,7 @@ pub struct ScriptedWorld {
     scripts: BTreeMap<NodeId, (Vec<Status>, usize)>,
     post: BTreeMap<NodeId, bool>,
     outputs: BTreeMap<NodeId, Vec<(String, crate::blackboard::Value)>>,
+    answers: BTreeMap<NodeId, crate::script::Script>,
     actions: std::collections::BTreeSet<NodeId>,
     /// Every call, in order.
     pub calls: Vec<LeafCall>,
@@ -126,6 +127,14 @@ impl ScriptedWorld {
     /// What leaf `id` writes to its ports after each call, builder style.
     pub fn outputs(mut self, id: NodeId, values: Vec<(String, crate::blackboard::Value)>) -> Self {
         self.outputs.insert(id, values);
+        self
+    }
+
+    /// Answers every call of leaf `id` with `script`, run over the blackboard by the
+    /// executor ([`World::answer_script`]): its value is the status. Builder style; the
+    /// calls are recorded as usual.
+    pub fn answer(mut self, id: NodeId, script: crate::script::Script) -> Self {
+        self.answers.insert(id, script);
         self
     }
 
@@ -186,6 +195,20 @@ impl World for ScriptedWorld {
     }
     fn outputs(&mut self, node: NodeId, _: &Leaf) -> Vec<(String, crate::blackboard::Value)> {
         self.outputs.get(&node).cloned().unwrap_or_default()
+    }
+    fn answer_script(
+        &mut self,
+        node: NodeId,
+        _: &Leaf,
+        call: crate::world::Call,
+    ) -> Option<crate::script::Script> {
+        let script = self.answers.get(&node)?.clone();
+        self.calls.push(match call {
+            crate::world::Call::Check => LeafCall::Check(node),
+            crate::world::Call::Start => LeafCall::Start(node),
+            crate::world::Call::Resume => LeafCall::Resume(node),
+        });
+        Some(script)
     }
 }
 

@@ -1,6 +1,6 @@
 //! Tick semantics: BehaviorTree.CPP v4's, node for node (docs/interop.md has the mapping).
-//! This file holds the [`Executor`] and ticks leaves; `build.rs` compiles a tree into its
-//! flat nodes, `controls.rs` holds the control nodes and decorators.
+//! This file holds the [`Executor`]; `leaves.rs` ticks leaves against the world, `build.rs`
+//! compiles a tree into its flat nodes, `controls.rs` holds the control nodes and decorators.
 //!
 //! One [`Executor::tick`] is one call of BT.CPP's `Tree::tickOnce()`: the root is ticked, and
 //! ticked again at once while it is Running and a node asked to be woken up (BT.CPP's
@@ -11,6 +11,7 @@ mod build;
 mod builtins;
 mod controls;
 mod hooks;
+mod leaves;
 mod loops;
 mod nav2;
 mod ports;
@@ -25,7 +26,7 @@ use crate::library::NodeLibrary;
 use crate::script::Script;
 use crate::status::Status;
 use crate::tree::{BehaviorTree, Control, Decorator, Leaf, NodeId};
-use crate::world::{ActionOutcome, World};
+use crate::world::{ActionOutcome, Call, World};
 use std::borrow::Cow;
 use std::sync::Arc;
 
@@ -481,15 +482,7 @@ impl Executor {
                 Control::ParallelAll { max_failures } => self.parallel_all(i, w, max_failures)?,
             },
             Kind::Decorator(d) => self.decorator(i, w, d)?,
-            Kind::Condition => {
-                self.report.ticked.push(i);
-                let id = self.node(i).id;
-                let leaf = self.resolved(i)?;
-                let ok = w.check(id, &leaf).map_err(|e| leaf_error(id, &leaf, e))?;
-                let values = self.outputs_of(i, w, &leaf);
-                self.write_outputs(i, values)?;
-                if ok { Status::Success } else { Status::Failure }
-            }
+            Kind::Condition => self.condition(i, w)?,
             Kind::Action => self.action(i, w)?,
             Kind::Nav2(n) => self.nav2(i, w, n)?,
             Kind::SetBlackboard => self.set_blackboard(i)?,
@@ -514,63 +507,6 @@ impl Executor {
             Kind::Fixed(s) => {
                 self.report.ticked.push(i);
                 s
-            }
-        })
-    }
-
-    fn action(&mut self, i: usize, w: &mut dyn World) -> Result<Status, CoreError> {
-        self.report.ticked.push(i);
-        let prev = self.state[i];
-        if let Some(done) = prev.filter(|s| s.is_completed()) {
-            // BT.CPP's StatefulActionNode returns a completed status that nobody reset.
-            return Ok(done);
-        }
-        let f = self.node(i);
-        let compiled = Arc::clone(&self.compiled);
-        let leaf = self.resolved(i)?;
-        let post = match &compiled.bound[f.leaf as usize] {
-            Some(bound) => Cow::Owned(bound.postconditions(&leaf)),
-            None => Cow::Borrowed(&compiled.post[f.leaf as usize]),
-        };
-        let leaf = &*leaf;
-        if !post.is_empty() {
-            let mut all = true;
-            for (cond, negated) in post.iter() {
-                let holds = w.check(f.id, cond).map_err(|e| leaf_error(f.id, cond, e))?;
-                if holds == *negated {
-                    all = false;
-                    break;
-                }
-            }
-            if all {
-                if prev == Some(Status::Running) {
-                    w.halt(f.id, leaf);
-                    self.report.halted.push(i);
-                }
-                return Ok(Status::Success);
-            }
-        }
-        let out = if prev == Some(Status::Running) {
-            w.resume(f.id, leaf)
-        } else {
-            w.start(f.id, leaf)
-        };
-        let out = out.map_err(|e| leaf_error(f.id, leaf, e))?;
-        let values = self.outputs_of(i, w, leaf);
-        self.write_outputs(i, values)?;
-        Ok(match out {
-            ActionOutcome::Running => {
-                self.report.running_action = Some(i);
-                Status::Running
-            }
-            ActionOutcome::Success => Status::Success,
-            ActionOutcome::Failure(message) => {
-                self.report.failures.push(ActionFailure {
-                    index: i,
-                    id: f.id,
-                    message,
-                });
-                Status::Failure
             }
         })
     }
