@@ -337,3 +337,44 @@ fn the_string_form_of_custom_nodes_is_checked() {
         assert!(err.contains(wanted), "{text}: {err}");
     }
 }
+
+/// An edit of a library file.
+type Edit<'a> = dyn Fn(&mut serde_json::Value) + 'a;
+
+#[test]
+fn a_library_refuses_custom_nodes_that_clash() {
+    let found = scripted_library().infer(NAV2_NODES, &Origin::Code).unwrap();
+    let file: serde_json::Value = serde_json::from_str(&found.library.to_json()).unwrap();
+    let with = |edit: &Edit| {
+        let mut f = file.clone();
+        edit(&mut f);
+        NodeLibrary::from_json_str(&f.to_string())
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default()
+    };
+    let first = file["custom"][0].clone();
+    let cases: [(&Edit<'_>, &str); 4] = [
+        (
+            &|f| f["custom"].as_array_mut().unwrap().push(first.clone()),
+            r#"model ID "PipelineSequence" is used twice"#,
+        ),
+        (
+            &|f| f["custom"][0]["model_id"] = "Sequence".into(),
+            r#"custom node "Sequence" has the name of one of BT.CPP's own nodes"#,
+        ),
+        (
+            &|f| f["custom"][0]["model_id"] = "LoopInt".into(),
+            "one of BT.CPP's own nodes",
+        ),
+        (
+            &|f| f["custom"][0]["model_id"] = "Pipe line".into(),
+            "breaks BT.CPP's name rules",
+        ),
+    ];
+    for (edit, message) in cases {
+        let err = with(edit);
+        assert!(err.contains(message), "{message}: {err}");
+    }
+    assert_eq!(with(&|_| {}), "");
+}

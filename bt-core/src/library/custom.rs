@@ -51,3 +51,38 @@ pub struct CustomSpec {
     #[serde(default)]
     pub ports: Vec<ParamSpec>,
 }
+
+/// Checks a library's custom nodes: each model ID follows BT.CPP's name rules and is used
+/// once, by no behaviour (`behaviour_ids`) and by none of BT.CPP's own nodes that betr
+/// reads by name; each port name once.
+pub(super) fn check_custom(
+    custom: &[CustomSpec],
+    behaviour_ids: impl Fn(&str) -> bool,
+) -> Result<(), String> {
+    let mut seen = std::collections::BTreeSet::new();
+    for c in custom {
+        let id = c.model_id.as_str();
+        if !crate::text::is_valid_xml_name(id) {
+            return Err(format!(
+                "custom node model ID {id:?} breaks BT.CPP's name rules"
+            ));
+        }
+        if !seen.insert(id) || behaviour_ids(id) {
+            return Err(format!("model ID {id:?} is used twice"));
+        }
+        if crate::format::xml::BUILT_IN.contains(&id)
+            || super::builtin::builtin_custom()
+                .iter()
+                .any(|b| b.model_id == id)
+        {
+            return Err(format!(
+                "custom node {id:?} has the name of one of BT.CPP's own nodes"
+            ));
+        }
+        let mut ports = std::collections::BTreeSet::new();
+        if let Some(p) = c.ports.iter().find(|p| !ports.insert(p.name.as_str())) {
+            return Err(format!("port {:?} of {id:?} is defined twice", p.name));
+        }
+    }
+    Ok(())
+}

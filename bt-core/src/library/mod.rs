@@ -521,7 +521,7 @@ impl NodeLibrary {
                 t.check(b, self).map_err(bad)?;
             }
         }
-        Ok(())
+        custom::check_custom(&self.custom, |id| ids.contains_key(id)).map_err(bad)
     }
 }
 

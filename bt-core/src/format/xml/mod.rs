@@ -15,6 +15,7 @@ mod write;
 
 pub use infer::Inferred;
 pub(crate) use ports::parse_port;
+pub(crate) use read::BUILT_IN;
 pub use read::{XmlImport, from_str};
 pub use write::to_string;
 

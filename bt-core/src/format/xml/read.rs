@@ -43,7 +43,7 @@ impl Element {
 
 /// The elements BT.CPP itself knows, read by [`to_node`] without the node library (v3's
 /// names included).
-pub(super) const BUILT_IN: &[&str] = &[
+pub(crate) const BUILT_IN: &[&str] = &[
     "ReactiveSequence",
     "ReactiveFallback",
     "Sequence",
