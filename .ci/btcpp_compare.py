@@ -4,7 +4,11 @@ leaf calls (check / start / resume / halt) and the blackboard its Script and
 ScriptCondition leaves write, with ours. Also loads every study-library XML file
 with its node model through BT.CPP's parser. Exits non-zero on any difference."""
 import json
+import os
+import struct
 import sys
+import tempfile
+import time
 import xml.etree.ElementTree as ET
 
 import behaviortreepy as bt
@@ -48,6 +52,8 @@ def run_case(case):
     bb.set_string("y", "")
     tree = factory.create_tree_from_text(case["xml"], bb)
     bb = tree.root_blackboard()
+    log_path = os.path.join(LOG_DIR, "case.btlog")
+    logger = bt.FileLogger(tree, log_path)
     got = []
     for _ in case["ticks"]:
         calls.clear()
@@ -74,21 +80,61 @@ def run_case(case):
         tree.halt_tree()
     except Exception:
         pass
+    # FileLogger2's writer thread takes the queued transitions every 10 ms and drops what
+    # is still queued when it is destroyed: give it time first.
+    time.sleep(0.03)
+    logger.flush()
+    del logger
     KEPT.append(tree)
-    return got
+    return got, read_btlog(log_path)
+
+
+def read_btlog(path):
+    """BT.CPP's FileLogger2 file: its header checked, the XML's nodes as (uid, tag, name or
+    ID, _fullpath), the transitions as [uid, status]."""
+    data = open(path, "rb").read()
+    assert data[:18] == b"BTCPP4-FileLogger2" and data[18] == 1, data[:19]
+    n = struct.unpack("<I", data[19:23])[0]
+    xml = data[23:23 + n].decode()
+    at = 23 + n + 8
+    transitions = []
+    while at + 9 <= len(data):
+        uid = int.from_bytes(data[at + 6:at + 8], "little")
+        transitions.append([uid, data[at + 8]])
+        at += 9
+    return uid_nodes(xml), transitions
+
+
+def uid_nodes(xml):
+    root = ET.fromstring(xml)
+    out = []
+    for el in root.iter():
+        if "_uid" in el.attrib:
+            label = el.get("ID") if el.tag == "SubTree" else el.get("name")
+            out.append((int(el.get("_uid")), el.tag, label, el.get("_fullpath")))
+    return sorted(out)
 
 
 KEPT = []
+LOG_DIR = tempfile.mkdtemp()
 
 
 def main():
     doc = json.load(open(sys.argv[1]))
     bad = 0
+    logged = 0
     for i, case in enumerate(doc["cases"]):
         try:
-            got = run_case(case)
+            got, (nodes, transitions) = run_case(case)
         except Exception as e:  # a BT.CPP exception is a difference too
-            got = "exception: %s" % e
+            got, nodes, transitions = "exception: %s" % e, None, None
+        if case["transitions"] is not None and got == case["ticks"]:
+            logged += 1
+            if nodes != uid_nodes(case["uid_xml"]) or transitions != case["transitions"]:
+                bad += 1
+                print("case %d logs differently: %s" % (i, case["string_form"]))
+                print("  ours:   %s %s" % (uid_nodes(case["uid_xml"]), case["transitions"]))
+                print("  BT.CPP: %s %s" % (nodes, transitions))
         if got != case["ticks"]:
             bad += 1
             print("case %d differs: %s" % (i, case["string_form"]))
@@ -119,6 +165,7 @@ def main():
             print("BT.CPP refused a study XML file: %s" % e)
     n = len(doc["cases"])
     print("BT.CPP comparison: %d scripted trees ticked alike, %d study-library files loaded and ticked" % (n, parsed))
+    print("BT.CPP FileLogger2: %d runs logged with the same node UIDs and transitions" % logged)
     print("%d passed, %d failed" % (n + len(doc["study_xml"]) - bad, bad))
     sys.exit(1 if bad else 0)
 

@@ -299,6 +299,7 @@ fn run() -> anyhow::Result<()> {
             }
         }
         let mut exec = Executor::new(&tree, &library)?;
+        exec.record_transitions(true);
         exec.blackboard_mut().set("x", Value::Int(0));
         exec.blackboard_mut().set("y", Value::Str(String::new()));
         let mut ticks = Vec::new();
@@ -328,6 +329,15 @@ fn run() -> anyhow::Result<()> {
                 .collect();
             ticks.push(json!({ "root": root, "calls": calls, "blackboard": blackboard }));
         }
+        // Every status change, as BT.CPP's FileLogger2 writes them (node UID, status code),
+        // up to the halt that ends the case; none when a tick or the halt failed.
+        let ended = !ticks.iter().any(|t| t.get("error").is_some());
+        let transitions = (ended && exec.halt(&mut world).is_ok()).then(|| {
+            exec.take_transitions()
+                .iter()
+                .map(|t| json!([t.index + 1, bt_monitor::btlog::status_code(t.status)]))
+                .collect::<Vec<_>>()
+        });
         let opts = XmlOptions {
             ports: false,
             ..XmlOptions::default()
@@ -337,6 +347,8 @@ fn run() -> anyhow::Result<()> {
             "xml": to_xml(&tree, &library, &opts),
             "scripts": scripts,
             "ticks": ticks,
+            "transitions": transitions,
+            "uid_xml": to_xml(&tree, &library, &XmlOptions { uids: true, ..opts.clone() }),
         }));
     }
     // Trees of the study's library, with ports and node model, to check BT.CPP parses them.

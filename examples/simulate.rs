@@ -1,7 +1,7 @@
 //! Runs one episode of a tree in a task's physics world and reports the study's scores.
 //!
 //! `cargo run --release --example simulate -- [--task NAME|SCENE_FILE] --tree FILE [--json]
-//! [--svg OUT.svg] [--trace] [--scenes]`
+//! [--svg OUT.svg] [--btlog OUT.btlog] [--trace] [--scenes]`
 
 #![allow(
     clippy::print_stdout,
@@ -9,9 +9,12 @@
     reason = "a command-line example reports on the terminal"
 )]
 
+use anyhow::Context;
+use bt_core::format::xml::MSEC_PER_TICK;
 use bt_core::prelude::*;
 use bt_examples::cli::{self, JsonArg, TaskArg};
-use bt_examples::read_tree;
+use bt_examples::{now_us, read_tree};
+use bt_monitor::btlog::Recorder;
 use bt_sim::TaskSimulator;
 use bt_sim::strip_svg;
 use serde_json::json;
@@ -31,6 +34,10 @@ struct Args {
     /// Write a strip of key frames (start, each grasp and release, end) as SVG here.
     #[arg(long)]
     svg: Option<PathBuf>,
+    /// Write the episode as BT.CPP's FileLogger2 log (.btlog, what Groot2 replays): every
+    /// node's status transitions, one tick 200 ms of the world's clock.
+    #[arg(long, value_name = "FILE.btlog")]
+    btlog: Option<PathBuf>,
     /// Print every tick on stderr.
     #[arg(long)]
     trace: bool,
@@ -93,10 +100,18 @@ fn run() -> anyhow::Result<()> {
     }
     let mut scorer = sim.scorer(None);
     let mut episode = sim.start(&tree)?;
+    let mut log = a
+        .btlog
+        .as_ref()
+        .map(|_| Recorder::new(&tree, sim.library(), episode.executor_mut(), now_us()));
     let mut frames = vec![("start".to_string(), episode.world().sim_state().clone())];
     let mut last_held = None;
     while episode.end().is_none() {
         episode.tick()?;
+        if let Some(log) = &mut log {
+            let time = (episode.ticks() - 1) * u64::from(MSEC_PER_TICK) * 1000;
+            log.record(episode.executor_mut(), time);
+        }
         scorer.observe(&episode.observation());
         let state = episode.world().sim_state();
         if a.trace {
@@ -138,6 +153,10 @@ fn run() -> anyhow::Result<()> {
         .normaliser()
         .and_then(|n| n.normalise(report.true_score));
     let reached = report.true_goals.iter().filter(|g| g.holds).count();
+    if let (Some(path), Some(log)) = (&a.btlog, log) {
+        std::fs::write(path, log.finish().to_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
     if let Some(path) = &a.svg {
         std::fs::write(path, strip_svg(sim.scene(), &frames, &sim.true_goals()))?;
     }

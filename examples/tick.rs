@@ -3,7 +3,7 @@
 //! entries that changed (BT.CPP's scripts and pre- and post-conditions run for real).
 //!
 //! `cargo run --example tick -- TREE [--leaves LEAVES.json] [--set KEY=VALUE]... [--ticks N]
-//! [--conditions SUCCESS|FAILURE] [--json] [--library FILE]`
+//! [--conditions SUCCESS|FAILURE] [--json] [--library FILE] [--btlog OUT.btlog]`
 //!
 //! `LEAVES.json` maps a leaf, by its `name`, its id (`#3`) or its model ID (`Grasp`), to the
 //! statuses its calls return in turn, the last repeating: `{"Grasp": ["RUNNING",
@@ -21,7 +21,7 @@
 
 use anyhow::Context;
 use bt_core::prelude::*;
-use bt_examples::dry_run::{LeafScript, dry_run, entry, parse_status, scripted_world};
+use bt_examples::dry_run::{LeafScript, dry_run_logged, entry, parse_status, scripted_world};
 use bt_examples::{cli, read_tree_inferring};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -56,6 +56,9 @@ struct Args {
     /// Refuse nodes the library lacks instead of inferring them from the file.
     #[arg(long)]
     strict: bool,
+    /// Also write the run as BT.CPP's FileLogger2 log (what Groot2 replays).
+    #[arg(long, value_name = "FILE.btlog")]
+    btlog: Option<PathBuf>,
 }
 
 fn run() -> anyhow::Result<()> {
@@ -88,7 +91,13 @@ fn run() -> anyhow::Result<()> {
         .iter()
         .map(|t| entry(t))
         .collect::<Result<Vec<_>, _>>()?;
-    for line in dry_run(&tree, &library, &mut world, &entries, a.ticks)? {
+    let start = a.btlog.as_ref().map(|_| bt_examples::now_us());
+    let (lines, log) = dry_run_logged(&tree, &library, &mut world, &entries, a.ticks, start)?;
+    if let (Some(path), Some(log)) = (&a.btlog, log) {
+        std::fs::write(path, log.to_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    for line in lines {
         if a.json {
             println!("{}", serde_json::to_string(&line)?);
             continue;

@@ -84,6 +84,11 @@ impl<W: ObservedWorld> WorldEpisode<W> {
     pub fn ticks(&self) -> u64 {
         self.exec.report().tick
     }
+
+    /// The executor, e.g. to record its transitions for a log (`bt-monitor`).
+    pub fn executor_mut(&mut self) -> &mut Executor {
+        &mut self.exec
+    }
 }
 
 impl<W: ObservedWorld> Episode for WorldEpisode<W> {

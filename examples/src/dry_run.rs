@@ -4,9 +4,11 @@
 
 use anyhow::Context;
 use bt_core::blackboard::Value;
+use bt_core::format::xml::MSEC_PER_TICK;
 use bt_core::prelude::*;
 use bt_core::testing::ScriptedWorld;
 use bt_core::tick::Executor;
+use bt_monitor::btlog::{BtLog, Recorder};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -183,7 +185,21 @@ pub fn dry_run(
     entries: &[(String, Value)],
     ticks: u64,
 ) -> anyhow::Result<Vec<TickLine>> {
+    dry_run_logged(tree, library, world, entries, ticks, None).map(|(lines, _)| lines)
+}
+
+/// [`dry_run`], also logging the run as BT.CPP's FileLogger2 does when `log_start` (the
+/// log's start, microseconds since the Unix epoch) is given: one tick is 200 ms.
+pub fn dry_run_logged(
+    tree: &BehaviorTree,
+    library: &NodeLibrary,
+    world: &mut ScriptedWorld,
+    entries: &[(String, Value)],
+    ticks: u64,
+    log_start: Option<i64>,
+) -> anyhow::Result<(Vec<TickLine>, Option<BtLog>)> {
     let mut exec = Executor::new(tree, library)?;
+    let mut log = log_start.map(|start| Recorder::new(tree, library, &mut exec, start));
     for (key, value) in entries {
         exec.blackboard_mut().set(key, value.clone());
     }
@@ -206,6 +222,9 @@ pub fn dry_run(
         let first_call = world.calls.len();
         let report = exec.tick(world)?;
         let (tick, root) = (report.tick, report.root.unwrap_or(Status::Failure));
+        if let Some(log) = &mut log {
+            log.record(&mut exec, (tick - 1) * u64::from(MSEC_PER_TICK) * 1000);
+        }
         let calls = world.calls[first_call..]
             .iter()
             .map(|c| {
@@ -244,5 +263,5 @@ pub fn dry_run(
             break;
         }
     }
-    Ok(lines)
+    Ok((lines, log.map(Recorder::finish)))
 }

@@ -110,3 +110,10 @@ pub fn perturbed(tree: &BehaviorTree, library: &NodeLibrary, seed: u64) -> Behav
     }
     t
 }
+
+/// Microseconds since the Unix epoch now (a log's start time).
+pub fn now_us() -> i64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| i64::try_from(d.as_micros()).unwrap_or(i64::MAX))
+}

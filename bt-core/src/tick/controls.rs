@@ -59,7 +59,7 @@ impl Executor {
                 }
             }
         }
-        self.state[i] = None;
+        self.set_state(i, None);
         self.on_halted(i)
     }
 
@@ -68,7 +68,7 @@ impl Executor {
         if self.state[c] == Some(Status::Running) {
             self.halt_node(c, w)?;
         }
-        self.state[c] = None;
+        self.set_state(c, None);
         Ok(())
     }
 

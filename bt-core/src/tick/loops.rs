@@ -251,6 +251,9 @@ impl Executor {
             return Ok(spec.if_empty);
         }
         let c = self.child(i, 0);
+        if self.state[i].is_none() {
+            self.log(i, Some(Status::Running));
+        }
         let s = self.tick_node(c, w)?;
         self.counter[i] = i64::from(s == Status::Running);
         if s.is_completed() {

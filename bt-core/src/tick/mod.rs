@@ -16,6 +16,9 @@ mod loops;
 mod nav2;
 mod ports;
 mod scope;
+mod transitions;
+
+pub use transitions::Transition;
 
 use build::{Builder, LeafTable};
 use hooks::HookScripts;
@@ -191,6 +194,9 @@ pub struct Executor {
     blackboard: Blackboard,
     /// Per loop: what is left of its literal queue.
     queues: Vec<Vec<crate::blackboard::Value>>,
+    /// Per node, its status as the transition record last saw it (empty: not recording).
+    logged: Vec<Option<Status>>,
+    transitions: Vec<Transition>,
 }
 
 impl Executor {
@@ -260,6 +266,8 @@ impl Executor {
             report: TickReport::idle(n),
             blackboard: Blackboard::new(),
             queues: vec![Vec::new(); loops],
+            logged: Vec::new(),
+            transitions: Vec::new(),
         })
         .map(|mut e| {
             scope::set_literals(&e.compiled.scopes, &mut e.blackboard);
@@ -276,6 +284,8 @@ impl Executor {
         self.report = TickReport::idle(self.state.len());
         self.blackboard = Blackboard::new();
         self.queues.iter_mut().for_each(Vec::clear);
+        self.logged.fill(None);
+        self.transitions.clear();
         scope::set_literals(&self.compiled.scopes, &mut self.blackboard);
     }
 
@@ -405,7 +415,7 @@ impl Executor {
             } else {
                 if s.is_completed() {
                     // BT.CPP resets the root's own status after it completes.
-                    self.state[0] = None;
+                    self.set_state(0, None);
                 }
                 break;
             }
@@ -439,27 +449,30 @@ impl Executor {
         let counter_before = self.counter[i];
         let s = match pre {
             Some(s) => s,
-            None => self.tick_body(i, w)?,
+            None => {
+                self.log_running_first(i);
+                self.tick_body(i, w)?
+            }
         };
         if hooked && s.is_completed() {
             self.post_conditions(i, s)?;
-        }
-        // BT.CPP's DecoratorNode::executeTick resets a child that completed.
-        if self.node(i).kind.is_decorator() {
-            let c = self.child(i, 0);
-            if self.state[c].is_some_and(Status::is_completed) {
-                self.state[c] = None;
-            }
         }
         match s {
             // Every control and decorator sets itself Running before it ticks its children,
             // and a skipped node's status is not stored: a control whose children were all
             // skipped stays Running, as in BT.CPP.
             Status::Skipped if pre.is_none() && self.set_running_before(i, counter_before) => {
-                self.state[i] = Some(Status::Running)
+                self.set_state(i, Some(Status::Running))
             }
             Status::Skipped => {}
-            s => self.state[i] = Some(s),
+            s => self.set_state(i, Some(s)),
+        }
+        // BT.CPP's DecoratorNode::executeTick then resets a child that completed.
+        if self.node(i).kind.is_decorator() {
+            let c = self.child(i, 0);
+            if self.state[c].is_some_and(Status::is_completed) {
+                self.set_state(c, None);
+            }
         }
         self.report.statuses[i] = Some(s);
         Ok(s)

@@ -51,6 +51,11 @@ pub struct XmlOptions {
     pub ports: bool,
     /// Write the `<TreeNodesModel>`.
     pub model: bool,
+    /// Write the tree as BT.CPP's loggers and Groot2's monitor send it (`WriteTreeToXML`
+    /// with metadata): every node with its `name` and `_uid` (its pre-order position plus
+    /// one, SubTrees counted where they stand), one `<BehaviorTree>` per SubTree instance
+    /// with its `_fullpath`. Not meant to be read back.
+    pub uids: bool,
 }
 
 impl Default for XmlOptions {
@@ -59,6 +64,7 @@ impl Default for XmlOptions {
             tree_id: "MainTree".into(),
             ports: true,
             model: true,
+            uids: false,
         }
     }
 }

@@ -133,13 +133,30 @@ fn write_document(
     let main = tree.id().unwrap_or(&opts.tree_id);
     root.push_attribute(("main_tree_to_execute", main));
     w.write_event(Event::Start(root))?;
-    let (ids, trees) = subtree_ids(tree.root(), main);
-    for (id, root) in std::iter::once((main.to_string(), tree.root())).chain(trees) {
-        let mut bt = BytesStart::new("BehaviorTree");
-        bt.push_attribute(("ID", id.as_str()));
-        w.write_event(Event::Start(bt))?;
-        write_node(w, root, library, opts, &ids)?;
-        w.write_event(Event::End(BytesEnd::new("BehaviorTree")))?;
+    if opts.uids {
+        let tags = Tags::of(tree.root(), subtree_ids(tree.root(), main).0);
+        for (id, path, root) in std::iter::once((main, "", tree.root())).chain(
+            tags.instances.iter().map(|(path, n)| {
+                let id = tags.written.get(&n.id()).map_or(main, String::as_str);
+                (id, path.as_str(), n.children().first().unwrap_or(*n))
+            }),
+        ) {
+            let mut bt = BytesStart::new("BehaviorTree");
+            bt.push_attribute(("ID", id));
+            bt.push_attribute(("_fullpath", path));
+            w.write_event(Event::Start(bt))?;
+            write_node(w, root, library, opts, &Ids::Tagged(&tags))?;
+            w.write_event(Event::End(BytesEnd::new("BehaviorTree")))?;
+        }
+    } else {
+        let (ids, trees) = subtree_ids(tree.root(), main);
+        for (id, root) in std::iter::once((main.to_string(), tree.root())).chain(trees) {
+            let mut bt = BytesStart::new("BehaviorTree");
+            bt.push_attribute(("ID", id.as_str()));
+            w.write_event(Event::Start(bt))?;
+            write_node(w, root, library, opts, &Ids::Written(&ids))?;
+            w.write_event(Event::End(BytesEnd::new("BehaviorTree")))?;
+        }
     }
     if opts.model {
         write_model(w, library, opts)?;
@@ -181,6 +198,59 @@ fn subtree_ids<'a>(
     (ids, trees)
 }
 
+/// How SubTree nodes are written: with the IDs of the trees written once each, or (for
+/// loggers) with their UIDs and instance paths.
+enum Ids<'a> {
+    Written(&'a BTreeMap<NodeId, String>),
+    Tagged(&'a Tags<'a>),
+}
+
+/// Every node's BT.CPP UID and every SubTree instance's path (`ID::uid`, or its `name`,
+/// after its parent instance's path and `/`), instances in pre-order.
+struct Tags<'a> {
+    /// The ID each SubTree instance is written with (`subtree_ids`).
+    written: BTreeMap<NodeId, String>,
+    uids: BTreeMap<NodeId, usize>,
+    paths: BTreeMap<NodeId, String>,
+    instances: Vec<(String, &'a Node)>,
+}
+
+impl<'a> Tags<'a> {
+    fn of(root: &'a Node, written: BTreeMap<NodeId, String>) -> Tags<'a> {
+        let mut t = Tags {
+            written,
+            uids: BTreeMap::new(),
+            paths: BTreeMap::new(),
+            instances: Vec::new(),
+        };
+        t.walk(root, "");
+        t
+    }
+
+    fn walk(&mut self, n: &'a Node, prefix: &str) {
+        self.uids.insert(n.id(), self.uids.len() + 1);
+        let mut prefix = prefix.to_string();
+        if let NodeKind::SubTree(s) = n.kind() {
+            let id = self.written.get(&n.id()).unwrap_or(&s.id);
+            let own = match n.name() {
+                Some(name) => name.to_string(),
+                None => format!("{id}::{}", self.uids.len()),
+            };
+            let path = if prefix.is_empty() {
+                own
+            } else {
+                format!("{prefix}/{own}")
+            };
+            self.paths.insert(n.id(), path.clone());
+            self.instances.push((path.clone(), n));
+            prefix = path;
+        }
+        for c in n.children() {
+            self.walk(c, &prefix);
+        }
+    }
+}
+
 /// `attrs` in the order of the element the node was read from (attributes it did not
 /// have after those, in their own order), so a file's author's order survives.
 fn in_layout(n: &Node, mut attrs: Vec<(String, String)>) -> Vec<(String, String)> {
@@ -204,14 +274,31 @@ fn write_node(
     n: &Node,
     library: &NodeLibrary,
     opts: &XmlOptions,
-    ids: &BTreeMap<NodeId, String>,
+    ids: &Ids<'_>,
 ) -> io::Result<()> {
     let name = element_name(n.kind(), library);
     let mut start = BytesStart::new(name.as_str());
+    let uid = match ids {
+        Ids::Tagged(tags) => tags
+            .uids
+            .get(&n.id())
+            .map(|u| ("_uid".to_string(), u.to_string())),
+        Ids::Written(_) => None,
+    };
     if let NodeKind::SubTree(t) = n.kind() {
-        let id = ids.get(&n.id()).map_or(t.id.as_str(), String::as_str);
-        let mut a = vec![("ID".to_string(), id.to_string())];
-        a.extend(n.name().map(|name| ("name".to_string(), name.to_string())));
+        let mut a = vec![("ID".to_string(), t.id.clone())];
+        match ids {
+            Ids::Written(written) => {
+                a[0].1 = written.get(&n.id()).unwrap_or(&t.id).clone();
+                a.extend(n.name().map(|name| ("name".to_string(), name.to_string())));
+            }
+            Ids::Tagged(tags) => {
+                a[0].1 = tags.written.get(&n.id()).unwrap_or(&t.id).clone();
+                let path = tags.paths.get(&n.id()).cloned().unwrap_or_default();
+                a.push(("_fullpath".to_string(), path));
+            }
+        }
+        a.extend(uid);
         a.extend(t.ports.iter().map(|p| (p.name.clone(), p.value.clone())));
         if t.autoremap {
             a.push(("_autoremap".into(), "true".into()));
@@ -226,7 +313,14 @@ fn write_node(
         }
         return w.write_event(Event::Empty(start));
     }
-    for (k, v) in in_layout(n, attributes(n, library, opts)) {
+    let mut attrs = in_layout(n, attributes(n, library, opts));
+    if let Some(uid) = uid {
+        if n.name().is_none() {
+            attrs.insert(0, ("name".to_string(), name.clone()));
+        }
+        attrs.insert(1, uid);
+    }
+    for (k, v) in attrs {
         start.push_attribute((k.as_str(), v.as_str()));
     }
     if n.children().is_empty() {

@@ -1,0 +1,105 @@
+//! `.btlog` files: a file BT.CPP 4.8.2's FileLogger2 wrote (tests/data, made by
+//! `make_btcpp_log.py` with behaviortreepy 0.1.4) is read, and the same tree run by betr
+//! with the same leaf outcomes logs the same UIDs and transitions; our files read back;
+//! broken files are refused naming what is wrong.
+
+#![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
+
+use bt_core::prelude::*;
+use bt_core::testing::{ScriptedWorld, scripted_library};
+use bt_monitor::MonitorError;
+use bt_monitor::btlog::{BtLog, LoggedTransition, Recorder, status_code};
+
+const BTCPP_LOG: &[u8] = include_bytes!("data/btcpp_subtree.btlog");
+const TREE: &str = include_str!("data/subtree.xml");
+
+/// The (uid, status code) pairs of a log.
+fn pairs(log: &BtLog) -> Vec<(u16, u8)> {
+    log.transitions
+        .iter()
+        .map(|t| (t.uid, status_code(t.status)))
+        .collect()
+}
+
+/// The `_uid`s of a log's XML with the element each is on, in order.
+fn uids(xml: &str) -> Vec<(String, String)> {
+    xml.split('<')
+        .filter_map(|el| {
+            let tag = el.split([' ', '/', '>']).next()?;
+            let uid = el.split("_uid=\"").nth(1)?.split('"').next()?;
+            Some((uid.to_string(), tag.to_string()))
+        })
+        .collect()
+}
+
+#[test]
+fn betr_logs_what_btcpp_logs() {
+    let theirs = BtLog::from_bytes(BTCPP_LOG).unwrap();
+    let lib = scripted_library();
+    let tree = import(TREE, &lib, Format::Xml, &Origin::Code).unwrap().tree;
+    let mut exec = Executor::new(&tree, &lib).unwrap();
+    let mut log = Recorder::new(&tree, &lib, &mut exec, theirs.start_us);
+    // BT.CPP's two A nodes answered from one list: RUNNING, SUCCESS, RUNNING, ...
+    let (r, s) = (Status::Running, Status::Success);
+    let mut world = ScriptedWorld::new()
+        .script(NodeId(1), &[Status::Failure])
+        .script(NodeId(3), &[r, s, r])
+        .script(NodeId(5), &[r, s]);
+    for tick in 0..4 {
+        exec.tick(&mut world).unwrap();
+        log.record(&mut exec, tick * 200_000);
+    }
+    let ours = log.finish();
+    assert_eq!(uids(&ours.xml), uids(&theirs.xml));
+    assert_eq!(pairs(&ours), pairs(&theirs));
+    assert!(pairs(&theirs).len() > 20, "{:?}", pairs(&theirs));
+}
+
+#[test]
+fn a_log_reads_back_as_written() {
+    let log = BtLog {
+        xml: "<root/>".into(),
+        start_us: 1_766_000_000_000_000,
+        transitions: vec![
+            LoggedTransition {
+                time_us: 0,
+                uid: 1,
+                status: Some(Status::Running),
+            },
+            LoggedTransition {
+                time_us: (1 << 40) + 7,
+                uid: 513,
+                status: None,
+            },
+        ],
+    };
+    let bytes = log.to_bytes();
+    assert_eq!(bytes.len(), 19 + 4 + 7 + 8 + 2 * 9);
+    assert_eq!(BtLog::from_bytes(&bytes).unwrap(), log);
+}
+
+#[test]
+fn broken_logs_are_refused_naming_what_is_wrong() {
+    let good = BtLog::from_bytes(BTCPP_LOG).unwrap().to_bytes();
+    let mut bad_status = good.clone();
+    let last = bad_status.len() - 1;
+    bad_status[last] = 9;
+    let mut bad_protocol = good.clone();
+    bad_protocol[18] = 2;
+    let cases: [(&[u8], &str); 5] = [
+        (
+            b"BTCPP3-FileLogger",
+            "does not start with BTCPP4-FileLogger2",
+        ),
+        (&good[..30], "inside the XML"),
+        (&good[..good.len() - 4], "are not whole 9-byte records"),
+        (&bad_status, "status 9 at byte"),
+        (&bad_protocol, "protocol 2 is not 1"),
+    ];
+    for (bytes, message) in cases {
+        match BtLog::from_bytes(bytes) {
+            Err(MonitorError::BadLog(m)) => assert!(m.contains(message), "{message}: {m}"),
+            other => panic!("{message}: {other:?}"),
+        }
+    }
+}
