@@ -135,6 +135,44 @@ impl BtLog {
     }
 }
 
+/// The nodes' statuses at one time of a log: what an editor shows for that moment.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LogFrame {
+    /// Microseconds since the log's start.
+    pub time_us: u64,
+    /// Each node that ran at this time, by UID (ascending), with the last status it took
+    /// other than IDLE (a node reset at the end of a tick still shows how it ended).
+    pub statuses: Vec<(u16, Status)>,
+}
+
+impl BtLog {
+    /// The log as frames, one per distinct time (one per tick for betr's logs).
+    pub fn frames(&self) -> Vec<LogFrame> {
+        let mut frames: Vec<LogFrame> = Vec::new();
+        let mut current: std::collections::BTreeMap<u16, Status> = Default::default();
+        let mut time = None;
+        for t in &self.transitions {
+            if time.is_some_and(|at| at != t.time_us) {
+                frames.push(LogFrame {
+                    time_us: time.unwrap_or_default(),
+                    statuses: std::mem::take(&mut current).into_iter().collect(),
+                });
+            }
+            time = Some(t.time_us);
+            if let Some(s) = t.status {
+                current.insert(t.uid, s);
+            }
+        }
+        if let Some(at) = time {
+            frames.push(LogFrame {
+                time_us: at,
+                statuses: current.into_iter().collect(),
+            });
+        }
+        frames
+    }
+}
+
 fn four(b: &[u8]) -> [u8; 4] {
     let mut out = [0; 4];
     out.copy_from_slice(b);

@@ -8,7 +8,7 @@
 use bt_core::prelude::*;
 use bt_core::testing::{ScriptedWorld, scripted_library};
 use bt_monitor::MonitorError;
-use bt_monitor::btlog::{BtLog, LoggedTransition, Recorder, status_code};
+use bt_monitor::btlog::{BtLog, LogFrame, LoggedTransition, Recorder, status_code};
 
 const BTCPP_LOG: &[u8] = include_bytes!("data/btcpp_subtree.btlog");
 const TREE: &str = include_str!("data/subtree.xml");
@@ -102,4 +102,37 @@ fn broken_logs_are_refused_naming_what_is_wrong() {
             other => panic!("{message}: {other:?}"),
         }
     }
+}
+
+#[test]
+fn a_log_reads_back_as_frames_one_a_tick() {
+    let lib = scripted_library();
+    let tree = import(TREE, &lib, Format::Xml, &Origin::Code).unwrap().tree;
+    let mut exec = Executor::new(&tree, &lib).unwrap();
+    let mut log = Recorder::new(&tree, &lib, &mut exec, 0);
+    let (r, s, f) = (Status::Running, Status::Success, Status::Failure);
+    let mut world = ScriptedWorld::new()
+        .script(NodeId(1), &[f])
+        .script(NodeId(3), &[r, s])
+        .script(NodeId(5), &[s]);
+    for tick in 0..2 {
+        exec.tick(&mut world).unwrap();
+        log.record(&mut exec, tick * 200_000);
+    }
+    let frames = log.finish().frames();
+    assert_eq!(
+        frames,
+        [
+            // Tick 1: c failed, a1 runs.
+            LogFrame {
+                time_us: 0,
+                statuses: vec![(1, r), (2, f), (3, r), (4, r)],
+            },
+            // Tick 2: a1 and a2 succeed; every node shows how it ended, though reset.
+            LogFrame {
+                time_us: 200_000,
+                statuses: vec![(1, s), (3, s), (4, s), (5, s), (6, s)],
+            },
+        ]
+    );
 }
