@@ -10,9 +10,8 @@ use bt_core::script::Script;
 use bt_core::testing::{ScriptedWorld, scripted_library};
 use bt_core::tick::Executor;
 
-/// Ticks the string form `text` with leaf 1 answered by `code`, and compares each tick's
-/// `ROOT [calls] n=...` with `expected`.
-fn check(text: &str, code: &str, expected: &[&str]) {
+/// The string form `text` ready to tick over `n = 0`, leaf `id` answered by `code`.
+fn answered(text: &str, id: u32, code: &str) -> (Executor, ScriptedWorld) {
     let lib = scripted_library();
     let tree = import(text, &lib, Format::StringForm, &Origin::Code)
         .unwrap()
@@ -20,7 +19,14 @@ fn check(text: &str, code: &str, expected: &[&str]) {
     let mut exec = Executor::new(&tree, &lib).unwrap();
     exec.blackboard_mut()
         .set("n", bt_core::blackboard::Value::Int(0));
-    let mut world = ScriptedWorld::new().answer(NodeId(1), Script::parse(code).unwrap());
+    let world = ScriptedWorld::new().answer(NodeId(id), Script::parse(code).unwrap());
+    (exec, world)
+}
+
+/// Ticks the string form `text` with leaf 1 answered by `code`, and compares each tick's
+/// `ROOT [calls] n=...` with `expected`.
+fn check(text: &str, code: &str, expected: &[&str]) {
+    let (mut exec, mut world) = answered(text, 1, code);
     let mut got = Vec::new();
     for _ in expected {
         let before = world.calls.len();
@@ -69,7 +75,6 @@ fn a_script_answers_each_call_of_its_leaf() {
 
 #[test]
 fn a_bad_answer_is_an_error_naming_the_leaf_and_the_value() {
-    let lib = scripted_library();
     let cases = [
         (
             "c?",
@@ -85,13 +90,7 @@ fn a_bad_answer_is_an_error_naming_the_leaf_and_the_value() {
         ("a!", "missing + 1", "its answering script failed"),
     ];
     for (text, code, message) in cases {
-        let tree = import(text, &lib, Format::StringForm, &Origin::Code)
-            .unwrap()
-            .tree;
-        let mut exec = Executor::new(&tree, &lib).unwrap();
-        exec.blackboard_mut()
-            .set("n", bt_core::blackboard::Value::Int(0));
-        let mut world = ScriptedWorld::new().answer(NodeId(0), Script::parse(code).unwrap());
+        let (mut exec, mut world) = answered(text, 0, code);
         let Err(err) = exec.tick(&mut world).map(|r| r.root) else {
             panic!("{code} was taken");
         };

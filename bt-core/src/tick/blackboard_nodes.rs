@@ -49,16 +49,9 @@ pub(super) fn builtin_kind(
     let Some(code) = port("if") else {
         return Some(Err("<Precondition> needs its script in the port if".into()));
     };
-    let otherwise = match port("else").as_deref().map(str::trim) {
-        None | Some("FAILURE") => Status::Failure,
-        Some("SUCCESS") => Status::Success,
-        Some("RUNNING") => Status::Running,
-        Some("SKIPPED") => Status::Skipped,
-        Some(v) => {
-            return Some(Err(format!(
-                "else=\"{v}\" of <Precondition> is not a status"
-            )));
-        }
+    let otherwise = match status_port(c, "else", Status::Failure) {
+        Ok(s) => s,
+        Err(e) => return Some(Err(e)),
     };
     Some(match Script::parse(&code) {
         Ok(s) => {
@@ -66,6 +59,24 @@ pub(super) fn builtin_kind(
             Ok(Kind::Precondition(scripts.len() as u32 - 1, otherwise))
         }
         Err(e) => Err(format!("if=\"{code}\" of <Precondition>: {e}")),
+    })
+}
+
+/// The status a custom node's port `name` names (BT.CPP's `convertFromString<NodeStatus>`),
+/// `default` when it is not set.
+pub(super) fn status_port(c: &Custom, name: &str, default: Status) -> Result<Status, String> {
+    Ok(match c.port(name).map(str::trim) {
+        None => default,
+        Some("SUCCESS") => Status::Success,
+        Some("FAILURE") => Status::Failure,
+        Some("RUNNING") => Status::Running,
+        Some("SKIPPED") => Status::Skipped,
+        Some(v) => {
+            return Err(format!(
+                "{name}=\"{v}\" of <{}> is not a status",
+                c.model_id
+            ));
+        }
     })
 }
 

@@ -10,7 +10,7 @@
 //! (`q := '1;2;3'`) is parsed into; betr's blackboard keeps the text and pops its first item
 //! in place, which ticks the same (docs/interop.md, "Loops and updates").
 
-use super::blackboard_nodes::int_prefix;
+use super::blackboard_nodes::{int_prefix, status_port};
 use super::scope::stored_key;
 use super::*;
 use crate::blackboard::Value;
@@ -129,17 +129,9 @@ pub(super) fn loop_kind(
             }
         },
     };
-    let if_empty = match c.port("if_empty").map(str::trim) {
-        None | Some("SUCCESS") => Status::Success,
-        Some("FAILURE") => Status::Failure,
-        Some("SKIPPED") => Status::Skipped,
-        Some("RUNNING") => Status::Running,
-        Some(v) => {
-            return Some(Err(format!(
-                "if_empty=\"{v}\" of <{}> is not a status",
-                c.model_id
-            )));
-        }
+    let if_empty = match status_port(c, "if_empty", Status::Success) {
+        Ok(s) => s,
+        Err(e) => return Some(Err(e)),
     };
     let value = c.port("value").and_then(braced).map(str::to_string);
     loops.push(LoopSpec {
