@@ -1,7 +1,7 @@
 //! Runs one episode of a tree in a task's physics world and reports the study's scores.
 //!
 //! `cargo run --release --example simulate -- [--task NAME|SCENE_FILE] --tree FILE [--json]
-//! [--svg OUT.svg] [--btlog OUT.btlog] [--trace] [--scenes]`
+//! [--svg OUT.svg] [--btlog OUT.btlog] [--groot PORT] [--trace] [--scenes]`
 
 #![allow(
     clippy::print_stdout,
@@ -15,6 +15,7 @@ use bt_core::prelude::*;
 use bt_examples::cli::{self, JsonArg, TaskArg};
 use bt_examples::{now_us, read_tree};
 use bt_monitor::btlog::Recorder;
+use bt_monitor::groot::Groot2Publisher;
 use bt_sim::TaskSimulator;
 use bt_sim::strip_svg;
 use serde_json::json;
@@ -38,6 +39,10 @@ struct Args {
     /// node's status transitions, one tick 200 ms of the world's clock.
     #[arg(long, value_name = "FILE.btlog")]
     btlog: Option<PathBuf>,
+    /// Serve the episode to Groot2's live monitor on this port (and the next), in real time
+    /// (one tick each 200 ms); 1667 is Groot2's default.
+    #[arg(long, value_name = "PORT")]
+    groot: Option<u16>,
     /// Print every tick on stderr.
     #[arg(long)]
     trace: bool,
@@ -104,13 +109,26 @@ fn run() -> anyhow::Result<()> {
         .btlog
         .as_ref()
         .map(|_| Recorder::new(&tree, sim.library(), episode.executor_mut(), now_us()));
+    let groot = a
+        .groot
+        .map(|port| Groot2Publisher::bind(&tree, sim.library(), port, 1))
+        .transpose()?;
+    if groot.is_some() {
+        episode.executor_mut().record_transitions(true);
+    }
     let mut frames = vec![("start".to_string(), episode.world().sim_state().clone())];
     let mut last_held = None;
     while episode.end().is_none() {
         episode.tick()?;
+        let transitions = episode.executor_mut().take_transitions();
         if let Some(log) = &mut log {
             let time = (episode.ticks() - 1) * u64::from(MSEC_PER_TICK) * 1000;
-            log.record(episode.executor_mut(), time);
+            log.add(&transitions, time);
+        }
+        if let Some(groot) = &groot {
+            // In real time, so Groot2 shows each tick: 200 ms of the world's clock.
+            groot.publish(&transitions);
+            std::thread::sleep(std::time::Duration::from_millis(MSEC_PER_TICK.into()));
         }
         scorer.observe(&episode.observation());
         let state = episode.world().sim_state();

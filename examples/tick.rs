@@ -3,7 +3,8 @@
 //! entries that changed (BT.CPP's scripts and pre- and post-conditions run for real).
 //!
 //! `cargo run --example tick -- TREE [--leaves LEAVES.json] [--set KEY=VALUE]... [--ticks N]
-//! [--conditions SUCCESS|FAILURE] [--json] [--library FILE] [--btlog OUT.btlog]`
+//! [--conditions SUCCESS|FAILURE] [--json] [--library FILE] [--btlog OUT.btlog]
+//! [--groot PORT [--hold SECONDS]]`
 //!
 //! `LEAVES.json` maps a leaf, by its `name`, its id (`#3`) or its model ID (`Grasp`), to the
 //! statuses its calls return in turn, the last repeating: `{"Grasp": ["RUNNING",
@@ -59,6 +60,13 @@ struct Args {
     /// Also write the run as BT.CPP's FileLogger2 log (what Groot2 replays).
     #[arg(long, value_name = "FILE.btlog")]
     btlog: Option<PathBuf>,
+    /// Serve the run to Groot2's live monitor on this port (and the next), as BT.CPP's
+    /// Groot2Publisher does (1667 is Groot2's default).
+    #[arg(long, value_name = "PORT")]
+    groot: Option<u16>,
+    /// With --groot: keep serving this many seconds after the last tick.
+    #[arg(long, default_value_t = 0, value_name = "SECONDS")]
+    hold: u64,
 }
 
 fn run() -> anyhow::Result<()> {
@@ -92,7 +100,19 @@ fn run() -> anyhow::Result<()> {
         .map(|t| entry(t))
         .collect::<Result<Vec<_>, _>>()?;
     let start = a.btlog.as_ref().map(|_| bt_examples::now_us());
-    let (lines, log) = dry_run_logged(&tree, &library, &mut world, &entries, a.ticks, start)?;
+    let groot = a
+        .groot
+        .map(|port| bt_monitor::groot::Groot2Publisher::bind(&tree, &library, port, 1))
+        .transpose()?;
+    let (lines, log) = dry_run_logged(
+        &tree,
+        &library,
+        &mut world,
+        &entries,
+        a.ticks,
+        start,
+        groot.as_ref(),
+    )?;
     if let (Some(path), Some(log)) = (&a.btlog, log) {
         std::fs::write(path, log.to_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
@@ -112,6 +132,9 @@ fn run() -> anyhow::Result<()> {
         for k in &line.removed {
             println!("  {k} removed");
         }
+    }
+    if groot.is_some() {
+        std::thread::sleep(std::time::Duration::from_secs(a.hold));
     }
     Ok(())
 }

@@ -217,17 +217,19 @@ impl Recorder {
 
     /// Adds the transitions since the last call, at `time_us` microseconds since the start.
     pub fn record(&mut self, exec: &mut Executor, time_us: u64) {
+        self.add(&exec.take_transitions(), time_us);
+    }
+
+    /// Adds `transitions` (taken from the executor by the caller, who may pass them on to
+    /// a live monitor too) at `time_us` microseconds since the start.
+    pub fn add(&mut self, transitions: &[bt_core::tick::Transition], time_us: u64) {
         self.log
             .transitions
-            .extend(
-                exec.take_transitions()
-                    .into_iter()
-                    .map(|t| LoggedTransition {
-                        time_us,
-                        uid: u16::try_from(t.index + 1).unwrap_or(u16::MAX),
-                        status: t.status,
-                    }),
-            );
+            .extend(transitions.iter().map(|t| LoggedTransition {
+                time_us,
+                uid: u16::try_from(t.index + 1).unwrap_or(u16::MAX),
+                status: t.status,
+            }));
     }
 
     /// The log.

@@ -4,6 +4,8 @@
 //! - [`btlog`]: BT.CPP's `FileLogger2` files (`.btlog`): the tree as XML with node UIDs,
 //!   the start time and every node status transition, written from an
 //!   [`Executor`](bt_core::tick::Executor)'s transition record and read back.
+//! - `groot` (feature `groot`, on by default): Groot2's live monitor, BT.CPP's
+//!   `Groot2Publisher` protocol over ZeroMQ: the tree and the node statuses.
 //!
 //! ```
 //! use bt_core::prelude::*;
@@ -27,6 +29,8 @@
 //! ```
 
 pub mod btlog;
+#[cfg(feature = "groot")]
+pub mod groot;
 
 /// What can go wrong reading a monitor file.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -34,4 +38,7 @@ pub enum MonitorError {
     /// The bytes are not a log of this kind, or are cut short.
     #[error("not a BT.CPP FileLogger2 log: {0}")]
     BadLog(String),
+    /// The Groot2 monitor server could not start.
+    #[error("the Groot2 monitor cannot serve: {0}")]
+    Server(String),
 }

@@ -9,6 +9,7 @@ use bt_core::prelude::*;
 use bt_core::testing::ScriptedWorld;
 use bt_core::tick::Executor;
 use bt_monitor::btlog::{BtLog, Recorder};
+use bt_monitor::groot::Groot2Publisher;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -185,11 +186,12 @@ pub fn dry_run(
     entries: &[(String, Value)],
     ticks: u64,
 ) -> anyhow::Result<Vec<TickLine>> {
-    dry_run_logged(tree, library, world, entries, ticks, None).map(|(lines, _)| lines)
+    dry_run_logged(tree, library, world, entries, ticks, None, None).map(|(lines, _)| lines)
 }
 
 /// [`dry_run`], also logging the run as BT.CPP's FileLogger2 does when `log_start` (the
-/// log's start, microseconds since the Unix epoch) is given: one tick is 200 ms.
+/// log's start, microseconds since the Unix epoch) is given (one tick is 200 ms), and
+/// showing each tick's statuses to Groot2 through `groot`.
 pub fn dry_run_logged(
     tree: &BehaviorTree,
     library: &NodeLibrary,
@@ -197,9 +199,11 @@ pub fn dry_run_logged(
     entries: &[(String, Value)],
     ticks: u64,
     log_start: Option<i64>,
+    groot: Option<&Groot2Publisher>,
 ) -> anyhow::Result<(Vec<TickLine>, Option<BtLog>)> {
     let mut exec = Executor::new(tree, library)?;
     let mut log = log_start.map(|start| Recorder::new(tree, library, &mut exec, start));
+    exec.record_transitions(log.is_some() || groot.is_some());
     for (key, value) in entries {
         exec.blackboard_mut().set(key, value.clone());
     }
@@ -222,8 +226,12 @@ pub fn dry_run_logged(
         let first_call = world.calls.len();
         let report = exec.tick(world)?;
         let (tick, root) = (report.tick, report.root.unwrap_or(Status::Failure));
+        let transitions = exec.take_transitions();
         if let Some(log) = &mut log {
-            log.record(&mut exec, (tick - 1) * u64::from(MSEC_PER_TICK) * 1000);
+            log.add(&transitions, (tick - 1) * u64::from(MSEC_PER_TICK) * 1000);
+        }
+        if let Some(groot) = groot {
+            groot.publish(&transitions);
         }
         let calls = world.calls[first_call..]
             .iter()
