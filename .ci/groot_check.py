@@ -3,15 +3,14 @@ questions over ZeroMQ, as Groot2 does, after the same ticks of the same trees: t
 tree (T), the node statuses (S), and requests they refuse. The replies must agree: the
 headers byte for byte (the tree's random UUID aside), the XML's nodes as (UID, tag, name,
 path), the status buffers exactly. Exits non-zero on any difference."""
-import os
 import struct
 import subprocess
 import sys
 import time
-import xml.etree.ElementTree as ET
 
 import behaviortreepy as bt
 import zmq
+from btcpp_compare import uid_nodes
 
 TREES = [("examples/trees/groot/nested.xml", 3), ("examples/trees/groot/patrol_scripted.xml", 2),
          ("examples/trees/groot/patrol_scripted.xml", 4)]
@@ -33,15 +32,6 @@ def header(kind, request_id=0x01020304):
     return struct.pack("<BBI", 2, ord(kind), request_id)
 
 
-def nodes(xml):
-    out = []
-    for el in ET.fromstring(xml).iter():
-        if "_uid" in el.attrib:
-            label = el.get("ID") if el.tag == "SubTree" else el.get("name")
-            out.append((int(el.get("_uid")), el.tag, label, el.get("_fullpath")))
-    return sorted(out)
-
-
 def questions(port):
     """The replies to T, S, an unknown request and a bad header, in a comparable form."""
     out = {}
@@ -50,7 +40,7 @@ def questions(port):
         head = reply[0]
         assert len(head) == 22 and len(reply) == 2, (kind, reply)
         out[kind + " header"] = head[:6].hex()
-        out[kind] = nodes(reply[1].decode()) if kind == "T" else reply[1].hex()
+        out[kind] = uid_nodes(reply[1].decode()) if kind == "T" else reply[1].hex()
     out["Z"] = ask(port, [header("Z")])
     out["short"] = ask(port, [b"\x02T"])
     return out
@@ -74,7 +64,7 @@ def betr(path, ticks, port):
             if p.poll() is not None:
                 raise RuntimeError("tick --groot exited with %s" % p.returncode)
             try:
-                got = questions(port)
+                ask(port, [header("T")])  # it serves; its few ticks run right after
                 time.sleep(0.3)
                 return questions(port)
             except zmq.error.Again:

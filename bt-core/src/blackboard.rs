@@ -124,7 +124,7 @@ impl Blackboard {
     /// Sets `key` to `value` whatever it held (a new entry takes the value's type).
     pub fn set(&mut self, key: &str, value: Value) {
         self.entries.insert(key.to_string(), value);
-        *self.writes.entry(key.to_string()).or_default() += 1;
+        count_write(&mut self.writes, key);
     }
 
     /// How many times entry `key` was written since it was created (a new entry's first
@@ -154,7 +154,7 @@ impl Blackboard {
             return Err(format!("the blackboard has no entry {key:?}"));
         };
         *slot = value.converted_like(slot)?;
-        *self.writes.entry(key.to_string()).or_default() += 1;
+        count_write(&mut self.writes, key);
         Ok(slot)
     }
 
@@ -177,6 +177,16 @@ impl Blackboard {
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
         self.entries.is_empty()
+    }
+}
+
+/// One more write of `key` (its String made only on the first).
+fn count_write(writes: &mut BTreeMap<String, u64>, key: &str) {
+    match writes.get_mut(key) {
+        Some(n) => *n += 1,
+        None => {
+            writes.insert(key.to_string(), 1);
+        }
     }
 }
 

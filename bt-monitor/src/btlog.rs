@@ -94,12 +94,14 @@ impl BtLog {
         if protocol != PROTOCOL {
             return Err(bad(format!("protocol {protocol} is not 1")));
         }
-        let len = u32::from_le_bytes(four(take(&mut at, 4, "the XML's length")?)) as usize;
+        let len = take(&mut at, 4, "the XML's length")?;
+        let len = u32::from_le_bytes([len[0], len[1], len[2], len[3]]) as usize;
         let xml = std::str::from_utf8(take(&mut at, len, "the XML")?)
             .map_err(|e| bad(format!("the XML is not UTF-8: {e}")))?
             .to_string();
-        let start = take(&mut at, 8, "the start time")?;
-        let start_us = i64::from_le_bytes(eight(start));
+        let mut start = [0u8; 8];
+        start.copy_from_slice(take(&mut at, 8, "the start time")?);
+        let start_us = i64::from_le_bytes(start);
         let rest = &bytes[at..];
         if !rest.len().is_multiple_of(9) {
             return Err(bad(format!(
@@ -171,18 +173,6 @@ impl BtLog {
         }
         frames
     }
-}
-
-fn four(b: &[u8]) -> [u8; 4] {
-    let mut out = [0; 4];
-    out.copy_from_slice(b);
-    out
-}
-
-fn eight(b: &[u8]) -> [u8; 8] {
-    let mut out = [0; 8];
-    out.copy_from_slice(b);
-    out
 }
 
 /// Builds a log from a run: made before the first tick (it turns the executor's

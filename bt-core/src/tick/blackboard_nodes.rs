@@ -2,7 +2,7 @@
 //! `SetBlackboard`, `UnsetBlackboard`, `Switch2`..`Switch6` (a value matched as a string,
 //! an integer or a number, as its `CheckStringEquality`) and `Precondition`.
 
-use super::scope::{own_key, stored_key};
+use super::scope::{braced, own_key, stored_key};
 use super::*;
 use crate::blackboard::Value;
 use crate::tree::Custom;
@@ -113,11 +113,7 @@ fn same_text(a: &str, b: &str) -> bool {
 impl Executor {
     /// A port's text: a literal, or the entry `{key}` names as text (`None` when missing).
     fn port_text(&self, i: usize, text: &str) -> Option<String> {
-        match text
-            .trim()
-            .strip_prefix('{')
-            .and_then(|r| r.strip_suffix('}'))
-        {
+        match braced(text) {
             Some(key) => {
                 let key = stored_key(&self.compiled.scopes, self.node(i).scope, key);
                 self.blackboard.get(&key).map(Value::to_string)
@@ -159,11 +155,7 @@ impl Executor {
             .ok_or_else(|| self.refused_at(i, "missing port [output_key]"))?;
         let dst = stored_key(&self.compiled.scopes, scope, &output);
         let value = self.text_param(i, "value")?;
-        let copied = value
-            .trim()
-            .strip_prefix('{')
-            .and_then(|r| r.strip_suffix('}'));
-        let out = match copied {
+        let out = match braced(&value) {
             Some(src) => {
                 let src = stored_key(&self.compiled.scopes, scope, src);
                 self.blackboard

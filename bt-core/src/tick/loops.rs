@@ -11,7 +11,7 @@
 //! in place, which ticks the same (docs/interop.md, "Loops and updates").
 
 use super::blackboard_nodes::{int_prefix, status_port};
-use super::scope::stored_key;
+use super::scope::{braced, stored_key};
 use super::*;
 use crate::blackboard::Value;
 use crate::tree::Custom;
@@ -47,11 +47,9 @@ impl Item {
             Item::Double => stod(text)
                 .map(Value::Double)
                 .ok_or_else(|| format!("[{text}] is not a number")),
-            Item::Bool => match text {
-                "1" | "true" | "TRUE" | "True" => Ok(Value::Int(1)),
-                "0" | "false" | "FALSE" | "False" => Ok(Value::Int(0)),
-                _ => Err(format!("[{text}] is not true or false")),
-            },
+            Item::Bool => crate::format::xml::btcpp_bool(text)
+                .map(|b| Value::Int(i64::from(b)))
+                .ok_or_else(|| format!("[{text}] is not true or false")),
         }
     }
 
@@ -87,13 +85,6 @@ pub(super) struct LoopSpec {
     /// The entry `value="{key}"` names, if any.
     value: Option<String>,
     if_empty: Status,
-}
-
-/// The key of a `{key}` port text.
-fn braced(text: &str) -> Option<&str> {
-    text.trim()
-        .strip_prefix('{')
-        .and_then(|r| r.strip_suffix('}'))
 }
 
 /// The executor's kind of a loop or an update decorator, `None` for any other custom node.

@@ -41,12 +41,7 @@ impl Scope {
             ..Scope::root()
         };
         for p in &t.ports {
-            let braced = p
-                .value
-                .trim()
-                .strip_prefix('{')
-                .and_then(|r| r.strip_suffix('}'));
-            match braced {
+            match braced(&p.value) {
                 Some("=") => {
                     s.remap.insert(p.name.clone(), p.name.clone());
                 }
@@ -58,6 +53,13 @@ impl Scope {
         }
         s
     }
+}
+
+/// The key of a port text written `{key}`, `None` for a literal.
+pub(super) fn braced(text: &str) -> Option<&str> {
+    text.trim()
+        .strip_prefix('{')
+        .and_then(|r| r.strip_suffix('}'))
 }
 
 /// Where entry `key`, named by a node of scope `scope`, is stored.

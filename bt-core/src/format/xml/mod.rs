@@ -14,7 +14,7 @@ mod subtree;
 mod write;
 
 pub use infer::Inferred;
-pub(crate) use ports::parse_port;
+pub(crate) use ports::{btcpp_bool, parse_port};
 pub(crate) use read::BUILT_IN;
 pub use read::{XmlImport, from_str};
 pub use write::to_string;

@@ -16,6 +16,16 @@ pub(super) fn port_key(v: &str, port: &str) -> Option<String> {
     }
 }
 
+/// `v` as BT.CPP's `convertFromString<bool>` reads it: `1`, `0`, and `true` / `false` in
+/// lower case, upper case or capitalised.
+pub(crate) fn btcpp_bool(v: &str) -> Option<bool> {
+    match v {
+        "1" | "true" | "TRUE" | "True" => Some(true),
+        "0" | "false" | "FALSE" | "False" => Some(false),
+        _ => None,
+    }
+}
+
 /// `v` as a value of type `ty`, as BT.CPP's `convertFromString` reads it.
 pub(crate) fn parse_port(v: &str, ty: &ParamType) -> Result<ParamValue, String> {
     if v.trim_start().starts_with('{') {

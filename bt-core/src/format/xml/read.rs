@@ -426,10 +426,9 @@ pub(super) fn to_node(
         }
         "KeepRunningUntilFailure" => NodeKind::Decorator(Decorator::KeepRunningUntilFailure),
         "RunOnce" => {
-            // BT.CPP's convertFromString<bool>.
             let then_skip = match attrs.remove("then_skip").map(str::trim) {
-                None | Some("true" | "TRUE" | "True" | "1") => true,
-                Some("false" | "FALSE" | "False" | "0") => false,
+                None => true,
+                Some(v) if let Some(b) = super::btcpp_bool(v) => b,
                 Some(v) => {
                     return Err(ctx.err(
                         e.pos,
