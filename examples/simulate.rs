@@ -1,7 +1,7 @@
 //! Runs one episode of a tree in a task's physics world and reports the study's scores.
 //!
 //! `cargo run --release --example simulate -- [--task NAME|SCENE_FILE] --tree FILE [--json]
-//! [--svg OUT.svg] [--btlog OUT.btlog] [--groot PORT] [--trace] [--scenes]`
+//! [--svg OUT.svg] [--btlog OUT.btlog] [--groot [PORT] [--step]] [--trace] [--scenes]`
 
 #![allow(
     clippy::print_stdout,
@@ -19,6 +19,7 @@ use bt_monitor::groot::Groot2Publisher;
 use bt_sim::TaskSimulator;
 use bt_sim::strip_svg;
 use serde_json::json;
+use std::io::BufRead;
 use std::path::PathBuf;
 
 /// One episode of a tree in a task's physics world, with the study's scores.
@@ -39,10 +40,15 @@ struct Args {
     /// node's status transitions, one tick 200 ms of the world's clock.
     #[arg(long, value_name = "FILE.btlog")]
     btlog: Option<PathBuf>,
-    /// Serve the episode to Groot2's live monitor on this port (and the next), in real time
-    /// (one tick each 200 ms); 1667 is Groot2's default.
-    #[arg(long, value_name = "PORT")]
+    /// Serve the episode to Groot2's live monitor on this port (and the next; 1667, Groot2's
+    /// default, without a value), in real time (one tick each 200 ms) or `--step`ped; its
+    /// breakpoints pause the episode and its replace hooks force a node's status.
+    #[arg(long, value_name = "PORT", num_args = 0..=1, default_missing_value = "1667")]
     groot: Option<u16>,
+    /// With --groot: tick once per line read from standard input (press Enter) instead of
+    /// in real time; the end of the input ends the episode.
+    #[arg(long)]
+    step: bool,
     /// Print every tick on stderr.
     #[arg(long)]
     trace: bool,
@@ -113,21 +119,24 @@ fn run() -> anyhow::Result<()> {
         .groot
         .map(|port| Groot2Publisher::bind(&tree, sim.library(), port, 1))
         .transpose()?;
-    if groot.is_some() {
-        episode.executor_mut().record_transitions(true);
+    if let Some(groot) = &groot {
+        episode.executor_mut().observe(Some(groot.observer()));
     }
+    let stdin = std::io::stdin();
     let mut frames = vec![("start".to_string(), episode.world().sim_state().clone())];
     let mut last_held = None;
     while episode.end().is_none() {
+        if groot.is_some() && a.step && stdin.lock().read_line(&mut String::new())? == 0 {
+            break;
+        }
         episode.tick()?;
-        let transitions = episode.executor_mut().take_transitions();
         if let Some(log) = &mut log {
+            let transitions = episode.executor_mut().take_transitions();
             let time = (episode.ticks() - 1) * u64::from(MSEC_PER_TICK) * 1000;
             log.add(&transitions, time);
         }
-        if let Some(groot) = &groot {
+        if groot.is_some() && !a.step {
             // In real time, so Groot2 shows each tick: 200 ms of the world's clock.
-            groot.publish(&transitions);
             std::thread::sleep(std::time::Duration::from_millis(MSEC_PER_TICK.into()));
         }
         scorer.observe(&episode.observation());

@@ -4,7 +4,7 @@
 //!
 //! `cargo run --example tick -- TREE [--leaves LEAVES.json] [--set KEY=VALUE]... [--ticks N]
 //! [--conditions SUCCESS|FAILURE] [--json] [--library FILE] [--btlog OUT.btlog]
-//! [--groot PORT [--hold SECONDS]]`
+//! [--groot [PORT] [--hold SECONDS] [--step]]`
 //!
 //! `LEAVES.json` maps a leaf, by its `name`, its id (`#3`) or its model ID (`Grasp`), to the
 //! statuses its calls return in turn, the last repeating: `{"Grasp": ["RUNNING",
@@ -22,9 +22,12 @@
 
 use anyhow::Context;
 use bt_core::prelude::*;
-use bt_examples::dry_run::{LeafScript, dry_run_logged, entry, parse_status, scripted_world};
+use bt_examples::dry_run::{
+    LeafScript, TickLine, Watch, dry_run_watched, entry, parse_status, scripted_world,
+};
 use bt_examples::{cli, read_tree_inferring};
 use std::collections::BTreeMap;
+use std::io::{BufRead, Write};
 use std::path::PathBuf;
 
 /// Ticks a tree with scripted leaf outcomes and prints what happened at each tick.
@@ -62,11 +65,15 @@ struct Args {
     btlog: Option<PathBuf>,
     /// Serve the run to Groot2's live monitor on this port (and the next), as BT.CPP's
     /// Groot2Publisher does (1667 is Groot2's default).
-    #[arg(long, value_name = "PORT")]
+    #[arg(long, value_name = "PORT", num_args = 0..=1, default_missing_value = "1667")]
     groot: Option<u16>,
     /// With --groot: keep serving this many seconds after the last tick.
     #[arg(long, default_value_t = 0, value_name = "SECONDS")]
     hold: u64,
+    /// Tick once per line read from standard input (press Enter), so a monitor can set
+    /// breakpoints between ticks; the end of the input ends the run.
+    #[arg(long)]
+    step: bool,
 }
 
 fn run() -> anyhow::Result<()> {
@@ -104,38 +111,54 @@ fn run() -> anyhow::Result<()> {
         .groot
         .map(|port| bt_monitor::groot::Groot2Publisher::bind(&tree, &library, port, 1))
         .transpose()?;
-    let (lines, log) = dry_run_logged(
-        &tree,
-        &library,
-        &mut world,
-        &entries,
-        a.ticks,
-        start,
-        groot.as_ref(),
-    )?;
+    let json = a.json;
+    let mut print = |line: &TickLine| {
+        if let Err(e) = print_line(line, json) {
+            eprintln!("cannot print tick {}: {e}", line.tick);
+        }
+    };
+    let stdin = std::io::stdin();
+    let mut step = |_tick: u64| {
+        stdin
+            .lock()
+            .read_line(&mut String::new())
+            .is_ok_and(|n| n > 0)
+    };
+    let watch = Watch {
+        log_start: start,
+        groot: groot.as_ref(),
+        before_tick: if a.step { Some(&mut step) } else { None },
+        after_tick: Some(&mut print),
+    };
+    let (_, log) = dry_run_watched(&tree, &library, &mut world, &entries, a.ticks, watch)?;
     if let (Some(path), Some(log)) = (&a.btlog, log) {
         std::fs::write(path, log.to_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
-    for line in lines {
-        if a.json {
-            println!("{}", serde_json::to_string(&line)?);
-            continue;
-        }
-        println!("tick {}: {}", line.tick, line.root);
-        for c in &line.calls {
-            println!("  {:<6} {}", c.call, c.label);
-        }
-        for (k, v) in &line.changed {
-            println!("  {k} = {v}");
-        }
-        for k in &line.removed {
-            println!("  {k} removed");
-        }
-    }
     if groot.is_some() {
         std::thread::sleep(std::time::Duration::from_secs(a.hold));
     }
+    Ok(())
+}
+
+/// One tick's line on standard output, flushed (a stepping driver waits for it).
+fn print_line(line: &TickLine, json: bool) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    if json {
+        writeln!(out, "{}", serde_json::to_string(line)?)?;
+    } else {
+        writeln!(out, "tick {}: {}", line.tick, line.root)?;
+        for c in &line.calls {
+            writeln!(out, "  {:<6} {}", c.call, c.label)?;
+        }
+        for (k, v) in &line.changed {
+            writeln!(out, "  {k} = {v}")?;
+        }
+        for k in &line.removed {
+            writeln!(out, "  {k} removed")?;
+        }
+    }
+    out.flush()?;
     Ok(())
 }
 

@@ -186,26 +186,43 @@ pub fn dry_run(
     entries: &[(String, Value)],
     ticks: u64,
 ) -> anyhow::Result<Vec<TickLine>> {
-    dry_run_logged(tree, library, world, entries, ticks, None, None).map(|(lines, _)| lines)
+    dry_run_watched(tree, library, world, entries, ticks, Watch::default()).map(|(l, _)| l)
 }
 
-/// [`dry_run`], also logging the run as BT.CPP's FileLogger2 does when `log_start` (the
-/// log's start, microseconds since the Unix epoch) is given (one tick is 200 ms), and
-/// showing each tick's statuses to Groot2 through `groot`.
-pub fn dry_run_logged(
+/// Who watches a dry run besides its caller.
+#[derive(Default)]
+pub struct Watch<'a> {
+    /// Log the run as BT.CPP's FileLogger2 does, starting at this time (microseconds since
+    /// the Unix epoch; one tick is 200 ms).
+    pub log_start: Option<i64>,
+    /// Groot2's live monitor: it sees every transition as it happens and its breakpoints
+    /// and replace hooks act on the run.
+    pub groot: Option<&'a Groot2Publisher>,
+    /// Asked before each tick, with its number; `false` ends the run (stepping by hand).
+    pub before_tick: Option<&'a mut dyn FnMut(u64) -> bool>,
+    /// Told each tick's line as soon as the tick ran.
+    pub after_tick: Option<&'a mut dyn FnMut(&TickLine)>,
+}
+
+/// [`dry_run`] with `watch`; the FileLogger2 log too when `watch.log_start` is given.
+pub fn dry_run_watched(
     tree: &BehaviorTree,
     library: &NodeLibrary,
     world: &mut ScriptedWorld,
     entries: &[(String, Value)],
     ticks: u64,
-    log_start: Option<i64>,
-    groot: Option<&Groot2Publisher>,
+    mut watch: Watch<'_>,
 ) -> anyhow::Result<(Vec<TickLine>, Option<BtLog>)> {
     let mut exec = Executor::new(tree, library)?;
-    let mut log = log_start.map(|start| Recorder::new(tree, library, &mut exec, start));
-    exec.record_transitions(log.is_some() || groot.is_some());
+    let mut log = watch
+        .log_start
+        .map(|start| Recorder::new(tree, library, &mut exec, start));
+    exec.observe(watch.groot.map(Groot2Publisher::observer));
     for (key, value) in entries {
         exec.blackboard_mut().set(key, value.clone());
+    }
+    if let Some(groot) = watch.groot {
+        groot.publish_blackboard(exec.blackboard());
     }
     let label = |id: NodeId| -> String {
         let node = tree.find(id);
@@ -222,16 +239,18 @@ pub fn dry_run_logged(
     };
     let mut before: BTreeMap<String, Value> = BTreeMap::new();
     let mut lines = Vec::new();
-    for _ in 0..ticks {
+    for n in 1..=ticks {
+        if let Some(gate) = watch.before_tick.as_mut()
+            && !gate(n)
+        {
+            break;
+        }
         let first_call = world.calls.len();
         let report = exec.tick(world)?;
         let (tick, root) = (report.tick, report.root.unwrap_or(Status::Failure));
-        let transitions = exec.take_transitions();
         if let Some(log) = &mut log {
+            let transitions = exec.take_transitions();
             log.add(&transitions, (tick - 1) * u64::from(MSEC_PER_TICK) * 1000);
-        }
-        if let Some(groot) = groot {
-            groot.publish(&transitions);
         }
         let calls = world.calls[first_call..]
             .iter()
@@ -259,13 +278,17 @@ pub fn dry_run_logged(
             .filter(|k| !now.contains_key(*k))
             .cloned()
             .collect();
-        lines.push(TickLine {
+        let line = TickLine {
             tick,
             root: root.as_btcpp(),
             calls,
             changed,
             removed,
-        });
+        };
+        if let Some(tell) = watch.after_tick.as_mut() {
+            tell(&line);
+        }
+        lines.push(line);
         before = now;
         if root.is_completed() {
             break;

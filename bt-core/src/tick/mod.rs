@@ -14,10 +14,13 @@ mod hooks;
 mod leaves;
 mod loops;
 mod nav2;
+mod observer;
 mod ports;
 mod scope;
 mod transitions;
 
+pub use observer::TickObserver;
+pub use scope::instance_prefix;
 pub use transitions::Transition;
 
 use build::{Builder, LeafTable};
@@ -196,7 +199,9 @@ pub struct Executor {
     queues: Vec<Vec<crate::blackboard::Value>>,
     /// Per node, its status as the transition record last saw it (empty: not recording).
     logged: Vec<Option<Status>>,
+    recording: bool,
     transitions: Vec<Transition>,
+    observer: Option<observer::Observer>,
 }
 
 impl Executor {
@@ -267,7 +272,9 @@ impl Executor {
             blackboard: Blackboard::new(),
             queues: vec![Vec::new(); loops],
             logged: Vec::new(),
+            recording: false,
             transitions: Vec::new(),
+            observer: None,
         })
         .map(|mut e| {
             scope::set_literals(&e.compiled.scopes, &mut e.blackboard);
@@ -420,6 +427,9 @@ impl Executor {
                 break;
             }
         }
+        if let Some(o) = &self.observer {
+            o.0.tick_done(&self.blackboard);
+        }
         Ok(&self.report)
     }
 
@@ -447,7 +457,7 @@ impl Executor {
             None
         };
         let counter_before = self.counter[i];
-        let s = match pre {
+        let s = match pre.or_else(|| self.replaced(i)) {
             Some(s) => s,
             None => {
                 self.log_running_first(i);

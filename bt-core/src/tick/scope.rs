@@ -36,7 +36,7 @@ impl Scope {
     pub(super) fn of(n: &Node, t: &SubTree, parent: u32) -> Scope {
         let mut s = Scope {
             parent,
-            prefix: format!("{}#{}/", t.id, n.id().0),
+            prefix: prefix(t, n),
             autoremap: t.autoremap,
             ..Scope::root()
         };
@@ -53,6 +53,19 @@ impl Scope {
         }
         s
     }
+}
+
+/// Where the own entries of SubTree instance `n` are stored: their names after this
+/// prefix on the executor's one blackboard (`None` when `n` is not a SubTree).
+pub fn instance_prefix(n: &Node) -> Option<String> {
+    match n.kind() {
+        crate::tree::NodeKind::SubTree(t) => Some(prefix(t, n)),
+        _ => None,
+    }
+}
+
+fn prefix(t: &SubTree, n: &Node) -> String {
+    format!("{}#{}/", t.id, n.id().0)
 }
 
 /// The key of a port text written `{key}`, `None` for a literal.

@@ -20,7 +20,9 @@ impl Executor {
     /// IDLE as BT.CPP's logger sees it.
     pub fn record_transitions(&mut self, on: bool) {
         self.transitions.clear();
-        self.logged = if on { self.state.clone() } else { Vec::new() };
+        self.recording = on;
+        self.logged = Vec::new();
+        self.track();
     }
 
     /// The transitions recorded since the last call, in order.
@@ -40,10 +42,16 @@ impl Executor {
             && *seen != s
         {
             *seen = s;
-            self.transitions.push(Transition {
+            let t = Transition {
                 index: i,
                 status: s,
-            });
+            };
+            if self.recording {
+                self.transitions.push(t);
+            }
+            if let Some(o) = &self.observer {
+                o.0.transition(t);
+            }
         }
     }
 

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- A patrol over three waypoints: LoopString pops one a tick into {waypoint}, which GoTo
-     reads; a failed GoTo is retried up to three times. nothing: a ScriptCondition stands for GoTo
-     answers GoTo with a script over the blackboard. -->
+     reads; a failed GoTo is retried up to three times. A ScriptCondition stands for GoTo (it
+     fails once, at the kitchen), so BT.CPP runs the same tree without a robot. -->
 <root BTCPP_format="4" main_tree_to_execute="Patrol">
   <BehaviorTree ID="Patrol">
     <Sequence>

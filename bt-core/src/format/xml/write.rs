@@ -119,6 +119,18 @@ pub fn to_string(tree: &BehaviorTree, library: &NodeLibrary, opts: &XmlOptions) 
     out
 }
 
+/// Each SubTree instance of `tree` with the path BT.CPP names its blackboard by (the
+/// `_fullpath` [`XmlOptions::uids`] writes: the instance's name, or `ID::UID`, after its
+/// parents' paths), in pre-order.
+pub fn instance_paths(tree: &BehaviorTree, opts: &XmlOptions) -> Vec<(NodeId, String)> {
+    let main = tree.id().unwrap_or(&opts.tree_id);
+    let tags = Tags::of(tree.root(), subtree_ids(tree.root(), main).0);
+    tags.instances
+        .iter()
+        .map(|(path, n)| (n.id(), path.clone()))
+        .collect()
+}
+
 type Xml = Writer<Vec<u8>>;
 
 fn write_document(
