@@ -1,7 +1,7 @@
 //! Runs one episode of a tree in a task's physics world and reports the study's scores.
 //!
 //! `cargo run --release --example simulate -- [--task NAME|SCENE_FILE] --tree FILE [--json]
-//! [--svg OUT.svg] [--btlog OUT.btlog] [--groot [PORT] [--step]] [--trace] [--scenes]`
+//! [--svg OUT.svg] [--btlog OUT.btlog] [--db3 OUT.db3] [--groot [PORT] [--step]] [--trace] [--scenes]`
 
 #![allow(
     clippy::print_stdout,
@@ -9,7 +9,6 @@
     reason = "a command-line example reports on the terminal"
 )]
 
-use anyhow::Context;
 use bt_core::format::xml::MSEC_PER_TICK;
 use bt_core::prelude::*;
 use bt_examples::cli::{self, JsonArg, TaskArg};
@@ -36,10 +35,8 @@ struct Args {
     /// Write a strip of key frames (start, each grasp and release, end) as SVG here.
     #[arg(long)]
     svg: Option<PathBuf>,
-    /// Write the episode as BT.CPP's FileLogger2 log (.btlog, what Groot2 replays): every
-    /// node's status transitions, one tick 200 ms of the world's clock.
-    #[arg(long, value_name = "FILE.btlog")]
-    btlog: Option<PathBuf>,
+    #[command(flatten)]
+    logs: cli::LogArgs,
     /// Serve the episode to Groot2's live monitor on this port (and the next; 1667, Groot2's
     /// default, without a value), in real time (one tick each 200 ms) or `--step`ped; its
     /// breakpoints pause the episode and its replace hooks force a node's status.
@@ -112,9 +109,9 @@ fn run() -> anyhow::Result<()> {
     let mut scorer = sim.scorer(None);
     let mut episode = sim.start(&tree)?;
     let mut log = a
-        .btlog
-        .as_ref()
-        .map(|_| Recorder::new(&tree, sim.library(), episode.executor_mut(), now_us()));
+        .logs
+        .any()
+        .then(|| Recorder::new(&tree, sim.library(), episode.executor_mut(), now_us()));
     let groot = a
         .groot
         .map(|port| Groot2Publisher::bind(&tree, sim.library(), port, 1))
@@ -180,9 +177,8 @@ fn run() -> anyhow::Result<()> {
         .normaliser()
         .and_then(|n| n.normalise(report.true_score));
     let reached = report.true_goals.iter().filter(|g| g.holds).count();
-    if let (Some(path), Some(log)) = (&a.btlog, log) {
-        std::fs::write(path, log.finish().to_bytes())
-            .with_context(|| format!("cannot write {}", path.display()))?;
+    if let Some(log) = log {
+        a.logs.write(&log.finish(), &tree, sim.library())?;
     }
     if let Some(path) = &a.svg {
         std::fs::write(path, strip_svg(sim.scene(), &frames, &sim.true_goals()))?;

@@ -3,7 +3,7 @@
 //! entries that changed (BT.CPP's scripts and pre- and post-conditions run for real).
 //!
 //! `cargo run --example tick -- TREE [--leaves LEAVES.json] [--set KEY=VALUE]... [--ticks N]
-//! [--conditions SUCCESS|FAILURE] [--json] [--library FILE] [--btlog OUT.btlog]
+//! [--conditions SUCCESS|FAILURE] [--json] [--library FILE] [--btlog OUT.btlog] [--db3 OUT.db3]
 //! [--groot [PORT] [--hold SECONDS] [--step]]`
 //!
 //! `LEAVES.json` maps a leaf, by its `name`, its id (`#3`) or its model ID (`Grasp`), to the
@@ -60,9 +60,8 @@ struct Args {
     /// Refuse nodes the library lacks instead of inferring them from the file.
     #[arg(long)]
     strict: bool,
-    /// Also write the run as BT.CPP's FileLogger2 log (what Groot2 replays).
-    #[arg(long, value_name = "FILE.btlog")]
-    btlog: Option<PathBuf>,
+    #[command(flatten)]
+    logs: cli::LogArgs,
     /// Serve the run to Groot2's live monitor on this port (and the next), as BT.CPP's
     /// Groot2Publisher does (1667 is Groot2's default).
     #[arg(long, value_name = "PORT", num_args = 0..=1, default_missing_value = "1667")]
@@ -106,7 +105,7 @@ fn run() -> anyhow::Result<()> {
         .iter()
         .map(|t| entry(t))
         .collect::<Result<Vec<_>, _>>()?;
-    let start = a.btlog.as_ref().map(|_| bt_examples::now_us());
+    let start = a.logs.any().then(bt_examples::now_us);
     let groot = a
         .groot
         .map(|port| bt_monitor::groot::Groot2Publisher::bind(&tree, &library, port, 1))
@@ -131,9 +130,8 @@ fn run() -> anyhow::Result<()> {
         after_tick: Some(&mut print),
     };
     let (_, log) = dry_run_watched(&tree, &library, &mut world, &entries, a.ticks, watch)?;
-    if let (Some(path), Some(log)) = (&a.btlog, log) {
-        std::fs::write(path, log.to_bytes())
-            .with_context(|| format!("cannot write {}", path.display()))?;
+    if let Some(log) = log {
+        a.logs.write(&log, &tree, &library)?;
     }
     if groot.is_some() {
         std::thread::sleep(std::time::Duration::from_secs(a.hold));

@@ -4,8 +4,11 @@
 //! - [`btlog`]: BT.CPP's `FileLogger2` files (`.btlog`): the tree as XML with node UIDs,
 //!   the start time and every node status transition, written from an
 //!   [`Executor`](bt_core::tick::Executor)'s transition record and read back.
-//! - `groot` (feature `groot`, on by default): Groot2's live monitor, BT.CPP's
-//!   `Groot2Publisher` protocol over ZeroMQ: the tree and the node statuses.
+//! - `db3` (feature `db3`, on by default): BT.CPP's SQLite logger files (`.db3`), any
+//!   log written as a session of one and every session read back.
+//! - `groot` (feature `groot`, on by default): Groot2's live monitor and debugger, BT.CPP's
+//!   `Groot2Publisher` protocol over ZeroMQ: the tree, the node statuses, the blackboards,
+//!   breakpoints and replace hooks.
 //!
 //! ```
 //! use bt_core::prelude::*;
@@ -29,8 +32,12 @@
 //! ```
 
 pub mod btlog;
+#[cfg(feature = "db3")]
+pub mod db3;
 #[cfg(feature = "groot")]
 pub mod groot;
+#[cfg(any(feature = "groot", feature = "db3"))]
+mod uids;
 
 /// What can go wrong reading a monitor file.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -38,6 +45,9 @@ pub enum MonitorError {
     /// The bytes are not a log of this kind, or are cut short.
     #[error("not a BT.CPP FileLogger2 log: {0}")]
     BadLog(String),
+    /// A SQLite log could not be written or read.
+    #[error("BT.CPP SQLite log: {0}")]
+    Db3(String),
     /// The Groot2 monitor server could not start.
     #[error("the Groot2 monitor cannot serve: {0}")]
     Server(String),

@@ -176,6 +176,43 @@ pub struct JsonArg {
     pub json: bool,
 }
 
+/// `--btlog FILE` and `--db3 FILE`: a run logged as BT.CPP logs it (docs/monitor.md).
+#[derive(Debug, Clone, clap::Args)]
+pub struct LogArgs {
+    /// Write the run as BT.CPP's FileLogger2 log (.btlog, what Groot2 replays): every
+    /// node's status transitions, one tick 200 ms of the world's clock.
+    #[arg(long, value_name = "FILE.btlog")]
+    pub btlog: Option<std::path::PathBuf>,
+    /// Add the run as a session to BT.CPP's SQLite log (.db3 or .btdb; created if missing).
+    #[arg(long, value_name = "FILE.db3")]
+    pub db3: Option<std::path::PathBuf>,
+}
+
+impl LogArgs {
+    /// Whether a log is asked for.
+    pub fn any(&self) -> bool {
+        self.btlog.is_some() || self.db3.is_some()
+    }
+
+    /// Writes `log`, a run of `tree`, to the files asked for.
+    pub fn write(
+        &self,
+        log: &bt_monitor::btlog::BtLog,
+        tree: &bt_core::prelude::BehaviorTree,
+        library: &bt_core::prelude::NodeLibrary,
+    ) -> anyhow::Result<()> {
+        use anyhow::Context;
+        if let Some(path) = &self.btlog {
+            std::fs::write(path, log.to_bytes())
+                .with_context(|| format!("cannot write {}", path.display()))?;
+        }
+        if let Some(path) = &self.db3 {
+            bt_monitor::db3::write_db3(path, log, tree, library, true)?;
+        }
+        Ok(())
+    }
+}
+
 /// An example's `main`: a reader that closes the pipe (`| head`) ends it quietly (SIGPIPE
 /// back to its default), and an error is printed once, with its causes, as `NAME: error`,
 /// exiting 1.

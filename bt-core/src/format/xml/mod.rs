@@ -17,7 +17,7 @@ pub use infer::Inferred;
 pub(crate) use ports::{btcpp_bool, parse_port};
 pub(crate) use read::BUILT_IN;
 pub use read::{XmlImport, from_str};
-pub use write::{instance_paths, to_string};
+pub use write::{instance_paths, node_paths, to_string};
 
 use crate::value::{ParamValue, fmt_number};
 

@@ -131,6 +131,36 @@ pub fn instance_paths(tree: &BehaviorTree, opts: &XmlOptions) -> Vec<(NodeId, St
         .collect()
 }
 
+/// Each node's full path as BT.CPP names it (`TreeNode::fullPath`, what its SQLite logger
+/// stores), in pre-order: the enclosing SubTree instance's path and `/`, then the node's
+/// name, followed by `::UID` when the name is its registration ID or it has none.
+pub fn node_paths(tree: &BehaviorTree, library: &NodeLibrary, opts: &XmlOptions) -> Vec<String> {
+    fn walk(n: &Node, prefix: &str, tags: &Tags<'_>, library: &NodeLibrary, out: &mut Vec<String>) {
+        let type_id = match n.kind() {
+            NodeKind::SubTree(s) => tags.written.get(&n.id()).unwrap_or(&s.id).clone(),
+            kind => element_name(kind, library),
+        };
+        let instance = n.name().unwrap_or(&type_id);
+        let mut path = format!("{prefix}{instance}");
+        if instance == type_id {
+            path = format!("{path}::{}", out.len() + 1);
+        }
+        out.push(path);
+        let inner = tags
+            .paths
+            .get(&n.id())
+            .map_or_else(|| prefix.to_string(), |p| format!("{p}/"));
+        for c in n.children() {
+            walk(c, &inner, tags, library, out);
+        }
+    }
+    let main = tree.id().unwrap_or(&opts.tree_id);
+    let tags = Tags::of(tree.root(), subtree_ids(tree.root(), main).0);
+    let mut out = Vec::new();
+    walk(tree.root(), "", &tags, library, &mut out);
+    out
+}
+
 type Xml = Writer<Vec<u8>>;
 
 fn write_document(
