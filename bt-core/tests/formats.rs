@@ -313,7 +313,7 @@ fn groot2_files_import_to_the_same_tree() {
     // reported, never silently dropped.
     let scripted = groot.replace(
         "name=\"Grasp\"",
-        "name=\"Grasp\" _skipIf=\"done\" _uid=\"7\"",
+        "name=\"Grasp\" _skipIf=\"done\" _description=\"picks\"",
     );
     let imported = xml::from_str(&scripted, &lib, &Origin::Code).expect("loads");
     let grasp = imported
@@ -326,7 +326,7 @@ fn groot2_files_import_to_the_same_tree() {
     assert_eq!(hooks, [(&Hook::SkipIf, &"done".to_string())]);
     assert_eq!(imported.warnings.len(), 1);
     assert!(
-        imported.warnings[0].contains("_uid=\"7\""),
+        imported.warnings[0].contains("_description=\"picks\""),
         "{:?}",
         imported.warnings
     );

@@ -136,3 +136,35 @@ fn a_log_reads_back_as_frames_one_a_tick() {
         ]
     );
 }
+
+/// A tree's shape: each node's kind, name and hooks, in pre-order (not how it was written).
+fn shape(n: &Node) -> Vec<String> {
+    let mut out = vec![format!("{:?} {:?} {:?}", n.kind(), n.name(), n.hooks())];
+    out.extend(n.children().iter().flat_map(shape));
+    out
+}
+
+#[test]
+fn a_logs_tree_reads_back_as_the_tree_that_ran() {
+    let lib = scripted_library();
+    let read = |text: &str| {
+        let i = import(text, &lib, Format::Xml, &Origin::Code).unwrap();
+        assert!(i.warnings.is_empty(), "{:?}", i.warnings);
+        i.tree
+    };
+    // BT.CPP's own log: one <BehaviorTree> per SubTree instance, every node named.
+    let theirs = BtLog::from_bytes(BTCPP_LOG).unwrap();
+    assert_eq!(shape(read(&theirs.xml).root()), shape(read(TREE).root()));
+    // Ours, with a SubTree used twice.
+    let nested = r#"<root BTCPP_format="4" main_tree_to_execute="M">
+      <BehaviorTree ID="M"><Sequence><SubTree ID="S"/><SubTree ID="S" name="two"/></Sequence></BehaviorTree>
+      <BehaviorTree ID="S"><Fallback><C/><A name="a"/></Fallback></BehaviorTree></root>"#;
+    let tree = read(nested);
+    let opts = bt_core::format::xml::XmlOptions {
+        uids: true,
+        ..Default::default()
+    };
+    let xml = bt_core::format::xml::to_string(&tree, &lib, &opts);
+    assert_eq!(xml.matches(r#"<BehaviorTree ID="S""#).count(), 2, "{xml}");
+    assert_eq!(shape(read(&xml).root()), shape(tree.root()));
+}

@@ -261,7 +261,13 @@ pub fn from_str(
     }
     for (k, t) in trees.iter().enumerate() {
         let id = attr(t, "ID");
-        if trees[..k].iter().any(|u| attr(u, "ID") == id) {
+        // BT.CPP's XML with metadata (a log's, Groot2's monitor's) has one tree per SubTree
+        // instance, each with its `_fullpath`; they are the same tree, the first is read.
+        let instance = |u: &Element| attr(u, "_fullpath").is_some();
+        if trees[..k]
+            .iter()
+            .any(|u| attr(u, "ID") == id && !(instance(u) && instance(t)))
+        {
             return Err(ctx.err(
                 t.pos,
                 format!(
@@ -324,11 +330,19 @@ pub(super) fn to_node(
     let mut attrs: BTreeMap<&str, &str> = BTreeMap::new();
     let mut name = None;
     let mut hooks = BTreeMap::new();
+    let mut metadata = false;
     for (k, v) in &e.attrs {
         if k == "name" {
-            name = Some(v.clone());
+            name = Some(v.clone()).filter(|n| !(metadata && *n == e.name));
         } else if let Some(hook) = Hook::from_attribute(k) {
             hooks.insert(hook, v.clone());
+        } else if k == "_uid" {
+            // BT.CPP's metadata (a log's tree) names every node, by its ID when it had no
+            // name of its own: such a name is dropped again.
+            if name.as_deref() == Some(e.name.as_str()) {
+                name = None;
+            }
+            metadata = true;
         } else if RESERVED.contains(&k.as_str()) {
             let (line, _) = line_col(ctx.text, e.pos);
             ctx.warnings.push(format!(

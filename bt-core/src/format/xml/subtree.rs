@@ -35,6 +35,7 @@ pub(super) fn subtree_node(
         autoremap: false,
     };
     let mut name = None;
+    let mut path = None;
     let mut hooks = std::collections::BTreeMap::new();
     for (k, v) in &e.attrs {
         let flag = |ctx: &Ctx<'_>| match v.trim() {
@@ -49,6 +50,10 @@ pub(super) fn subtree_node(
             "ID" => t.id = v.clone(),
             "name" => name = Some(v.clone()),
             "_autoremap" => t.autoremap = flag(ctx)?,
+            // BT.CPP's metadata (a log's tree): where it stands, not what it does; its
+            // name, if it had one, ends its path.
+            "_uid" => {}
+            "_fullpath" => path = Some(v.as_str()),
             "__autoremap" | "__shared_blackboard" => {
                 ctx.converted(e.pos, k, "_autoremap");
                 t.autoremap = flag(ctx)?;
@@ -75,6 +80,16 @@ pub(super) fn subtree_node(
     }
     if t.id.is_empty() {
         return Err(ctx.err(e.pos, "<SubTree> without an ID attribute".into()));
+    }
+    // BT.CPP's path of an unnamed instance ends in `ID::UID`.
+    if let Some(own) = path.and_then(|p| p.rsplit('/').next()).filter(|_| name.is_none()) {
+        let unnamed = own
+            .strip_prefix(t.id.as_str())
+            .and_then(|r| r.strip_prefix("::"))
+            .is_some_and(|uid| uid.chars().all(|c| c.is_ascii_digit()));
+        if !unnamed && !own.is_empty() {
+            name = Some(own.to_string());
+        }
     }
     if defs.stack.contains(&t.id) {
         let chain = [defs.stack.as_slice(), &[t.id.clone()]]
