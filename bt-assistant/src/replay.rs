@@ -70,6 +70,18 @@ pub(crate) fn replay<D: Domain>(
     tree: &BehaviorTree,
     every: u64,
 ) -> Result<Replay, CoreError> {
+    replay_watched(domain, tree, every, &mut |_| {}, &mut |_| {})
+}
+
+/// [`replay`], with `start` shown the episode before its first tick and `ticked` after
+/// each tick (a logger attaches to its executor).
+pub(crate) fn replay_watched<D: Domain>(
+    domain: &D,
+    tree: &BehaviorTree,
+    every: u64,
+    start: &mut dyn FnMut(&mut dyn Episode),
+    ticked: &mut dyn FnMut(&mut dyn Episode),
+) -> Result<Replay, CoreError> {
     if every == 0 {
         return Err(ParamError::new("replay", "every", 0, "must be at least 1").into());
     }
@@ -84,9 +96,11 @@ pub(crate) fn replay<D: Domain>(
             .map(|l| bt_core::format::string::leaf_to_string(l, library))
     };
     let mut episode = domain.simulator().start(tree)?;
+    start(&mut episode);
     let mut frames: Vec<Frame> = Vec::new();
     while episode.end().is_none() {
         episode.tick()?;
+        ticked(&mut episode);
         let report = episode.report();
         let obs = episode.observation();
         let last = episode.end().is_some();

@@ -81,6 +81,12 @@ pub trait Episode {
     fn report(&self) -> &TickReport;
     /// How the episode ended, once it has.
     fn end(&self) -> Option<EpisodeEnd>;
+    /// The executor that ticks the tree, where the episode has one, for loggers and
+    /// monitors to attach to (`Executor::record_transitions`, `Executor::observe`).
+    /// Default: none.
+    fn executor(&mut self) -> Option<&mut crate::tick::Executor> {
+        None
+    }
 }
 
 /// Runs trees in a world and reports what happened.

@@ -92,6 +92,10 @@ impl<W: ObservedWorld> WorldEpisode<W> {
 }
 
 impl<W: ObservedWorld> Episode for WorldEpisode<W> {
+    fn executor(&mut self) -> Option<&mut Executor> {
+        Some(&mut self.exec)
+    }
+
     fn reset(&mut self) {
         self.world.reset();
         self.exec.reset();

@@ -142,33 +142,46 @@ impl BtLog {
 pub struct LogFrame {
     /// Microseconds since the log's start.
     pub time_us: u64,
-    /// Each node that ran at this time, by UID (ascending), with the last status it took
-    /// other than IDLE (a node reset at the end of a tick still shows how it ended).
+    /// By UID (ascending): each node whose status is not IDLE at the end of this time (a
+    /// node still RUNNING from before included), and each node that went IDLE during it,
+    /// with the last status it had before (a node reset at the end of a tick still shows
+    /// how it ended).
     pub statuses: Vec<(u16, Status)>,
 }
 
 impl BtLog {
     /// The log as frames, one per distinct time (one per tick for betr's logs).
     pub fn frames(&self) -> Vec<LogFrame> {
+        use std::collections::BTreeMap;
         let mut frames: Vec<LogFrame> = Vec::new();
-        let mut current: std::collections::BTreeMap<u16, Status> = Default::default();
+        // The statuses that are not IDLE now, and what the frame being built shows.
+        let mut now: BTreeMap<u16, Status> = BTreeMap::new();
+        let mut shown = now.clone();
         let mut time = None;
         for t in &self.transitions {
             if time.is_some_and(|at| at != t.time_us) {
                 frames.push(LogFrame {
                     time_us: time.unwrap_or_default(),
-                    statuses: std::mem::take(&mut current).into_iter().collect(),
+                    statuses: std::mem::replace(&mut shown, now.clone())
+                        .into_iter()
+                        .collect(),
                 });
             }
             time = Some(t.time_us);
-            if let Some(s) = t.status {
-                current.insert(t.uid, s);
+            match t.status {
+                Some(s) => {
+                    now.insert(t.uid, s);
+                    shown.insert(t.uid, s);
+                }
+                None => {
+                    now.remove(&t.uid);
+                }
             }
         }
         if let Some(at) = time {
             frames.push(LogFrame {
                 time_us: at,
-                statuses: current.into_iter().collect(),
+                statuses: shown.into_iter().collect(),
             });
         }
         frames

@@ -128,10 +128,11 @@ fn a_log_reads_back_as_frames_one_a_tick() {
                 time_us: 0,
                 statuses: vec![(1, r), (2, f), (3, r), (4, r)],
             },
-            // Tick 2: a1 and a2 succeed; every node shows how it ended, though reset.
+            // Tick 2: a1 and a2 succeed; c, not ticked again by the Fallback with memory,
+            // still holds its failure; every node shows how it ended, though reset.
             LogFrame {
                 time_us: 200_000,
-                statuses: vec![(1, s), (3, s), (4, s), (5, s), (6, s)],
+                statuses: vec![(1, s), (2, f), (3, s), (4, s), (5, s), (6, s)],
             },
         ]
     );

@@ -20,6 +20,7 @@ const state = {
   started: null,
   suggestions: [],
   playing: null,
+  log: null, // the file name of the log being replayed
 };
 
 // ---- protocol -------------------------------------------------------------------------
@@ -211,6 +212,7 @@ async function simulate() {
   const r = await ask("replay", { tree: state.tree, every: 2 });
   if (!r) return;
   state.frames = r.frames;
+  state.log = null;
   const slider = $("slider");
   slider.max = Math.max(0, r.frames.length - 1);
   slider.value = slider.max;
@@ -222,8 +224,13 @@ async function showFrame(k) {
   const f = state.frames[k];
   if (!f) return;
   state.statuses = new Map(f.statuses.map((s) => [s.node, s.status]));
-  $("tick").textContent = `tick ${f.tick}`;
+  $("tick").textContent = `${f.log ? "frame" : "tick"} ${f.tick}`;
   renderTree();
+  if (f.log) {
+    $("scene").innerHTML = "";
+    $("sim-status").textContent = logFrameText(f);
+    return;
+  }
   const r = await ask("picture", { tree: state.tree, tick: f.tick });
   if (r && Number($("slider").value) === k) $("scene").innerHTML = r.svg;
   const held = f.held ? `, holding ${f.held}` : "";
@@ -350,6 +357,19 @@ function wire() {
     const r = await ask("export", { tree: await file.text(), format: "json" });
     if (r) load(JSON.parse(r.text));
   };
+  $("log-file").onchange = () => {
+    const file = $("log-file").files[0];
+    if (file) openLog(file);
+  };
+  // A .btlog dropped anywhere but on a node (nodes take drops of nodes) is replayed.
+  document.addEventListener("dragover", (e) => e.preventDefault());
+  document.addEventListener("drop", (e) => {
+    const file = e.dataTransfer.files[0];
+    if (!file) return;
+    e.preventDefault();
+    if (file.name.endsWith(".btlog")) openLog(file);
+    else note(`${file.name}: drop a .btlog to replay it (Import XML reads trees)`, true);
+  });
   document.addEventListener("keydown", (e) => {
     if (e.target.tagName === "INPUT" || e.target.tagName === "TEXTAREA" || e.target.tagName === "SELECT") return;
     if ((e.ctrlKey || e.metaKey) && e.key === "z") undoRedo(state.undo, state.redo);

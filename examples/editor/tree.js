@@ -43,8 +43,11 @@ function formatValue(v) {
 }
 
 function label(n) {
-  if (n.control) return n.control;
-  if (n.decorator) return n.decorator;
+  const named = n.name ? ` "${n.name}"` : "";
+  if (n.control) return n.control + named;
+  if (n.decorator) return (typeof n.decorator === "string" ? n.decorator : Object.keys(n.decorator)[0]) + named;
+  if (n.subtree) return `SubTree ${n.subtree.id}${named}`;
+  if (n.custom) return `${n.custom.model_id}${named}`;
   const leaf = n.leaf;
   const b = behaviour(leaf.behavior);
   let text = b ? b.template : leaf.behavior;

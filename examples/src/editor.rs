@@ -29,6 +29,7 @@ pub use crate::editor_guard::{Limits, Shared};
 const PAGE: &str = include_str!("../editor/index.html");
 const SCRIPT: &str = include_str!("../editor/editor.js");
 const TREE_SCRIPT: &str = include_str!("../editor/tree.js");
+const LOG_SCRIPT: &str = include_str!("../editor/log.js");
 const STYLE: &str = include_str!("../editor/editor.css");
 
 /// WebSocket close code 1009: a message too big to process (RFC 6455, 7.4.1).
@@ -36,8 +37,9 @@ const TOO_BIG: u16 = 1009;
 /// WebSocket close code 1013: try again later (the session limit).
 const TRY_LATER: u16 = 1013;
 
-/// The editor's routes on a server bound to `addr`: `/`, `/editor.js`, `/tree.js`, `/editor.css`,
-/// `/ws`, `/status`, each behind the `Host` check and with the security headers.
+/// The editor's routes on a server bound to `addr`: `/`, `/editor.js`, `/tree.js`, `/log.js`,
+/// `/editor.css`, `/ws`, `/status`, each behind the `Host` check and with the security
+/// headers.
 pub fn router(shared: Shared, addr: SocketAddr) -> Router {
     let asset = |body: &'static str, kind: &'static str| {
         move || async move { ([(header::CONTENT_TYPE, kind)], body).into_response() }
@@ -52,6 +54,10 @@ pub fn router(shared: Shared, addr: SocketAddr) -> Router {
         .route(
             "/tree.js",
             get(asset(TREE_SCRIPT, "text/javascript; charset=utf-8")),
+        )
+        .route(
+            "/log.js",
+            get(asset(LOG_SCRIPT, "text/javascript; charset=utf-8")),
         )
         .route("/editor.css", get(asset(STYLE, "text/css; charset=utf-8")))
         .route("/status", get(status))

@@ -18,7 +18,7 @@ use fantoccini::{Client, ClientBuilder, Locator};
 use serde_json::{Value, json};
 use std::time::{Duration, Instant};
 
-struct Driver(std::process::Child);
+pub(crate) struct Driver(std::process::Child);
 
 impl Drop for Driver {
     fn drop(&mut self) {
@@ -35,7 +35,7 @@ fn free_port() -> u16 {
         .port()
 }
 
-async fn browser(profile: &std::path::Path) -> (Driver, Client) {
+pub(crate) async fn browser(profile: &std::path::Path) -> (Driver, Client) {
     let port = free_port();
     let driver = Driver(
         std::process::Command::new("/usr/bin/chromedriver")
@@ -98,7 +98,7 @@ impl fantoccini::wd::WebDriverCompatibleCommand for BrowserLog {
 
 /// Fails on any console error or warning of the page (a CSP violation, a failed load,
 /// an exception) since the last check.
-async fn no_console_errors(c: &Client, when: &str) {
+pub(crate) async fn no_console_errors(c: &Client, when: &str) {
     let log = c.issue_cmd(BrowserLog).await.unwrap();
     let bad: Vec<&Value> = log
         .as_array()
@@ -110,7 +110,7 @@ async fn no_console_errors(c: &Client, when: &str) {
 }
 
 /// Waits (up to `secs`) until `script` returns true in the page.
-async fn until(c: &Client, secs: u64, what: &str, script: &str) {
+pub(crate) async fn until(c: &Client, secs: u64, what: &str, script: &str) {
     let start = Instant::now();
     loop {
         let v = c.execute(script, vec![]).await.unwrap();
@@ -134,11 +134,11 @@ async fn until(c: &Client, secs: u64, what: &str, script: &str) {
 // The page redraws the tree on every event, so an element found a moment ago can be
 // replaced before it is clicked or read (WebDriver's stale element reference): find it
 // again, a bounded number of times.
-async fn click(c: &Client, css: &str) {
+pub(crate) async fn click(c: &Client, css: &str) {
     on_element(c, css, "click", |e| async move { e.click().await }).await
 }
 
-async fn text(c: &Client, css: &str) -> String {
+pub(crate) async fn text(c: &Client, css: &str) -> String {
     on_element(c, css, "read", |e| async move { e.text().await }).await
 }
 
@@ -159,7 +159,7 @@ where
     panic!("{css}: replaced on each of 20 tries to {what}");
 }
 
-async fn sessions(shared: &Shared, want: usize) {
+pub(crate) async fn sessions(shared: &Shared, want: usize) {
     let start = Instant::now();
     while shared.sessions() != want {
         assert!(
@@ -171,7 +171,7 @@ async fn sessions(shared: &Shared, want: usize) {
     }
 }
 
-const CONNECTED: &str = "return document.getElementById('connection').textContent === 'connected' \
+pub(crate) const CONNECTED: &str = "return document.getElementById('connection').textContent === 'connected' \
     && document.querySelectorAll('#task option').length > 0";
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

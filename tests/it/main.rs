@@ -6,6 +6,7 @@
 mod assistant;
 mod assistant_domains;
 mod browser;
+mod browser_log;
 mod editor;
 mod editor_llm;
 mod lidded_bin;
@@ -16,5 +17,6 @@ mod protocol;
 mod resume;
 mod robust_cubes;
 mod scenes;
+mod session_logs;
 mod two_settings;
 mod workspace;

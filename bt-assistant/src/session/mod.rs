@@ -5,6 +5,8 @@
 
 mod builder;
 mod editing;
+#[cfg(feature = "monitor")]
+mod logs;
 
 pub use builder::SessionBuilder;
 pub use editing::Feedback;

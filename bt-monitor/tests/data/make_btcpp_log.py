@@ -1,5 +1,6 @@
-# Writes bt-monitor/tests/data/btcpp_subtree.btlog: BT.CPP 4.8.2's FileLogger2 over four
-# ticks of a small tree (behaviortreepy 0.1.4).
+# Writes a BT.CPP 4.8.2 FileLogger2 log over four ticks of a small tree (behaviortreepy
+# 0.1.4): python make_btcpp_log.py TREE.xml OUT.btlog. btcpp_subtree.btlog is subtree.xml's,
+# btcpp_nested.btlog nested.xml's (a copy of examples/trees/groot/nested.xml).
 import behaviortreepy as bt, sys, time
 f = bt.BehaviorTreeFactory()
 st = iter([bt.NodeStatus.RUNNING, bt.NodeStatus.SUCCESS] * 10)

@@ -82,7 +82,10 @@ pub(super) fn subtree_node(
         return Err(ctx.err(e.pos, "<SubTree> without an ID attribute".into()));
     }
     // BT.CPP's path of an unnamed instance ends in `ID::UID`.
-    if let Some(own) = path.and_then(|p| p.rsplit('/').next()).filter(|_| name.is_none()) {
+    if let Some(own) = path
+        .and_then(|p| p.rsplit('/').next())
+        .filter(|_| name.is_none())
+    {
         let unnamed = own
             .strip_prefix(t.id.as_str())
             .and_then(|r| r.strip_prefix("::"))
