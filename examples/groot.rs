@@ -1,7 +1,10 @@
 //! Exports the assistant's best tree with its node model for Groot2 (BT.CPP v4 XML with a
-//! `<TreeNodesModel>` listing every behaviour and its ports).
+//! `<TreeNodesModel>` listing every behaviour and its ports); with `--serve`, the session's
+//! replay of that tree is served to Groot2's live monitor, with `--btlog`, written for its
+//! replay.
 //!
-//! `cargo run --release --example groot -- [--task NAME] [--evaluations N] OUT.xml`
+//! `cargo run --release --example groot -- [--task NAME] [--evaluations N]
+//! [--serve [PORT] [--pace-ms MS]] [--btlog FILE] OUT.xml`
 
 #![allow(
     clippy::print_stdout,
@@ -14,6 +17,7 @@ use bt_assistant::{Event, Session, Settings};
 use bt_core::format::xml::{XmlOptions, to_string};
 use bt_core::prelude::*;
 use bt_examples::cli::{self, TaskArg};
+use bt_monitor::groot::Groot2Publisher;
 use std::time::Duration;
 
 /// The assistant's best tree with its node model, for Groot2.
@@ -25,13 +29,26 @@ struct Args {
     /// Evaluation budget in episodes.
     #[arg(long, default_value_t = 500)]
     evaluations: u64,
+    /// Then serve the session's replay of the best tree to Groot2 on this port (and the
+    /// next; 1667, Groot2's default, without a value).
+    #[arg(long, value_name = "PORT", num_args = 0..=1, default_missing_value = "1667")]
+    serve: Option<u16>,
+    /// With --serve: milliseconds between ticks (200, the world's clock, by default).
+    #[arg(long, default_value_t = 200, value_name = "MS")]
+    pace_ms: u64,
+    /// With --serve: seconds to keep serving after the replay ends.
+    #[arg(long, default_value_t = 0, value_name = "S")]
+    hold: u64,
+    /// Also write the session's replay of the best tree as BT.CPP's FileLogger2 log.
+    #[arg(long, value_name = "FILE.btlog")]
+    btlog: Option<std::path::PathBuf>,
     /// The XML file to write.
     out: String,
 }
 
 fn run() -> anyhow::Result<()> {
     let (a, _) = cli::parse::<Args>(&[]);
-    let (task, evaluations, out) = (a.task.task, a.evaluations, a.out);
+    let (task, evaluations, out) = (a.task.task.clone(), a.evaluations, a.out.clone());
     let session = Session::start(
         &task,
         Settings {
@@ -77,6 +94,30 @@ fn run() -> anyhow::Result<()> {
         tree.size(),
         library.behaviors().len()
     );
+    if let Some(path) = &a.btlog {
+        let replay = session.replay_to_file(&named, 1, path)?;
+        println!(
+            "wrote {}: {} ticks, {:?}",
+            path.display(),
+            replay.frames.len(),
+            replay.end
+        );
+    }
+    if let Some(port) = a.serve {
+        let publisher = Groot2Publisher::bind(&named, &library, port, 1)?;
+        println!(
+            "serving the replay to Groot2: connect to 127.0.0.1, server port {port}, publisher port {}",
+            port + 1
+        );
+        let replay =
+            session.replay_to_groot(&named, 1, &publisher, Duration::from_millis(a.pace_ms))?;
+        println!(
+            "replay ended after {} ticks: {:?}",
+            replay.frames.len(),
+            replay.end
+        );
+        std::thread::sleep(Duration::from_secs(a.hold));
+    }
     session.close();
     Ok(())
 }

@@ -1,13 +1,17 @@
 //! A session's replay written as BT.CPP logs it (`Session::replay_to_file`): a .btlog with
 //! one frame a tick whose last shows how the replay ended, SQLite sessions appended, a
-//! file that is no log refused naming it.
+//! file that is no log refused naming it; served live to Groot2
+//! (`Session::replay_to_groot`): its hooks act on the replay, its statuses are the replay's.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use bt_assistant::{Settings, StudyTask};
+use bt_assistant::{Domain, Settings, StudyTask};
 use bt_core::prelude::*;
 use bt_monitor::btlog::BtLog;
+use bt_monitor::groot::Groot2Publisher;
 use bt_tests::solution;
+use std::time::Duration;
+use zeromq::{Socket, SocketRecv, SocketSend, ZmqMessage};
 
 type Session = bt_assistant::Session<StudyTask>;
 
@@ -45,4 +49,85 @@ fn a_replay_is_written_as_btcpp_logs_it() {
     let err = s.replay_to_file(&t, 1, &wrong).unwrap_err().to_string();
     assert!(err.contains("cubes.txt") && err.contains(".btlog"), "{err}");
     assert!(!wrong.exists());
+}
+
+/// One request of BT.CPP's monitor protocol (`kind`, an optional body); the reply's parts.
+fn ask(port: u16, kind: u8, body: Option<&str>) -> Vec<Vec<u8>> {
+    let runtime = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    runtime.block_on(async {
+        let mut req = zeromq::ReqSocket::new();
+        req.connect(&format!("tcp://127.0.0.1:{port}"))
+            .await
+            .unwrap();
+        let mut m = ZmqMessage::from(vec![2, kind, 7, 0, 0, 0]);
+        if let Some(b) = body {
+            m.push_back(b.as_bytes().to_vec().into());
+        }
+        req.send(m).await.unwrap();
+        req.recv()
+            .await
+            .unwrap()
+            .iter()
+            .map(|b| b.to_vec())
+            .collect()
+    })
+}
+
+#[test]
+fn a_replay_served_to_groot_obeys_its_hooks() {
+    let s = Session::start("cubes_and_bowl", Settings::default()).unwrap();
+    let t = solution("cubes_and_bowl");
+    let lib = s.domain().library();
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let publisher = Groot2Publisher::bind(&t, lib, port, 2).unwrap();
+    let pace = Duration::ZERO;
+    // Without hooks: the replay Session::replay makes, its last statuses served.
+    let plain = s.replay_to_groot(&t, 1, &publisher, pace).unwrap();
+    assert_eq!(plain, s.replay(&t, 1).unwrap());
+    let status = &ask(port, b'S', None)[1];
+    // UID 1, the root: IDLE after SUCCESS, as BT.CPP codes a reset node (10 + SUCCESS).
+    assert_eq!(status[..3], [1, 0, 12]);
+
+    // The first action (UID 10: `move to "green cube"`) forced to FAILURE: the run fails
+    // on its first tick.
+    let first_action = t
+        .root()
+        .preorder()
+        .iter()
+        .position(|n| n.as_leaf().is_some_and(|l| l.kind == LeafKind::Action));
+    assert_eq!(first_action, Some(9));
+    let hook = r#"{"enabled":true,"uid":10,"mode":1,"once":false,"desired_status":"FAILURE","position":0}"#;
+    assert_eq!(ask(port, b'I', Some(hook)).len(), 1);
+    let forced = s.replay_to_groot(&t, 1, &publisher, pace).unwrap();
+    assert_eq!(forced.frames.len(), 1);
+    assert_eq!(forced.frames[0].root, Some(Status::Failure));
+    let moved = forced.frames[0]
+        .statuses
+        .iter()
+        .find(|n| n.node == NodeId(9));
+    assert_eq!(moved.map(|n| n.status), Some(Status::Failure));
+
+    let other = import(
+        r#"s( "green cube" in "bowl"? )"#,
+        lib,
+        Format::StringForm,
+        &Origin::Code,
+    )
+    .unwrap()
+    .tree;
+    let err = s
+        .replay_to_groot(&other, 1, &publisher, pace)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains(&format!("port {port}")) && err.contains("another tree"),
+        "{err}"
+    );
 }

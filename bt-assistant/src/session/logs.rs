@@ -1,5 +1,6 @@
 //! A tree's run written as BT.CPP logs it, for Groot2's replay or betr's editor: the
-//! session's replay with every node status transition recorded (docs/monitor.md).
+//! session's replay with every node status transition recorded, or served live to Groot2
+//! (docs/monitor.md).
 
 use super::{Session, tree_json};
 use crate::domain::Domain;
@@ -78,6 +79,63 @@ impl<D: Domain> Session<D> {
                 bt_monitor::db3::write_db3(path, &log, tree, library, true)
                     .map_err(|e| refused(e.to_string()))?;
             }
+        }
+        Ok(replay)
+    }
+
+    /// [`Session::replay`], served live to Groot2 (or any client of BT.CPP's monitor
+    /// protocol) by `publisher`, which must have been bound for this `tree` and the
+    /// session's library: statuses and the blackboard after every tick, the hooks acting on
+    /// the run (a breakpoint pauses the replay until unlocked, a replace hook forces a
+    /// node's status), one tick each `pace`.
+    #[cfg(feature = "groot")]
+    pub fn replay_to_groot(
+        &self,
+        tree: &BehaviorTree,
+        every: u64,
+        publisher: &bt_monitor::groot::Groot2Publisher,
+        pace: std::time::Duration,
+    ) -> Result<crate::Replay, SessionError> {
+        self.call(
+            "replay_to_groot",
+            serde_json::json!({"tree": tree_json(tree), "every": every,
+                "port": publisher.port(), "pace_ms": pace.as_millis()}),
+        );
+        let refused = |why: String| SessionError::Refused {
+            call: "replay_to_groot",
+            why,
+        };
+        self.checked(tree)?;
+        let library = self.domain.library();
+        if !publisher.serves(tree, library) {
+            return Err(refused(format!(
+                "the publisher on port {} serves another tree",
+                publisher.port()
+            )));
+        }
+        let watched = std::cell::Cell::new(false);
+        let replay = crate::replay::replay_watched(
+            &*self.domain,
+            tree,
+            every,
+            &mut |episode| {
+                if let Some(exec) = episode.executor() {
+                    exec.observe(Some(publisher.observer()));
+                    watched.set(true);
+                }
+            },
+            &mut |episode| {
+                if let Some(exec) = episode.executor() {
+                    publisher.publish_blackboard(exec.blackboard());
+                }
+                std::thread::sleep(pace);
+            },
+        )?;
+        if !watched.get() {
+            return Err(refused(format!(
+                "domain {:?}: its episodes show no executor to watch",
+                self.domain.name()
+            )));
         }
         Ok(replay)
     }

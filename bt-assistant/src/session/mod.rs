@@ -151,6 +151,10 @@ impl Session<crate::StudyTask> {
     /// Starts a session for a shipped task or a scene file, with the language model from
     /// the environment when one is configured (feature `http`), else the offline methods.
     pub fn start(task: &str, settings: Settings) -> Result<Self, CoreError> {
+        #[allow(
+            clippy::needless_update,
+            reason = "the planner, gp and bo features add fields"
+        )]
         Self::start_with(
             task,
             Config {

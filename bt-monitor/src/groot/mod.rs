@@ -67,6 +67,14 @@ pub(crate) struct Shared {
     heartbeat: Mutex<(Instant, Duration)>,
 }
 
+/// The XML Groot2 is sent: BT.CPP's, with each node's UID.
+fn uid_options() -> XmlOptions {
+    XmlOptions {
+        uids: true,
+        ..XmlOptions::default()
+    }
+}
+
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(PoisonError::into_inner)
 }
@@ -89,10 +97,7 @@ impl Groot2Publisher {
         port: u16,
         seed: u64,
     ) -> Result<Groot2Publisher, MonitorError> {
-        let opts = XmlOptions {
-            uids: true,
-            ..XmlOptions::default()
-        };
+        let opts = uid_options();
         let order = crate::uids::buffer_order(tree.root());
         let mut buffer = Vec::with_capacity(3 * order.len());
         let mut offsets = vec![0; order.len()];
@@ -146,6 +151,12 @@ impl Groot2Publisher {
                 "port {port}: the server did not start within 10 s"
             ))),
         }
+    }
+
+    /// Whether this publisher was bound for `tree` in `library` (the XML it sends Groot2
+    /// is the one `tree` makes).
+    pub fn serves(&self, tree: &BehaviorTree, library: &NodeLibrary) -> bool {
+        self.shared.xml == to_xml(tree, library, &uid_options())
     }
 
     /// The REP port.
