@@ -76,7 +76,7 @@ pub use events::{Event, PlanRound, RunId};
 pub use feedback::{FeedbackRequest, parse_feedback};
 pub use log::{LogEntry, LogLine, read_events};
 pub use optimisers::{Evaluator, OptimiserContext, OptimiserFactory, Role};
-pub use replay::{Frame, FrameFailure, NodeStatus, Replay};
+pub use replay::{Frame, FrameFailure, NodeStatus, Replay, replay};
 pub use session::{
     CancelHandle, Completion, Feedback, MAX_TEXT, Session, SessionBuilder, Translation,
 };

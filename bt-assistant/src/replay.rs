@@ -64,12 +64,8 @@ pub struct Replay {
 }
 
 /// Runs `tree` in `domain`'s simulator and records a frame every `every` ticks (and the
-/// last one).
-pub(crate) fn replay<D: Domain>(
-    domain: &D,
-    tree: &BehaviorTree,
-    every: u64,
-) -> Result<Replay, CoreError> {
+/// last one): what [`Session::replay`](crate::Session::replay) returns, without a session.
+pub fn replay<D: Domain>(domain: &D, tree: &BehaviorTree, every: u64) -> Result<Replay, CoreError> {
     replay_watched(domain, tree, every, &mut |_| {}, &mut |_| {})
 }
 

@@ -1,4 +1,6 @@
-//! One episode of each task's reference solution, alone and as a batch of 64 on 2 threads.
+//! One episode of each task's reference solution, alone and as a batch of 64 on 2 threads;
+//! cubes_and_bowl's as a batch of 256 on 2 threads, the figure the Python package's batch
+//! is compared with (python/benches/batch.py).
 //!
 //! `cargo bench -p bt-sim --bench episode`
 
@@ -38,6 +40,15 @@ fn episode(c: &mut Criterion) {
         group.bench_function(format!("{task}/batch64_2threads"), |b| {
             b.iter(|| black_box(sim.run_batch(&batch, || sim.scorer(None), 2)))
         });
+        if task == "cubes_and_bowl" {
+            let batch: Vec<BehaviorTree> = (0..256).map(|_| tree.clone()).collect();
+            group.throughput(Throughput::Elements(256));
+            group.sample_size(20);
+            group.bench_function(format!("{task}/batch256_2threads"), |b| {
+                b.iter(|| black_box(sim.run_batch(&batch, || sim.scorer(None), 2)))
+            });
+            group.sample_size(100);
+        }
     }
     group.finish();
 }
