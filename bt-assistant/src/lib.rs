@@ -23,6 +23,8 @@
 //! | `http` | the OpenAI-compatible client, from the environment | no network code |
 //! | `gp` | structure and parameter search (bt-gp) | BO only |
 //! | `bo` | parameter search (bt-bo, friedrich, argmin) | GP only |
+//! | `monitor` | replays written as BT.CPP's logs (bt-monitor: `.btlog`, SQLite `.db3`) | no log files |
+//! | `groot` | replays served live to Groot2 (ZeroMQ) | no network server |
 //!
 //! ```
 //! use bt_assistant::{Event, Session, Settings};

@@ -39,7 +39,7 @@ pub mod groot;
 #[cfg(any(feature = "groot", feature = "db3"))]
 mod uids;
 
-/// What can go wrong reading a monitor file.
+/// What can go wrong reading a monitor file, serving a run or asking a monitor.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum MonitorError {
     /// The bytes are not a log of this kind, or are cut short.
@@ -51,4 +51,7 @@ pub enum MonitorError {
     /// The Groot2 monitor server could not start.
     #[error("the Groot2 monitor cannot serve: {0}")]
     Server(String),
+    /// A request to a monitor (ours or BT.CPP's) got no reply.
+    #[error("Groot2 monitor request: {0}")]
+    Request(String),
 }

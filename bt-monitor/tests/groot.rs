@@ -7,7 +7,8 @@
 use bt_core::prelude::*;
 use bt_core::testing::{ScriptedWorld, scripted_library};
 use bt_monitor::groot::Groot2Publisher;
-use zeromq::{Socket, SocketRecv, SocketSend, ZmqMessage};
+use bt_monitor::groot::client::request_parts;
+use std::time::Duration;
 
 fn free_port() -> u16 {
     let l = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
@@ -16,23 +17,7 @@ fn free_port() -> u16 {
 
 /// Sends `parts` to the REP socket on `port`, returns the reply's parts.
 fn ask(port: u16, parts: &[&[u8]]) -> Vec<Vec<u8>> {
-    let runtime = tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()
-        .unwrap();
-    runtime.block_on(async {
-        let mut req = zeromq::ReqSocket::new();
-        req.connect(&format!("tcp://127.0.0.1:{port}"))
-            .await
-            .unwrap();
-        let mut m = ZmqMessage::from(parts[0].to_vec());
-        for p in &parts[1..] {
-            m.push_back(p.to_vec().into());
-        }
-        req.send(m).await.unwrap();
-        let reply = req.recv().await.unwrap();
-        reply.iter().map(|b| b.to_vec()).collect()
-    })
+    request_parts(port, parts, Duration::from_secs(10)).unwrap()
 }
 
 #[test]
@@ -90,4 +75,18 @@ fn a_port_in_use_is_an_error_naming_it() {
     let port = taken.local_addr().unwrap().port();
     let err = Groot2Publisher::bind(&tree, &lib, port, 1).unwrap_err();
     assert!(err.to_string().contains(&format!("port {port}")), "{err}");
+}
+
+#[test]
+fn a_publisher_that_never_answers_is_an_error_naming_its_port() {
+    // A socket that takes the connection and says nothing (no ZeroMQ greeting).
+    let silent = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = silent.local_addr().unwrap().port();
+    let err = bt_monitor::groot::client::request(port, b'S', None, Duration::from_millis(300))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains(&format!("port {port}")) && err.contains("no reply within 300ms"),
+        "{err}"
+    );
 }

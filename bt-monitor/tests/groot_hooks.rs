@@ -10,9 +10,9 @@ use bt_core::blackboard::Value;
 use bt_core::prelude::*;
 use bt_core::testing::{LeafCall, ScriptedWorld, scripted_library};
 use bt_monitor::groot::Groot2Publisher;
+use bt_monitor::groot::client::request;
 use std::thread::JoinHandle;
 use std::time::Duration;
-use zeromq::{Socket, SocketRecv, SocketSend, ZmqMessage};
 
 fn free_port() -> u16 {
     let l = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
@@ -21,23 +21,7 @@ fn free_port() -> u16 {
 
 /// Sends a request of `kind` (with a second part if `body` is given); the reply's parts.
 fn ask(port: u16, kind: u8, body: Option<&str>) -> Vec<Vec<u8>> {
-    let runtime = tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()
-        .unwrap();
-    runtime.block_on(async {
-        let mut req = zeromq::ReqSocket::new();
-        req.connect(&format!("tcp://127.0.0.1:{port}"))
-            .await
-            .unwrap();
-        let mut m = ZmqMessage::from(vec![2, kind, 1, 0, 0, 0]);
-        if let Some(b) = body {
-            m.push_back(b.as_bytes().to_vec().into());
-        }
-        req.send(m).await.unwrap();
-        let reply = req.recv().await.unwrap();
-        reply.iter().map(|b| b.to_vec()).collect()
-    })
+    request(port, kind, body.map(str::as_bytes), Duration::from_secs(10)).unwrap()
 }
 
 fn hook(uid: u16, mode: u8, desired: &str) -> String {

@@ -1,6 +1,7 @@
 // The betr reference editor: a behaviour tree built with the assistant, over the assistant
 // protocol (docs/protocol.md v1) on a WebSocket. No framework, no build step. The tree and
-// its parameters are in tree.js, loaded first.
+// its parameters are in tree.js, log replays in log.js, autosave, reconnection and
+// downloads in store.js, all loaded first.
 "use strict";
 
 const $ = (id) => document.getElementById(id);
@@ -21,6 +22,10 @@ const state = {
   suggestions: [],
   playing: null,
   log: null, // the file name of the log being replayed
+  goalsSet: false, // goals were set in this session (a resume sets them again)
+  resumeFrom: null, // the work to resume after a reconnection
+  everConnected: false,
+  sessionTask: null, // the task of the session on screen
 };
 
 // ---- protocol -------------------------------------------------------------------------
@@ -28,17 +33,20 @@ const state = {
 function connect() {
   state.ws = new WebSocket(`ws://${location.host}/ws`);
   state.ws.onopen = async () => {
-    $("connection").textContent = "connected";
+    connected();
     const hello = await call("hello");
     fill($("task"), hello.tasks, "cubes_and_bowl");
     fill($("variant"), hello.variants, "FULL");
+    // After a reload the saved work, after a dropped connection the work on screen.
+    const again = state.everConnected;
+    const s = state.resumeFrom || (again ? null : savedState());
+    state.resumeFrom = null;
+    state.everConnected = true;
+    if (s) await resume(s, again ? "reconnected" : "restored");
+    $("connection").textContent = "connected";
   };
-  state.ws.onclose = (e) => {
-    // The server says why it closed (its session limit, a frame too big).
-    const why = e.reason ? `: ${e.reason}` : "";
-    $("connection").textContent = `disconnected${why} (reload to start again)`;
-    if (e.reason) note(`the server closed the connection${why}`, true);
-  };
+  // The server says why it closed (its session limit, a frame too big).
+  state.ws.onclose = connectionLost;
   state.ws.onmessage = (m) => {
     const msg = JSON.parse(m.data);
     if ("event" in msg) return onEvent(msg);
@@ -257,8 +265,12 @@ function play() {
 // ---- wiring ---------------------------------------------------------------------------
 
 async function start() {
-  const r = await ask("start", { task: $("task").value, variant: $("variant").value, seconds: 30 });
-  if (!r) return;
+  const task = $("task").value;
+  const r = await ask("start", { task, variant: $("variant").value, seconds: 30 });
+  if (!r) return false;
+  // Goals typed for another task do not carry over to this one.
+  if (state.sessionTask && state.sessionTask !== task) $("goals-text").value = "";
+  state.sessionTask = task;
   state.library = r.session.library.behaviors;
   state.objects = r.session.objects.objects;
   state.tree = { version: 1, root: { id: 0, control: "sequence", children: [] } };
@@ -272,7 +284,21 @@ async function start() {
   $("model").textContent = r.session.language_model
     ? "language model: on"
     : "language model: off (offline methods)";
+  state.goalsSet = false;
   note(`session on ${r.session.domain}`);
+  saveState();
+  return true;
+}
+
+async function setGoals() {
+  const r = await ask("goals_text", { text: $("goals-text").value });
+  if (!r) return;
+  state.goalsSet = true;
+  saveState();
+  showGoals(r.goals, r.unparsed);
+  $("run-status").textContent = `run ${r.run}: planning`;
+  const p = await ask("preview");
+  if (p && p.svg) $("preview").innerHTML = p.svg;
 }
 
 function tickClock() {
@@ -283,19 +309,13 @@ function tickClock() {
 
 function wire() {
   $("start").onclick = start;
-  $("set-goals").onclick = async () => {
-    const r = await ask("goals_text", { text: $("goals-text").value });
-    if (!r) return;
-    showGoals(r.goals, r.unparsed);
-    $("run-status").textContent = `run ${r.run}: planning`;
-    const p = await ask("preview");
-    if (p && p.svg) $("preview").innerHTML = p.svg;
-  };
+  $("set-goals").onclick = setGoals;
   $("send").onclick = async () => {
     const r = await ask("send", { tree: state.tree });
     if (r) $("run-status").textContent = `run ${r.run}: sent`;
   };
   $("structure").onchange = async () => {
+    saveState();
     const r = await ask("allow_structure", { allow: $("structure").checked });
     if (r) $("run-status").textContent = `run ${r.run}: structure changes ${$("structure").checked ? "on" : "off"}`;
   };
@@ -354,9 +374,20 @@ function wire() {
   $("xml-file").onchange = async () => {
     const file = $("xml-file").files[0];
     if (!file) return;
-    const r = await ask("export", { tree: await file.text(), format: "json" });
-    if (r) load(JSON.parse(r.text));
+    const text = await file.text();
+    // Cleared, so that choosing the same file again is a change too.
+    $("xml-file").value = "";
+    let r;
+    try {
+      // The server reads the file (any format it knows) and answers with its JSON.
+      r = await call("export", { tree: text, format: "json" });
+    } catch (e) {
+      return showError(`import ${file.name}`, e);
+    }
+    load(JSON.parse(r.text));
+    note(`import: ${file.name} read (${nodes(state.tree.root).length} nodes)`);
   };
+  for (const format of ["xml", "json", "bt"]) $(`download-${format}`).onclick = () => download(format);
   $("log-file").onchange = () => {
     const file = $("log-file").files[0];
     if (file) openLog(file);

@@ -119,13 +119,20 @@ function edit(change) {
 function changed() {
   state.statuses = null;
   renderTree();
+  saveState();
   validate();
 }
 
 async function validate() {
   if (!state.tree) return;
   try {
+    const tree = JSON.stringify(state.tree);
     const r = await call("export", { tree: state.tree, format: "bt" });
+    // Kept for downloads while the server is away (store.js), XML fetched with it.
+    converted.set("bt", { tree, text: r.text });
+    call("export", { tree: state.tree, format: "xml" })
+      .then((x) => converted.set("xml", { tree, text: x.text }))
+      .catch(() => {});
     state.errors.clear();
     $("tree-text").textContent = r.text;
     $("tree-text").classList.remove("error");

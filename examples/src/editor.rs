@@ -30,6 +30,7 @@ const PAGE: &str = include_str!("../editor/index.html");
 const SCRIPT: &str = include_str!("../editor/editor.js");
 const TREE_SCRIPT: &str = include_str!("../editor/tree.js");
 const LOG_SCRIPT: &str = include_str!("../editor/log.js");
+const STORE_SCRIPT: &str = include_str!("../editor/store.js");
 const STYLE: &str = include_str!("../editor/editor.css");
 
 /// WebSocket close code 1009: a message too big to process (RFC 6455, 7.4.1).
@@ -38,7 +39,7 @@ const TOO_BIG: u16 = 1009;
 const TRY_LATER: u16 = 1013;
 
 /// The editor's routes on a server bound to `addr`: `/`, `/editor.js`, `/tree.js`, `/log.js`,
-/// `/editor.css`, `/ws`, `/status`, each behind the `Host` check and with the security
+/// `/store.js`, `/editor.css`, `/ws`, `/status`, each behind the `Host` check and with the security
 /// headers.
 pub fn router(shared: Shared, addr: SocketAddr) -> Router {
     let asset = |body: &'static str, kind: &'static str| {
@@ -58,6 +59,10 @@ pub fn router(shared: Shared, addr: SocketAddr) -> Router {
         .route(
             "/log.js",
             get(asset(LOG_SCRIPT, "text/javascript; charset=utf-8")),
+        )
+        .route(
+            "/store.js",
+            get(asset(STORE_SCRIPT, "text/javascript; charset=utf-8")),
         )
         .route("/editor.css", get(asset(STYLE, "text/css; charset=utf-8")))
         .route("/status", get(status))

@@ -106,3 +106,9 @@ def test_the_parameter_vector_is_a_numpy_array_that_decodes_back():
         task.decode(tree, bad)
     with pytest.raises(ValueError, match="variables"):
         task.decode(tree, x[:-1])
+
+
+def test_an_unknown_task_is_a_task_error_naming_it():
+    for make in (betr.Task, betr.Session):
+        with pytest.raises(betr.TaskError, match="no_such_task"):
+            make("no_such_task")

@@ -63,6 +63,9 @@ pub(crate) async fn browser(profile: &std::path::Path) -> (Driver, Client) {
                      "--disable-quic", "--no-first-run", "--disable-background-networking",
                      "--disable-component-update", "--disable-sync", "--window-size=1500,1000",
                      format!("--user-data-dir={}", profile.display())],
+            // Downloads land in the profile's folder, without asking.
+            "prefs": {"download.default_directory": profile.join("downloads").display().to_string(),
+                      "download.prompt_for_download": false},
         }),
     );
     let connector = hyper_util::client::legacy::connect::HttpConnector::new();

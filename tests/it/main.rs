@@ -7,6 +7,7 @@ mod assistant;
 mod assistant_domains;
 mod browser;
 mod browser_log;
+mod browser_store;
 mod editor;
 mod editor_llm;
 mod lidded_bin;

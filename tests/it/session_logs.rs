@@ -9,9 +9,9 @@ use bt_assistant::{Domain, Settings, StudyTask};
 use bt_core::prelude::*;
 use bt_monitor::btlog::BtLog;
 use bt_monitor::groot::Groot2Publisher;
+use bt_monitor::groot::client::request;
 use bt_tests::solution;
 use std::time::Duration;
-use zeromq::{Socket, SocketRecv, SocketSend, ZmqMessage};
 
 type Session = bt_assistant::Session<StudyTask>;
 
@@ -53,27 +53,7 @@ fn a_replay_is_written_as_btcpp_logs_it() {
 
 /// One request of BT.CPP's monitor protocol (`kind`, an optional body); the reply's parts.
 fn ask(port: u16, kind: u8, body: Option<&str>) -> Vec<Vec<u8>> {
-    let runtime = tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()
-        .unwrap();
-    runtime.block_on(async {
-        let mut req = zeromq::ReqSocket::new();
-        req.connect(&format!("tcp://127.0.0.1:{port}"))
-            .await
-            .unwrap();
-        let mut m = ZmqMessage::from(vec![2, kind, 7, 0, 0, 0]);
-        if let Some(b) = body {
-            m.push_back(b.as_bytes().to_vec().into());
-        }
-        req.send(m).await.unwrap();
-        req.recv()
-            .await
-            .unwrap()
-            .iter()
-            .map(|b| b.to_vec())
-            .collect()
-    })
+    request(port, kind, body.map(str::as_bytes), Duration::from_secs(10)).unwrap()
 }
 
 #[test]

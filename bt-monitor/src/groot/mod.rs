@@ -10,8 +10,10 @@
 //!
 //! The publisher watches a run through [`Groot2Publisher::observer`], installed with
 //! [`Executor::observe`](bt_core::tick::Executor::observe); a recorded run can be replayed
-//! into it with [`Groot2Publisher::publish`].
+//! into it with [`Groot2Publisher::publish`]. [`client::request`] asks a publisher as
+//! Groot2 does.
 
+pub mod client;
 mod hooks;
 mod server;
 

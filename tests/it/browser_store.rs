@@ -1,0 +1,201 @@
+//! Nothing lost in the web editor (Chromium, as in `browser.rs`): the tree, its undo
+//! history and the goals survive a reload (kept in localStorage, the session started again
+//! and the goals sent again); a dropped connection is opened again on its own and the
+//! session resumed; the tree downloads as XML, JSON and the string form, each read back by
+//! bt-core, the XML also while the server is away; the same file imported twice is read
+//! twice.
+
+#![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
+
+use crate::browser::{CONNECTED, browser, click, no_console_errors, sessions, text, until};
+use bt_core::prelude::*;
+use bt_examples::editor::{Shared, run};
+use fantoccini::{Client, Locator};
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// Waits for the download named `name` in `dir` and returns its text.
+async fn downloaded(dir: &Path, name: &str) -> String {
+    let path = dir.join(name);
+    let start = Instant::now();
+    loop {
+        if let Ok(text) = std::fs::read_to_string(&path)
+            && !text.is_empty()
+        {
+            let _ = std::fs::remove_file(&path);
+            return text;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "{name} not downloaded into {}",
+            dir.display()
+        );
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+}
+
+async fn tree_text(c: &Client) -> String {
+    text(c, "#tree-text").await
+}
+
+async fn import_file(c: &Client, path: &Path) {
+    let input = c.find(Locator::Css("#xml-file")).await.unwrap();
+    input.send_keys(&path.display().to_string()).await.unwrap();
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "needs Chromium and chromedriver: bash .ci/browser_check"]
+async fn the_editor_loses_nothing_on_reload_disconnect_and_export() {
+    let dir = tempfile::tempdir().unwrap();
+    let profile = dir.path().join("profile");
+    let downloads = profile.join("downloads");
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let url = format!("http://{}/", listener.local_addr().unwrap());
+    let shared = Shared::default();
+    tokio::spawn(run(listener, shared.clone()));
+    let (_driver, c) = browser(&profile).await;
+    c.goto(&url).await.unwrap();
+    until(&c, 20, "the page connects", CONNECTED).await;
+    click(&c, "#task option[value=trashpicking]").await;
+    click(&c, "#start").await;
+    until(
+        &c,
+        20,
+        "the palette",
+        "return document.querySelectorAll('#palette li').length > 5",
+    )
+    .await;
+    // A tree built by hand: a condition from the palette, twice (two undo steps).
+    c.execute("document.querySelector('#tree .node').click()", vec![])
+        .await
+        .unwrap();
+    click(&c, "#palette [data-add='in']").await;
+    click(&c, "#palette [data-add='in']").await;
+    until(
+        &c,
+        10,
+        "two conditions",
+        "return document.getElementById('tree-text').textContent.split('?').length === 3",
+    )
+    .await;
+    let built = tree_text(&c).await;
+    let goals = "put the banana in the blue bin";
+    c.find(Locator::Css("#goals-text"))
+        .await
+        .unwrap()
+        .send_keys(goals)
+        .await
+        .unwrap();
+    click(&c, "#set-goals").await;
+    until(
+        &c,
+        30,
+        "the goal understood",
+        "return document.querySelectorAll('#goals-understood li').length === 1",
+    )
+    .await;
+
+    // Reload: the same task, tree, goals (sent again) and undo history.
+    c.refresh().await.unwrap();
+    until(&c, 30, "the page after a reload", CONNECTED).await;
+    sessions(&shared, 1).await;
+    assert_eq!(tree_text(&c).await, built, "the tree restored");
+    let task = c
+        .execute("return document.getElementById('task').value", vec![])
+        .await
+        .unwrap();
+    assert_eq!(task, "trashpicking");
+    let typed = c
+        .execute("return document.getElementById('goals-text').value", vec![])
+        .await
+        .unwrap();
+    assert_eq!(typed, goals);
+    until(
+        &c,
+        30,
+        "the goals sent again",
+        "return document.querySelectorAll('#goals-understood li').length === 1",
+    )
+    .await;
+    assert!(
+        text(&c, "#messages")
+            .await
+            .contains("restored: trashpicking")
+    );
+    click(&c, "#undo").await;
+    until(
+        &c,
+        10,
+        "undo after the reload",
+        "return document.getElementById('tree-text').textContent.split('?').length === 2",
+    )
+    .await;
+    click(&c, "#redo").await;
+    until(
+        &c,
+        10,
+        "redo",
+        &format!(
+            "return document.getElementById('tree-text').textContent === {}",
+            serde_json::json!(built)
+        ),
+    )
+    .await;
+
+    // Downloads: each format read back by bt-core as the tree on screen.
+    let library = NodeLibrary::study();
+    let on_screen = import(&built, &library, Format::StringForm, &Origin::Code)
+        .unwrap()
+        .tree;
+    let cases = [
+        ("xml", Format::Xml),
+        ("json", Format::Json),
+        ("bt", Format::StringForm),
+    ];
+    for (format, read_as) in cases {
+        click(&c, &format!("#download-{format}")).await;
+        let file = downloaded(&downloads, &format!("trashpicking_tree.{format}")).await;
+        let back = import(&file, &library, read_as, &Origin::Text(format.into()))
+            .unwrap()
+            .tree;
+        assert_eq!(back.renumbered(), on_screen.renumbered(), "{format}");
+    }
+
+    // A dropped connection: XML still downloads meanwhile, then the page reconnects on its
+    // own and resumes the session with the same tree.
+    c.execute("state.ws.close()", vec![]).await.unwrap();
+    until(
+        &c,
+        5,
+        "the page sees the drop",
+        "return document.getElementById('connection').textContent.startsWith('disconnected')",
+    )
+    .await;
+    click(&c, "#download-xml").await;
+    let offline = downloaded(&downloads, "trashpicking_tree.xml").await;
+    assert!(offline.contains("<root"), "{offline}");
+    until(&c, 30, "reconnected", CONNECTED).await;
+    sessions(&shared, 1).await;
+    assert_eq!(tree_text(&c).await, built);
+    assert!(
+        text(&c, "#messages")
+            .await
+            .contains("reconnected: trashpicking")
+    );
+    click(&c, "#send").await;
+    until(&c, 30, "Send after the reconnection", "return document.getElementById('run-status').textContent.includes('sent') || document.getElementById('run-status').textContent.includes('finished')").await;
+
+    // The same file imported twice is read twice.
+    let file = dir.path().join("tree.xml");
+    std::fs::write(
+        &file,
+        bt_core::format::export(&on_screen, &library, Format::Xml),
+    )
+    .unwrap();
+    for n in 1..=2 {
+        import_file(&c, &file).await;
+        until(&c, 10, "the import", &format!("return document.getElementById('messages').textContent.split('import: tree.xml read').length === {}", n + 1)).await;
+    }
+    no_console_errors(&c, "reloads, a dropped connection and downloads").await;
+    c.close().await.unwrap();
+}
