@@ -174,6 +174,19 @@ pub(crate) async fn sessions(shared: &Shared, want: usize) {
     }
 }
 
+/// Starts a session on `task` from the page, as a person does, and waits for its palette.
+pub(crate) async fn start_session(c: &Client, task: &str) {
+    click(c, &format!("#task option[value={task}]")).await;
+    click(c, "#start").await;
+    until(
+        c,
+        20,
+        &format!("the {task} palette"),
+        "return document.querySelectorAll('#palette li').length > 5",
+    )
+    .await;
+}
+
 pub(crate) const CONNECTED: &str = "return document.getElementById('connection').textContent === 'connected' \
     && document.querySelectorAll('#task option').length > 0";
 
@@ -193,15 +206,7 @@ async fn a_person_builds_a_tree_with_the_assistant_in_chromium() {
     no_console_errors(&c, "the page loaded").await;
 
     // Task and goals, as a person types them.
-    click(&c, "#task option[value=cubes_and_bowl]").await;
-    click(&c, "#start").await;
-    until(
-        &c,
-        20,
-        "the palette",
-        "return document.querySelectorAll('#palette li').length > 5",
-    )
-    .await;
+    start_session(&c, "cubes_and_bowl").await;
     let sentence = bt_sim::Scene::task("cubes_and_bowl").unwrap().goal_text;
     c.find(Locator::Css("#goals-text"))
         .await
@@ -505,15 +510,7 @@ async fn a_person_builds_a_tree_with_the_assistant_in_chromium() {
     sessions(&shared, 1).await;
     // Goals of the user's own (the bins swapped from the task's): the suggestions that
     // reach them turn green, their goals column counts the user's goals.
-    click(&c, "#task option[value=trashpicking]").await;
-    click(&c, "#start").await;
-    until(
-        &c,
-        20,
-        "the trashpicking palette",
-        "return document.querySelectorAll('#palette li').length > 5",
-    )
-    .await;
+    start_session(&c, "trashpicking").await;
     c.find(Locator::Css("#goals-text"))
         .await
         .unwrap()

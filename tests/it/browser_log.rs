@@ -6,7 +6,7 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use crate::browser::{CONNECTED, browser, click, no_console_errors, until};
+use crate::browser::{CONNECTED, browser, no_console_errors, start_session, until};
 use bt_core::prelude::*;
 use bt_examples::editor::{Shared, run};
 use bt_monitor::btlog::Recorder;
@@ -63,15 +63,7 @@ async fn the_editor_replays_btcpp_and_betr_logs_in_chromium() {
     let (_driver, c) = browser(&dir.path().join("profile")).await;
     c.goto(&url).await.unwrap();
     until(&c, 20, "the page connects", CONNECTED).await;
-    click(&c, "#task option[value=cubes_and_bowl]").await;
-    click(&c, "#start").await;
-    until(
-        &c,
-        20,
-        "the session",
-        "return document.querySelectorAll('#palette li').length > 5",
-    )
-    .await;
+    start_session(&c, "cubes_and_bowl").await;
 
     // BT.CPP's own log: 12 nodes, one frame per transition BT.CPP stamped apart.
     open(&c, &nested).await;

@@ -7,7 +7,9 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use crate::browser::{CONNECTED, browser, click, no_console_errors, sessions, text, until};
+use crate::browser::{
+    CONNECTED, browser, click, no_console_errors, sessions, start_session, text, until,
+};
 use bt_core::prelude::*;
 use bt_examples::editor::{Shared, run};
 use fantoccini::{Client, Locator};
@@ -56,15 +58,7 @@ async fn the_editor_loses_nothing_on_reload_disconnect_and_export() {
     let (_driver, c) = browser(&profile).await;
     c.goto(&url).await.unwrap();
     until(&c, 20, "the page connects", CONNECTED).await;
-    click(&c, "#task option[value=trashpicking]").await;
-    click(&c, "#start").await;
-    until(
-        &c,
-        20,
-        "the palette",
-        "return document.querySelectorAll('#palette li').length > 5",
-    )
-    .await;
+    start_session(&c, "trashpicking").await;
     // A tree built by hand: a condition from the palette, twice (two undo steps).
     c.execute("document.querySelector('#tree .node').click()", vec![])
         .await
