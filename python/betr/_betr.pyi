@@ -52,6 +52,9 @@ class Score:
     breakdown: Dict[str, float]
     metrics: Dict[str, float]
     goals: List[Tuple[str, bool]]
+    true_goals: List[Tuple[str, bool]]
+    failure: Optional[str]
+    failed_action: Optional[str]
     @property
     def goals_reached(self) -> int: ...
 

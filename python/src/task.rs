@@ -1,22 +1,24 @@
 //! `betr.Task` and `betr.Score`: one of the study's tasks (or a scene file) in rigid-body
 //! physics, its episodes scored as the `simulate` example scores them, one at a time or in
-//! batches on a thread pool with the GIL released.
+//! batches on threads of their own with the GIL released.
 
 use crate::errors::{SimulationError, TaskError, tree_error};
 use crate::tree::{Library, Tree};
 use bt_assistant::StudyTask;
+use bt_core::format::string::leaf_to_string;
 use bt_core::param_vector::{Decoding, decode, encode, variables};
 use bt_core::prelude::*;
+use bt_core::simulator::run_parallel;
 use bt_sim::TaskSimulator;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-/// Episodes run between two looks for Ctrl-C in a batch: small enough that
-/// KeyboardInterrupt ends a batch within a few milliseconds a thread, large enough that the
-/// pool stays busy.
-const BATCH_CHUNK: usize = 64;
+/// Episodes run between two looks for Ctrl-C in a batch: KeyboardInterrupt ends a batch
+/// within about 0.1 s (cubes_and_bowl) to 0.6 s (tableware) on two threads, and a batch of
+/// up to 256 runs in one go.
+const BATCH_CHUNK: usize = 256;
 
 /// One optimisable parameter component: node id, parameter, component, lower and upper
 /// bound, coarse grid (0 when continuous).
@@ -65,6 +67,10 @@ pub struct Score {
     /// Per goal of the task's own ground truth, whether it holds at the end (the same as
     /// `goals` outside a session with goals of the user's own).
     true_goals: Vec<(String, bool)>,
+    /// The world's message for the first action that failed, if one did (`Task` episodes).
+    failure: Option<String>,
+    /// That action in the string form.
+    failed_action: Option<String>,
 }
 
 impl Score {
@@ -90,6 +96,8 @@ impl Score {
             metrics: s.metrics.clone(),
             goals: pairs(&s.goals),
             true_goals: pairs(truth),
+            failure: None,
+            failed_action: None,
         }
     }
 }
@@ -148,10 +156,39 @@ fn tree_of(task: &Task, tree: &Bound<'_, PyAny>) -> PyResult<BehaviorTree> {
 }
 
 impl Task {
+    /// One episode as `Simulator::episode` runs it (bt-core's `run_episode`, physics panics
+    /// caught as bt-sim catches them), noting the first action that failed.
     fn run(&self, tree: &BehaviorTree) -> Result<Score, CoreError> {
-        self.sim
-            .episode(tree, &mut self.sim.scorer(None))
-            .map(|s| Score::new(&s, self.normaliser.as_ref()))
+        let run = || -> Result<Score, CoreError> {
+            let mut scorer = self.sim.scorer(None);
+            let mut episode = self.sim.start(tree)?;
+            let mut failure = None;
+            while episode.end().is_none() {
+                episode.tick()?;
+                if failure.is_none()
+                    && let Some(f) = episode.report().failures.first()
+                {
+                    let action = tree
+                        .find(f.id)
+                        .and_then(Node::as_leaf)
+                        .map(|l| leaf_to_string(l, &self.library));
+                    failure = Some((action, f.message.clone()));
+                }
+                scorer.observe(&episode.observation());
+            }
+            let mut score = Score::new(&scorer.finish(), self.normaliser.as_ref());
+            if let Some((action, message)) = failure {
+                score.failed_action = action;
+                score.failure = Some(message);
+            }
+            Ok(score)
+        };
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)).unwrap_or_else(|_| {
+            Err(CoreError::Method {
+                method: "physics",
+                message: format!("the episode panicked in task {:?}", self.sim.scene().name),
+            })
+        })
     }
 }
 
@@ -216,8 +253,9 @@ impl Task {
             .map_err(|e| SimulationError::new_err(e.to_string()))
     }
 
-    /// One episode of each tree, on `threads` threads (all cores by default) with the GIL
-    /// released; the scores in input order, each the one `simulate` gives. Ctrl-C ends the
+    /// One episode of each tree, on `threads` threads (all cores by default; bt-core's
+    /// `run_parallel`) with the GIL released; the scores in input order, each the one
+    /// `simulate` gives. Ctrl-C ends the
     /// batch with KeyboardInterrupt within one chunk of episodes.
     #[pyo3(signature = (trees, threads = None))]
     fn simulate_batch(
@@ -240,13 +278,18 @@ impl Task {
         let mut scores = Vec::with_capacity(parsed.len());
         for (c, chunk) in parsed.chunks(BATCH_CHUNK).enumerate() {
             py.check_signals()?;
-            let results =
-                py.detach(|| self.sim.run_batch(chunk, || self.sim.scorer(None), threads));
+            let results = py.detach(|| run_parallel(chunk.len(), threads, |j| self.run(&chunk[j])));
             for (k, r) in results.into_iter().enumerate() {
-                let s = r.map_err(|e| {
-                    SimulationError::new_err(format!("tree {}: {e}", c * BATCH_CHUNK + k))
-                })?;
-                scores.push(Score::new(&s, self.normaliser.as_ref()));
+                let tree = c * BATCH_CHUNK + k;
+                let s = r
+                    .unwrap_or_else(|| {
+                        Err(CoreError::Method {
+                            method: "batch",
+                            message: "the episode's thread panicked".into(),
+                        })
+                    })
+                    .map_err(|e| SimulationError::new_err(format!("tree {tree}: {e}")))?;
+                scores.push(s);
             }
         }
         Ok(scores)

@@ -112,3 +112,15 @@ def test_an_unknown_task_is_a_task_error_naming_it():
     for make in (betr.Task, betr.Session):
         with pytest.raises(betr.TaskError, match="no_such_task"):
             make("no_such_task")
+
+
+def test_a_failing_action_is_named_with_the_worlds_message():
+    task = betr.Task("cubes_and_bowl")
+    # Placing a cube the robot does not hold: the world refuses on the first tick.
+    bad = 's( place "red cube" in "bowl"! )'
+    score = task.simulate(bad)
+    assert score.end == "failure" and score.failed_action == 'place "red cube" in "bowl"!'
+    assert score.failure == "Object not grasped", score.failure
+    assert task.simulate(solution_text("cubes_and_bowl")).failure is None
+    batch = task.simulate_batch([bad], threads=1)
+    assert (batch[0].failure, batch[0].failed_action) == (score.failure, score.failed_action)
