@@ -72,25 +72,21 @@ fn sampled_rows(sim: &TaskSimulator, tree: &BehaviorTree) -> anyhow::Result<(Vec
     let mut scores = Vec::new();
     for scene in sim.scene().samples()? {
         let one = TaskSimulator::new(scene);
-        let mut scorer = one.scorer(None);
-        let mut episode = one.start(tree)?;
-        let mut first_failure = None;
-        while episode.end().is_none() {
-            episode.tick()?;
-            scorer.observe(&episode.observation());
-            if first_failure.is_none() {
-                first_failure = episode.report().failures.first().map(|f| f.message.clone());
-            }
-        }
-        let report = scorer.finish_report();
-        scores.push(Score::from(report.clone()));
+        let score = one.episode(tree, &mut one.scorer(None))?;
         rows.push(SceneRow {
             scene: one.scene().name.clone(),
-            true_score: report.true_score,
-            goals_reached: report.true_goals.iter().filter(|g| g.holds).count(),
-            ticks: report.ticks,
-            first_failure,
+            true_score: score.true_score(),
+            goals_reached: score
+                .truth
+                .as_ref()
+                .map_or(&score.goals, |t| &t.goals)
+                .iter()
+                .filter(|g| g.holds)
+                .count(),
+            ticks: score.ticks,
+            first_failure: score.first_failure.as_ref().map(|f| f.message.clone()),
         });
+        scores.push(score);
     }
     // The figure the assistant optimises: these episodes combined as the scored scenes do.
     let aggregate = TaskSimulator::sampled(sim.scene())?

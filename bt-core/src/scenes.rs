@@ -138,6 +138,8 @@ fn mean_score(scores: &[Score]) -> Score {
             score: truths.iter().map(|t| t.score).sum::<f64>() / k,
             goals: all_hold(&truths.iter().map(|t| &t.goals).collect::<Vec<_>>()),
         }),
+        // The worst scene's, as its end is.
+        first_failure: worst.and_then(|s| s.first_failure.clone()),
     }
 }
 

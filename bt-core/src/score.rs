@@ -41,6 +41,10 @@ pub struct Score {
     /// Against the task's ground-truth goals, when the scorer knows them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub truth: Option<Truth>,
+    /// The first action that failed in the episode, with the world's message: filled in by
+    /// [`crate::simulator::run_episode`] (scorers leave it empty).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_failure: Option<crate::tick::ActionFailure>,
 }
 
 impl Score {

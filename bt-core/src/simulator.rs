@@ -7,20 +7,26 @@ use crate::status::Status;
 use crate::tick::TickReport;
 use crate::tree::{BehaviorTree, Leaf};
 
-/// One whole episode of `tree` in `sim`, every tick's observation streamed into `scorer`:
-/// what [`Simulator::episode`] does unless a simulator wraps it (bt-sim catches physics
-/// panics around it).
+/// One whole episode of `tree` in `sim`, every tick's observation streamed into `scorer`,
+/// the first failed action noted in [`Score::first_failure`]: what [`Simulator::episode`]
+/// does unless a simulator wraps it (bt-sim catches physics panics around it).
 pub fn run_episode<S: Simulator + ?Sized>(
     sim: &S,
     tree: &BehaviorTree,
     scorer: &mut dyn Scorer,
 ) -> Result<Score, CoreError> {
     let mut episode = sim.start(tree)?;
+    let mut first_failure = None;
     while episode.end().is_none() {
         episode.tick()?;
+        if first_failure.is_none() {
+            first_failure = episode.report().failures.first().cloned();
+        }
         scorer.observe(&episode.observation());
     }
-    Ok(scorer.finish())
+    let mut score = scorer.finish();
+    score.first_failure = score.first_failure.or(first_failure);
+    Ok(score)
 }
 
 /// `run(0)` .. `run(jobs - 1)` on `threads` threads (at least 1), job `j` on thread

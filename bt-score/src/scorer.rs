@@ -63,6 +63,7 @@ impl From<StudyScore> for Score {
                 score: s.true_score,
                 goals: s.true_goals,
             }),
+            first_failure: None,
         }
     }
 }

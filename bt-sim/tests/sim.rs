@@ -169,12 +169,15 @@ fn check_message(task: &str, text: &str, message: &str) {
     let mut seen = Vec::new();
     while session.end().is_none() {
         session.tick().unwrap();
-        seen.extend(session.report().failures.iter().map(|f| f.message.clone()));
+        seen.extend(session.report().failures.iter().cloned());
     }
     assert!(
-        seen.iter().any(|m| m == message),
+        seen.iter().any(|f| f.message == message),
         "{text}: expected {message:?}, saw {seen:?}"
     );
+    // A whole episode's score names the first of them.
+    let score = sim.episode(&t, &mut sim.scorer(None)).unwrap();
+    assert_eq!(score.first_failure.as_ref(), seen.first(), "{text}");
 }
 
 #[test]

@@ -8,7 +8,6 @@ use bt_assistant::StudyTask;
 use bt_core::format::string::leaf_to_string;
 use bt_core::param_vector::{Decoding, decode, encode, variables};
 use bt_core::prelude::*;
-use bt_core::simulator::run_parallel;
 use bt_sim::TaskSimulator;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -156,39 +155,17 @@ fn tree_of(task: &Task, tree: &Bound<'_, PyAny>) -> PyResult<BehaviorTree> {
 }
 
 impl Task {
-    /// One episode as `Simulator::episode` runs it (bt-core's `run_episode`, physics panics
-    /// caught as bt-sim catches them), noting the first action that failed.
-    fn run(&self, tree: &BehaviorTree) -> Result<Score, CoreError> {
-        let run = || -> Result<Score, CoreError> {
-            let mut scorer = self.sim.scorer(None);
-            let mut episode = self.sim.start(tree)?;
-            let mut failure = None;
-            while episode.end().is_none() {
-                episode.tick()?;
-                if failure.is_none()
-                    && let Some(f) = episode.report().failures.first()
-                {
-                    let action = tree
-                        .find(f.id)
-                        .and_then(Node::as_leaf)
-                        .map(|l| leaf_to_string(l, &self.library));
-                    failure = Some((action, f.message.clone()));
-                }
-                scorer.observe(&episode.observation());
-            }
-            let mut score = Score::new(&scorer.finish(), self.normaliser.as_ref());
-            if let Some((action, message)) = failure {
-                score.failed_action = action;
-                score.failure = Some(message);
-            }
-            Ok(score)
-        };
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)).unwrap_or_else(|_| {
-            Err(CoreError::Method {
-                method: "physics",
-                message: format!("the episode panicked in task {:?}", self.sim.scene().name),
-            })
-        })
+    /// `score` for Python, its first failed action in the string form.
+    fn score(&self, tree: &BehaviorTree, score: &bt_core::score::Score) -> Score {
+        let mut out = Score::new(score, self.normaliser.as_ref());
+        if let Some(f) = &score.first_failure {
+            out.failed_action = tree
+                .find(f.id)
+                .and_then(Node::as_leaf)
+                .map(|l| leaf_to_string(l, &self.library));
+            out.failure = Some(f.message.clone());
+        }
+        out
     }
 }
 
@@ -249,12 +226,13 @@ impl Task {
         self.sim
             .check_tree(&tree)
             .map_err(|e| tree_error(py, &e.into()))?;
-        py.detach(|| self.run(&tree))
+        py.detach(|| self.sim.episode(&tree, &mut self.sim.scorer(None)))
+            .map(|s| self.score(&tree, &s))
             .map_err(|e| SimulationError::new_err(e.to_string()))
     }
 
-    /// One episode of each tree, on `threads` threads (all cores by default; bt-core's
-    /// `run_parallel`) with the GIL released; the scores in input order, each the one
+    /// One episode of each tree, on `threads` threads (all cores by default; bt-sim's
+    /// `run_batch`) with the GIL released; the scores in input order, each the one
     /// `simulate` gives. Ctrl-C ends the
     /// batch with KeyboardInterrupt within one chunk of episodes.
     #[pyo3(signature = (trees, threads = None))]
@@ -278,18 +256,13 @@ impl Task {
         let mut scores = Vec::with_capacity(parsed.len());
         for (c, chunk) in parsed.chunks(BATCH_CHUNK).enumerate() {
             py.check_signals()?;
-            let results = py.detach(|| run_parallel(chunk.len(), threads, |j| self.run(&chunk[j])));
-            for (k, r) in results.into_iter().enumerate() {
-                let tree = c * BATCH_CHUNK + k;
-                let s = r
-                    .unwrap_or_else(|| {
-                        Err(CoreError::Method {
-                            method: "batch",
-                            message: "the episode's thread panicked".into(),
-                        })
-                    })
-                    .map_err(|e| SimulationError::new_err(format!("tree {tree}: {e}")))?;
-                scores.push(s);
+            let results =
+                py.detach(|| self.sim.run_batch(chunk, || self.sim.scorer(None), threads));
+            for (k, (r, tree)) in results.into_iter().zip(chunk).enumerate() {
+                let s = r.map_err(|e| {
+                    SimulationError::new_err(format!("tree {}: {e}", c * BATCH_CHUNK + k))
+                })?;
+                scores.push(self.score(tree, &s));
             }
         }
         Ok(scores)

@@ -37,7 +37,7 @@ use std::borrow::Cow;
 use std::sync::Arc;
 
 /// An action that failed during a tick.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ActionFailure {
     /// Pre-order index of the action.
     pub index: usize,
