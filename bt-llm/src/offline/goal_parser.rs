@@ -3,10 +3,13 @@
 //! earlier name) give a target and a relative object, and the words between them the
 //! relation. What it cannot read goes to `Proposal::unparsed`, never guessed.
 
-use super::words::{
-    Mention, TOP_DOWN, aliases, clauses, distance, find_any, has_any, mentions, rotation,
+use super::order::bottom_first;
+use super::relations::{
+    ABOVE, GRASP, IN, LEFT_ALONE, NEAR, ON, PRONOUNS, Relation, TOWER, UNDER, direction, inside,
+    relation, stack_height,
 };
-use super::{DEFAULT_DISTANCE, at_pos, obj};
+use super::words::{Mention, TOP_DOWN, aliases, clauses, find_any, has_any, mentions, rotation};
+use super::{at_pos, obj};
 use bt_core::goals::{GoalTranslator, Proposal, Rejected, SceneInfo, SceneObject};
 use bt_core::prelude::*;
 
@@ -15,150 +18,6 @@ use bt_core::prelude::*;
 /// ("both", "each"), and containers named either way round ("the bowl gets the cube").
 #[derive(Debug, Clone, Default)]
 pub struct OfflineGoalParser;
-
-const LEFT: [&str; 1] = ["left"];
-const RIGHT: [&str; 1] = ["right"];
-const BEHIND: [&str; 6] = [
-    "behind",
-    "far side",
-    "at the back of",
-    "in back of",
-    "beyond",
-    "other side",
-];
-const FRONT: [&str; 3] = ["in front of", "front", "near side"];
-const BESIDE: [&str; 2] = ["beside", "next to"];
-const UNDER: [&str; 4] = ["under", "below", "beneath", "underneath"];
-const ABOVE: [&str; 1] = ["above"];
-const ON: [&str; 6] = ["on", "onto", "on top of", "atop", "upon", "on top"];
-const IN: [&str; 4] = ["in", "into", "inside", "within"];
-const OFF: [&str; 3] = ["off", "away from", "from"];
-const TOWER: [&str; 5] = [
-    "tower",
-    "stack",
-    "pile",
-    "on top of each other",
-    "at the bottom",
-];
-const GRASP: [&str; 7] = [
-    "hold",
-    "holding",
-    "grasp",
-    "grasped",
-    "pick up",
-    "grab",
-    "picked up",
-];
-const NEAR: [&str; 6] = [
-    "near",
-    "go to",
-    "drive to",
-    "move to",
-    "robot at",
-    "go over to",
-];
-const PRONOUNS: [&str; 6] = ["which", "that one", "this one", "its", "it", "that"];
-
-/// What the words between two objects say.
-enum Relation {
-    /// A goal; `stacking` when one object ends up on (or under) the other.
-    Goal { leaf: Leaf, stacking: bool },
-    /// "take the green cube off the blue cube": a step, not a goal.
-    Removal,
-    /// No relation read, with the reason.
-    None(String),
-}
-
-/// Words that keep a named object out of the goal that follows.
-const LEFT_ALONE: [&str; 6] = ["leave", "alone", "stay", "not", "except", "keep"];
-
-fn inside(a: &str, b: &str) -> Leaf {
-    Leaf::condition(
-        "in",
-        [("target_object", obj(a)), ("relative_object", obj(b))],
-    )
-}
-
-fn stack_height(a: &SceneObject, b: &SceneObject) -> f64 {
-    a.half_extents[2] + b.half_extents[2]
-}
-
-/// A direction on the floor ("left of", "behind"...) in the words, as an offset.
-fn direction(words: &str, scene: &SceneInfo, d: f64) -> Option<[f64; 3]> {
-    let (r, f) = (scene.right, scene.front);
-    let dir = |v: [f64; 2], s: f64| [s * v[0] * d, s * v[1] * d, 0.0];
-    if has_any(words, &BEHIND) {
-        Some(dir(f, -1.0))
-    } else if has_any(words, &FRONT) {
-        Some(dir(f, 1.0))
-    } else if has_any(words, &LEFT) {
-        Some(dir(r, -1.0))
-    } else if has_any(words, &RIGHT) || has_any(words, &BESIDE) {
-        Some(dir(r, 1.0))
-    } else {
-        None
-    }
-}
-
-/// The relation of `a` to `b` given the words between them and, for "the plate's left",
-/// the words after `b`.
-fn relation(
-    between: &str,
-    tail: &str,
-    clause: &str,
-    a: &SceneObject,
-    b: &SceneObject,
-    scene: &SceneInfo,
-) -> Relation {
-    let d = distance(clause);
-    let yaw = rotation(clause).unwrap_or(0.0);
-    let goal = |leaf, stacking| Relation::Goal { leaf, stacking };
-    let possessive = tail.strip_prefix("'s ").unwrap_or("");
-    let words = format!("{between} {possessive}");
-    if let Some(off) = direction(&words, scene, d.unwrap_or(DEFAULT_DISTANCE)) {
-        return goal(at_pos(&a.name, &b.name, off, yaw), false);
-    }
-    if has_any(between, &UNDER) {
-        if !b.movable {
-            return Relation::None(format!("{:?} cannot be moved onto {:?}", b.name, a.name));
-        }
-        return goal(
-            at_pos(&b.name, &a.name, [0.0, 0.0, stack_height(b, a)], 0.0),
-            true,
-        );
-    }
-    if has_any(between, &ABOVE) {
-        let up = d.unwrap_or_else(|| stack_height(a, b));
-        return goal(at_pos(&a.name, &b.name, [0.0, 0.0, up], yaw), true);
-    }
-    if has_any(between, &OFF) {
-        return Relation::Removal;
-    }
-    if has_any(between, &IN) {
-        if !b.container {
-            return Relation::None(format!("{:?} is not a container", b.name));
-        }
-        return goal(inside(&a.name, &b.name), false);
-    }
-    if has_any(between, &ON) {
-        return goal(
-            at_pos(&a.name, &b.name, [0.0, 0.0, stack_height(a, b)], yaw),
-            true,
-        );
-    }
-    if has_any(between, &["at"]) {
-        return goal(at_pos(&a.name, &b.name, [0.0; 3], yaw), false);
-    }
-    // "get the ball to the goal area", "paper: green bin", "paper green".
-    let plain = between.trim().trim_matches([':', '-', ' ']).trim();
-    if b.container && (plain.is_empty() || has_any(between, &["to", "over to", "goes to"])) {
-        return goal(inside(&a.name, &b.name), false);
-    }
-    Relation::None(
-        "no relation between the two objects (in, on, under, left of, right of, behind, in front of, beside)"
-            .into(),
-    )
-}
 
 /// The state of one translation, clause by clause.
 struct Reading<'a> {
@@ -460,64 +319,6 @@ impl Reading<'_> {
             }
         }
     }
-}
-
-/// The object a stacking goal puts on another: (upper, lower).
-fn stacked(n: &Node) -> Option<(&str, &str)> {
-    let l = n.as_leaf().filter(|l| l.behavior == "at pos")?;
-    match l.params.get("offset") {
-        Some(ParamValue::Vec3([x, y, z])) if *x == 0.0 && *y == 0.0 && *z > 0.0 => {
-            Some((l.object("target_object")?, l.object("relative_object")?))
-        }
-        _ => None,
-    }
-}
-
-/// Stacking goals from the bottom up ("blue on red, red on yellow" plans red first): a goal
-/// placing the object another goal stacks on moves in front of it, the rest keeping their
-/// order. A depth-first walk (each goal after the goals placing what it stands on), whose
-/// cursor per supporting object only moves forward: linear in the goals, and circular
-/// goals ("the fork on the glass and the glass on the fork") end it like any other.
-fn bottom_first(conditions: &mut Vec<Node>) {
-    let n = conditions.len();
-    let keys: Vec<Option<(&str, &str)>> = conditions.iter().map(stacked).collect();
-    let mut by_upper: std::collections::HashMap<&str, (Vec<usize>, usize)> = Default::default();
-    for (i, k) in keys.iter().enumerate() {
-        if let Some((upper, _)) = k {
-            by_upper.entry(upper).or_default().0.push(i);
-        }
-    }
-    let mut entered = vec![false; n];
-    let mut order = Vec::with_capacity(n);
-    for start in 0..n {
-        if entered[start] {
-            continue;
-        }
-        entered[start] = true;
-        let mut stack = vec![start];
-        while let Some(&i) = stack.last() {
-            let next = keys[i]
-                .and_then(|(_, lower)| by_upper.get_mut(lower))
-                .and_then(|(members, cursor)| {
-                    while members.get(*cursor).is_some_and(|m| entered[*m]) {
-                        *cursor += 1;
-                    }
-                    members.get(*cursor).copied()
-                });
-            match next {
-                Some(d) => {
-                    entered[d] = true;
-                    stack.push(d);
-                }
-                None => {
-                    order.push(i);
-                    stack.pop();
-                }
-            }
-        }
-    }
-    let mut slots: Vec<Option<Node>> = std::mem::take(conditions).into_iter().map(Some).collect();
-    conditions.extend(order.into_iter().filter_map(|i| slots[i].take()));
 }
 
 /// "set the table: ...": a heading naming no movable object (and not just an object's

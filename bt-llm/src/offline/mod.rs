@@ -3,6 +3,8 @@
 //! `Proposal::rejected` for what was understood but refused.
 
 mod goal_parser;
+mod order;
+mod relations;
 mod resolver;
 mod words;
 
