@@ -84,6 +84,14 @@ fn run() -> anyhow::Result<()> {
     for r in &proposal.rejected {
         eprintln!("refused {:?}: {}", r.line, r.reason);
     }
+    for r in &proposal.ambiguous {
+        eprintln!(
+            "ambiguous {:?}: read {}, not {}",
+            r.line,
+            r.chosen,
+            r.alternatives.join(" or ")
+        );
+    }
     anyhow::ensure!(
         !proposal.conditions.is_empty(),
         "no goal conditions in {text:?}"
@@ -142,7 +150,7 @@ fn run() -> anyhow::Result<()> {
             .collect();
         let out = json!({
             "task": scene.name, "goals": goal_texts, "unparsed": proposal.unparsed,
-            "rejected": proposal.rejected, "rounds": rounds, "tree": tree_text,
+            "ambiguous": proposal.ambiguous, "rejected": proposal.rejected, "rounds": rounds, "tree": tree_text,
             "planned": resolved.plan.status == Some(Status::Success), "reordered": resolved.plan.reordered,
             "true_score": true_score, "normalised": normalised, "goals_reached": reached,
             "success": scored.reaches_goals(), "kept_seed": resolved.kept_seed, "scenes": scenes,

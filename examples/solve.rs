@@ -218,6 +218,7 @@ struct Translated {
     goals: Vec<String>,
     unparsed: Vec<bt_core::goals::Rejected>,
     rejected: Vec<bt_core::goals::Rejected>,
+    ambiguous: Vec<bt_core::goals::Ambiguity>,
 }
 
 /// Follows `run` to its end, with a progress line (hidden with `--json`); every error
@@ -254,6 +255,7 @@ fn follow(
                 goals: g,
                 rejected,
                 unparsed,
+                ambiguous,
                 ..
             } => {
                 for r in &unparsed {
@@ -262,10 +264,17 @@ fn follow(
                 for r in &rejected {
                     bar.suspend(|| eprintln!("refused {:?}: {}", r.line, r.reason));
                 }
+                for r in &ambiguous {
+                    let others = r.alternatives.join(" or ");
+                    bar.suspend(|| {
+                        eprintln!("ambiguous {:?}: read {}, not {others}", r.line, r.chosen)
+                    });
+                }
                 *translated = Translated {
                     goals: g,
                     unparsed,
                     rejected,
+                    ambiguous,
                 };
             }
             Event::Planned { rounds, .. } => {
@@ -388,7 +397,7 @@ fn run() -> anyhow::Result<()> {
         let out = json!({
             "task": scene.name, "variant": settings.variant.to_string(), "seed": settings.seed,
             "goals": translated.goals, "unparsed": translated.unparsed,
-            "rejected": translated.rejected, "score": score, "success": success, "goals_reached": reached,
+            "ambiguous": translated.ambiguous, "rejected": translated.rejected, "score": score, "success": success, "goals_reached": reached,
             "benchmark": benchmark, "size": tree.size(), "evaluations": evaluations,
             "seconds": seconds, "tree": export(&tree, &library, Format::StringForm),
             "config": session.config(),

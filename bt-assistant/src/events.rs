@@ -1,7 +1,7 @@
 //! What a session reports. Events are serde types: serialised, each is one protocol event
 //! (`{"event": "improved", ...}`, docs/protocol.md) and one line of the session log.
 
-use bt_core::goals::Rejected;
+use bt_core::goals::{Ambiguity, Rejected};
 use bt_core::prelude::*;
 use bt_core::score::GoalStatus;
 use serde::{Deserialize, Serialize};
@@ -61,6 +61,9 @@ pub enum Event {
         /// Parts of the text not understood, with the reasons (words to rephrase).
         #[serde(default)]
         unparsed: Vec<Rejected>,
+        /// Words read one way of several: the reading the goals follow and the others.
+        #[serde(default)]
+        ambiguous: Vec<Ambiguity>,
     },
     /// The planner expanded (and the resolver completed) the run's seed.
     Planned {

@@ -50,6 +50,18 @@ pub struct Rejected {
     pub reason: String,
 }
 
+/// Words that read more than one way ("its" after two objects, a tower listed with no
+/// order): the reading the conditions follow, and the others, for the user to settle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct Ambiguity {
+    /// The words, as given.
+    pub line: String,
+    /// The reading the conditions follow, in words.
+    pub chosen: String,
+    /// The other readings.
+    pub alternatives: Vec<String>,
+}
+
 /// Conditions proposed by a translator or resolver, with what was refused.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Proposal {
@@ -62,6 +74,8 @@ pub struct Proposal {
     /// Parts of the text that were not understood at all, with the reasons: the user's
     /// words to rephrase (docs/protocol.md's `goals_translated.unparsed`).
     pub unparsed: Vec<Rejected>,
+    /// Words read one way of several (docs/protocol.md's `goals_translated.ambiguous`).
+    pub ambiguous: Vec<Ambiguity>,
     /// The method's reasoning, if it gave any.
     pub reasoning: String,
 }

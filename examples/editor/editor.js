@@ -110,7 +110,7 @@ function note(text, bad = false) {
 function onEvent(e) {
   switch (e.event) {
     case "goals_translated":
-      showGoals(e.goals, e.unparsed || []);
+      showGoals(e.goals, e.unparsed || [], e.ambiguous || []);
       break;
     case "planned":
       note(`planned: ${e.text}`);
@@ -157,7 +157,7 @@ function addSuggestion(e) {
   $("run-status").textContent = `run ${e.run}: best ${e.score.toFixed(2)} (${e.method})`;
 }
 
-function showGoals(goals, unparsed) {
+function showGoals(goals, unparsed, ambiguous = []) {
   const ul = $("goals-understood");
   ul.innerHTML = "";
   for (const g of goals) {
@@ -170,6 +170,12 @@ function showGoals(goals, unparsed) {
   for (const u of unparsed) {
     const li = document.createElement("li");
     li.textContent = `not understood: "${u.line}" (${u.reason})`;
+    bad.appendChild(li);
+  }
+  for (const a of ambiguous) {
+    const li = document.createElement("li");
+    li.className = "ambiguous";
+    li.textContent = `ambiguous: "${a.line}" read as ${a.chosen}, not ${a.alternatives.join(" or ")}`;
     bad.appendChild(li);
   }
 }
@@ -295,7 +301,7 @@ async function setGoals() {
   if (!r) return;
   state.goalsSet = true;
   saveState();
-  showGoals(r.goals, r.unparsed);
+  showGoals(r.goals, r.unparsed, r.ambiguous || []);
   $("run-status").textContent = `run ${r.run}: planning`;
   const p = await ask("preview");
   if (p && p.svg) $("preview").innerHTML = p.svg;

@@ -59,6 +59,9 @@ class Translation:
     rejected: List[Dict[str, Any]]
     unparsed: List[Dict[str, Any]]
     """Parts of the text not understood, with the reasons: words to rephrase."""
+    ambiguous: List[Dict[str, Any]]
+    """Words read one way of several: ``line``, the reading taken (``chosen``) and the
+    ``alternatives``."""
 
 
 class _AskTell:

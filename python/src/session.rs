@@ -123,7 +123,7 @@ impl Session {
     }
 
     /// Goals as text: what was understood, as JSON (`run`, `translator`, `goals`,
-    /// `rejected`, `unparsed`); the run planning them starts.
+    /// `rejected`, `unparsed`, `ambiguous`); the run planning them starts.
     fn set_goals_text_json(&self, py: Python<'_>, text: &str) -> PyResult<String> {
         let t = self.with(py, |s| s.set_goals_text(text))?;
         serde_json::to_string(&t).map_err(|e| BetrError::new_err(e.to_string()))

@@ -33,6 +33,21 @@ def test_a_session_reaches_the_users_own_goals():
         s.send(tree)
 
 
+def test_words_read_two_ways_or_not_at_all_are_reported():
+    with betr.Session("cubes_and_bowl", config=budget(1)) as s:
+        t = s.set_goals_text("put the green cube gently in the bowl and the blue cube next to it")
+        assert t.unparsed == [
+            {"line": "put the green cube gently in the bowl", "reason": 'words not understood: "gently"'}
+        ]
+        assert t.ambiguous == [
+            {
+                "line": "the blue cube next to it",
+                "chosen": '"it" as "bowl"',
+                "alternatives": ['"it" as "green cube"'],
+            }
+        ]
+
+
 class RandomSearch:
     """Parameter vectors around the seed's, drawn with a seeded generator."""
 

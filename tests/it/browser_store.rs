@@ -73,7 +73,8 @@ async fn the_editor_loses_nothing_on_reload_disconnect_and_export() {
     )
     .await;
     let built = tree_text(&c).await;
-    let goals = "put the banana in the blue bin";
+    // Two readings of "it": the one taken is shown with the other.
+    let goals = "put the banana in the blue bin and the can next to it";
     c.find(Locator::Css("#goals-text"))
         .await
         .unwrap()
@@ -84,8 +85,17 @@ async fn the_editor_loses_nothing_on_reload_disconnect_and_export() {
     until(
         &c,
         30,
-        "the goal understood",
-        "return document.querySelectorAll('#goals-understood li').length === 1",
+        "the goals understood",
+        "return document.querySelectorAll('#goals-understood li').length === 2",
+    )
+    .await;
+    until(
+        &c,
+        10,
+        "the ambiguity shown",
+        "const a = document.querySelector('#goals-unparsed li.ambiguous'); \
+         return a !== null && a.textContent.includes('read as \"it\" as \"blue bin\"') \
+         && a.textContent.includes('\"banana\"');",
     )
     .await;
 
@@ -108,7 +118,7 @@ async fn the_editor_loses_nothing_on_reload_disconnect_and_export() {
         &c,
         30,
         "the goals sent again",
-        "return document.querySelectorAll('#goals-understood li').length === 1",
+        "return document.querySelectorAll('#goals-understood li').length === 2",
     )
     .await;
     assert!(

@@ -140,3 +140,73 @@ fn every_parsed_sentence_plans_a_tree_that_reaches_every_goal() {
         }
     }
 }
+
+const FRESH: [(&str, &str); 8] = [
+    ("demo", include_str!("../data/phrasings/fresh/demo.txt")),
+    (
+        "cubes_and_bowl",
+        include_str!("../data/phrasings/fresh/cubes_and_bowl.txt"),
+    ),
+    (
+        "robust_cubes",
+        include_str!("../data/phrasings/fresh/robust_cubes.txt"),
+    ),
+    (
+        "tableware",
+        include_str!("../data/phrasings/fresh/tableware.txt"),
+    ),
+    (
+        "trashpicking",
+        include_str!("../data/phrasings/fresh/trashpicking.txt"),
+    ),
+    (
+        "lidded_bin",
+        include_str!("../data/phrasings/fresh/lidded_bin.txt"),
+    ),
+    ("tower", include_str!("../data/phrasings/fresh/tower.txt")),
+    (
+        "two_settings",
+        include_str!("../data/phrasings/fresh/two_settings.txt"),
+    ),
+];
+
+/// Whether the translation of `text` reports anything it did not take at face value.
+fn reported(text: &str, scene: &Scene) -> bool {
+    let p = OfflineGoalParser
+        .translate(text, &scene_info(scene))
+        .unwrap();
+    !(p.unparsed.is_empty() && p.rejected.is_empty() && p.ambiguous.is_empty())
+}
+
+/// Sentences written after the parser, ten per task in styles its own tests did not use
+/// (tests/data/phrasings/fresh/): the share translated exactly, and none wrong in silence.
+#[test]
+fn fresh_sentences_translate_exactly_or_say_what_they_missed() {
+    let (mut exact, mut total) = (0, 0);
+    let (mut silent, mut unexpected) = (Vec::new(), Vec::new());
+    for (task, file) in FRESH {
+        let scene = Scene::task(task).unwrap();
+        for (text, miss) in sentences(file) {
+            total += 1;
+            match (translated(text, &scene), miss) {
+                (Ok(_), None) => exact += 1,
+                (Ok(_), Some(why)) => {
+                    unexpected.push(format!("{task}: {text:?} parses now; drop '# miss: {why}'"))
+                }
+                (Err(why), _) if !reported(text, &scene) => {
+                    silent.push(format!("{task}: {text:?}: {why}"))
+                }
+                (Err(why), None) => unexpected.push(format!("{task}: {text:?}: {why}")),
+                (Err(_), Some(_)) => {}
+            }
+        }
+    }
+    assert!(
+        silent.is_empty() && unexpected.is_empty(),
+        "wrong with nothing reported:\n{}\n\nmissed, reported:\n{}",
+        silent.join("\n"),
+        unexpected.join("\n")
+    );
+    // The share reported in the README: exact / written.
+    assert_eq!((exact, total), (78, 80));
+}

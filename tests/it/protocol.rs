@@ -196,6 +196,33 @@ fn the_dispatcher_answers_each_request_once_and_streams_events() {
 }
 
 #[test]
+fn a_reading_chosen_over_another_comes_back_in_the_reply_and_the_event() {
+    let mut d = Dispatcher::study();
+    let start = call(
+        &mut d,
+        json!({"id": 1, "cmd": "start", "task": "cubes_and_bowl", "evaluations": 1}),
+    );
+    assert_eq!(start["ok"], true, "{start}");
+    let text = "put the green cube in the bowl and the blue cube next to it";
+    let reply = call(&mut d, json!({"id": 2, "cmd": "goals_text", "text": text}));
+    let want = json!([{
+        "line": "the blue cube next to it",
+        "chosen": r#""it" as "bowl""#,
+        "alternatives": [r#""it" as "green cube""#],
+    }]);
+    assert_eq!(reply["ambiguous"], want, "{reply}");
+    let event = loop {
+        let line = d.wait_event(Duration::from_secs(60)).expect("an event");
+        let e: Value = serde_json::from_str(&line).unwrap();
+        if e["event"] == "goals_translated" {
+            break e;
+        }
+    };
+    assert_eq!(event["ambiguous"], want, "{event}");
+    call(&mut d, json!({"id": 3, "cmd": "close"}));
+}
+
+#[test]
 fn the_stdio_transport_serves_until_close_and_survives_garbage() {
     let input = [
         "not json".to_string(),

@@ -18,7 +18,7 @@ use crate::events::{Event, RunId};
 use crate::log::{LogEntry, SessionLog};
 use crate::methods::{NamedTranslator, translate_first};
 use crate::worker::Command;
-use bt_core::goals::Rejected;
+use bt_core::goals::{Ambiguity, Rejected};
 use bt_core::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, Sender};
@@ -102,6 +102,8 @@ pub struct Translation {
     pub rejected: Vec<Rejected>,
     /// Parts of the text not understood, with the reasons: words to rephrase.
     pub unparsed: Vec<Rejected>,
+    /// Words read one way of several: the reading taken and the others.
+    pub ambiguous: Vec<Ambiguity>,
 }
 
 /// Stops a session's running run from another thread ([`Session::cancel_handle`]); does
@@ -327,6 +329,7 @@ impl<D: Domain> Session<D> {
             goals: goals.clone(),
             rejected: p.rejected.clone(),
             unparsed: p.unparsed.clone(),
+            ambiguous: p.ambiguous.clone(),
         });
         self.command(Command::Goals { run, goals: tree });
         Ok(Translation {
@@ -335,6 +338,7 @@ impl<D: Domain> Session<D> {
             goals,
             rejected: p.rejected,
             unparsed: p.unparsed,
+            ambiguous: p.ambiguous,
         })
     }
 

@@ -3,14 +3,18 @@
 //! earlier name) give a target and a relative object, and the words between them the
 //! relation. What it cannot read goes to `Proposal::unparsed`, never guessed.
 
+use super::coverage::report_unread;
+use super::heading::without_heading;
 use super::order::bottom_first;
 use super::relations::{
-    ABOVE, GRASP, IN, LEFT_ALONE, NEAR, ON, PRONOUNS, Relation, TOWER, UNDER, direction, inside,
-    relation, stack_height,
+    GRASP, IN, LEFT_ALONE, LEFT_AS_IS, NEAR, ON, PRONOUNS, Relation, TOWER, direction, inside,
+    relation, relation_words, stack_height,
 };
-use super::words::{Mention, TOP_DOWN, aliases, clauses, find_any, has_any, mentions, rotation};
+use super::words::{
+    BOTTOM_UP, Mention, TOP_DOWN, aliases, clauses, find_any, has_any, mentions, rotation,
+};
 use super::{at_pos, obj};
-use bt_core::goals::{GoalTranslator, Proposal, Rejected, SceneInfo, SceneObject};
+use bt_core::goals::{Ambiguity, GoalTranslator, Proposal, Rejected, SceneInfo, SceneObject};
 use bt_core::prelude::*;
 
 /// Plain English over the scene's object names: stacks and towers in any order of
@@ -20,26 +24,36 @@ use bt_core::prelude::*;
 pub struct OfflineGoalParser;
 
 /// The state of one translation, clause by clause.
-struct Reading<'a> {
-    scene: &'a SceneInfo,
-    p: Proposal,
+pub(super) struct Reading<'a> {
+    pub(super) scene: &'a SceneInfo,
+    pub(super) p: Proposal,
     /// The object last placed or picked: what "put it in the bowl" moves.
-    last_target: Option<usize>,
+    pub(super) last_target: Option<usize>,
     /// The object last placed relative to: what "the knife right of it" refers to.
-    last_relative: Option<usize>,
+    pub(super) last_relative: Option<usize>,
     /// The object last named: what "which" refers to.
-    last_named: Option<usize>,
+    pub(super) last_named: Option<usize>,
     /// The top of the stack being described: what "blue on it" goes on.
-    stack_top: Option<usize>,
+    pub(super) stack_top: Option<usize>,
     /// A tower described item by item; `Some(true)` from the top down.
-    tower: bool,
-    top_down: Option<bool>,
-    /// Objects named alone ("the fork and the knife both turned..."), waiting for words.
-    bare: Vec<(usize, String)>,
+    pub(super) tower: bool,
+    pub(super) top_down: Option<bool>,
+    /// Objects named alone ("the fork and the knife both turned..."), waiting for words:
+    /// (object, clause, sentence).
+    pub(super) bare: Vec<(usize, String, usize)>,
+    /// Whether the text says in which order a tower is told (top, bottom, first...).
+    pub(super) ordered: bool,
+    /// The sentence of the clause being read, from 0.
+    pub(super) sentence: usize,
+    /// The container of the last "the bin should contain the paper" clause: where "and the
+    /// can" goes.
+    pub(super) holds: Option<usize>,
+    /// What a tower stands on ("a tower on the pad"): its bottom item is placed on it.
+    pub(super) base: Option<usize>,
     /// A "pick up X" step and the index of its condition, dropped once X is placed.
-    grasp: Option<(usize, usize)>,
+    pub(super) grasp: Option<(usize, usize)>,
     /// Conditions whose rotation is not yet given ("each turned half a turn").
-    unturned_from: usize,
+    pub(super) unturned_from: usize,
 }
 
 impl Reading<'_> {
@@ -47,7 +61,7 @@ impl Reading<'_> {
         &self.scene.objects[i]
     }
 
-    fn unparsed(&mut self, line: &str, reason: String) {
+    pub(super) fn unparsed(&mut self, line: &str, reason: String) {
         self.p.unparsed.push(Rejected {
             line: line.to_string(),
             reason,
@@ -66,13 +80,14 @@ impl Reading<'_> {
             self.unturned_from = self.unturned_from.min(self.p.conditions.len());
         }
         if let Some(t) = &target {
-            self.bare.retain(|(i, _)| self.scene.objects[*i].name != *t);
+            self.bare
+                .retain(|(i, _, _)| self.scene.objects[*i].name != *t);
         }
         self.p.conditions.push(Node::leaf(leaf));
     }
 
     /// Sets the yaw of the last "at pos" goal of each object; false if one has none.
-    fn turn(&mut self, objects: &[usize], yaw: f64) -> bool {
+    pub(super) fn turn(&mut self, objects: &[usize], yaw: f64) -> bool {
         let mut all = true;
         for &i in objects {
             let name = &self.scene.objects[i].name;
@@ -92,7 +107,7 @@ impl Reading<'_> {
         all
     }
 
-    fn targets_of_at_pos(&self, from: usize) -> Vec<usize> {
+    pub(super) fn targets_of_at_pos(&self, from: usize) -> Vec<usize> {
         self.p.conditions[from.min(self.p.conditions.len())..]
             .iter()
             .filter_map(Node::as_leaf)
@@ -118,7 +133,7 @@ impl Reading<'_> {
                 self.targets_of_at_pos(n.saturating_sub(1))
             };
             let mut objects: Vec<usize> = objects;
-            objects.extend(self.bare.drain(..).map(|(i, _)| i));
+            objects.extend(self.bare.drain(..).map(|(i, _, _)| i));
             if objects.is_empty() || !self.turn(&objects, yaw) {
                 self.unparsed(
                     clause,
@@ -134,8 +149,22 @@ impl Reading<'_> {
     /// A tower item ("yellow at the bottom", "then red", "blue on top"): on the one before,
     /// or under it when the tower is described from the top.
     fn tower_item(&mut self, i: usize, clause: &str) {
-        let bottom = has_any(clause, &["bottom", "base"]);
-        let top = has_any(clause, &["top"]);
+        let bottom = has_any(clause, &["bottom", "base", "lowest"]);
+        let top = has_any(clause, &["top", "highest"]);
+        if self.top_down.is_none() && !top && !bottom && !self.ordered {
+            // "a tower of red, blue and green": told from the bottom, as towers are built.
+            self.p.ambiguous.push(Ambiguity {
+                line: clause.to_string(),
+                chosen: format!(
+                    "the tower from the bottom up, {:?} lowest",
+                    self.object(i).name
+                ),
+                alternatives: vec![format!(
+                    "from the top down, {:?} highest",
+                    self.object(i).name
+                )],
+            });
+        }
         let top_down = *self.top_down.get_or_insert(top && !bottom);
         let fresh = if top_down { top } else { bottom };
         if let Some(prev) = self.stack_top.filter(|p| *p != i && !fresh) {
@@ -160,7 +189,7 @@ impl Reading<'_> {
                 None => self.unparsed(clause, "a direction, but relative to no object".into()),
             }
         } else if let Some(yaw) = rotation(clause).filter(|_| !has_any(clause, &ON)) {
-            let mut objects: Vec<usize> = self.bare.drain(..).map(|(i, _)| i).collect();
+            let mut objects: Vec<usize> = self.bare.drain(..).map(|(i, _, _)| i).collect();
             objects.push(i);
             if !self.turn(&objects, yaw) {
                 self.unparsed(
@@ -172,7 +201,7 @@ impl Reading<'_> {
             self.tower_item(i, clause);
         } else if !o.movable && o.container && has_any(clause, &IN) && !self.bare.is_empty() {
             // "the red ball, into the goal area".
-            if let Some((t, _)) = self.bare.pop() {
+            if let Some((t, _, _)) = self.bare.pop() {
                 let name = self.object(t).name.clone();
                 self.push(inside(&name, &o.name));
             }
@@ -188,9 +217,22 @@ impl Reading<'_> {
             ));
             self.grasp = Some((i, self.p.conditions.len() - 1));
             self.last_target = Some(i);
-        } else if o.movable {
-            self.bare.push((i, clause.to_string()));
+        } else if o.movable
+            && let Some(leaf) = self.continued(clause, m)
+        {
+            // "... and the can as well", "the bin holds the paper and the can".
+            self.push(leaf);
             self.last_target = Some(i);
+        } else if o.movable {
+            self.bare.push((i, clause.to_string(), self.sentence));
+            self.last_target = Some(i);
+        } else if !o.movable && (self.tower || has_any(clause, &TOWER)) && has_any(clause, &ON) {
+            // "stack all five cubes on the pad".
+            self.base = Some(i);
+            self.tower = true;
+        } else if !o.movable && !o.container && clause.split_whitespace().count() <= 6 {
+            // "the plate is the centre", "set the green plate's place": what "its" means next.
+            self.last_relative = Some(i);
         } else {
             self.unparsed(
                 clause,
@@ -203,6 +245,36 @@ impl Reading<'_> {
         self.last_named = Some(i);
     }
 
+    /// A clause naming only `m` that continues the goal before it: "and the can as well"
+    /// (the last goal again, for this object; not a stacking one: two items cannot stand in
+    /// one place), or a bare name right after "the bin should contain the paper".
+    fn continued(&self, clause: &str, m: Mention) -> Option<Leaf> {
+        let name = &self.object(m.object).name;
+        let rest = format!("{} {}", &clause[..m.start], &clause[m.end..]);
+        let plain = rest.split_whitespace().all(|w| {
+            [
+                "the", "a", "an", "and", "too", "as", "well", "so", "does", "likewise", "also",
+            ]
+            .contains(&w)
+        });
+        let again = has_any(clause, &["too", "as well", "so does", "likewise", "also"]);
+        if let Some(c) = self.holds.filter(|_| plain && !again) {
+            return Some(inside(name, &self.object(c).name));
+        }
+        if !again {
+            return None;
+        }
+        let last = self.p.conditions.last()?.as_leaf()?.clone();
+        let stacking = last.behavior == "at pos"
+            && matches!(last.params.get("offset"), Some(ParamValue::Vec3([x, y, z])) if *x == 0.0 && *y == 0.0 && *z > 0.0);
+        if stacking || last.object("target_object") == Some(name.as_str()) {
+            return None;
+        }
+        let mut leaf = last;
+        leaf.params.insert("target_object".into(), obj(name));
+        Some(leaf)
+    }
+
     /// `a` placed relative to `b`, the relation read from `between` (and `tail`).
     fn related(&mut self, clause: &str, a: usize, b: usize, between: &str, tail: &str) {
         let (oa, ob) = (self.object(a).clone(), self.object(b).clone());
@@ -210,8 +282,10 @@ impl Reading<'_> {
             // "the bowl should hold the green cube", "green bin: paper".
             self.push(inside(&ob.name, &oa.name));
             (self.last_target, self.last_relative) = (Some(b), Some(a));
+            self.holds = Some(a);
             return;
         }
+        self.holds = None;
         if !oa.movable {
             self.p.rejected.push(Rejected {
                 line: clause.to_string(),
@@ -224,14 +298,23 @@ impl Reading<'_> {
                 if leaf.behavior == "in" {
                     // "the paper and the can in the green bin": the names before share it,
                     // unless their words keep them out ("leave the green ball alone").
+                    // Only names of this sentence share it.
+                    let sentence = self.sentence;
                     let (keep, share): (Vec<_>, Vec<_>) = std::mem::take(&mut self.bare)
                         .into_iter()
-                        .partition(|(_, c)| has_any(c, &LEFT_ALONE));
+                        .partition(|(_, c, k)| has_any(c, &LEFT_ALONE) || *k != sentence);
                     self.bare = keep;
-                    for (t, _) in share {
+                    for (t, _, _) in share {
                         let name = self.object(t).name.clone();
                         self.push(inside(&name, &ob.name));
                     }
+                }
+                if stacking && self.tower && !ob.movable {
+                    // "... and the red cube at the base on the pad": also the tower's bottom.
+                    if self.top_down == Some(true) || self.stack_top.is_none() {
+                        self.tower_item(a, clause);
+                    }
+                    self.base = Some(b);
                 }
                 self.push(leaf);
                 if stacking {
@@ -259,23 +342,13 @@ impl Reading<'_> {
         self.last_relative = Some(b);
     }
 
-    /// The object a pronoun at `at` stands for, given the names of its clause.
-    fn referent(&self, clause: &str, word: &str, at: usize, named: &[Mention]) -> Option<usize> {
-        if word == "which" {
-            return self.last_named;
-        }
-        let before_names = named.first().is_none_or(|m| at < m.start);
-        let stacking = has_any(clause, &ON) || has_any(clause, &UNDER) || has_any(clause, &ABOVE);
-        if before_names {
-            self.last_target
-        } else if stacking {
-            self.stack_top.or(self.last_target)
-        } else {
-            self.last_relative
-        }
-    }
-
     fn clause(&mut self, clause: &str, ahead: Option<usize>, aliases: &[(String, usize)]) {
+        if has_any(clause, &LEFT_AS_IS) {
+            // "the green ball and the yellow ball stay where they are": no goal for them.
+            let sentence = self.sentence;
+            self.bare.retain(|(_, _, k)| *k != sentence);
+            return;
+        }
         let named = mentions(clause, aliases);
         let mut found = named.clone();
         let pronoun = PRONOUNS
@@ -283,8 +356,7 @@ impl Reading<'_> {
             .find_map(|w| find_any(clause, &[w]).map(|at| (*w, at)));
         if let Some((word, at)) = pronoun
             && named.len() < 2
-            && let Some(r) = self.referent(clause, word, at, &named)
-            && named.iter().all(|m| m.object != r)
+            && let Some(r) = self.pronoun(clause, word, at, &named)
         {
             found.push(Mention {
                 start: at,
@@ -292,6 +364,17 @@ impl Reading<'_> {
                 object: r,
             });
             found.sort();
+        }
+        // "under it the yellow cube": the relation before both names, read as "the yellow
+        // cube under it".
+        if let [a, b] = found.as_slice()
+            && !relation_words(&clause[a.end..b.start])
+            && relation_words(&clause[..a.start])
+        {
+            let (a, b) = (*a, *b);
+            self.related(clause, b.object, a.object, &clause[..a.start], "");
+            self.last_named = Some(b.object);
+            return;
         }
         match found.as_slice() {
             [] => self.no_object(clause, pronoun.is_some()),
@@ -321,32 +404,6 @@ impl Reading<'_> {
     }
 }
 
-/// "set the table: ...": a heading naming no movable object (and not just an object's
-/// name, as in "green bin: paper") is not a goal.
-fn without_heading<'t>(
-    text: &'t str,
-    aliases: &[(String, usize)],
-    scene: &SceneInfo,
-) -> (&'t str, Option<&'t str>) {
-    let Some((head, rest)) = text.split_once(':') else {
-        return (text, None);
-    };
-    let lower = head.to_lowercase();
-    let named = mentions(&lower, aliases);
-    let label_only = !named.is_empty() && {
-        let mut left = lower.clone();
-        for m in named.iter().rev() {
-            left.replace_range(m.start..m.end, "");
-        }
-        left.split_whitespace().all(|w| w == "the")
-    };
-    if label_only || named.iter().any(|m| scene.objects[m.object].movable) {
-        (text, None)
-    } else {
-        (rest, Some(head.trim()))
-    }
-}
-
 impl GoalTranslator for OfflineGoalParser {
     fn translate(&mut self, text: &str, scene: &SceneInfo) -> Result<Proposal, CoreError> {
         let aliases = aliases(scene);
@@ -355,44 +412,64 @@ impl GoalTranslator for OfflineGoalParser {
         let mut r = Reading {
             scene,
             p: Proposal {
-                reasoning: match heading {
-                    Some(h) => format!("offline parser; heading {h:?} ignored"),
-                    None => "offline parser".into(),
-                },
+                reasoning: "offline parser".into(),
                 ..Proposal::default()
             },
             last_target: None,
             last_relative: None,
             last_named: None,
             stack_top: None,
-            tower: TOWER.iter().any(|w| lower.contains(w)),
+            tower: [&TOWER[..], &TOP_DOWN, &BOTTOM_UP]
+                .concat()
+                .iter()
+                .any(|w| lower.contains(w)),
             top_down: TOP_DOWN.iter().any(|w| lower.contains(w)).then_some(true),
             bare: Vec::new(),
             grasp: None,
             unturned_from: 0,
+            ordered: has_any(
+                &lower,
+                &[
+                    "top", "bottom", "base", "first", "next", "last", "highest", "lowest", "under",
+                    "below", "beneath", "up", "down", "on",
+                ],
+            ),
+            sentence: 0,
+            holds: None,
+            base: None,
         };
+        let turn_all = heading.and_then(|h| r.heading(h, &aliases));
         let parts = clauses(body);
         // The first fixed object named after each clause, for "the fork to the left and ...
         // of the plate": one pass from the end, so a long text stays linear.
         let mut ahead = vec![None; parts.len()];
         for k in (1..parts.len()).rev() {
-            let here = mentions(&parts[k], &aliases)
+            let here = mentions(&parts[k].0, &aliases)
                 .into_iter()
                 .map(|m| m.object)
                 .find(|i| !scene.objects[*i].movable);
             ahead[k - 1] = here.or(ahead[k]);
         }
-        for (clause, ahead) in parts.iter().zip(ahead) {
+        for ((clause, sentence), ahead) in parts.iter().zip(ahead) {
+            r.sentence = *sentence;
             r.clause(clause, ahead, &aliases);
         }
+        r.tower_base();
+        if let Some(yaw) = turn_all {
+            let all = r.targets_of_at_pos(0);
+            r.turn(&all, yaw);
+        }
         bottom_first(&mut r.p.conditions);
-        for (i, clause) in std::mem::take(&mut r.bare) {
+        for (i, clause, _) in std::mem::take(&mut r.bare) {
             let name = scene.objects[i].name.clone();
             r.unparsed(
                 &clause,
                 format!("only {name:?} is named, with no relation to another object"),
             );
         }
+        let mut read = parts;
+        read.extend(heading.map(|h| (h.to_lowercase(), 0)));
+        report_unread(&mut r.p, &read, scene);
         Ok(r.p)
     }
 }

@@ -2,8 +2,11 @@
 //! Both say what they could not handle: `Proposal::unparsed` for words not understood,
 //! `Proposal::rejected` for what was understood but refused.
 
+mod coverage;
 mod goal_parser;
+mod heading;
 mod order;
+mod pronouns;
 mod relations;
 mod resolver;
 mod words;

@@ -3,7 +3,7 @@
 use bt_core::prelude::*;
 
 /// The object a stacking goal puts on another: (upper, lower).
-fn stacked(n: &Node) -> Option<(&str, &str)> {
+pub(super) fn stacked(n: &Node) -> Option<(&str, &str)> {
     let l = n.as_leaf().filter(|l| l.behavior == "at pos")?;
     match l.params.get("offset") {
         Some(ParamValue::Vec3([x, y, z])) if *x == 0.0 && *y == 0.0 && *z > 0.0 => {
@@ -59,4 +59,3 @@ pub(super) fn bottom_first(conditions: &mut Vec<Node>) {
     let mut slots: Vec<Option<Node>> = std::mem::take(conditions).into_iter().map(Some).collect();
     conditions.extend(order.into_iter().filter_map(|i| slots[i].take()));
 }
-

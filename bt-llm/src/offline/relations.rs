@@ -6,9 +6,9 @@ use super::{DEFAULT_DISTANCE, at_pos, obj};
 use bt_core::goals::{SceneInfo, SceneObject};
 use bt_core::prelude::*;
 
-const LEFT: [&str; 1] = ["left"];
-const RIGHT: [&str; 1] = ["right"];
-const BEHIND: [&str; 6] = [
+pub(super) const LEFT: [&str; 1] = ["left"];
+pub(super) const RIGHT: [&str; 1] = ["right"];
+pub(super) const BEHIND: [&str; 6] = [
     "behind",
     "far side",
     "at the back of",
@@ -16,19 +16,23 @@ const BEHIND: [&str; 6] = [
     "beyond",
     "other side",
 ];
-const FRONT: [&str; 3] = ["in front of", "front", "near side"];
-const BESIDE: [&str; 2] = ["beside", "next to"];
+pub(super) const FRONT: [&str; 3] = ["in front of", "front", "near side"];
+pub(super) const BESIDE: [&str; 2] = ["beside", "next to"];
 pub(super) const UNDER: [&str; 4] = ["under", "below", "beneath", "underneath"];
 pub(super) const ABOVE: [&str; 1] = ["above"];
 pub(super) const ON: [&str; 6] = ["on", "onto", "on top of", "atop", "upon", "on top"];
 pub(super) const IN: [&str; 4] = ["in", "into", "inside", "within"];
-const OFF: [&str; 3] = ["off", "away from", "from"];
-pub(super) const TOWER: [&str; 5] = [
+pub(super) const OFF: [&str; 3] = ["off", "away from", "from"];
+pub(super) const TOWER: [&str; 9] = [
     "tower",
     "stack",
     "pile",
     "on top of each other",
     "at the bottom",
+    "at the base",
+    "at the very top",
+    "highest",
+    "lowest",
 ];
 pub(super) const GRASP: [&str; 7] = [
     "hold",
@@ -47,7 +51,37 @@ pub(super) const NEAR: [&str; 6] = [
     "robot at",
     "go over to",
 ];
-pub(super) const PRONOUNS: [&str; 6] = ["which", "that one", "this one", "its", "it", "that"];
+pub(super) const PRONOUNS: [&str; 7] = [
+    "which", "that one", "this one", "its", "their", "it", "that",
+];
+
+/// Words that say the objects named stay as they are: no goal.
+pub(super) const LEFT_AS_IS: [&str; 7] = [
+    "where it is",
+    "where they are",
+    "stays put",
+    "stay put",
+    "as it is",
+    "as they are",
+    "stays where",
+];
+
+/// Whether `words` hold a relation between two objects (on, under, left of, in...).
+pub(super) fn relation_words(words: &str) -> bool {
+    [
+        &ON[..],
+        &UNDER,
+        &ABOVE,
+        &IN,
+        &LEFT,
+        &RIGHT,
+        &BEHIND,
+        &FRONT,
+        &BESIDE,
+    ]
+    .iter()
+    .any(|list| has_any(words, list))
+}
 
 /// What the words between two objects say.
 pub(super) enum Relation {
@@ -149,4 +183,3 @@ pub(super) fn relation(
             .into(),
     )
 }
-

@@ -127,39 +127,72 @@ fn quantities(text: &str) -> Vec<(f64, String)> {
     out
 }
 
+/// Phrases of a quarter turn.
+pub(super) const QUARTER: [&str; 5] = [
+    "pi/2",
+    "π/2",
+    "half pi",
+    "quarter turn",
+    "quarter of a turn",
+];
+/// Phrases of a half turn.
+pub(super) const HALF: [&str; 14] = [
+    "half a turn",
+    "half turn",
+    "half-turn",
+    "upside down",
+    "the other way",
+    "turned around",
+    "turn around",
+    "turn it around",
+    "flipped",
+    "flip",
+    "facing the other way",
+    "face the other way",
+    "pi",
+    "π",
+];
+/// Words of turning that take a number ("rotated 90 degrees").
+pub(super) const TURNING: [&str; 5] = ["rotated", "rotate", "turned", "turn", "rotating"];
+/// Units of angles and of distances.
+pub(super) const UNITS: [&str; 21] = [
+    "degrees",
+    "degree",
+    "deg",
+    "radians",
+    "radian",
+    "rad",
+    "mm",
+    "millimetres",
+    "millimeters",
+    "millimetre",
+    "millimeter",
+    "cm",
+    "centimetres",
+    "centimeters",
+    "centimetre",
+    "centimeter",
+    "m",
+    "metres",
+    "meters",
+    "metre",
+    "meter",
+];
+
 /// A yaw the words ask for: "half a turn", "turned around", "pi", "90 degrees", "180°",
 /// "1.57 rad", or a bare number after "rotated" / "turned".
 pub(super) fn rotation(clause: &str) -> Option<f64> {
-    if has_any(
-        clause,
-        &[
-            "pi/2",
-            "π/2",
-            "half pi",
-            "quarter turn",
-            "quarter of a turn",
-        ],
-    ) {
+    if has_any(clause, &QUARTER) {
         return Some(QUARTER_TURN);
     }
-    if has_any(
-        clause,
-        &[
-            "half a turn",
-            "half turn",
-            "half-turn",
-            "upside down",
-            "the other way",
-            "turned around",
-            "turn around",
-            "flipped",
-            "pi",
-            "π",
-        ],
-    ) {
+    if has_any(clause, &HALF) {
         return Some(HALF_TURN);
     }
-    let turning = has_any(clause, &["rotated", "rotate", "turned", "turn", "rotating"]);
+    // "turn the fork and the knife around": the clause after the split ends in "around".
+    if clause.ends_with(" around") {
+        return Some(HALF_TURN);
+    }
+    let turning = has_any(clause, &TURNING);
     for (v, unit) in quantities(clause) {
         match unit.as_str() {
             // Rounded to 2 decimals, like the study's 1.57 and 3.14.
@@ -195,16 +228,17 @@ pub(super) const TOP_DOWN: [&str; 5] = [
     "from the top",
     "top down",
 ];
-const BOTTOM_UP: [&str; 4] = [
+pub(super) const BOTTOM_UP: [&str; 4] = [
     "from the bottom up",
     "bottom to top",
     "from the bottom",
     "bottom up",
 ];
 
-/// The text in lower case, split into clauses at list words and punctuation; order phrases
-/// of towers removed, arrows read as "to".
-pub(super) fn clauses(text: &str) -> Vec<String> {
+/// The text in lower case, split into sentences and each sentence into clauses at list
+/// words and punctuation: (clause, sentence) pairs. Order phrases of towers are removed,
+/// arrows read as "to", "as its base" as "at the base".
+pub(super) fn clauses(text: &str) -> Vec<(String, usize)> {
     let mut t = format!(" {} ", text.to_lowercase())
         .replace(['\u{2019}', '\u{2018}'], "'")
         .replace(['(', ')'], " | ")
@@ -212,9 +246,15 @@ pub(super) fn clauses(text: &str) -> Vec<String> {
         .replace("=>", " to ")
         .replace('→', " to ")
         .replace("top-down", "top down")
-        .replace("bottom-up", "bottom up");
+        .replace("bottom-up", "bottom up")
+        .replace(" as its base", " at the base")
+        .replace(" as the base", " at the base")
+        .replace(" at its base", " at the base");
     for phrase in TOP_DOWN.iter().chain(&BOTTOM_UP) {
         t = t.replace(phrase, " ");
+    }
+    for end in [". ", "! ", "? "] {
+        t = t.replace(end, " \u{1} ");
     }
     for sep in [
         " and then ",
@@ -222,7 +262,6 @@ pub(super) fn clauses(text: &str) -> Vec<String> {
         " and ",
         ",",
         ";",
-        ". ",
         " also ",
         " after that ",
         " afterwards ",
@@ -234,13 +273,20 @@ pub(super) fn clauses(text: &str) -> Vec<String> {
     }
     // "the red cube which is on the yellow cube": the relative clause on its own.
     t = t.replace(" which ", " | which ");
-    t.split('|')
-        .map(|c| {
-            c.trim()
-                .trim_end_matches(['.', '!', '?'])
-                .trim()
-                .to_string()
+    t.split('\u{1}')
+        .enumerate()
+        .flat_map(|(k, sentence)| {
+            sentence
+                .split('|')
+                .map(|c| {
+                    c.trim()
+                        .trim_end_matches(['.', '!', '?'])
+                        .trim()
+                        .to_string()
+                })
+                .filter(|c| !c.is_empty())
+                .map(move |c| (c, k))
+                .collect::<Vec<_>>()
         })
-        .filter(|c| !c.is_empty())
         .collect()
 }
