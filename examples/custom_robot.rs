@@ -5,7 +5,11 @@
 //!
 //! ```text
 //! cargo run --release --example custom_robot -- [--evaluations N] [--seed S]
+//! cargo run --release --example custom_robot -- --goals "red box on shelf a, blue box onto shelf b"
 //! ```
+//!
+//! With `--goals` the sentence is read against the cart's condition templates
+//! (`{parcel} on {shelf}`, `holding {parcel}`, `near {place}`, `unwrapped {parcel}`).
 
 use anyhow::Context;
 use bt_assistant::{Event, Session, Settings};
@@ -23,6 +27,9 @@ struct Args {
     evaluations: u64,
     #[command(flatten)]
     seed: SeedArg,
+    /// The goals in words, instead of the rail's own.
+    #[arg(long)]
+    goals: Option<String>,
 }
 
 #[allow(clippy::print_stdout, reason = "an example prints its results")]
@@ -40,10 +47,21 @@ fn main() -> anyhow::Result<()> {
     let library = bt_assistant::Domain::library(&domain).clone();
     let session = Session::with_domain(domain, settings)?;
     let text = |t: &BehaviorTree| export(t, &library, Format::StringForm);
-    println!("goals: {}", text(&goals));
-
     // GP with structure changes, then BO on the best tree's parameters.
-    let mut run = session.set_goals(&goals)?;
+    let mut run = match &a.goals {
+        Some(words) => {
+            let t = session.set_goals_text(words)?;
+            println!("goals ({}): {}", t.translator, t.goals.join(", "));
+            for u in &t.unparsed {
+                println!("not understood {:?}: {}", u.line, u.reason);
+            }
+            t.run
+        }
+        None => {
+            println!("goals: {}", text(&goals));
+            session.set_goals(&goals)?
+        }
+    };
     for phase in ["GP", "BO"] {
         if phase == "BO" {
             run = session.allow_structure_changes(false);

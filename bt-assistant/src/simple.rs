@@ -5,7 +5,7 @@
 
 use crate::domain::Domain;
 use bt_core::goal_scorer::{GoalScorer, GoalWeights};
-use bt_core::goals::SceneInfo;
+use bt_core::goals::{SceneInfo, SceneObject};
 use bt_core::prelude::*;
 use bt_core::symbolic::SymbolicWorld;
 
@@ -70,7 +70,8 @@ impl<R: Robot> SimpleDomain<R> {
         Ok(self.goals(goals.tree))
     }
 
-    /// The objects and words goal translators and resolvers see.
+    /// The objects and words goal translators and resolvers see (by default the robot's
+    /// objects at the start).
     pub fn scene(mut self, scene: SceneInfo) -> Self {
         self.scene = scene;
         self
@@ -127,7 +128,29 @@ impl<R: Robot> Domain for SimpleDomain<R> {
         )
         .exclusive(&self.exclusive)
     }
+    /// The scene given with [`SimpleDomain::scene`]; without one, the robot's objects at
+    /// the start (names and positions; nothing said of which can move), so goal text can
+    /// name them.
     fn scene_info(&self) -> SceneInfo {
-        self.scene.clone()
+        if !self.scene.objects.is_empty() {
+            return self.scene.clone();
+        }
+        let objects = self
+            .sim
+            .start
+            .state()
+            .objects
+            .into_iter()
+            .map(|o| SceneObject {
+                name: o.name,
+                movable: false,
+                container: false,
+                position: o.position,
+                half_extents: [0.0; 3],
+            });
+        SceneInfo {
+            objects: objects.collect(),
+            ..self.scene.clone()
+        }
     }
 }

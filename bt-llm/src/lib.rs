@@ -42,7 +42,7 @@ mod tree_writer;
 pub use answer::parse_answer;
 pub use error::LlmError;
 pub use model::{ChatReply, ChatRequest, LanguageModel, Message, Role, Usage};
-pub use offline::{OfflineGoalParser, OfflineResolver};
+pub use offline::{LibraryGoalParser, OfflineGoalParser, OfflineResolver, offline_translator};
 #[cfg(feature = "http")]
 pub use openai::{OpenAiClient, OpenAiConfig};
 pub use prompts::TEMPERATURE;

@@ -379,9 +379,10 @@ fn a_language_model_resolves_a_missing_precondition_inside_a_session() {
     assert!(matches!(events.last(), Some(Event::Finished { .. })));
 }
 
-/// The offline parser speaks the study's behaviours; on a robot whose library
-/// lacks them, the translation is refused at once with one error naming what is missing,
-/// instead of error events from every method after it.
+/// On a robot of one's own the offline parser reads the library's condition templates; a
+/// goal no template allows (a parcel on a parcel: `{parcel} on {shelf}` wants a shelf) is
+/// refused at once with one error naming the clause and the conditions it was read
+/// against, instead of error events from every method after it.
 #[test]
 fn goals_a_domain_cannot_express_are_one_clear_error() {
     let domain = delivery(&Rail::default()).unwrap();
@@ -390,8 +391,8 @@ fn goals_a_domain_cannot_express_are_one_clear_error() {
         .set_goals_text("put the red box on the blue box")
         .unwrap_err()
         .to_string();
-    assert!(e.contains("does not fit the node library"), "{e}");
-    assert!(e.contains("at pos"), "{e}");
+    assert!(e.contains("no condition of the library reads it"), "{e}");
+    assert!(e.contains("(near, holding, on, unwrapped)"), "{e}");
     assert!(s.events().is_empty(), "no run started: {:?}", s.events());
     s.close();
 }

@@ -236,3 +236,83 @@ fn a_session_on_the_gripper_plans_its_goals_and_gp_improves_the_plan() {
     );
     s.close();
 }
+
+/// Goals in words for robots of one's own: the gripper's and the cart's sentences read
+/// against their libraries' condition templates and planned (the gripper's plans reach
+/// their goals at once; the cart's plans drive too slowly for its 100 ticks until GP
+/// speeds them up, so they are checked for the actions that achieve the goals).
+#[test]
+fn sentences_against_a_library_of_ones_own_plan_to_their_goals() {
+    let cases: [(&str, &str, &[&str], &[&str]); 4] = [
+        (
+            "gripper",
+            "put the apple on the shelf",
+            &[r#""apple" on "shelf"?"#],
+            &[r#"drop "apple" on "shelf"!"#],
+        ),
+        (
+            "gripper",
+            "pick up the apple and put it onto the shelf",
+            &[r#""apple" on "shelf"?"#],
+            &[r#"drop "apple" on "shelf"!"#],
+        ),
+        (
+            "gripper",
+            "hold the apple",
+            &[r#"holding "apple"?"#],
+            &[r#"pick "apple"!"#],
+        ),
+        (
+            "cart",
+            "the red box onto shelf a, and the blue box on shelf b",
+            &[r#""red box" on "shelf a"?"#, r#""blue box" on "shelf b"?"#],
+            &[
+                r#"put "red box" on "shelf a"!"#,
+                r#"put "blue box" on "shelf b"!"#,
+            ],
+        ),
+    ];
+    for (robot, text, want, actions) in cases {
+        let settings = Settings {
+            budget: Budget::default().evaluations(1),
+            ..Settings::default()
+        };
+        let (translation, planned, reached) = if robot == "gripper" {
+            planned_from(
+                Session::with_domain(gripper().unwrap(), settings).unwrap(),
+                text,
+            )
+        } else {
+            let cart = delivery(&Rail::default()).unwrap();
+            planned_from(Session::with_domain(cart, settings).unwrap(), text)
+        };
+        assert_eq!(translation.translator, "offline", "{text:?}");
+        assert_eq!(translation.goals, want, "{text:?}");
+        assert!(
+            translation.unparsed.is_empty(),
+            "{text:?}: {:?}",
+            translation.unparsed
+        );
+        for a in actions {
+            assert!(planned.contains(a), "{robot}: {text:?}: {planned}");
+        }
+        assert!(reached || robot == "cart", "{robot}: {text:?}: {planned}");
+    }
+}
+
+/// Sets `text` as the goals: the translation, the planned tree in the string form, and
+/// whether it reaches the goals.
+fn planned_from<D: Domain>(s: Session<D>, text: &str) -> (bt_assistant::Translation, String, bool) {
+    let t = s.set_goals_text(text).unwrap();
+    let events = until_finished(&s, Some(t.run));
+    let (tree, planned) = events
+        .iter()
+        .find_map(|e| match e {
+            Event::Planned { tree, text, .. } => Some((tree.clone(), text.clone())),
+            _ => None,
+        })
+        .unwrap();
+    let reached = s.simulate(&tree).unwrap().reaches_goals();
+    s.close();
+    (t, planned, reached)
+}

@@ -177,8 +177,9 @@ impl<D: Domain> SessionBuilder<D> {
         // The offline methods answer last, after everything added.
         #[cfg(feature = "llm")]
         {
-            self.translators
-                .push(("offline".into(), Box::new(bt_llm::OfflineGoalParser)));
+            // The study's parser for the study's conditions, the library's templates else.
+            let offline = bt_llm::offline_translator(self.domain.library());
+            self.translators.push(("offline".into(), offline));
             self.resolvers
                 .push(("offline".into(), Box::new(bt_llm::OfflineResolver)));
         }

@@ -41,9 +41,9 @@ const CARRY_NOTHING: &[&str] = &[
     "shove", "deposit", "centre", "center", "setting", "settings",
 ];
 
-/// The words the parser reads in `scene`'s texts.
-fn vocabulary(scene: &SceneInfo) -> HashSet<String> {
-    let lists: [&[&str]; 23] = [
+/// The words the study's parser reads in `scene`'s texts.
+pub(super) fn study_vocabulary(scene: &SceneInfo) -> HashSet<String> {
+    let lists: [&[&str]; 22] = [
         &LEFT,
         &RIGHT,
         &BEHIND,
@@ -66,13 +66,16 @@ fn vocabulary(scene: &SceneInfo) -> HashSet<String> {
         &HALF,
         &TURNING,
         &UNITS,
-        CARRY_NOTHING,
     ];
-    let mut words: HashSet<String> = lists
-        .iter()
-        .flat_map(|l| l.iter())
-        .flat_map(|p| tokens(p))
-        .collect();
+    let mut words = vocabulary(scene);
+    words.extend(lists.iter().flat_map(|l| l.iter()).flat_map(|p| tokens(p)));
+    words
+}
+
+/// The words any parser reads in `scene`'s texts: its objects' names (and their plurals)
+/// and the words that carry no goal.
+pub(super) fn vocabulary(scene: &SceneInfo) -> HashSet<String> {
+    let mut words: HashSet<String> = CARRY_NOTHING.iter().flat_map(|p| tokens(p)).collect();
     for o in &scene.objects {
         for w in tokens(&o.name) {
             words.insert(format!("{w}s"));
@@ -84,7 +87,7 @@ fn vocabulary(scene: &SceneInfo) -> HashSet<String> {
 
 /// The words of `text`: letters and digits, "'s" dropped ("the plate's left"), digits
 /// before a unit dropped ("20cm").
-fn tokens(text: &str) -> Vec<String> {
+pub(super) fn tokens(text: &str) -> Vec<String> {
     text.to_lowercase()
         .replace(['\u{2019}', '\u{2018}'], "'")
         .split(|c: char| !(c.is_alphanumeric() || c == '\''))
@@ -97,8 +100,11 @@ fn tokens(text: &str) -> Vec<String> {
 
 /// Reports each clause with a word the parser does not read, unless the clause was
 /// reported already.
-pub(super) fn report_unread(p: &mut Proposal, clauses: &[(String, usize)], scene: &SceneInfo) {
-    let known = vocabulary(scene);
+pub(super) fn report_unread(
+    p: &mut Proposal,
+    clauses: &[(String, usize)],
+    known: &HashSet<String>,
+) {
     for (clause, _) in clauses {
         if p.unparsed
             .iter()

@@ -3,7 +3,7 @@
 //! earlier name) give a target and a relative object, and the words between them the
 //! relation. What it cannot read goes to `Proposal::unparsed`, never guessed.
 
-use super::coverage::report_unread;
+use super::coverage::{report_unread, study_vocabulary};
 use super::heading::without_heading;
 use super::order::bottom_first;
 use super::relations::{
@@ -469,7 +469,7 @@ impl GoalTranslator for OfflineGoalParser {
         }
         let mut read = parts;
         read.extend(heading.map(|h| (h.to_lowercase(), 0)));
-        report_unread(&mut r.p, &read, scene);
+        report_unread(&mut r.p, &read, &study_vocabulary(scene));
         Ok(r.p)
     }
 }

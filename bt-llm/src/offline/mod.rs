@@ -5,6 +5,7 @@
 mod coverage;
 mod goal_parser;
 mod heading;
+mod library_parser;
 mod order;
 mod pronouns;
 mod relations;
@@ -12,9 +13,27 @@ mod resolver;
 mod words;
 
 pub use goal_parser::OfflineGoalParser;
+pub use library_parser::LibraryGoalParser;
 pub use resolver::OfflineResolver;
 
+use bt_core::goals::GoalTranslator;
 use bt_core::prelude::*;
+
+/// The offline goal translator for `library`: the study's parser when the library has one
+/// of the study's goal conditions (`at pos`, `in` over a `target_object`; a task's subset
+/// may lack the other), else [`LibraryGoalParser`] over its templates.
+pub fn offline_translator(library: &NodeLibrary) -> Box<dyn GoalTranslator + Send> {
+    let study = ["at pos", "in"].iter().any(|c| {
+        library
+            .get(c)
+            .is_some_and(|b| b.kind == LeafKind::Condition && b.param("target_object").is_some())
+    });
+    if study {
+        Box::new(OfflineGoalParser)
+    } else {
+        Box::new(LibraryGoalParser::new(library.clone()))
+    }
+}
 
 /// Half a turn as the study's goals and the angle parameter's bounds write it.
 #[expect(

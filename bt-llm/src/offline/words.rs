@@ -5,8 +5,8 @@ use super::{HALF_TURN, QUARTER_TURN};
 use bt_core::goals::SceneInfo;
 use std::f64::consts::PI;
 
-/// Words that name each object: its full name, and each word of it no other object shares;
-/// longest first, so "green cube" wins over "green".
+/// Words that name each object: its full name, and each word of it no other object shares
+/// (but no article or preposition); longest first, so "green cube" wins over "green".
 pub(super) fn aliases(scene: &SceneInfo) -> Vec<(String, usize)> {
     let mut out = Vec::new();
     for (i, o) in scene.objects.iter().enumerate() {
@@ -17,7 +17,9 @@ pub(super) fn aliases(scene: &SceneInfo) -> Vec<(String, usize)> {
                 scene.objects.iter().enumerate().any(|(j, p)| {
                     j != i && p.name.to_lowercase().split_whitespace().any(|x| x == w)
                 });
-            if !shared && w != name {
+            // "shelf a" is not named by every "a".
+            let function_word = ["a", "an", "the", "i", "of", "on", "in", "to", "at", "and"];
+            if !shared && w != name && !function_word.contains(&w) {
                 out.push((w.to_string(), i));
             }
         }
