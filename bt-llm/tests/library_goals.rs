@@ -8,28 +8,34 @@ use bt_core::goals::{GoalTranslator, Proposal, SceneInfo, SceneObject};
 use bt_core::prelude::*;
 use bt_llm::{LibraryGoalParser, offline_translator};
 
-/// A gripper on a line: where it is, what it holds, what lies on what.
-const GRIPPER: &str = r#"
+/// A kitchen robot: where it is, what it carries, which dish is in which cupboard.
+const KITCHEN: &str = r#"
 version = 1
 [[conditions]]
-template = "at {place}"
+template = "near {place}"
 params = [{ name = "place", type = { type = "object", domain = "any" } }]
 [[conditions]]
-template = "holding {item}"
-params = [{ name = "item", type = { type = "object", domain = "movable" } }]
+template = "carrying {dish}"
+params = [{ name = "dish", type = { type = "object", domain = "movable" } }]
 [[conditions]]
-template = "{item} on {place}"
-params = [{ name = "item", type = { type = "object", domain = "movable" } }, { name = "place", type = { type = "object", domain = "container" } }]
+template = "{dish} in {cupboard}"
+params = [
+  { name = "dish", type = { type = "object", domain = "movable" } },
+  { name = "cupboard", type = { type = "object", domain = "container" } },
+]
 [[actions]]
-template = "pick {item}"
-params = [{ name = "item", type = { type = "object", domain = "movable" } }]
-preconditions = ["at {item}"]
-postconditions = ["holding {item}"]
+template = "take {dish}"
+params = [{ name = "dish", type = { type = "object", domain = "movable" } }]
+preconditions = ["near {dish}"]
+postconditions = ["carrying {dish}"]
 [[actions]]
-template = "drop {item} on {place}"
-params = [{ name = "item", type = { type = "object", domain = "movable" } }, { name = "place", type = { type = "object", domain = "container" } }]
-preconditions = ["holding {item}", "at {place}"]
-postconditions = ["{item} on {place}", "not holding {item}"]
+template = "store {dish} in {cupboard}"
+params = [
+  { name = "dish", type = { type = "object", domain = "movable" } },
+  { name = "cupboard", type = { type = "object", domain = "container" } },
+]
+preconditions = ["carrying {dish}", "near {cupboard}"]
+postconditions = ["{dish} in {cupboard}", "not carrying {dish}"]
 "#;
 
 /// Two conditions whose words mean nearly the same: "next to" reads as either.
@@ -43,7 +49,7 @@ template = "{item} beside {place}"
 params = [{ name = "item", type = { type = "object", domain = "any" } }, { name = "place", type = { type = "object", domain = "any" } }]
 "#;
 
-/// The apple and the shelf; `flagged` says which can move and which holds things.
+/// The cup and the cupboard; `flagged` says which can move and which holds things.
 fn scene(flagged: bool) -> SceneInfo {
     let object = |name: &str, movable: bool| SceneObject {
         name: name.into(),
@@ -53,7 +59,7 @@ fn scene(flagged: bool) -> SceneInfo {
         half_extents: [0.0; 3],
     };
     SceneInfo {
-        objects: vec![object("apple", true), object("shelf", false)],
+        objects: vec![object("cup", true), object("cupboard", false)],
         ..SceneInfo::default()
     }
 }
@@ -82,51 +88,51 @@ fn templates_read_sentences_and_report_what_they_do_not() {
     // (sentence, objects flagged, goals, something not understood)
     let cases: [(&str, bool, &[&str], bool); 10] = [
         (
-            "put the apple on the shelf",
+            "put the cup in the cupboard",
             false,
-            &[r#""apple" on "shelf"?"#],
-            false,
-        ),
-        (
-            "the apple should end up on top of the shelf",
-            true,
-            &[r#""apple" on "shelf"?"#],
+            &[r#""cup" in "cupboard"?"#],
             false,
         ),
         (
-            "put the apple onto the shelf",
+            "the cup should end up inside the cupboard",
             true,
-            &[r#""apple" on "shelf"?"#],
+            &[r#""cup" in "cupboard"?"#],
             false,
         ),
-        // Holding the apple is the way to put it there, not a goal of its own.
         (
-            "pick up the apple and put it on the shelf",
+            "store the cup into the cupboard",
             true,
-            &[r#""apple" on "shelf"?"#],
+            &[r#""cup" in "cupboard"?"#],
             false,
         ),
-        ("hold the apple", true, &[r#"holding "apple"?"#], false),
-        ("go to the shelf", true, &[r#"at "shelf"?"#], false),
+        // Carrying the cup is the way to store it, not a goal of its own.
         (
-            "put the apple on the shelf gently",
+            "pick up the cup and put it in the cupboard",
             true,
-            &[r#""apple" on "shelf"?"#],
+            &[r#""cup" in "cupboard"?"#],
+            false,
+        ),
+        ("carry the cup", true, &[r#"carrying "cup"?"#], false),
+        ("go to the cupboard", true, &[r#"near "cupboard"?"#], false),
+        (
+            "put the cup in the cupboard gently",
+            true,
+            &[r#""cup" in "cupboard"?"#],
             true,
         ),
-        // The shelf cannot move, the apple holds nothing: no template fits.
-        ("put the shelf on the apple", true, &[], true),
+        // The cupboard cannot move, the cup holds nothing: no template fits.
+        ("put the cupboard in the cup", true, &[], true),
         // Without flags the scene says nothing against it.
         (
-            "put the shelf on the apple",
+            "put the cupboard in the cup",
             false,
-            &[r#""shelf" on "apple"?"#],
+            &[r#""cupboard" in "cup"?"#],
             false,
         ),
         ("sing a song", true, &[], true),
     ];
     for (text, flagged, want, unparsed) in cases {
-        let (p, goals) = read(GRIPPER, text, flagged);
+        let (p, goals) = read(KITCHEN, text, flagged);
         assert_eq!(goals, want, "{text:?}: {p:?}");
         assert_eq!(
             !p.unparsed.is_empty(),
@@ -136,22 +142,20 @@ fn templates_read_sentences_and_report_what_they_do_not() {
         );
         assert!(p.ambiguous.is_empty(), "{text:?}: {:?}", p.ambiguous);
     }
-    let (p, _) = read(GRIPPER, "put the apple on the shelf gently", true);
+    let (p, _) = read(KITCHEN, "put the cup in the cupboard gently", true);
     assert_eq!(p.unparsed[0].reason, r#"words not understood: "gently""#);
 }
 
 #[test]
 fn two_templates_reading_a_clause_alike_are_an_ambiguity() {
-    let (p, goals) = read(NEIGHBOURS, "put the apple next to the shelf", false);
-    assert_eq!(goals, [r#""apple" near "shelf"?"#]);
+    let (p, goals) = read(NEIGHBOURS, "put the cup next to the cupboard", false);
+    assert_eq!(goals, [r#""cup" near "cupboard"?"#]);
     assert_eq!(p.ambiguous.len(), 1, "{p:?}");
     assert_eq!(p.ambiguous[0].alternatives, [r#""beside""#]);
     // A template's own word settles it.
-    let (p, goals) = read(NEIGHBOURS, "put the apple beside the shelf", false);
-    assert_eq!(
-        (goals.as_slice(), p.ambiguous.len()),
-        ([r#""apple" beside "shelf"?"#.to_string()].as_slice(), 0)
-    );
+    let (p, goals) = read(NEIGHBOURS, "put the cup beside the cupboard", false);
+    assert_eq!(goals, [r#""cup" beside "cupboard"?"#]);
+    assert!(p.ambiguous.is_empty(), "{p:?}");
 }
 
 #[test]
@@ -180,7 +184,9 @@ fn the_study_library_keeps_the_study_parser() {
         .translate("put the green cube in the bowl", &scene)
         .unwrap();
     assert_eq!(p.reasoning, "offline parser");
-    let mut own = offline_translator(&NodeLibrary::from_toml_str(GRIPPER).unwrap());
-    let p = own.translate("put the apple on the shelf", &scene).unwrap();
+    let mut own = offline_translator(&NodeLibrary::from_toml_str(KITCHEN).unwrap());
+    let p = own
+        .translate("put the cup in the cupboard", &scene)
+        .unwrap();
     assert!(p.reasoning.contains("templates"), "{p:?}");
 }

@@ -109,9 +109,13 @@ fn synonyms(word: &str) -> Vec<&'static str> {
         out.extend(NEAR);
         out.extend(["at", "near", "by", "to"]);
     }
-    if ["holding", "hold", "holds", "held"].contains(&word) {
+    let holding = [
+        "holding", "hold", "holds", "held", "carrying", "carry", "carries",
+    ];
+    if holding.contains(&word) {
         out.extend(GRASP);
-        out.extend(["carry", "carrying", "has", "have", "held", "holds"]);
+        out.extend(holding);
+        out.extend(["has", "have", "grasping"]);
     }
     out
 }
