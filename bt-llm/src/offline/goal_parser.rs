@@ -5,7 +5,7 @@
 
 use super::coverage::{report_unread, study_vocabulary};
 use super::heading::without_heading;
-use super::order::bottom_first;
+use super::order::{bottom_first, stacked};
 use super::relations::{
     GRASP, IN, LEFT_ALONE, LEFT_AS_IS, NEAR, ON, PRONOUNS, Relation, TOWER, direction, inside,
     relation, relation_words, stack_height,
@@ -264,10 +264,9 @@ impl Reading<'_> {
         if !again {
             return None;
         }
-        let last = self.p.conditions.last()?.as_leaf()?.clone();
-        let stacking = last.behavior == "at pos"
-            && matches!(last.params.get("offset"), Some(ParamValue::Vec3([x, y, z])) if *x == 0.0 && *y == 0.0 && *z > 0.0);
-        if stacking || last.object("target_object") == Some(name.as_str()) {
+        let node = self.p.conditions.last()?;
+        let last = node.as_leaf()?.clone();
+        if stacked(node).is_some() || last.object("target_object") == Some(name.as_str()) {
             return None;
         }
         let mut leaf = last;
