@@ -118,6 +118,8 @@ impl Physics {
         world.gravity = Vector::new(0.0, 0.0, -9.81);
         world.integration_parameters.dt =
             (scene.timing.tick / scene.timing.substeps.max(1) as f64) as f32;
+        // Zero CCD substeps is rapier's switch for all of its CCD (docs/tasks.md "Physics").
+        world.integration_parameters.max_ccd_substeps = usize::from(scene.timing.ccd);
         let floor = world.bodies.insert(RigidBodyBuilder::fixed());
         world.colliders.insert_with_parent(
             ColliderBuilder::cuboid(50.0, 50.0, 0.05)

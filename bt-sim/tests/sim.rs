@@ -320,6 +320,55 @@ fn physics_settles_dropped_objects() {
     );
 }
 
+/// Where `object` rests after `text` runs 40 ticks in tableware, with rapier's CCD on or off.
+fn rest_in_tableware(text: &str, object: &str, ccd: bool) -> [f64; 3] {
+    let mut scene = Scene::task("tableware").unwrap();
+    scene.timing.ccd = ccd;
+    let sim = TaskSimulator::new(scene);
+    let mut session = sim.start(&tree(&sim, text)).unwrap();
+    for _ in 0..40 {
+        session.tick().unwrap();
+    }
+    session
+        .world()
+        .sim_state()
+        .world
+        .object(object)
+        .unwrap()
+        .position
+}
+
+#[test]
+fn the_highest_drops_land_on_the_plate_without_ccd() {
+    // CCD is off by default (docs/tasks.md "Physics"): the farthest fall a place allows (its
+    // offset's z at the bound 0.1 m, plus the release gap) must still stop on the 2 cm plate,
+    // where it stops with CCD on, and not pass through it to the table.
+    let check = |object: &str, approach: &str, offset: &str, rest_z: f64| {
+        let text = format!(
+            r#"sm( move to "{object}" {approach} -1.57! grasp "{object}"! move to "plate" (0.0, 0.75) -1.57! place "{object}" at "plate" {offset} 0.0! idle! )"#
+        );
+        let off = rest_in_tableware(&text, object, false);
+        let on = rest_in_tableware(&text, object, true);
+        assert!(
+            (off[2] - rest_z).abs() < 0.003,
+            "{object}: rests at {off:?}"
+        );
+        let apart = off
+            .iter()
+            .zip(on)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>();
+        assert!(
+            apart.sqrt() < 0.002,
+            "{object}: {off:?} without CCD, {on:?} with it"
+        );
+    };
+    // The plate's top is at z = 0.32; the fork and knife are 1 cm thick, the glass 12 cm high.
+    check("fork", "(-0.5, 0.0)", "(0.0, 0.0, 0.1)", 0.325);
+    check("knife", "(0.0, 0.65)", "(0.05, 0.0, 0.1)", 0.325);
+    check("glass", "(0.0, 0.5)", "(0.0, 0.0, 0.1)", 0.38);
+}
+
 #[test]
 fn bad_scenes_are_refused_with_the_reason() {
     let base = Scene::task("cubes_and_bowl").unwrap();

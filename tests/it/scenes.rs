@@ -216,3 +216,49 @@ fn tower_separates_the_planner_from_the_learning_methods() {
     let zero = task.normalise(score(&failing).true_score()).unwrap();
     assert!(zero.abs() < 0.01, "{zero}");
 }
+
+/// A tree's true score in the scenes `task` is scored over, with rapier's CCD on or off.
+fn scored_with_ccd(task: &str, tree: &BehaviorTree, ccd: bool) -> f64 {
+    let mut scene = Scene::task(task).unwrap();
+    scene.timing.ccd = ccd;
+    let scenes = TaskSimulator::sampled(&scene).unwrap();
+    let scorer = TaskSimulator::new(scene);
+    scenes
+        .episode(tree, &mut scorer.scorer(None))
+        .unwrap()
+        .true_score()
+}
+
+#[test]
+fn ccd_off_moves_no_reference_or_planned_score_by_a_thousandth() {
+    // The measured reason CCD is off by default (docs/tasks.md "Physics"): on every task,
+    // every shipped solution and the planner's tree score within 0.1 % of CCD on.
+    let dir = format!("{}/../bt-sim/tasks/solutions", env!("CARGO_MANIFEST_DIR"));
+    let mut moved = 0;
+    for task in bt_sim::task_names() {
+        let mut trees = vec![("planned".to_string(), {
+            bt_tests::planned_tree(&bt_tests::plan_task_sentence(task)).unwrap()
+        })];
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let name = entry.unwrap().file_name().into_string().unwrap();
+            if name.starts_with(&format!("{task}.")) && name.ends_with(".bt") {
+                let text = std::fs::read_to_string(format!("{dir}/{name}")).unwrap();
+                trees.push((name, bt_tests::study_tree(&text)));
+            }
+        }
+        assert!(trees.len() >= 2, "{task}: no shipped solution");
+        for (name, tree) in trees {
+            let (off, on) = (
+                scored_with_ccd(task, &tree, false),
+                scored_with_ccd(task, &tree, true),
+            );
+            assert!(
+                ((off - on) / on).abs() <= 1e-3,
+                "{task} {name}: {off} without CCD, {on} with it"
+            );
+            moved += usize::from(off != on);
+        }
+    }
+    // The switch reaches rapier: some episodes do differ (cubes_and_bowl's plan by 0.06 %).
+    assert!(moved > 0, "no score moved: the ccd switch does nothing");
+}

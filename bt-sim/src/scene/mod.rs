@@ -292,6 +292,11 @@ pub struct Timing {
     pub substeps: u32,
     /// Seconds a body must rest before it sleeps and physics stops stepping (0.4).
     pub time_until_sleep: f64,
+    /// Rapier's continuous collision detection for fast bodies (off). Off, the shipped
+    /// tasks' episodes run 3.4 times faster on tableware and move no reference or planned
+    /// score by more than 0.07 % (docs/tasks.md "Physics"); turn it on for scenes whose
+    /// objects fall farther or are thinner than the skills' bounds allow.
+    pub ccd: bool,
 }
 
 impl Default for Timing {
@@ -300,6 +305,7 @@ impl Default for Timing {
             tick: 0.2,
             substeps: 10,
             time_until_sleep: 0.4,
+            ccd: false,
         }
     }
 }
