@@ -19,6 +19,19 @@ fn free_port() -> u16 {
     l.local_addr().unwrap().port()
 }
 
+/// A publisher on a free port. It binds that port and the next, and the next may be taken
+/// (by another test's publisher: seen once in a workspace run), so it tries a few ports.
+fn publisher_on_free_port(tree: &BehaviorTree, lib: &NodeLibrary) -> Groot2Publisher {
+    let mut last = None;
+    for _ in 0..10 {
+        match Groot2Publisher::bind(tree, lib, free_port(), 3) {
+            Ok(p) => return p,
+            Err(e) => last = Some(e),
+        }
+    }
+    panic!("no free pair of ports: {last:?}")
+}
+
 /// Sends a request of `kind` (with a second part if `body` is given); the reply's parts.
 fn ask(port: u16, kind: u8, body: Option<&str>) -> Vec<Vec<u8>> {
     request(port, kind, body.map(str::as_bytes), Duration::from_secs(10)).unwrap()
@@ -36,7 +49,7 @@ fn setup(condition: Status) -> (Groot2Publisher, Executor, ScriptedWorld) {
     let tree = import("s( c? a! )", &lib, Format::StringForm, &Origin::Code)
         .unwrap()
         .tree;
-    let publisher = Groot2Publisher::bind(&tree, &lib, free_port(), 3).unwrap();
+    let publisher = publisher_on_free_port(&tree, &lib);
     let mut exec = Executor::new(&tree, &lib).unwrap();
     exec.observe(Some(publisher.observer()));
     let world = ScriptedWorld::new().script(NodeId(1), &[condition]);
