@@ -29,8 +29,10 @@ pub fn run_episode<S: Simulator + ?Sized>(
     Ok(score)
 }
 
-/// `run(0)` .. `run(jobs - 1)` on `threads` threads (at least 1), job `j` on thread
-/// `j % threads`, results in job order; `None` where a job panicked. What
+/// `run(0)` .. `run(jobs - 1)` on `threads` threads (at least 1), results in job order;
+/// `None` where a job panicked. Each thread takes the next job not yet taken, so a long
+/// episode on one thread does not leave the other idle (GP's children range from one tick to
+/// the tick limit); which thread ran a job never changes its result. What
 /// [`Simulator::run_batch`] runs on, for simulators that batch other jobs than one episode
 /// per tree (e.g. [`crate::scenes::MultiSceneSimulator`]: one per tree and scene).
 pub fn run_parallel<R: Send>(
@@ -38,27 +40,32 @@ pub fn run_parallel<R: Send>(
     threads: usize,
     run: impl Fn(usize) -> R + Sync,
 ) -> Vec<Option<R>> {
+    let guarded = |j: usize| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(j))).ok();
     let threads = threads.clamp(1, jobs.max(1));
     if threads == 1 {
-        return (0..jobs).map(|j| Some(run(j))).collect();
+        return (0..jobs).map(guarded).collect();
     }
+    let next = std::sync::atomic::AtomicUsize::new(0);
     let mut results: Vec<Option<R>> = (0..jobs).map(|_| None).collect();
     std::thread::scope(|scope| {
         let handles: Vec<_> = (0..threads)
-            .map(|t| {
-                let run = &run;
+            .map(|_| {
+                let (guarded, next) = (&guarded, &next);
                 scope.spawn(move || {
-                    (t..jobs)
-                        .step_by(threads)
-                        .map(|j| (j, run(j)))
-                        .collect::<Vec<_>>()
+                    let mut done = Vec::new();
+                    loop {
+                        let j = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        if j >= jobs {
+                            break done;
+                        }
+                        done.push((j, guarded(j)));
+                    }
                 })
             })
             .collect();
         for h in handles {
-            // A panicking job leaves its slots empty.
             if let Ok(done) = h.join() {
-                done.into_iter().for_each(|(j, r)| results[j] = Some(r));
+                done.into_iter().for_each(|(j, r)| results[j] = r);
             }
         }
     });

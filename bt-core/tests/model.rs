@@ -283,6 +283,32 @@ fn driver_stops_for_each_reason() {
 }
 
 #[test]
+fn parallel_jobs_come_back_in_order_and_a_panic_empties_only_its_own_slot() {
+    // Jobs of very uneven length (as GP's children are), one of which panics: every other
+    // result is kept, in job order, the same on any thread count. (With a fixed split of
+    // the jobs, the panic used to empty every slot of its thread.)
+    let run = |j: usize| {
+        if j == 5 {
+            panic!("job 5 fails");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(if j.is_multiple_of(7) {
+            20
+        } else {
+            1
+        }));
+        j * j
+    };
+    let expected: Vec<Option<usize>> = (0..24).map(|j| (j != 5).then_some(j * j)).collect();
+    for threads in [1, 2, 3, 8] {
+        assert_eq!(
+            bt_core::simulator::run_parallel(24, threads, run),
+            expected,
+            "{threads} threads"
+        );
+    }
+}
+
+#[test]
 fn batches_are_identical_on_any_thread_count() {
     let lib = NodeLibrary::study();
     let mut rng = rand::rngs::SmallRng::seed_from_u64(17);

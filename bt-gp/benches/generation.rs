@@ -1,4 +1,4 @@
-//! One GP generation of 32 on cubes_and_bowl's reference solution, on 2 threads.
+//! One GP generation of 32 from each study task's reference solution, on 2 threads.
 //!
 //! `cargo bench -p bt-gp --bench generation`
 
@@ -9,9 +9,15 @@ use bt_sim::TaskSimulator;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn generation(c: &mut Criterion) {
-    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    for task in ["cubes_and_bowl", "tableware", "trashpicking"] {
+        one_task(c, task);
+    }
+}
+
+fn one_task(c: &mut Criterion, task: &str) {
+    let sim = TaskSimulator::load(task).unwrap();
     let path = format!(
-        "{}/../bt-sim/tasks/solutions/cubes_and_bowl.bt",
+        "{}/../bt-sim/tasks/solutions/{task}.bt",
         env!("CARGO_MANIFEST_DIR")
     );
     let seed = import(
@@ -23,7 +29,7 @@ fn generation(c: &mut Criterion) {
     .unwrap()
     .tree;
     let lib = NodeLibrary::study();
-    c.bench_function("gp/generation_32_cubes_and_bowl_2threads", |b| {
+    c.bench_function(&format!("gp/generation_32_{task}_2threads"), |b| {
         b.iter_batched(
             || {
                 // A fresh run after its first generation, so each measured step is one

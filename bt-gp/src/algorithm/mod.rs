@@ -1,7 +1,7 @@
 //! The GP run: population, rank selection, elites, insert-crossover, chained mutations, a
 //! bounded fitness cache keyed by a hash of the canonical string form, one parallel batch per generation.
 
-use crate::cache::{self, FitnessCache};
+use crate::cache::FitnessCache;
 use crate::operators;
 use crate::params::GpValidParams;
 use bt_core::grammar::Grammar;
@@ -10,6 +10,7 @@ use rand::{Rng, RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::collections::{BTreeMap, BTreeSet};
 
+mod evaluate;
 mod snapshot;
 
 /// One member of the population.
@@ -186,23 +187,28 @@ where
         Some(t)
     }
 
-    /// Draws until a child is valid and new (at most `max_tries` times).
+    /// Draws until a child is valid and new (at most `max_tries` times); returns it with
+    /// its key, which is computed once per tree (the string form was 5 % of `solve`).
     fn child(
         &mut self,
         make: &mut dyn FnMut(&mut Self) -> Option<BehaviorTree>,
         taken: &BTreeSet<String>,
-    ) -> Option<BehaviorTree> {
-        let seed = self.seed.clone()?;
+    ) -> Option<(BehaviorTree, String)> {
+        // Taken out for the draws instead of cloned per child; no operator reads it.
+        let seed = self.seed.take()?;
+        let mut found = None;
         for _ in 0..self.params.max_tries {
             if let Some(t) = make(self) {
                 let t = if self.params.trim { t.trimmed() } else { t };
                 let key = self.key(&t);
-                if self.valid(&t, &seed) && !taken.contains(&key) {
-                    return Some(t);
+                if !taken.contains(&key) && self.valid(&t, &seed) {
+                    found = Some((t, key));
+                    break;
                 }
             }
         }
-        None
+        self.seed = Some(seed);
+        found
     }
 
     /// Rank selection: index `i` of a best-first list of `n` is drawn with weight `n - i`.
@@ -219,62 +225,6 @@ where
         0
     }
 
-    /// Scores trees, simulating only those not in the cache, as one parallel batch.
-    fn evaluate(&mut self, trees: Vec<BehaviorTree>) -> Result<(Vec<Member>, u64, u64), CoreError> {
-        let keys: Vec<String> = trees.iter().map(|t| self.key(t)).collect();
-        let hashes: Vec<cache::Key> = keys.iter().map(|k| cache::key_of(k)).collect();
-        let mut todo: Vec<usize> = Vec::new();
-        let mut seen = std::collections::HashSet::new();
-        for (i, h) in hashes.iter().enumerate() {
-            if !self.cache.contains(*h) && seen.insert(*h) {
-                todo.push(i);
-            }
-        }
-        // The last generation of a budget evaluates only what is left of it; children left
-        // unevaluated are dropped (`--evaluations 400` used to make 413).
-        if let Some(left) = self.remaining {
-            todo.truncate(usize::try_from(left).unwrap_or(usize::MAX));
-        }
-        let batch: Vec<BehaviorTree> = todo.iter().map(|&i| trees[i].clone()).collect();
-        let results = self
-            .sim
-            .run_batch(&batch, &self.make_scorer, self.params.threads);
-        // This batch's scores stay here until the members are built: a small cache may
-        // evict them at once.
-        let mut fresh = std::collections::HashMap::new();
-        for (&i, r) in todo.iter().zip(results) {
-            let score = r.unwrap_or_else(|e| {
-                // A tree the world cannot run (an unknown object, say) is the worst possible.
-                let mut s = Score {
-                    value: f64::NEG_INFINITY,
-                    ..Score::default()
-                };
-                s.metrics.insert("error".into(), 1.0);
-                let _ = e;
-                s
-            });
-            self.cache.insert(hashes[i], score.clone());
-            fresh.insert(hashes[i], score);
-        }
-        let evaluations = todo.len() as u64;
-        if let Some(left) = &mut self.remaining {
-            *left = left.saturating_sub(evaluations);
-        }
-        let mut members = Vec::with_capacity(trees.len());
-        for ((tree, key), h) in trees.into_iter().zip(keys).zip(hashes) {
-            let score = match fresh.get(&h) {
-                Some(s) => Some(s.clone()),
-                None => self.cache.get(h),
-            };
-            if let Some(score) = score {
-                members.push(Member { tree, key, score });
-            }
-        }
-        let hits = members.len() as u64 - evaluations;
-        self.cache.record(members.len() as u64, hits);
-        Ok((members, evaluations, hits))
-    }
-
     fn sort(members: &mut [Member]) {
         members.sort_by(|a, b| {
             b.score
@@ -287,7 +237,7 @@ where
     /// The population and best of a restored checkpoint, simulated again.
     fn rescore(&mut self) -> Result<(u64, u64), CoreError> {
         let trees = std::mem::take(&mut self.restored);
-        let (mut members, evals, hits) = self.evaluate(trees)?;
+        let (mut members, evals, hits) = self.evaluate(self.keyed(trees))?;
         Self::sort(&mut members);
         members.dedup_by(|a, b| a.key == b.key);
         if let Some(top) = members.first() {
@@ -306,20 +256,21 @@ where
             .seed
             .clone()
             .ok_or(CoreError::NotInitialised { method: "GP" })?;
-        let mut trees = vec![seed.clone()];
+        let mut trees = vec![(seed.clone(), self.seed_key.clone())];
         let mut taken: BTreeSet<String> = [self.seed_key.clone()].into();
-        for t in std::mem::take(&mut self.injected) {
-            if taken.insert(self.key(&t)) {
-                trees.push(t);
+        let injected = std::mem::take(&mut self.injected);
+        for (t, key) in self.keyed(injected) {
+            if taken.insert(key.clone()) {
+                trees.push((t, key));
                 self.injected_taken += 1;
             }
         }
         while trees.len() < self.params.population {
             let parent = seed.clone();
             match self.child(&mut |gp| gp.mutant(&parent), &taken) {
-                Some(t) => {
-                    taken.insert(self.key(&t));
-                    trees.push(t);
+                Some((t, key)) => {
+                    taken.insert(key.clone());
+                    trees.push((t, key));
                 }
                 None => break,
             }
@@ -340,35 +291,35 @@ where
         let n = ranked.len();
         let mut taken: BTreeSet<String> = self.population.iter().map(|m| m.key.clone()).collect();
         let mut children = Vec::new();
-        for t in std::mem::take(&mut self.injected) {
-            if taken.insert(self.key(&t)) {
-                children.push(t);
+        let injected = std::mem::take(&mut self.injected);
+        for (t, key) in self.keyed(injected) {
+            if taken.insert(key.clone()) {
+                children.push((t, key));
                 self.injected_taken += 1;
             }
         }
         for _ in 0..self.params.crossover_children / 2 {
-            let a = ranked[Self::rank_pick(&mut self.rng, n)].tree.clone();
-            let b = ranked[Self::rank_pick(&mut self.rng, n)].tree.clone();
+            let a = &ranked[Self::rank_pick(&mut self.rng, n)].tree;
+            let b = &ranked[Self::rank_pick(&mut self.rng, n)].tree;
             if self.params.fixed_structure {
                 break;
             }
             for (x, y) in [(&a, &b), (&b, &a)] {
-                let (x, y) = (x.clone(), y.clone());
-                if let Some(t) = self.child(
-                    &mut |gp| operators::insert_crossover(&x, &y, &mut gp.rng),
+                if let Some((t, key)) = self.child(
+                    &mut |gp| operators::insert_crossover(x, y, &mut gp.rng),
                     &taken,
                 ) {
-                    taken.insert(self.key(&t));
-                    children.push(t);
+                    taken.insert(key.clone());
+                    children.push((t, key));
                 }
             }
         }
         for _ in 0..self.params.mutation_parents {
-            let parent = ranked[Self::rank_pick(&mut self.rng, n)].tree.clone();
+            let parent = &ranked[Self::rank_pick(&mut self.rng, n)].tree;
             for _ in 0..self.params.children_per_parent {
-                if let Some(t) = self.child(&mut |gp| gp.mutant(&parent), &taken) {
-                    taken.insert(self.key(&t));
-                    children.push(t);
+                if let Some((t, key)) = self.child(&mut |gp| gp.mutant(parent), &taken) {
+                    taken.insert(key.clone());
+                    children.push((t, key));
                 }
             }
         }
