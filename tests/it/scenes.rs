@@ -236,9 +236,8 @@ fn ccd_off_moves_no_reference_or_planned_score_by_a_thousandth() {
     let dir = format!("{}/../bt-sim/tasks/solutions", env!("CARGO_MANIFEST_DIR"));
     let mut moved = 0;
     for task in bt_sim::task_names() {
-        let mut trees = vec![("planned".to_string(), {
-            bt_tests::planned_tree(&bt_tests::plan_task_sentence(task)).unwrap()
-        })];
+        let planned = bt_tests::planned_tree(&bt_tests::plan_task_sentence(task)).unwrap();
+        let mut trees = vec![("planned".to_string(), planned)];
         for entry in std::fs::read_dir(&dir).unwrap() {
             let name = entry.unwrap().file_name().into_string().unwrap();
             if name.starts_with(&format!("{task}.")) && name.ends_with(".bt") {

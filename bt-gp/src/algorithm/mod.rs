@@ -211,6 +211,19 @@ where
         found
     }
 
+    /// The trees injected since the last generation that are not `taken` yet, with their
+    /// keys (now taken too).
+    fn take_injected(&mut self, taken: &mut BTreeSet<String>) -> Vec<(BehaviorTree, String)> {
+        let injected = std::mem::take(&mut self.injected);
+        let fresh: Vec<_> = self
+            .keyed(injected)
+            .into_iter()
+            .filter(|(_, key)| taken.insert(key.clone()))
+            .collect();
+        self.injected_taken += fresh.len() as u64;
+        fresh
+    }
+
     /// Rank selection: index `i` of a best-first list of `n` is drawn with weight `n - i`.
     fn rank_pick(rng: &mut impl Rng, n: usize) -> usize {
         let total = n * (n + 1) / 2;
@@ -258,16 +271,9 @@ where
             .ok_or(CoreError::NotInitialised { method: "GP" })?;
         let mut trees = vec![(seed.clone(), self.seed_key.clone())];
         let mut taken: BTreeSet<String> = [self.seed_key.clone()].into();
-        let injected = std::mem::take(&mut self.injected);
-        for (t, key) in self.keyed(injected) {
-            if taken.insert(key.clone()) {
-                trees.push((t, key));
-                self.injected_taken += 1;
-            }
-        }
+        trees.extend(self.take_injected(&mut taken));
         while trees.len() < self.params.population {
-            let parent = seed.clone();
-            match self.child(&mut |gp| gp.mutant(&parent), &taken) {
+            match self.child(&mut |gp| gp.mutant(&seed), &taken) {
                 Some((t, key)) => {
                     taken.insert(key.clone());
                     trees.push((t, key));
@@ -290,14 +296,7 @@ where
         }
         let n = ranked.len();
         let mut taken: BTreeSet<String> = self.population.iter().map(|m| m.key.clone()).collect();
-        let mut children = Vec::new();
-        let injected = std::mem::take(&mut self.injected);
-        for (t, key) in self.keyed(injected) {
-            if taken.insert(key.clone()) {
-                children.push((t, key));
-                self.injected_taken += 1;
-            }
-        }
+        let mut children = self.take_injected(&mut taken);
         for _ in 0..self.params.crossover_children / 2 {
             let a = &ranked[Self::rank_pick(&mut self.rng, n)].tree;
             let b = &ranked[Self::rank_pick(&mut self.rng, n)].tree;
