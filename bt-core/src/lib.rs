@@ -31,6 +31,7 @@ pub mod scenes;
 pub mod score;
 pub mod simulator;
 pub mod suggester;
+pub mod trace;
 pub mod world_episode;
 // 7. ready-made parts for a robot of one's own
 pub mod goal_scorer;
@@ -55,10 +56,11 @@ pub mod prelude {
     pub use crate::params::ParamGuard;
     pub use crate::robot::{Robot, RobotSimulator, RobotWorld};
     pub use crate::score::{Score, Scorer};
-    pub use crate::simulator::{Episode, Simulator};
+    pub use crate::simulator::{Episode, Simulator, TracedRun};
     pub use crate::status::Status;
     pub use crate::suggester::{Budget, Candidate, Driver, StepReport, StopReason, Suggester};
     pub use crate::tick::{Executor, TickReport};
+    pub use crate::trace::Trace;
     pub use crate::tree::{
         BehaviorTree, Control, Decorator, Leaf, LeafKind, Node, NodeId, NodeKind, Tree,
     };

@@ -5,7 +5,8 @@
 
 use crate::error::CoreError;
 use crate::score::{GoalStatus, Score, Scorer, Truth};
-use crate::simulator::{Simulator, panicked, run_parallel};
+use crate::simulator::{Simulator, TracedRun, panicked, run_parallel};
+use crate::trace::{SceneTraces, Trace};
 use crate::tree::{BehaviorTree, Leaf};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -60,6 +61,25 @@ impl<S: Simulator> MultiSceneSimulator<S> {
     /// The scenes, in order.
     pub fn scenes(&self) -> &[S] {
         &self.scenes
+    }
+
+    /// One tree's runs in every scene as one run: the scores combined (the first error
+    /// wins), the traces kept per scene when `record`.
+    fn combine_runs(&self, runs: Vec<TracedRun>, record: bool) -> TracedRun {
+        let mut traces = Vec::with_capacity(runs.len());
+        let mut scores = Vec::with_capacity(runs.len());
+        for r in runs {
+            traces.push(r.trace);
+            scores.push(r.score);
+        }
+        TracedRun {
+            score: scores
+                .into_iter()
+                .collect::<Result<Vec<_>, _>>()
+                .map(|s| self.combine(s)),
+            trace: (record && traces.iter().any(Option::is_some))
+                .then(|| Trace::new(SceneTraces(traces))),
+        }
     }
 
     /// One score from one per scene, in scene order (one scene: that score unchanged).
@@ -165,6 +185,60 @@ impl<S: Simulator> Simulator for MultiSceneSimulator<S> {
         Ok(self.combine(scores))
     }
 
+    /// The tree in every scene in turn, each scene resuming from its part of `parent`.
+    fn traced_episode(
+        &self,
+        tree: &BehaviorTree,
+        parent: Option<&Trace>,
+        record: bool,
+        scorer: &mut dyn Scorer,
+    ) -> TracedRun {
+        let parents = parent.and_then(|p| p.get::<SceneTraces>());
+        let runs = self.scenes.iter().enumerate().map(|(s, sim)| {
+            let p = parents.and_then(|p| p.0.get(s)).and_then(Option::as_ref);
+            sim.traced_episode(tree, p, record, scorer)
+        });
+        self.combine_runs(runs.collect(), record)
+    }
+
+    /// Every (tree, scene) pair as one job, as in [`Simulator::run_batch`].
+    fn run_traced_batch<Sc, F>(
+        &self,
+        trees: &[BehaviorTree],
+        parents: &[Option<Trace>],
+        record: bool,
+        make_scorer: F,
+        threads: usize,
+    ) -> Vec<TracedRun>
+    where
+        Sc: Scorer,
+        F: Fn() -> Sc + Sync,
+    {
+        let k = self.scenes.len();
+        let scene_parent = |i: usize, s: usize| {
+            let p = parents.get(i).and_then(Option::as_ref)?;
+            p.get::<SceneTraces>()?.0.get(s)?.as_ref()
+        };
+        let mut results = run_parallel(trees.len() * k, threads, |j| {
+            let (i, s) = (j / k, j % k);
+            self.scenes[s].traced_episode(&trees[i], scene_parent(i, s), record, &mut make_scorer())
+        })
+        .into_iter();
+        (0..trees.len())
+            .map(|i| {
+                // All k taken first: an error must not leave this tree's later scenes to
+                // the next tree.
+                let mine = results.by_ref().take(k).enumerate().map(|(s, r)| {
+                    r.unwrap_or_else(|| {
+                        TracedRun::failed(panicked(format!("tree {i} of the batch in scene {s}")))
+                    })
+                });
+                self.combine_runs(mine.collect(), record)
+            })
+            .collect()
+    }
+
+    /// [`Simulator::run_traced_batch`] without traces.
     fn run_batch<Sc, F>(
         &self,
         trees: &[BehaviorTree],
@@ -175,25 +249,9 @@ impl<S: Simulator> Simulator for MultiSceneSimulator<S> {
         Sc: Scorer,
         F: Fn() -> Sc + Sync,
     {
-        let k = self.scenes.len();
-        let mut results = run_parallel(trees.len() * k, threads, |j| {
-            self.scenes[j % k].episode(&trees[j / k], &mut make_scorer())
-        })
-        .into_iter();
-        (0..trees.len())
-            .map(|i| {
-                // Take all k first: an error must not leave this tree's later scenes to the
-                // next tree.
-                let mine: Vec<_> = results.by_ref().take(k).collect();
-                let per_scene = mine.into_iter().enumerate().map(|(s, r)| {
-                    r.unwrap_or_else(|| {
-                        Err(panicked(format!("tree {i} of the batch in scene {s}")))
-                    })
-                });
-                per_scene
-                    .collect::<Result<Vec<_>, _>>()
-                    .map(|s| self.combine(s))
-            })
+        self.run_traced_batch(trees, &[], false, make_scorer, threads)
+            .into_iter()
+            .map(|r| r.score)
             .collect()
     }
 }

@@ -5,6 +5,7 @@ use crate::observation::{EpisodeEnd, Observation};
 use crate::score::{Score, Scorer};
 use crate::status::Status;
 use crate::tick::TickReport;
+use crate::trace::Trace;
 use crate::tree::{BehaviorTree, Leaf};
 
 /// One whole episode of `tree` in `sim`, every tick's observation streamed into `scorer`,
@@ -82,6 +83,25 @@ pub(crate) fn panicked(job: String) -> CoreError {
     }
 }
 
+/// An episode's score and, when it was asked for and the simulator keeps them, its trace.
+#[derive(Debug)]
+pub struct TracedRun {
+    /// The score, or why the episode could not run.
+    pub score: Result<Score, CoreError>,
+    /// What trees bred from this one may resume from.
+    pub trace: Option<Trace>,
+}
+
+impl TracedRun {
+    /// A run that could not be had: `error`, no trace.
+    pub fn failed(error: CoreError) -> Self {
+        TracedRun {
+            score: Err(error),
+            trace: None,
+        }
+    }
+}
+
 /// A step-by-step run of one tree, for editors that show a running tree.
 pub trait Episode {
     /// Back to the start of the episode.
@@ -126,6 +146,51 @@ pub trait Simulator: Sync {
         run_episode(self, tree, scorer)
     }
 
+    /// One whole episode like [`Simulator::episode`] that may start where the episode of
+    /// the tree it was bred from (`parent`, that episode's [`Trace`]) diverged from this
+    /// one, and, when `record`, returns this episode's trace for the trees bred from it.
+    /// The score is [`Simulator::episode`]'s, bit for bit (`docs/resume.md`). Default: a
+    /// whole episode and no trace.
+    fn traced_episode(
+        &self,
+        tree: &BehaviorTree,
+        parent: Option<&Trace>,
+        record: bool,
+        scorer: &mut dyn Scorer,
+    ) -> TracedRun {
+        let _ = (parent, record);
+        TracedRun {
+            score: self.episode(tree, scorer),
+            trace: None,
+        }
+    }
+
+    /// [`Simulator::run_batch`] with traces: tree `i` may resume from `parents[i]` (`None`
+    /// or missing: from the start), each run returns its trace when `record`.
+    fn run_traced_batch<S, F>(
+        &self,
+        trees: &[BehaviorTree],
+        parents: &[Option<Trace>],
+        record: bool,
+        make_scorer: F,
+        threads: usize,
+    ) -> Vec<TracedRun>
+    where
+        S: Scorer,
+        F: Fn() -> S + Sync,
+    {
+        run_parallel(trees.len(), threads, |i| {
+            let parent = parents.get(i).and_then(Option::as_ref);
+            self.traced_episode(&trees[i], parent, record, &mut make_scorer())
+        })
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| {
+            r.unwrap_or_else(|| TracedRun::failed(panicked(format!("tree {i} of the batch"))))
+        })
+        .collect()
+    }
+
     /// Runs one episode per tree on `threads` threads (at least 1), each with a fresh scorer.
     fn run_batch<S, F>(
         &self,
@@ -137,13 +202,10 @@ pub trait Simulator: Sync {
         S: Scorer,
         F: Fn() -> S + Sync,
     {
-        run_parallel(trees.len(), threads, |i| {
-            self.episode(&trees[i], &mut make_scorer())
-        })
-        .into_iter()
-        .enumerate()
-        .map(|(i, r)| r.unwrap_or_else(|| Err(panicked(format!("tree {i} of the batch")))))
-        .collect()
+        self.run_traced_batch(trees, &[], false, make_scorer, threads)
+            .into_iter()
+            .map(|r| r.score)
+            .collect()
     }
 }
 
