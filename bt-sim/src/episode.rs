@@ -3,6 +3,8 @@
 
 use crate::binding::{check_leaf, goals_of_tree, true_goals};
 use crate::error::SimError;
+use crate::recording::Recording;
+use crate::resume::{self, ResumeStats};
 use crate::scene::Scene;
 use crate::state::Geometry;
 use crate::worlds::PhysicsWorld;
@@ -99,6 +101,72 @@ impl TaskSimulator {
         Some(score.true_score())
     }
 
+    /// An episode of `tree` that replays `parent`'s recording while its action calls match
+    /// and simulates from the parent's last snapshot before they differ
+    /// ([`Simulator::traced_episode`], `docs/resume.md`), with how many ticks it replayed.
+    /// The score is [`Simulator::episode`]'s, bit for bit; a panic in physics is caught as
+    /// there.
+    ///
+    /// ```
+    /// use bt_core::prelude::*;
+    /// use bt_sim::TaskSimulator;
+    ///
+    /// let sim = TaskSimulator::load("cubes_and_bowl")?;
+    /// let tree = |text: &str| import(text, sim.library(), Format::StringForm, &Origin::Code).map(|t| t.tree);
+    /// let parent = tree(r#"s( grasp "green cube"! place "green cube" in "bowl"! grasp "red cube"! )"#)?;
+    /// let child = tree(r#"s( grasp "green cube"! place "green cube" in "bowl"! grasp "blue cube"! )"#)?;
+    /// let (_, trace, _) = sim.resumed_episode(&parent, None, true, &mut sim.scorer(None))?;
+    /// let (score, _, stats) = sim.resumed_episode(&child, trace.as_ref(), false, &mut sim.scorer(None))?;
+    /// // The child's first two actions were the parent's: replayed, not simulated.
+    /// assert!(stats.replayed > 0);
+    /// assert_eq!(score, sim.episode(&child, &mut sim.scorer(None))?);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn resumed_episode(
+        &self,
+        tree: &BehaviorTree,
+        parent: Option<&Trace>,
+        record: bool,
+        scorer: &mut dyn Scorer,
+    ) -> Result<(Score, Option<Trace>, ResumeStats), CoreError> {
+        let exec = self.executor(tree)?;
+        let parent = parent.and_then(|p| p.get::<Recording>());
+        let run = std::panic::AssertUnwindSafe(|| {
+            resume::episode(&self.scene, &self.geometry, exec, parent, record, scorer)
+        });
+        let (score, recording, stats) =
+            std::panic::catch_unwind(run).unwrap_or_else(|payload| Err(self.panicked(payload)))?;
+        Ok((score, recording.map(Trace::new), stats))
+    }
+
+    /// The state a recording episode ended in ([`TaskSimulator::resumed_episode`] with
+    /// `record`); `None` for another simulator's trace.
+    pub fn recorded_end(trace: &Trace) -> Option<&WorldState> {
+        Some(&trace.get::<Recording>()?.ticks.last()?.state)
+    }
+
+    /// `tree` as an executor, checked against the library and (each distinct leaf once, in
+    /// pre-order: the same first error as a walk of the tree) the scene's objects.
+    fn executor(&self, tree: &BehaviorTree) -> Result<Executor, CoreError> {
+        let exec = Executor::new(tree, &self.library)?;
+        for (id, leaf) in exec.distinct_leaves() {
+            check_leaf(&self.scene, &self.library, id, leaf)?;
+        }
+        Ok(exec)
+    }
+
+    /// The error of an episode that panicked in physics.
+    fn panicked(&self, payload: Box<dyn std::any::Any + Send>) -> CoreError {
+        CoreError::Method {
+            method: "physics",
+            message: format!(
+                "the episode panicked in scene {:?}: {}",
+                self.scene.name,
+                crate::worlds::panic_message(payload.as_ref())
+            ),
+        }
+    }
+
     /// Checks `tree` against the library and this scene's objects.
     pub fn check_tree(&self, tree: &BehaviorTree) -> Result<(), SimError> {
         bt_core::validate::validate(tree, &self.library)?;
@@ -129,11 +197,7 @@ impl Simulator for TaskSimulator {
 
     fn start(&self, tree: &BehaviorTree) -> Result<PhysicsEpisode, CoreError> {
         // Executor::new validates against the library; only the objects are left to check.
-        let exec = Executor::new(tree, &self.library)?;
-        // Each distinct leaf once, in pre-order: the same first error as a walk of the tree.
-        for (id, leaf) in exec.distinct_leaves() {
-            check_leaf(&self.scene, &self.library, id, leaf)?;
-        }
+        let exec = self.executor(tree)?;
         let world = PhysicsWorld::with_geometry(self.scene.clone(), self.geometry.clone());
         Ok(WorldEpisode::from_executor(
             exec,
@@ -148,16 +212,24 @@ impl Simulator for TaskSimulator {
     fn episode(&self, tree: &BehaviorTree, scorer: &mut dyn Scorer) -> Result<Score, CoreError> {
         let run =
             std::panic::AssertUnwindSafe(|| bt_core::simulator::run_episode(self, tree, scorer));
-        std::panic::catch_unwind(run).unwrap_or_else(|payload| {
-            Err(CoreError::Method {
-                method: "physics",
-                message: format!(
-                    "the episode panicked in scene {:?}: {}",
-                    self.scene.name,
-                    crate::worlds::panic_message(payload.as_ref())
-                ),
-            })
-        })
+        std::panic::catch_unwind(run).unwrap_or_else(|payload| Err(self.panicked(payload)))
+    }
+
+    /// [`TaskSimulator::resumed_episode`].
+    fn traced_episode(
+        &self,
+        tree: &BehaviorTree,
+        parent: Option<&Trace>,
+        record: bool,
+        scorer: &mut dyn Scorer,
+    ) -> TracedRun {
+        match self.resumed_episode(tree, parent, record, scorer) {
+            Ok((score, trace, _)) => TracedRun {
+                score: Ok(score),
+                trace,
+            },
+            Err(e) => TracedRun::failed(e),
+        }
     }
 
     /// Episodes of many trees on a rayon pool of `threads` threads; the results are in

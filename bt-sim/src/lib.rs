@@ -7,6 +7,8 @@
 //! - `scene`: scenes as data (JSON or TOML); the four tasks ship as files.
 //! - `worlds`: [`PhysicsWorld`] and [`PlanningWorld`], both [`bt_core::world::World`]s.
 //! - `episode`: [`TaskSimulator`], a [`bt_core::simulator::Simulator`], and [`PhysicsEpisode`].
+//! - `resume`: episodes that start where the parent tree's episode diverged from theirs
+//!   ([`TaskSimulator::resumed_episode`], `docs/resume.md`).
 //! - `picture`: top-down SVG of a moment, and key-frame strips.
 //! - [`messages`]: the failure messages, worded as in the study.
 //!
@@ -29,6 +31,8 @@ mod physics;
 mod picture;
 mod planning;
 mod preview;
+mod recording;
+mod resume;
 mod scene;
 mod skills;
 mod state;
@@ -40,6 +44,7 @@ pub use error::SimError;
 pub use picture::{scene_svg, strip_svg};
 pub use planning::{approach, planned_defaults, scene_info};
 pub use preview::{Preview, goal_preview};
+pub use resume::ResumeStats;
 pub use scene::{ObjectSpec, RobotParams, Scene, Shape, task_names};
 pub use skills::messages;
 pub use state::SimState;

@@ -23,8 +23,8 @@ const CALM_TURN: f64 = 5e-3;
 /// Segments of a bowl's wall.
 const BOWL_SEGMENTS: usize = 16;
 
-/// The physics half of the simulated world (rapier's world is not `Clone`: episodes
-/// rebuild it from the scene, which takes microseconds).
+/// The physics half of the simulated world. Episodes rebuild it from the scene (which takes
+/// microseconds); a clone is a snapshot an episode can resume from.
 pub(crate) struct Physics {
     world: PhysicsWorld,
     bodies: Vec<Option<RigidBodyHandle>>,
@@ -36,6 +36,62 @@ pub(crate) struct Physics {
     last: Vec<[f32; 4]>,
     /// Physics steps run so far (for benchmarks and tests).
     pub steps: u64,
+}
+
+/// A copy of every part of rapier's state that its snapshots keep (bodies, colliders,
+/// joints, islands, broad and narrow phase with their contact caches), with fresh pipelines:
+/// those hold only scratch memory, so the copy steps exactly as the original would
+/// (`docs/resume.md`; tested over GP's children in `bt-gp/tests/resume.rs`).
+impl Clone for Physics {
+    fn clone(&self) -> Self {
+        let w = &self.world;
+        let mut world = PhysicsWorld::new();
+        world.gravity = w.gravity;
+        world.integration_parameters = w.integration_parameters;
+        world.islands = w.islands.clone();
+        world.broad_phase = w.broad_phase.clone();
+        world.narrow_phase = w.narrow_phase.clone();
+        world.bodies = w.bodies.clone();
+        world.colliders = w.colliders.clone();
+        world.impulse_joints = w.impulse_joints.clone();
+        world.multibody_joints = w.multibody_joints.clone();
+        world.soft_bodies = w.soft_bodies.clone();
+        world.ccd_solver = w.ccd_solver.clone();
+        Physics {
+            world,
+            bodies: self.bodies.clone(),
+            substeps: self.substeps,
+            time_until_sleep: self.time_until_sleep,
+            calm: self.calm.clone(),
+            last: self.last.clone(),
+            steps: self.steps,
+        }
+    }
+}
+
+impl Physics {
+    /// Heap bytes of this state, roughly: rapier's bodies, colliders and contact pairs by
+    /// element (their manifolds by point), this module's per-body vectors.
+    pub(crate) fn approximate_bytes(&self) -> usize {
+        use std::mem::size_of;
+        let w = &self.world;
+        let contacts: usize = w
+            .narrow_phase
+            .contact_pairs()
+            .map(|p| {
+                size_of::<rapier3d::geometry::ContactPair>()
+                    + p.manifolds()
+                        .iter()
+                        .map(|m| 64 + m.points.len() * 96)
+                        .sum::<usize>()
+            })
+            .sum();
+        w.bodies.len() * size_of::<rapier3d::dynamics::RigidBody>()
+            + w.colliders.len() * size_of::<rapier3d::geometry::Collider>()
+            + contacts
+            + self.bodies.len() * size_of::<Option<RigidBodyHandle>>()
+            + (self.calm.len() + self.last.len()) * 32
+    }
 }
 
 impl std::fmt::Debug for Physics {

@@ -11,7 +11,14 @@ use bt_core::world_episode::ObservedWorld;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-fn check(scene: &Scene, state: &SimState, id: NodeId, leaf: &Leaf) -> Result<bool, WorldError> {
+/// Whether condition `leaf` (of node `id`) holds in `world`: a function of the objects and
+/// the robot alone, which is why a replay may answer any condition from a recorded state.
+pub(crate) fn check(
+    scene: &Scene,
+    world: &WorldState,
+    id: NodeId,
+    leaf: &Leaf,
+) -> Result<bool, WorldError> {
     let goal = goal_of(scene, leaf, false).ok_or_else(|| WorldError {
         message: format!(
             "node {id}: {:?} is not a condition of this world",
@@ -21,7 +28,7 @@ fn check(scene: &Scene, state: &SimState, id: NodeId, leaf: &Leaf) -> Result<boo
     if let Some(missing) = goal
         .objects()
         .into_iter()
-        .find(|o| state.index(o).is_none())
+        .find(|o| world.object(o).is_none())
     {
         return Err(WorldError {
             message: format!(
@@ -30,7 +37,7 @@ fn check(scene: &Scene, state: &SimState, id: NodeId, leaf: &Leaf) -> Result<boo
             ),
         });
     }
-    Ok(goal.holds(&state.world, &scene.conditions))
+    Ok(goal.holds(world, &scene.conditions))
 }
 
 fn outcome(p: Progress) -> ActionOutcome {
@@ -41,8 +48,8 @@ fn outcome(p: Progress) -> ActionOutcome {
     }
 }
 
-/// The simulated world in rigid-body physics.
-#[derive(Debug)]
+/// The simulated world in rigid-body physics; a clone continues exactly as the original.
+#[derive(Debug, Clone)]
 pub struct PhysicsWorld {
     pub(crate) scene: Arc<Scene>,
     pub(crate) geometry: Arc<Geometry>,
@@ -106,6 +113,33 @@ impl PhysicsWorld {
         crate::picture::scene_svg(&self.scene, &self.state, &true_goals(&self.scene), label)
     }
 
+    /// Whether the skill of node `id` runs.
+    pub(crate) fn is_running(&self, id: NodeId) -> bool {
+        self.running.contains_key(&id)
+    }
+
+    /// The nodes whose skills run.
+    pub(crate) fn running_nodes(&self) -> impl Iterator<Item = NodeId> + '_ {
+        self.running.keys().copied()
+    }
+
+    /// Moves each running skill to the node `map` gives it (a resumed episode's tree numbers
+    /// its nodes its own way); `None`, and nothing moved, if `map` has no node for one.
+    pub(crate) fn remap_running(&mut self, map: impl Fn(NodeId) -> Option<NodeId>) -> Option<()> {
+        let moved = self
+            .running
+            .iter()
+            .map(|(id, skill)| Some((map(*id)?, skill.clone())))
+            .collect::<Option<BTreeMap<_, _>>>()?;
+        self.running = moved;
+        Some(())
+    }
+
+    /// Heap bytes of a copy of this world, roughly (rapier's sets by element).
+    pub(crate) fn approximate_bytes(&self) -> usize {
+        std::mem::size_of::<Self>() + self.physics.approximate_bytes()
+    }
+
     /// Physics steps run so far.
     pub fn physics_steps(&self) -> u64 {
         self.physics.steps
@@ -145,7 +179,7 @@ impl ObservedWorld for PhysicsWorld {
 impl World for PhysicsWorld {
     fn check(&mut self, id: NodeId, condition: &Leaf) -> Result<bool, WorldError> {
         self.refuse_if_failed()?;
-        check(&self.scene, &self.state, id, condition)
+        check(&self.scene, &self.state.world, id, condition)
     }
 
     fn start(&mut self, id: NodeId, action: &Leaf) -> Result<ActionOutcome, WorldError> {
@@ -203,7 +237,7 @@ impl PlanningWorld {
 
 impl World for PlanningWorld {
     fn check(&mut self, id: NodeId, condition: &Leaf) -> Result<bool, WorldError> {
-        check(&self.scene, &self.state, id, condition)
+        check(&self.scene, &self.state.world, id, condition)
     }
 
     fn start(&mut self, _: NodeId, action: &Leaf) -> Result<ActionOutcome, WorldError> {
