@@ -47,6 +47,11 @@ bt_core::algorithm_params! {
         /// cache). About 2 KB each; a hit costs no episode. Not in the study, which does
         /// not bound it.
         cache_size: usize = 20_000,
+        /// Resume each child's episode from its parent's recording while their action calls
+        /// match (true; [`bt_core::simulator::Simulator::traced_episode`], `docs/resume.md`):
+        /// the same scores with fewer physics steps, for a recording held per member and per
+        /// child of the generation (a simulator without traces ignores it).
+        resume: bool = true,
         /// The study's change-node mutation (true): a leaf may become another leaf of its
         /// kind, a Sequence a Fallback and back; false: control nodes only, as our GP did
         /// before it. Measured in ARCHITECTURE.md.

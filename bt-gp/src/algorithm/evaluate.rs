@@ -23,10 +23,12 @@ where
             .collect()
     }
 
-    /// Scores trees, simulating only those not in the cache, as one parallel batch.
+    /// Scores trees, simulating only those not in the cache, as one parallel batch; tree
+    /// `i`'s episode resumes from the trace of `parents[i]` (a cache key) where one is held.
     pub(super) fn evaluate(
         &mut self,
         keyed: Vec<(BehaviorTree, String)>,
+        parents: Vec<Option<cache::Key>>,
     ) -> Result<(Vec<Member>, u64, u64), CoreError> {
         let (trees, keys): (Vec<BehaviorTree>, Vec<String>) = keyed.into_iter().unzip();
         let hashes: Vec<cache::Key> = keys.iter().map(|k| cache::key_of(k)).collect();
@@ -43,14 +45,29 @@ where
             todo.truncate(usize::try_from(left).unwrap_or(usize::MAX));
         }
         let batch: Vec<BehaviorTree> = todo.iter().map(|&i| trees[i].clone()).collect();
-        let results = self
-            .sim
-            .run_batch(&batch, &self.make_scorer, self.params.threads);
+        let resume = self.params.resume;
+        let traces: Vec<Option<Trace>> = todo
+            .iter()
+            .map(|&i| {
+                let parent = parents.get(i).copied().flatten().filter(|_| resume)?;
+                self.traces.get(&parent).cloned()
+            })
+            .collect();
+        let results = self.sim.run_traced_batch(
+            &batch,
+            &traces,
+            resume,
+            &self.make_scorer,
+            self.params.threads,
+        );
         // This batch's scores stay here until the members are built: a small cache may
         // evict them at once.
         let mut fresh = std::collections::HashMap::new();
-        for (&i, r) in todo.iter().zip(results) {
-            let score = r.unwrap_or_else(|e| {
+        for (&i, run) in todo.iter().zip(results) {
+            if let Some(trace) = run.trace {
+                self.traces.insert(hashes[i], trace);
+            }
+            let score = run.score.unwrap_or_else(|e| {
                 // A tree the world cannot run (an unknown object, say) is the worst possible.
                 let mut s = Score {
                     value: f64::NEG_INFINITY,
@@ -80,5 +97,16 @@ where
         let hits = members.len() as u64 - evaluations;
         self.cache.record(members.len() as u64, hits);
         Ok((members, evaluations, hits))
+    }
+
+    /// Drops the traces of trees that left the population: what is held is bounded by the
+    /// population and one generation's children.
+    pub(super) fn keep_traces(&mut self) {
+        let kept: std::collections::HashSet<cache::Key> = self
+            .population
+            .iter()
+            .map(|m| cache::key_of(&m.key))
+            .collect();
+        self.traces.retain(|k, _| kept.contains(k));
     }
 }

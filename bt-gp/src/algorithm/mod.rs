@@ -1,7 +1,7 @@
 //! The GP run: population, rank selection, elites, insert-crossover, chained mutations, a
 //! bounded fitness cache keyed by a hash of the canonical string form, one parallel batch per generation.
 
-use crate::cache::FitnessCache;
+use crate::cache::{self, FitnessCache};
 use crate::operators;
 use crate::params::GpValidParams;
 use bt_core::grammar::Grammar;
@@ -54,6 +54,9 @@ pub struct Gp<'s, S: Simulator, F> {
     injected_taken: u64,
     /// Trees of a restored checkpoint, scored again by the next step before it breeds.
     restored: Vec<BehaviorTree>,
+    /// The episode traces of the population and of this generation's children, by cache
+    /// key: what children resume from (`docs/resume.md`); pruned to the population.
+    traces: std::collections::HashMap<cache::Key, Trace>,
 }
 
 impl<S: Simulator, F> std::fmt::Debug for Gp<'_, S, F> {
@@ -111,6 +114,7 @@ where
             injected: Vec::new(),
             injected_taken: 0,
             restored: Vec::new(),
+            traces: Default::default(),
         }
     }
 
@@ -250,7 +254,7 @@ where
     /// The population and best of a restored checkpoint, simulated again.
     fn rescore(&mut self) -> Result<(u64, u64), CoreError> {
         let trees = std::mem::take(&mut self.restored);
-        let (mut members, evals, hits) = self.evaluate(self.keyed(trees))?;
+        let (mut members, evals, hits) = self.evaluate(self.keyed(trees), Vec::new())?;
         Self::sort(&mut members);
         members.dedup_by(|a, b| a.key == b.key);
         if let Some(top) = members.first() {
@@ -261,6 +265,7 @@ where
         }
         members.truncate(self.params.population);
         self.population = members;
+        self.keep_traces();
         Ok((evals, hits))
     }
 
@@ -272,18 +277,22 @@ where
         let mut trees = vec![(seed.clone(), self.seed_key.clone())];
         let mut taken: BTreeSet<String> = [self.seed_key.clone()].into();
         trees.extend(self.take_injected(&mut taken));
+        let mut parents = vec![None; trees.len()];
+        let seed_hash = cache::key_of(&self.seed_key);
         while trees.len() < self.params.population {
             match self.child(&mut |gp| gp.mutant(&seed), &taken) {
                 Some((t, key)) => {
                     taken.insert(key.clone());
                     trees.push((t, key));
+                    parents.push(Some(seed_hash));
                 }
                 None => break,
             }
         }
-        let (mut members, evals, hits) = self.evaluate(trees)?;
+        let (mut members, evals, hits) = self.evaluate(trees, parents)?;
         Self::sort(&mut members);
         self.population = members;
+        self.keep_traces();
         Ok((evals, hits))
     }
 
@@ -297,32 +306,37 @@ where
         let n = ranked.len();
         let mut taken: BTreeSet<String> = self.population.iter().map(|m| m.key.clone()).collect();
         let mut children = self.take_injected(&mut taken);
+        // Each child's parent is the tree whose root it keeps: its episode resumes there.
+        let mut parents = vec![None; children.len()];
         for _ in 0..self.params.crossover_children / 2 {
-            let a = &ranked[Self::rank_pick(&mut self.rng, n)].tree;
-            let b = &ranked[Self::rank_pick(&mut self.rng, n)].tree;
+            let a = &ranked[Self::rank_pick(&mut self.rng, n)];
+            let b = &ranked[Self::rank_pick(&mut self.rng, n)];
             if self.params.fixed_structure {
                 break;
             }
-            for (x, y) in [(&a, &b), (&b, &a)] {
+            for (x, y) in [(a, b), (b, a)] {
                 if let Some((t, key)) = self.child(
-                    &mut |gp| operators::insert_crossover(x, y, &mut gp.rng),
+                    &mut |gp| operators::insert_crossover(&x.tree, &y.tree, &mut gp.rng),
                     &taken,
                 ) {
                     taken.insert(key.clone());
                     children.push((t, key));
+                    parents.push(Some(cache::key_of(&x.key)));
                 }
             }
         }
         for _ in 0..self.params.mutation_parents {
-            let parent = &ranked[Self::rank_pick(&mut self.rng, n)].tree;
+            let parent = &ranked[Self::rank_pick(&mut self.rng, n)];
+            let parent_hash = cache::key_of(&parent.key);
             for _ in 0..self.params.children_per_parent {
-                if let Some((t, key)) = self.child(&mut |gp| gp.mutant(parent), &taken) {
+                if let Some((t, key)) = self.child(&mut |gp| gp.mutant(&parent.tree), &taken) {
                     taken.insert(key.clone());
                     children.push((t, key));
+                    parents.push(Some(parent_hash));
                 }
             }
         }
-        let (children, evals, hits) = self.evaluate(children)?;
+        let (children, evals, hits) = self.evaluate(children, parents)?;
         // Survivors: the best `elites` of everyone; the rest by rank selection among the
         // children and the old population's best `elites`.
         let e = self.params.elites;
@@ -362,6 +376,7 @@ where
         }
         Self::sort(&mut next);
         self.population = next;
+        self.keep_traces();
         Ok((evals, hits))
     }
 }
@@ -385,6 +400,7 @@ where
         self.injected.clear();
         self.injected_taken = 0;
         self.restored.clear();
+        self.traces.clear();
         Ok(())
     }
 
@@ -444,6 +460,12 @@ where
         m.insert("generation_evaluations".into(), evaluations as f64);
         m.insert("population".into(), self.population.len() as f64);
         m.insert("injected".into(), self.injected_taken as f64);
+        // The episode traces children resume from, and their size (`docs/resume.md`).
+        m.insert("traces".into(), self.traces.len() as f64);
+        m.insert(
+            "trace_bytes".into(),
+            self.traces.values().map(Trace::bytes).sum::<usize>() as f64,
+        );
         Ok(report)
     }
 
