@@ -2,6 +2,13 @@
 //! delivery cart of the `custom_robot` example, the (1+1) evolution strategy of the
 //! `custom_optimiser` example and the web editor's server (`editor`).
 
+/// Every example allocates through mimalloc: a GP run allocates and frees trees, traces and
+/// rapier's contact buffers by the million, and glibc's allocator spent a quarter of `solve`'s
+/// time (perf); with mimalloc `solve` makes the same 12,000 evaluations 1.2 times faster
+/// (docs/resume.md "Figures").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 pub mod cli;
 pub mod delivery;
 pub mod dry_run;
