@@ -73,6 +73,12 @@ pub trait Suggester {
         let _ = tree;
         Ok(false)
     }
+    /// For a suggester made of others (the assistant's GP and BO together): the name of the
+    /// part that made the last step, reported as the method of what that step found.
+    /// `None`, the default, for a single method.
+    fn last_part(&self) -> Option<&str> {
+        None
+    }
     /// The method's state between two steps as JSON, for a checkpoint that
     /// [`Suggester::restore`] continues from in another process; `None`, the
     /// default, when the method cannot be saved. Trees go in as text and scores are
@@ -107,6 +113,9 @@ impl<S: Suggester + ?Sized> Suggester for Box<S> {
     }
     fn inject(&mut self, tree: &BehaviorTree) -> Result<bool, CoreError> {
         (**self).inject(tree)
+    }
+    fn last_part(&self) -> Option<&str> {
+        (**self).last_part()
     }
     fn snapshot(&self) -> Option<serde_json::Value> {
         (**self).snapshot()
