@@ -68,6 +68,10 @@ bt_core::algorithm_params! {
         /// Parameter mutations only, structure fixed (false; the "allow structure changes"
         /// switch off).
         fixed_structure: bool = false,
+        /// Rank trees by the goals they reach first and by score among equals (false: the
+        /// study's plain score). A child that loses a goal its parent reached is then never
+        /// preferred for being shorter; measured in bt-gp/README.md.
+        goals_first: bool = false,
     }
 }
 

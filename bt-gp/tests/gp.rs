@@ -461,3 +461,55 @@ fn gp_and_bo_keep_the_nodes_of_the_users_robot() {
     assert!(changed > 0, "GP changed the rest of the tree");
     assert!(bt_core::param_vector::variables(&seed, &lib).is_empty());
 }
+
+/// The study's score minus a million per goal that holds: a scorer under which reaching goals
+/// costs, so the two orders of GP's population part ways.
+struct GoalsCost(bt_score::StudyScorer);
+
+impl Scorer for GoalsCost {
+    fn observe(&mut self, obs: &Observation<'_>) {
+        self.0.observe(obs);
+    }
+    fn finish(&mut self) -> Score {
+        let mut s = self.0.finish();
+        s.value -= 1e6 * s.goals.iter().filter(|g| g.holds).count() as f64;
+        s
+    }
+}
+
+#[test]
+fn goals_first_ranks_by_goals_reached_and_the_best_is_still_the_highest_score() {
+    let sim = TaskSimulator::load("trashpicking").unwrap();
+    let seed = reference(&sim, "trashpicking");
+    let held = |m: &bt_gp::Member| m.score.goals.iter().filter(|g| g.holds).count();
+    // (goals_first, whether the first member reaches the most goals of the population)
+    for (goals_first, most_first) in [(true, true), (false, false)] {
+        let params = GpParams::study()
+            .seed(2)
+            .population(12)
+            .mutation_parents(5)
+            .goals_first(goals_first)
+            .check()
+            .unwrap();
+        let lib = NodeLibrary::study();
+        let leaves = leaves_for(&lib, &seed);
+        let mut gp = Gp::new(params, lib, &sim, || GoalsCost(sim.scorer(None)), leaves);
+        let run = Driver::new(Budget::default().iterations(3))
+            .run(&mut gp, &seed)
+            .unwrap();
+        let pop = gp.population();
+        let goals: Vec<usize> = pop.iter().map(held).collect();
+        let (most, least) = (*goals.iter().max().unwrap(), *goals.iter().min().unwrap());
+        assert!(most > least, "the population mixes goal counts: {goals:?}");
+        assert_eq!(
+            goals[0] == most,
+            most_first,
+            "goals_first {goals_first}: {goals:?}"
+        );
+        if goals_first {
+            assert!(goals.windows(2).all(|w| w[0] >= w[1]), "{goals:?}");
+        }
+        let top = pop.iter().map(|m| m.score.value).fold(f64::MIN, f64::max);
+        assert!(run.best.unwrap().score.value >= top, "best is by score");
+    }
+}

@@ -24,6 +24,17 @@ pub struct Member {
     pub score: Score,
 }
 
+/// The member of the highest score (with `goals_first` the first member is the one reaching
+/// the most goals, which need not score highest); ties go to the smaller key, as in sorting.
+fn highest(members: &[Member]) -> Option<&Member> {
+    members.iter().max_by(|a, b| {
+        a.score
+            .value
+            .total_cmp(&b.score.value)
+            .then(b.key.cmp(&a.key))
+    })
+}
+
 /// Planned subtrees for added leaves: a condition with the action achieving it, an action
 /// with its preconditions (the assistant passes the planner's expansion).
 pub type PlannedSubtree = Box<dyn Fn(&Leaf) -> Option<Node> + Send + Sync>;
@@ -242,11 +253,16 @@ where
         0
     }
 
-    fn sort(members: &mut [Member]) {
+    /// Best first: by score, or by goals reached and then score with `goals_first`.
+    fn sort(&self, members: &mut [Member]) {
+        let goals = |m: &Member| match self.params.goals_first {
+            true => m.score.goals.iter().filter(|g| g.holds).count(),
+            false => 0,
+        };
         members.sort_by(|a, b| {
-            b.score
-                .value
-                .total_cmp(&a.score.value)
+            goals(b)
+                .cmp(&goals(a))
+                .then_with(|| b.score.value.total_cmp(&a.score.value))
                 .then_with(|| a.key.cmp(&b.key))
         });
     }
@@ -255,9 +271,9 @@ where
     fn rescore(&mut self) -> Result<(u64, u64), CoreError> {
         let trees = std::mem::take(&mut self.restored);
         let (mut members, evals, hits) = self.evaluate(self.keyed(trees), Vec::new())?;
-        Self::sort(&mut members);
+        self.sort(&mut members);
         members.dedup_by(|a, b| a.key == b.key);
-        if let Some(top) = members.first() {
+        if let Some(top) = highest(&members) {
             self.best = Some(Candidate {
                 tree: top.tree.clone(),
                 score: top.score.clone(),
@@ -290,7 +306,7 @@ where
             }
         }
         let (mut members, evals, hits) = self.evaluate(trees, parents)?;
-        Self::sort(&mut members);
+        self.sort(&mut members);
         self.population = members;
         self.keep_traces();
         Ok((evals, hits))
@@ -346,7 +362,7 @@ where
             .cloned()
             .chain(children.iter().cloned())
             .collect();
-        Self::sort(&mut everyone);
+        self.sort(&mut everyone);
         let mut next: Vec<Member> = everyone.iter().take(e).cloned().collect();
         let chosen: BTreeSet<String> = next.iter().map(|m| m.key.clone()).collect();
         let mut pool: Vec<Member> = self
@@ -357,7 +373,7 @@ where
             .chain(children)
             .filter(|m| !chosen.contains(&m.key))
             .collect();
-        Self::sort(&mut pool);
+        self.sort(&mut pool);
         while next.len() < self.params.population && !pool.is_empty() {
             let i = Self::rank_pick(&mut self.rng, pool.len());
             next.push(pool.remove(i));
@@ -374,7 +390,7 @@ where
             next.pop();
             next.push(seed);
         }
-        Self::sort(&mut next);
+        self.sort(&mut next);
         self.population = next;
         self.keep_traces();
         Ok((evals, hits))
@@ -427,7 +443,7 @@ where
             values.iter().sum::<f64>() / values.len() as f64
         };
         let unique: BTreeSet<&str> = self.population.iter().map(|m| m.key.as_str()).collect();
-        if let Some(top) = self.population.first()
+        if let Some(top) = highest(&self.population)
             && self
                 .best
                 .as_ref()
