@@ -54,6 +54,12 @@ bt_core::algorithm_params! {
         /// Expected number of coordinates a trust-region candidate moves (20, TuRBO's
         /// `min(1, 20/d)` per coordinate; > 0).
         perturbed: f64 = 20.0,
+        /// The fewest coordinates a trust-region candidate moves in expectation (20, as
+        /// `perturbed`; > 0, at most `perturbed`): below `perturbed`, each candidate draws its
+        /// own expected count log-uniformly between the two, so some move one or two
+        /// parameters of a tree that is nearly right and others move many
+        /// (bt-bo/README.md, "Sparse and dense moves").
+        fewest_moved: f64 = 20.0,
         /// Snap the values BO proposes to their parameter's coarse grid (true; e.g. the
         /// study's angles in 1.57 rad steps). The seed's own values are evaluated as they
         /// are either way.
@@ -84,6 +90,13 @@ fn rules(p: &BoValidParams) -> Result<(), ParamError> {
     }
     if !p.perturbed.is_finite() || p.perturbed <= 0.0 {
         return bad("perturbed", &p.perturbed, "must be a finite number > 0");
+    }
+    if !p.fewest_moved.is_finite() || p.fewest_moved <= 0.0 || p.fewest_moved > p.perturbed {
+        return bad(
+            "fewest_moved",
+            &p.fewest_moved,
+            "must be > 0 and at most perturbed",
+        );
     }
     if p.random_candidates == 0 {
         return bad("random_candidates", &0, "must be at least 1");

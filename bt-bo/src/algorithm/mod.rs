@@ -154,11 +154,23 @@ where
     /// design, in the trust region around the best sample otherwise.
     fn exploratory_point(&mut self) -> Vec<f64> {
         match self.incumbent() {
-            Some(c) if self.params.trust_region && self.strategy == Strategy::Bayesian => self
-                .region
-                .candidate(&c, self.params.perturbed, &mut self.rng),
+            Some(c) if self.params.trust_region && self.strategy == Strategy::Bayesian => {
+                let moved = self.moved();
+                self.region.candidate(&c, moved, &mut self.rng)
+            }
             _ => self.random_point(),
         }
+    }
+
+    /// How many coordinates the next trust-region candidate moves in expectation:
+    /// `perturbed`, or log-uniform between `fewest_moved` and it (no draw when they are
+    /// equal, so the default run is what it was).
+    fn moved(&mut self) -> f64 {
+        let (lo, hi) = (self.params.fewest_moved, self.params.perturbed);
+        if lo >= hi {
+            return hi;
+        }
+        (lo.ln() + self.rng.random::<f64>() * (hi.ln() - lo.ln())).exp()
     }
 
     /// EI candidates and the box the local search stays in.
@@ -169,8 +181,8 @@ where
             Some(c) => {
                 let points = (0..n)
                     .map(|_| {
-                        self.region
-                            .candidate(&c, self.params.perturbed, &mut self.rng)
+                        let moved = self.moved();
+                        self.region.candidate(&c, moved, &mut self.rng)
                     })
                     .collect();
                 let (lo, hi) = self.region.bounds(&c);
