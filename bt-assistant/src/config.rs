@@ -91,6 +91,9 @@ pub struct Config {
     /// The BO preset applied over `bo` (feature `bo`).
     #[cfg(feature = "bo")]
     pub bo_preset: BoPreset,
+    /// GP and BO in one run for FULL with structure changes on (off by default;
+    /// docs/together.md).
+    pub together: crate::together::TogetherParams,
 }
 
 impl Config {

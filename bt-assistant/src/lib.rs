@@ -64,6 +64,7 @@ mod session;
 mod simple;
 #[cfg(feature = "study-tasks")]
 mod study_task;
+mod together;
 mod variant;
 mod worker;
 
@@ -85,6 +86,7 @@ pub use session::{
 pub use simple::SimpleDomain;
 #[cfg(feature = "study-tasks")]
 pub use study_task::StudyTask;
+pub use together::{Part, Together, TogetherParams, TogetherValidParams};
 pub use variant::Variant;
 
 // Compile-time checks (after rapier's `check_pipeline_send_sync`): a session can move to

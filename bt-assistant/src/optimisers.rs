@@ -61,6 +61,7 @@ pub(crate) struct MethodParams {
     pub(crate) gp: bt_gp::GpParams,
     #[cfg(feature = "bo")]
     pub(crate) bo: bt_bo::BoParams,
+    pub(crate) together: crate::together::TogetherValidParams,
 }
 
 impl MethodParams {
@@ -78,7 +79,9 @@ impl MethodParams {
         bo.check_ref()?;
         #[cfg(not(any(feature = "planner", feature = "gp", feature = "bo")))]
         let _ = config;
+        use bt_core::params::ParamGuard;
         Ok(MethodParams {
+            together: config.together.clone().check()?,
             #[cfg(feature = "planner")]
             planner: config.planner.clone().check()?,
             #[cfg(feature = "gp")]

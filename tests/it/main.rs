@@ -19,5 +19,6 @@ mod resume;
 mod robust_cubes;
 mod scenes;
 mod session_logs;
+mod together;
 mod two_settings;
 mod workspace;

@@ -93,6 +93,15 @@ impl<D: Domain> Worker<D> {
         let d = self.domain.clone();
         let make = move || d.scorer(goals.as_ref());
         match role {
+            Role::Structure if self.params.together.enabled() && v.uses_bo() => {
+                let gp = self.gp(sim, seed, make.clone(), false)?;
+                let bo = self.bo(sim, make)?;
+                Some(gp.and_then(|gp| {
+                    let bo = bo?;
+                    let t = crate::Together::new(self.params.together.clone(), gp, bo);
+                    Ok(("gp+bo".to_string(), Box::new(t) as Box<dyn Suggester + 's>))
+                }))
+            }
             Role::Structure => self.gp(sim, seed, make, false),
             _ if v.uses_bo() => self.bo(sim, make),
             // NO_BO with structure changes off: GP on the parameters only.

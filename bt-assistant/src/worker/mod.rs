@@ -482,7 +482,9 @@ impl<D: Domain> Worker<D> {
                 a.metrics = report.metrics;
                 if improved && let Some(c) = a.optimiser.best().cloned() {
                     let evaluations = a.state.evaluations() + 1;
-                    self.consider(a.run, &c.tree, &c.score, &a.method, evaluations, cx);
+                    // GP and BO together: the part that found it.
+                    let method = a.optimiser.last_part().unwrap_or(&a.method).to_string();
+                    self.consider(a.run, &c.tree, &c.score, &method, evaluations, cx);
                 }
                 a.state.reason()
             }

@@ -1,0 +1,327 @@
+//! Structure search and parameter search in one run (FULL with structure changes on and
+//! `[together] enabled`): GP and BO take steps in turn by a schedule that favours whichever
+//! has been improving, and share what they find (docs/together.md).
+//!
+//! Why: alone, GP's shorter trees can drop a subtree that parameter search would have made
+//! work (two_settings' white place setting), and BO cannot change structure. Each step is
+//! chosen from step counts and scores only, never the clock, so a run with an evaluation
+//! budget is the same whatever the threads.
+
+use bt_core::params::ParamError;
+use bt_core::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+bt_core::algorithm_params! {
+    /// Checked settings of [`Together`]; one getter per setting.
+    valid TogetherValidParams;
+    /// Settings of GP and BO together (`[together]` in a config), checked with
+    /// [`bt_core::params::ParamGuard::check`].
+    params TogetherParams;
+    rules rules;
+    fields {
+        /// Run FULL's structure search and parameter search together when structure changes
+        /// are on (false: GP alone, as the study did).
+        enabled: bool = false,
+        /// The least share of steps either part gets while both can step (0.25; 0 to 0.5).
+        floor: f64 = 0.25,
+        /// Weight of the past in each part's credit, the mean score gain per step it takes
+        /// (0.9; 0 to below 1): the part with more credit takes the next step.
+        decay: f64 = 0.9,
+        /// Steps of the parameter part without a gain of its own after which it moves to the
+        /// run's best tree, when that came from the structure part (200; >= 1).
+        patience: u64 = 200,
+    }
+}
+
+fn rules(p: &TogetherValidParams) -> Result<(), ParamError> {
+    let bad = |name, value: &dyn std::fmt::Display, rule: &str| {
+        Err(ParamError::new("together", name, value, rule))
+    };
+    if !(0.0..=0.5).contains(&p.floor) {
+        return bad("floor", &p.floor, "must be from 0 to 0.5");
+    }
+    if !(0.0..1.0).contains(&p.decay) {
+        return bad("decay", &p.decay, "must be from 0 to below 1");
+    }
+    if p.patience == 0 {
+        return bad("patience", &0, "must be at least 1");
+    }
+    Ok(())
+}
+
+/// One part's figures: what the schedule decides on and what `finished.metrics` reports.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+struct Tally {
+    steps: u64,
+    evaluations: u64,
+    /// Steps that raised the run's best.
+    improvements: u64,
+    credit: f64,
+    /// Steps since the part's own best last rose.
+    since_gain: u64,
+    done: bool,
+}
+
+/// A part: its name (`gp`, `bo` or a registered optimiser's) and the optimiser.
+pub type Part<'s> = (String, Box<dyn Suggester + 's>);
+
+/// A structure optimiser and a parameter optimiser as one [`Suggester`]: one step is one
+/// step of either. A gain of the parameter part is offered to the structure part
+/// ([`Suggester::inject`]); a parameter part that stalls moves to the run's best tree.
+///
+/// ```
+/// use bt_assistant::{Together, TogetherParams};
+/// use bt_core::params::ParamGuard;
+/// use bt_core::prelude::*;
+/// /// Proposes its seed with a score that grows by `gain` per step.
+/// struct Climb { gain: f64, best: Option<Candidate> }
+/// impl Suggester for Climb {
+///     fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError> {
+///         self.best = Some(Candidate { tree: seed.clone(), score: Score::default() });
+///         Ok(())
+///     }
+///     fn step(&mut self) -> Result<StepReport, CoreError> {
+///         let best = self.best.as_mut().unwrap();
+///         best.score.value += self.gain;
+///         Ok(StepReport { evaluations: 1, ..StepReport::default() })
+///     }
+///     fn best(&self) -> Option<&Candidate> { self.best.as_ref() }
+/// }
+/// let parts = [("a", 1.0), ("b", 3.0)]
+///     .map(|(n, gain)| (n.to_string(), Box::new(Climb { gain, best: None }) as Box<dyn Suggester>));
+/// let [a, b] = parts;
+/// let mut t = Together::new(TogetherParams::default().check()?, a, b);
+/// let seed = BehaviorTree::new(Node::sequence(vec![Node::leaf(Leaf::action("idle", []))]))?;
+/// t.init(&seed)?;
+/// let mut by = Vec::new();
+/// for _ in 0..20 {
+///     t.step()?;
+///     by.push(t.last_part().unwrap().to_string());
+/// }
+/// // The faster climber takes most steps; the floor keeps a quarter for the other.
+/// assert!(by.iter().filter(|p| *p == "b").count() >= 12);
+/// assert!(by.iter().filter(|p| *p == "a").count() >= 5);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub struct Together<'s> {
+    params: TogetherValidParams,
+    /// Structure first, parameters second.
+    parts: [Part<'s>; 2],
+    tally: [Tally; 2],
+    /// The last reports' metrics, per part.
+    metrics: [BTreeMap<String, f64>; 2],
+    best: Option<Candidate>,
+    /// The part whose tree is `best`.
+    best_from: Option<usize>,
+    last: Option<usize>,
+    remaining: Option<u64>,
+    /// The best score of a restored snapshot, until a part's step raises it (the parts
+    /// simulate their trees again).
+    restored: Option<f64>,
+}
+
+impl std::fmt::Debug for Together<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Together")
+            .field("parts", &[&self.parts[0].0, &self.parts[1].0])
+            .field("tally", &self.tally)
+            .finish()
+    }
+}
+
+const STRUCTURE: usize = 0;
+const PARAMETERS: usize = 1;
+
+impl<'s> Together<'s> {
+    /// `structure` (GP's place) and `parameters` (BO's place) as one run.
+    pub fn new(params: TogetherValidParams, structure: Part<'s>, parameters: Part<'s>) -> Self {
+        Together {
+            params,
+            parts: [structure, parameters],
+            tally: Default::default(),
+            metrics: Default::default(),
+            best: None,
+            best_from: None,
+            last: None,
+            remaining: None,
+            restored: None,
+        }
+    }
+
+    /// The part to step next: the only one left, one below its floor, else the one of more
+    /// credit (fewer steps on a tie, the structure part on a full tie).
+    fn choose(&self) -> Option<usize> {
+        let live: Vec<usize> = (0..2).filter(|&i| !self.tally[i].done).collect();
+        if live.len() < 2 {
+            return live.first().copied();
+        }
+        let total = (self.tally[0].steps + self.tally[1].steps) as f64;
+        if let Some(&i) = live
+            .iter()
+            .find(|&&i| (self.tally[i].steps as f64) < self.params.floor * total)
+        {
+            return Some(i);
+        }
+        let [a, b] = &self.tally;
+        Some(match a.credit.total_cmp(&b.credit) {
+            std::cmp::Ordering::Greater => STRUCTURE,
+            std::cmp::Ordering::Less => PARAMETERS,
+            std::cmp::Ordering::Equal if b.steps < a.steps => PARAMETERS,
+            std::cmp::Ordering::Equal => STRUCTURE,
+        })
+    }
+
+    /// Shares what part `i`'s step found: a parameter gain goes into the structure part's
+    /// population; a stalled parameter part moves to a better tree of the structure part.
+    fn share(&mut self, i: usize, raised: bool) -> Result<(), CoreError> {
+        if i == PARAMETERS
+            && raised
+            && let Some(c) = &self.best
+        {
+            self.parts[STRUCTURE].1.inject(&c.tree)?;
+        }
+        let stalled = self.tally[PARAMETERS].since_gain >= self.params.patience
+            || self.tally[PARAMETERS].done;
+        if stalled
+            && self.best_from == Some(STRUCTURE)
+            && let Some(c) = &self.best
+        {
+            self.parts[PARAMETERS].1.init(&c.tree)?;
+            let t = &mut self.tally[PARAMETERS];
+            (t.since_gain, t.done) = (0, false);
+            // The tree it moved to is the run's best already, not its own gain.
+            self.best_from = Some(PARAMETERS);
+        }
+        Ok(())
+    }
+}
+
+impl Suggester for Together<'_> {
+    fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError> {
+        for (_, part) in &mut self.parts {
+            part.init(seed)?;
+        }
+        self.tally = Default::default();
+        self.metrics = Default::default();
+        (self.best, self.best_from, self.last) = (None, None, None);
+        self.restored = None;
+        Ok(())
+    }
+
+    fn step(&mut self) -> Result<StepReport, CoreError> {
+        let Some(i) = self.choose() else {
+            return Ok(StepReport {
+                finished: true,
+                ..StepReport::default()
+            });
+        };
+        let own_before = self.parts[i].1.best().map(|c| c.score.value);
+        self.parts[i].1.limit_evaluations(self.remaining);
+        let report = self.parts[i].1.step()?;
+        self.last = Some(i);
+        let own = self.parts[i].1.best().cloned();
+        let before = self.best.as_ref().map(|c| c.score.value).or(self.restored);
+        let gain = match (&own, before) {
+            (Some(c), Some(b)) if c.score.value > b => c.score.value - b,
+            _ => 0.0,
+        };
+        let raised = match (&own, before) {
+            (Some(c), None) => c.score.value.is_finite(),
+            _ => gain > 0.0,
+        };
+        if raised {
+            self.best = own.clone();
+            self.best_from = Some(i);
+        }
+        let t = &mut self.tally[i];
+        t.steps += 1;
+        t.evaluations += report.evaluations;
+        t.improvements += u64::from(raised && before.is_some());
+        t.credit = self.params.decay * t.credit + (1.0 - self.params.decay) * gain;
+        let own_gain = matches!((own_before, &own), (Some(b), Some(c)) if c.score.value > b);
+        t.since_gain = if own_gain { 0 } else { t.since_gain + 1 };
+        t.done = report.finished;
+        self.metrics[i] = report.metrics;
+        self.share(i, raised)?;
+        let mut out = StepReport {
+            evaluations: report.evaluations,
+            finished: self.tally.iter().all(|t| t.done),
+            ..StepReport::default()
+        };
+        for (j, ((name, _), t)) in self.parts.iter().zip(&self.tally).enumerate() {
+            let m = &mut out.metrics;
+            m.insert(format!("{name}_steps"), t.steps as f64);
+            m.insert(format!("{name}_evaluations"), t.evaluations as f64);
+            m.insert(format!("{name}_improvements"), t.improvements as f64);
+            for (k, v) in &self.metrics[j] {
+                m.insert(format!("{name}.{k}"), *v);
+            }
+        }
+        Ok(out)
+    }
+
+    fn best(&self) -> Option<&Candidate> {
+        // After a restore, until a step raises the saved best: the better of the parts'.
+        self.best.as_ref().or_else(|| {
+            let [a, b] = [0, 1].map(|i| self.parts[i].1.best());
+            match (a, b) {
+                (Some(x), Some(y)) if y.score.value > x.score.value => Some(y),
+                (x, y) => x.or(y),
+            }
+        })
+    }
+
+    fn last_part(&self) -> Option<&str> {
+        self.last.map(|i| self.parts[i].0.as_str())
+    }
+
+    fn limit_evaluations(&mut self, remaining: Option<u64>) {
+        self.remaining = remaining;
+    }
+
+    fn inject(&mut self, tree: &BehaviorTree) -> Result<bool, CoreError> {
+        self.parts[STRUCTURE].1.inject(tree)
+    }
+
+    fn snapshot(&self) -> Option<serde_json::Value> {
+        let parts = [self.parts[0].1.snapshot()?, self.parts[1].1.snapshot()?];
+        serde_json::to_value(Saved {
+            parts,
+            tally: self.tally.clone(),
+            best_from: self.best_from,
+            best: self
+                .best
+                .as_ref()
+                .map(|c| c.score.value)
+                .filter(|v| v.is_finite()),
+        })
+        .ok()
+    }
+
+    fn restore(&mut self, snapshot: &serde_json::Value) -> Result<(), CoreError> {
+        let saved: Saved =
+            serde_json::from_value(snapshot.clone()).map_err(|e| CoreError::Method {
+                method: "together",
+                message: format!("not a snapshot of GP and BO together: {e}"),
+            })?;
+        for (part, s) in self.parts.iter_mut().zip(&saved.parts) {
+            part.1.restore(s)?;
+        }
+        self.tally = saved.tally;
+        self.best_from = saved.best_from;
+        // The parts simulate their best trees again; the run's best is theirs until a step
+        // raises the saved score.
+        (self.best, self.restored) = (None, saved.best);
+        Ok(())
+    }
+}
+
+/// A [`Together`] between two steps.
+#[derive(Serialize, Deserialize)]
+struct Saved {
+    parts: [serde_json::Value; 2],
+    tally: [Tally; 2],
+    best_from: Option<usize>,
+    best: Option<f64>,
+}

@@ -1,0 +1,224 @@
+//! GP and BO together (`bt_assistant::Together`) over scripted parts: which part steps, what
+//! is shared between them, the settings' rules and a snapshot that continues the schedule.
+
+#![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
+
+use bt_assistant::{Together, TogetherParams};
+use bt_core::params::ParamGuard;
+use bt_core::prelude::*;
+use std::sync::{Arc, Mutex};
+
+/// What a scripted part was told from outside.
+#[derive(Debug, Default)]
+struct Told {
+    inits: Vec<String>,
+    injected: Vec<String>,
+}
+
+/// A part whose best score after its k-th step is `scores[k]` (the last one repeated), its
+/// tree a one-leaf Sequence naming its score.
+struct Scripted {
+    name: &'static str,
+    scores: Vec<f64>,
+    steps: usize,
+    best: Option<Candidate>,
+    told: Arc<Mutex<Told>>,
+}
+
+fn tree(label: &str) -> BehaviorTree {
+    BehaviorTree::new(Node::sequence(vec![Node::leaf(Leaf::action(label, []))])).unwrap()
+}
+
+fn label(t: &BehaviorTree) -> String {
+    format!("{t:?}")
+}
+
+impl Suggester for Scripted {
+    fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError> {
+        self.told.lock().unwrap().inits.push(label(seed));
+        Ok(())
+    }
+    fn step(&mut self) -> Result<StepReport, CoreError> {
+        let score = self.scores[self.steps.min(self.scores.len() - 1)];
+        self.steps += 1;
+        if self.best.as_ref().is_none_or(|b| score > b.score.value) {
+            let tree = tree(&format!("{}_{score}", self.name));
+            let score = Score {
+                value: score,
+                ..Score::default()
+            };
+            self.best = Some(Candidate { tree, score });
+        }
+        let mut report = StepReport {
+            evaluations: 1,
+            ..StepReport::default()
+        };
+        report.metrics.insert("step".into(), self.steps as f64);
+        Ok(report)
+    }
+    fn best(&self) -> Option<&Candidate> {
+        self.best.as_ref()
+    }
+    fn inject(&mut self, tree: &BehaviorTree) -> Result<bool, CoreError> {
+        self.told.lock().unwrap().injected.push(label(tree));
+        Ok(true)
+    }
+    fn snapshot(&self) -> Option<serde_json::Value> {
+        Some(serde_json::json!({ "steps": self.steps }))
+    }
+    fn restore(&mut self, snapshot: &serde_json::Value) -> Result<(), CoreError> {
+        self.steps = snapshot["steps"].as_u64().unwrap() as usize;
+        Ok(())
+    }
+}
+
+type Parts = (bt_assistant::Part<'static>, Arc<Mutex<Told>>);
+
+fn part(name: &'static str, scores: &[f64]) -> Parts {
+    let told = Arc::new(Mutex::new(Told::default()));
+    let s = Scripted {
+        name,
+        scores: scores.to_vec(),
+        steps: 0,
+        best: None,
+        told: told.clone(),
+    };
+    ((name.to_string(), Box::new(s)), told)
+}
+
+/// Runs `steps` steps; the part of each.
+fn run(t: &mut Together<'_>, steps: usize) -> Vec<String> {
+    t.init(&tree("seed")).unwrap();
+    (0..steps)
+        .map(|_| {
+            t.step().unwrap();
+            t.last_part().unwrap().to_string()
+        })
+        .collect()
+}
+
+fn count(by: &[String], name: &str) -> usize {
+    by.iter().filter(|p| *p == name).count()
+}
+
+#[test]
+fn the_part_that_improves_takes_the_steps_and_the_floor_keeps_the_other() {
+    // (structure scores, parameter scores, least gp steps of 40, least bo steps of 40)
+    let climbing: Vec<f64> = (0..100).map(f64::from).collect();
+    let flat = [0.0];
+    let cases: [(&[f64], &[f64], usize, usize); 3] = [
+        (&climbing, &flat, 28, 10),
+        (&flat, &climbing, 10, 28),
+        (&flat, &flat, 20, 20),
+    ];
+    for (i, (gp, bo, least_gp, least_bo)) in cases.into_iter().enumerate() {
+        let (g, _) = part("gp", gp);
+        let (b, _) = part("bo", bo);
+        let mut t = Together::new(TogetherParams::default().check().unwrap(), g, b);
+        let by = run(&mut t, 40);
+        let (n_gp, n_bo) = (count(&by, "gp"), count(&by, "bo"));
+        assert!(
+            n_gp >= least_gp && n_bo >= least_bo,
+            "case {i}: gp {n_gp}, bo {n_bo} steps"
+        );
+        assert_eq!(n_gp + n_bo, 40);
+    }
+}
+
+#[test]
+fn a_parameter_gain_joins_the_structure_population_and_a_stalled_bo_moves_to_gps_best() {
+    // BO gains once (to 5), then stalls; GP climbs past it at its third step.
+    let (g, gp_told) = part("gp", &[1.0, 2.0, 10.0, 11.0]);
+    let (b, bo_told) = part("bo", &[5.0]);
+    let params = TogetherParams::default().patience(3).check().unwrap();
+    let mut t = Together::new(params, g, b);
+    run(&mut t, 30);
+    let injected = gp_told.lock().unwrap().injected.clone();
+    assert_eq!(
+        injected,
+        [label(&tree("bo_5"))],
+        "BO's one gain, offered to GP"
+    );
+    let inits = bo_told.lock().unwrap().inits.clone();
+    assert_eq!(inits[0], label(&tree("seed")));
+    assert!(
+        inits.contains(&label(&tree("gp_11"))),
+        "a stalled BO continues from GP's best: {inits:?}"
+    );
+    assert_eq!(t.best().unwrap().score.value, 11.0);
+}
+
+#[test]
+fn metrics_name_each_part_and_the_run_ends_when_both_are_done() {
+    let (g, _) = part("gp", &[1.0, 2.0]);
+    let (b, _) = part("bo", &[3.0]);
+    let mut t = Together::new(TogetherParams::default().check().unwrap(), g, b);
+    t.init(&tree("seed")).unwrap();
+    let mut report = StepReport::default();
+    for _ in 0..6 {
+        report = t.step().unwrap();
+    }
+    for key in [
+        "gp_steps",
+        "bo_steps",
+        "gp_evaluations",
+        "bo_evaluations",
+        "gp_improvements",
+        "bo_improvements",
+        "gp.step",
+        "bo.step",
+    ] {
+        assert!(
+            report.metrics.contains_key(key),
+            "{key} in {:?}",
+            report.metrics
+        );
+    }
+    assert_eq!(report.metrics["gp_steps"] + report.metrics["bo_steps"], 6.0);
+    assert!(!report.finished);
+}
+
+#[test]
+fn bad_settings_are_refused_by_name() {
+    let cases = [
+        (TogetherParams::default().floor(0.6), "floor"),
+        (TogetherParams::default().floor(f64::NAN), "floor"),
+        (TogetherParams::default().decay(1.0), "decay"),
+        (TogetherParams::default().patience(0), "patience"),
+    ];
+    for (params, name) in cases {
+        let e = params.check().unwrap_err().to_string();
+        assert!(e.contains(name), "{e}");
+    }
+    let c = bt_assistant::Config::from_toml("[together]\nflor = 0.3\n", "demo").unwrap_err();
+    assert!(c.to_string().contains("flor"), "{c}");
+}
+
+#[test]
+fn a_snapshot_continues_the_schedule_where_it_was() {
+    let climbing: Vec<f64> = (0..100).map(|i| f64::from(i % 7 + i / 3)).collect();
+    let make = || {
+        let (g, _) = part("gp", &climbing);
+        let (b, _) = part("bo", &climbing[3..]);
+        Together::new(TogetherParams::default().check().unwrap(), g, b)
+    };
+    let mut whole = make();
+    let by = run(&mut whole, 30);
+    let mut first = make();
+    run(&mut first, 12);
+    let saved = first.snapshot().unwrap();
+    let mut second = make();
+    second.init(&tree("seed")).unwrap();
+    second.restore(&saved).unwrap();
+    let rest: Vec<String> = (0..18)
+        .map(|_| {
+            second.step().unwrap();
+            second.last_part().unwrap().to_string()
+        })
+        .collect();
+    assert_eq!(rest, by[12..], "the same parts after the restore");
+    let bad = second
+        .restore(&serde_json::json!({"parts": 3}))
+        .unwrap_err();
+    assert!(bad.to_string().contains("GP and BO together"), "{bad}");
+}
