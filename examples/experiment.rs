@@ -3,7 +3,12 @@
 //! (normalised true score, mean and sd per task and variant) and a CSV of every run.
 //!
 //! `cargo run --release --example experiment -- [--tasks a,b] [--variants FULL,NO_GP,...]
-//! [--seeds N] [--seconds S] [--evaluations N] [--then-parameters] [--out DIR]`
+//! [--seeds N] [--seconds S] [--evaluations N] [--then-parameters] [--config FILE] [--out DIR]`
+//!
+//! `--config FILE` gives every run the methods' parameters of a session config (JSON or
+//! TOML, `bt_assistant::Config`; e.g. `[together] enabled = true`); the grid sets each run's
+//! variant, seed, budget and threads. It is kept in `grid.json`, so `--resume` and every
+//! shard run with it.
 //!
 //! `--then-parameters` runs a second phase of the same budget with structure changes off
 //! (the user's switch: BO, or GP on parameters for NO_BO), from the best tree so far.
@@ -37,18 +42,18 @@ fn one(
     task: &str,
     variant: Variant,
     seed: u64,
-    budget: &Settings,
+    base: &Config,
     parameters_phase: bool,
     model: &ModelArg,
 ) -> anyhow::Result<(Row, String)> {
     let settings = Settings {
         variant,
         seed,
-        ..budget.clone()
+        ..base.settings.clone()
     };
     let config = Config {
         settings,
-        ..Config::default()
+        ..base.clone()
     };
     let session = model
         .apply(Session::builder(StudyTask::load(task)?).config(config))?
@@ -159,6 +164,10 @@ struct Args {
     /// A second phase of the same budget with structure changes off.
     #[arg(long)]
     then_parameters: bool,
+    /// The methods' parameters of every run, from a session config (JSON or TOML); the
+    /// grid sets variant, seed, budget and threads.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["merge", "resume"])]
+    config: Option<PathBuf>,
     /// Give it again with --resume and to every shard.
     #[command(flatten)]
     model: ModelArg,
@@ -221,6 +230,7 @@ fn run() -> anyhow::Result<()> {
                 seconds,
                 evaluations,
                 then_parameters: a.then_parameters,
+                config: a.config.as_deref().map(Config::load).transpose()?,
             };
             let shard = a.shard.unwrap_or(Shard { index: 0, count: 1 });
             (Job { grid, shard }, OutDir::prepare(&out_dir)?)
@@ -228,14 +238,15 @@ fn run() -> anyhow::Result<()> {
     };
     job.claim(&out)?;
     let grid = &job.grid;
-    let settings = Settings {
+    let mut base = grid.config.clone().unwrap_or_default();
+    base.settings = Settings {
         budget: Budget {
             wall_time: grid.seconds.map(Duration::from_secs_f64),
             evaluations: grid.evaluations,
             ..Budget::default()
         },
         threads: a.threads.threads,
-        ..Settings::default()
+        ..base.settings
     };
     // A resumed run keeps its finished rows; a run killed half-way left none, so it runs
     // again from the start.
@@ -255,7 +266,7 @@ fn run() -> anyhow::Result<()> {
             &c.task,
             c.variant,
             c.seed,
-            &settings,
+            &base,
             grid.then_parameters,
             &a.model,
         )?;

@@ -2,14 +2,16 @@
 //! curve of the best normalised true score against evaluations.
 //!
 //! `cargo run --release --example optimise -- [--task NAME] [--method gp|gp-fixed|bo|bo-study|random]
-//! [--start planned|perturbed] [--evaluations N] [--seed S] [--perturbed K] [--json]`
+//! [--start planned|perturbed] [--evaluations N] [--seed S] [--perturbed K]
+//! [--fewest-moved K] [--json]`
 //!
 //! `planned`: the task's goal sentence, parsed and planned. `perturbed`: the task's reference
 //! solution with every continuous parameter moved by one Gaussian step of its sigma
 //! (generator seeded with 1000 + S), to measure how much of the lost score a method recovers.
 //! `bo` is bt-bo's defaults (trust region, ARD kernel); `bo-study` the study's design
 //! (uniform candidates, isotropic kernel); `--perturbed K` sets how many coordinates a
-//! trust-region candidate moves on average.
+//! trust-region candidate moves on average, `--fewest-moved K` the low end of a log-uniform
+//! draw of that count per candidate.
 
 #![allow(
     clippy::print_stdout,
@@ -52,6 +54,10 @@ struct Args {
     /// BO's expected number of coordinates a trust-region candidate moves.
     #[arg(long, default_value_t = 20.0)]
     perturbed: f64,
+    /// BO's fewest expected moved coordinates: each candidate draws its count
+    /// log-uniformly between this and --perturbed (default: --perturbed).
+    #[arg(long)]
+    fewest_moved: Option<f64>,
     #[command(flatten)]
     json: JsonArg,
 }
@@ -140,6 +146,7 @@ fn run() -> anyhow::Result<()> {
                 .trust_region(method == "bo")
                 .ard(method == "bo")
                 .perturbed(perturbed)
+                .fewest_moved(a.fewest_moved.unwrap_or(perturbed))
                 .check()?,
             library.clone(),
             &sim,

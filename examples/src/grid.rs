@@ -62,6 +62,10 @@ pub struct Grid {
     pub evaluations: Option<u64>,
     /// A second phase of the same budget with structure changes off.
     pub then_parameters: bool,
+    /// The methods' parameters every run starts from (`experiment --config`); the grid
+    /// sets each run's variant, seed, budget and threads.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub config: Option<bt_assistant::Config>,
 }
 
 /// A shard's job, written to `grid.json` in its directory.
@@ -290,9 +294,17 @@ pub fn rank_test(a: &[f64], b: &[f64]) -> Option<f64> {
 /// of a rank test against the first (usually FULL) on the same task.
 pub fn table(grid: &Grid, rows: &[Row], command: &str) -> String {
     let mut md = format!(
-        "Normalised true score, mean (sd) over {} seeds, {} per run, `{command}`\n\n| variant |",
+        "Normalised true score, mean (sd) over {} seeds, {} per run{}, `{command}`\n\n| variant |",
         grid.seeds,
-        grid.budget_text()
+        grid.budget_text(),
+        match grid
+            .config
+            .as_ref()
+            .is_some_and(|c| *c != bt_assistant::Config::default())
+        {
+            true => " with the methods' parameters of grid.json's `config`",
+            false => "",
+        }
     );
     for t in &grid.tasks {
         let _ = write!(md, " {t} |");
