@@ -237,21 +237,4 @@ impl<S: Simulator> Simulator for MultiSceneSimulator<S> {
             })
             .collect()
     }
-
-    /// [`Simulator::run_traced_batch`] without traces.
-    fn run_batch<Sc, F>(
-        &self,
-        trees: &[BehaviorTree],
-        make_scorer: F,
-        threads: usize,
-    ) -> Vec<Result<Score, CoreError>>
-    where
-        Sc: Scorer,
-        F: Fn() -> Sc + Sync,
-    {
-        self.run_traced_batch(trees, &[], false, make_scorer, threads)
-            .into_iter()
-            .map(|r| r.score)
-            .collect()
-    }
 }
