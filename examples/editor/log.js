@@ -1,15 +1,19 @@
 // The betr reference editor's log replay: a BT.CPP FileLogger2 file (.btlog, written by
 // BT.CPP or by betr's --btlog), dropped on the page or opened, is read here in the browser
 // (docs/monitor.md has its layout; nothing is sent but its tree), its tree loaded and its
-// transitions shown frame by frame on the Simulate slider. Loaded after tree.js.
-"use strict";
+// transitions shown frame by frame on the Simulate slider.
+
+import { $, state, note } from "./state.js";
+import { ask } from "./protocol.js";
+import { load, nodes } from "./tree.js";
+import { showFrame } from "./outcome.js";
 
 const LOG_MAGIC = "BTCPP4-FileLogger2";
 const LOG_STATUS = [null, "running", "success", "failure", "skipped"];
 
 /// The tree (XML with UIDs) and the transitions of a .btlog's bytes; an Error naming what
 /// is wrong and at which byte.
-function readBtlog(buffer) {
+export function readBtlog(buffer) {
   const bytes = new Uint8Array(buffer);
   const view = new DataView(buffer);
   const head = new TextDecoder().decode(bytes.slice(0, LOG_MAGIC.length));
@@ -45,7 +49,7 @@ function readBtlog(buffer) {
 /// that time (one still RUNNING from before included) and each node that went IDLE during
 /// it, with the last status it had; by node id (`order`: the tree's node ids in pre-order,
 /// a UID being a position plus one).
-function logFrames(log, order) {
+export function logFrames(log, order) {
   const frames = [];
   const now = new Map(); // UID -> status, for the nodes not IDLE
   let shown = new Map();
@@ -71,16 +75,16 @@ function logFrames(log, order) {
 }
 
 /// Loads a dropped or opened .btlog: its tree into the editor, its frames onto the slider.
-async function openLog(file) {
+export async function openLog(file) {
   let log;
   try {
     log = readBtlog(await file.arrayBuffer());
   } catch (e) {
     return note(`${file.name}: ${e.message}`, true);
   }
-  const r = await ask("export", { tree: log.xml, format: "json" });
+  const r = await ask("export", { tree: log.xml, format: "json" }, `replay ${file.name}`);
   if (!r) return;
-  load(JSON.parse(r.text));
+  load(JSON.parse(r.text), `replay log ${file.name}`);
   let frames;
   try {
     frames = logFrames(log, nodes(state.tree.root).map((n) => n.id));
@@ -97,7 +101,7 @@ async function openLog(file) {
 }
 
 /// What the Simulate panel says about a log's frame.
-function logFrameText(f) {
+export function logFrameText(f) {
   const seconds = ((f.time - state.frames[0].time) / 1e6).toFixed(3);
   return `${state.log}: frame ${f.tick} of ${state.frames.length}, ${seconds} s; root ${f.root || "-"}`;
 }

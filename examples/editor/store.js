@@ -2,13 +2,17 @@
 // this browser's localStorage after every change and restored on reload; a connection
 // that drops is opened again on its own and the session resumed; trees downloaded as files
 // (JSON always, XML and the string form from the server's last conversion when it is away).
-"use strict";
+
+import { $, state, note } from "./state.js";
+import { ask } from "./protocol.js";
+import { nodes, changed } from "./tree.js";
+import { start, setGoals } from "./session.js";
 
 const STORE_KEY = "betr-editor";
 const UNDO_KEPT = 100;
 
 /// Writes what a reload must bring back.
-function saveState() {
+export function saveState() {
   if (!state.tree || state.restoring) return;
   const saved = {
     version: 1,
@@ -29,7 +33,7 @@ function saveState() {
 }
 
 /// What was saved, or null; a store this page cannot read is dropped with a message.
-function savedState() {
+export function savedState() {
   const text = localStorage.getItem(STORE_KEY);
   if (!text) return null;
   try {
@@ -44,7 +48,7 @@ function savedState() {
 }
 
 /// Starts the session again as `s` left it: task, tree, undo history, goals (sent again).
-async function resume(s, why) {
+export async function resume(s, why) {
   if (![...$("task").options].some((o) => o.value === s.task)) {
     note(`${why}: task ${s.task} is not on this server`, true);
     return;
@@ -64,7 +68,7 @@ async function resume(s, why) {
   changed();
   if (s.structure === false) {
     $("structure").checked = false;
-    await ask("allow_structure", { allow: false });
+    if (await ask("allow_structure", { allow: false }, "restore")) state.allowStructure = false;
   }
   if (s.goalsSet && s.goalsText) await setGoals();
   note(`${why}: ${s.task}, the tree (${nodes(s.tree.root).length} nodes)${s.goalsSet ? " and the goals" : ""} as you left them`);
@@ -76,7 +80,7 @@ let reconnectDelay = 1000;
 
 /// The connection closed: every pending request fails (nothing waits forever), and the
 /// page connects again after a delay that doubles up to 16 s.
-function connectionLost(e) {
+export function connectionLost(e, reconnect) {
   for (const p of state.pending.values()) p.reject({ message: "the connection to the server closed" });
   state.pending.clear();
   const why = e.reason ? `: ${e.reason}` : "";
@@ -86,10 +90,10 @@ function connectionLost(e) {
   reconnectDelay = Math.min(reconnectDelay * 2, 16000);
   $("connection").textContent = `disconnected${why}; reconnecting in ${Math.round(delay / 1000)} s`;
   $("connection").classList.add("bad");
-  setTimeout(connect, delay);
+  setTimeout(reconnect, delay);
 }
 
-function connected() {
+export function connected() {
   reconnectDelay = 1000;
   $("connection").classList.remove("bad");
 }
@@ -101,7 +105,7 @@ function currentState() {
 
 // ---- downloads ------------------------------------------------------------------------
 
-const converted = new Map(); // format -> { tree: JSON text, text }
+export const converted = new Map(); // format -> { tree: JSON text, text }
 
 /// Asks the server for `format` of the tree on screen and remembers the answer.
 async function convert(format) {
@@ -109,14 +113,14 @@ async function convert(format) {
   const hit = converted.get(format);
   if (hit && hit.tree === tree) return hit.text;
   if (!state.ws || state.ws.readyState !== WebSocket.OPEN) return null;
-  const r = await ask("export", { tree: state.tree, format });
+  const r = await ask("export", { tree: state.tree, format }, `download ${format}`);
   if (!r) return null;
   converted.set(format, { tree, text: r.text });
   return r.text;
 }
 
 /// Saves `text` as a file named `name`, through the browser's own download.
-function saveFile(name, text, type) {
+export function saveFile(name, text, type) {
   const a = document.createElement("a");
   a.href = URL.createObjectURL(new Blob([text], { type }));
   a.download = name;
@@ -126,7 +130,7 @@ function saveFile(name, text, type) {
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 
-async function download(format) {
+export async function download(format) {
   if (!state.tree) return note(`download: no tree yet`, true);
   const base = `${$("task").value}_tree`;
   if (format === "json") return saveFile(`${base}.json`, JSON.stringify(state.tree, null, 2), "application/json");

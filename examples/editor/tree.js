@@ -1,48 +1,52 @@
 // The betr reference editor's tree: the model the page edits (bt-core's JSON tree), its
 // drawing, edits with undo and the server's check of each, and the parameter inputs.
-// Loaded before editor.js, which holds the state, the protocol and the wiring.
-"use strict";
+
+import { $, state, fill, element } from "./state.js";
+import { call } from "./protocol.js";
+import { converted, saveState } from "./store.js";
+import { recordAction } from "./record.js";
+import { treeChanged } from "./outcome.js";
 
 // ---- the tree -------------------------------------------------------------------------
 
-function nodes(n, out = []) {
+export function nodes(n, out = []) {
   out.push(n);
   for (const c of n.children || []) nodes(c, out);
   return out;
 }
 
-function find(id) {
+export function find(id) {
   return state.tree ? nodes(state.tree.root).find((n) => n.id === id) || null : null;
 }
 
-function parentOf(id) {
+export function parentOf(id) {
   return state.tree ? nodes(state.tree.root).find((n) => (n.children || []).some((c) => c.id === id)) || null : null;
 }
 
 /// The node a server message names by id ("node #4 (at pos)"), if the tree has it.
-function nodeNamed(message) {
+export function nodeNamed(message) {
   const m = /node #([0-9]+)/.exec(message);
   if (!m || !state.tree) return null;
   const id = Number(m[1]);
   return nodes(state.tree.root).some((n) => n.id === id) ? id : null;
 }
 
-function freshId() {
+export function freshId() {
   return state.tree ? Math.max(...nodes(state.tree.root).map((n) => n.id)) + 1 : 0;
 }
 
-function behaviour(name) {
+export function behaviour(name) {
   return state.library.find((b) => b.name === name);
 }
 
-function formatValue(v) {
+export function formatValue(v) {
   if ("object" in v) return `"${v.object}"`;
   if ("vec3" in v || "vec2" in v) return `(${(v.vec3 || v.vec2).join(", ")})`;
   const k = Object.keys(v)[0];
   return String(v[k]);
 }
 
-function label(n) {
+export function label(n) {
   const named = n.name ? ` "${n.name}"` : "";
   if (n.control) return n.control + named;
   if (n.decorator) return (typeof n.decorator === "string" ? n.decorator : Object.keys(n.decorator)[0]) + named;
@@ -55,14 +59,14 @@ function label(n) {
   return text + (leaf.kind === "condition" ? "?" : "!");
 }
 
-function renderTree() {
+export function renderTree() {
   const root = $("tree");
   root.innerHTML = "";
   if (state.tree) root.appendChild(renderNode(state.tree.root));
   renderParams();
 }
 
-function renderNode(n) {
+export function renderNode(n) {
   const box = document.createElement("div");
   const row = document.createElement("div");
   row.className = "node";
@@ -71,16 +75,16 @@ function renderNode(n) {
   if (n.id === state.selected) row.classList.add("selected");
   const status = state.statuses && state.statuses.get(n.id);
   if (status) row.classList.add(`status-${status}`);
+  const mark = state.marks.get(n.id);
+  if (mark) row.classList.add(mark);
   const kind = document.createElement("span");
   kind.className = "kind";
   kind.textContent = n.leaf ? (n.leaf.kind === "condition" ? "◇ " : "▶ ") : n.control === "fallback" ? "? " : "→ ";
   row.appendChild(kind);
   row.appendChild(document.createTextNode(label(n)));
-  if (state.errors.has(n.id)) {
-    const err = document.createElement("span");
-    err.className = "err";
-    err.textContent = state.errors.get(n.id);
-    row.appendChild(err);
+  if (n.id === state.running) row.classList.add("current");
+  for (const why of [state.errors.get(n.id), state.failures.get(n.id)]) {
+    if (why) row.appendChild(element("span", why, "err"));
   }
   row.onclick = (ev) => {
     ev.stopPropagation();
@@ -108,22 +112,28 @@ function renderNode(n) {
   return box;
 }
 
-/// Records the tree for undo, applies `change`, redraws and asks the server to check it.
-function edit(change) {
+/// Records the tree for undo, applies `change`, redraws, asks the server to check it and
+/// writes the user's `action` to the study record.
+export function edit(change, action, detail = "") {
   state.undo.push(JSON.stringify(state.tree));
   state.redo = [];
   change();
   changed();
+  recordAction(action, detail);
 }
 
-function changed() {
+/// The tree on screen changed: what was shown of the old one (its simulation, completion
+/// offers, exported XML, a suggestion's marks) goes.
+export function changed() {
   state.statuses = null;
+  state.marks.clear();
+  treeChanged();
   renderTree();
   saveState();
   validate();
 }
 
-async function validate() {
+export async function validate() {
   if (!state.tree) return;
   try {
     const tree = JSON.stringify(state.tree);
@@ -146,14 +156,15 @@ async function validate() {
   renderTree();
 }
 
-function load(tree) {
+/// Puts `tree` on screen (an undo step); `why` names where it came from in the record.
+export function load(tree, why = "load") {
   edit(() => {
     state.tree = JSON.parse(JSON.stringify(tree));
     state.selected = null;
-  });
+  }, why);
 }
 
-function newNode(item) {
+export function newNode(item) {
   const id = freshId();
   if (item.control) return { id, control: item.control, children: [] };
   const b = behaviour(item.behavior);
@@ -162,11 +173,11 @@ function newNode(item) {
   return { id, leaf: { behavior: b.name, kind: b.kind, params } };
 }
 
-function objectsFor(domain) {
+export function objectsFor(domain) {
   return state.objects.filter((o) => domain === "any" || (domain === "movable" ? o.movable : domain === "container" ? o.container : true));
 }
 
-function defaultValue(t) {
+export function defaultValue(t) {
   switch (t.type) {
     case "object": {
       const o = objectsFor(t.domain)[0];
@@ -182,7 +193,7 @@ function defaultValue(t) {
   }
 }
 
-function add(item) {
+export function add(item) {
   edit(() => {
     const n = newNode(item);
     const at = find(state.selected);
@@ -192,10 +203,10 @@ function add(item) {
       p.children.splice(p.children.indexOf(at) + 1, 0, n);
     } else state.tree.root.children = [...(state.tree.root.children || []), n];
     state.selected = n.id;
-  });
+  }, "add", item.behavior || item.control);
 }
 
-function move(delta) {
+export function move(delta) {
   const p = parentOf(state.selected);
   if (!p) return;
   const k = p.children.findIndex((c) => c.id === state.selected);
@@ -203,12 +214,12 @@ function move(delta) {
   if (j < 0 || j >= p.children.length) return;
   edit(() => {
     [p.children[k], p.children[j]] = [p.children[j], p.children[k]];
-  });
+  }, delta < 0 ? "up" : "down", `node ${state.selected}`);
 }
 
 /// Moves node `id` into control node `target` (last child) or after node `target`; not into
 /// its own subtree.
-function moveNode(id, target) {
+export function moveNode(id, target) {
   const n = find(id);
   const from = parentOf(id);
   const t = find(target);
@@ -221,38 +232,40 @@ function moveNode(id, target) {
       p.children.splice(p.children.indexOf(t) + 1, 0, n);
     }
     state.selected = id;
-  });
+  }, "drag", `node ${id} to node ${target}`);
 }
 
-function remove() {
+export function remove() {
   const p = parentOf(state.selected);
   if (!p) return;
   edit(() => {
-    p.children = p.children.filter((c) => c.id !== state.selected);
+    const gone = state.selected;
+    p.children = p.children.filter((c) => c.id !== gone);
     state.selected = p.id;
-  });
+  }, "delete", `node ${state.selected}`);
 }
 
-function toggleLock() {
+export function toggleLock() {
   const n = find(state.selected);
   if (!n) return;
   edit(() => {
     if (n.locked) delete n.locked;
     else n.locked = true;
-  });
+  }, n.locked ? "unlock" : "lock", `node ${n.id}`);
 }
 
-function undoRedo(from, to) {
+export function undoRedo(from, to, action) {
   if (!from.length) return;
   to.push(JSON.stringify(state.tree));
   state.tree = JSON.parse(from.pop());
   if (!find(state.selected)) state.selected = null;
   changed();
+  recordAction(action);
 }
 
 // ---- parameters -----------------------------------------------------------------------
 
-function renderParams() {
+export function renderParams() {
   const box = $("params");
   box.innerHTML = "";
   const n = find(state.selected);
@@ -264,7 +277,7 @@ function renderParams() {
     row.textContent = `${p.name} `;
     row.title = p.description || "";
     const v = n.leaf.params[p.name] || defaultValue(p.type);
-    const set = (value) => edit(() => { find(n.id).leaf.params[p.name] = value; });
+    const set = (value) => edit(() => { find(n.id).leaf.params[p.name] = value; }, "parameter", `node ${n.id} ${p.name}`);
     const t = p.type;
     if (t.type === "object") {
       const s = document.createElement("select");
@@ -306,7 +319,7 @@ function renderParams() {
   }
 }
 
-function number(value, step, lower, upper) {
+export function number(value, step, lower, upper) {
   const input = document.createElement("input");
   input.type = "number";
   input.value = value;

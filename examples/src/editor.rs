@@ -26,45 +26,48 @@ use std::sync::mpsc;
 
 pub use crate::editor_guard::{Limits, Shared};
 
-const PAGE: &str = include_str!("../editor/index.html");
-const SCRIPT: &str = include_str!("../editor/editor.js");
-const TREE_SCRIPT: &str = include_str!("../editor/tree.js");
-const LOG_SCRIPT: &str = include_str!("../editor/log.js");
-const STORE_SCRIPT: &str = include_str!("../editor/store.js");
-const STYLE: &str = include_str!("../editor/editor.css");
+/// The page's files, embedded: its path, body and media type. The scripts are ES modules
+/// importing each other by these paths.
+const ASSETS: &[(&str, &str, &str)] = &[
+    ("/", include_str!("../editor/index.html"), HTML),
+    ("/editor.css", include_str!("../editor/editor.css"), CSS),
+    ("/editor.js", include_str!("../editor/editor.js"), JS),
+    ("/state.js", include_str!("../editor/state.js"), JS),
+    ("/protocol.js", include_str!("../editor/protocol.js"), JS),
+    ("/tree.js", include_str!("../editor/tree.js"), JS),
+    ("/session.js", include_str!("../editor/session.js"), JS),
+    ("/outcome.js", include_str!("../editor/outcome.js"), JS),
+    (
+        "/suggestions.js",
+        include_str!("../editor/suggestions.js"),
+        JS,
+    ),
+    ("/diff.js", include_str!("../editor/diff.js"), JS),
+    ("/store.js", include_str!("../editor/store.js"), JS),
+    ("/record.js", include_str!("../editor/record.js"), JS),
+    ("/log.js", include_str!("../editor/log.js"), JS),
+];
+const HTML: &str = "text/html; charset=utf-8";
+const CSS: &str = "text/css; charset=utf-8";
+const JS: &str = "text/javascript; charset=utf-8";
 
 /// WebSocket close code 1009: a message too big to process (RFC 6455, 7.4.1).
 const TOO_BIG: u16 = 1009;
 /// WebSocket close code 1013: try again later (the session limit).
 const TRY_LATER: u16 = 1013;
 
-/// The editor's routes on a server bound to `addr`: `/`, `/editor.js`, `/tree.js`, `/log.js`,
-/// `/store.js`, `/editor.css`, `/ws`, `/status`, each behind the `Host` check and with the security
-/// headers.
+/// The editor's routes on a server bound to `addr`: the page's files ([`ASSETS`]), `/ws`
+/// and `/status`, each behind the `Host` check and with the security headers.
 pub fn router(shared: Shared, addr: SocketAddr) -> Router {
-    let asset = |body: &'static str, kind: &'static str| {
-        move || async move { ([(header::CONTENT_TYPE, kind)], body).into_response() }
-    };
     let guard = Arc::new(Guard::new(addr, &shared.allowed_origins));
-    Router::new()
-        .route("/", get(asset(PAGE, "text/html; charset=utf-8")))
-        .route(
-            "/editor.js",
-            get(asset(SCRIPT, "text/javascript; charset=utf-8")),
-        )
-        .route(
-            "/tree.js",
-            get(asset(TREE_SCRIPT, "text/javascript; charset=utf-8")),
-        )
-        .route(
-            "/log.js",
-            get(asset(LOG_SCRIPT, "text/javascript; charset=utf-8")),
-        )
-        .route(
-            "/store.js",
-            get(asset(STORE_SCRIPT, "text/javascript; charset=utf-8")),
-        )
-        .route("/editor.css", get(asset(STYLE, "text/css; charset=utf-8")))
+    let mut router = Router::new();
+    for &(path, body, kind) in ASSETS {
+        router = router.route(
+            path,
+            get(move || async move { ([(header::CONTENT_TYPE, kind)], body).into_response() }),
+        );
+    }
+    router
         .route("/status", get(status))
         .route("/ws", get(upgrade))
         .layer(middleware::from_fn_with_state(guard.clone(), host_check))

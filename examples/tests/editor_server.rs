@@ -1,7 +1,8 @@
 //! The editor server's trust boundary, probed as a hostile page and a careless client
 //! would: foreign `Origin` and `Host`, file paths as tasks, secrets in malformed scene
-//! files, more sessions than the cap, a 10 MB frame, and a `cancel` behind a 60 KB goal
-//! text. Each probe runs against a real server on 127.0.0.1 with a tungstenite client.
+//! files, more sessions than the cap, a 10 MB frame, a `cancel` behind a 60 KB goal
+//! text; and every module of the page served. Each probe runs against a real server on
+//! 127.0.0.1 with a tungstenite client.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
@@ -389,5 +390,45 @@ async fn cancel_is_answered_while_a_60_kb_goal_text_is_translated() {
         m.contains("no goals understood") && m.len() < 2_000,
         "{} bytes",
         m.len()
+    );
+}
+
+/// Every module of the page is served, and every module a script imports is one of them:
+/// a module the server forgot would break the page with nothing but a browser to tell.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn every_module_the_page_imports_is_served_as_javascript() {
+    let port = server(Shared::default()).await;
+    let host = format!("127.0.0.1:{port}");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("editor");
+    let mut modules = Vec::new();
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        // Tests and the lint's config are for Node.js, not the page.
+        if name.ends_with(".js") && !name.ends_with(".test.js") && name != "eslint.config.js" {
+            modules.push(name);
+        }
+    }
+    assert!(modules.len() >= 10, "{modules:?}");
+    for name in &modules {
+        let served = get(port, &format!("/{name}"), &host).await;
+        assert!(
+            served.starts_with("http/1.1 200"),
+            "/{name}: {}",
+            served.lines().next().unwrap_or("")
+        );
+        assert!(served.contains("content-type: text/javascript"), "/{name}");
+        let source = std::fs::read_to_string(dir.join(name)).unwrap();
+        for part in source.split("from \"./").skip(1) {
+            let imported = part.split('"').next().unwrap();
+            assert!(
+                modules.iter().any(|m| m == imported),
+                "{name} imports {imported}, not a module of the page"
+            );
+        }
+    }
+    let page = get(port, "/", &host).await;
+    assert!(
+        page.contains(r#"<script type="module" src="/editor.js">"#),
+        "the page loads its entry module"
     );
 }

@@ -96,7 +96,7 @@ async fn the_editor_replays_btcpp_and_betr_logs_in_chromium() {
         .collect();
     let shown = c
         .execute(
-            "return state.frames.map((f) => f.statuses.map((s) => [s.node, s.status]))",
+            "return betr.state.frames.map((f) => f.statuses.map((s) => [s.node, s.status]))",
             vec![],
         )
         .await
@@ -107,7 +107,7 @@ async fn the_editor_replays_btcpp_and_betr_logs_in_chromium() {
         &c,
         5,
         "its last frame: the root failed (the last SubTree forces failure)",
-        "const t = document.getElementById('sim-status').textContent; \
+        "const t = document.getElementById('frame-status').textContent; \
          const s = document.getElementById('slider'); \
          return t.includes(`frame ${Number(s.max) + 1} of ${Number(s.max) + 1}`) \
            && t.includes('root failure')",
@@ -122,8 +122,8 @@ async fn the_editor_replays_btcpp_and_betr_logs_in_chromium() {
     until(&c, 20, "the episode's log loads", &frames).await;
     last_frame(&c).await;
     let end = format!(
-        "return document.getElementById('sim-status').textContent.includes('frame {ticks} of \
-         {ticks}') && document.getElementById('sim-status').textContent.includes('root success')"
+        "return document.getElementById('frame-status').textContent.includes('frame {ticks} of \
+         {ticks}') && document.getElementById('frame-status').textContent.includes('root success')"
     );
     until(&c, 5, "the episode's last tick", &end).await;
     let nodes = "return document.querySelectorAll('#tree .node').length";

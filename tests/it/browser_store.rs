@@ -17,7 +17,7 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 /// Waits for the download named `name` in `dir` and returns its text.
-async fn downloaded(dir: &Path, name: &str) -> String {
+pub(crate) async fn downloaded(dir: &Path, name: &str) -> String {
     let path = dir.join(name);
     let start = Instant::now();
     loop {
@@ -167,7 +167,7 @@ async fn the_editor_loses_nothing_on_reload_disconnect_and_export() {
 
     // A dropped connection: XML still downloads meanwhile, then the page reconnects on its
     // own and resumes the session with the same tree.
-    c.execute("state.ws.close()", vec![]).await.unwrap();
+    c.execute("betr.state.ws.close()", vec![]).await.unwrap();
     until(
         &c,
         5,
