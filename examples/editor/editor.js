@@ -15,6 +15,8 @@ import { addSuggestion, runStarted, runFinished, closePreview } from "./suggesti
 import { savedState, resume, connected, download, saveState } from "./store.js";
 import { recordAction, recordEvent, downloadRecord, clearRecord } from "./record.js";
 import { openLog } from "./log.js";
+import { wireCanvas, showView } from "./canvas.js";
+import { copySelected, cutSelected, paste } from "./clipboard.js";
 
 // ---- events ---------------------------------------------------------------------------
 
@@ -204,6 +206,10 @@ function wire() {
   $("xml-file").onchange = importFile;
   for (const format of ["xml", "json", "bt"]) $(`download-${format}`).onclick = () => download(format);
   $("download-record").onclick = downloadRecord;
+  $("copy").onclick = copySelected;
+  $("cut").onclick = cutSelected;
+  $("paste").onclick = paste;
+  wireCanvas();
   $("clear-record").onclick = clearRecord;
   $("log-file").onchange = () => {
     const file = $("log-file").files[0];
@@ -231,4 +237,5 @@ function wire() {
 }
 
 wire();
+showView("both");
 connect(opened, onEvent);

@@ -4,7 +4,7 @@ const browser = Object.fromEntries(
   ["window", "document", "location", "localStorage", "WebSocket", "Blob", "URL", "Event",
    "DragEvent", "DataTransfer", "TextDecoder", "DataView", "Uint8Array", "setTimeout",
    "clearTimeout", "setInterval", "clearInterval", "requestAnimationFrame", "performance",
-   "console"].map((name) => [name, "readonly"]),
+   "console", "navigator"].map((name) => [name, "readonly"]),
 );
 
 export default [

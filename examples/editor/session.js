@@ -25,6 +25,7 @@ export async function start() {
   state.objects = r.session.objects.objects;
   state.tree = { version: 1, root: { id: 0, control: "sequence", children: [] } };
   state.selected = 0;
+  state.selection = new Set([0]);
   state.undo = [];
   state.redo = [];
   state.started = Date.now();
@@ -141,9 +142,16 @@ export function renderPalette() {
       c.onchange = setSkills;
       li.appendChild(c);
     }
-    const a = element("span", item.name, "add");
-    a.title = item.title || "";
+    // A button: Tab reaches it, Enter adds it; dragged, it drops where the canvas shows.
+    const a = element("button", item.name, "add");
+    a.title = `${item.title || ""} (click or Enter: add to the chosen node; drag onto the canvas)`.trim();
     a.dataset.add = item.behavior || item.control;
+    a.draggable = true;
+    a.ondragstart = (e) => {
+      const { behavior, control } = item;
+      e.dataTransfer.setData("application/x-betr-palette", JSON.stringify({ behavior, control }));
+      e.dataTransfer.effectAllowed = "copy";
+    };
     a.onclick = () => add(item);
     li.appendChild(a);
     ul.appendChild(li);

@@ -11,7 +11,8 @@ export const state = {
   library: [],
   objects: [],
   tree: null,
-  selected: null,
+  selected: null, // the node whose parameters show (the last one chosen)
+  selection: new Set(), // the nodes chosen (Ctrl or Shift + click adds), for copy, cut, delete
   undo: [],
   redo: [],
   errors: new Map(), // node id -> the server's message

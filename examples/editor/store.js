@@ -65,6 +65,7 @@ export async function resume(s, why) {
   state.undo = s.undo || [];
   state.redo = s.redo || [];
   state.selected = null;
+  state.selection = new Set();
   changed();
   if (s.structure === false) {
     $("structure").checked = false;

@@ -6,6 +6,8 @@ import { call } from "./protocol.js";
 import { converted, saveState } from "./store.js";
 import { recordAction } from "./record.js";
 import { treeChanged } from "./outcome.js";
+import { renderCanvas, choose } from "./canvas.js";
+import { removeSelected } from "./clipboard.js";
 
 // ---- the tree -------------------------------------------------------------------------
 
@@ -59,10 +61,15 @@ export function label(n) {
   return text + (leaf.kind === "condition" ? "?" : "!");
 }
 
+/// Draws both views of the tree (the canvas and the outline) and the selected node's
+/// parameters.
 export function renderTree() {
+  for (const id of [...state.selection]) if (!find(id)) state.selection.delete(id);
+  if (state.selected !== null && !find(state.selected)) state.selected = null;
   const root = $("tree");
   root.innerHTML = "";
   if (state.tree) root.appendChild(renderNode(state.tree.root));
+  renderCanvas();
   renderParams();
 }
 
@@ -72,7 +79,7 @@ export function renderNode(n) {
   row.className = "node";
   row.dataset.id = n.id;
   if (n.locked) row.classList.add("locked");
-  if (n.id === state.selected) row.classList.add("selected");
+  if (state.selection.has(n.id)) row.classList.add("selected");
   const status = state.statuses && state.statuses.get(n.id);
   if (status) row.classList.add(`status-${status}`);
   const mark = state.marks.get(n.id);
@@ -88,8 +95,7 @@ export function renderNode(n) {
   }
   row.onclick = (ev) => {
     ev.stopPropagation();
-    state.selected = n.id;
-    renderTree();
+    choose(n.id, ev.ctrlKey || ev.metaKey || ev.shiftKey);
   };
   // Drag a node onto a control node to move it in as its last child, onto another node to
   // move it after that one.
@@ -161,6 +167,7 @@ export function load(tree, why = "load") {
   edit(() => {
     state.tree = JSON.parse(JSON.stringify(tree));
     state.selected = null;
+    state.selection = new Set();
   }, why);
 }
 
@@ -203,6 +210,7 @@ export function add(item) {
       p.children.splice(p.children.indexOf(at) + 1, 0, n);
     } else state.tree.root.children = [...(state.tree.root.children || []), n];
     state.selected = n.id;
+    state.selection = new Set([n.id]);
   }, "add", item.behavior || item.control);
 }
 
@@ -217,32 +225,55 @@ export function move(delta) {
   }, delta < 0 ? "up" : "down", `node ${state.selected}`);
 }
 
-/// Moves node `id` into control node `target` (last child) or after node `target`; not into
-/// its own subtree.
+/// The outline's drop: node `id` into control node `target` (last child) or after it.
 export function moveNode(id, target) {
-  const n = find(id);
-  const from = parentOf(id);
   const t = find(target);
-  if (!n || !from || !t || id === target || nodes(n).some((m) => m.id === target)) return;
-  edit(() => {
-    from.children = from.children.filter((c) => c.id !== id);
-    if (t.control) t.children = [...(t.children || []), n];
-    else {
-      const p = parentOf(target);
-      p.children.splice(p.children.indexOf(t) + 1, 0, n);
-    }
-    state.selected = id;
-  }, "drag", `node ${id} to node ${target}`);
+  if (t && id !== target) moveTo(id, target, t.control ? "child" : "after");
 }
 
 export function remove() {
-  const p = parentOf(state.selected);
-  if (!p) return;
+  removeSelected();
+}
+
+/// Puts node `n` (not yet in the tree) `zone` ("before", "after", "child") of `target`;
+/// false where it cannot go (a sibling of the root, a child of a leaf).
+function place(n, target, zone) {
+  const t = find(target);
+  if (!t) return false;
+  if (zone === "child") {
+    if (!t.control) return false;
+    t.children = [...(t.children || []), n];
+    return true;
+  }
+  const p = parentOf(target);
+  if (!p) return false;
+  p.children.splice(p.children.indexOf(t) + (zone === "after" ? 1 : 0), 0, n);
+  return true;
+}
+
+/// Moves node `id` `zone` of `target` (a drag on the canvas); not into its own subtree.
+export function moveTo(id, target, zone) {
+  const n = find(id);
+  const from = parentOf(id);
+  if (!n || !from || nodes(n).some((m) => m.id === target)) return;
   edit(() => {
-    const gone = state.selected;
-    p.children = p.children.filter((c) => c.id !== gone);
-    state.selected = p.id;
-  }, "delete", `node ${state.selected}`);
+    from.children = from.children.filter((c) => c.id !== id);
+    if (!place(n, target, zone)) from.children.push(n);
+    state.selected = id;
+    state.selection = new Set([id]);
+  }, "drag", `node ${id} ${zone} node ${target}`);
+}
+
+/// A palette entry dropped `zone` of `target`.
+export function insertNew(item, target, zone) {
+  const n = newNode(item);
+  const t = find(target);
+  if (!t || (zone === "child" && !t.control) || (zone !== "child" && !parentOf(target))) return;
+  edit(() => {
+    place(n, target, zone);
+    state.selected = n.id;
+    state.selection = new Set([n.id]);
+  }, "add", `${item.behavior || item.control} ${zone} node ${target}`);
 }
 
 export function toggleLock() {

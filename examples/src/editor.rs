@@ -46,6 +46,9 @@ const ASSETS: &[(&str, &str, &str)] = &[
     ("/store.js", include_str!("../editor/store.js"), JS),
     ("/record.js", include_str!("../editor/record.js"), JS),
     ("/log.js", include_str!("../editor/log.js"), JS),
+    ("/layout.js", include_str!("../editor/layout.js"), JS),
+    ("/canvas.js", include_str!("../editor/canvas.js"), JS),
+    ("/clipboard.js", include_str!("../editor/clipboard.js"), JS),
 ];
 const HTML: &str = "text/html; charset=utf-8";
 const CSS: &str = "text/css; charset=utf-8";

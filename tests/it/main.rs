@@ -6,6 +6,7 @@
 mod assistant;
 mod assistant_domains;
 mod browser;
+mod browser_canvas;
 mod browser_log;
 mod browser_session;
 mod browser_store;
