@@ -40,14 +40,18 @@ const shortLabel = (n) => {
 const kindMark = (n) => (n.leaf ? (n.leaf.kind === "condition" ? "◇ " : "▶ ") : n.control === "fallback" ? "? " : n.control ? "→ " : "◆ ");
 const boxWidth = (n) => (shortLabel(n).length + 2) * CHAR + 14;
 
-/// Draws the tree on screen with its statuses, selection, marks and search hits.
+/// Draws the tree on screen with its statuses, selection, marks and search hits; while a
+/// suggestion is previewed (`state.preview`), that tree with its diff's marks instead.
 export function renderCanvas() {
   const world = $("canvas-world");
   if (!world) return;
   world.innerHTML = "";
-  if (!state.tree) return;
-  const root = state.tree.root;
-  for (const id of [...collapsed]) if (!find(id)) collapsed.delete(id);
+  $("canvas").classList.toggle("previewing", Boolean(state.preview));
+  $("canvas-banner").hidden = !state.preview;
+  const shown = state.preview ? state.preview.tree : state.tree;
+  if (!shown) return;
+  const root = shown.root;
+  if (!state.preview) for (const id of [...collapsed]) if (!find(id)) collapsed.delete(id);
   layout = tidy(root, boxWidth, (n) => collapsed.has(n.id));
   const edges = svg("g", { class: "edges" });
   const boxes = svg("g", { class: "boxes" });
@@ -61,10 +65,12 @@ export function renderCanvas() {
       edges.appendChild(svg("path", { d: `M${p.x},${p.y + NODE_HEIGHT} V${mid} H${q.x} V${q.y}` }));
       walk(c);
     }
-    const g = svg("g", { class: nodeClass(n, hits), "data-id": n.id, transform: `translate(${p.x - p.w / 2},${p.y})` });
+    const cls = state.preview ? `cnode ${state.preview.marks.get(n.id) || ""}` : nodeClass(n, hits);
+    const g = svg("g", { class: cls, "data-id": n.id, transform: `translate(${p.x - p.w / 2},${p.y})` });
     g.appendChild(svg("rect", { width: p.w, height: NODE_HEIGHT, rx: 5 }));
     const text = svg("text", { x: 7, y: 17 });
-    text.textContent = kindMark(n) + shortLabel(n);
+    const diff = state.preview ? { "diff-added": "+ ", "diff-changed": "~ " }[state.preview.marks.get(n.id)] || "" : "";
+    text.textContent = diff + kindMark(n) + shortLabel(n);
     g.appendChild(text);
     const title = svg("title");
     title.textContent = label(n) + (state.failures.get(n.id) ? `\n${state.failures.get(n.id)}` : "") + (state.errors.get(n.id) ? `\n${state.errors.get(n.id)}` : "");
@@ -95,8 +101,8 @@ export function renderCanvas() {
   size.h = bottom + 2 * PAD;
   scaled = null;
   // A tree loaded (or put back by undo) is shown whole; an edit keeps the view.
-  if (state.tree !== drawn) {
-    drawn = state.tree;
+  if (shown !== drawn) {
+    drawn = shown;
     overview();
   } else applyView();
 }
@@ -152,7 +158,7 @@ function overview() {
   fit();
   if (view.k >= READABLE) return;
   const box = $("canvas").getBoundingClientRect();
-  const root = layout.placed.get(state.tree.root.id);
+  const root = layout.placed.get((state.preview ? state.preview.tree : state.tree).root.id);
   view.k = READABLE;
   view.x = box.width / 2 - (root.x + offset.x) * view.k;
   view.y = 0;
@@ -216,6 +222,11 @@ function nodeOf(e) {
 }
 
 function pointerDown(e) {
+  // A previewed suggestion is looked at, not edited: only the view moves.
+  if (state.preview) {
+    drag = { kind: "pan", sx: e.clientX, sy: e.clientY, x: view.x, y: view.y };
+    return;
+  }
   const toggle = e.target.closest && e.target.closest("[data-toggle]");
   if (toggle) {
     toggleCollapse(Number(toggle.dataset.toggle));
@@ -284,6 +295,7 @@ function paletteDragOver(e) {
 }
 
 function paletteDrop(e) {
+  if (state.preview) return;
   if (!e.dataTransfer || ![...e.dataTransfer.types].includes("application/x-betr-palette")) return;
   e.preventDefault();
   e.stopPropagation();
@@ -333,7 +345,7 @@ function focusOn(id) {
 }
 
 function keyDown(e) {
-  if (!state.tree) return;
+  if (!state.tree || state.preview) return;
   const at = find(focus) || state.tree.root;
   const parent = parentOf(at.id);
   const siblings = parent ? parent.children : [at];

@@ -17,7 +17,8 @@ export const state = {
   redo: [],
   errors: new Map(), // node id -> the server's message
   statuses: null, // node id -> status at the frame shown
-  marks: new Map(), // node id -> a CSS class: a suggestion's diff, nodes feedback named
+  marks: new Map(), // node id -> a CSS class: nodes feedback named
+  preview: null, // { tree, marks }: a suggestion shown on the canvas with its diff
   frames: [],
   running: null, // the node running at the frame shown
   failures: new Map(), // node id -> why it failed at the frame shown

@@ -8,6 +8,7 @@ import { ask } from "./protocol.js";
 import { label, load, nodes } from "./tree.js";
 import { diffTrees } from "./diff.js";
 import { termsTable } from "./outcome.js";
+import { renderCanvas } from "./canvas.js";
 
 /// Rows kept per run: each improvement beats the last, so the newest few are its best.
 export const KEPT_PER_RUN = 3;
@@ -101,9 +102,14 @@ export async function preview(e, row) {
   const close = element("button", "Close");
   close.id = "preview-close";
   close.onclick = closePreview;
+  $("banner-load").onclick = loadIt.onclick;
+  $("banner-close").onclick = closePreview;
   buttons.append(loadIt, close);
   box.appendChild(buttons);
   box.appendChild(outline(e.tree.root, d.marks));
+  // The canvas shows the suggestion with the same marks until Load or Close.
+  state.preview = { tree: e.tree, marks: d.marks };
+  renderCanvas();
   const screen = state.tree;
   const [mine, theirs] = await Promise.all([
     screen && nodes(screen.root).length > 1 ? ask("simulate", { tree: screen }, "compare") : null,
@@ -119,6 +125,10 @@ export async function preview(e, row) {
 
 export function closePreview() {
   previewing = null;
+  if (state.preview) {
+    state.preview = null;
+    renderCanvas();
+  }
   $("suggestion-preview").hidden = true;
   $("suggestion-preview").innerHTML = "";
   for (const r of document.querySelectorAll("#suggestions tr.previewed")) r.classList.remove("previewed");

@@ -7,7 +7,10 @@
 //! keeps `editor_canvas.png`.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
-#![allow(clippy::print_stdout, reason = "the 500-node figures are printed for --nocapture")]
+#![allow(
+    clippy::print_stdout,
+    reason = "the 500-node figures are printed for --nocapture"
+)]
 
 use crate::browser::{CONNECTED, browser, click, no_console_errors, start_session, until};
 use crate::browser_trust::{js, screenshot};

@@ -3,7 +3,8 @@
 //! and the goals sent again); a dropped connection is opened again on its own and the
 //! session resumed; the tree downloads as XML, JSON and the string form, each read back by
 //! bt-core, the XML also while the server is away; the same file imported twice is read
-//! twice.
+//! twice. A server stopped (every socket with it) and started again on its port: the page
+//! reconnects on its own and resumes the session with its tree and goals.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
@@ -202,4 +203,94 @@ async fn the_editor_loses_nothing_on_reload_disconnect_and_export() {
     }
     no_console_errors(&c, "reloads, a dropped connection and downloads").await;
     c.close().await.unwrap();
+}
+
+/// The editor's server on `port` in a runtime of its own, so that stopping it ends every
+/// connection and session at once, as a killed server would.
+fn server_on(port: u16) -> tokio::runtime::Runtime {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(1)
+        .enable_all()
+        .build()
+        .unwrap();
+    let listener = rt.block_on(async {
+        // The old server's socket may take a moment to go.
+        let start = Instant::now();
+        loop {
+            match tokio::net::TcpListener::bind(("127.0.0.1", port)).await {
+                Ok(l) => return l,
+                Err(_) if start.elapsed() < Duration::from_secs(10) => {
+                    tokio::time::sleep(Duration::from_millis(100)).await;
+                }
+                Err(e) => panic!("port {port}: {e}"),
+            }
+        }
+    });
+    rt.spawn(run(listener, Shared::default()));
+    rt
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "needs Chromium and chromedriver: bash .ci/browser_check"]
+async fn the_editor_survives_a_server_restart() {
+    let dir = tempfile::tempdir().unwrap();
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let server = tokio::task::spawn_blocking(move || server_on(port))
+        .await
+        .unwrap();
+    let (_driver, c) = browser(&dir.path().join("profile")).await;
+    c.goto(&format!("http://127.0.0.1:{port}/")).await.unwrap();
+    until(&c, 20, "the page connects", CONNECTED).await;
+    start_session(&c, "cubes_and_bowl").await;
+    c.execute("document.querySelector('#tree .node').click()", vec![])
+        .await
+        .unwrap();
+    click(&c, "#palette [data-add='grasp']").await;
+    c.find(Locator::Css("#goals-text"))
+        .await
+        .unwrap()
+        .send_keys("put the green cube in the bowl")
+        .await
+        .unwrap();
+    click(&c, "#set-goals").await;
+    until(
+        &c,
+        30,
+        "the goal understood",
+        "return document.querySelectorAll('#goals-understood li').length === 1",
+    )
+    .await;
+    let built = tree_text(&c).await;
+
+    // The server goes away (every socket with it) and comes back on the same port.
+    server.shutdown_background();
+    until(
+        &c,
+        10,
+        "the page sees the server gone",
+        "return document.getElementById('connection').textContent.startsWith('disconnected')",
+    )
+    .await;
+    let again = tokio::task::spawn_blocking(move || server_on(port))
+        .await
+        .unwrap();
+    until(&c, 40, "reconnected to the new server", CONNECTED).await;
+    until(&c, 20, "the session resumed", "return document.getElementById('messages').textContent.includes('reconnected: cubes_and_bowl')").await;
+    assert_eq!(tree_text(&c).await, built, "the tree as it was");
+    until(
+        &c,
+        30,
+        "the goals sent again",
+        "return document.querySelectorAll('#goals-understood li').length === 1",
+    )
+    .await;
+    click(&c, "#send").await;
+    until(&c, 30, "Send on the new server", "return document.getElementById('run-status').textContent.includes('sent') || document.getElementById('run-status').textContent.includes('finished')").await;
+    no_console_errors(&c, "a server restart").await;
+    c.close().await.unwrap();
+    again.shutdown_background();
 }

@@ -126,17 +126,21 @@ async fn suggestions_and_outcomes_are_shown_before_they_are_trusted() {
         && document.querySelectorAll('#suggestion-preview .preview-node .node.diff-added').length > 0").await;
     until(&c, 60, "the terms side by side", "const h = [...document.querySelectorAll('#preview-terms table.terms th')].map(t => t.textContent); \
         return h.includes('on screen') && h.includes('suggestion');").await;
+    // The canvas shows the suggestion with the diff's marks; the outline keeps the user's tree.
+    let canvas = js(&c, "return [document.getElementById('canvas').classList.contains('previewing'), \
+        document.querySelectorAll('#canvas .cnode.diff-added').length > 0, !document.getElementById('canvas-banner').hidden]").await;
+    assert_eq!(canvas, json!([true, true, true]));
     let screen_before = js(&c, TREE_TEXT).await;
     assert_ne!(screen_before, best_text, "the preview loads nothing");
     screenshot(&c, "editor_suggestion_diff.png").await;
-    click(&c, "#preview-load").await;
+    click(&c, "#banner-load").await;
     until(
         &c,
         10,
         "the suggestion loaded",
         &format!(
             "return document.getElementById('tree-text').textContent === {best_text} \
-        && document.getElementById('suggestion-preview').hidden"
+        && document.getElementById('suggestion-preview').hidden && !document.getElementById('canvas').classList.contains('previewing')"
         ),
     )
     .await;
