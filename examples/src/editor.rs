@@ -59,8 +59,9 @@ const TOO_BIG: u16 = 1009;
 /// WebSocket close code 1013: try again later (the session limit).
 const TRY_LATER: u16 = 1013;
 
-/// The editor's routes on a server bound to `addr`: the page's files (`index.html`, `editor.css`, the modules), `/ws`
-/// and `/status`, each behind the `Host` check and with the security headers.
+/// The editor's routes on a server bound to `addr`: the page's files (`index.html`,
+/// `editor.css`, the modules), `/ws` and `/status`, each behind the `Host` check and with the
+/// security headers.
 pub fn router(shared: Shared, addr: SocketAddr) -> Router {
     let guard = Arc::new(Guard::new(addr, &shared.allowed_origins));
     let mut router = Router::new();
