@@ -38,7 +38,10 @@ const shortLabel = (n) => {
   return t.length > MAX_CHARS ? `${t.slice(0, MAX_CHARS - 1)}…` : t;
 };
 const kindMark = (n) => (n.leaf ? (n.leaf.kind === "condition" ? "◇ " : "▶ ") : n.control === "fallback" ? "? " : n.control ? "→ " : "◆ ");
-const boxWidth = (n) => (shortLabel(n).length + 2) * CHAR + 14;
+const diffMark = (n) => (state.preview ? { "diff-added": "+ ", "diff-changed": "~ " }[state.preview.marks.get(n.id)] || "" : "");
+const boxWidth = (n) => (diffMark(n).length + shortLabel(n).length + 2) * CHAR + 14;
+// Collapsed subtrees are the user's tree's; a previewed suggestion is drawn whole.
+const folded = (n) => !state.preview && collapsed.has(n.id);
 
 /// Draws the tree on screen with its statuses, selection, marks and search hits; while a
 /// suggestion is previewed (`state.preview`), that tree with its diff's marks instead.
@@ -52,13 +55,13 @@ export function renderCanvas() {
   if (!shown) return;
   const root = shown.root;
   if (!state.preview) for (const id of [...collapsed]) if (!find(id)) collapsed.delete(id);
-  layout = tidy(root, boxWidth, (n) => collapsed.has(n.id));
+  layout = tidy(root, boxWidth, folded);
   const edges = svg("g", { class: "edges" });
   const boxes = svg("g", { class: "boxes" });
   const hits = new Set(matches);
   const walk = (n) => {
     const p = layout.placed.get(n.id);
-    const kids = collapsed.has(n.id) ? [] : n.children || [];
+    const kids = folded(n) ? [] : n.children || [];
     for (const c of kids) {
       const q = layout.placed.get(c.id);
       const mid = p.y + NODE_HEIGHT + 14;
@@ -69,14 +72,13 @@ export function renderCanvas() {
     const g = svg("g", { class: cls, "data-id": n.id, transform: `translate(${p.x - p.w / 2},${p.y})` });
     g.appendChild(svg("rect", { width: p.w, height: NODE_HEIGHT, rx: 5 }));
     const text = svg("text", { x: 7, y: 17 });
-    const diff = state.preview ? { "diff-added": "+ ", "diff-changed": "~ " }[state.preview.marks.get(n.id)] || "" : "";
-    text.textContent = diff + kindMark(n) + shortLabel(n);
+    text.textContent = diffMark(n) + kindMark(n) + shortLabel(n);
     g.appendChild(text);
     const title = svg("title");
     title.textContent = label(n) + (state.failures.get(n.id) ? `\n${state.failures.get(n.id)}` : "") + (state.errors.get(n.id) ? `\n${state.errors.get(n.id)}` : "");
     g.appendChild(title);
     if ((n.children || []).length) {
-      const hidden = collapsed.has(n.id) ? nodes(n).length - 1 : 0;
+      const hidden = folded(n) ? nodes(n).length - 1 : 0;
       const toggle = svg("g", { class: "toggle", "data-toggle": n.id, transform: `translate(${p.w / 2},${NODE_HEIGHT + 1})` });
       toggle.appendChild(svg("circle", { r: 6 }));
       const t = svg("text", { y: 3.5, "text-anchor": "middle" });
@@ -233,7 +235,7 @@ function pointerDown(e) {
     return;
   }
   const id = nodeOf(e);
-  $("canvas").focus();
+  $("canvas").focus({ preventScroll: true });
   safeCapture(e.pointerId);
   if (id === null) {
     drag = { kind: "pan", sx: e.clientX, sy: e.clientY, x: view.x, y: view.y };

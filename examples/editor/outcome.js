@@ -12,13 +12,14 @@ import { recordAction } from "./record.js";
 export async function simulate() {
   if (!state.tree) return;
   const tree = state.tree;
+  const version = state.version;
   recordAction("simulate");
   const [outcome, replay] = await Promise.all([
     ask("simulate", { tree }),
     ask("replay", { tree, every: 2 }, "simulate"),
   ]);
   // An edit while the episode ran makes both answers stale.
-  if (!outcome || !replay || tree !== state.tree) return;
+  if (!outcome || !replay || version !== state.version) return;
   showOutcome(outcome);
   state.frames = replay.frames;
   state.log = null;

@@ -11,6 +11,7 @@ export const state = {
   library: [],
   objects: [],
   tree: null,
+  version: 0, // counts the changes of the tree on screen
   selected: null, // the node whose parameters show (the last one chosen)
   selection: new Set(), // the nodes chosen (Ctrl or Shift + click adds), for copy, cut, delete
   undo: [],

@@ -8,6 +8,7 @@ import { recordAction } from "./record.js";
 import { treeChanged } from "./outcome.js";
 import { renderCanvas, choose } from "./canvas.js";
 import { removeSelected } from "./clipboard.js";
+import { closePreview } from "./suggestions.js";
 
 // ---- the tree -------------------------------------------------------------------------
 
@@ -131,6 +132,8 @@ export function edit(change, action, detail = "") {
 /// The tree on screen changed: what was shown of the old one (its simulation, completion
 /// offers, exported XML, a suggestion's marks) goes.
 export function changed() {
+  state.version += 1;
+  if (state.preview) closePreview();
   state.statuses = null;
   state.marks.clear();
   treeChanged();

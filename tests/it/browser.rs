@@ -187,6 +187,17 @@ pub(crate) async fn start_session(c: &Client, task: &str) {
     .await;
 }
 
+/// Types `goals` into the goals box as a person does and presses Set goals.
+pub(crate) async fn type_goals(c: &Client, goals: &str) {
+    c.find(Locator::Css("#goals-text"))
+        .await
+        .unwrap()
+        .send_keys(goals)
+        .await
+        .unwrap();
+    click(c, "#set-goals").await;
+}
+
 pub(crate) const CONNECTED: &str = "return document.getElementById('connection').textContent === 'connected' \
     && document.querySelectorAll('#task option').length > 0";
 
@@ -208,13 +219,7 @@ async fn a_person_builds_a_tree_with_the_assistant_in_chromium() {
     // Task and goals, as a person types them.
     start_session(&c, "cubes_and_bowl").await;
     let sentence = bt_sim::Scene::task("cubes_and_bowl").unwrap().goal_text;
-    c.find(Locator::Css("#goals-text"))
-        .await
-        .unwrap()
-        .send_keys(&sentence)
-        .await
-        .unwrap();
-    click(&c, "#set-goals").await;
+    type_goals(&c, &sentence).await;
     until(
         &c,
         30,
@@ -511,13 +516,7 @@ async fn a_person_builds_a_tree_with_the_assistant_in_chromium() {
     // Goals of the user's own (the bins swapped from the task's): the suggestions that
     // reach them turn green, their goals column counts the user's goals.
     start_session(&c, "trashpicking").await;
-    c.find(Locator::Css("#goals-text"))
-        .await
-        .unwrap()
-        .send_keys("throw the banana into the green bin, the can in the yellow one and the paper into the blue bin")
-        .await
-        .unwrap();
-    click(&c, "#set-goals").await;
+    type_goals(&c, "throw the banana into the green bin, the can in the yellow one and the paper into the blue bin").await;
     until(
         &c,
         120,

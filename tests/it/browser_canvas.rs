@@ -183,6 +183,16 @@ async fn the_canvas_draws_edits_and_pans_500_nodes() {
         return { zone, added: t.children.length - n, leaf: t.children[t.children.length - 1].leaf.behavior };").await;
     assert_eq!(dropped, json!({"zone": "child", "added": 1, "leaf": "in"}));
     click(&c, "#undo").await;
+    // ... and on the right end of a leaf: after it, as its next sibling.
+    let after = page(&c, "const leaf = all(tree().root).find((x) => x.leaf); const p = parent(leaf.id); const k = p.children.indexOf(leaf); \
+        const r = box(leaf.id); const dt = new DataTransfer(); \
+        document.querySelector(\"#palette [data-add='grasp']\").dispatchEvent(new DragEvent('dragstart', { dataTransfer: dt, bubbles: true })); \
+        const at = { clientX: r.right - 2, clientY: r.top + r.height / 2, dataTransfer: dt, bubbles: true }; \
+        cv.dispatchEvent(new DragEvent('dragover', at)); const zone = cv.querySelector('#drop-indicator').dataset.zone; \
+        cv.dispatchEvent(new DragEvent('drop', at)); const q = parent(leaf.id); \
+        return { zone, next: q.children[k + 1].leaf.behavior, at: q.children.indexOf(all(tree().root).find((x) => x.id === leaf.id)) === k };").await;
+    assert_eq!(after, json!({"zone": "after", "next": "grasp", "at": true}));
+    click(&c, "#undo").await;
 
     // Two subtrees chosen with Ctrl + click: copied as the string form, cut, pasted back.
     page(&c, "for (const n of tree().root.children.slice(0, 2)) { const r = box(n.id); const el = cv.querySelector(`[data-id=\"${n.id}\"] rect`); \

@@ -11,7 +11,7 @@
 use crate::browser::{
     CONNECTED, browser, click, no_console_errors, sessions, start_session, text, until,
 };
-use crate::browser_trust::{goals_until_solved, js, screenshot};
+use crate::browser_trust::{goals_until_solved, js, load_best, screenshot};
 use bt_examples::editor::{Shared, run};
 use fantoccini::{Client, Locator};
 use serde_json::json;
@@ -71,14 +71,7 @@ async fn the_page_follows_the_session_at_900_px() {
 
     let sentence = bt_sim::Scene::task("cubes_and_bowl").unwrap().goal_text;
     goals_until_solved(&c, &sentence).await;
-    click(&c, "#load-best").await;
-    until(
-        &c,
-        20,
-        "the best tree",
-        "return document.querySelectorAll('#tree .node').length > 5",
-    )
-    .await;
+    load_best(&c).await;
 
     // XML and completion offers belong to the tree they were made for.
     click(&c, "#export-xml").await;

@@ -9,7 +9,7 @@
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
 use crate::browser::{
-    CONNECTED, browser, click, no_console_errors, sessions, start_session, text, until,
+    CONNECTED, browser, click, no_console_errors, sessions, start_session, text, type_goals, until,
 };
 use bt_core::prelude::*;
 use bt_examples::editor::{Shared, run};
@@ -76,13 +76,7 @@ async fn the_editor_loses_nothing_on_reload_disconnect_and_export() {
     let built = tree_text(&c).await;
     // Two readings of "it": the one taken is shown with the other.
     let goals = "put the banana in the blue bin and the can next to it";
-    c.find(Locator::Css("#goals-text"))
-        .await
-        .unwrap()
-        .send_keys(goals)
-        .await
-        .unwrap();
-    click(&c, "#set-goals").await;
+    type_goals(&c, goals).await;
     until(
         &c,
         30,
@@ -250,13 +244,7 @@ async fn the_editor_survives_a_server_restart() {
         .await
         .unwrap();
     click(&c, "#palette [data-add='grasp']").await;
-    c.find(Locator::Css("#goals-text"))
-        .await
-        .unwrap()
-        .send_keys("put the green cube in the bowl")
-        .await
-        .unwrap();
-    click(&c, "#set-goals").await;
+    type_goals(&c, "put the green cube in the bowl").await;
     until(
         &c,
         30,

@@ -8,7 +8,9 @@
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
-use crate::browser::{CONNECTED, browser, click, no_console_errors, start_session, text, until};
+use crate::browser::{
+    CONNECTED, browser, click, no_console_errors, start_session, text, type_goals, until,
+};
 use crate::browser_store::downloaded;
 use bt_assistant::{LogEntry, LogLine};
 use bt_examples::editor::{Shared, run};
@@ -29,18 +31,24 @@ pub(crate) async fn js(c: &Client, script: &str) -> Value {
 
 /// Types `goals` and waits for a suggestion reaching every goal.
 pub(crate) async fn goals_until_solved(c: &Client, goals: &str) {
-    c.find(Locator::Css("#goals-text"))
-        .await
-        .unwrap()
-        .send_keys(goals)
-        .await
-        .unwrap();
-    click(c, "#set-goals").await;
+    type_goals(c, goals).await;
     until(
         c,
         120,
         "a suggestion reaching every goal",
         "return document.querySelectorAll('#suggestions tr.reaches').length > 0",
+    )
+    .await;
+}
+
+/// Load best, and wait for the tree on screen.
+pub(crate) async fn load_best(c: &Client) {
+    click(c, "#load-best").await;
+    until(
+        c,
+        20,
+        "the best tree",
+        "return document.querySelectorAll('#tree .node').length > 5",
     )
     .await;
 }
@@ -79,14 +87,7 @@ async fn suggestions_and_outcomes_are_shown_before_they_are_trusted() {
     assert_eq!(best, json!(true));
 
     // Simulate the best: the end, the goals that hold, the score's terms.
-    click(&c, "#load-best").await;
-    until(
-        &c,
-        20,
-        "the best tree",
-        "return document.querySelectorAll('#tree .node').length > 5",
-    )
-    .await;
+    load_best(&c).await;
     let best_text = js(&c, TREE_TEXT).await;
     click(&c, "#simulate").await;
     until(&c, 60, "the outcome", "return document.getElementById('outcome').textContent.includes('Ended: the root succeeded')").await;
