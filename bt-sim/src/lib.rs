@@ -45,7 +45,9 @@ pub use picture::{scene_svg, strip_svg};
 pub use planning::{approach, planned_defaults, scene_info};
 pub use preview::{Preview, goal_preview};
 pub use resume::ResumeStats;
-pub use scene::{ObjectSpec, RobotParams, Scene, Shape, task_names};
+pub use scene::{
+    Budgets, ObjectSpec, RobotParams, Scene, ScoreSettings, Shape, Timing, task_names,
+};
 pub use skills::messages;
 pub use state::SimState;
 pub use variation::{Sampling, Variation};

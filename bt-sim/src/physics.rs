@@ -30,6 +30,8 @@ pub(crate) struct Physics {
     bodies: Vec<Option<RigidBodyHandle>>,
     substeps: u32,
     time_until_sleep: f32,
+    /// Still ticks in a row after which a free body no longer keeps physics stepping.
+    calm_ticks: u8,
     /// Per body: consecutive ticks it ended nearly still.
     calm: Vec<u8>,
     /// Per body: its rotation (x, y, z, w) at the end of the last stepped tick.
@@ -62,6 +64,7 @@ impl Clone for Physics {
             bodies: self.bodies.clone(),
             substeps: self.substeps,
             time_until_sleep: self.time_until_sleep,
+            calm_ticks: self.calm_ticks,
             calm: self.calm.clone(),
             last: self.last.clone(),
             steps: self.steps,
@@ -176,6 +179,8 @@ impl Physics {
             (scene.timing.tick / scene.timing.substeps.max(1) as f64) as f32;
         // Zero CCD substeps is rapier's switch for all of its CCD (docs/tasks.md "Physics").
         world.integration_parameters.max_ccd_substeps = usize::from(scene.timing.ccd);
+        world.integration_parameters.num_solver_iterations =
+            scene.timing.solver_iterations.max(1) as usize;
         let floor = world.bodies.insert(RigidBodyBuilder::fixed());
         world.colliders.insert_with_parent(
             ColliderBuilder::cuboid(50.0, 50.0, 0.05)
@@ -226,6 +231,7 @@ impl Physics {
             bodies,
             substeps: scene.timing.substeps.max(1),
             time_until_sleep,
+            calm_ticks: u8::try_from(scene.timing.calm_ticks.max(1)).unwrap_or(u8::MAX),
             calm,
             last,
             steps: 0,
@@ -279,7 +285,7 @@ impl Physics {
                 let o = &mut state.world.objects[i];
                 let new = [t.x as f64, t.y as f64, t.z as f64];
                 // A body that moved less than CALM_MOVE and turned less than CALM_TURN over
-                // two ticks in a row no longer keeps physics stepping. Rapier's own rule waits
+                // `calm_ticks` ticks in a row no longer keeps physics stepping. Rapier's own rule waits
                 // for stillness measured per step, and a fork resting across the plate's rim
                 // jitters above its thresholds for the rest of the episode. (Putting single
                 // bodies to sleep instead breaks rapier's islands: a cube then fell through
@@ -306,7 +312,7 @@ impl Physics {
     pub(crate) fn awake(&self, state: &SimState) -> bool {
         self.bodies.iter().enumerate().any(|(i, h)| {
             state.held != Some(i)
-                && self.calm[i] < 2
+                && self.calm[i] < self.calm_ticks
                 && h.and_then(|h| self.world.bodies.get(h))
                     .is_some_and(|b| !b.is_sleeping())
         })

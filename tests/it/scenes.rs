@@ -5,7 +5,7 @@
 
 use bt_core::prelude::*;
 use bt_core::scenes::{Aggregate, MultiSceneSimulator};
-use bt_sim::{Scene, TaskSimulator, Variation};
+use bt_sim::{Scene, TaskSimulator, Timing, Variation};
 
 fn reference(lib: &NodeLibrary, task: &str) -> BehaviorTree {
     let path = format!(
@@ -217,10 +217,10 @@ fn tower_separates_the_planner_from_the_learning_methods() {
     assert!(zero.abs() < 0.01, "{zero}");
 }
 
-/// A tree's true score in the scenes `task` is scored over, with rapier's CCD on or off.
-fn scored_with_ccd(task: &str, tree: &BehaviorTree, ccd: bool) -> f64 {
+/// A tree's true score in the scenes `task` is scored over, its timing edited by `edit`.
+fn scored_with(task: &str, tree: &BehaviorTree, edit: impl Fn(&mut Timing)) -> f64 {
     let mut scene = Scene::task(task).unwrap();
-    scene.timing.ccd = ccd;
+    edit(&mut scene.timing);
     let scenes = TaskSimulator::sampled(&scene).unwrap();
     let scorer = TaskSimulator::new(scene);
     scenes
@@ -230,11 +230,21 @@ fn scored_with_ccd(task: &str, tree: &BehaviorTree, ccd: bool) -> f64 {
 }
 
 #[test]
-fn ccd_off_moves_no_reference_or_planned_score_by_a_thousandth() {
-    // The measured reason CCD is off by default (docs/tasks.md "Physics"): on every task,
-    // every shipped solution and the planner's tree score within 0.1 % of CCD on.
+fn the_default_physics_moves_no_reference_or_planned_score_by_a_thousandth() {
+    // The measured reasons for the default physics settings (docs/tasks.md "Physics"): on
+    // every task, every shipped solution and the planner's tree score within 0.1 % of the
+    // setting each default replaced (rapier's CCD on, 2 calm ticks) and of both at once.
+    type Edit = fn(&mut Timing);
+    let older: [(&str, Edit); 3] = [
+        ("ccd on", |t| t.ccd = true),
+        ("2 calm ticks", |t| t.calm_ticks = 2),
+        ("ccd on and 2 calm ticks", |t| {
+            t.ccd = true;
+            t.calm_ticks = 2;
+        }),
+    ];
     let dir = format!("{}/../bt-sim/tasks/solutions", env!("CARGO_MANIFEST_DIR"));
-    let mut moved = 0;
+    let mut moved = [0; 3];
     for task in bt_sim::task_names() {
         let planned = bt_tests::planned_tree(&bt_tests::plan_task_sentence(task)).unwrap();
         let mut trees = vec![("planned".to_string(), planned)];
@@ -247,17 +257,22 @@ fn ccd_off_moves_no_reference_or_planned_score_by_a_thousandth() {
         }
         assert!(trees.len() >= 2, "{task}: no shipped solution");
         for (name, tree) in trees {
-            let (off, on) = (
-                scored_with_ccd(task, &tree, false),
-                scored_with_ccd(task, &tree, true),
-            );
-            assert!(
-                ((off - on) / on).abs() <= 1e-3,
-                "{task} {name}: {off} without CCD, {on} with it"
-            );
-            moved += usize::from(off != on);
+            let now = scored_with(task, &tree, |_| {});
+            for (k, (setting, edit)) in older.iter().enumerate() {
+                let then = scored_with(task, &tree, edit);
+                assert!(
+                    ((now - then) / then).abs() <= 1e-3,
+                    "{task} {name}: {now} by default, {then} with {setting}"
+                );
+                moved[k] += usize::from(now != then);
+            }
         }
     }
-    // The switch reaches rapier: some episodes do differ (cubes_and_bowl's plan by 0.06 %).
-    assert!(moved > 0, "no score moved: the ccd switch does nothing");
+    // Each setting reaches rapier: some episodes do differ.
+    for ((setting, _), n) in older.iter().zip(moved) {
+        assert!(
+            n > 0,
+            "no score moved with {setting}: the setting does nothing"
+        );
+    }
 }

@@ -77,6 +77,12 @@ impl Scene {
         }
         positive("timing.tick", self.timing.tick, 10.0)?;
         count("timing.substeps", u64::from(self.timing.substeps), 1000)?;
+        count(
+            "timing.solver_iterations",
+            u64::from(self.timing.solver_iterations),
+            100,
+        )?;
+        count("timing.calm_ticks", u64::from(self.timing.calm_ticks), 100)?;
         range(
             "timing.time_until_sleep",
             self.timing.time_until_sleep,

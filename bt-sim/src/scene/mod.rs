@@ -297,6 +297,13 @@ pub struct Timing {
     /// score by more than 0.07 % (docs/tasks.md "Physics"); turn it on for scenes whose
     /// objects fall farther or are thinner than the skills' bounds allow.
     pub ccd: bool,
+    /// Rapier's solver iterations per physics step (4, rapier's own; fewer is faster and
+    /// less exact: docs/tasks.md "Physics").
+    pub solver_iterations: u32,
+    /// Ticks in a row a free body must end nearly still (under 2 mm and about 11 degrees
+    /// in a tick) before it no longer keeps physics stepping (1; 2 moves no shipped score
+    /// by more than 0.003 % and steps a fifth more: docs/tasks.md "Physics").
+    pub calm_ticks: u32,
 }
 
 impl Default for Timing {
@@ -306,6 +313,8 @@ impl Default for Timing {
             substeps: 10,
             time_until_sleep: 0.4,
             ccd: false,
+            solver_iterations: 4,
+            calm_ticks: 1,
         }
     }
 }

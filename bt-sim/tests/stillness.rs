@@ -1,0 +1,74 @@
+//! When physics stops stepping: a free body that ends `timing.calm_ticks` ticks nearly still
+//! no longer keeps the world stepping (docs/tasks.md "Physics"). One calm tick (the
+//! default) must not freeze a body that is about to topple: a cube placed overhanging
+//! another must come to rest where it does with two calm ticks (the older rule).
+
+#![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
+use bt_core::prelude::*;
+use bt_sim::{Scene, TaskSimulator};
+
+/// Where the red cube rests 40 ticks after it was placed on the yellow cube with its
+/// centre `overhang` metres past the yellow cube's centre, and the physics steps it took.
+fn rest(overhang: f64, calm_ticks: u32) -> ([f64; 3], u64) {
+    let mut scene = Scene::task("cubes_and_bowl").unwrap();
+    scene.timing.calm_ticks = calm_ticks;
+    let sim = TaskSimulator::new(scene);
+    let text = format!(
+        r#"sm( move to "red cube" (-0.26, -0.34) 0.92! grasp "red cube"! move to "yellow cube" (-0.43, 0.0) 0.0! place "red cube" at "yellow cube" ({overhang}, 0.0, 0.06) 0.0! idle! )"#
+    );
+    let tree = import(
+        &text,
+        sim.library(),
+        Format::StringForm,
+        &Origin::Text("overhang".into()),
+    )
+    .unwrap()
+    .tree;
+    let mut session = sim.start(&tree).unwrap();
+    for _ in 0..40 {
+        session.tick().unwrap();
+    }
+    let world = session.world();
+    let red = world.sim_state().world.object("red cube").unwrap().position;
+    (red, world.physics_steps())
+}
+
+#[test]
+fn one_calm_tick_rests_cubes_where_two_do() {
+    // The yellow cube (6 cm) stands on the table: a cube resting on it has its centre near
+    // 9 cm, one that fell off near 3 cm. `Some(on_top)` where the outcome is clear.
+    let check = |overhang: f64, on_top: Option<bool>| {
+        let (one, steps_one) = rest(overhang, 1);
+        let (two, steps_two) = rest(overhang, 2);
+        if let Some(on_top) = on_top {
+            assert_eq!(
+                one[2] > 0.085,
+                on_top,
+                "overhang {overhang}: rests at {one:?}"
+            );
+        }
+        let apart = one
+            .iter()
+            .zip(two)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!(
+            apart < 0.003,
+            "overhang {overhang}: {one:?} with one calm tick, {two:?} with two"
+        );
+        assert!(
+            steps_one <= steps_two,
+            "overhang {overhang}: {steps_one} steps with one calm tick, {steps_two} with two"
+        );
+    };
+    // The place lands about two centimetres past its offset; the cube topples from an
+    // offset near 0.02 on.
+    check(0.0, Some(true));
+    check(0.01, Some(true));
+    check(0.018, None);
+    check(0.0195, None);
+    check(0.02, None);
+    check(0.03, Some(false));
+    check(0.05, Some(false));
+}
