@@ -27,32 +27,41 @@ impl Drop for Driver {
     }
 }
 
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
+/// Starts chromedriver on a port it picks itself (`--port=0`) and reads that port from the
+/// line it prints. Picking a free port here and handing it over raced: two tests in parallel
+/// could be handed the same just-released port, and one then spoke to the other's process
+/// (a CI run failed so, with "connection reset" on creating the session).
+fn start_chromedriver() -> (Driver, u16) {
+    use std::io::BufRead as _;
+    let mut child = std::process::Command::new("/usr/bin/chromedriver")
+        .arg("--port=0")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("chromedriver (bash .ci/browser_check installs it)");
+    let stdout = child.stdout.take().expect("piped stdout");
+    let driver = Driver(child);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut lines = std::io::BufReader::new(stdout).lines();
+        for line in lines.by_ref().map_while(Result::ok) {
+            if let Some(rest) = line.split("started successfully on port ").nth(1) {
+                let _ = tx.send(rest.trim_end_matches('.').trim().parse::<u16>());
+                break;
+            }
+        }
+        // Keeps draining, so a chatty chromedriver never blocks on a full pipe.
+        lines.for_each(drop);
+    });
+    let port = rx
+        .recv_timeout(Duration::from_secs(20))
+        .expect("chromedriver did not say its port within 20 s")
+        .expect("chromedriver printed a port that is not a number");
+    (driver, port)
 }
 
 pub(crate) async fn browser(profile: &std::path::Path) -> (Driver, Client) {
-    let port = free_port();
-    let driver = Driver(
-        std::process::Command::new("/usr/bin/chromedriver")
-            .arg(format!("--port={port}"))
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::null())
-            .spawn()
-            .expect("chromedriver (bash .ci/browser_check installs it)"),
-    );
-    let start = Instant::now();
-    while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
-        assert!(
-            start.elapsed() < Duration::from_secs(20),
-            "chromedriver did not start"
-        );
-        tokio::time::sleep(Duration::from_millis(100)).await;
-    }
+    let (driver, port) = start_chromedriver();
     let mut caps = serde_json::Map::new();
     caps.insert("goog:loggingPrefs".into(), json!({"browser": "ALL"}));
     caps.insert(
