@@ -32,6 +32,8 @@ pub(crate) struct Physics {
     time_until_sleep: f32,
     /// Still ticks in a row after which a free body no longer keeps physics stepping.
     calm_ticks: u8,
+    /// See `Timing::settle_speed` (0: off).
+    settle_speed: f32,
     /// Per body: consecutive ticks it ended nearly still.
     calm: Vec<u8>,
     /// Per body: its rotation (x, y, z, w) at the end of the last stepped tick.
@@ -65,6 +67,7 @@ impl Clone for Physics {
             substeps: self.substeps,
             time_until_sleep: self.time_until_sleep,
             calm_ticks: self.calm_ticks,
+            settle_speed: self.settle_speed,
             calm: self.calm.clone(),
             last: self.last.clone(),
             steps: self.steps,
@@ -232,6 +235,7 @@ impl Physics {
             substeps: scene.timing.substeps.max(1),
             time_until_sleep,
             calm_ticks: u8::try_from(scene.timing.calm_ticks.max(1)).unwrap_or(u8::MAX),
+            settle_speed: scene.timing.settle_speed.max(0.0) as f32,
             calm,
             last,
             steps: 0,
@@ -269,9 +273,23 @@ impl Physics {
         if !self.awake(state) {
             return;
         }
+        // Two slow steps in a row, so that a body just starting to move (a topple from
+        // rest) is seen accelerating before the tick is cut short.
+        let (mut slow_steps, mut settled) = (0, false);
         for _ in 0..self.substeps {
             self.world.step();
             self.steps += 1;
+            if self.settle_speed > 0.0 {
+                slow_steps = if self.settled(state) {
+                    slow_steps + 1
+                } else {
+                    0
+                };
+                if slow_steps == 2 {
+                    settled = true;
+                    break;
+                }
+            }
         }
         for (i, handle) in self.bodies.iter().enumerate() {
             let Some(h) = *handle else { continue };
@@ -295,7 +313,9 @@ impl Physics {
                 let turned = f64::from(1.0 - (w * q[3] + x * q[0] + y * q[1] + z * q[2]).abs());
                 self.last[i] = [x, y, z, w];
                 let still = moved < CALM_MOVE && turned < CALM_TURN;
-                self.calm[i] = if still {
+                self.calm[i] = if settled {
+                    self.calm_ticks
+                } else if still {
                     self.calm[i].saturating_add(1)
                 } else {
                     0
@@ -304,6 +324,19 @@ impl Physics {
                 o.yaw = yaw as f64;
             }
         }
+    }
+
+    /// Whether every free body that keeps physics stepping moves slower than
+    /// `settle_speed` at every point within 10 cm of its centre.
+    fn settled(&self, state: &SimState) -> bool {
+        self.bodies.iter().enumerate().all(|(i, h)| {
+            state.held == Some(i)
+                || self.calm[i] >= self.calm_ticks
+                || h.and_then(|h| self.world.bodies.get(h)).is_none_or(|b| {
+                    b.is_sleeping()
+                        || b.linvel().length() + 0.1 * b.angvel().length() < self.settle_speed
+                })
+        })
     }
 
     /// Whether a free (not held) movable body is awake. The held object alone does not

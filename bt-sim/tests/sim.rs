@@ -505,7 +505,7 @@ fn extreme_scenes_are_refused_and_physics_panics_are_caught() {
             height: 0.2,
         }
     };
-    let cases: [(String, &str); 6] = [
+    let cases: [(String, &str); 8] = [
         (
             edit(&huge_bin),
             "\"yellow bin\" size = 3.4e38 is outside (0, 20]",
@@ -527,6 +527,14 @@ fn extreme_scenes_are_refused_and_physics_panics_are_caught() {
             "robot.base_speed = 0 is outside (0, 10]",
         ),
         (edit(&|s| s.timing.tick = -0.2), "timing.tick = -0.2"),
+        (
+            edit(&|s| s.timing.settle_speed = -0.01),
+            "timing.settle_speed = -0.01 is outside [0, 1]",
+        ),
+        (
+            edit(&|s| s.timing.calm_ticks = 0),
+            "timing.calm_ticks = 0 is outside [1, 100]",
+        ),
     ];
     for (text, needle) in cases {
         let e = Scene::from_json_str(&text, "test").unwrap_err().to_string();

@@ -233,18 +233,21 @@ fn scored_with(task: &str, tree: &BehaviorTree, edit: impl Fn(&mut Timing)) -> f
 fn the_default_physics_moves_no_reference_or_planned_score_by_a_thousandth() {
     // The measured reasons for the default physics settings (docs/tasks.md "Physics"): on
     // every task, every shipped solution and the planner's tree score within 0.1 % of the
-    // setting each default replaced (rapier's CCD on, 2 calm ticks) and of both at once.
+    // setting each default replaced (rapier's CCD on, 2 calm ticks, whole ticks) and of all
+    // at once.
     type Edit = fn(&mut Timing);
-    let older: [(&str, Edit); 3] = [
+    let older: [(&str, Edit); 4] = [
         ("ccd on", |t| t.ccd = true),
         ("2 calm ticks", |t| t.calm_ticks = 2),
-        ("ccd on and 2 calm ticks", |t| {
+        ("whole ticks", |t| t.settle_speed = 0.0),
+        ("ccd on, 2 calm ticks and whole ticks", |t| {
             t.ccd = true;
             t.calm_ticks = 2;
+            t.settle_speed = 0.0;
         }),
     ];
     let dir = format!("{}/../bt-sim/tasks/solutions", env!("CARGO_MANIFEST_DIR"));
-    let mut moved = [0; 3];
+    let mut moved = [0; 4];
     for task in bt_sim::task_names() {
         let planned = bt_tests::planned_tree(&bt_tests::plan_task_sentence(task)).unwrap();
         let mut trees = vec![("planned".to_string(), planned)];

@@ -83,6 +83,7 @@ impl Scene {
             100,
         )?;
         count("timing.calm_ticks", u64::from(self.timing.calm_ticks), 100)?;
+        range("timing.settle_speed", self.timing.settle_speed, 0.0, 1.0)?;
         range(
             "timing.time_until_sleep",
             self.timing.time_until_sleep,

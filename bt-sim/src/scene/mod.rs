@@ -304,6 +304,12 @@ pub struct Timing {
     /// in a tick) before it no longer keeps physics stepping (1; 2 moves no shipped score
     /// by more than 0.003 % and steps a fifth more: docs/tasks.md "Physics").
     pub calm_ticks: u32,
+    /// Metres per second under which a tick's physics ends early: after two steps in a row
+    /// in which every free body moved slower than this at every point within 10 cm of its
+    /// centre (`|v| + 0.1 m * |w|`), the tick's other steps are skipped and the bodies count
+    /// as still (0.02; 0 steps whole ticks, which moves no shipped score by more than
+    /// 0.004 % and steps up to 2.4 times as much: docs/tasks.md "Physics").
+    pub settle_speed: f64,
 }
 
 impl Default for Timing {
@@ -315,6 +321,7 @@ impl Default for Timing {
             ccd: false,
             solver_iterations: 4,
             calm_ticks: 1,
+            settle_speed: 0.02,
         }
     }
 }
