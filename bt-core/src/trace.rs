@@ -17,22 +17,31 @@ pub trait TraceData: Any + Send + Sync {
 
 /// An episode's trace, cheap to clone (shared).
 #[derive(Clone)]
-pub struct Trace(Arc<dyn TraceData>);
+pub struct Trace {
+    data: Arc<dyn TraceData>,
+    /// `data.bytes()`, taken once: the data cannot change, and GP reports its traces' bytes
+    /// every generation (walking every snapshot each time was 0.5 % of `solve`, serial).
+    bytes: usize,
+}
 
 impl Trace {
     /// A trace holding `data`.
     pub fn new(data: impl TraceData) -> Self {
-        Trace(Arc::new(data))
+        let bytes = data.bytes();
+        Trace {
+            data: Arc::new(data),
+            bytes,
+        }
     }
 
     /// The data, if it is a `T` (a trace of another simulator is not).
     pub fn get<T: TraceData>(&self) -> Option<&T> {
-        self.0.as_any().downcast_ref::<T>()
+        self.data.as_any().downcast_ref::<T>()
     }
 
     /// Heap bytes held ([`TraceData::bytes`]); shared parts are counted in each trace.
     pub fn bytes(&self) -> usize {
-        self.0.bytes()
+        self.bytes
     }
 }
 

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
+use std::fmt::Write as _;
 
 /// The value of one leaf parameter. The node library's schema says which variant a parameter
 /// takes; validation checks it.
@@ -50,35 +51,77 @@ impl ParamValue {
 /// Formats a number the way the study's string form does: at least one decimal (`0.0`,
 /// `0.06`, `-3.14`), shortest representation that round-trips.
 pub fn fmt_number(x: f64) -> String {
+    let mut s = String::new();
+    push_number(x, &mut s);
+    s
+}
+
+/// Appends [`fmt_number`]`(x)` to `out`, without a string of its own (the string form of
+/// every GP child is written, and these were most of its allocations).
+pub(crate) fn push_number(x: f64, out: &mut String) {
     if x == 0.0 {
         // Also normalises -0.0, which would otherwise print as "-0.0".
-        return "0.0".to_string();
+        out.push_str("0.0");
+        return;
     }
-    let s = format!("{x}");
-    if s.contains(['.', 'e', 'E', 'i', 'N']) {
-        s
-    } else {
-        format!("{s}.0")
+    let start = out.len();
+    let _ = write!(out, "{x}");
+    if !out[start..].contains(['.', 'e', 'E', 'i', 'N']) {
+        out.push_str(".0");
+    }
+}
+
+impl ParamValue {
+    /// Appends the value as [`fmt::Display`] shows it; with `escaped`, a text's or an
+    /// object's backslashes and quotes are escaped (as the string form writes them).
+    pub(crate) fn push_to(&self, out: &mut String, escaped: bool) {
+        let quoted = |s: &str, out: &mut String| {
+            out.push('"');
+            if escaped {
+                for c in s.chars() {
+                    if matches!(c, '\\' | '"') {
+                        out.push('\\');
+                    }
+                    out.push(c);
+                }
+            } else {
+                out.push_str(s);
+            }
+            out.push('"');
+        };
+        match self {
+            ParamValue::Object(s) | ParamValue::Text(s) => quoted(s, out),
+            ParamValue::Vec3([x, y, z]) => {
+                out.push('(');
+                push_number(*x, out);
+                out.push_str(", ");
+                push_number(*y, out);
+                out.push_str(", ");
+                push_number(*z, out);
+                out.push(')');
+            }
+            ParamValue::Vec2([x, y]) => {
+                out.push('(');
+                push_number(*x, out);
+                out.push_str(", ");
+                push_number(*y, out);
+                out.push(')');
+            }
+            ParamValue::Angle(x) | ParamValue::Float(x) => push_number(*x, out),
+            ParamValue::Int(i) => {
+                let _ = write!(out, "{i}");
+            }
+            ParamValue::Bool(b) => {
+                let _ = write!(out, "{b}");
+            }
+        }
     }
 }
 
 impl fmt::Display for ParamValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ParamValue::Object(s) | ParamValue::Text(s) => write!(f, "\"{s}\""),
-            ParamValue::Vec3([x, y, z]) => {
-                write!(
-                    f,
-                    "({}, {}, {})",
-                    fmt_number(*x),
-                    fmt_number(*y),
-                    fmt_number(*z)
-                )
-            }
-            ParamValue::Vec2([x, y]) => write!(f, "({}, {})", fmt_number(*x), fmt_number(*y)),
-            ParamValue::Angle(x) | ParamValue::Float(x) => f.write_str(&fmt_number(*x)),
-            ParamValue::Int(i) => write!(f, "{i}"),
-            ParamValue::Bool(b) => write!(f, "{b}"),
-        }
+        let mut s = String::new();
+        self.push_to(&mut s, false);
+        f.write_str(&s)
     }
 }

@@ -8,6 +8,7 @@
 
 mod algorithm;
 mod cache;
+mod dropper;
 mod genome;
 mod operators;
 mod params;

@@ -25,6 +25,7 @@ use crate::tree::LeafKind;
 use crate::tree::{BehaviorTree, Control, Decorator, Hook, Leaf, Node, NodeKind, Tree};
 use crate::value::ParamValue;
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
 
 fn parse_opener(word: &str) -> Option<NodeKind> {
     let body = word.strip_suffix('(')?;
@@ -77,31 +78,23 @@ fn parse_opener(word: &str) -> Option<NodeKind> {
 
 /// The text of one leaf, e.g. `grasp "red cube"!`.
 pub fn leaf_to_string(leaf: &Leaf, library: &NodeLibrary) -> String {
-    let quoted: BTreeMap<String, ParamValue> = leaf
-        .params
-        .iter()
-        .map(|(k, v)| {
-            let v = match v {
-                ParamValue::Object(s) => ParamValue::Object(escape(s)),
-                ParamValue::Text(s) => ParamValue::Text(escape(s)),
-                other => other.clone(),
-            };
-            (k.clone(), v)
-        })
-        .collect();
-    let body = match library.get(&leaf.behavior) {
-        Some(b) if b.foreign => super::port_list::foreign_leaf(leaf, b),
-        Some(b) => render(&b.template, &quoted, &leaf.bindings),
-        None => leaf.behavior.clone(),
-    };
-    format!(
-        "{body}{}",
-        if leaf.kind == LeafKind::Condition {
-            '?'
-        } else {
-            '!'
-        }
-    )
+    let mut out = String::new();
+    push_leaf(leaf, library, &mut out);
+    out
+}
+
+/// Appends [`leaf_to_string`]'s text to `out`.
+fn push_leaf(leaf: &Leaf, library: &NodeLibrary, out: &mut String) {
+    match library.get(&leaf.behavior) {
+        Some(b) if b.foreign => out.push_str(&super::port_list::foreign_leaf(leaf, b)),
+        Some(b) => render(&b.template, &leaf.params, &leaf.bindings, out),
+        None => out.push_str(&leaf.behavior),
+    }
+    out.push(if leaf.kind == LeafKind::Condition {
+        '?'
+    } else {
+        '!'
+    });
 }
 
 pub(super) fn escape(s: &str) -> String {
@@ -115,17 +108,27 @@ pub fn of_tree<T: Tree + ?Sized>(tree: &T, library: &NodeLibrary) -> Result<Stri
 
 /// The tree in the string form (the canonical key for caches and comparisons).
 pub fn to_string(tree: &BehaviorTree, library: &NodeLibrary) -> String {
-    let mut tokens = Vec::new();
-    write_node(tree.root(), library, &mut tokens);
-    tokens.join(" ")
+    let mut out = String::with_capacity(256);
+    write_node(tree.root(), library, &mut out);
+    out
 }
 
-fn write_node(n: &Node, library: &NodeLibrary, out: &mut Vec<String>) {
+/// Starts a token of the string form: tokens are separated by one space.
+fn token(out: &mut String) -> &mut String {
+    if !out.is_empty() {
+        out.push(' ');
+    }
+    out
+}
+
+/// Appends the node's tokens (written into one string: as a list of token strings joined,
+/// this was a third of GP's breeding).
+fn write_node(n: &Node, library: &NodeLibrary, out: &mut String) {
     for (hook, code) in n.hooks() {
-        out.push(format!("{hook} \"{}\"", escape(code)));
+        let _ = write!(token(out), "{hook} \"{}\"", escape(code));
     }
     let opener = match n.kind() {
-        NodeKind::Leaf(l) => return out.push(leaf_to_string(l, library)),
+        NodeKind::Leaf(l) => return push_leaf(l, library, token(out)),
         NodeKind::Decorator(Decorator::Inverter)
             if n.children().len() == 1
                 && n.children()[0].hooks().is_empty()
@@ -134,7 +137,8 @@ fn write_node(n: &Node, library: &NodeLibrary, out: &mut Vec<String>) {
                     .is_some_and(|l| l.kind == LeafKind::Condition) =>
         {
             if let Some(l) = n.children()[0].as_leaf() {
-                out.push(format!("~{}", leaf_to_string(l, library)));
+                token(out).push('~');
+                push_leaf(l, library, out);
             }
             return;
         }
@@ -143,11 +147,11 @@ fn write_node(n: &Node, library: &NodeLibrary, out: &mut Vec<String>) {
         NodeKind::Custom(c) => super::port_list::custom_opener(c),
         NodeKind::SubTree(t) => super::port_list::subtree_opener(t),
     };
-    out.push(opener);
+    token(out).push_str(&opener);
     for c in n.children() {
         write_node(c, library, out);
     }
-    out.push(")".into());
+    token(out).push(')');
 }
 
 struct Parser<'a> {

@@ -175,23 +175,40 @@ pub(crate) fn check_template(template: &str, b: &Behavior) -> Result<(), String>
     Ok(())
 }
 
-/// Renders a leaf's text without its trailing `?`/`!`.
+/// Appends a leaf's text without its trailing `?`/`!`: the template with each parameter's
+/// value (texts and objects escaped), or a bound parameter's blackboard key in braces. A
+/// template [`pieces`] refuses appends nothing. Written in place, without the list of
+/// pieces or a string per value: every GP child's key is its string form.
 pub(crate) fn render(
     template: &str,
     params: &BTreeMap<String, ParamValue>,
     bindings: &BTreeMap<String, String>,
-) -> String {
-    let mut out = String::new();
-    for p in pieces(template).unwrap_or_default() {
-        match p {
-            Piece::Text(t) => out.push_str(t),
+    out: &mut String,
+) {
+    let start = out.len();
+    let mut rest = template;
+    while let Some(open) = rest.find('{') {
+        out.push_str(&rest[..open]);
+        let Some(close) = rest[open..].find('}') else {
+            out.truncate(start);
+            return;
+        };
+        let name = &rest[open + 1..open + close];
+        match (bindings.get(name), params.get(name)) {
             // A bound parameter is its blackboard key in braces, as in BT.CPP's XML.
-            Piece::Param(name) => match (bindings.get(name), params.get(name)) {
-                (Some(key), _) => out.push_str(&format!("{{{key}}}")),
-                (None, Some(v)) => out.push_str(&v.to_string()),
-                (None, None) => out.push_str(&format!("{{{name}}}")),
-            },
+            (Some(key), _) => {
+                out.push('{');
+                out.push_str(key);
+                out.push('}');
+            }
+            (None, Some(v)) => v.push_to(out, true),
+            (None, None) => {
+                out.push('{');
+                out.push_str(name);
+                out.push('}');
+            }
         }
+        rest = &rest[open + close + 1..];
     }
-    out
+    out.push_str(rest);
 }

@@ -99,14 +99,21 @@ where
         Ok((members, evaluations, hits))
     }
 
-    /// Drops the traces of trees that left the population: what is held is bounded by the
-    /// population and one generation's children.
+    /// Drops the traces of trees that left the population (on the dropping thread): what
+    /// is held is bounded by the population and one generation's children.
     pub(super) fn keep_traces(&mut self) {
         let kept: std::collections::HashSet<cache::Key> = self
             .population
             .iter()
             .map(|m| cache::key_of(&m.key))
             .collect();
-        self.traces.retain(|k, _| kept.contains(k));
+        let gone: Vec<cache::Key> = self
+            .traces
+            .keys()
+            .filter(|k| !kept.contains(k))
+            .copied()
+            .collect();
+        let gone: Vec<Trace> = gone.iter().filter_map(|k| self.traces.remove(k)).collect();
+        self.dropper.drop_later(gone);
     }
 }

@@ -11,6 +11,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use std::collections::{BTreeMap, BTreeSet};
 
 mod evaluate;
+mod select;
 mod snapshot;
 
 /// One member of the population.
@@ -68,6 +69,8 @@ pub struct Gp<'s, S: Simulator, F> {
     /// The episode traces of the population and of this generation's children, by cache
     /// key: what children resume from (`docs/resume.md`); pruned to the population.
     traces: std::collections::HashMap<cache::Key, Trace>,
+    /// Frees what left the population on another thread (`crate::dropper`).
+    dropper: crate::dropper::Dropper,
 }
 
 impl<S: Simulator, F> std::fmt::Debug for Gp<'_, S, F> {
@@ -97,6 +100,7 @@ where
     ) -> Self {
         let rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
         let cache = FitnessCache::new(params.cache_size);
+        let threaded = params.threads > 1;
         let mut grammar = Grammar::default();
         if params.strict_neighbours {
             grammar
@@ -126,6 +130,7 @@ where
             injected_taken: 0,
             restored: Vec::new(),
             traces: Default::default(),
+            dropper: crate::dropper::Dropper::new(threaded),
         }
     }
 
@@ -166,8 +171,10 @@ where
             [p.p_delete, p.p_add, p.p_param, p.p_swap, p.p_kind]
         };
         let total: f64 = weights.iter().sum();
-        let mut t = parent.clone();
+        // The first mutation reads the parent itself: each operator returns a new tree.
+        let mut mutated: Option<BehaviorTree> = None;
         for _ in 0..chain {
+            let t = mutated.as_ref().unwrap_or(parent);
             let mut r = self.rng.random::<f64>() * total;
             let op = weights.iter().position(|w| {
                 r -= w;
@@ -175,9 +182,9 @@ where
             });
             let rng = &mut self.rng;
             let next = match op.unwrap_or(2) {
-                0 => operators::delete(&t, rng),
+                0 => operators::delete(t, rng),
                 1 => operators::add(
-                    &t,
+                    t,
                     rng,
                     self.params.p_add_leaf,
                     &self.leaves,
@@ -185,10 +192,10 @@ where
                         .as_deref()
                         .map(|f| f as &dyn Fn(&Leaf) -> Option<Node>),
                 ),
-                2 => operators::mutate_param(&t, rng, &self.library),
-                3 => operators::swap(&t, rng),
+                2 => operators::mutate_param(t, rng, &self.library),
+                3 => operators::swap(t, rng),
                 _ => operators::change_node(
-                    &t,
+                    t,
                     rng,
                     if self.params.change_leaves {
                         &self.leaves
@@ -197,9 +204,9 @@ where
                     },
                 ),
             };
-            t = next?;
+            mutated = Some(next?);
         }
-        Some(t)
+        mutated.or_else(|| Some(parent.clone()))
     }
 
     /// Draws until a child is valid and new (at most `max_tries` times); returns it with
@@ -253,18 +260,22 @@ where
         0
     }
 
-    /// Best first: by score, or by goals reached and then score with `goals_first`.
-    fn sort(&self, members: &mut [Member]) {
+    /// Best first: by score, or by goals reached and then score with `goals_first`; ties
+    /// by key, so no two members compare equal.
+    fn order(&self, a: &Member, b: &Member) -> std::cmp::Ordering {
         let goals = |m: &Member| match self.params.goals_first {
             true => m.score.goals.iter().filter(|g| g.holds).count(),
             false => 0,
         };
-        members.sort_by(|a, b| {
-            goals(b)
-                .cmp(&goals(a))
-                .then_with(|| b.score.value.total_cmp(&a.score.value))
-                .then_with(|| a.key.cmp(&b.key))
-        });
+        goals(b)
+            .cmp(&goals(a))
+            .then_with(|| b.score.value.total_cmp(&a.score.value))
+            .then_with(|| a.key.cmp(&b.key))
+    }
+
+    /// Sorts best first ([`Self::order`]).
+    fn sort(&self, members: &mut [Member]) {
+        members.sort_by(|a, b| self.order(a, b));
     }
 
     /// The population and best of a restored checkpoint, simulated again.
@@ -314,13 +325,15 @@ where
 
     fn next_generation(&mut self) -> Result<(u64, u64), CoreError> {
         // Parents: rank selection over the population, the planned seed counted as best.
-        let mut ranked = self.population.clone();
+        // The population is taken out while breeding reads it (no operator looks at it).
+        let population = std::mem::take(&mut self.population);
+        let mut ranked: Vec<&Member> = population.iter().collect();
         if let Some(pos) = ranked.iter().position(|m| m.key == self.seed_key) {
             let seed = ranked.remove(pos);
             ranked.insert(0, seed);
         }
         let n = ranked.len();
-        let mut taken: BTreeSet<String> = self.population.iter().map(|m| m.key.clone()).collect();
+        let mut taken: BTreeSet<String> = population.iter().map(|m| m.key.clone()).collect();
         let mut children = self.take_injected(&mut taken);
         // Each child's parent is the tree whose root it keeps: its episode resumes there.
         let mut parents = vec![None; children.len()];
@@ -352,46 +365,10 @@ where
                 }
             }
         }
+        drop(ranked);
+        self.population = population;
         let (children, evals, hits) = self.evaluate(children, parents)?;
-        // Survivors: the best `elites` of everyone; the rest by rank selection among the
-        // children and the old population's best `elites`.
-        let e = self.params.elites;
-        let mut everyone: Vec<Member> = self
-            .population
-            .iter()
-            .cloned()
-            .chain(children.iter().cloned())
-            .collect();
-        self.sort(&mut everyone);
-        let mut next: Vec<Member> = everyone.iter().take(e).cloned().collect();
-        let chosen: BTreeSet<String> = next.iter().map(|m| m.key.clone()).collect();
-        let mut pool: Vec<Member> = self
-            .population
-            .iter()
-            .take(e)
-            .cloned()
-            .chain(children)
-            .filter(|m| !chosen.contains(&m.key))
-            .collect();
-        self.sort(&mut pool);
-        while next.len() < self.params.population && !pool.is_empty() {
-            let i = Self::rank_pick(&mut self.rng, pool.len());
-            next.push(pool.remove(i));
-        }
-        // The planned tree always stays.
-        let kept = next.iter().any(|m| m.key == self.seed_key);
-        if let Some(seed) = self
-            .population
-            .iter()
-            .find(|m| m.key == self.seed_key)
-            .filter(|_| !kept)
-            .cloned()
-        {
-            next.pop();
-            next.push(seed);
-        }
-        self.sort(&mut next);
-        self.population = next;
+        self.select_survivors(children);
         self.keep_traces();
         Ok((evals, hits))
     }
