@@ -37,6 +37,20 @@ pub(crate) async fn downloaded(dir: &Path, name: &str) -> String {
     }
 }
 
+/// Clicks Send and waits until the status is a run's (`run 3: ...`) and not what it showed
+/// before the click. (Waiting for the word "sent" raced: a fast run's first improvement
+/// replaces it within one poll.)
+async fn send_starts_a_run(c: &Client, what: &str) {
+    let status = "return document.getElementById('run-status').textContent";
+    let before = c.execute(status, vec![]).await.unwrap();
+    let before = before.as_str().unwrap_or_default();
+    click(c, "#send").await;
+    let script = format!(
+        "const t = document.getElementById('run-status').textContent; return /^run \\d+/.test(t) && (t !== {before:?} || t.includes('sent'));"
+    );
+    until(c, 30, what, &script).await;
+}
+
 async fn tree_text(c: &Client) -> String {
     text(c, "#tree-text").await
 }
@@ -181,8 +195,7 @@ async fn the_editor_loses_nothing_on_reload_disconnect_and_export() {
             .await
             .contains("reconnected: trashpicking")
     );
-    click(&c, "#send").await;
-    until(&c, 30, "Send after the reconnection", "return document.getElementById('run-status').textContent.includes('sent') || document.getElementById('run-status').textContent.includes('finished')").await;
+    send_starts_a_run(&c, "Send after the reconnection").await;
 
     // The same file imported twice is read twice.
     let file = dir.path().join("tree.xml");
@@ -276,8 +289,7 @@ async fn the_editor_survives_a_server_restart() {
         "return document.querySelectorAll('#goals-understood li').length === 1",
     )
     .await;
-    click(&c, "#send").await;
-    until(&c, 30, "Send on the new server", "return document.getElementById('run-status').textContent.includes('sent') || document.getElementById('run-status').textContent.includes('finished')").await;
+    send_starts_a_run(&c, "Send on the new server").await;
     no_console_errors(&c, "a server restart").await;
     c.close().await.unwrap();
     again.shutdown_background();
