@@ -107,13 +107,11 @@ where
             .iter()
             .map(|m| cache::key_of(&m.key))
             .collect();
-        let gone: Vec<cache::Key> = self
+        let gone: Vec<Trace> = self
             .traces
-            .keys()
-            .filter(|k| !kept.contains(k))
-            .copied()
+            .extract_if(|k, _| !kept.contains(k))
+            .map(|(_, trace)| trace)
             .collect();
-        let gone: Vec<Trace> = gone.iter().filter_map(|k| self.traces.remove(k)).collect();
         self.dropper.drop_later(gone);
     }
 }
