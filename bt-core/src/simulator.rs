@@ -46,31 +46,76 @@ pub fn run_parallel<R: Send>(
     if threads == 1 {
         return (0..jobs).map(guarded).collect();
     }
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut results: Vec<Option<R>> = (0..jobs).map(|_| None).collect();
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..threads)
-            .map(|_| {
-                let (guarded, next) = (&guarded, &next);
-                scope.spawn(move || {
-                    let mut done = Vec::new();
-                    loop {
-                        let j = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        if j >= jobs {
-                            break done;
-                        }
-                        done.push((j, guarded(j)));
-                    }
-                })
-            })
-            .collect();
-        for h in handles {
-            if let Ok(done) = h.join() {
-                done.into_iter().for_each(|(j, r)| results[j] = r);
-            }
-        }
+    use rayon::prelude::*;
+    match pool(threads) {
+        Some(pool) => pool.install(|| {
+            (0..jobs)
+                .into_par_iter()
+                .with_max_len(1)
+                .map(guarded)
+                .collect()
+        }),
+        None => (0..jobs).map(guarded).collect(),
+    }
+}
+
+/// Jobs run while they are still being made: `make` hands each job to the sink it is
+/// given, on the calling thread, while `threads` threads (at least 1) take them in the order
+/// given; results come back in that order, `None` where a job panicked. With one thread
+/// each job runs as soon as it is handed over. GP breeds its children so while the ones
+/// bred before them are simulated, instead of leaving a core idle while it breeds; which
+/// thread ran a job never changes its result. A panic in `make` reaches the caller once the
+/// jobs handed over have ended.
+pub fn run_pipelined<J: Send, R: Send>(
+    threads: usize,
+    make: impl FnOnce(&mut dyn FnMut(J)),
+    run: impl Fn(J) -> R + Sync,
+) -> Vec<Option<R>> {
+    let guarded = |j: J| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(j))).ok();
+    let Some(pool) = (threads > 1).then(|| pool(threads)).flatten() else {
+        let mut results = Vec::new();
+        make(&mut |j| results.push(guarded(j)));
+        return results;
+    };
+    let (sender, received) = std::sync::mpsc::channel();
+    let mut made = 0;
+    let guarded = &guarded;
+    pool.in_place_scope(|scope| {
+        make(&mut |job| {
+            let (i, sender) = (made, sender.clone());
+            made += 1;
+            scope.spawn(move |_| {
+                // The receiver outlives the scope: a send cannot fail.
+                let _ = sender.send((i, guarded(job)));
+            });
+        });
     });
+    drop(sender);
+    let mut results: Vec<Option<R>> = (0..made).map(|_| None).collect();
+    for (i, r) in received {
+        results[i] = r;
+    }
     results
+}
+
+/// A pool of `threads` threads kept for the process's life, one per thread count asked
+/// for: threads spawned per batch left their allocator's pages to be reclaimed by others.
+fn pool(threads: usize) -> Option<std::sync::Arc<rayon::ThreadPool>> {
+    use std::sync::{Arc, Mutex, PoisonError};
+    static POOLS: Mutex<Vec<(usize, Arc<rayon::ThreadPool>)>> = Mutex::new(Vec::new());
+    let mut pools = POOLS.lock().unwrap_or_else(PoisonError::into_inner);
+    if let Some((_, p)) = pools.iter().find(|(n, _)| *n == threads) {
+        return Some(Arc::clone(p));
+    }
+    let p = Arc::new(
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("betr-batch-{i}"))
+            .build()
+            .ok()?,
+    );
+    pools.push((threads, Arc::clone(&p)));
+    Some(p)
 }
 
 /// The error of a batch job that panicked (an empty slot of [`run_parallel`]); `job` names

@@ -309,6 +309,66 @@ fn parallel_jobs_come_back_in_order_and_a_panic_empties_only_its_own_slot() {
 }
 
 #[test]
+fn pipelined_jobs_run_while_the_rest_are_made_in_order_and_a_panic_empties_only_its_slot() {
+    // As GP breeds: jobs handed over one by one, of uneven length, one of which panics.
+    // After job 0 the maker waits until it has started (up to 10 s): a pipeline that ran
+    // nothing before the making ended would fail here.
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let expected: Vec<Option<usize>> = (0..24).map(|j| (j != 5).then_some(j * j)).collect();
+    for threads in [1, 2, 3, 8] {
+        let first_started = AtomicBool::new(false);
+        let mut overlapped = false;
+        let results = bt_core::simulator::run_pipelined(
+            threads,
+            |hand_over| {
+                for j in 0..24 {
+                    hand_over(j);
+                    if j == 0 {
+                        let waited = std::time::Instant::now();
+                        while !first_started.load(Ordering::SeqCst)
+                            && waited.elapsed() < std::time::Duration::from_secs(10)
+                        {
+                            std::thread::sleep(std::time::Duration::from_millis(1));
+                        }
+                        overlapped = first_started.load(Ordering::SeqCst);
+                    }
+                }
+            },
+            |j: usize| {
+                if j == 0 {
+                    first_started.store(true, Ordering::SeqCst);
+                }
+                if j == 5 {
+                    panic!("job 5 fails");
+                }
+                let ms = if j.is_multiple_of(7) { 20 } else { 1 };
+                std::thread::sleep(std::time::Duration::from_millis(ms));
+                j * j
+            },
+        );
+        assert!(overlapped, "{threads} threads: job 0 waited for the making");
+        assert_eq!(results, expected, "{threads} threads");
+    }
+}
+
+#[test]
+fn a_panic_while_making_jobs_reaches_the_caller_instead_of_a_hang() {
+    for threads in [1, 2] {
+        let outcome = std::panic::catch_unwind(|| {
+            bt_core::simulator::run_pipelined(
+                threads,
+                |hand_over| {
+                    hand_over(1);
+                    panic!("breeding fails");
+                },
+                |j: usize| j,
+            )
+        });
+        assert!(outcome.is_err(), "{threads} threads");
+    }
+}
+
+#[test]
 fn batches_are_identical_on_any_thread_count() {
     let lib = NodeLibrary::study();
     let mut rng = rand::rngs::SmallRng::seed_from_u64(17);

@@ -1,5 +1,6 @@
 //! The GP run: population, rank selection, elites, insert-crossover, chained mutations, a
-//! bounded fitness cache keyed by a hash of the canonical string form, one parallel batch per generation.
+//! bounded fitness cache keyed by a hash of the canonical string form, children simulated
+//! while the rest of their generation is bred.
 
 use crate::cache::{self, FitnessCache};
 use crate::operators;
@@ -48,7 +49,8 @@ pub struct Gp<'s, S: Simulator, F> {
     library: NodeLibrary,
     grammar: Grammar,
     sim: &'s S,
-    make_scorer: F,
+    /// Shared so that the batch threads hold it while breeding changes the rest.
+    make_scorer: std::sync::Arc<F>,
     leaves: Vec<Leaf>,
     planned: Option<PlannedSubtree>,
     rng: Xoshiro256PlusPlus,
@@ -115,7 +117,7 @@ where
             library,
             grammar,
             sim,
-            make_scorer,
+            make_scorer: std::sync::Arc::new(make_scorer),
             leaves,
             planned: None,
             rng,
@@ -334,40 +336,40 @@ where
         }
         let n = ranked.len();
         let mut taken: BTreeSet<String> = population.iter().map(|m| m.key.clone()).collect();
-        let mut children = self.take_injected(&mut taken);
         // Each child's parent is the tree whose root it keeps: its episode resumes there.
-        let mut parents = vec![None; children.len()];
-        for _ in 0..self.params.crossover_children / 2 {
-            let a = &ranked[Self::rank_pick(&mut self.rng, n)];
-            let b = &ranked[Self::rank_pick(&mut self.rng, n)];
-            if self.params.fixed_structure {
-                break;
+        let (children, evals, hits) = self.evaluate_bred(|gp, emit| {
+            for (t, key) in gp.take_injected(&mut taken) {
+                emit(gp, t, key, None);
             }
-            for (x, y) in [(a, b), (b, a)] {
-                if let Some((t, key)) = self.child(
-                    &mut |gp| operators::insert_crossover(&x.tree, &y.tree, &mut gp.rng),
-                    &taken,
-                ) {
-                    taken.insert(key.clone());
-                    children.push((t, key));
-                    parents.push(Some(cache::key_of(&x.key)));
+            for _ in 0..gp.params.crossover_children / 2 {
+                let a = &ranked[Self::rank_pick(&mut gp.rng, n)];
+                let b = &ranked[Self::rank_pick(&mut gp.rng, n)];
+                if gp.params.fixed_structure {
+                    break;
+                }
+                for (x, y) in [(a, b), (b, a)] {
+                    if let Some((t, key)) = gp.child(
+                        &mut |g| operators::insert_crossover(&x.tree, &y.tree, &mut g.rng),
+                        &taken,
+                    ) {
+                        taken.insert(key.clone());
+                        emit(gp, t, key, Some(cache::key_of(&x.key)));
+                    }
                 }
             }
-        }
-        for _ in 0..self.params.mutation_parents {
-            let parent = &ranked[Self::rank_pick(&mut self.rng, n)];
-            let parent_hash = cache::key_of(&parent.key);
-            for _ in 0..self.params.children_per_parent {
-                if let Some((t, key)) = self.child(&mut |gp| gp.mutant(&parent.tree), &taken) {
-                    taken.insert(key.clone());
-                    children.push((t, key));
-                    parents.push(Some(parent_hash));
+            for _ in 0..gp.params.mutation_parents {
+                let parent = &ranked[Self::rank_pick(&mut gp.rng, n)];
+                let parent_hash = cache::key_of(&parent.key);
+                for _ in 0..gp.params.children_per_parent {
+                    if let Some((t, key)) = gp.child(&mut |g| g.mutant(&parent.tree), &taken) {
+                        taken.insert(key.clone());
+                        emit(gp, t, key, Some(parent_hash));
+                    }
                 }
             }
-        }
+        });
         drop(ranked);
         self.population = population;
-        let (children, evals, hits) = self.evaluate(children, parents)?;
         self.select_survivors(children);
         self.keep_traces();
         Ok((evals, hits))
