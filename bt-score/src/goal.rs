@@ -129,6 +129,7 @@ pub fn yaw_error(a: f64, b: f64) -> f64 {
 }
 
 /// What `Goal::measure` finds.
+#[derive(Clone, Copy)]
 enum Measure {
     Pose { d: f64, yaw: f64, held: bool },
     Inside { inside: bool, d: f64 },
@@ -222,7 +223,11 @@ impl Goal {
     /// Whether the goal holds in `w` (the condition's semantics, docs/tasks.md). Unknown objects
     /// never hold.
     pub fn holds(&self, w: &WorldState, tol: &Tolerances) -> bool {
-        match self.measure(w) {
+        Self::holds_of(self.measure(w), tol)
+    }
+
+    fn holds_of(m: Option<Measure>, tol: &Tolerances) -> bool {
+        match m {
             None => false,
             Some(Measure::Pose { d, yaw, held }) => d <= tol.pos && yaw <= tol.angle && !held,
             Some(Measure::Inside { inside, .. }) => inside,
@@ -234,8 +239,25 @@ impl Goal {
 
     /// This tick's goal term (docs/score.md): zero or negative.
     pub fn penalty(&self, w: &WorldState, tol: &Tolerances, weights: &crate::Weights) -> f64 {
+        Self::penalty_of(self.measure(w), tol, weights)
+    }
+
+    /// [`Goal::penalty`] within `tol` and [`Goal::holds`] within `reach`, from one
+    /// measurement (the scorer's per-tick work).
+    pub(crate) fn assess(
+        &self,
+        w: &WorldState,
+        tol: &Tolerances,
+        weights: &crate::Weights,
+        reach: &Tolerances,
+    ) -> (f64, bool) {
+        let m = self.measure(w);
+        (Self::penalty_of(m, tol, weights), Self::holds_of(m, reach))
+    }
+
+    fn penalty_of(m: Option<Measure>, tol: &Tolerances, weights: &crate::Weights) -> f64 {
         let over = |x: f64, limit: f64, term: f64| if x > limit { term } else { 0.0 };
-        match self.measure(w) {
+        match m {
             None => 0.0,
             Some(Measure::Pose { d, yaw, .. }) => {
                 over(d, tol.pos, weights.position * d.sqrt())

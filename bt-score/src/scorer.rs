@@ -92,6 +92,8 @@ pub struct StudyScorer {
     reach: Tolerances,
     goals: Vec<Goal>,
     true_goals: Vec<Goal>,
+    /// `goals == true_goals`.
+    same_goals: bool,
     sums: [f64; TERMS.len()],
     last: [f64; TERMS.len()],
     goal_sum: f64,
@@ -119,6 +121,7 @@ impl StudyScorer {
             tolerances,
             held_goals: vec![false; goals.len()],
             held_true: vec![false; true_goals.len()],
+            same_goals: goals == true_goals,
             goals,
             true_goals,
             sums: [0.0; TERMS.len()],
@@ -217,26 +220,28 @@ impl Scorer for StudyScorer {
             self.sums[i] += t;
         }
         self.last = terms;
-        let (tol, wts) = (&self.tolerances, &self.weights);
-        self.goal_last = self
-            .goals
-            .iter()
-            .map(|g| g.penalty(obs.world, tol, wts))
-            .sum();
-        self.true_last = self
-            .true_goals
-            .iter()
-            .map(|g| g.penalty(obs.world, tol, wts))
-            .sum();
+        let (tol, wts, reach) = (&self.tolerances, &self.weights, &self.reach);
+        let assess = |goals: &[Goal], held: &mut [bool]| -> f64 {
+            goals
+                .iter()
+                .zip(held)
+                .map(|(g, h)| {
+                    let (penalty, holds) = g.assess(obs.world, tol, wts, reach);
+                    *h = holds;
+                    penalty
+                })
+                .sum()
+        };
+        self.goal_last = assess(&self.goals, &mut self.held_goals);
+        // The user's goals are most often the task's own: measured once then.
+        if self.same_goals {
+            self.true_last = self.goal_last;
+            self.held_true.clone_from(&self.held_goals);
+        } else {
+            self.true_last = assess(&self.true_goals, &mut self.held_true);
+        }
         self.goal_sum += self.goal_last;
         self.true_sum += self.true_last;
-        let reach = &self.reach;
-        for (held, g) in self.held_goals.iter_mut().zip(&self.goals) {
-            *held = g.holds(obs.world, reach);
-        }
-        for (held, g) in self.held_true.iter_mut().zip(&self.true_goals) {
-            *held = g.holds(obs.world, reach);
-        }
         self.ticks = obs.tick;
         self.end = obs.end;
     }
