@@ -236,6 +236,40 @@ pub trait Simulator: Sync {
         .collect()
     }
 
+    /// Runs the trees `make` hands over, each with the trace of the tree it was bred from
+    /// (as in [`Simulator::run_traced_batch`]), while `make` is still making them: GP hands
+    /// each child over as soon as it is bred. Results in hand-over order, the same on any
+    /// thread count. Default: each tree's [`Simulator::traced_episode`] on
+    /// [`run_pipelined`]'s threads. A simulator that batches in its own way (a remote pool,
+    /// a GPU) overrides it, e.g. by collecting what `make` hands over and running its
+    /// [`Simulator::run_traced_batch`] on all of it.
+    fn run_traced_pipelined<M, S, F>(
+        &self,
+        make: M,
+        record: bool,
+        make_scorer: F,
+        threads: usize,
+    ) -> Vec<TracedRun>
+    where
+        M: FnOnce(&mut dyn FnMut(BehaviorTree, Option<Trace>)),
+        S: Scorer,
+        F: Fn() -> S + Sync,
+    {
+        run_pipelined(
+            threads,
+            |hand_over| make(&mut |tree, parent| hand_over((tree, parent))),
+            |(tree, parent): (BehaviorTree, Option<Trace>)| {
+                self.traced_episode(&tree, parent.as_ref(), record, &mut make_scorer())
+            },
+        )
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| {
+            r.unwrap_or_else(|| TracedRun::failed(panicked(format!("tree {i} of the batch"))))
+        })
+        .collect()
+    }
+
     /// Runs one episode per tree on `threads` threads (at least 1), each with a fresh scorer.
     fn run_batch<S, F>(
         &self,

@@ -394,6 +394,20 @@ fn batches_are_identical_on_any_thread_count() {
     let four = sim.run_batch(&trees, || FixedScorer::new(-1.0), 4);
     assert_eq!(one, two);
     assert_eq!(one, four);
+    // Handed over one by one, as GP breeds: the same scores in the same order.
+    for threads in [1, 2, 3] {
+        let pipelined: Vec<Result<Score, CoreError>> = sim
+            .run_traced_pipelined(
+                |hand_over| trees.iter().for_each(|t| hand_over(t.clone(), None)),
+                false,
+                || FixedScorer::new(-1.0),
+                threads,
+            )
+            .into_iter()
+            .map(|r| r.score)
+            .collect();
+        assert_eq!(pipelined, one, "{threads} threads");
+    }
     let ends: Vec<Option<EpisodeEnd>> = one
         .iter()
         .map(|r| r.as_ref().ok().and_then(|s| s.end))

@@ -1,12 +1,12 @@
 //! GP's evaluation of a generation: each tree keyed once by its canonical string form, the
 //! trees not in the fitness cache simulated while the rest of the generation is still being
-//! bred (`bt_core::simulator::run_pipelined`), members built from the fresh and the cached
+//! bred (`Simulator::run_traced_pipelined`), members built from the fresh and the cached
 //! scores.
 
 use super::{Gp, Member};
 use crate::cache;
 use bt_core::prelude::*;
-use bt_core::simulator::{TracedRun, run_pipelined};
+use bt_core::simulator::TracedRun;
 
 /// Hands a bred tree, its key and the cache key of the parent it resumes from to the
 /// evaluation.
@@ -66,11 +66,10 @@ where
     ) -> (Vec<Member>, u64, u64) {
         let sim = self.sim;
         let make_scorer = std::sync::Arc::clone(&self.make_scorer);
-        let make_scorer: &F = &make_scorer;
         let resume = self.params.resume;
+        let threads = self.params.threads;
         let mut bred = Bred::default();
-        let results = run_pipelined(
-            self.params.threads,
+        let results = sim.run_traced_pipelined(
             |hand_over| {
                 breed(self, &mut |gp, tree, key, parent| {
                     let h = cache::key_of(&key);
@@ -87,22 +86,22 @@ where
                             .filter(|_| resume)
                             .and_then(|p| gp.traces.get(&p).cloned());
                         bred.todo.push(bred.trees.len());
-                        hand_over((tree.clone(), trace));
+                        hand_over(tree.clone(), trace);
                     }
                     bred.trees.push(tree);
                     bred.keys.push(key);
                     bred.hashes.push(h);
                 });
             },
-            |(tree, trace): (BehaviorTree, Option<Trace>)| {
-                sim.traced_episode(&tree, trace.as_ref(), resume, &mut make_scorer())
-            },
+            resume,
+            &*make_scorer,
+            threads,
         );
         self.members(bred, results)
     }
 
     /// The members of an evaluation from its fresh runs and the cache.
-    fn members(&mut self, bred: Bred, results: Vec<Option<TracedRun>>) -> (Vec<Member>, u64, u64) {
+    fn members(&mut self, bred: Bred, results: Vec<TracedRun>) -> (Vec<Member>, u64, u64) {
         let Bred {
             trees,
             keys,
@@ -114,15 +113,10 @@ where
         // evict them at once.
         let mut fresh = std::collections::HashMap::new();
         for (&i, run) in todo.iter().zip(results) {
-            // A panicked episode (`None`) scores as a tree the world cannot run.
-            let (score, trace) = match run {
-                Some(run) => (run.score.ok(), run.trace),
-                None => (None, None),
-            };
-            if let Some(trace) = trace {
+            if let Some(trace) = run.trace {
                 self.traces.insert(hashes[i], trace);
             }
-            let score = score.unwrap_or_else(|| {
+            let score = run.score.unwrap_or_else(|_| {
                 // A tree the world cannot run (an unknown object, say) is the worst possible.
                 let mut s = Score {
                     value: f64::NEG_INFINITY,
