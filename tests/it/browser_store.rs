@@ -212,9 +212,10 @@ async fn the_editor_loses_nothing_on_reload_disconnect_and_export() {
     c.close().await.unwrap();
 }
 
-/// The editor's server on `port` in a runtime of its own, so that stopping it ends every
-/// connection and session at once, as a killed server would.
-fn server_on(port: u16) -> tokio::runtime::Runtime {
+/// The editor's server on `port` (0: one the system picks) in a runtime of its own, so that
+/// stopping it ends every connection and session at once, as a killed server would; with
+/// the port it listens on.
+fn server_on(port: u16) -> (tokio::runtime::Runtime, u16) {
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(1)
         .enable_all()
@@ -233,22 +234,18 @@ fn server_on(port: u16) -> tokio::runtime::Runtime {
             }
         }
     });
+    let port = listener.local_addr().unwrap().port();
     rt.spawn(run(listener, Shared::default()));
-    rt
+    (rt, port)
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 #[ignore = "needs Chromium and chromedriver: bash .ci/browser_check"]
 async fn the_editor_survives_a_server_restart() {
     let dir = tempfile::tempdir().unwrap();
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let server = tokio::task::spawn_blocking(move || server_on(port))
-        .await
-        .unwrap();
+    // The first server's port is the system's pick (a port picked and freed beforehand
+    // could be taken by a parallel test); only the restart asks for a given one.
+    let (server, port) = tokio::task::spawn_blocking(|| server_on(0)).await.unwrap();
     let (_driver, c) = browser(&dir.path().join("profile")).await;
     c.goto(&format!("http://127.0.0.1:{port}/")).await.unwrap();
     until(&c, 20, "the page connects", CONNECTED).await;
@@ -276,7 +273,7 @@ async fn the_editor_survives_a_server_restart() {
         "return document.getElementById('connection').textContent.startsWith('disconnected')",
     )
     .await;
-    let again = tokio::task::spawn_blocking(move || server_on(port))
+    let (again, _) = tokio::task::spawn_blocking(move || server_on(port))
         .await
         .unwrap();
     until(&c, 40, "reconnected to the new server", CONNECTED).await;
