@@ -42,8 +42,9 @@ pub fn run_parallel<R: Send>(
     run: impl Fn(usize) -> R + Sync,
 ) -> Vec<Option<R>> {
     let guarded = |j: usize| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(j))).ok();
-    let threads = threads.clamp(1, jobs.max(1));
-    if threads == 1 {
+    // One pool per thread count asked for, whatever the batch's size: a batch smaller than
+    // the pool leaves threads idle, not more pools made.
+    if threads.min(jobs) <= 1 {
         return (0..jobs).map(guarded).collect();
     }
     use rayon::prelude::*;
@@ -116,6 +117,11 @@ fn pool(threads: usize) -> Option<std::sync::Arc<rayon::ThreadPool>> {
     );
     pools.push((threads, Arc::clone(&p)));
     Some(p)
+}
+
+/// The run of tree `i` of a batch whose episode panicked.
+fn panicked_run(i: usize) -> TracedRun {
+    TracedRun::failed(panicked(format!("tree {i} of the batch")))
 }
 
 /// The error of a batch job that panicked (an empty slot of [`run_parallel`]); `job` names
@@ -230,9 +236,7 @@ pub trait Simulator: Sync {
         })
         .into_iter()
         .enumerate()
-        .map(|(i, r)| {
-            r.unwrap_or_else(|| TracedRun::failed(panicked(format!("tree {i} of the batch"))))
-        })
+        .map(|(i, r)| r.unwrap_or_else(|| panicked_run(i)))
         .collect()
     }
 
@@ -264,9 +268,7 @@ pub trait Simulator: Sync {
         )
         .into_iter()
         .enumerate()
-        .map(|(i, r)| {
-            r.unwrap_or_else(|| TracedRun::failed(panicked(format!("tree {i} of the batch"))))
-        })
+        .map(|(i, r)| r.unwrap_or_else(|| panicked_run(i)))
         .collect()
     }
 
