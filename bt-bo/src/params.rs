@@ -64,6 +64,10 @@ bt_core::algorithm_params! {
         /// study's angles in 1.57 rad steps). The seed's own values are evaluated as they
         /// are either way.
         snap_coarse: bool = true,
+        /// Share of trust-region candidates that put every coarse coordinate they move
+        /// onto its grid (0.5; 0 to 1); the others keep the centre's own value where it is
+        /// nearer than the grid (bt-bo/README.md, "Values off the grid").
+        snapped_share: f64 = 0.5,
         /// Seed of the run's generator (0).
         seed: u64 = 0,
     }
@@ -84,6 +88,9 @@ fn rules(p: &BoValidParams) -> Result<(), ParamError> {
     };
     if !p.xi.is_finite() || p.xi < 0.0 {
         return bad("xi", &p.xi, "must be a finite number >= 0");
+    }
+    if !(0.0..=1.0).contains(&p.snapped_share) {
+        return bad("snapped_share", &p.snapped_share, "must be from 0 to 1");
     }
     if !p.noise.is_finite() || p.noise <= 0.0 {
         return bad("noise", &p.noise, "must be a finite number > 0");

@@ -121,3 +121,33 @@ fn bo_restarts_its_collapsed_trust_region_and_spends_its_budget() {
         run.iterations
     );
 }
+
+/// The planned cubes_and_bowl tree, whose approach angles (0.23, -0.14 rad) lie off the
+/// angles' 1.57 grid: BO improves on it. When every candidate snapped each angle it moved
+/// onto the grid, no candidate kept them and BO returned the plan in 4 runs of 5 at 300
+/// evaluations (bt-bo/README.md, "Values off the grid").
+#[test]
+fn bo_improves_a_planned_tree_whose_values_lie_off_the_grid() {
+    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    let lib = NodeLibrary::study();
+    let plan = r#"s( f( "red cube" at pos "yellow cube" (0.0, 0.0, 0.06) 0.0? s( f( grasped "red cube"? s( robot near "red cube"? grasp "red cube"! ) ) move to "yellow cube" (-0.43, 0.0) 0.0! place "red cube" at "yellow cube" (0.0, 0.0, 0.06) 0.0! ) ) f( "green cube" in "bowl"? s( f( grasped "green cube"? s( move to "green cube" (-0.42, -0.1) 0.23! grasp "green cube"! ) ) move to "bowl" (-0.49, 0.07) -0.14! place "green cube" in "bowl"! ) ) f( "blue cube" at pos "red cube" (0.0, 0.0, 0.06) 0.0? s( f( grasped "blue cube"? s( move to "blue cube" (-0.42, -0.1) 0.23! grasp "blue cube"! ) ) robot near "red cube"? place "blue cube" at "red cube" (0.0, 0.0, 0.06) 0.0! ) ) )"#;
+    let seed = import(plan, &lib, Format::StringForm, &Origin::Code)
+        .unwrap()
+        .tree;
+    let start = sim.episode(&seed, &mut sim.scorer(None)).unwrap().value;
+    let mut bo = bt_bo::Bo::new(
+        bt_bo::BoParams::default().seed(0).check().unwrap(),
+        lib,
+        &sim,
+        || sim.scorer(None),
+    );
+    let run = Driver::new(Budget::default().evaluations(120))
+        .run(&mut bo, &seed)
+        .unwrap();
+    let best = run.best.unwrap().score.value;
+    assert!(best > start + 1.0, "BO from the plan: {start} -> {best}");
+    for bad in [-0.1, 1.5, f64::NAN] {
+        let e = bt_bo::BoParams::default().snapped_share(bad).check();
+        assert!(e.is_err(), "snapped_share {bad} is refused");
+    }
+}

@@ -111,6 +111,9 @@ pub struct Decoding {
     /// Round moved values to this many decimals (`None`: keep every digit).
     pub decimals: Option<i32>,
     /// Snap moved values to their coarse grid ([`Variable::grid`]).
+    ///
+    /// Either way the tree's own value counts as one more point of the grid: a moved value
+    /// nearer to it than to where rounding or snapping would put it keeps it.
     pub snap_coarse: bool,
 }
 
@@ -144,16 +147,25 @@ pub fn decode(
         if *xi == oi || !xi.is_finite() {
             continue;
         }
-        let mut value = v.lower + xi.clamp(0.0, 1.0) * (v.upper - v.lower);
+        let raw = v.lower + xi.clamp(0.0, 1.0) * (v.upper - v.lower);
+        let mut value = raw;
         if let Some(d) = how.decimals {
             let scale = 10f64.powi(d);
             value = (value * scale).round() / scale;
         }
-        let value = if how.snap_coarse && v.grid > 0.0 {
+        let mut value = if how.snap_coarse && v.grid > 0.0 {
             ParamType::snap(value, v.lower, v.upper, v.grid)
         } else {
             value.clamp(v.lower, v.upper)
         };
+        // The tree's own value is one more point of the grid: a small move of a value off
+        // it (a planned approach angle of 0.23 rad) keeps it instead of snapping it away,
+        // which made every BO candidate from a planned tree worse than the tree
+        // (bt-bo/README.md, "Values off the grid").
+        let mine = value_of(tree, v);
+        if (raw - mine).abs() <= (raw - value).abs() {
+            value = mine;
+        }
         let Some(leaf) = t.find(v.node).and_then(Node::as_leaf).cloned() else {
             continue;
         };

@@ -156,7 +156,9 @@ where
         match self.incumbent() {
             Some(c) if self.params.trust_region && self.strategy == Strategy::Bayesian => {
                 let moved = self.moved();
-                self.region.candidate(&c, moved, &mut self.rng)
+                let mut x = self.region.candidate(&c, moved, &mut self.rng);
+                self.maybe_snap(&mut x, &c);
+                x
             }
             _ => self.random_point(),
         }
@@ -173,6 +175,28 @@ where
         (lo.ln() + self.rng.random::<f64>() * (hi.ln() - lo.ln())).exp()
     }
 
+    /// A share of the trust-region candidates (`snapped_share`, drawn per candidate) put
+    /// every coarse coordinate they move onto its grid; the others may keep a value of the
+    /// centre's that is off the grid ([`bt_core::param_vector::Decoding`]).
+    ///
+    /// Why both: a planned tree's off-grid approach angles are right on cubes_and_bowl and
+    /// trashpicking, where snapping them away made every candidate worse; on two_settings
+    /// the white plate's planned angle is what blocks a goal, and candidates that snap
+    /// every angle they move found the way round (bt-bo/README.md, "Values off the grid").
+    fn maybe_snap(&mut self, x: &mut [f64], centre: &[f64]) {
+        let share = self.params.snapped_share;
+        if share <= 0.0 || self.rng.random::<f64>() < 1.0 - share {
+            return;
+        }
+        for (i, v) in self.vars.iter().enumerate() {
+            if v.grid > 0.0 && x[i] != centre[i] {
+                let value = v.lower + x[i] * (v.upper - v.lower);
+                let g = bt_core::library::ParamType::snap(value, v.lower, v.upper, v.grid);
+                x[i] = ((g - v.lower) / (v.upper - v.lower)).clamp(0.0, 1.0);
+            }
+        }
+    }
+
     /// EI candidates and the box the local search stays in.
     fn ei_candidates(&mut self) -> (Vec<Vec<f64>>, Vec<f64>, Vec<f64>) {
         let d = self.vars.len();
@@ -182,7 +206,9 @@ where
                 let points = (0..n)
                     .map(|_| {
                         let moved = self.moved();
-                        self.region.candidate(&c, moved, &mut self.rng)
+                        let mut x = self.region.candidate(&c, moved, &mut self.rng);
+                        self.maybe_snap(&mut x, &c);
+                        x
                     })
                     .collect();
                 let (lo, hi) = self.region.bounds(&c);
