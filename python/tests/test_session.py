@@ -63,7 +63,7 @@ class RandomSearch:
 
     def ask(self, n):
         assert n <= self.batch_size
-        return [np.clip(self.x0 + self.rng.normal(0, 0.1, self.x0.shape), 0, 1) for _ in range(n)]
+        return [np.clip(self.x0 + self.rng.normal(0, 0.03, self.x0.shape), 0, 1) for _ in range(n)]
 
     def tell(self, results):
         for x, score in results:
