@@ -1,11 +1,11 @@
 //! Structure search and parameter search in one run (FULL with structure changes on and
-//! `[together] enabled`): GP and BO take steps in turn by a schedule that favours whichever
-//! has been improving, and share what they find (docs/together.md).
+//! `[together] enabled`): GP and BO take steps in turn by a schedule that gives their cost
+//! to whichever has been improving, and share what they find (docs/together.md).
 //!
 //! Why: alone, GP's shorter trees can drop a subtree that parameter search would have made
 //! work (two_settings' white place setting), and BO cannot change structure. Each step is
-//! chosen from step counts and scores only, never the clock, so a run with an evaluation
-//! budget is the same whatever the threads.
+//! chosen from counted costs (episodes and the work a step reports) and scores only, never
+//! the clock, so a run with an evaluation budget is the same whatever the threads.
 
 use bt_core::params::ParamError;
 use bt_core::prelude::*;
@@ -23,10 +23,12 @@ bt_core::algorithm_params! {
         /// Run FULL's structure search and parameter search together when structure changes
         /// are on (false: GP alone, as the study did).
         enabled: bool = false,
-        /// The least share of steps either part gets while both can step (0.25; 0 to 0.5).
+        /// The least share of the cost either part gets while both can step (0.25; 0 to
+        /// 0.5); a step's cost is its episodes plus the work it reports
+        /// (`StepReport::work`, e.g. `[bo] step_work`).
         floor: f64 = 0.25,
-        /// Weight of the past in each part's credit, the mean score gain per step it takes
-        /// (0.9; 0 to below 1): the part with more credit takes the next step.
+        /// Weight of the past in each part's credit, its score gain per unit of cost over
+        /// its recent steps (0.9; 0 to below 1): the part with more credit steps next.
         decay: f64 = 0.9,
         /// Steps of the parameter part without a gain of its own after which it moves to the
         /// run's best tree, when that came from the structure part (200; >= 1).
@@ -55,6 +57,9 @@ fn rules(p: &TogetherValidParams) -> Result<(), ParamError> {
 struct Tally {
     steps: u64,
     evaluations: u64,
+    /// Episodes plus reported work (`StepReport::work`), summed over its steps.
+    #[serde(default)]
+    cost: f64,
     /// Steps that raised the run's best.
     improvements: u64,
     credit: f64,
@@ -149,17 +154,17 @@ impl<'s> Together<'s> {
         }
     }
 
-    /// The part to step next: the only one left, one below its floor, else the one of more
-    /// credit (fewer steps on a tie, the structure part on a full tie).
+    /// The part to step next: the only one left, one whose cost is below its floor's share,
+    /// else the one of more credit (less cost on a tie, the structure part on a full tie).
     fn choose(&self) -> Option<usize> {
         let live: Vec<usize> = (0..2).filter(|&i| !self.tally[i].done).collect();
         if live.len() < 2 {
             return live.first().copied();
         }
-        let total = (self.tally[0].steps + self.tally[1].steps) as f64;
+        let total = self.tally[0].cost + self.tally[1].cost;
         if let Some(&i) = live
             .iter()
-            .find(|&&i| (self.tally[i].steps as f64) < self.params.floor * total)
+            .find(|&&i| self.tally[i].cost < self.params.floor * total)
         {
             return Some(i);
         }
@@ -167,7 +172,7 @@ impl<'s> Together<'s> {
         Some(match a.credit.total_cmp(&b.credit) {
             std::cmp::Ordering::Greater => STRUCTURE,
             std::cmp::Ordering::Less => PARAMETERS,
-            std::cmp::Ordering::Equal if b.steps < a.steps => PARAMETERS,
+            std::cmp::Ordering::Equal if b.cost < a.cost => PARAMETERS,
             std::cmp::Ordering::Equal => STRUCTURE,
         })
     }
@@ -237,8 +242,11 @@ impl Suggester for Together<'_> {
         let t = &mut self.tally[i];
         t.steps += 1;
         t.evaluations += report.evaluations;
+        // A step that cost nothing (all cache hits) still counts as one episode's worth.
+        let cost = (report.evaluations as f64 + report.work.max(0.0)).max(1.0);
+        t.cost += cost;
         t.improvements += u64::from(raised && before.is_some());
-        t.credit = self.params.decay * t.credit + (1.0 - self.params.decay) * gain;
+        t.credit = self.params.decay * t.credit + (1.0 - self.params.decay) * gain / cost;
         let own_gain = matches!((own_before, &own), (Some(b), Some(c)) if c.score.value > b);
         t.since_gain = if own_gain { 0 } else { t.since_gain + 1 };
         t.done = report.finished;
@@ -246,6 +254,7 @@ impl Suggester for Together<'_> {
         self.share(i, raised)?;
         let mut out = StepReport {
             evaluations: report.evaluations,
+            work: report.work,
             finished: self.tally.iter().all(|t| t.done),
             ..StepReport::default()
         };
@@ -253,6 +262,7 @@ impl Suggester for Together<'_> {
             let m = &mut out.metrics;
             m.insert(format!("{name}_steps"), t.steps as f64);
             m.insert(format!("{name}_evaluations"), t.evaluations as f64);
+            m.insert(format!("{name}_cost"), t.cost);
             m.insert(format!("{name}_improvements"), t.improvements as f64);
             for (k, v) in &self.metrics[j] {
                 m.insert(format!("{name}.{k}"), *v);

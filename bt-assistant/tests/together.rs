@@ -20,6 +20,8 @@ struct Told {
 struct Scripted {
     name: &'static str,
     scores: Vec<f64>,
+    /// The work each step reports besides its one episode.
+    work: f64,
     steps: usize,
     best: Option<Candidate>,
     told: Arc<Mutex<Told>>,
@@ -51,6 +53,7 @@ impl Suggester for Scripted {
         }
         let mut report = StepReport {
             evaluations: 1,
+            work: self.work,
             ..StepReport::default()
         };
         report.metrics.insert("step".into(), self.steps as f64);
@@ -75,10 +78,16 @@ impl Suggester for Scripted {
 type Parts = (bt_assistant::Part<'static>, Arc<Mutex<Told>>);
 
 fn part(name: &'static str, scores: &[f64]) -> Parts {
+    costly_part(name, scores, 0.0)
+}
+
+/// A part whose every step also reports `work` episodes' worth of computing.
+fn costly_part(name: &'static str, scores: &[f64], work: f64) -> Parts {
     let told = Arc::new(Mutex::new(Told::default()));
     let s = Scripted {
         name,
         scores: scores.to_vec(),
+        work,
         steps: 0,
         best: None,
         told: told.clone(),
@@ -126,6 +135,44 @@ fn the_part_that_improves_takes_the_steps_and_the_floor_keeps_the_other() {
 }
 
 #[test]
+fn the_schedule_shares_cost_not_steps_when_one_part_reports_work() {
+    // BO's steps cost 10 (one episode and 9 of work), GP's 1. (gp scores, bo scores, least
+    // gp steps, most bo steps, least bo cost share) over 110 steps.
+    let climbing: Vec<f64> = (0..200).map(f64::from).collect();
+    let flat = [0.0];
+    type Case<'a> = (&'a [f64], &'a [f64], usize, usize, f64);
+    let cases: [Case<'_>; 3] = [
+        // Neither gains: the cost is split evenly, so GP takes ten steps to BO's one.
+        (&flat, &flat, 95, 15, 0.4),
+        // GP gains every step: BO is held at its floor, a quarter of the cost (one BO step
+        // more or less moves the share by about 0.07).
+        (&climbing, &flat, 100, 6, 0.15),
+        // BO gains every step: it takes the cost but for GP's floor, about 3 GP steps to
+        // each of its own.
+        (&flat, &climbing, 75, 35, 0.65),
+    ];
+    for (i, (gp, bo, least_gp, most_bo, least_share)) in cases.into_iter().enumerate() {
+        let (g, _) = part("gp", gp);
+        let (b, _) = costly_part("bo", bo, 9.0);
+        let mut t = Together::new(TogetherParams::default().check().unwrap(), g, b);
+        t.init(&tree("seed")).unwrap();
+        let mut report = StepReport::default();
+        for _ in 0..110 {
+            report = t.step().unwrap();
+        }
+        let m = &report.metrics;
+        let (n_gp, n_bo) = (m["gp_steps"] as usize, m["bo_steps"] as usize);
+        let share = m["bo_cost"] / (m["bo_cost"] + m["gp_cost"]);
+        assert!(
+            n_gp >= least_gp && n_bo <= most_bo && share >= least_share,
+            "case {i}: gp {n_gp} steps, bo {n_bo} steps, bo's share of the cost {share:.2}"
+        );
+        assert_eq!(m["bo_cost"], 10.0 * n_bo as f64, "case {i}");
+        assert_eq!(m["gp_cost"], n_gp as f64, "case {i}");
+    }
+}
+
+#[test]
 fn a_parameter_gain_joins_the_structure_population_and_a_stalled_bo_moves_to_gps_best() {
     // BO gains once (to 5), then stalls; GP climbs past it at its third step.
     let (g, gp_told) = part("gp", &[1.0, 2.0, 10.0, 11.0]);
@@ -163,6 +210,8 @@ fn metrics_name_each_part_and_the_run_ends_when_both_are_done() {
         "bo_steps",
         "gp_evaluations",
         "bo_evaluations",
+        "gp_cost",
+        "bo_cost",
         "gp_improvements",
         "bo_improvements",
         "gp.step",

@@ -68,6 +68,10 @@ bt_core::algorithm_params! {
         /// onto its grid (0.5; 0 to 1); the others keep the centre's own value where it is
         /// nearer than the grid (bt-bo/README.md, "Values off the grid").
         snapped_share: f64 = 0.5,
+        /// A surrogate step's computing (fit and EI search) in episodes' worth, reported as
+        /// its `StepReport::work` (75; >= 0): a step took 28 to 43 ms and an episode 0.36
+        /// to 0.75 ms, 48 to 79 episodes' worth (bt-bo/README.md, "A step's cost").
+        step_work: f64 = 75.0,
         /// Seed of the run's generator (0).
         seed: u64 = 0,
     }
@@ -91,6 +95,9 @@ fn rules(p: &BoValidParams) -> Result<(), ParamError> {
     }
     if !(0.0..=1.0).contains(&p.snapped_share) {
         return bad("snapped_share", &p.snapped_share, "must be from 0 to 1");
+    }
+    if !p.step_work.is_finite() || p.step_work < 0.0 {
+        return bad("step_work", &p.step_work, "must be a finite number >= 0");
     }
     if !p.noise.is_finite() || p.noise <= 0.0 {
         return bad("noise", &p.noise, "must be a finite number > 0");

@@ -23,6 +23,11 @@ pub struct Candidate {
 pub struct StepReport {
     /// Episodes simulated in this step (cache hits excluded).
     pub evaluations: u64,
+    /// The step's computing besides its episodes, in episodes' worth, as the method
+    /// estimates it from counts, never the clock (BO's surrogate fit and search); 0 for a
+    /// method whose cost is its episodes. Schedules that share time between methods read
+    /// `evaluations + work` (docs/together.md).
+    pub work: f64,
     /// The method's own figures (best, mean, diversity, ...), by name.
     pub metrics: BTreeMap<String, f64>,
     /// Set when the method has nothing more to try.

@@ -322,6 +322,7 @@ where
                     upper: &hi,
                 };
                 let (x, ei) = maximise_ei(&s, candidates, search);
+                report.work = self.params.step_work;
                 report.metrics.insert("fit_ms".into(), fit);
                 report.metrics.insert("ei".into(), ei);
                 report.metrics.insert("region".into(), self.region.length);
