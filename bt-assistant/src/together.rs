@@ -242,8 +242,10 @@ impl Suggester for Together<'_> {
         let t = &mut self.tally[i];
         t.steps += 1;
         t.evaluations += report.evaluations;
-        // A step that cost nothing (all cache hits) still counts as one episode's worth.
-        let cost = (report.evaluations as f64 + report.work.max(0.0)).max(1.0);
+        // A step that cost nothing (all cache hits) still counts as one episode's worth; a
+        // method's work that is no finite number >= 0 counts as none.
+        let work = Some(report.work).filter(|w| w.is_finite() && *w > 0.0);
+        let cost = (report.evaluations as f64 + work.unwrap_or(0.0)).max(1.0);
         t.cost += cost;
         t.improvements += u64::from(raised && before.is_some());
         t.credit = self.params.decay * t.credit + (1.0 - self.params.decay) * gain / cost;

@@ -170,6 +170,19 @@ fn the_schedule_shares_cost_not_steps_when_one_part_reports_work() {
         assert_eq!(m["bo_cost"], 10.0 * n_bo as f64, "case {i}");
         assert_eq!(m["gp_cost"], n_gp as f64, "case {i}");
     }
+    // Work that is no finite number >= 0 counts as none: each step costs its one episode.
+    for bad in [f64::NAN, f64::INFINITY, -5.0] {
+        let (g, _) = part("gp", &flat);
+        let (b, _) = costly_part("bo", &flat, bad);
+        let mut t = Together::new(TogetherParams::default().check().unwrap(), g, b);
+        t.init(&tree("seed")).unwrap();
+        let mut report = StepReport::default();
+        for _ in 0..20 {
+            report = t.step().unwrap();
+        }
+        let m = &report.metrics;
+        assert_eq!((m["bo_cost"], m["bo_steps"]), (10.0, 10.0), "work {bad}");
+    }
 }
 
 #[test]
