@@ -343,8 +343,10 @@ def model_session(path):
     said = s.ok("goals_text", text="the small red one should end up in the goal area")
     assert said["translator"] == "llm" and said["goals"] == ['"red ball" in "goal area"?'], said
     events = s.until_finished(said["run"])
-    # The model's whole tree joined GP's population and was evaluated.
-    assert events[-1]["metrics"].get("injected", 0) >= 1, events[-1]
+    # The model's whole tree joined GP's population and was evaluated (GP's own metrics
+    # carry the prefix `gp.` when it runs together with BO, FULL's default).
+    metrics = events[-1]["metrics"]
+    assert metrics.get("gp.injected", metrics.get("injected", 0)) >= 1, events[-1]
     suggestions = s.ok("complete", tree='s( "red ball" in "goal area"? )')["suggestions"]
     assert [c["method"] for c in suggestions] == ["llm", "planner"], suggestions
     assert suggestions[0]["text"] == DEMO_TREE, suggestions[0]

@@ -91,7 +91,7 @@ pub struct Config {
     /// The BO preset applied over `bo` (feature `bo`).
     #[cfg(feature = "bo")]
     pub bo_preset: BoPreset,
-    /// GP and BO in one run for FULL with structure changes on (off by default;
+    /// GP and BO in one run for FULL with structure changes on (on by default;
     /// docs/together.md).
     pub together: crate::together::TogetherParams,
 }

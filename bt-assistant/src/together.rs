@@ -21,8 +21,9 @@ bt_core::algorithm_params! {
     rules rules;
     fields {
         /// Run FULL's structure search and parameter search together when structure changes
-        /// are on (false: GP alone, as the study did).
-        enabled: bool = false,
+        /// are on (true; false: GP alone, as the study did, and as a build without feature
+        /// `bo` runs).
+        enabled: bool = true,
         /// The least share of the cost either part gets while both can step (0.25; 0 to
         /// 0.5); a step's cost is its episodes plus the work it reports
         /// (`StepReport::work`, e.g. `[bo] step_work`).
@@ -33,6 +34,11 @@ bt_core::algorithm_params! {
         /// Steps of the parameter part without a gain of its own after which it moves to the
         /// run's best tree, when that came from the structure part (200; >= 1).
         patience: u64 = 200,
+        /// Hand each part's finds to the other: a gain of the parameter part joins the
+        /// structure part's population, a stalled parameter part moves to the structure
+        /// part's best (true; false: the two search side by side under one schedule, the
+        /// ablation of sharing).
+        share: bool = true,
     }
 }
 
@@ -180,6 +186,9 @@ impl<'s> Together<'s> {
     /// Shares what part `i`'s step found: a parameter gain goes into the structure part's
     /// population; a stalled parameter part moves to a better tree of the structure part.
     fn share(&mut self, i: usize, raised: bool) -> Result<(), CoreError> {
+        if !self.params.share {
+            return Ok(());
+        }
         if i == PARAMETERS
             && raised
             && let Some(c) = &self.best
@@ -244,8 +253,12 @@ impl Suggester for Together<'_> {
         t.evaluations += report.evaluations;
         // A step that cost nothing (all cache hits) still counts as one episode's worth; a
         // method's work that is no finite number >= 0 counts as none.
-        let work = Some(report.work).filter(|w| w.is_finite() && *w > 0.0);
-        let cost = (report.evaluations as f64 + work.unwrap_or(0.0)).max(1.0);
+        let work = if report.work.is_finite() && report.work > 0.0 {
+            report.work
+        } else {
+            0.0
+        };
+        let cost = (report.evaluations as f64 + work).max(1.0);
         t.cost += cost;
         t.improvements += u64::from(raised && before.is_some());
         t.credit = self.params.decay * t.credit + (1.0 - self.params.decay) * gain / cost;
@@ -256,7 +269,7 @@ impl Suggester for Together<'_> {
         self.share(i, raised)?;
         let mut out = StepReport {
             evaluations: report.evaluations,
-            work: report.work,
+            work,
             finished: self.tally.iter().all(|t| t.done),
             ..StepReport::default()
         };

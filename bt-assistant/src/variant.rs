@@ -21,7 +21,8 @@ use std::str::FromStr;
 )]
 #[serde(rename_all = "SCREAMING_SNAKE_CASE")]
 pub enum Variant {
-    /// Everything: goal translation, planner, resolver, GP or BO.
+    /// Everything: goal translation, planner, resolver, GP and BO together with structure
+    /// changes on (`[together]`), BO with them off.
     #[default]
     Full,
     /// No Bayesian optimisation (GP also when structure changes are off, parameters only).

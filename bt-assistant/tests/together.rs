@@ -6,6 +6,7 @@
 use bt_assistant::{Together, TogetherParams};
 use bt_core::params::ParamGuard;
 use bt_core::prelude::*;
+use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 
 /// What a scripted part was told from outside.
@@ -152,15 +153,7 @@ fn the_schedule_shares_cost_not_steps_when_one_part_reports_work() {
         (&flat, &climbing, 75, 35, 0.65),
     ];
     for (i, (gp, bo, least_gp, most_bo, least_share)) in cases.into_iter().enumerate() {
-        let (g, _) = part("gp", gp);
-        let (b, _) = costly_part("bo", bo, 9.0);
-        let mut t = Together::new(TogetherParams::default().check().unwrap(), g, b);
-        t.init(&tree("seed")).unwrap();
-        let mut report = StepReport::default();
-        for _ in 0..110 {
-            report = t.step().unwrap();
-        }
-        let m = &report.metrics;
+        let m = metrics_after(gp, (bo, 9.0), 110);
         let (n_gp, n_bo) = (m["gp_steps"] as usize, m["bo_steps"] as usize);
         let share = m["bo_cost"] / (m["bo_cost"] + m["gp_cost"]);
         assert!(
@@ -172,17 +165,29 @@ fn the_schedule_shares_cost_not_steps_when_one_part_reports_work() {
     }
     // Work that is no finite number >= 0 counts as none: each step costs its one episode.
     for bad in [f64::NAN, f64::INFINITY, -5.0] {
-        let (g, _) = part("gp", &flat);
-        let (b, _) = costly_part("bo", &flat, bad);
-        let mut t = Together::new(TogetherParams::default().check().unwrap(), g, b);
-        t.init(&tree("seed")).unwrap();
-        let mut report = StepReport::default();
-        for _ in 0..20 {
-            report = t.step().unwrap();
-        }
-        let m = &report.metrics;
+        let m = metrics_after(&flat, (&flat, bad), 20);
         assert_eq!((m["bo_cost"], m["bo_steps"]), (10.0, 10.0), "work {bad}");
     }
+}
+
+/// The metrics of `Together` after `steps` steps of a plain GP part and a BO part whose
+/// steps report `work`; each step's own report passes on the work as counted.
+fn metrics_after(gp: &[f64], (bo, work): (&[f64], f64), steps: usize) -> BTreeMap<String, f64> {
+    let (g, _) = part("gp", gp);
+    let (b, _) = costly_part("bo", bo, work);
+    let mut t = Together::new(TogetherParams::default().check().unwrap(), g, b);
+    t.init(&tree("seed")).unwrap();
+    let mut report = StepReport::default();
+    for _ in 0..steps {
+        report = t.step().unwrap();
+        let counted = if t.last_part() == Some("bo") && work.is_finite() && work > 0.0 {
+            work
+        } else {
+            0.0
+        };
+        assert_eq!(report.work, counted, "work {work}");
+    }
+    report.metrics
 }
 
 #[test]
@@ -205,6 +210,21 @@ fn a_parameter_gain_joins_the_structure_population_and_a_stalled_bo_moves_to_gps
         inits.contains(&label(&tree("gp_11"))),
         "a stalled BO continues from GP's best: {inits:?}"
     );
+    assert_eq!(t.best().unwrap().score.value, 11.0);
+
+    // Without sharing the same two parts search side by side: nothing is handed over, and
+    // the run's best is still the better of theirs.
+    let (g, gp_told) = part("gp", &[1.0, 2.0, 10.0, 11.0]);
+    let (b, bo_told) = part("bo", &[5.0]);
+    let params = TogetherParams::default()
+        .patience(3)
+        .share(false)
+        .check()
+        .unwrap();
+    let mut t = Together::new(params, g, b);
+    run(&mut t, 30);
+    assert!(gp_told.lock().unwrap().injected.is_empty());
+    assert_eq!(bo_told.lock().unwrap().inits, [label(&tree("seed"))]);
     assert_eq!(t.best().unwrap().score.value, 11.0);
 }
 

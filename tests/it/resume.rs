@@ -21,7 +21,8 @@ fn config() -> Config {
     }
 }
 
-/// The child's session: GP on the gripper, a checkpoint every 50 ms, until killed.
+/// The child's session: FULL (GP and BO together) on the gripper, a checkpoint every 50 ms,
+/// until killed.
 #[test]
 #[ignore = "run by the_run_of_a_killed_process_resumes as its child"]
 fn child_session_writes_checkpoints() {
@@ -75,7 +76,7 @@ fn the_run_of_a_killed_process_resumes() {
     child.wait().unwrap();
     // The last checkpoint the child wrote is whole (written to a temporary name, renamed).
     let c = Checkpoint::load(&path).unwrap();
-    assert_eq!(c.run.method, "gp");
+    assert_eq!(c.run.method, "gp+bo");
     assert!(
         c.run.evaluations >= 1_000 && c.run.evaluations < BUDGET,
         "{}",

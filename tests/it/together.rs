@@ -1,6 +1,6 @@
-//! FULL with GP and BO together (`[together] enabled`) in a real session: both methods take
-//! steps and are named in `improved.method` and `finished.metrics`, a budget is kept
-//! exactly, and the run is the same on one thread and on two.
+//! FULL with GP and BO together (`[together] enabled`, the default) in a real session: both
+//! methods take steps and are named in `improved.method` and `finished.metrics`, a budget is
+//! kept exactly, and the run is the same on one thread and on two; off, GP runs alone.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 /// (improvements as (method, score bits), finished evaluations, finished metrics, best).
 type Outcome = (Vec<(String, u64)>, u64, BTreeMap<String, f64>, String);
 
-fn session(threads: usize) -> Outcome {
+fn session(threads: usize, together: TogetherParams) -> Outcome {
     let config = Config {
         settings: Settings {
             budget: Budget::default().evaluations(400),
@@ -20,7 +20,7 @@ fn session(threads: usize) -> Outcome {
             threads,
             ..Settings::default()
         },
-        together: TogetherParams::default().enabled(true),
+        together,
         ..Config::default()
     };
     let s = Session::builder(StudyTask::load("cubes_and_bowl").unwrap())
@@ -58,7 +58,7 @@ fn session(threads: usize) -> Outcome {
 
 #[test]
 fn gp_and_bo_share_a_run_name_their_finds_and_do_not_depend_on_threads() {
-    let one = session(1);
+    let one = session(1, TogetherParams::default());
     let (improved, evaluations, metrics, _) = &one;
     assert_eq!(
         *evaluations, 400,
@@ -77,7 +77,7 @@ fn gp_and_bo_share_a_run_name_their_finds_and_do_not_depend_on_threads() {
         methods[1..].iter().all(|m| *m == "gp" || *m == "bo") && methods.len() > 1,
         "improvements come from either part: {methods:?}"
     );
-    let two = session(2);
+    let two = session(2, TogetherParams::default());
     // Times (BO's `fit_ms`, `choose_ms`) are the only figures that may differ.
     let untimed = |o: &Outcome| {
         let mut o = o.clone();
@@ -89,4 +89,18 @@ fn gp_and_bo_share_a_run_name_their_finds_and_do_not_depend_on_threads() {
         untimed(&two),
         "the same run on one thread and on two"
     );
+}
+
+#[test]
+fn off_it_is_gp_alone_and_the_example_file_holds_the_defaults() {
+    let (improved, evaluations, metrics, _) = session(1, TogetherParams::default().enabled(false));
+    assert_eq!(evaluations, 400);
+    assert!(
+        improved[1..].iter().all(|(m, _)| m == "gp") && improved.len() > 1,
+        "{improved:?}"
+    );
+    assert!(!metrics.contains_key("bo_steps"), "{metrics:?}");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/together.toml");
+    let file = Config::load(std::path::Path::new(path)).unwrap();
+    assert_eq!(file.together, TogetherParams::default(), "{path}");
 }

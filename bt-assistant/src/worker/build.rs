@@ -93,7 +93,12 @@ impl<D: Domain> Worker<D> {
         let d = self.domain.clone();
         let make = move || d.scorer(goals.as_ref());
         match role {
-            Role::Structure if self.params.together.enabled() && v.uses_bo() => {
+            // A build without GP or BO cannot run them together: the default falls back.
+            Role::Structure
+                if self.params.together.enabled()
+                    && v.uses_bo()
+                    && cfg!(all(feature = "gp", feature = "bo")) =>
+            {
                 let gp = self.gp(sim, seed, make.clone(), false)?;
                 let bo = self.bo(sim, make)?;
                 Some(gp.and_then(|gp| {
