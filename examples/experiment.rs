@@ -6,7 +6,7 @@
 //! [--seeds N] [--seconds S] [--evaluations N] [--then-parameters] [--config FILE] [--out DIR]`
 //!
 //! `--config FILE` gives every run the methods' parameters of a session config (JSON or
-//! TOML, `bt_assistant::Config`; e.g. `[together] enabled = true`); the grid sets each run's
+//! TOML, `bt_assistant::Config`; e.g. `[together] enabled = false`); the grid sets each run's
 //! variant, seed, budget and threads. It is kept in `grid.json`, so `--resume` and every
 //! shard run with it.
 //!
@@ -18,6 +18,8 @@
 //! directories; `--resume DIR` continues a killed run, skipping the cells already in its
 //! `runs.csv` (every file is written to a temporary name and renamed, so a kill leaves
 //! whole rows). `experiments/slurm/grid.sbatch` runs the shards as a Slurm job array.
+//! An `--out` that holds another grid's `grid.json`, or rows and a table without one, is
+//! refused, so no earlier results are written over.
 //!
 //! Each run's best tree goes to `trees/<task>.<variant>.<seed>.bt` in the output directory
 //! (written before its row, so every row has its tree; a merge copies them), to be replayed

@@ -147,9 +147,19 @@ impl Grid {
 
 impl Job {
     /// Writes `grid.json` into `out`, or, when one is there (a resumed run), checks that it
-    /// is this job.
+    /// is this job. A directory with rows or a table but no `grid.json` (a grid from before
+    /// grids were written down) is refused: its rows would be taken for this grid's.
     pub fn claim(&self, out: &OutDir) -> anyhow::Result<()> {
         let path = out.path().join("grid.json");
+        let earlier = ["runs.csv", "table.md"].map(|f| out.path().join(f));
+        if !path.exists()
+            && let Some(file) = earlier.iter().find(|f| f.exists())
+        {
+            bail!(
+                "{}: the results of a grid that has no grid.json; give a new --out",
+                file.display()
+            );
+        }
         if path.exists() {
             let there = Job::read(out.path())?;
             if &there != self {
@@ -359,7 +369,40 @@ pub fn table(grid: &Grid, rows: &[Row], command: &str) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::rank_test;
+    use super::{Grid, Job, Shard, rank_test};
+    use crate::cli::OutDir;
+
+    #[test]
+    fn a_directory_of_other_results_is_refused() {
+        let job = |seeds| Job {
+            grid: Grid {
+                tasks: vec!["cubes_and_bowl".into()],
+                variants: vec![bt_assistant::Variant::Full],
+                seeds,
+                seconds: None,
+                evaluations: Some(10),
+                then_parameters: false,
+                config: None,
+            },
+            shard: Shard { index: 0, count: 1 },
+        };
+        let dir = tempfile::tempdir().expect("a directory");
+        let out = OutDir::prepare(dir.path()).expect("writable");
+        job(1).claim(&out).expect("an empty directory");
+        job(1)
+            .claim(&out)
+            .expect("its own grid again (a resumed run)");
+        let other = job(2).claim(&out).expect_err("another grid");
+        assert!(other.to_string().contains("another grid"), "{other}");
+        // Rows of a grid from before grid.json, without it: refused by name.
+        std::fs::remove_file(dir.path().join("grid.json")).expect("removed");
+        std::fs::write(dir.path().join("runs.csv"), "task\n").expect("written");
+        let old = job(1).claim(&out).expect_err("rows without a grid");
+        assert!(
+            old.to_string().contains("runs.csv") && old.to_string().contains("no grid.json"),
+            "{old}"
+        );
+    }
 
     #[test]
     fn rank_test_separates_what_differs() {
