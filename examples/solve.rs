@@ -8,7 +8,8 @@
 //! `--checkpoint-every` seconds (10); `solve --resume DIR` continues a run that was killed,
 //! its evaluations counting on from the checkpoint's, its best never worse.
 //! `--config` reads settings and method parameters (JSON or TOML, `bt_assistant::Config`);
-//! flags given on the command line override its settings.
+//! flags given on the command line override its settings, and a file that sets no budget
+//! runs on the flags' (60 s unless given).
 
 #![allow(
     clippy::print_stdout,
@@ -83,7 +84,7 @@ fn args() -> (Args, clap::ArgMatches) {
 }
 
 /// The config file's, with the flags given on the command line (or without a file, all
-/// flags) over it.
+/// flags) over it; a file without any budget takes the flags' budget (60 s by default).
 fn config(a: &Args, matches: &clap::ArgMatches) -> anyhow::Result<Config> {
     let given = |id: &str| matches.value_source(id) == Some(clap::parser::ValueSource::CommandLine);
     let (mut c, all) = match &a.config {
@@ -100,10 +101,7 @@ fn config(a: &Args, matches: &clap::ArgMatches) -> anyhow::Result<Config> {
     if all || given("threads") {
         s.threads = a.threads.threads;
     }
-    if all || given("seconds") || given("evaluations") {
-        s.budget.wall_time = a.budget.seconds.map(Duration::from_secs_f64);
-        s.budget.evaluations = a.budget.evaluations;
-    }
+    a.budget.apply(matches, &mut s.budget, !all);
     Ok(c)
 }
 

@@ -55,6 +55,7 @@ mod domain;
 mod error;
 mod events;
 mod feedback;
+mod goal_graft;
 mod log;
 mod methods;
 mod optimisers;

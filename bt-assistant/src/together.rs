@@ -39,6 +39,11 @@ bt_core::algorithm_params! {
         /// part's best (true; false: the two search side by side under one schedule, the
         /// ablation of sharing).
         share: bool = true,
+        /// A stalled parameter part that moves to the structure part's best, when that tree
+        /// leaves a goal unreached, takes along the goal subtrees it lacks (root-level
+        /// Fallbacks whose goal condition it has not), from its own tree, else from the seed
+        /// (true; false: it moves to that tree as it is).
+        keep_goals: bool = true,
     }
 }
 
@@ -130,6 +135,8 @@ pub struct Together<'s> {
     /// The best score of a restored snapshot, until a part's step raises it (the parts
     /// simulate their trees again).
     restored: Option<f64>,
+    /// The tree of `init` (a restore follows an `init` with the same seed).
+    seed: Option<BehaviorTree>,
 }
 
 impl std::fmt::Debug for Together<'_> {
@@ -157,6 +164,7 @@ impl<'s> Together<'s> {
             last: None,
             remaining: None,
             restored: None,
+            seed: None,
         }
     }
 
@@ -201,7 +209,15 @@ impl<'s> Together<'s> {
             && self.best_from == Some(STRUCTURE)
             && let Some(c) = &self.best
         {
-            self.parts[PARAMETERS].1.init(&c.tree)?;
+            let mut tree = c.tree.clone();
+            if self.params.keep_goals && c.score.goals.iter().any(|g| !g.holds) {
+                // Its own tree's goal subtrees first (their values tuned), then the seed's.
+                let own = self.parts[PARAMETERS].1.best().map(|c| &c.tree);
+                for donor in [own, self.seed.as_ref()].into_iter().flatten() {
+                    tree = crate::goal_graft::with_missing_goals(&tree, donor);
+                }
+            }
+            self.parts[PARAMETERS].1.init(&tree)?;
             let t = &mut self.tally[PARAMETERS];
             (t.since_gain, t.done) = (0, false);
             // The tree it moved to is the run's best already, not its own gain.
@@ -220,6 +236,7 @@ impl Suggester for Together<'_> {
         self.metrics = Default::default();
         (self.best, self.best_from, self.last) = (None, None, None);
         self.restored = None;
+        self.seed = Some(seed.clone());
         Ok(())
     }
 

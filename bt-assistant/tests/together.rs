@@ -6,6 +6,7 @@
 use bt_assistant::{Together, TogetherParams};
 use bt_core::params::ParamGuard;
 use bt_core::prelude::*;
+use bt_core::score::GoalStatus;
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 
@@ -13,6 +14,7 @@ use std::sync::{Arc, Mutex};
 #[derive(Debug, Default)]
 struct Told {
     inits: Vec<String>,
+    init_trees: Vec<BehaviorTree>,
     injected: Vec<String>,
 }
 
@@ -26,6 +28,8 @@ struct Scripted {
     steps: usize,
     best: Option<Candidate>,
     told: Arc<Mutex<Told>>,
+    /// The tree and goals of every best instead of a leaf naming the score.
+    shape: Option<(BehaviorTree, Vec<GoalStatus>)>,
 }
 
 fn tree(label: &str) -> BehaviorTree {
@@ -38,16 +42,22 @@ fn label(t: &BehaviorTree) -> String {
 
 impl Suggester for Scripted {
     fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError> {
-        self.told.lock().unwrap().inits.push(label(seed));
+        let mut told = self.told.lock().unwrap();
+        told.inits.push(label(seed));
+        told.init_trees.push(seed.clone());
         Ok(())
     }
     fn step(&mut self) -> Result<StepReport, CoreError> {
         let score = self.scores[self.steps.min(self.scores.len() - 1)];
         self.steps += 1;
         if self.best.as_ref().is_none_or(|b| score > b.score.value) {
-            let tree = tree(&format!("{}_{score}", self.name));
+            let (tree, goals) = match &self.shape {
+                Some((t, g)) => (t.clone(), g.clone()),
+                None => (tree(&format!("{}_{score}", self.name)), vec![]),
+            };
             let score = Score {
                 value: score,
+                goals,
                 ..Score::default()
             };
             self.best = Some(Candidate { tree, score });
@@ -84,6 +94,24 @@ fn part(name: &'static str, scores: &[f64]) -> Parts {
 
 /// A part whose every step also reports `work` episodes' worth of computing.
 fn costly_part(name: &'static str, scores: &[f64], work: f64) -> Parts {
+    scripted(name, scores, work, None)
+}
+
+/// A part whose every best is `shape`'s tree and goals (with its own score).
+fn shaped_part(
+    name: &'static str,
+    scores: &[f64],
+    shape: (BehaviorTree, Vec<GoalStatus>),
+) -> Parts {
+    scripted(name, scores, 0.0, Some(shape))
+}
+
+fn scripted(
+    name: &'static str,
+    scores: &[f64],
+    work: f64,
+    shape: Option<(BehaviorTree, Vec<GoalStatus>)>,
+) -> Parts {
     let told = Arc::new(Mutex::new(Told::default()));
     let s = Scripted {
         name,
@@ -92,6 +120,7 @@ fn costly_part(name: &'static str, scores: &[f64], work: f64) -> Parts {
         steps: 0,
         best: None,
         told: told.clone(),
+        shape,
     };
     ((name.to_string(), Box::new(s)), told)
 }
@@ -226,6 +255,64 @@ fn a_parameter_gain_joins_the_structure_population_and_a_stalled_bo_moves_to_gps
     assert!(gp_told.lock().unwrap().injected.is_empty());
     assert_eq!(bo_told.lock().unwrap().inits, [label(&tree("seed"))]);
     assert_eq!(t.best().unwrap().score.value, 11.0);
+}
+
+fn study_tree(text: &str) -> BehaviorTree {
+    let origin = Origin::Text("the test".into());
+    bt_core::format::string::from_str(text, &NodeLibrary::study(), &origin).unwrap()
+}
+
+fn show(t: &BehaviorTree) -> String {
+    bt_core::format::string::to_string(t, &NodeLibrary::study())
+}
+
+/// BO, stalled, moves to a GP tree that dropped goal b's subtree while b is unreached: with
+/// `keep_goals` it takes b's subtree from the seed along, without it the tree as it is; a GP
+/// tree that reaches every goal it takes as it is.
+#[test]
+fn a_stalled_bo_takes_the_goal_subtrees_gps_best_dropped_along() {
+    let seed = "s( f( \"a\" in \"bowl\"? s( grasp \"a\"! place \"a\" in \"bowl\"! ) ) \
+                f( \"b\" in \"bowl\"? s( grasp \"b\"! place \"b\" in \"bowl\"! ) ) )";
+    let short = "s( f( \"a\" in \"bowl\"? place \"a\" in \"bowl\"! ) )";
+    let grafted = "s( f( \"a\" in \"bowl\"? place \"a\" in \"bowl\"! ) \
+                   f( \"b\" in \"bowl\"? s( grasp \"b\"! place \"b\" in \"bowl\"! ) ) )";
+    let check = |keep: bool, b_holds: bool, want: &str| {
+        let goal = |goal: &str, holds| GoalStatus {
+            goal: goal.into(),
+            holds,
+        };
+        let goals = vec![
+            goal("\"a\" in \"bowl\"?", true),
+            goal("\"b\" in \"bowl\"?", b_holds),
+        ];
+        let (g, _) = shaped_part("gp", &[1.0, 2.0, 10.0], (study_tree(short), goals));
+        let (b, bo_told) = part("bo", &[5.0]);
+        let params = TogetherParams::default()
+            .patience(3)
+            .keep_goals(keep)
+            .check()
+            .unwrap();
+        let mut t = Together::new(params, g, b);
+        t.init(&study_tree(seed)).unwrap();
+        for _ in 0..30 {
+            t.step().unwrap();
+        }
+        let moved: Vec<String> = bo_told
+            .lock()
+            .unwrap()
+            .init_trees
+            .iter()
+            .map(show)
+            .collect();
+        assert_eq!(
+            moved,
+            [show(&study_tree(seed)), show(&study_tree(want))],
+            "keep_goals {keep}, b holds {b_holds}"
+        );
+    };
+    check(true, false, grafted);
+    check(false, false, short);
+    check(true, true, short);
 }
 
 #[test]

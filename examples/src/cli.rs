@@ -44,6 +44,24 @@ impl BudgetArgs {
             (evaluations, _) => (self.seconds, evaluations),
         }
     }
+
+    /// Sets a config's `budget` from the flags (as [`BudgetArgs::resolve`] reads them) when
+    /// a budget flag is on the command line, when there is no config file (`from_file`
+    /// false), or when the file sets no limit at all: a run without one would never end.
+    pub fn apply(
+        &self,
+        matches: &ArgMatches,
+        budget: &mut bt_core::prelude::Budget,
+        from_file: bool,
+    ) {
+        let given = |id: &str| matches.value_source(id) == Some(ValueSource::CommandLine);
+        let unlimited = *budget == bt_core::prelude::Budget::default();
+        if !from_file || unlimited || given("seconds") || given("evaluations") {
+            let (seconds, evaluations) = self.resolve(matches);
+            budget.wall_time = seconds.map(std::time::Duration::from_secs_f64);
+            budget.evaluations = evaluations;
+        }
+    }
 }
 
 /// `--threads`.
@@ -245,7 +263,52 @@ pub fn parse<T: Parser>(defaults: &[(&'static str, &'static str)]) -> (T, ArgMat
 #[cfg(test)]
 mod tests {
     #![allow(clippy::unwrap_used, reason = "tests fail by panicking")]
-    use super::OutDir;
+    use super::{BudgetArgs, OutDir};
+    use bt_core::prelude::Budget;
+    use std::time::Duration;
+
+    /// A config file's budget stands unless a flag is given; a file without one gets the
+    /// flags' default (60 s here), so `solve --config FILE` ends.
+    #[test]
+    fn a_budget_comes_from_the_flags_when_given_or_when_the_file_has_none() {
+        #[derive(clap::Parser)]
+        struct Args {
+            #[command(flatten)]
+            budget: BudgetArgs,
+        }
+        let secs = |s: f64| Some(Duration::from_secs_f64(s));
+        let file = Budget {
+            evaluations: Some(500),
+            ..Budget::default()
+        };
+        let check = |argv: &[&str],
+                     from_file: bool,
+                     start: Budget,
+                     want: (Option<Duration>, Option<u64>)| {
+            use clap::{CommandFactory, FromArgMatches};
+            let command = Args::command().mut_arg("seconds", |a| a.default_value("60"));
+            let matches = command.try_get_matches_from(argv).unwrap();
+            let a = Args::from_arg_matches(&matches).unwrap();
+            let mut b = start;
+            a.budget.apply(&matches, &mut b, from_file);
+            assert_eq!(
+                (b.wall_time, b.evaluations),
+                want,
+                "{argv:?} from_file {from_file}"
+            );
+        };
+        check(&["x"], false, Budget::default(), (secs(60.0), None));
+        check(&["x"], true, Budget::default(), (secs(60.0), None));
+        check(&["x"], true, file, (None, Some(500)));
+        check(&["x", "--seconds", "5"], true, file, (secs(5.0), None));
+        check(&["x", "--evaluations", "30"], true, file, (None, Some(30)));
+        check(
+            &["x", "--evaluations", "30"],
+            false,
+            Budget::default(),
+            (None, Some(30)),
+        );
+    }
 
     /// `--out` problems show before the run, with the path.
     #[test]

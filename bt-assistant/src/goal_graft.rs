@@ -1,0 +1,97 @@
+//! The goal subtrees one tree has and another lacks: what a parameter part moving to the
+//! structure part's best takes along (`[together] keep_goals`, docs/together.md).
+//!
+//! Why: GP shortens its trees by dropping a goal's subtree while no parameters make it
+//! work yet (two_settings' white knife); a parameter search that moves to such a tree could
+//! never reach that goal again.
+
+use bt_core::goals::goal_conditions;
+use bt_core::prelude::*;
+
+/// A goal condition up to its numbers: behaviour, kind and the objects it names (GP moves
+/// a condition's offsets; the goal it stands for is the same).
+fn goal_key(leaf: &Leaf) -> (String, LeafKind, Vec<(String, String)>) {
+    let objects = leaf
+        .params
+        .iter()
+        .filter_map(|(k, v)| match v {
+            ParamValue::Object(o) => Some((k.clone(), o.clone())),
+            _ => None,
+        })
+        .collect();
+    (leaf.behavior.clone(), leaf.kind, objects)
+}
+
+fn keys(tree: &BehaviorTree) -> Vec<(String, LeafKind, Vec<(String, String)>)> {
+    goal_conditions(tree)
+        .iter()
+        .filter_map(|id| tree.find(*id).and_then(Node::as_leaf))
+        .map(goal_key)
+        .collect()
+}
+
+/// `target` with every root-level Fallback of `donor` whose goal condition `target` has
+/// not appended to `target`'s root Sequence, in `donor`'s order; `target` as it is when
+/// its root is no Sequence or nothing is missing.
+pub(crate) fn with_missing_goals(target: &BehaviorTree, donor: &BehaviorTree) -> BehaviorTree {
+    let root = target.root();
+    if !matches!(root.kind(), NodeKind::Control(Control::Sequence)) {
+        return target.clone();
+    }
+    let have = keys(target);
+    let mut out = target.clone();
+    for top in donor.root().children() {
+        let goal = match top.kind() {
+            NodeKind::Control(Control::Fallback) => top.children().first().and_then(Node::as_leaf),
+            _ => None,
+        };
+        let Some(goal) = goal else { continue };
+        if have.contains(&goal_key(goal)) {
+            continue;
+        }
+        let end = out.root().children().len();
+        if out.insert(root.id(), end, top.clone()).is_err() {
+            return target.clone();
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::with_missing_goals;
+    use bt_core::prelude::*;
+
+    fn tree(text: &str) -> BehaviorTree {
+        let origin = Origin::Text("the test".into());
+        bt_core::format::string::from_str(text, &NodeLibrary::study(), &origin).expect("a tree")
+    }
+
+    #[test]
+    fn goals_the_target_lacks_are_appended_and_no_other() {
+        let lib = NodeLibrary::study();
+        let show = |t: &BehaviorTree| bt_core::format::string::to_string(t, &lib);
+        let planned = "s( f( \"a\" in \"bowl\"? s( grasp \"a\"! place \"a\" in \"bowl\"! ) ) \
+                       f( \"b\" in \"bowl\"? s( grasp \"b\"! place \"b\" in \"bowl\"! ) ) )";
+        let check = |target: &str, want: &str| {
+            let got = with_missing_goals(&tree(target), &tree(planned));
+            assert_eq!(show(&got), show(&tree(want)), "target {target}");
+        };
+        // b's subtree was dropped: it comes back at the end.
+        check(
+            "s( f( \"a\" in \"bowl\"? place \"a\" in \"bowl\"! ) )",
+            "s( f( \"a\" in \"bowl\"? place \"a\" in \"bowl\"! ) \
+             f( \"b\" in \"bowl\"? s( grasp \"b\"! place \"b\" in \"bowl\"! ) ) )",
+        );
+        // Both goals there (in another order): nothing added.
+        check(
+            "s( f( \"b\" in \"bowl\"? grasp \"b\"! ) f( \"a\" in \"bowl\"? grasp \"a\"! ) )",
+            "s( f( \"b\" in \"bowl\"? grasp \"b\"! ) f( \"a\" in \"bowl\"? grasp \"a\"! ) )",
+        );
+        // A root that is no Sequence is left as it is.
+        check(
+            "f( \"a\" in \"bowl\"? grasp \"a\"! )",
+            "f( \"a\" in \"bowl\"? grasp \"a\"! )",
+        );
+    }
+}
