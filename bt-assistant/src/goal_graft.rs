@@ -10,7 +10,9 @@ use bt_core::prelude::*;
 
 /// A goal condition up to its numbers: behaviour, kind and the objects it names (GP moves
 /// a condition's offsets; the goal it stands for is the same).
-fn goal_key(leaf: &Leaf) -> (String, LeafKind, Vec<(String, String)>) {
+type GoalKey = (String, LeafKind, Vec<(String, String)>);
+
+fn goal_key(leaf: &Leaf) -> GoalKey {
     let objects = leaf
         .params
         .iter()
@@ -22,7 +24,7 @@ fn goal_key(leaf: &Leaf) -> (String, LeafKind, Vec<(String, String)>) {
     (leaf.behavior.clone(), leaf.kind, objects)
 }
 
-fn keys(tree: &BehaviorTree) -> Vec<(String, LeafKind, Vec<(String, String)>)> {
+fn keys(tree: &BehaviorTree) -> Vec<GoalKey> {
     goal_conditions(tree)
         .iter()
         .filter_map(|id| tree.find(*id).and_then(Node::as_leaf))
