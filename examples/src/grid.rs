@@ -151,15 +151,6 @@ impl Job {
     /// grids were written down) is refused: its rows would be taken for this grid's.
     pub fn claim(&self, out: &OutDir) -> anyhow::Result<()> {
         let path = out.path().join("grid.json");
-        let earlier = ["runs.csv", "table.md"].map(|f| out.path().join(f));
-        if !path.exists()
-            && let Some(file) = earlier.iter().find(|f| f.exists())
-        {
-            bail!(
-                "{}: the results of a grid that has no grid.json; give a new --out",
-                file.display()
-            );
-        }
         if path.exists() {
             let there = Job::read(out.path())?;
             if &there != self {
@@ -169,6 +160,13 @@ impl Job {
                 );
             }
             return Ok(());
+        }
+        let earlier = ["runs.csv", "table.md"].map(|f| out.path().join(f));
+        if let Some(file) = earlier.iter().find(|f| f.exists()) {
+            bail!(
+                "{}: the results of a grid that has no grid.json; give a new --out",
+                file.display()
+            );
         }
         out.write("grid.json", serde_json::to_string_pretty(self)?)
     }
