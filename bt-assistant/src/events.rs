@@ -86,8 +86,9 @@ pub enum Event {
         tree: BehaviorTree,
         /// The same in the string form.
         text: String,
-        /// What produced it: `seed` (the run's seed, evaluated as it is), `gp`, `bo`, or a
-        /// registered optimiser's name.
+        /// What produced it: `seed` (the run's seed, evaluated as it is), `order` (the
+        /// planned seed with its goals in another order), `gp`, `bo`, or a registered
+        /// optimiser's name.
         method: String,
         /// Its score against the user's goals.
         score: f64,

@@ -21,6 +21,10 @@ bt_core::algorithm_params! {
         resolve_conflicts: bool = true,
         /// Drop a condition that is immediately followed by the action achieving it (true).
         remove_redundant: bool = true,
+        /// Goal orders of a plan the assistant scores in physics before it optimises (24,
+        /// every order of four goals; 1 to 720; 1 keeps the planned order): the planner's
+        /// order only has to reach the goals, the simulator says which order is fastest.
+        orders: usize = 24,
     }
 }
 
@@ -39,6 +43,14 @@ fn rules(p: &PlannerValidParams) -> Result<(), ParamError> {
             "rounds",
             p.rounds,
             "must be 0 to 100",
+        ));
+    }
+    if !(1..=720).contains(&p.orders) {
+        return Err(ParamError::new(
+            "planner",
+            "orders",
+            p.orders,
+            "must be 1 to 720",
         ));
     }
     Ok(())

@@ -205,7 +205,7 @@ impl<'a> Planner<'a> {
     }
 
     /// The tick-and-expand loop, counting iterations from `used`.
-    fn expand<W: World>(
+    pub(crate) fn expand<W: World>(
         &self,
         seed: &BehaviorTree,
         make_world: &mut dyn FnMut() -> W,

@@ -455,3 +455,50 @@ fn the_session_log_is_written_per_line_and_reads_back_into_events() {
     assert_eq!(back, seen);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_plans_other_goal_orders_are_scored_within_the_budget() {
+    // (planner orders, evaluation budget, method of the last improvement, the best's first
+    // goal, evaluations counted). Trashpicking's plan puts the paper first; physics prefers
+    // the can first (planner/tests/orders.rs measures it), one order of the five.
+    let cases = [
+        (24, 6, "order", "can", 6),
+        (1, 6, "seed", "paper", 6),
+        // A budget of one is the seed's evaluation alone.
+        (24, 1, "seed", "paper", 1),
+    ];
+    let check = |orders: usize, budget: u64, method: &str, first: &str, counted: u64| {
+        let mut config = bt_assistant::Config {
+            settings: Settings {
+                variant: Variant::NoGp,
+                ..settings(budget, 0)
+            },
+            ..Default::default()
+        };
+        config.planner = config.planner.orders(orders);
+        let s = Session::start_with("trashpicking", config).unwrap();
+        let goals = s.domain().scene().goal_tree().unwrap();
+        let run = s.send(&goals).unwrap();
+        let events = until_finished(&s, Some(run));
+        let last = events.iter().rev().find_map(|e| match e {
+            Event::Improved { method, text, .. } => Some((method.clone(), text.clone())),
+            _ => None,
+        });
+        let (got, text) = last.unwrap();
+        let case = format!("{orders} orders, {budget} evaluations");
+        assert_eq!(got, method, "{case}: {text}");
+        assert!(
+            text.starts_with(&format!(r#"s( f( "{first}""#)),
+            "{case}: {text}"
+        );
+        let evaluations = events.iter().find_map(|e| match e {
+            Event::Finished { evaluations, .. } => Some(*evaluations),
+            _ => None,
+        });
+        assert_eq!(evaluations, Some(counted), "{case}");
+        s.close();
+    };
+    for (orders, budget, method, first, counted) in cases {
+        check(orders, budget, method, first, counted);
+    }
+}

@@ -65,7 +65,9 @@ fn gp_and_bo_share_a_run_name_their_finds_and_do_not_depend_on_threads() {
         "the budget, the seed's evaluation included"
     );
     let parts = metrics["gp_evaluations"] + metrics["bo_evaluations"];
-    assert_eq!(parts + 1.0, 400.0, "{metrics:?}");
+    // The seed's evaluation and its one other goal order's (the green cube first) come
+    // before the parts'.
+    assert_eq!(parts + 2.0, 400.0, "{metrics:?}");
     assert!(
         metrics["gp_steps"] >= 1.0 && metrics["bo_steps"] >= 1.0,
         "{metrics:?}"

@@ -4,6 +4,8 @@
 //! `build.rs`.
 
 mod build;
+#[cfg(feature = "planner")]
+mod order;
 mod report;
 
 use crate::checkpoint::{CHECKPOINT_VERSION, Checkpoint, RunCheckpoint};
@@ -96,6 +98,8 @@ struct Active<'s> {
     driver: Driver<'static>,
     state: RunState,
     metrics: BTreeMap<String, f64>,
+    /// Evaluations of the run before its optimiser's: the seed's, and its other goal orders'.
+    before: u64,
 }
 
 impl<'s> Active<'s> {
@@ -106,6 +110,7 @@ impl<'s> Active<'s> {
         role: Role,
         driver: Driver<'static>,
         state: RunState,
+        before: u64,
     ) -> Self {
         Active {
             run,
@@ -116,6 +121,7 @@ impl<'s> Active<'s> {
             driver,
             state,
             metrics: BTreeMap::new(),
+            before,
         }
     }
 }
@@ -287,7 +293,7 @@ impl<D: Domain> Worker<D> {
                 allow_structure: self.allow,
                 seed: a.seed.clone(),
                 iterations: a.state.iterations(),
-                evaluations: a.state.evaluations() + 1,
+                evaluations: a.state.evaluations() + a.before,
                 seconds: a.state.elapsed().as_secs_f64(),
                 optimiser,
             },
@@ -363,6 +369,7 @@ impl<D: Domain> Worker<D> {
             role,
             driver,
             state,
+            1,
         ))
     }
 
@@ -372,7 +379,7 @@ impl<D: Domain> Worker<D> {
             Progress::Stopped(r) => r,
             _ => reason,
         };
-        self.finished(a.run, reason, a.state.evaluations() + 1, a.metrics);
+        self.finished(a.run, reason, a.state.evaluations() + a.before, a.metrics);
         if a.kept {
             cx.parameters = Some((a.method, a.optimiser));
         }
@@ -399,9 +406,10 @@ impl<D: Domain> Worker<D> {
             seed
         };
         cx.last_seed = Some(seed.clone());
-        match catch_unwind(AssertUnwindSafe(|| (cx.evaluate)(&seed))) {
+        let score = match catch_unwind(AssertUnwindSafe(|| (cx.evaluate)(&seed))) {
             Ok(Ok(score)) => {
                 self.seed_evaluated(run, &seed, &score, cx);
+                score
             }
             Ok(Err(e)) => {
                 self.error(Some(run), "simulator", e.to_string());
@@ -417,7 +425,28 @@ impl<D: Domain> Worker<D> {
                 self.finished(run, StopReason::Failed, 1, BTreeMap::new());
                 return None;
             }
-        }
+        };
+        // The seed's evaluation, and its other goal orders', are the run's budget too.
+        #[cfg(feature = "planner")]
+        let (seed, before) = if self.allow && self.variant.plans() {
+            let room = self
+                .budget
+                .evaluations
+                .map_or(u64::MAX, |n| n.saturating_sub(1));
+            let (tree, ordered, used) = self.best_order(run, seed.clone(), score, room, cx);
+            if tree != seed {
+                self.consider(run, &tree, &ordered, "order", 1 + used, cx);
+                cx.last_seed = Some(tree.clone());
+            }
+            (tree, 1 + used)
+        } else {
+            (seed, 1)
+        };
+        #[cfg(not(feature = "planner"))]
+        let before = {
+            let _ = score;
+            1
+        };
         let role = if self.allow && self.variant.uses_gp() {
             Role::Structure
         } else {
@@ -431,31 +460,30 @@ impl<D: Domain> Worker<D> {
         let (method, mut optimiser) = match built {
             None => {
                 // MANUAL_ONLY, or no method in this build: the seed is all there is.
-                self.finished(run, StopReason::Finished, 1, BTreeMap::new());
+                self.finished(run, StopReason::Finished, before, BTreeMap::new());
                 return None;
             }
             Some(Err(e)) => {
                 self.error(Some(run), "optimiser", e.to_string());
-                self.finished(run, StopReason::Failed, 1, BTreeMap::new());
+                self.finished(run, StopReason::Failed, before, BTreeMap::new());
                 return None;
             }
             Some(Ok(o)) => o,
         };
-        // The seed's evaluation is one of the run's budget.
         let mut budget = self.budget;
-        budget.evaluations = budget.evaluations.map(|n| n.saturating_sub(1));
+        budget.evaluations = budget.evaluations.map(|n| n.saturating_sub(before));
         let mut driver = Driver::new(budget);
         let began = catch_unwind(AssertUnwindSafe(|| driver.begin(&mut optimiser, &seed)));
         let state = match began {
             Ok(Ok(state)) => state,
             Ok(Err(e)) => {
                 self.error(Some(run), &method, e.to_string());
-                self.finished(run, StopReason::Failed, 1, BTreeMap::new());
+                self.finished(run, StopReason::Failed, before, BTreeMap::new());
                 return None;
             }
             Err(_) => {
                 self.error(Some(run), &method, "the optimiser panicked in init".into());
-                self.finished(run, StopReason::Failed, 1, BTreeMap::new());
+                self.finished(run, StopReason::Failed, before, BTreeMap::new());
                 return None;
             }
         };
@@ -469,6 +497,7 @@ impl<D: Domain> Worker<D> {
             role,
             driver,
             state,
+            before,
         ))
     }
 
@@ -481,7 +510,7 @@ impl<D: Domain> Worker<D> {
             Ok(Ok(Progress::Stepped { report, improved })) => {
                 a.metrics = report.metrics;
                 if improved && let Some(c) = a.optimiser.best().cloned() {
-                    let evaluations = a.state.evaluations() + 1;
+                    let evaluations = a.state.evaluations() + a.before;
                     // GP and BO together: the part that found it.
                     let method = a.optimiser.last_part().unwrap_or(&a.method).to_string();
                     self.consider(a.run, &c.tree, &c.score, &method, evaluations, cx);
