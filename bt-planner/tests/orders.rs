@@ -33,12 +33,16 @@ fn goal_order(tree: &BehaviorTree) -> Vec<String> {
         .collect()
 }
 
-/// The study's true score in physics (higher is better).
+/// The study's true score in physics (higher is better), over the scenes the assistant
+/// scores the task in (robust_cubes samples eight).
 fn true_score(task: &str, tree: &BehaviorTree) -> f64 {
-    let sim = TaskSimulator::load(task).unwrap();
-    let mut scorer = sim.scorer(None);
-    sim.episode(tree, &mut scorer).unwrap();
-    scorer.last_report().unwrap().true_score
+    let scene = Scene::task(task).unwrap();
+    let scenes = TaskSimulator::sampled(&scene).unwrap();
+    let one = TaskSimulator::new(scene);
+    scenes
+        .episode(tree, &mut one.scorer(None))
+        .unwrap()
+        .true_score()
 }
 
 #[test]
@@ -50,6 +54,8 @@ fn other_orders_reach_every_goal_and_each_is_new() {
         ("trashpicking", 1, 0),
         // The green cube has to leave the blue one before the blue one moves.
         ("cubes_and_bowl", 24, 1),
+        // The green cube into the bowl first, then the red and blue stack.
+        ("robust_cubes", 24, 1),
         ("tableware", 24, 4),
         // A tower stacks in one order only; one goal has no other order.
         ("tower", 24, 0),
@@ -78,17 +84,31 @@ fn other_orders_reach_every_goal_and_each_is_new() {
 }
 
 #[test]
-fn physics_ranks_trashpickings_orders_and_the_planned_one_is_not_the_fastest() {
-    let (plan, others) = orders("trashpicking", 24);
-    let planned = true_score("trashpicking", &plan);
-    let best = others
-        .iter()
-        .map(|t| (true_score("trashpicking", t), goal_order(t)))
-        .max_by(|a, b| a.0.total_cmp(&b.0))
-        .unwrap();
-    assert!(
-        best.0 > planned + 50.0,
-        "{best:?} against the planned {planned}"
-    );
-    assert_eq!(best.1[0], r#""can" in "yellow bin"?"#, "{best:?}");
+fn physics_ranks_the_orders_and_the_planned_one_is_not_always_the_fastest() {
+    // (task, the best order's first goal, its least gain in true score over the plan)
+    let cases = [
+        // Can first, then banana, then paper: 121.1 normalised against the plan's 119.7.
+        ("trashpicking", r#""can" in "yellow bin"?"#, 50.0),
+        // Planned, the red cube is grasped where the robot starts, just near enough in the
+        // nominal scene and too far in half the sampled ones (47.5); with the green cube in
+        // the bowl first, the plan drives to the red cube, and every goal holds.
+        ("robust_cubes", r#""green cube" in "bowl"?"#, 5000.0),
+    ];
+    let check = |task: &str, first: &str, gain: f64| {
+        let (plan, others) = orders(task, 24);
+        let planned = true_score(task, &plan);
+        let best = others
+            .iter()
+            .map(|t| (true_score(task, t), goal_order(t)))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap();
+        assert!(
+            best.0 > planned + gain,
+            "{task}: {best:?} against the planned {planned}"
+        );
+        assert_eq!(best.1[0], first, "{task}: {best:?}");
+    };
+    for (task, first, gain) in cases {
+        check(task, first, gain);
+    }
 }
