@@ -90,8 +90,9 @@ def test_a_python_optimiser_improves_the_planned_tree():
     assert max(optimiser.told) == ours[-1].score
     finished = events[-1]
     assert finished.kind == "finished" and finished.evaluations == 41
-    # The session evaluates the planned seed, the optimiser's first step too (its start).
-    assert len(optimiser.told) == 39
+    # The session evaluates the planned seed and its four other goal orders (tableware's;
+    # docs/algorithms.md, "Goal order"), the optimiser's first step too (its start).
+    assert len(optimiser.told) == 35
 
 
 class FailingTell(RandomSearch):
