@@ -87,7 +87,7 @@ pub use session::{
 pub use simple::SimpleDomain;
 #[cfg(feature = "study-tasks")]
 pub use study_task::StudyTask;
-pub use together::{Part, Together, TogetherParams, TogetherValidParams};
+pub use together::{Expansion, Part, Together, TogetherParams, TogetherValidParams};
 pub use variant::Variant;
 
 // Compile-time checks (after rapier's `check_pipeline_send_sync`): a session can move to

@@ -44,6 +44,16 @@ bt_core::algorithm_params! {
         /// Fallbacks whose goal condition it has not), from its own tree, else from the seed
         /// (true; false: it moves to that tree as it is).
         keep_goals: bool = true,
+        /// A goal subtree taken along (`keep_goals`) gets each condition that stands
+        /// unguarded in one of its Sequences expanded into the subtree that achieves it, as
+        /// the planner would (`robot near "white fork"?` becomes a Fallback that drives
+        /// there), when the run has an expansion ([`Together::with_goal_expansion`]; the
+        /// assistant's runs do when they plan) (true; false: the subtree as it is).
+        guard_kept: bool = true,
+        /// The parameter part that takes goal subtrees along (`keep_goals`) tunes only
+        /// their parameters, the rest of the tree as the structure part left it
+        /// ([`Suggester::init_focused`]) (true; false: every parameter of the tree).
+        focus_kept: bool = true,
     }
 }
 
@@ -78,6 +88,11 @@ struct Tally {
     since_gain: u64,
     done: bool,
 }
+
+/// How a condition becomes the subtree that achieves it when it fails (the planner's
+/// expansion, Fallback(condition, Sequence(preconditions, action)); `None` for a condition
+/// no action achieves): see [`Together::with_goal_expansion`].
+pub type Expansion<'s> = dyn Fn(&Leaf) -> Option<Node> + 's;
 
 /// A part: its name (`gp`, `bo` or a registered optimiser's) and the optimiser.
 pub type Part<'s> = (String, Box<dyn Suggester + 's>);
@@ -137,6 +152,8 @@ pub struct Together<'s> {
     restored: Option<f64>,
     /// The tree of `init` (a restore follows an `init` with the same seed).
     seed: Option<BehaviorTree>,
+    /// Expands the unguarded conditions of a goal subtree taken along (`keep_goals`).
+    expand: Option<Box<Expansion<'s>>>,
 }
 
 impl std::fmt::Debug for Together<'_> {
@@ -165,7 +182,19 @@ impl<'s> Together<'s> {
             remaining: None,
             restored: None,
             seed: None,
+            expand: None,
         }
+    }
+
+    /// A goal subtree the parameter part takes along (`[together] keep_goals`) gets each
+    /// condition that stands unguarded in one of its Sequences replaced by `expand`'s
+    /// subtree for it, e.g. `robot near "fork"?` by a Fallback that drives there when it
+    /// fails (the planner's expansion; `[together] guard_kept`). Why: a subtree planned for
+    /// its own place in the goal order relies on the state the subtrees before it left,
+    /// which another tree's subtrees do not leave (docs/together.md).
+    pub fn with_goal_expansion(mut self, expand: Box<Expansion<'s>>) -> Self {
+        self.expand = Some(expand);
+        self
     }
 
     /// The part to step next: the only one left, one whose cost is below its floor's share,
@@ -210,14 +239,20 @@ impl<'s> Together<'s> {
             && let Some(c) = &self.best
         {
             let mut tree = c.tree.clone();
+            let mut focus = Vec::new();
             if self.params.keep_goals && c.score.goals.iter().any(|g| !g.holds) {
                 // Its own tree's goal subtrees first (their values tuned), then the seed's.
                 let own = self.parts[PARAMETERS].1.best().map(|c| &c.tree);
+                let expand = self.expand.as_deref().filter(|_| self.params.guard_kept);
+                let had = tree.root().children().len();
                 for donor in [own, self.seed.as_ref()].into_iter().flatten() {
-                    tree = crate::goal_graft::with_missing_goals(&tree, donor);
+                    tree = crate::goal_graft::with_missing_goals(&tree, donor, expand);
+                }
+                if self.params.focus_kept {
+                    focus = tree.root().children()[had..].iter().map(Node::id).collect();
                 }
             }
-            self.parts[PARAMETERS].1.init(&tree)?;
+            self.parts[PARAMETERS].1.init_focused(&tree, &focus)?;
             let t = &mut self.tally[PARAMETERS];
             (t.since_gain, t.done) = (0, false);
             // The tree it moved to is the run's best already, not its own gain.

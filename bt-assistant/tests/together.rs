@@ -15,6 +15,8 @@ use std::sync::{Arc, Mutex};
 struct Told {
     inits: Vec<String>,
     init_trees: Vec<BehaviorTree>,
+    /// The subtrees each init confined the part to (empty: the whole tree).
+    focus: Vec<Vec<String>>,
     injected: Vec<String>,
 }
 
@@ -45,6 +47,16 @@ impl Suggester for Scripted {
         let mut told = self.told.lock().unwrap();
         told.inits.push(label(seed));
         told.init_trees.push(seed.clone());
+        told.focus.push(Vec::new());
+        Ok(())
+    }
+    fn init_focused(&mut self, seed: &BehaviorTree, focus: &[NodeId]) -> Result<(), CoreError> {
+        self.init(seed)?;
+        let shown = focus
+            .iter()
+            .map(|id| show(&BehaviorTree::new(seed.find(*id).unwrap().clone()).unwrap()))
+            .collect();
+        *self.told.lock().unwrap().focus.last_mut().unwrap() = shown;
         Ok(())
     }
     fn step(&mut self) -> Result<StepReport, CoreError> {
@@ -267,52 +279,92 @@ fn show(t: &BehaviorTree) -> String {
 }
 
 /// BO, stalled, moves to a GP tree that dropped goal b's subtree while b is unreached: with
-/// `keep_goals` it takes b's subtree from the seed along, without it the tree as it is; a GP
-/// tree that reaches every goal it takes as it is.
+/// `keep_goals` it takes b's subtree from the seed along and tunes only it (`focus_kept`),
+/// its unguarded `robot near` expanded when the run has an expansion (`guard_kept`);
+/// without `keep_goals` it takes the tree as it is; a GP tree that reaches every goal it
+/// takes as it is.
 #[test]
 fn a_stalled_bo_takes_the_goal_subtrees_gps_best_dropped_along() {
     let seed = "s( f( \"a\" in \"bowl\"? s( grasp \"a\"! place \"a\" in \"bowl\"! ) ) \
-                f( \"b\" in \"bowl\"? s( grasp \"b\"! place \"b\" in \"bowl\"! ) ) )";
+                f( \"b\" in \"bowl\"? s( robot near \"b\"? grasp \"b\"! place \"b\" in \"bowl\"! ) ) )";
     let short = "s( f( \"a\" in \"bowl\"? place \"a\" in \"bowl\"! ) )";
-    let grafted = "s( f( \"a\" in \"bowl\"? place \"a\" in \"bowl\"! ) \
-                   f( \"b\" in \"bowl\"? s( grasp \"b\"! place \"b\" in \"bowl\"! ) ) )";
-    let check = |keep: bool, b_holds: bool, want: &str| {
+    let b = "f( \"b\" in \"bowl\"? s( robot near \"b\"? grasp \"b\"! place \"b\" in \"bowl\"! ) )";
+    let guarded_b = "f( \"b\" in \"bowl\"? s( f( robot near \"b\"? move to \"b\" (0.0, 0.5) 0.0! ) \
+                     grasp \"b\"! place \"b\" in \"bowl\"! ) )";
+    let with = |sub: &str| format!("s( f( \"a\" in \"bowl\"? place \"a\" in \"bowl\"! ) {sub} )");
+    // Drives to what a `robot near` names.
+    let expand = |leaf: &Leaf| -> Option<Node> {
+        let ParamValue::Object(o) = leaf.params.values().next()? else {
+            return None;
+        };
+        let sub = format!("f( robot near \"{o}\"? move to \"{o}\" (0.0, 0.5) 0.0! )");
+        (leaf.behavior == "robot near").then(|| study_tree(&sub).root().clone())
+    };
+    struct Case<'a> {
+        keep: bool,
+        b_holds: bool,
+        guard: bool,
+        focus: bool,
+        want: String,
+        want_focus: Vec<&'a str>,
+    }
+    let check = |c: Case| {
         let goal = |goal: &str, holds| GoalStatus {
             goal: goal.into(),
             holds,
         };
         let goals = vec![
             goal("\"a\" in \"bowl\"?", true),
-            goal("\"b\" in \"bowl\"?", b_holds),
+            goal("\"b\" in \"bowl\"?", c.b_holds),
         ];
         let (g, _) = shaped_part("gp", &[1.0, 2.0, 10.0], (study_tree(short), goals));
-        let (b, bo_told) = part("bo", &[5.0]);
+        let (bo, bo_told) = part("bo", &[5.0]);
         let params = TogetherParams::default()
             .patience(3)
-            .keep_goals(keep)
+            .keep_goals(c.keep)
+            .guard_kept(c.guard)
+            .focus_kept(c.focus)
             .check()
             .unwrap();
-        let mut t = Together::new(params, g, b);
+        let mut t = Together::new(params, g, bo).with_goal_expansion(Box::new(expand));
         t.init(&study_tree(seed)).unwrap();
         for _ in 0..30 {
             t.step().unwrap();
         }
-        let moved: Vec<String> = bo_told
-            .lock()
-            .unwrap()
-            .init_trees
-            .iter()
-            .map(show)
-            .collect();
+        let told = bo_told.lock().unwrap();
+        let moved: Vec<String> = told.init_trees.iter().map(show).collect();
+        let what = format!(
+            "keep {} holds {} guard {} focus {}",
+            c.keep, c.b_holds, c.guard, c.focus
+        );
         assert_eq!(
             moved,
-            [show(&study_tree(seed)), show(&study_tree(want))],
-            "keep_goals {keep}, b holds {b_holds}"
+            [show(&study_tree(seed)), show(&study_tree(&c.want))],
+            "{what}"
         );
+        let focus: Vec<String> = c.want_focus.iter().map(|t| show(&study_tree(t))).collect();
+        assert_eq!(told.focus, [vec![], focus], "{what}");
     };
-    check(true, false, grafted);
-    check(false, false, short);
-    check(true, true, short);
+    let case = |keep, b_holds, guard, focus, want: String, want_focus| Case {
+        keep,
+        b_holds,
+        guard,
+        focus,
+        want,
+        want_focus,
+    };
+    check(case(
+        true,
+        false,
+        true,
+        true,
+        with(guarded_b),
+        vec![guarded_b],
+    ));
+    check(case(true, false, false, true, with(b), vec![b]));
+    check(case(true, false, true, false, with(guarded_b), vec![]));
+    check(case(false, false, true, true, short.into(), vec![]));
+    check(case(true, true, true, true, short.into(), vec![]));
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 use crate::error::CoreError;
 use crate::score::Score;
-use crate::tree::BehaviorTree;
+use crate::tree::{BehaviorTree, NodeId};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -60,6 +60,14 @@ pub struct StepReport {
 pub trait Suggester {
     /// Starts (or restarts) from `seed`.
     fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError>;
+    /// Starts (or restarts) from `seed` with the search confined to the subtrees rooted at
+    /// `focus` where the method can (a parameter search: their leaves' parameters only, the
+    /// rest of the tree as it is); an empty `focus` is [`Suggester::init`]. The default
+    /// ignores `focus`.
+    fn init_focused(&mut self, seed: &BehaviorTree, focus: &[NodeId]) -> Result<(), CoreError> {
+        let _ = focus;
+        self.init(seed)
+    }
     /// One step of the method (a generation, an evaluation, a plan).
     fn step(&mut self) -> Result<StepReport, CoreError>;
     /// The best tree so far.
@@ -106,6 +114,9 @@ pub trait Suggester {
 impl<S: Suggester + ?Sized> Suggester for Box<S> {
     fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError> {
         (**self).init(seed)
+    }
+    fn init_focused(&mut self, seed: &BehaviorTree, focus: &[NodeId]) -> Result<(), CoreError> {
+        (**self).init_focused(seed, focus)
     }
     fn step(&mut self) -> Result<StepReport, CoreError> {
         (**self).step()

@@ -1,6 +1,7 @@
 //! FULL with GP and BO together (`[together] enabled`, the default) in a real session: both
 //! methods take steps and are named in `improved.method` and `finished.metrics`, a budget is
-//! kept exactly, and the run is the same on one thread and on two; off, GP runs alone.
+//! kept exactly, and the run is the same on one thread and on two; off, GP runs alone; a
+//! checkpoint taken after BO moved to GP's best restores.
 
 #![allow(clippy::panic, clippy::unwrap_used, reason = "tests fail by panicking")]
 
@@ -105,4 +106,63 @@ fn off_it_is_gp_alone_and_the_example_file_holds_the_defaults() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/together.toml");
     let file = Config::load(std::path::Path::new(path)).unwrap();
     assert_eq!(file.together, TogetherParams::default(), "{path}");
+}
+
+/// two_settings' planned tree (`plan --task two_settings`): two of its four goals hold.
+const TWO_SETTINGS_PLAN: &str = r#"s( f( "green fork" at pos "green plate" (-0.2, 0.0, 0.0) 3.14? s( f( grasped "green fork"? s( robot near "green fork"? grasp "green fork"! ) ) move to "green plate" (-0.01, 0.57) -1.55! place "green fork" at "green plate" (-0.2, 0.0, 0.0) 3.14! ) ) f( "green knife" at pos "green plate" (0.2, 0.0, 0.0) 3.14? s( f( grasped "green knife"? s( robot near "green knife"? grasp "green knife"! ) ) robot near "green plate"? place "green knife" at "green plate" (0.2, 0.0, 0.0) 3.14! ) ) f( "white fork" at pos "white plate" (-0.2, 0.0, 0.0) 3.14? s( f( grasped "white fork"? s( robot near "white fork"? grasp "white fork"! ) ) move to "white plate" (-0.64, 0.66) -0.8! place "white fork" at "white plate" (-0.2, 0.0, 0.0) 3.14! ) ) f( "white knife" at pos "white plate" (0.2, 0.0, 0.0) 3.14? s( f( grasped "white knife"? s( move to "white knife" (-0.3, 0.4) -0.93! grasp "white knife"! ) ) move to "white plate" (-0.64, 0.66) -0.8! place "white knife" at "white plate" (0.2, 0.0, 0.0) 3.14! ) ) )"#;
+
+/// Real GP and BO together on two_settings, BO quick to move to GP's best (patience 3):
+/// a snapshot taken after BO moved, and so optimises another tree than the seed, restores
+/// into parts started from the seed and goes on from the saved best.
+#[test]
+fn a_bo_that_moved_to_gps_best_continues_from_a_checkpoint() {
+    let sim = bt_sim::TaskSimulator::load("two_settings").unwrap();
+    let lib = NodeLibrary::study();
+    let seed = import(TWO_SETTINGS_PLAN, &lib, Format::StringForm, &Origin::Code)
+        .unwrap()
+        .tree;
+    let make = || {
+        let gp = bt_gp::Gp::new(
+            bt_gp::GpParams::default().seed(5).check().unwrap(),
+            lib.clone(),
+            &sim,
+            || sim.scorer(None),
+            bt_gp::leaves_for(&lib, &seed),
+        );
+        let bo = bt_bo::Bo::new(
+            bt_bo::BoParams::default().seed(5).check().unwrap(),
+            lib.clone(),
+            &sim,
+            || sim.scorer(None),
+        );
+        let params = TogetherParams::default().patience(3).check().unwrap();
+        let parts = [
+            ("gp", Box::new(gp) as Box<dyn Suggester>),
+            ("bo", Box::new(bo)),
+        ];
+        let [g, b] = parts.map(|(n, p)| (n.to_string(), p));
+        bt_assistant::Together::new(params, g, b)
+    };
+    let mut a = make();
+    a.init(&seed).unwrap();
+    let shown = export(&seed, &lib, Format::StringForm);
+    let mut saved = None;
+    for _ in 0..400 {
+        a.step().unwrap();
+        let s = a.snapshot().unwrap();
+        let bo_seed: BehaviorTree = serde_json::from_value(s["parts"][1]["seed"].clone()).unwrap();
+        if export(&bo_seed, &lib, Format::StringForm) != shown {
+            saved = Some(s);
+            break;
+        }
+    }
+    let saved = saved.expect("BO moved to GP's best within 400 steps");
+    let best = a.best().unwrap().score.value;
+    let mut b = make();
+    b.init(&seed).unwrap();
+    b.restore(&saved).unwrap();
+    for _ in 0..10 {
+        b.step().unwrap();
+    }
+    assert!(b.best().unwrap().score.value >= best);
 }

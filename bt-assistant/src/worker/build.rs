@@ -103,7 +103,22 @@ impl<D: Domain> Worker<D> {
                 let bo = self.bo(sim, make)?;
                 Some(gp.and_then(|gp| {
                     let bo = bo?;
-                    let t = crate::Together::new(self.params.together.clone(), gp, bo);
+                    #[cfg_attr(
+                        not(feature = "planner"),
+                        allow(unused_mut, reason = "set by the planner")
+                    )]
+                    let mut t = crate::Together::new(self.params.together.clone(), gp, bo);
+                    #[cfg(feature = "planner")]
+                    if v.plans() {
+                        let d = self.domain.clone();
+                        let skills = self.skills.clone();
+                        t = t.with_goal_expansion(Box::new(move |leaf: &Leaf| {
+                            let library = skills.as_ref().unwrap_or(d.library());
+                            bt_planner::expansion(library, leaf, &|l: &mut Leaf| {
+                                d.planned_defaults(l)
+                            })
+                        }));
+                    }
                     Ok(("gp+bo".to_string(), Box::new(t) as Box<dyn Suggester + 's>))
                 }))
             }

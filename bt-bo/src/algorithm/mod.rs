@@ -31,6 +31,8 @@ pub struct Bo<'s, S: Simulator, F> {
     strategy: Strategy,
     rng: Xoshiro256PlusPlus,
     seed: Option<BehaviorTree>,
+    /// The subtrees of `seed` the run is confined to (empty: all of it).
+    focus: Vec<NodeId>,
     structure: String,
     vars: Vec<Variable>,
     xs: Vec<Vec<f64>>,
@@ -109,6 +111,7 @@ where
             strategy,
             rng,
             seed: None,
+            focus: Vec::new(),
             structure: String::new(),
             vars: Vec::new(),
             xs: Vec::new(),
@@ -223,6 +226,37 @@ where
     }
 }
 
+/// The variables of `seed` inside the subtrees at `focus` (all of them when `focus` is
+/// empty or holds none) and the key that says whether two seeds share a run: the
+/// structure's, with the kept variables' places when the focus leaves some out.
+///
+/// Why a focus: a goal subtree GP dropped and the parameter search took along has a few
+/// parameters among the tree's 30 to 50; moved with all of them (20 at a time, the trust
+/// region's default), its own rarely move far enough for its goal to hold (two_settings,
+/// docs/together.md).
+fn focused(
+    seed: &BehaviorTree,
+    library: &NodeLibrary,
+    focus: &[NodeId],
+) -> (Vec<Variable>, String) {
+    let all = variables(seed, library);
+    let mut key = structure_key(seed, library);
+    let inside: BTreeSet<NodeId> = focus
+        .iter()
+        .filter_map(|id| seed.find(*id))
+        .flat_map(|n| n.preorder().into_iter().map(Node::id))
+        .collect();
+    let kept: Vec<usize> = (0..all.len())
+        .filter(|&i| inside.contains(&all[i].node))
+        .collect();
+    if kept.is_empty() || kept.len() == all.len() {
+        return (all, key);
+    }
+    let places: Vec<String> = kept.iter().map(usize::to_string).collect();
+    key.push_str(&format!(" | variables {}", places.join(",")));
+    (kept.into_iter().map(|i| all[i].clone()).collect(), key)
+}
+
 impl<S, F, Sc> Suggester for Bo<'_, S, F>
 where
     S: Simulator,
@@ -230,9 +264,12 @@ where
     Sc: Scorer,
 {
     fn init(&mut self, seed: &BehaviorTree) -> Result<(), CoreError> {
+        self.init_focused(seed, &[])
+    }
+
+    fn init_focused(&mut self, seed: &BehaviorTree, focus: &[NodeId]) -> Result<(), CoreError> {
         bt_core::validate::validate(seed, &self.library)?;
-        let structure = structure_key(seed, &self.library);
-        let vars = variables(seed, &self.library);
+        let (vars, structure) = focused(seed, &self.library, focus);
         if structure == self.structure && !self.ys.is_empty() {
             // Same structure, new values: continue with them next (the ids may differ).
             self.vars = vars;
@@ -253,6 +290,7 @@ where
             self.queue.push_back(encode(seed, &self.vars));
         }
         self.seed = Some(seed.clone());
+        self.focus = focus.to_vec();
         self.restored_best = None;
         Ok(())
     }

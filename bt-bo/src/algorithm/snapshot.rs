@@ -31,6 +31,13 @@ pub(super) struct BoSnapshot {
     #[serde(default)]
     restarted: bool,
     best: Option<BehaviorTree>,
+    /// The tree the run optimises and the subtrees it is confined to: a restore after an
+    /// `init` with another seed (the planned tree, where the run had moved to GP's best
+    /// since) goes on from them. Absent in checkpoints written before the focus.
+    #[serde(default)]
+    seed: Option<BehaviorTree>,
+    #[serde(default)]
+    focus: Vec<NodeId>,
 }
 
 fn refused(message: String) -> CoreError {
@@ -40,7 +47,12 @@ fn refused(message: String) -> CoreError {
     }
 }
 
-impl<S: Simulator, F> Bo<'_, S, F> {
+impl<S, F, Sc> Bo<'_, S, F>
+where
+    S: Simulator,
+    F: Fn() -> Sc,
+    Sc: Scorer,
+{
     pub(super) fn save(&self) -> Option<serde_json::Value> {
         let snapshot = BoSnapshot {
             structure: self.structure.clone(),
@@ -55,6 +67,8 @@ impl<S: Simulator, F> Bo<'_, S, F> {
             repeats: self.repeats,
             restarted: self.restarted,
             best: self.best.as_ref().map(|b| b.tree.clone()),
+            seed: self.seed.clone(),
+            focus: self.focus.clone(),
         };
         serde_json::to_value(snapshot).ok()
     }
@@ -62,6 +76,9 @@ impl<S: Simulator, F> Bo<'_, S, F> {
     pub(super) fn load(&mut self, value: &serde_json::Value) -> Result<(), CoreError> {
         let s: BoSnapshot = serde_json::from_value(value.clone())
             .map_err(|e| refused(format!("the checkpoint is not a BO snapshot: {e}")))?;
+        if let Some(seed) = s.seed.as_ref().filter(|_| s.structure != self.structure) {
+            self.init_focused(seed, &s.focus)?;
+        }
         if s.structure != self.structure {
             return Err(refused(format!(
                 "the checkpoint optimises the structure {:?}, not {:?}",
