@@ -34,6 +34,11 @@ bt_core::algorithm_params! {
         /// Steps of the parameter part without a gain of its own after which it moves to the
         /// run's best tree, when that came from the structure part (200; >= 1).
         patience: u64 = 200,
+        /// The least gain of a part's own best, relative to its magnitude, that counts
+        /// towards `patience` as a gain (0.001, TuRBO's rule for a success; 0 to below 1;
+        /// 0: any gain). Why: a parameter part whose trust region has shrunk keeps finding
+        /// gains of a few hundredths on a tree far below the run's best and never stalls.
+        clear_gain: f64 = 0.001,
         /// Hand each part's finds to the other: a gain of the parameter part joins the
         /// structure part's population, a stalled parameter part moves to the structure
         /// part's best (true; false: the two search side by side under one schedule, the
@@ -66,6 +71,9 @@ fn rules(p: &TogetherValidParams) -> Result<(), ParamError> {
     }
     if !(0.0..1.0).contains(&p.decay) {
         return bad("decay", &p.decay, "must be from 0 to below 1");
+    }
+    if !(0.0..1.0).contains(&p.clear_gain) {
+        return bad("clear_gain", &p.clear_gain, "must be from 0 to below 1");
     }
     if p.patience == 0 {
         return bad("patience", &0, "must be at least 1");
@@ -314,7 +322,9 @@ impl Suggester for Together<'_> {
         t.cost += cost;
         t.improvements += u64::from(raised && before.is_some());
         t.credit = self.params.decay * t.credit + (1.0 - self.params.decay) * gain / cost;
-        let own_gain = matches!((own_before, &own), (Some(b), Some(c)) if c.score.value > b);
+        let clear = self.params.clear_gain;
+        let own_gain = matches!((own_before, &own),
+            (Some(b), Some(c)) if c.score.value > b + clear * b.abs());
         t.since_gain = if own_gain { 0 } else { t.since_gain + 1 };
         t.done = report.finished;
         self.metrics[i] = report.metrics;

@@ -269,6 +269,32 @@ fn a_parameter_gain_joins_the_structure_population_and_a_stalled_bo_moves_to_gps
     assert_eq!(t.best().unwrap().score.value, 11.0);
 }
 
+#[test]
+fn a_bo_that_gains_only_crumbs_counts_as_stalled() {
+    // BO's own best rises by 0.01 a step (1e-5 of it), far below GP's best: with the
+    // default `clear_gain` (0.001 of the best) that is no gain and BO moves to GP's tree;
+    // counting any gain, it never stalls.
+    let crumbs: Vec<f64> = (0..200).map(|i| -1000.0 + 0.01 * f64::from(i)).collect();
+    let cases = [(0.001, true), (0.0, false)];
+    for (clear_gain, moves) in cases {
+        let (g, _) = part("gp", &[-900.0, -800.0]);
+        let (b, bo_told) = part("bo", &crumbs);
+        let params = TogetherParams::default()
+            .patience(3)
+            .clear_gain(clear_gain)
+            .check()
+            .unwrap();
+        let mut t = Together::new(params, g, b);
+        run(&mut t, 60);
+        let inits = bo_told.lock().unwrap().inits.clone();
+        assert_eq!(
+            inits.contains(&label(&tree("gp_-800"))),
+            moves,
+            "clear_gain {clear_gain}: {inits:?}"
+        );
+    }
+}
+
 fn study_tree(text: &str) -> BehaviorTree {
     let origin = Origin::Text("the test".into());
     bt_core::format::string::from_str(text, &NodeLibrary::study(), &origin).unwrap()
@@ -406,6 +432,8 @@ fn bad_settings_are_refused_by_name() {
         (TogetherParams::default().floor(f64::NAN), "floor"),
         (TogetherParams::default().decay(1.0), "decay"),
         (TogetherParams::default().patience(0), "patience"),
+        (TogetherParams::default().clear_gain(1.0), "clear_gain"),
+        (TogetherParams::default().clear_gain(f64::NAN), "clear_gain"),
     ];
     for (params, name) in cases {
         let e = params.check().unwrap_err().to_string();

@@ -12,6 +12,10 @@ use crate::variant::Variant;
 use bt_core::prelude::*;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+/// A condition's expansion by the planner, shareable between the optimisers' threads.
+#[cfg(feature = "planner")]
+type PlannedExpansion = Box<dyn Fn(&Leaf) -> Option<Node> + Send + Sync>;
+
 impl<D: Domain> Worker<D> {
     /// The user's skills: for the planner, GP's additions, the resolvers' and the tree
     /// writer's prompts (BO changes parameters only, never which nodes a tree has).
@@ -110,14 +114,7 @@ impl<D: Domain> Worker<D> {
                     let mut t = crate::Together::new(self.params.together.clone(), gp, bo);
                     #[cfg(feature = "planner")]
                     if v.plans() {
-                        let d = self.domain.clone();
-                        let skills = self.skills.clone();
-                        t = t.with_goal_expansion(Box::new(move |leaf: &Leaf| {
-                            let library = skills.as_ref().unwrap_or(d.library());
-                            bt_planner::expansion(library, leaf, &|l: &mut Leaf| {
-                                d.planned_defaults(l)
-                            })
-                        }));
+                        t = t.with_goal_expansion(self.planned_expansion());
                     }
                     Ok(("gp+bo".to_string(), Box::new(t) as Box<dyn Suggester + 's>))
                 }))
@@ -178,12 +175,7 @@ impl<D: Domain> Worker<D> {
             let mut gp = bt_gp::Gp::new(p, library, sim, make, leaves);
             #[cfg(feature = "planner")]
             if !fixed && self.variant.plans() {
-                let d = self.domain.clone();
-                let skills = self.skills.clone();
-                gp = gp.with_planned_subtrees(Box::new(move |leaf: &Leaf| {
-                    let library = skills.as_ref().unwrap_or(d.library());
-                    bt_planner::expansion(library, leaf, &|l: &mut Leaf| d.planned_defaults(l))
-                }));
+                gp = gp.with_planned_subtrees(self.planned_expansion());
             }
             Some(Ok(("gp".into(), Box::new(gp))))
         }
@@ -192,6 +184,19 @@ impl<D: Domain> Worker<D> {
             method: "GP",
             message: "not in this build (feature gp)".into(),
         }))
+    }
+
+    /// The planner's expansion of a condition into the subtree that achieves it, with the
+    /// user's skills and the domain's planned defaults: GP's planned subtrees and the goal
+    /// subtrees BO takes along use the same one.
+    #[cfg(feature = "planner")]
+    fn planned_expansion(&self) -> PlannedExpansion {
+        let d = self.domain.clone();
+        let skills = self.skills.clone();
+        Box::new(move |leaf: &Leaf| {
+            let library = skills.as_ref().unwrap_or(d.library());
+            bt_planner::expansion(library, leaf, &|l: &mut Leaf| d.planned_defaults(l))
+        })
     }
 
     /// The planned and resolved seed (the seed itself when planning fails).
