@@ -59,6 +59,16 @@ bt_core::algorithm_params! {
         /// their parameters, the rest of the tree as the structure part left it
         /// ([`Suggester::init_focused`]) (true; false: every parameter of the tree).
         focus_kept: bool = true,
+        /// The least share of the cost, counted from its move, that the parameter part gets
+        /// while it tunes goal subtrees it took along (`keep_goals`) and the run's best
+        /// still leaves a goal unreached (0.5; `floor` to 1; `floor`: the floor alone).
+        /// Why: such a subtree's goal holds only after hundreds of steps, while the
+        /// structure part's crumbs of gain on its shorter tree keep the credit.
+        kept_share: f64 = 0.5,
+        /// While the run's best (the structure part's) leaves a goal unreached, a parameter
+        /// part on a tree of its own whose best trails it counts only gains that raise the
+        /// run's best towards `patience` (true; false: every clear gain of its own).
+        trailing_stalls: bool = true,
     }
 }
 
@@ -74,6 +84,9 @@ fn rules(p: &TogetherValidParams) -> Result<(), ParamError> {
     }
     if !(0.0..1.0).contains(&p.clear_gain) {
         return bad("clear_gain", &p.clear_gain, "must be from 0 to below 1");
+    }
+    if !(p.floor..=1.0).contains(&p.kept_share) {
+        return bad("kept_share", &p.kept_share, "must be from floor to 1");
     }
     if p.patience == 0 {
         return bad("patience", &0, "must be at least 1");
@@ -162,6 +175,9 @@ pub struct Together<'s> {
     seed: Option<BehaviorTree>,
     /// Expands the unguarded conditions of a goal subtree taken along (`keep_goals`).
     expand: Option<Box<Expansion<'s>>>,
+    /// The parts' costs when the parameter part last took goal subtrees along, while it
+    /// tunes them (`kept_share`).
+    kept: Option<[f64; 2]>,
 }
 
 impl std::fmt::Debug for Together<'_> {
@@ -191,6 +207,7 @@ impl<'s> Together<'s> {
             restored: None,
             seed: None,
             expand: None,
+            kept: None,
         }
     }
 
@@ -211,6 +228,15 @@ impl<'s> Together<'s> {
         let live: Vec<usize> = (0..2).filter(|&i| !self.tally[i].done).collect();
         if live.len() < 2 {
             return live.first().copied();
+        }
+        if let Some([a, b]) = self
+            .kept
+            .filter(|_| self.params.kept_share > self.params.floor)
+        {
+            let (gp, bo) = (self.tally[0].cost - a, self.tally[1].cost - b);
+            if bo < self.params.kept_share * (gp + bo) {
+                return Some(PARAMETERS);
+            }
         }
         let total = self.tally[0].cost + self.tally[1].cost;
         if let Some(&i) = live
@@ -260,6 +286,8 @@ impl<'s> Together<'s> {
                     focus = tree.root().children()[had..].iter().map(Node::id).collect();
                 }
             }
+            let took = tree.root().children().len() > c.tree.root().children().len();
+            self.kept = took.then(|| [self.tally[0].cost, self.tally[1].cost]);
             self.parts[PARAMETERS].1.init_focused(&tree, &focus)?;
             let t = &mut self.tally[PARAMETERS];
             (t.since_gain, t.done) = (0, false);
@@ -278,7 +306,7 @@ impl Suggester for Together<'_> {
         self.tally = Default::default();
         self.metrics = Default::default();
         (self.best, self.best_from, self.last) = (None, None, None);
-        self.restored = None;
+        (self.restored, self.kept) = (None, None);
         self.seed = Some(seed.clone());
         Ok(())
     }
@@ -307,6 +335,12 @@ impl Suggester for Together<'_> {
         if raised {
             self.best = own.clone();
             self.best_from = Some(i);
+            if own
+                .as_ref()
+                .is_some_and(|c| c.score.goals.iter().all(|g| g.holds))
+            {
+                self.kept = None;
+            }
         }
         let t = &mut self.tally[i];
         t.steps += 1;
@@ -325,6 +359,16 @@ impl Suggester for Together<'_> {
         let clear = self.params.clear_gain;
         let own_gain = matches!((own_before, &own),
             (Some(b), Some(c)) if c.score.value > b + clear * b.abs());
+        // Gains of its own below a run's best (GP's) that misses a goal do not lead there.
+        let trailing = self.params.trailing_stalls
+            && i == PARAMETERS
+            && self.kept.is_none()
+            && self.best_from == Some(STRUCTURE)
+            && self
+                .best
+                .as_ref()
+                .is_some_and(|b| b.score.goals.iter().any(|g| !g.holds));
+        let own_gain = own_gain && !trailing;
         t.since_gain = if own_gain { 0 } else { t.since_gain + 1 };
         t.done = report.finished;
         self.metrics[i] = report.metrics;
@@ -377,6 +421,7 @@ impl Suggester for Together<'_> {
             parts,
             tally: self.tally.clone(),
             best_from: self.best_from,
+            kept: self.kept,
             best: self
                 .best
                 .as_ref()
@@ -396,7 +441,7 @@ impl Suggester for Together<'_> {
             part.1.restore(s)?;
         }
         self.tally = saved.tally;
-        self.best_from = saved.best_from;
+        (self.best_from, self.kept) = (saved.best_from, saved.kept);
         // The parts simulate their best trees again; the run's best is theirs until a step
         // raises the saved score.
         (self.best, self.restored) = (None, saved.best);
@@ -410,5 +455,8 @@ struct Saved {
     parts: [serde_json::Value; 2],
     tally: [Tally; 2],
     best_from: Option<usize>,
+    /// Absent in a checkpoint written before `kept_share`.
+    #[serde(default)]
+    kept: Option<[f64; 2]>,
     best: Option<f64>,
 }

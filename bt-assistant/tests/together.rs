@@ -277,20 +277,104 @@ fn a_bo_that_gains_only_crumbs_counts_as_stalled() {
     let crumbs: Vec<f64> = (0..200).map(|i| -1000.0 + 0.01 * f64::from(i)).collect();
     let cases = [(0.001, true), (0.0, false)];
     for (clear_gain, moves) in cases {
-        let (g, _) = part("gp", &[-900.0, -800.0]);
-        let (b, bo_told) = part("bo", &crumbs);
+        let gp = part("gp", &[-900.0, -800.0]);
+        let params = TogetherParams::default().clear_gain(clear_gain);
+        let moved = bo_moves_to(gp.0, &crumbs, params, &tree("gp_-800"));
+        assert_eq!(moved, moves, "clear_gain {clear_gain}");
+    }
+}
+
+/// Whether a BO of `bo`'s scores, patience 3, moves to `wanted` within 60 steps beside `gp`.
+fn bo_moves_to(
+    gp: bt_assistant::Part<'static>,
+    bo: &[f64],
+    params: TogetherParams,
+    wanted: &BehaviorTree,
+) -> bool {
+    let (b, bo_told) = part("bo", bo);
+    let mut t = Together::new(params.patience(3).check().unwrap(), gp, b);
+    run(&mut t, 60);
+    let inits = bo_told.lock().unwrap().inits.clone();
+    inits.contains(&label(wanted))
+}
+
+/// Goal a holds, goal b as given.
+fn goals_a_and(b_holds: bool) -> Vec<GoalStatus> {
+    let goal = |goal: &str, holds| GoalStatus {
+        goal: goal.into(),
+        holds,
+    };
+    vec![
+        goal("\"a\" in \"bowl\"?", true),
+        goal("\"b\" in \"bowl\"?", b_holds),
+    ]
+}
+
+/// GP's best leaves goal b unreached and BO's own best climbs by clear steps far below it:
+/// with `trailing_stalls` those gains lead nowhere and BO moves to GP's tree after
+/// `patience` steps; without, or when GP's tree reaches every goal, they count and it stays.
+#[test]
+fn a_bo_trailing_a_best_that_misses_a_goal_counts_as_stalled() {
+    let climbing: Vec<f64> = (0..200).map(|i| 1.0 + f64::from(i)).collect();
+    // (goal b holds in GP's tree, trailing_stalls, BO moves to GP's tree)
+    let cases = [
+        (false, true, true),
+        (false, false, false),
+        (true, true, false),
+    ];
+    for (b_holds, trailing, moves) in cases {
+        let gp_tree = tree("gp_tree");
+        let gp = shaped_part(
+            "gp",
+            &[1000.0, 2000.0],
+            (gp_tree.clone(), goals_a_and(b_holds)),
+        );
+        let params = TogetherParams::default().trailing_stalls(trailing);
+        let moved = bo_moves_to(gp.0, &climbing, params, &gp_tree);
+        assert_eq!(
+            moved, moves,
+            "b holds {b_holds}, trailing_stalls {trailing}"
+        );
+    }
+}
+
+/// After BO takes a dropped goal subtree along, it gets `kept_share` of the cost from its
+/// move on, though GP's crumbs of gain give GP the credit; at `kept_share = floor` it gets
+/// the floor's quarter.
+#[test]
+fn a_bo_tuning_a_subtree_it_took_along_gets_its_kept_share() {
+    let seed = "s( f( \"a\" in \"bowl\"? s( grasp \"a\"! place \"a\" in \"bowl\"! ) ) \
+                f( \"b\" in \"bowl\"? s( grasp \"b\"! place \"b\" in \"bowl\"! ) ) )";
+    let short = "s( f( \"a\" in \"bowl\"? place \"a\" in \"bowl\"! ) )";
+    let goals = goals_a_and(false);
+    // GP gains 0.01 a step after its first three; BO never gains after its first.
+    let crumbs: Vec<f64> = (0..400).map(|i| 10.0 + 0.01 * f64::from(i)).collect();
+    // (kept_share, least and most share of BO in the cost after its move)
+    let cases = [(0.5, 0.45, 0.55), (0.25, 0.2, 0.3)];
+    for (kept_share, least, most) in cases {
+        let (g, _) = shaped_part("gp", &crumbs, (study_tree(short), goals.clone()));
+        let (b, bo_told) = part("bo", &[5.0]);
         let params = TogetherParams::default()
             .patience(3)
-            .clear_gain(clear_gain)
+            .kept_share(kept_share)
             .check()
             .unwrap();
         let mut t = Together::new(params, g, b);
-        run(&mut t, 60);
-        let inits = bo_told.lock().unwrap().inits.clone();
-        assert_eq!(
-            inits.contains(&label(&tree("gp_-800"))),
-            moves,
-            "clear_gain {clear_gain}: {inits:?}"
+        t.init(&study_tree(seed)).unwrap();
+        let mut report = StepReport::default();
+        while bo_told.lock().unwrap().inits.len() < 2 {
+            report = t.step().unwrap();
+        }
+        let cost = |m: &BTreeMap<String, f64>| (m["gp_cost"], m["bo_cost"]);
+        let (gp0, bo0) = cost(&report.metrics);
+        for _ in 0..200 {
+            report = t.step().unwrap();
+        }
+        let (gp1, bo1) = cost(&report.metrics);
+        let share = (bo1 - bo0) / (gp1 - gp0 + bo1 - bo0);
+        assert!(
+            (least..=most).contains(&share),
+            "kept_share {kept_share}: BO's share after its move {share:.2}"
         );
     }
 }
@@ -434,6 +518,9 @@ fn bad_settings_are_refused_by_name() {
         (TogetherParams::default().patience(0), "patience"),
         (TogetherParams::default().clear_gain(1.0), "clear_gain"),
         (TogetherParams::default().clear_gain(f64::NAN), "clear_gain"),
+        (TogetherParams::default().kept_share(0.2), "kept_share"),
+        (TogetherParams::default().kept_share(1.5), "kept_share"),
+        (TogetherParams::default().kept_share(f64::NAN), "kept_share"),
     ];
     for (params, name) in cases {
         let e = params.check().unwrap_err().to_string();

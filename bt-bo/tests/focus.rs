@@ -99,3 +99,49 @@ fn a_focused_run_continues_from_its_snapshot_after_another_seed() {
     assert_eq!(score(&a), score(&b));
     assert_eq!(a.samples().1, b.samples().1);
 }
+
+/// A focused run moved to the same tree with other values in its focus goes on with its
+/// samples; moved to one whose values outside the focus changed, it starts again, since
+/// its samples scored the rest of the tree at the old values.
+#[test]
+fn a_focused_run_starts_again_when_the_rest_of_the_tree_moved() {
+    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    let lib = NodeLibrary::study();
+    let tree = study_tree(TWO_SUBTREES);
+    // (the tree moved to, samples kept)
+    let cases = [
+        (
+            TWO_SUBTREES.replace("(-0.9, 0.9) 3.0", "(-0.5, 0.8) 3.0"),
+            true,
+        ),
+        (
+            TWO_SUBTREES.replace("(0.3, -0.4) 1.57", "(0.3, -0.5) 1.57"),
+            false,
+        ),
+    ];
+    for (moved, kept) in cases {
+        let mut bo = bt_bo::Bo::new(
+            bt_bo::BoParams::default().seed(3).check().unwrap(),
+            lib.clone(),
+            &sim,
+            || sim.scorer(None),
+        );
+        bo.init_focused(&tree, &[tree.root().children()[0].id()])
+            .unwrap();
+        for _ in 0..8 {
+            bo.step().unwrap();
+        }
+        let before = bo.samples().1.len();
+        assert!(before >= 6, "{before} samples");
+        let next = study_tree(&moved);
+        bo.init_focused(&next, &[next.root().children()[0].id()])
+            .unwrap();
+        let after = bo.samples().1.len();
+        assert_eq!(
+            after == before,
+            kept,
+            "{moved}: {before} then {after} samples"
+        );
+        assert_eq!(after == 0, !kept, "{moved}");
+    }
+}

@@ -33,6 +33,8 @@ pub struct Bo<'s, S: Simulator, F> {
     seed: Option<BehaviorTree>,
     /// The subtrees of `seed` the run is confined to (empty: all of it).
     focus: Vec<NodeId>,
+    /// The values, in [0, 1], of the variables the focus leaves out (empty without one).
+    rest: Vec<f64>,
     structure: String,
     vars: Vec<Variable>,
     xs: Vec<Vec<f64>>,
@@ -112,6 +114,7 @@ where
             rng,
             seed: None,
             focus: Vec::new(),
+            rest: Vec::new(),
             structure: String::new(),
             vars: Vec::new(),
             xs: Vec::new(),
@@ -227,8 +230,9 @@ where
 }
 
 /// The variables of `seed` inside the subtrees at `focus` (all of them when `focus` is
-/// empty or holds none) and the key that says whether two seeds share a run: the
-/// structure's, with the kept variables' places when the focus leaves some out.
+/// empty or holds none), the key that says whether two seeds share a run (the
+/// structure's, with the kept variables' places when the focus leaves some out) and the
+/// values of the variables left out, in [0, 1].
 ///
 /// Why a focus: a goal subtree GP dropped and the parameter search took along has a few
 /// parameters among the tree's 30 to 50; moved with all of them (20 at a time, the trust
@@ -238,7 +242,7 @@ fn focused(
     seed: &BehaviorTree,
     library: &NodeLibrary,
     focus: &[NodeId],
-) -> (Vec<Variable>, String) {
+) -> (Vec<Variable>, String, Vec<f64>) {
     let all = variables(seed, library);
     let mut key = structure_key(seed, library);
     let inside: BTreeSet<NodeId> = focus
@@ -250,11 +254,20 @@ fn focused(
         .filter(|&i| inside.contains(&all[i].node))
         .collect();
     if kept.is_empty() || kept.len() == all.len() {
-        return (all, key);
+        return (all, key, Vec::new());
     }
     let places: Vec<String> = kept.iter().map(usize::to_string).collect();
     key.push_str(&format!(" | variables {}", places.join(",")));
-    (kept.into_iter().map(|i| all[i].clone()).collect(), key)
+    let x = encode(seed, &all);
+    let rest = (0..all.len())
+        .filter(|i| !kept.contains(i))
+        .map(|i| x[i])
+        .collect();
+    (
+        kept.into_iter().map(|i| all[i].clone()).collect(),
+        key,
+        rest,
+    )
 }
 
 impl<S, F, Sc> Suggester for Bo<'_, S, F>
@@ -269,8 +282,10 @@ where
 
     fn init_focused(&mut self, seed: &BehaviorTree, focus: &[NodeId]) -> Result<(), CoreError> {
         bt_core::validate::validate(seed, &self.library)?;
-        let (vars, structure) = focused(seed, &self.library, focus);
-        if structure == self.structure && !self.ys.is_empty() {
+        let (vars, structure, rest) = focused(seed, &self.library, focus);
+        // A focused run's samples scored the variables left out at their old values: a
+        // seed that moved those starts a new run.
+        if structure == self.structure && rest == self.rest && !self.ys.is_empty() {
             // Same structure, new values: continue with them next (the ids may differ).
             self.vars = vars;
             self.queue.push_front(encode(seed, &self.vars));
@@ -291,6 +306,7 @@ where
         }
         self.seed = Some(seed.clone());
         self.focus = focus.to_vec();
+        self.rest = rest;
         self.restored_best = None;
         Ok(())
     }
