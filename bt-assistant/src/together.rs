@@ -189,6 +189,11 @@ impl std::fmt::Debug for Together<'_> {
     }
 }
 
+/// Whether one of the goals the score was measured against does not hold.
+fn misses_a_goal(score: &Score) -> bool {
+    score.goals.iter().any(|g| !g.holds)
+}
+
 const STRUCTURE: usize = 0;
 const PARAMETERS: usize = 1;
 
@@ -274,7 +279,7 @@ impl<'s> Together<'s> {
         {
             let mut tree = c.tree.clone();
             let mut focus = Vec::new();
-            if self.params.keep_goals && c.score.goals.iter().any(|g| !g.holds) {
+            if self.params.keep_goals && misses_a_goal(&c.score) {
                 // Its own tree's goal subtrees first (their values tuned), then the seed's.
                 let own = self.parts[PARAMETERS].1.best().map(|c| &c.tree);
                 let expand = self.expand.as_deref().filter(|_| self.params.guard_kept);
@@ -335,10 +340,7 @@ impl Suggester for Together<'_> {
         if raised {
             self.best = own.clone();
             self.best_from = Some(i);
-            if own
-                .as_ref()
-                .is_some_and(|c| c.score.goals.iter().all(|g| g.holds))
-            {
+            if own.as_ref().is_some_and(|c| !misses_a_goal(&c.score)) {
                 self.kept = None;
             }
         }
@@ -364,10 +366,7 @@ impl Suggester for Together<'_> {
             && i == PARAMETERS
             && self.kept.is_none()
             && self.best_from == Some(STRUCTURE)
-            && self
-                .best
-                .as_ref()
-                .is_some_and(|b| b.score.goals.iter().any(|g| !g.holds));
+            && self.best.as_ref().is_some_and(|b| misses_a_goal(&b.score));
         let own_gain = own_gain && !trailing;
         t.since_gain = if own_gain { 0 } else { t.since_gain + 1 };
         t.done = report.finished;

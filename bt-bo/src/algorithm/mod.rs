@@ -33,8 +33,6 @@ pub struct Bo<'s, S: Simulator, F> {
     seed: Option<BehaviorTree>,
     /// The subtrees of `seed` the run is confined to (empty: all of it).
     focus: Vec<NodeId>,
-    /// The values, in [0, 1], of the variables the focus leaves out (empty without one).
-    rest: Vec<f64>,
     structure: String,
     vars: Vec<Variable>,
     xs: Vec<Vec<f64>>,
@@ -114,7 +112,6 @@ where
             rng,
             seed: None,
             focus: Vec::new(),
-            rest: Vec::new(),
             structure: String::new(),
             vars: Vec::new(),
             xs: Vec::new(),
@@ -260,7 +257,7 @@ fn focused(
     key.push_str(&format!(" | variables {}", places.join(",")));
     let x = encode(seed, &all);
     let rest = (0..all.len())
-        .filter(|i| !kept.contains(i))
+        .filter(|&i| !inside.contains(&all[i].node))
         .map(|i| x[i])
         .collect();
     (
@@ -285,7 +282,11 @@ where
         let (vars, structure, rest) = focused(seed, &self.library, focus);
         // A focused run's samples scored the variables left out at their old values: a
         // seed that moved those starts a new run.
-        if structure == self.structure && rest == self.rest && !self.ys.is_empty() {
+        let old_rest = self
+            .seed
+            .as_ref()
+            .map(|s| focused(s, &self.library, &self.focus).2);
+        if structure == self.structure && old_rest == Some(rest) && !self.ys.is_empty() {
             // Same structure, new values: continue with them next (the ids may differ).
             self.vars = vars;
             self.queue.push_front(encode(seed, &self.vars));
@@ -306,7 +307,6 @@ where
         }
         self.seed = Some(seed.clone());
         self.focus = focus.to_vec();
-        self.rest = rest;
         self.restored_best = None;
         Ok(())
     }

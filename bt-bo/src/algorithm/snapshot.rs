@@ -104,9 +104,6 @@ where
         self.initial = s.initial;
         self.repeats = s.repeats;
         self.restarted = s.restarted;
-        if let Some(seed) = &s.seed {
-            self.rest = super::focused(seed, &self.library, &s.focus).2;
-        }
         self.best = None;
         self.restored_best = s.best;
         Ok(())
