@@ -69,6 +69,18 @@ bt_core::algorithm_params! {
         /// part on a tree of its own whose best trails it counts only gains that raise the
         /// run's best towards `patience` (true; false: every clear gain of its own).
         trailing_stalls: bool = true,
+        /// Steps without a gain of its own after which a parameter part tuning subtrees it
+        /// took along moves to the run's best again (600; >= 1), in place of `patience`.
+        /// Why: a focused BO first draws `[bo] focused_design` (300) uniform points, and cut
+        /// off at 200 steps it moved 12 times in one two_settings run, each move starting
+        /// its design again (docs/together.md).
+        kept_patience: u64 = 600,
+        /// While the parameter part tunes subtrees it took along, each clear gain of its
+        /// own joins the structure part's population, though below the run's best (true;
+        /// false: only gains that raise the run's best). Why: its tree holds the goal
+        /// subtree the structure part's best lacks, and the structure part finishes such a
+        /// tree in a few hundred episodes (docs/together.md).
+        offer_kept: bool = true,
     }
 }
 
@@ -84,6 +96,9 @@ fn rules(p: &TogetherValidParams) -> Result<(), ParamError> {
     }
     if !(0.0..1.0).contains(&p.clear_gain) {
         return bad("clear_gain", &p.clear_gain, "must be from 0 to below 1");
+    }
+    if p.kept_patience == 0 {
+        return bad("kept_patience", &0, "must be at least 1");
     }
     if !(p.floor..=1.0).contains(&p.kept_share) {
         return bad("kept_share", &p.kept_share, "must be from floor to 1");
@@ -271,8 +286,11 @@ impl<'s> Together<'s> {
         {
             self.parts[STRUCTURE].1.inject(&c.tree)?;
         }
-        let stalled = self.tally[PARAMETERS].since_gain >= self.params.patience
-            || self.tally[PARAMETERS].done;
+        let patience = match self.kept {
+            Some(_) => self.params.kept_patience,
+            None => self.params.patience,
+        };
+        let stalled = self.tally[PARAMETERS].since_gain >= patience || self.tally[PARAMETERS].done;
         if stalled
             && self.best_from == Some(STRUCTURE)
             && let Some(c) = &self.best
@@ -367,6 +385,16 @@ impl Suggester for Together<'_> {
             && self.kept.is_none()
             && self.best_from == Some(STRUCTURE)
             && self.best.as_ref().is_some_and(|b| misses_a_goal(&b.score));
+        if own_gain
+            && !raised
+            && i == PARAMETERS
+            && self.kept.is_some()
+            && self.params.offer_kept
+            && self.params.share
+            && let Some(c) = &own
+        {
+            self.parts[STRUCTURE].1.inject(&c.tree)?;
+        }
         let own_gain = own_gain && !trailing;
         t.since_gain = if own_gain { 0 } else { t.since_gain + 1 };
         t.done = report.finished;

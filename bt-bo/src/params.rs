@@ -72,6 +72,18 @@ bt_core::algorithm_params! {
         /// its `StepReport::work` (75; >= 0): a step took 28 to 43 ms and an episode 0.36
         /// to 0.75 ms, 48 to 79 episodes' worth (bt-bo/README.md, "A step's cost").
         step_work: f64 = 75.0,
+        /// Points drawn uniformly over a focused run's variables after its current values
+        /// (300; 0: trust-region points as in any run), when the focus leaves variables out
+        /// ([`bt_core::Suggester::init_focused`]). Why: the subtrees in focus were taken
+        /// along from another tree, where their values worked; here their goal fails, so
+        /// the values are no centre to search around, and their few variables (10 on
+        /// two_settings' white knife) leave uniform points a chance (bt-bo/README.md,
+        /// "A focused run's design"). Such points cost one episode each, no surrogate.
+        focused_design: usize = 300,
+        /// Share of the focused design's points drawn uniformly (0.5; 0 to 1); the others
+        /// are trust-region points around the given values, which were right on some runs
+        /// (bt-bo/README.md, "A focused run's design").
+        focused_uniform: f64 = 0.5,
         /// Seed of the run's generator (0).
         seed: u64 = 0,
     }
@@ -95,6 +107,9 @@ fn rules(p: &BoValidParams) -> Result<(), ParamError> {
     }
     if !(0.0..=1.0).contains(&p.snapped_share) {
         return bad("snapped_share", &p.snapped_share, "must be from 0 to 1");
+    }
+    if !(0.0..=1.0).contains(&p.focused_uniform) {
+        return bad("focused_uniform", &p.focused_uniform, "must be from 0 to 1");
     }
     if !p.step_work.is_finite() || p.step_work < 0.0 {
         return bad("step_work", &p.step_work, "must be a finite number >= 0");

@@ -145,3 +145,48 @@ fn a_focused_run_starts_again_when_the_rest_of_the_tree_moved() {
         assert_eq!(after == 0, !kept, "{moved}");
     }
 }
+
+/// A focused run's first points after its given values are uniform over the focus
+/// (`focused_design`): the same whatever values the subtree came with, and spread over
+/// each variable's range; without the design they are drawn around the given values.
+#[test]
+fn a_focused_run_starts_with_uniform_points_whatever_values_it_was_given() {
+    let sim = TaskSimulator::load("cubes_and_bowl").unwrap();
+    let lib = NodeLibrary::study();
+    let elsewhere = TWO_SUBTREES.replace("(-0.9, 0.9) 3.0", "(0.5, -0.5) 3.0");
+    let points = |text: &str, design: usize| {
+        let tree = study_tree(text);
+        let params = bt_bo::BoParams::default()
+            .seed(4)
+            .focused_design(design)
+            .focused_uniform(1.0);
+        let mut bo = bt_bo::Bo::new(params.check().unwrap(), lib.clone(), &sim, || {
+            sim.scorer(None)
+        });
+        bo.init_focused(&tree, &[tree.root().children()[0].id()])
+            .unwrap();
+        for _ in 0..40 {
+            bo.step().unwrap();
+        }
+        // The first sample is the given values.
+        bo.samples().0[1..].to_vec()
+    };
+    // (focused_design, the same points from either values)
+    for (design, same) in [(300, true), (0, false)] {
+        let (a, b) = (points(TWO_SUBTREES, design), points(&elsewhere, design));
+        assert_eq!(a.len(), 39, "design {design}: one new sample a step");
+        assert_eq!(a == b, same, "design {design}");
+        if same {
+            for k in 0..a[0].len() {
+                let (lo, hi) = a
+                    .iter()
+                    .map(|x| x[k])
+                    .fold((1.0_f64, 0.0_f64), |(l, h), v| (l.min(v), h.max(v)));
+                assert!(
+                    lo < 0.1 && hi > 0.9,
+                    "variable {k} spans {lo:.2} to {hi:.2}"
+                );
+            }
+        }
+    }
+}

@@ -166,3 +166,19 @@ fn a_bo_that_moved_to_gps_best_continues_from_a_checkpoint() {
     }
     assert!(b.best().unwrap().score.value >= best);
 }
+
+/// Every configuration the experiments name loads: a misspelt setting in one would be
+/// refused by name, not measured as the default.
+#[test]
+fn every_experiment_config_loads() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../experiments/configs");
+    let mut loaded = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            Config::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            loaded += 1;
+        }
+    }
+    assert!(loaded >= 13, "{loaded} configs in {dir}");
+}

@@ -1,6 +1,6 @@
 //! The BO run (docs/algorithms.md, "Bayesian optimisation"): the current values first, then
 //! max(5, d) exploratory points (in the trust region around the best sample, or uniform as
-//! the study drew them), then the point of highest expected improvement, one evaluation per
+//! the study drew them; a focused run draws `focused_design` uniform ones first), then the point of highest expected improvement, one evaluation per
 //! step. A new seed with the same structure continues the run; a new structure restarts.
 
 use crate::params::BoValidParams;
@@ -51,6 +51,8 @@ pub struct Bo<'s, S: Simulator, F> {
     repeats: usize,
     /// Whether the trust region was restarted since the last new sample.
     restarted: bool,
+    /// Uniform points of a focused run's design still to draw (`focused_design`).
+    design: usize,
     /// The best tree of a restored checkpoint, simulated again by the next step.
     restored_best: Option<BehaviorTree>,
 }
@@ -125,6 +127,7 @@ where
             repeats: 0,
             restarted: false,
             restored_best: None,
+            design: 0,
         }
     }
 
@@ -153,9 +156,18 @@ where
             .map(|(i, _)| self.xs[i].clone())
     }
 
-    /// A point to try without the surrogate: uniform for random search and the study's
-    /// design, in the trust region around the best sample otherwise.
+    /// A point to try without the surrogate: uniform for random search, the study's
+    /// design and a focused run's design (`focused_design`), in the trust region around the
+    /// best sample otherwise.
     fn exploratory_point(&mut self) -> Vec<f64> {
+        if self.design > 0 {
+            self.design -= 1;
+            let share = self.params.focused_uniform;
+            // No draw at a share of 1, so such a design is the same uniform points.
+            if share >= 1.0 || self.rng.random::<f64>() < share {
+                return self.random_point();
+            }
+        }
         match self.incumbent() {
             Some(c) if self.params.trust_region && self.strategy == Strategy::Bayesian => {
                 let moved = self.moved();
@@ -286,6 +298,11 @@ where
             .seed
             .as_ref()
             .map(|s| focused(s, &self.library, &self.focus).2);
+        let design = if rest.is_empty() {
+            0
+        } else {
+            self.params.focused_design
+        };
         if structure == self.structure && old_rest == Some(rest) && !self.ys.is_empty() {
             // Same structure, new values: continue with them next (the ids may differ).
             self.vars = vars;
@@ -300,7 +317,8 @@ where
             self.best = None;
             self.hyper = None;
             self.region = TrustRegion::default();
-            self.initial = self.params.min_initial.max(self.vars.len());
+            self.initial = self.params.min_initial.max(self.vars.len()).max(design);
+            self.design = design;
             self.repeats = 0;
             self.restarted = false;
             self.queue.push_back(encode(seed, &self.vars));

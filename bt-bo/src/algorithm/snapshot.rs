@@ -38,6 +38,9 @@ pub(super) struct BoSnapshot {
     seed: Option<BehaviorTree>,
     #[serde(default)]
     focus: Vec<NodeId>,
+    /// Absent in checkpoints written before the focused design.
+    #[serde(default)]
+    design: usize,
 }
 
 fn refused(message: String) -> CoreError {
@@ -69,6 +72,7 @@ where
             best: self.best.as_ref().map(|b| b.tree.clone()),
             seed: self.seed.clone(),
             focus: self.focus.clone(),
+            design: self.design,
         };
         serde_json::to_value(snapshot).ok()
     }
@@ -104,6 +108,7 @@ where
         self.initial = s.initial;
         self.repeats = s.repeats;
         self.restarted = s.restarted;
+        self.design = s.design;
         self.best = None;
         self.restored_best = s.best;
         Ok(())
