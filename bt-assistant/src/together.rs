@@ -71,7 +71,7 @@ bt_core::algorithm_params! {
         trailing_stalls: bool = true,
         /// Steps without a gain of its own after which a parameter part tuning subtrees it
         /// took along moves to the run's best again (600; >= 1), in place of `patience`.
-        /// Why: a focused BO first draws `[bo] focused_design` (300) uniform points, and cut
+        /// Why: a focused BO first draws `[bo] focused_design` (300) points, and cut
         /// off at 200 steps it moved 12 times in one two_settings run, each move starting
         /// its design again (docs/together.md).
         kept_patience: u64 = 600,

@@ -1,7 +1,8 @@
 //! The BO run (docs/algorithms.md, "Bayesian optimisation"): the current values first, then
 //! max(5, d) exploratory points (in the trust region around the best sample, or uniform as
-//! the study drew them; a focused run draws `focused_design` uniform ones first), then the point of highest expected improvement, one evaluation per
-//! step. A new seed with the same structure continues the run; a new structure restarts.
+//! the study drew them; a focused run draws `focused_design` points first, a share of them
+//! uniform), then the point of highest expected improvement, one evaluation per step. A
+//! new seed with the same structure continues the run; a new structure restarts.
 
 use crate::params::BoValidParams;
 use crate::surrogate::{EiSearch, Fit, FitSettings, SampleLimits, Surrogate, maximise_ei};
@@ -51,7 +52,7 @@ pub struct Bo<'s, S: Simulator, F> {
     repeats: usize,
     /// Whether the trust region was restarted since the last new sample.
     restarted: bool,
-    /// Uniform points of a focused run's design still to draw (`focused_design`).
+    /// Points of a focused run's design still to draw (`focused_design`).
     design: usize,
     /// The best tree of a restored checkpoint, simulated again by the next step.
     restored_best: Option<BehaviorTree>,
