@@ -46,16 +46,13 @@ fn a_bo_trailing_a_best_that_misses_a_goal_counts_as_stalled() {
 /// the floor's quarter.
 #[test]
 fn a_bo_tuning_a_subtree_it_took_along_gets_its_kept_share() {
-    let seed = "s( f( \"a\" in \"bowl\"? s( grasp \"a\"! place \"a\" in \"bowl\"! ) ) \
-                f( \"b\" in \"bowl\"? s( grasp \"b\"! place \"b\" in \"bowl\"! ) ) )";
-    let short = "s( f( \"a\" in \"bowl\"? place \"a\" in \"bowl\"! ) )";
     let goals = goals_a_and(false);
     // GP gains 0.01 a step after its first three; BO never gains after its first.
     let crumbs: Vec<f64> = (0..400).map(|i| 10.0 + 0.01 * f64::from(i)).collect();
     // (kept_share, least and most share of BO in the cost after its move)
     let cases = [(0.5, 0.45, 0.55), (0.25, 0.2, 0.3)];
     for (kept_share, least, most) in cases {
-        let (g, _) = shaped_part("gp", &crumbs, (study_tree(short), goals.clone()));
+        let (g, _) = shaped_part("gp", &crumbs, (study_tree(DROPPED_B), goals.clone()));
         let (b, bo_told) = part("bo", &[5.0]);
         let params = TogetherParams::default()
             .patience(3)
@@ -63,7 +60,7 @@ fn a_bo_tuning_a_subtree_it_took_along_gets_its_kept_share() {
             .check()
             .unwrap();
         let mut t = Together::new(params, g, b);
-        t.init(&study_tree(seed)).unwrap();
+        t.init(&study_tree(TWO_GOALS)).unwrap();
         let mut report = StepReport::default();
         while bo_told.lock().unwrap().inits.len() < 2 {
             report = t.step().unwrap();
@@ -154,7 +151,7 @@ fn a_bo_tuning_a_subtree_it_took_along_offers_its_gains_to_gp() {
 fn a_stalled_bo_takes_the_goal_subtrees_gps_best_dropped_along() {
     let seed = "s( f( \"a\" in \"bowl\"? s( grasp \"a\"! place \"a\" in \"bowl\"! ) ) \
                 f( \"b\" in \"bowl\"? s( robot near \"b\"? grasp \"b\"! place \"b\" in \"bowl\"! ) ) )";
-    let short = "s( f( \"a\" in \"bowl\"? place \"a\" in \"bowl\"! ) )";
+    let short = DROPPED_B;
     let b = "f( \"b\" in \"bowl\"? s( robot near \"b\"? grasp \"b\"! place \"b\" in \"bowl\"! ) )";
     let guarded_b = "f( \"b\" in \"bowl\"? s( f( robot near \"b\"? move to \"b\" (0.0, 0.5) 0.0! ) \
                      grasp \"b\"! place \"b\" in \"bowl\"! ) )";
